@@ -1,0 +1,3 @@
+# The `curvy` command-line tool: arguments -> settings -> pipeline.
+add_executable(curvy main.cpp)
+target_link_libraries(curvy PRIVATE curvy_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,7 @@
+# gcode: writer (stream sink), time estimate, reader, statistics.
+add_library(curvy_gcode STATIC
+  writer.cpp
+  estimate.cpp
+  reader.cpp
+)
+target_link_libraries(curvy_gcode PUBLIC curvy_print)

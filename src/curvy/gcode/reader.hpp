@@ -1,0 +1,51 @@
+#pragma once
+// Parses G-code (ours, PrusaSlicer's, CuraEngine's) into moves with feature
+// types and layers, for tests, `curvy analyze` and statistics. Handles G0/G1
+// (G2/G3 are rejected with a clear error), G90/G91, M82/M83, G92, and the
+// ;TYPE: / ;LAYER_CHANGE / ;Z: / ;HEIGHT: / ;WIDTH: / ;LAYER: comments.
+#include <filesystem>
+#include <istream>
+#include <string>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+
+namespace curvy {
+
+/// One linear move.
+struct GcodeMove {
+  Vec3d from, to;
+  double e = 0;           ///< filament pushed during the move (mm, relative)
+  double feed_mm_s = 0;
+  int layer = -1;         ///< index of the layer it belongs to (-1 before the first)
+  std::string type;       ///< feature name (;TYPE:), normalised to PrusaSlicer's names
+  double width_mm = 0;    ///< last ;WIDTH: seen (0 if none)
+  double height_mm = 0;   ///< last ;HEIGHT: seen
+  size_t line = 0;        ///< 1-based source line
+  bool extrudes() const { return e > 1e-9; }
+  double xy_length() const { return std::hypot(to.x - from.x, to.y - from.y); }
+};
+
+/// A temperature or fan command, with the index of the first move after it.
+struct GcodeCommand {
+  std::string code;  ///< "M104", "M109", "M140", "M190", "M106", "M107"
+  double value = 0;  ///< S parameter
+  size_t before_move = 0;
+  size_t line = 0;
+};
+
+struct ParsedGcode {
+  std::vector<GcodeMove> moves;
+  std::vector<GcodeCommand> commands;
+  std::vector<double> layer_z;  ///< print_z per layer (from ;Z: or the first extruding Z)
+  std::vector<std::string> header_comments;  ///< leading ';' lines
+};
+
+/// Maps CuraEngine and other names (WALL-OUTER, FILL, SUPPORT, ...) to PrusaSlicer's.
+std::string normalise_feature_type(const std::string& type);
+
+/// Throws Error(BadInput) naming `source` and the line on malformed input.
+ParsedGcode parse_gcode(std::istream& in, const std::string& source = "<stream>");
+ParsedGcode parse_gcode_file(const std::filesystem::path& path);
+
+}  // namespace curvy

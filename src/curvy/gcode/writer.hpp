@@ -1,0 +1,65 @@
+#pragma once
+// LayerToolpaths -> G-code text on a stream. Marlin flavour (works for Klipper),
+// relative (M83) or absolute (M82) extrusion, with the comments PrusaSlicer's
+// and Cura's viewers read (;LAYER_CHANGE ;Z: ;HEIGHT: ;WIDTH: ;TYPE: ;LAYER:n).
+// Extrusion per mm follows the bead cross-section ((w - h) h + pi (h/2)^2)
+// divided by the filament cross-section.
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "curvy/print/toolpaths.hpp"
+
+namespace curvy {
+
+struct GcodeOptions {
+  double filament_diameter_mm = 1.75;
+  double filament_density_g_cm3 = 1.24;  ///< PLA
+  double extrusion_multiplier = 1.0;
+  bool relative_e = true;                ///< M83 (default) or M82
+  int nozzle_temp_c = 210;
+  int first_layer_nozzle_temp_c = 215;
+  int bed_temp_c = 60;
+  int first_layer_bed_temp_c = 60;
+  int fan_percent = 100;
+  int disable_fan_first_layers = 1;
+  double travel_speed_mm_s = 150;
+  double first_layer_travel_speed_mm_s = 100;
+  double retract_length_mm = 0.8;
+  double retract_speed_mm_s = 35;
+  double retract_min_travel_mm = 2.0;    ///< shorter travels are not retracted
+  double z_hop_mm = 0.0;
+  bool avoid_crossing_perimeters = true; ///< travel inside the island without retracting
+  double max_accel_mm_s2 = 1000;         ///< for the time estimate (Marlin M201/M204)
+  double max_jerk_mm_s = 8;              ///< classic jerk: speed change allowed without slowing
+  double z_speed_mm_s = 10;
+  double bed_x_mm = 220, bed_y_mm = 220;
+  std::string start_template;  ///< placeholders: {bed_temp} {nozzle_temp} {first_layer_bed_temp} ...
+  std::string end_template;
+  std::string printer_name = "Generic Marlin 220x220";
+};
+
+/// Totals measured while writing (and, from the reader, when reading back).
+struct GcodeStats {
+  size_t layers = 0;
+  double filament_mm = 0;
+  double filament_cm3 = 0;
+  double filament_g = 0;
+  double print_time_s = 0;
+  std::map<std::string, double> extrusion_mm_by_type;  ///< XY path length per ;TYPE:
+  std::map<std::string, double> filament_mm_by_type;
+  size_t retractions = 0;
+  double travel_mm = 0;
+};
+
+/// Writes complete G-code (header, start, layers, end) to `out`; returns the stats.
+/// `settings_dump` lines are appended as `; key = value` comments at the end.
+GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& layers,
+                       const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
+
+/// Filament mm per XY mm for a bead of width w and height h (both mm).
+double filament_per_mm(double width_mm, double height_mm, double filament_diameter_mm);
+
+}  // namespace curvy

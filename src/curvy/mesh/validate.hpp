@@ -1,0 +1,39 @@
+#pragma once
+// Mesh validation and repair: what is wrong with a mesh, what was fixed, and
+// what cannot be printed. Rules:
+//  - non-finite coordinates, no faces, or faces with out-of-range indices are fatal;
+//  - degenerate faces (repeated vertex index or zero area) and duplicate faces are removed;
+//  - faces whose orientation disagrees with their shell's majority are flipped; a
+//    closed shell with negative volume is turned inside out;
+//  - boundary and non-manifold edges are reported (the slicer closes open contours).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "curvy/mesh/mesh.hpp"
+
+namespace curvy {
+
+struct ValidationReport {
+  size_t vertices = 0, faces = 0;
+  size_t boundary_edges = 0;      ///< edges used by one face
+  size_t non_manifold_edges = 0;  ///< edges used by more than two faces
+  size_t degenerate_faces = 0;    ///< removed
+  size_t duplicate_faces = 0;     ///< removed
+  size_t flipped_faces = 0;       ///< reoriented to agree with their neighbours
+  size_t inverted_shells = 0;     ///< closed shells turned inside out (negative volume)
+  size_t shells = 0;              ///< connected components (by shared edges)
+  bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0; }
+  /// One human-readable line per finding, empty when the mesh is clean.
+  std::vector<std::string> messages() const;
+};
+
+/// Validates `mesh` in place, repairing what can be repaired. Throws
+/// Error(BadInput) naming `source` (the file) and the element for fatal problems.
+ValidationReport validate_and_repair(TriangleMesh& mesh, const std::string& source);
+
+/// Merges vertices with exactly equal coordinates (deterministic: first
+/// occurrence wins, order kept) and remaps faces and quality.
+void weld_vertices(TriangleMesh& mesh);
+
+}  // namespace curvy

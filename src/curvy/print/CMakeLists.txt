@@ -1,0 +1,6 @@
+# print: the object's own toolpaths (perimeters, skins, infill, bridges, skirt).
+add_library(curvy_print STATIC
+  toolpaths.cpp
+  object_print.cpp
+)
+target_link_libraries(curvy_print PUBLIC curvy_slicing curvy_geometry PRIVATE TBB::tbb)

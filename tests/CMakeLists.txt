@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test support: paths to test models, the G-code reader checks, mesh builders.
+add_library(curvy_test_support STATIC
+  support/test_support.cpp
+)
+target_link_libraries(curvy_test_support PUBLIC curvy_flags curvy_mesh curvy_gcode GTest::gtest)
+target_compile_definitions(curvy_test_support PUBLIC
+  CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models"
+  CURVY_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  CURVY_CLI_PATH="$<TARGET_FILE:curvy>")
+
+# curvy_add_test(name SOURCES... LIBS...)
+function(curvy_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE curvy_test_support ${T_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(mesh)
+add_subdirectory(io)
+add_subdirectory(settings)
+add_subdirectory(slicing)
+add_subdirectory(print)
+add_subdirectory(gcode)
+add_subdirectory(integration)

@@ -1,0 +1,1 @@
+# tests for core (filled by the stage's owner)

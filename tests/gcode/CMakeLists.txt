@@ -1,0 +1,1 @@
+# tests for gcode (filled by the stage's owner)

@@ -1,0 +1,1 @@
+# tests for integration (filled by the stage's owner)

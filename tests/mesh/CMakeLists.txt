@@ -1,0 +1,1 @@
+# tests for mesh (filled by the stage's owner)

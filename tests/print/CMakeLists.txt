@@ -1,0 +1,1 @@
+# tests for print (filled by the stage's owner)

@@ -1,0 +1,1 @@
+# tests for settings (filled by the stage's owner)

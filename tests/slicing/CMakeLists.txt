@@ -1,0 +1,1 @@
+# tests for slicing (filled by the stage's owner)

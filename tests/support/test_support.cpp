@@ -1,0 +1,103 @@
+#include "test_support.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <unistd.h>
+
+namespace curvy::test {
+
+namespace fs = std::filesystem;
+
+fs::path shared_models_dir() {
+  if (const char* env = std::getenv("CURVY_SHARED_MODELS")) return env;
+  return CURVY_SHARED_MODELS_DIR;
+}
+fs::path data_dir() { return CURVY_DATA_DIR; }
+fs::path cli_path() { return CURVY_CLI_PATH; }
+
+fs::path temp_dir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  fs::path p = fs::temp_directory_path() /
+               ("curvy-test-" + tag + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::vector<ModelCase> shared_model_suite() {
+  return {
+      {"anchor.obj", 50, UpAxis::Z},        {"arc.stl", 1, UpAxis::Z},
+      {"armadillo.obj", 70, UpAxis::Y},     {"bunny.obj", 40, UpAxis::Y},
+      {"bunny_lowpoly.stl", 0.6, UpAxis::Z}, {"cactus.obj", 50, UpAxis::Y},
+      {"castle.stl", 1, UpAxis::Z},         {"extruder_idler.obj", 1, UpAxis::Z},
+      {"gazebo.stl", 1, UpAxis::Z},         {"hilbert_cube.stl", 15, UpAxis::Z},
+      {"moai.stl", 6, UpAxis::Y},           {"mushroom.obj", 10, UpAxis::Y},
+      {"pinion.obj", 30, UpAxis::Z},        {"spot.obj", 35, UpAxis::Y},
+      {"teapot.stl", 30, UpAxis::Z},        {"u_overhang.obj", 1, UpAxis::Z},
+      {"umbrella.stl", 1, UpAxis::Z},
+  };
+}
+
+std::vector<ModelCase> small_model_suite() {
+  return {
+      {"anchor.obj", 50, UpAxis::Z},         {"arc.stl", 1, UpAxis::Z},
+      {"bunny_lowpoly.stl", 0.6, UpAxis::Z}, {"cactus.obj", 50, UpAxis::Y},
+      {"castle.stl", 1, UpAxis::Z},          {"extruder_idler.obj", 1, UpAxis::Z},
+      {"gazebo.stl", 1, UpAxis::Z},          {"hilbert_cube.stl", 15, UpAxis::Z},
+      {"pinion.obj", 30, UpAxis::Z},         {"spot.obj", 35, UpAxis::Y},
+      {"u_overhang.obj", 1, UpAxis::Z},
+  };
+}
+
+TriangleMesh make_box(double sx, double sy, double sz, Vec3d o) {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.push_back({o.x + ((i & 1) ? sx : 0), o.y + ((i & 2) ? sy : 0), o.z + ((i & 4) ? sz : 0)});
+  // Each face as two triangles, counter-clockwise seen from outside.
+  const uint32_t q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                            {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    m.faces.push_back({f[0], f[1], f[2]});
+    m.faces.push_back({f[0], f[2], f[3]});
+  }
+  return m;
+}
+
+TriangleMesh make_cylinder(double r, double h, int n, double cx, double cy) {
+  TriangleMesh m;
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * i / n;
+      m.vertices.push_back({cx + r * std::cos(a), cy + r * std::sin(a), k * h});
+    }
+  const uint32_t bc = uint32_t(m.vertices.size());
+  m.vertices.push_back({cx, cy, 0});
+  m.vertices.push_back({cx, cy, h});
+  const uint32_t un = uint32_t(n);
+  for (uint32_t i = 0; i < un; ++i) {
+    const uint32_t j = (i + 1) % un;
+    m.faces.push_back({i, j, un + j});
+    m.faces.push_back({i, un + j, un + i});
+    m.faces.push_back({bc, j, i});
+    m.faces.push_back({bc + 1, un + i, un + j});
+  }
+  return m;
+}
+
+TriangleMesh merge(const std::vector<TriangleMesh>& parts) {
+  TriangleMesh m;
+  for (const auto& p : parts) {
+    const uint32_t base = uint32_t(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), p.vertices.begin(), p.vertices.end());
+    for (const auto& f : p.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  return m;
+}
+
+TriangleMesh make_t_shape() {
+  // Post 10x10x20 centred under a 40x10x5 bar; the two touch at z = 20. As
+  // separate closed shells the union is what a slicer sees.
+  return merge({make_box(10, 10, 20, {15, 0, 0}), make_box(40, 10, 5, {0, 0, 20})});
+}
+
+}  // namespace curvy::test

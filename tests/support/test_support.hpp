@@ -1,0 +1,43 @@
+#pragma once
+// Test support: where the test models are, how to make each printable, and
+// small constructed meshes with known answers.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/placement.hpp"
+
+namespace curvy::test {
+
+/// ../shared/models (override with the CURVY_SHARED_MODELS environment variable).
+std::filesystem::path shared_models_dir();
+/// The repository's data/ folder.
+std::filesystem::path data_dir();
+/// build/bin/curvy.
+std::filesystem::path cli_path();
+/// A fresh empty temporary folder, removed at process exit is not guaranteed.
+std::filesystem::path temp_dir(const std::string& tag);
+
+/// One shared model with the placement that makes it a printable size.
+struct ModelCase {
+  std::string file;   ///< name inside shared_models_dir()
+  double scale = 1;
+  UpAxis up = UpAxis::Z;
+  std::filesystem::path path() const { return shared_models_dir() / file; }
+};
+/// Every model in ../shared/models, scaled to 30..80 mm (SOURCES.md gives units and up axes).
+std::vector<ModelCase> shared_model_suite();
+/// The small ones (fewer than ~12k faces), for the slower end-to-end invariants.
+std::vector<ModelCase> small_model_suite();
+
+/// Axis-aligned box [x0,x0+sx] x [y0,y0+sy] x [z0,z0+sz], outward normals.
+TriangleMesh make_box(double sx, double sy, double sz, Vec3d origin = {0, 0, 0});
+/// Closed vertical cylinder of radius r and height h with n sides, axis through (cx, cy).
+TriangleMesh make_cylinder(double r, double h, int n, double cx = 0, double cy = 0);
+/// Concatenates meshes (no welding).
+TriangleMesh merge(const std::vector<TriangleMesh>& parts);
+/// The T shape of the support issue: a 10x10x20 post with a 40x10x5 bar on top.
+TriangleMesh make_t_shape();
+
+}  // namespace curvy::test
