@@ -5,5 +5,6 @@ add_library(curvy_io STATIC
   obj.cpp
   ply.cpp
   threemf.cpp
+  detail/reader_util.cpp
 )
 target_link_libraries(curvy_io PUBLIC curvy_mesh PRIVATE PkgConfig::LIB3MF)

@@ -1,1 +1,106 @@
-// placeholder: implemented by the stage owner
+// Placement on the bed: scale, up axis, rotation (X, then Y, then Z), drop to
+// z = 0, centre on the bed, then check the build volume.
+#include "curvy/mesh/placement.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "curvy/core/error.hpp"
+
+namespace curvy {
+
+namespace {
+
+/// 3x3 rotation, row-major.
+struct Mat3 {
+  double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  Vec3d apply(const Vec3d& p) const {
+    return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z, m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
+            m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z};
+  }
+  /// other * this (this applied first).
+  Mat3 then(const Mat3& o) const {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) r.m[i][j] = o.m[i][0] * m[0][j] + o.m[i][1] * m[1][j] + o.m[i][2] * m[2][j];
+    return r;
+  }
+};
+
+Mat3 rotation(int axis, double deg) {
+  // Exact values for multiples of 90 degrees, so axis-aligned boxes stay axis-aligned.
+  double c = std::cos(deg_to_rad(deg)), s = std::sin(deg_to_rad(deg));
+  if (std::fmod(deg, 90.0) == 0.0) {
+    c = std::round(c);
+    s = std::round(s);
+  }
+  Mat3 r;
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  r.m[a][a] = c;
+  r.m[a][b] = -s;
+  r.m[b][a] = s;
+  r.m[b][b] = c;
+  return r;
+}
+
+std::string fmt(double v, const char* f = "%.1f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void check_fits(const Vec3d& size, const PlacementOptions& opt) {
+  const double limit[3] = {opt.bed_x_mm, opt.bed_y_mm, opt.max_z_mm};
+  const char* name[3] = {"X", "Y", "Z"};
+  const char* what[3] = {"the bed", "the bed", "the maximum height"};
+  int worst = -1;
+  double ratio = 1.0;  // largest scale factor that fits all axes
+  for (int i = 0; i < 3; ++i) {
+    if (size[i] > limit[i] && limit[i] / size[i] < ratio) {
+      ratio = limit[i] / size[i];
+      worst = i;
+    }
+  }
+  if (worst < 0) return;
+  // Round the suggestion down so it really fits.
+  const double suggest = std::floor(opt.scale * ratio * 1000.0) / 1000.0;
+  throw Error(ErrorKind::BadInput,
+              "model is " + fmt(size[worst]) + " mm in " + name[worst] + ", " + fmt(size[worst] - limit[worst]) +
+                  " mm more than " + what[worst] + " (" + fmt(limit[worst], "%g") +
+                  " mm); scale it down with --set model.scale=" + fmt(suggest, "%g"));
+}
+
+}  // namespace
+
+PlacementResult place_on_bed(TriangleMesh& mesh, const PlacementOptions& opt) {
+  if (!std::isfinite(opt.scale) || opt.scale <= 0) {
+    throw Error(ErrorKind::BadInput, "model.scale must be a positive number, got " + fmt(opt.scale, "%g") +
+                                         "; use e.g. --set model.scale=1");
+  }
+  for (double d : opt.rotate_deg)
+    if (!std::isfinite(d)) throw Error(ErrorKind::BadInput, "model rotation angles must be finite numbers");
+  if (mesh.vertices.empty()) throw Error(ErrorKind::BadInput, "cannot place an empty mesh on the bed");
+  Mat3 r;
+  if (opt.up == UpAxis::Y) r = r.then(rotation(0, 90));  // (x, y, z) -> (x, -z, y)
+  for (int axis = 0; axis < 3; ++axis)
+    if (opt.rotate_deg[size_t(axis)] != 0) r = r.then(rotation(axis, opt.rotate_deg[size_t(axis)]));
+  // Work on a copy so the mesh is unchanged when it does not fit.
+  std::vector<Vec3d> placed(mesh.vertices.size());
+  BBox3d box;
+  for (size_t i = 0; i < placed.size(); ++i) {
+    placed[i] = r.apply(mesh.vertices[i] * opt.scale);
+    box.add(placed[i]);
+  }
+  const Vec3d size = box.size();
+  check_fits(size, opt);
+  Vec3d offset{0, 0, -box.min.z};
+  if (opt.center) {
+    offset.x = opt.bed_x_mm / 2 - (box.min.x + box.max.x) / 2;
+    offset.y = opt.bed_y_mm / 2 - (box.min.y + box.max.y) / 2;
+  }
+  for (Vec3d& v : placed) v += offset;
+  mesh.vertices = std::move(placed);
+  return {size, offset};
+}
+
+}  // namespace curvy

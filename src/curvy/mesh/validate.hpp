@@ -2,7 +2,9 @@
 // Mesh validation and repair: what is wrong with a mesh, what was fixed, and
 // what cannot be printed. Rules:
 //  - non-finite coordinates, no faces, or faces with out-of-range indices are fatal;
-//  - degenerate faces (repeated vertex index or zero area) and duplicate faces are removed;
+//  - degenerate faces (repeated vertex index or zero area) and duplicate faces are removed,
+//    except zero-area slivers whose removal would open a hole (kept and reported);
+//    "zero area" is area < kZeroAreaRel * bbox_diagonal^2 (relative to the model scale);
 //  - faces whose orientation disagrees with their shell's majority are flipped; a
 //    closed shell with negative volume is turned inside out;
 //  - boundary and non-manifold edges are reported (the slicer closes open contours).
@@ -19,6 +21,9 @@ struct ValidationReport {
   size_t boundary_edges = 0;      ///< edges used by one face
   size_t non_manifold_edges = 0;  ///< edges used by more than two faces
   size_t degenerate_faces = 0;    ///< removed
+  /// Zero-area faces kept because removing them would open the mesh (their
+  /// edges are shared with exactly one other face each); reported only.
+  size_t zero_area_faces_kept = 0;
   size_t duplicate_faces = 0;     ///< removed
   size_t flipped_faces = 0;       ///< reoriented to agree with their neighbours
   size_t inverted_shells = 0;     ///< closed shells turned inside out (negative volume)
