@@ -5,6 +5,7 @@ include(GoogleTest)
 add_library(curvy_test_support STATIC
   support/test_support.cpp
 )
+target_include_directories(curvy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(curvy_test_support PUBLIC curvy_flags curvy_mesh curvy_gcode GTest::gtest)
 target_compile_definitions(curvy_test_support PUBLIC
   CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models"

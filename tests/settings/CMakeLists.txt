@@ -1,1 +1,1 @@
-# tests for settings (filled by the stage's owner)
+curvy_add_test(test_settings SOURCES test_settings.cpp LIBS curvy_settings)

@@ -1,5 +1,6 @@
 # pipeline: settings -> stage options, and the named steps mesh -> G-code.
 add_library(curvy_pipeline STATIC
+  options.cpp
   slice_job.cpp
 )
 target_link_libraries(curvy_pipeline PUBLIC curvy_settings curvy_io curvy_slicing curvy_print curvy_gcode

@@ -1,1 +1,96 @@
-// placeholder: implemented by the stage owner
+#include "curvy/pipeline/slice_job.hpp"
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "curvy/core/atomic_file.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/print/object_print.hpp"
+#include "curvy/settings/schema.hpp"
+
+namespace curvy {
+
+TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings& settings,
+                              SliceJobResult& r) {
+  r.model = model;
+  TriangleMesh mesh;
+  {
+    ScopedStage t(r.timings, "load");
+    mesh = load_mesh(model);
+    r.input_faces = mesh.faces.size();
+  }
+  {
+    ScopedStage t(r.timings, "validate");
+    r.validation = validate_and_repair(mesh, model.string());
+    for (auto& m : r.validation.messages()) r.messages.push_back(std::move(m));
+  }
+  {
+    ScopedStage t(r.timings, "place");
+    r.placement = place_on_bed(mesh, placement_options(settings));
+  }
+  return mesh;
+}
+
+SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
+                             const std::filesystem::path& out_gcode, const Progress& progress) {
+  validate_settings(settings);
+  SliceJobResult r;
+  progress("load", 0);
+  const TriangleMesh mesh = load_placed_mesh(model, settings, r);
+  SliceResult sliced;
+  {
+    ScopedStage t(r.timings, "slice");
+    sliced = slice_mesh(mesh, slice_options(settings), progress);
+    r.slicing = sliced.report;
+    if (sliced.report.open_chains_closed > 0)
+      r.messages.push_back("slicing: closed " + std::to_string(sliced.report.open_chains_closed) +
+                           " open contours (holes in the mesh)");
+  }
+  std::vector<LayerToolpaths> toolpaths;
+  {
+    ScopedStage t(r.timings, "toolpaths");
+    toolpaths = generate_object_toolpaths(sliced.layers, print_options(settings), progress);
+  }
+  {
+    ScopedStage t(r.timings, "gcode");
+    progress("gcode", 0);
+    const auto dump = settings_values(settings);
+    const GcodeOptions gopt = gcode_options(settings);
+    write_file_atomically(out_gcode, [&](std::ostream& out) { r.gcode = write_gcode(out, toolpaths, gopt, dump); });
+    progress("gcode", 1);
+  }
+  return r;
+}
+
+std::string slice_stats_json(const SliceJobResult& r) {
+  nlohmann::ordered_json j;
+  j["model"] = r.model.string();
+  j["input_faces"] = r.input_faces;
+  j["layers"] = r.gcode.layers;
+  j["filament_mm"] = r.gcode.filament_mm;
+  j["filament_cm3"] = r.gcode.filament_cm3;
+  j["filament_g"] = r.gcode.filament_g;
+  j["print_time_s"] = r.gcode.print_time_s;
+  j["travel_mm"] = r.gcode.travel_mm;
+  j["retractions"] = r.gcode.retractions;
+  j["extrusion_mm_by_type"] = r.gcode.extrusion_mm_by_type;
+  j["filament_mm_by_type"] = r.gcode.filament_mm_by_type;
+  j["size_mm"] = {r.placement.size_mm.x, r.placement.size_mm.y, r.placement.size_mm.z};
+  j["mesh"] = {{"faces", r.validation.faces},
+               {"shells", r.validation.shells},
+               {"boundary_edges", r.validation.boundary_edges},
+               {"non_manifold_edges", r.validation.non_manifold_edges},
+               {"repaired_flipped_faces", r.validation.flipped_faces},
+               {"removed_degenerate_faces", r.validation.degenerate_faces},
+               {"removed_duplicate_faces", r.validation.duplicate_faces}};
+  nlohmann::ordered_json stages;
+  for (const auto& [name, secs] : r.timings.stages) stages[name] = secs;
+  j["timings_s"] = stages;
+  j["total_s"] = r.timings.total();
+  j["messages"] = r.messages;
+  return j.dump(2);
+}
+
+}  // namespace curvy

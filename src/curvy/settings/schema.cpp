@@ -1,1 +1,250 @@
-// placeholder: implemented by the stage owner
+#include "curvy/settings/schema.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "curvy/core/error.hpp"
+
+namespace curvy {
+
+namespace {
+
+std::string trim(std::string v) {
+  const auto b = v.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = v.find_last_not_of(" \t\r\n");
+  return v.substr(b, e - b + 1);
+}
+
+[[noreturn]] void bad(const std::string& key, const std::string& what) {
+  throw Error(ErrorKind::BadSettings, "setting '" + key + "': " + what);
+}
+
+std::string fmt_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+double parse_number(const std::string& key, const std::string& text) {
+  const std::string t = trim(text);
+  double v = 0;
+  const auto* end = t.data() + t.size();
+  const auto r = std::from_chars(t.data(), end, v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
+    bad(key, "'" + text + "' is not a number");
+  return v;
+}
+
+long long parse_integer(const std::string& key, const std::string& text) {
+  const std::string t = trim(text);
+  long long v = 0;
+  const auto* end = t.data() + t.size();
+  const auto r = std::from_chars(t.data(), end, v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != end) bad(key, "'" + text + "' is not a whole number");
+  return v;
+}
+
+void check_range(const SettingInfo& info, double v) {
+  if (info.min <= info.max && (v < info.min || v > info.max)) {
+    bad(info.key, fmt_number(v) + (info.unit.empty() ? "" : " " + info.unit) + " is out of range; allowed " +
+                      fmt_number(info.min) + " .. " + fmt_number(info.max) +
+                      (info.unit.empty() ? "" : " " + info.unit));
+  }
+}
+
+std::string unquote(const std::string& text) {
+  std::string t = trim(text);
+  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+  return t;
+}
+
+// Builders: each takes an accessor returning a reference to the field.
+template <class Acc>
+SettingInfo number(std::string key, std::string unit, double lo, double hi, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::Number, std::move(unit), std::move(doc), lo, hi, {}, {}, {}};
+  i.get = [acc](const Settings& s) { Settings c = s; return fmt_number(acc(c)); };
+  i.set = [acc, i](Settings& s, const std::string& v) {
+    const double x = parse_number(i.key, v);
+    check_range(i, x);
+    acc(s) = x;
+  };
+  return i;
+}
+
+template <class Acc>
+SettingInfo integer(std::string key, std::string unit, double lo, double hi, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::Integer, std::move(unit), std::move(doc), lo, hi, {}, {}, {}};
+  i.get = [acc](const Settings& s) { Settings c = s; return std::to_string(acc(c)); };
+  i.set = [acc, i](Settings& s, const std::string& v) {
+    const long long x = parse_integer(i.key, v);
+    check_range(i, double(x));
+    acc(s) = static_cast<int>(x);
+  };
+  return i;
+}
+
+template <class Acc>
+SettingInfo boolean(std::string key, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::Boolean, "", std::move(doc), 1, 0, {}, {}, {}};
+  i.get = [acc](const Settings& s) { Settings c = s; return std::string(acc(c) ? "true" : "false"); };
+  i.set = [acc, i](Settings& s, const std::string& v) {
+    const std::string t = unquote(v);
+    if (t == "true" || t == "1") acc(s) = true;
+    else if (t == "false" || t == "0") acc(s) = false;
+    else bad(i.key, "'" + v + "' is not a boolean; use true or false");
+  };
+  return i;
+}
+
+template <class Acc>
+SettingInfo text(std::string key, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::String, "", std::move(doc), 1, 0, {}, {}, {}};
+  i.get = [acc](const Settings& s) { Settings c = s; return acc(c); };
+  // Text is kept as given (no trimming); a literal backslash-n becomes a newline so
+  // templates can be written on one command line, as in PrusaSlicer's .ini files.
+  i.set = [acc](Settings& s, const std::string& v) {
+    std::string t = v.size() >= 2 && v.front() == '"' && v.back() == '"' ? v.substr(1, v.size() - 2) : v;
+    std::string out;
+    for (size_t k = 0; k < t.size(); ++k) {
+      if (t[k] == '\\' && k + 1 < t.size() && t[k + 1] == 'n') { out += '\n'; ++k; }
+      else out += t[k];
+    }
+    acc(s) = out;
+  };
+  return i;
+}
+
+template <class Acc>
+SettingInfo choice(std::string key, std::vector<std::string> choices, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::Choice, "", std::move(doc), 1, 0, std::move(choices), {}, {}};
+  i.get = [acc](const Settings& s) { Settings c = s; return acc(c); };
+  i.set = [acc, i](Settings& s, const std::string& v) {
+    const std::string t = unquote(v);
+    for (const auto& c : i.choices)
+      if (c == t) { acc(s) = t; return; }
+    std::string all;
+    for (const auto& c : i.choices) all += (all.empty() ? "" : ", ") + c;
+    bad(i.key, "'" + t + "' is not one of: " + all);
+  };
+  return i;
+}
+
+template <class Acc>
+SettingInfo vec3(std::string key, std::string unit, std::string doc, Acc acc) {
+  SettingInfo i{std::move(key), SettingType::Vec3, std::move(unit), std::move(doc), 1, 0, {}, {}, {}};
+  i.get = [acc](const Settings& s) {
+    Settings c = s;
+    const auto& a = acc(c);
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "[%.10g, %.10g, %.10g]", a[0], a[1], a[2]);
+    return std::string(buf);
+  };
+  i.set = [acc, i](Settings& s, const std::string& v) {
+    std::string t = trim(v);
+    if (!t.empty() && t.front() == '[') t = t.substr(1);
+    if (!t.empty() && t.back() == ']') t.pop_back();
+    std::array<double, 3> out{};
+    std::stringstream ss(t);
+    std::string part;
+    int n = 0;
+    while (std::getline(ss, part, ',')) {
+      if (n >= 3) bad(i.key, "'" + v + "' has more than 3 numbers; use [x, y, z]");
+      out[size_t(n++)] = parse_number(i.key, part);
+    }
+    if (n != 3) bad(i.key, "'" + v + "' needs 3 numbers; use [x, y, z]");
+    acc(s) = out;
+  };
+  return i;
+}
+
+#define F(expr) [](Settings & s) -> decltype(auto) { return (s.expr); }
+
+std::vector<SettingInfo> build_schema() {
+  constexpr double kBig = 1e9;
+  std::vector<SettingInfo> v;
+  // printer
+  v.push_back(text("printer.name", "printer name shown in the G-code header", F(printer.name)));
+  v.push_back(number("printer.bed_x", "mm", 10, 2000, "bed size in X", F(printer.bed_x)));
+  v.push_back(number("printer.bed_y", "mm", 10, 2000, "bed size in Y", F(printer.bed_y)));
+  v.push_back(number("printer.max_z", "mm", 10, 2000, "maximum print height", F(printer.max_z)));
+  v.push_back(number("printer.nozzle_diameter", "mm", 0.1, 2.0, "nozzle diameter", F(printer.nozzle_diameter)));
+  v.push_back(number("printer.filament_diameter", "mm", 1.0, 3.5, "filament diameter", F(printer.filament_diameter)));
+  v.push_back(number("printer.max_accel", "mm/s^2", 10, 100000, "acceleration used by the print-time estimate", F(printer.max_accel)));
+  v.push_back(number("printer.max_jerk", "mm/s", 0, 100, "jerk (instant speed change) used by the print-time estimate", F(printer.max_jerk)));
+  v.push_back(number("printer.z_speed", "mm/s", 0.5, 100, "speed of Z moves at layer changes", F(printer.z_speed)));
+  v.push_back(text("printer.start_gcode", "start G-code; placeholders {nozzle_temp} {first_layer_nozzle_temp} {bed_temp} {first_layer_bed_temp} {bed_x} {bed_y} {filament_diameter} {layer_count} {printer_name}", F(printer.start_gcode)));
+  v.push_back(text("printer.end_gcode", "end G-code; same placeholders as start_gcode", F(printer.end_gcode)));
+  // filament
+  v.push_back(number("filament.density", "g/cm^3", 0.5, 5, "filament density, for the weight estimate", F(filament.density)));
+  v.push_back(number("filament.extrusion_multiplier", "", 0.5, 2, "flow factor applied to every extrusion", F(filament.extrusion_multiplier)));
+  v.push_back(integer("filament.temperature", "C", 0, 450, "nozzle temperature after the first layer", F(filament.temperature)));
+  v.push_back(integer("filament.first_layer_temperature", "C", 0, 450, "nozzle temperature on the first layer", F(filament.first_layer_temperature)));
+  v.push_back(integer("filament.bed_temperature", "C", 0, 150, "bed temperature after the first layer", F(filament.bed_temperature)));
+  v.push_back(integer("filament.first_layer_bed_temperature", "C", 0, 150, "bed temperature on the first layer", F(filament.first_layer_bed_temperature)));
+  v.push_back(integer("filament.fan_percent", "%", 0, 100, "part-cooling fan speed", F(filament.fan_percent)));
+  v.push_back(integer("filament.disable_fan_first_layers", "layers", 0, 1000, "fan off for this many first layers", F(filament.disable_fan_first_layers)));
+  // print
+  v.push_back(number("print.layer_height", "mm", 0.02, 1.0, "layer height (at most the nozzle diameter)", F(print.layer_height)));
+  v.push_back(number("print.first_layer_height", "mm", 0.02, 1.0, "first layer height", F(print.first_layer_height)));
+  v.push_back(integer("print.perimeters", "", 0, 50, "number of perimeter loops", F(print.perimeters)));
+  v.push_back(integer("print.top_layers", "", 0, 100, "solid layers under top surfaces", F(print.top_layers)));
+  v.push_back(integer("print.bottom_layers", "", 0, 100, "solid layers over bottom surfaces", F(print.bottom_layers)));
+  v.push_back(number("print.infill_density", "", 0, 1, "sparse infill density (0..1)", F(print.infill_density)));
+  v.push_back(number("print.infill_angle_deg", "deg", -360, 360, "sparse infill direction; 90 is the paper's f = [0, 1]; alternates by 90 per layer", F(print.infill_angle_deg)));
+  v.push_back(number("print.solid_infill_angle_deg", "deg", -360, 360, "solid infill direction; alternates by 90 per layer", F(print.solid_infill_angle_deg)));
+  v.push_back(number("print.infill_overlap", "", 0, 1, "overlap of infill with the innermost perimeter, fraction of its width", F(print.infill_overlap)));
+  v.push_back(number("print.solid_infill_below_area", "mm^2", 0, kBig, "sparse regions smaller than this print solid", F(print.solid_infill_below_area)));
+  v.push_back(number("print.extrusion_width", "mm", 0.1, 3, "width of perimeters and infill", F(print.extrusion_width)));
+  v.push_back(number("print.external_perimeter_width", "mm", 0.1, 3, "width of the outermost perimeter", F(print.external_perimeter_width)));
+  v.push_back(number("print.top_infill_width", "mm", 0.1, 3, "width of top solid infill", F(print.top_infill_width)));
+  v.push_back(number("print.first_layer_width", "mm", 0.1, 3, "width of every extrusion on the first layer", F(print.first_layer_width)));
+  v.push_back(integer("print.skirt_loops", "", 0, 100, "skirt loops around the first layer (0: none)", F(print.skirt_loops)));
+  v.push_back(number("print.skirt_distance", "mm", 0, 100, "gap between skirt and object", F(print.skirt_distance)));
+  v.push_back(integer("print.skirt_height", "layers", 1, 1000, "layers the skirt is printed on", F(print.skirt_height)));
+  v.push_back(number("print.perimeter_speed", "mm/s", 1, 1000, "inner perimeters", F(print.perimeter_speed)));
+  v.push_back(number("print.external_perimeter_speed", "mm/s", 1, 1000, "outermost perimeter", F(print.external_perimeter_speed)));
+  v.push_back(number("print.infill_speed", "mm/s", 1, 1000, "sparse infill", F(print.infill_speed)));
+  v.push_back(number("print.solid_infill_speed", "mm/s", 1, 1000, "solid infill", F(print.solid_infill_speed)));
+  v.push_back(number("print.top_solid_infill_speed", "mm/s", 1, 1000, "top solid infill", F(print.top_solid_infill_speed)));
+  v.push_back(number("print.bridge_speed", "mm/s", 1, 1000, "bridges over air", F(print.bridge_speed)));
+  v.push_back(number("print.first_layer_speed", "mm/s", 1, 1000, "every extrusion on the first layer", F(print.first_layer_speed)));
+  v.push_back(number("print.travel_speed", "mm/s", 1, 2000, "travel moves", F(print.travel_speed)));
+  v.push_back(number("print.retract_length", "mm", 0, 20, "filament retracted before travel", F(print.retract_length)));
+  v.push_back(number("print.retract_speed", "mm/s", 1, 200, "retraction speed", F(print.retract_speed)));
+  v.push_back(number("print.retract_before_travel", "mm", 0, 1000, "travels shorter than this are not retracted", F(print.retract_before_travel)));
+  v.push_back(number("print.z_hop", "mm", 0, 10, "lift on retracted travels (0: off)", F(print.z_hop)));
+  v.push_back(boolean("print.avoid_crossing_perimeters", "travel inside an island without retracting", F(print.avoid_crossing_perimeters)));
+  v.push_back(boolean("print.relative_e", "relative extrusion (M83); false: absolute (M82)", F(print.relative_e)));
+  // model
+  v.push_back(number("model.scale", "", 1e-6, 1e6, "uniform scale applied to the file's coordinates (file units -> mm)", F(model.scale)));
+  v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
+  v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
+  // support
+  v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern (only none is implemented so far)", F(support.mode)));
+  return v;
+}
+
+#undef F
+
+}  // namespace
+
+const std::vector<SettingInfo>& settings_schema() {
+  static const std::vector<SettingInfo> schema = build_schema();
+  return schema;
+}
+
+const SettingInfo* find_setting(const std::string& key) {
+  static const std::map<std::string, const SettingInfo*> index = [] {
+    std::map<std::string, const SettingInfo*> m;
+    for (const auto& i : settings_schema()) m[i.key] = &i;
+    return m;
+  }();
+  const auto it = index.find(key);
+  return it == index.end() ? nullptr : it->second;
+}
+
+}  // namespace curvy

@@ -1,1 +1,183 @@
-// placeholder: implemented by the stage owner
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "curvy/core/error.hpp"
+#include "curvy/settings/schema.hpp"
+
+namespace curvy {
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggestion(const std::string& key) {
+  const SettingInfo* best = nullptr;
+  size_t best_d = 1000;
+  const std::string tail = key.substr(key.find('.') == std::string::npos ? 0 : key.find('.') + 1);
+  for (const auto& i : settings_schema()) {
+    const std::string itail = i.key.substr(i.key.find('.') + 1);
+    const size_t d = std::min(edit_distance(key, i.key), edit_distance(tail, itail) + 1);
+    if (d < best_d) { best_d = d; best = &i; }
+  }
+  if (best && best_d <= std::max<size_t>(3, key.size() / 3)) return "; did you mean '" + best->key + "'?";
+  return "; run 'curvy config --dump' to list every key";
+}
+
+std::string json_value_text(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  return v.dump();
+}
+
+void apply_json(Settings& s, const nlohmann::json& j, const std::string& prefix, const std::string& source) {
+  if (!j.is_object()) {
+    throw Error(ErrorKind::BadSettings, source + ": expected a JSON object" +
+                                            (prefix.empty() ? "" : " for section '" + prefix + "'"));
+  }
+  for (const auto& [name, value] : j.items()) {
+    if (!prefix.empty() || name.find('.') != std::string::npos || !value.is_object()) {
+      const std::string key = prefix.empty() ? name : prefix + "." + name;
+      if (value.is_object() && !find_setting(key)) {
+        apply_json(s, value, key, source);
+        continue;
+      }
+      try {
+        apply_setting(s, key, json_value_text(value));
+      } catch (const Error& e) {
+        throw Error(ErrorKind::BadSettings, source + ": " + e.what());
+      }
+    } else {
+      apply_json(s, value, name, source);
+    }
+  }
+}
+
+}  // namespace
+
+void apply_setting(Settings& s, const std::string& key, const std::string& value) {
+  const SettingInfo* info = find_setting(key);
+  if (!info) throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'" + suggestion(key));
+  info->set(s, value);
+}
+
+void apply_override(Settings& s, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw Error(ErrorKind::BadSettings, "--set '" + assignment + "': expected section.key=value, e.g. print.layer_height=0.1");
+  }
+  apply_setting(s, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+void apply_json_text(Settings& s, const std::string& text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(ErrorKind::BadSettings, source + ": not valid JSON (" + std::string(e.what()) +
+                                            "); check commas and quotes near byte " + std::to_string(e.byte));
+  }
+  apply_json(s, j, "", source);
+}
+
+void apply_json_file(Settings& s, const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the path");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  apply_json_text(s, ss.str(), path.string());
+}
+
+void validate_settings(const Settings& s) {
+  auto fail = [](const std::string& m) { throw Error(ErrorKind::BadSettings, m); };
+  const double nozzle = s.printer.nozzle_diameter;
+  if (s.print.layer_height > nozzle)
+    fail("setting 'print.layer_height' (" + std::to_string(s.print.layer_height) +
+         " mm) is thicker than the nozzle (" + std::to_string(nozzle) + " mm); use at most 75% of the nozzle");
+  if (s.print.first_layer_height > nozzle)
+    fail("setting 'print.first_layer_height' is thicker than the nozzle diameter; lower it");
+  const std::pair<const char*, double> widths[] = {
+      {"print.extrusion_width", s.print.extrusion_width},
+      {"print.external_perimeter_width", s.print.external_perimeter_width},
+      {"print.top_infill_width", s.print.top_infill_width},
+      {"print.first_layer_width", s.print.first_layer_width}};
+  for (const auto& [key, w] : widths) {
+    if (w < std::max(s.print.layer_height, s.print.first_layer_height))
+      fail(std::string("setting '") + key + "' must be at least the layer height (a bead is wider than tall)");
+    if (w > 3 * nozzle) fail(std::string("setting '") + key + "' is over 3x the nozzle diameter");
+  }
+  if (s.support.mode != "none")
+    fail("setting 'support.mode' = " + s.support.mode + ": supports are not implemented yet; use none");
+}
+
+std::vector<std::pair<std::string, std::string>> settings_values(const Settings& s) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& i : settings_schema()) {
+    std::string v = i.get(s);
+    // keep multi-line G-code templates on one comment line
+    std::string esc;
+    for (char c : v) esc += (c == '\n') ? std::string("\\n") : std::string(1, c);
+    out.emplace_back(i.key, esc);
+  }
+  return out;
+}
+
+std::string describe_settings(const Settings& d) {
+  std::ostringstream o;
+  std::string section;
+  for (const auto& i : settings_schema()) {
+    const std::string sec = i.key.substr(0, i.key.find('.'));
+    if (sec != section) {
+      o << (section.empty() ? "" : "\n") << "[" << sec << "]\n";
+      section = sec;
+    }
+    std::string v = i.get(d);
+    if (v.find('\n') != std::string::npos) {
+      std::string esc;
+      for (char c : v) esc += (c == '\n') ? std::string("\\n") : std::string(1, c);
+      v = "\"" + esc + "\"";
+    }
+    o << "  " << i.key << " = " << v;
+    if (!i.unit.empty()) o << " " << i.unit;
+    if (i.type == SettingType::Choice) {
+      o << "  {";
+      for (size_t k = 0; k < i.choices.size(); ++k) o << (k ? "|" : "") << i.choices[k];
+      o << "}";
+    } else if (i.min <= i.max) {
+      o << "  [" << i.min << " .. " << i.max << "]";
+    }
+    o << "\n      " << i.doc << "\n";
+  }
+  return o.str();
+}
+
+std::string settings_to_json(const Settings& s) {
+  nlohmann::ordered_json j;
+  for (const auto& i : settings_schema()) {
+    const std::string sec = i.key.substr(0, i.key.find('.'));
+    const std::string name = i.key.substr(i.key.find('.') + 1);
+    const std::string v = i.get(s);
+    switch (i.type) {
+      case SettingType::Number: j[sec][name] = std::stod(v); break;
+      case SettingType::Integer: j[sec][name] = std::stoll(v); break;
+      case SettingType::Boolean: j[sec][name] = (v == "true"); break;
+      case SettingType::Vec3: j[sec][name] = nlohmann::json::parse(v); break;
+      default: j[sec][name] = v; break;
+    }
+  }
+  return j.dump(2);
+}
+
+}  // namespace curvy

@@ -1,0 +1,84 @@
+#include "curvy/pipeline/options.hpp"
+
+namespace curvy {
+
+PlacementOptions placement_options(const Settings& s) {
+  PlacementOptions o;
+  o.scale = s.model.scale;
+  o.up = s.model.up == "y" ? UpAxis::Y : UpAxis::Z;
+  o.rotate_deg = s.model.rotate_deg;
+  o.bed_x_mm = s.printer.bed_x;
+  o.bed_y_mm = s.printer.bed_y;
+  o.max_z_mm = s.printer.max_z;
+  return o;
+}
+
+SliceOptions slice_options(const Settings& s) {
+  SliceOptions o;
+  o.first_layer_height_mm = s.print.first_layer_height;
+  o.layer_height_mm = s.print.layer_height;
+  return o;
+}
+
+PrintOptions print_options(const Settings& s) {
+  const auto& p = s.print;
+  PrintOptions o;
+  o.perimeters = p.perimeters;
+  o.external_perimeter_width_mm = p.external_perimeter_width;
+  o.perimeter_width_mm = p.extrusion_width;
+  o.infill_width_mm = p.extrusion_width;
+  o.solid_infill_width_mm = p.extrusion_width;
+  o.top_infill_width_mm = p.top_infill_width;
+  o.first_layer_width_mm = p.first_layer_width;
+  o.top_layers = p.top_layers;
+  o.bottom_layers = p.bottom_layers;
+  o.infill_density = p.infill_density;
+  o.infill_angle_deg = p.infill_angle_deg;
+  o.solid_infill_angle_deg = p.solid_infill_angle_deg;
+  o.infill_overlap = p.infill_overlap;
+  o.solid_infill_below_area_mm2 = p.solid_infill_below_area;
+  o.skirt_loops = p.skirt_loops;
+  o.skirt_distance_mm = p.skirt_distance;
+  o.skirt_height_layers = p.skirt_height;
+  o.external_perimeter_speed = p.external_perimeter_speed;
+  o.perimeter_speed = p.perimeter_speed;
+  o.infill_speed = p.infill_speed;
+  o.solid_infill_speed = p.solid_infill_speed;
+  o.top_solid_infill_speed = p.top_solid_infill_speed;
+  o.bridge_speed = p.bridge_speed;
+  o.first_layer_speed = p.first_layer_speed;
+  o.skirt_speed = p.first_layer_speed;
+  return o;
+}
+
+GcodeOptions gcode_options(const Settings& s) {
+  GcodeOptions o;
+  o.filament_diameter_mm = s.printer.filament_diameter;
+  o.filament_density_g_cm3 = s.filament.density;
+  o.extrusion_multiplier = s.filament.extrusion_multiplier;
+  o.relative_e = s.print.relative_e;
+  o.nozzle_temp_c = s.filament.temperature;
+  o.first_layer_nozzle_temp_c = s.filament.first_layer_temperature;
+  o.bed_temp_c = s.filament.bed_temperature;
+  o.first_layer_bed_temp_c = s.filament.first_layer_bed_temperature;
+  o.fan_percent = s.filament.fan_percent;
+  o.disable_fan_first_layers = s.filament.disable_fan_first_layers;
+  o.travel_speed_mm_s = s.print.travel_speed;
+  o.first_layer_travel_speed_mm_s = std::min(s.print.travel_speed, 100.0);
+  o.retract_length_mm = s.print.retract_length;
+  o.retract_speed_mm_s = s.print.retract_speed;
+  o.retract_min_travel_mm = s.print.retract_before_travel;
+  o.z_hop_mm = s.print.z_hop;
+  o.avoid_crossing_perimeters = s.print.avoid_crossing_perimeters;
+  o.max_accel_mm_s2 = s.printer.max_accel;
+  o.max_jerk_mm_s = s.printer.max_jerk;
+  o.z_speed_mm_s = s.printer.z_speed;
+  o.bed_x_mm = s.printer.bed_x;
+  o.bed_y_mm = s.printer.bed_y;
+  o.start_template = s.printer.start_gcode;
+  o.end_template = s.printer.end_gcode;
+  o.printer_name = s.printer.name;
+  return o;
+}
+
+}  // namespace curvy

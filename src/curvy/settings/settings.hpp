@@ -1,0 +1,91 @@
+#pragma once
+// Every user-facing setting, grouped by section, with its default. This is
+// the one place that names settings; algorithms get typed options structs
+// built from it (pipeline/options.hpp), never strings. The schema
+// (schema.hpp) gives each field its key, unit, range and meaning.
+#include <array>
+#include <string>
+
+namespace curvy {
+
+struct PrinterSettings {
+  std::string name = "Generic Marlin 220x220";
+  double bed_x = 220;               ///< mm
+  double bed_y = 220;               ///< mm
+  double max_z = 250;               ///< mm
+  double nozzle_diameter = 0.4;     ///< mm
+  double filament_diameter = 1.75;  ///< mm
+  double max_accel = 1000;          ///< mm/s^2, for the time estimate
+  double max_jerk = 8;              ///< mm/s
+  double z_speed = 10;              ///< mm/s
+  std::string start_gcode =
+      "G28 ; home all axes\nG1 Z5 F5000 ; lift nozzle\nG92 E0\n";
+  std::string end_gcode =
+      "M104 S0 ; nozzle off\nM140 S0 ; bed off\nM107 ; fan off\nG91\nG1 Z5 F600\nG90\n"
+      "G28 X0\nM84 ; motors off\n";
+};
+
+struct FilamentSettings {
+  double density = 1.24;            ///< g/cm^3 (PLA)
+  double extrusion_multiplier = 1.0;
+  int temperature = 210;            ///< deg C
+  int first_layer_temperature = 215;
+  int bed_temperature = 60;
+  int first_layer_bed_temperature = 60;
+  int fan_percent = 100;
+  int disable_fan_first_layers = 1;
+};
+
+struct PrintSettings {
+  double layer_height = 0.2;        ///< mm
+  double first_layer_height = 0.2;  ///< mm
+  int perimeters = 2;
+  int top_layers = 3;
+  int bottom_layers = 3;
+  double infill_density = 0.2;      ///< 0..1
+  double infill_angle_deg = 90;     ///< paper's f = [0, 1]
+  double solid_infill_angle_deg = 45;
+  double infill_overlap = 0.25;     ///< fraction of the perimeter width
+  double solid_infill_below_area = 70;  ///< mm^2
+  double extrusion_width = 0.45;    ///< mm, perimeters and infill
+  double external_perimeter_width = 0.45;
+  double top_infill_width = 0.40;
+  double first_layer_width = 0.45;
+  int skirt_loops = 0;
+  double skirt_distance = 6;        ///< mm
+  int skirt_height = 1;             ///< layers
+  double perimeter_speed = 45;      ///< mm/s
+  double external_perimeter_speed = 30;
+  double infill_speed = 60;
+  double solid_infill_speed = 50;
+  double top_solid_infill_speed = 30;
+  double bridge_speed = 30;
+  double first_layer_speed = 20;
+  double travel_speed = 150;
+  double retract_length = 0.8;      ///< mm
+  double retract_speed = 35;        ///< mm/s
+  double retract_before_travel = 2; ///< mm
+  double z_hop = 0;                 ///< mm
+  bool avoid_crossing_perimeters = true;
+  bool relative_e = true;           ///< M83
+};
+
+struct ModelSettings {
+  double scale = 1.0;
+  std::string up = "z";             ///< "z" or "y"
+  std::array<double, 3> rotate_deg{0, 0, 0};
+};
+
+struct SupportSettings {
+  std::string mode = "none";        ///< none | zigzag | curvy (only none until supports land)
+};
+
+struct Settings {
+  PrinterSettings printer;
+  FilamentSettings filament;
+  PrintSettings print;
+  ModelSettings model;
+  SupportSettings support;
+};
+
+}  // namespace curvy

@@ -1,0 +1,115 @@
+// The settings schema: keys the later issues rely on, overrides, JSON files,
+// and errors that name the key.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "curvy/core/error.hpp"
+#include "curvy/settings/schema.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::BadSettings);
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an error";
+  return "";
+}
+}  // namespace
+
+TEST(Settings, RequiredKeysExistWithDefaults) {
+  const Settings d;
+  const std::map<std::string, std::string> expected = {
+      {"printer.bed_x", "220"}, {"printer.bed_y", "220"}, {"printer.max_z", "250"},
+      {"printer.nozzle_diameter", "0.4"}, {"printer.filament_diameter", "1.75"},
+      {"print.layer_height", "0.2"}, {"print.first_layer_height", "0.2"}, {"print.perimeters", "2"},
+      {"print.top_layers", "3"}, {"print.bottom_layers", "3"}, {"print.infill_density", "0.2"},
+      {"print.infill_angle_deg", "90"}, {"print.skirt_loops", "0"}, {"model.scale", "1"},
+      {"model.up", "z"}, {"model.rotate_deg", "[0, 0, 0]"}, {"support.mode", "none"}};
+  for (const auto& [key, value] : expected) {
+    const SettingInfo* info = find_setting(key);
+    ASSERT_NE(info, nullptr) << key;
+    EXPECT_EQ(info->get(d), value) << key;
+    EXPECT_FALSE(info->doc.empty()) << key;
+  }
+}
+
+TEST(Settings, EveryKeyRoundTripsThroughItsTextForm) {
+  const Settings d;
+  Settings s;
+  for (const auto& info : settings_schema()) {
+    info.set(s, info.get(d));
+    EXPECT_EQ(info.get(s), info.get(d)) << info.key;
+  }
+  Settings j;
+  apply_json_text(j, settings_to_json(d), "dump");
+  EXPECT_EQ(settings_values(j), settings_values(d));
+}
+
+TEST(Settings, OverridesAssignTypedValues) {
+  Settings s;
+  apply_override(s, "print.layer_height=0.1");
+  apply_override(s, "model.up=y");
+  apply_override(s, "model.rotate_deg=[0, 90.5, -10]");
+  apply_override(s, "print.avoid_crossing_perimeters=false");
+  apply_override(s, "print.perimeters=3");
+  EXPECT_DOUBLE_EQ(s.print.layer_height, 0.1);
+  EXPECT_EQ(s.model.up, "y");
+  EXPECT_DOUBLE_EQ(s.model.rotate_deg[1], 90.5);
+  EXPECT_DOUBLE_EQ(s.model.rotate_deg[2], -10);
+  EXPECT_FALSE(s.print.avoid_crossing_perimeters);
+  EXPECT_EQ(s.print.perimeters, 3);
+}
+
+TEST(Settings, ErrorsNameTheKeyAndTheFix) {
+  Settings s;
+  EXPECT_NE(error_of([&] { apply_override(s, "print.layer_hieght=0.1"); }).find("did you mean 'print.layer_height'"),
+            std::string::npos);
+  const std::string range = error_of([&] { apply_override(s, "print.infill_density=1.5"); });
+  EXPECT_NE(range.find("print.infill_density"), std::string::npos);
+  EXPECT_NE(range.find("0 .. 1"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "print.perimeters=2.5"); }).find("whole number"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "model.up=x"); }).find("z, y"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "model.rotate_deg=[1,2]"); }).find("3 numbers"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "print.layer_height"); }).find("section.key=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "print.layer_height=abc"); }).find("not a number"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_override(s, "print.layer_height=nan"); }).find("not a number"), std::string::npos);
+  Settings thick;
+  apply_override(thick, "print.layer_height=0.5");
+  EXPECT_NE(error_of([&] { validate_settings(thick); }).find("nozzle"), std::string::npos);
+}
+
+TEST(Settings, JsonFilesNestedOrFlatAndErrorsNameTheFile) {
+  Settings s;
+  apply_json_text(s, R"({"print": {"layer_height": 0.15, "perimeters": 4}, "model.scale": 2.5,
+                         "model": {"rotate_deg": [0, 0, 45]}})", "a.json");
+  EXPECT_DOUBLE_EQ(s.print.layer_height, 0.15);
+  EXPECT_EQ(s.print.perimeters, 4);
+  EXPECT_DOUBLE_EQ(s.model.scale, 2.5);
+  EXPECT_DOUBLE_EQ(s.model.rotate_deg[2], 45);
+  const std::string unknown = error_of([&] { apply_json_text(s, R"({"print": {"perimetres": 2}})", "b.json"); });
+  EXPECT_NE(unknown.find("b.json"), std::string::npos);
+  EXPECT_NE(unknown.find("print.perimetres"), std::string::npos);
+  EXPECT_NE(error_of([&] { apply_json_text(s, "{\"print\": {", "c.json"); }).find("c.json"), std::string::npos);
+  EXPECT_THROW(apply_json_file(s, "/nonexistent/settings.json"), Error);
+}
+
+TEST(Settings, BundledProfilesLoad) {
+  for (const char* name : {"generic_marlin_220", "prusa_mk3s", "creality_ender3"}) {
+    Settings s;
+    apply_json_file(s, curvy::test::data_dir() / "profiles" / (std::string(name) + ".json"));
+    EXPECT_NO_THROW(validate_settings(s)) << name;
+    EXPECT_FALSE(s.printer.name.empty());
+  }
+}
+
+TEST(Settings, DescribeListsEveryKey) {
+  const std::string d = describe_settings(Settings{});
+  for (const auto& info : settings_schema()) EXPECT_NE(d.find(info.key), std::string::npos) << info.key;
+}
