@@ -3,5 +3,6 @@ add_library(curvy_gcode STATIC
   writer.cpp
   estimate.cpp
   reader.cpp
+  stats.cpp
 )
 target_link_libraries(curvy_gcode PUBLIC curvy_print)

@@ -1,1 +1,381 @@
-// placeholder: implemented by the stage owner
+#include "curvy/gcode/reader.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "curvy/core/error.hpp"
+
+namespace curvy {
+
+namespace {
+
+/// Extruding moves whose Z differs by more than this (mm) start a new inferred layer.
+constexpr double kLayerZTolMm = 1e-6;
+/// At most this many words are read from one command line.
+constexpr int kMaxWords = 16;
+
+/// One parameter of a command: a letter and, usually, a number.
+struct Word {
+  char letter = 0;
+  double value = 0;
+  bool has_value = false;
+};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool is_alpha(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
+
+/// Lenient number for comment values (;Z:, ;WIDTH:): false if not a finite number.
+bool comment_number(std::string_view s, double& out) {
+  s = trim(s);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && std::isfinite(out);
+}
+
+class Parser {
+ public:
+  Parser(std::string source, const GcodeParseState& start) : source_(std::move(source)), st_(start) {}
+
+  void line(std::string_view text, size_t line_no);
+  ParsedGcode finish();
+
+ private:
+  [[noreturn]] void fail(const std::string& what, std::string_view text) const;
+  void comment(std::string_view c, bool whole_line, std::string_view raw);
+  void command(std::string_view code, std::string_view raw);
+  int words(std::string_view params, Word* out, bool values_optional, std::string_view raw) const;
+  void move(const Word* w, int n);
+  void set_position(const Word* w, int n);
+  void home(const Word* w, int n);
+  void record_command(const char* code, const Word* w, int n, bool wait);
+  void start_layer();
+
+  std::string source_;
+  GcodeParseState st_;
+  ParsedGcode out_;
+  size_t line_no_ = 0;
+  bool seen_code_ = false;
+  bool prusa_layers_ = false;   ///< ;LAYER_CHANGE seen: ;LAYER:n are then ignored
+  bool markers_ = false;        ///< any layer marker seen
+  int layer_ = -1;
+  double width_ = 0, height_ = 0;
+  std::vector<double> marker_z_;  ///< machine Z when each marked layer started
+};
+
+void Parser::fail(const std::string& what, std::string_view text) const {
+  std::string shown(text.substr(0, 80));
+  throw Error(ErrorKind::BadInput, source_ + ":" + std::to_string(line_no_) + ": " + what + " in '" + shown +
+                                       "'; fix or regenerate the G-code (only G0/G1 linear moves are read)");
+}
+
+void Parser::line(std::string_view text, size_t line_no) {
+  line_no_ = line_no;
+  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  std::string_view code = text;
+  std::string_view comment_text;
+  const size_t semi = text.find(';');
+  if (semi != std::string_view::npos) {
+    code = text.substr(0, semi);
+    comment_text = text.substr(semi + 1);
+  }
+  const size_t star = code.find('*');  // checksum
+  if (star != std::string_view::npos) code = code.substr(0, star);
+  code = trim(code);
+  if (semi != std::string_view::npos) comment(comment_text, code.empty(), text);
+  if (code.empty()) return;
+  seen_code_ = true;
+  command(code, text);
+}
+
+void Parser::start_layer() {
+  markers_ = true;
+  out_.layer_z.push_back(std::numeric_limits<double>::quiet_NaN());
+  marker_z_.push_back(st_.pos.z);
+  layer_ = static_cast<int>(out_.layer_z.size()) - 1;
+}
+
+void Parser::comment(std::string_view c, bool whole_line, std::string_view raw) {
+  if (whole_line && !seen_code_) out_.header_comments.emplace_back(raw);
+  if (whole_line && !c.empty() && c.front() == ' ') {
+    const size_t eq = c.find(" = ");
+    if (eq != std::string_view::npos)
+      out_.key_values.emplace_back(std::string(trim(c.substr(0, eq))), std::string(trim(c.substr(eq + 3))));
+  }
+  const std::string_view t = trim(c);
+  double v = 0;
+  if (t.starts_with("TYPE:")) {
+    st_.type = normalise_feature_type(std::string(trim(t.substr(5))));
+  } else if (t == "LAYER_CHANGE") {
+    prusa_layers_ = true;
+    start_layer();
+  } else if (t.starts_with("LAYER:")) {
+    if (!prusa_layers_) start_layer();
+  } else if (t.starts_with("Z:")) {
+    if (prusa_layers_ && !out_.layer_z.empty() && comment_number(t.substr(2), v)) out_.layer_z.back() = v;
+  } else if (t.starts_with("HEIGHT:")) {
+    if (comment_number(t.substr(7), v)) height_ = v;
+  } else if (t.starts_with("WIDTH:")) {
+    if (comment_number(t.substr(6), v)) width_ = v;
+  }
+}
+
+int Parser::words(std::string_view params, Word* out, bool values_optional, std::string_view raw) const {
+  int n = 0;
+  const char* p = params.data();
+  const char* end = p + params.size();
+  while (p < end) {
+    if (*p == ' ' || *p == '\t') { ++p; continue; }
+    if (!is_alpha(*p)) fail(std::string("unexpected character '") + *p + "'", raw);
+    if (n == kMaxWords) fail("too many parameters", raw);
+    Word& w = out[n++];
+    w.letter = upper(*p++);
+    if (p == end || *p == ' ' || *p == '\t' || is_alpha(*p)) {
+      if (!values_optional) fail(std::string("parameter ") + w.letter + " has no number", raw);
+      continue;
+    }
+    const char* num = (*p == '+') ? p + 1 : p;
+    const auto r = std::from_chars(num, end, w.value);
+    if (r.ec != std::errc()) fail(std::string("malformed number after ") + w.letter, raw);
+    if (!std::isfinite(w.value)) fail(std::string("non-finite number after ") + w.letter, raw);
+    p = r.ptr;
+    if (p < end && *p != ' ' && *p != '\t' && !is_alpha(*p))
+      fail(std::string("malformed number after ") + w.letter, raw);
+    w.has_value = true;
+  }
+  return n;
+}
+
+void Parser::command(std::string_view code, std::string_view raw) {
+  // Optional line number "N123".
+  if (upper(code.front()) == 'N' && code.size() > 1 && std::isdigit(static_cast<unsigned char>(code[1]))) {
+    size_t i = 1;
+    while (i < code.size() && std::isdigit(static_cast<unsigned char>(code[i]))) ++i;
+    code = trim(code.substr(i));
+    if (code.empty()) return;
+  }
+  const char letter = upper(code.front());
+  if (letter != 'G' && letter != 'M') return;  // T, S, ... : nothing we track
+  size_t i = 1;
+  int number = 0;
+  bool digits = false;
+  while (i < code.size() && std::isdigit(static_cast<unsigned char>(code[i]))) {
+    number = number * 10 + (code[i] - '0');
+    digits = true;
+    if (number > 100000) fail("command number too large", raw);
+    ++i;
+  }
+  if (!digits) return;
+  if (i < code.size() && code[i] == '.') return;  // G29.1 and the like: not a motion we read
+  const std::string_view params = code.substr(i);
+  Word w[kMaxWords];
+  if (letter == 'G') {
+    switch (number) {
+      case 0:
+      case 1: move(w, words(params, w, false, raw)); break;
+      case 2:
+      case 3: fail("arc moves are not supported (G2/G3); disable arc fitting in the slicer", raw);
+      case 20: fail("inch units (G20) are not supported", raw);
+      case 28: home(w, words(params, w, true, raw)); break;
+      case 90: st_.absolute_xyz = st_.absolute_e = true; break;  // Marlin: G90 also sets E absolute
+      case 91: st_.absolute_xyz = st_.absolute_e = false; break;
+      case 92: set_position(w, words(params, w, false, raw)); break;
+      default: break;
+    }
+    return;
+  }
+  switch (number) {
+    case 82: st_.absolute_e = true; break;
+    case 83: st_.absolute_e = false; break;
+    case 104: record_command("M104", w, words(params, w, true, raw), false); break;
+    case 109: record_command("M109", w, words(params, w, true, raw), true); break;
+    case 140: record_command("M140", w, words(params, w, true, raw), false); break;
+    case 190: record_command("M190", w, words(params, w, true, raw), true); break;
+    case 106: record_command("M106", w, words(params, w, true, raw), false); break;
+    case 107: record_command("M107", w, 0, false); break;
+    default: break;
+  }
+}
+
+void Parser::record_command(const char* code, const Word* w, int n, bool wait) {
+  GcodeCommand c;
+  c.code = code;
+  c.value = std::strcmp(code, "M106") == 0 ? 255.0 : 0.0;
+  bool has_s = false;
+  for (int i = 0; i < n; ++i) {
+    if (!w[i].has_value) continue;
+    if (w[i].letter == 'S') { c.value = w[i].value; has_s = true; }
+    if (w[i].letter == 'R' && wait && !has_s) c.value = w[i].value;  // M109 R: wait, also when cooling
+  }
+  c.before_move = out_.moves.size();
+  c.line = line_no_;
+  out_.commands.push_back(std::move(c));
+}
+
+void Parser::move(const Word* w, int n) {
+  Vec3d to = st_.pos;
+  double e = 0;
+  bool axis = false;
+  for (int i = 0; i < n; ++i) {
+    const double v = w[i].value;
+    switch (w[i].letter) {
+      case 'X': to.x = st_.absolute_xyz ? v : to.x + v; axis = true; break;
+      case 'Y': to.y = st_.absolute_xyz ? v : to.y + v; axis = true; break;
+      case 'Z': to.z = st_.absolute_xyz ? v : to.z + v; axis = true; break;
+      case 'E':
+        e = st_.absolute_e ? v - st_.e : v;
+        st_.e = st_.absolute_e ? v : st_.e + v;
+        axis = true;
+        break;
+      case 'F': st_.feed_mm_s = v / 60.0; break;
+      default: break;
+    }
+  }
+  if (!axis) return;
+  if (to == st_.pos && e == 0) return;
+  GcodeMove m;
+  m.from = st_.pos;
+  m.to = to;
+  m.e = e;
+  m.feed_mm_s = st_.feed_mm_s;
+  m.layer = layer_;
+  m.type = st_.type;
+  m.width_mm = width_;
+  m.height_mm = height_;
+  m.line = line_no_;
+  if (m.extrudes() && markers_ && !out_.layer_z.empty() && std::isnan(out_.layer_z.back()))
+    out_.layer_z.back() = to.z;
+  out_.moves.push_back(std::move(m));
+  st_.pos = to;
+}
+
+void Parser::set_position(const Word* w, int n) {
+  if (n == 0) {
+    st_.pos = {};
+    st_.e = 0;
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    switch (w[i].letter) {
+      case 'X': st_.pos.x = w[i].value; break;
+      case 'Y': st_.pos.y = w[i].value; break;
+      case 'Z': st_.pos.z = w[i].value; break;
+      case 'E': st_.e = w[i].value; break;
+      default: break;
+    }
+  }
+}
+
+void Parser::home(const Word* w, int n) {
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    switch (w[i].letter) {
+      case 'X': st_.pos.x = 0; any = true; break;
+      case 'Y': st_.pos.y = 0; any = true; break;
+      case 'Z': st_.pos.z = 0; any = true; break;
+      default: break;
+    }
+  }
+  if (!any) st_.pos = {};
+}
+
+ParsedGcode Parser::finish() {
+  if (markers_) {
+    for (size_t i = 0; i < out_.layer_z.size(); ++i)
+      if (std::isnan(out_.layer_z[i])) out_.layer_z[i] = marker_z_[i];
+  } else {
+    // No layer comments: a layer starts wherever the Z of extrusion changes.
+    int layer = -1;
+    for (GcodeMove& m : out_.moves) {
+      if (m.extrudes() && (out_.layer_z.empty() || std::abs(m.to.z - out_.layer_z.back()) > kLayerZTolMm)) {
+        out_.layer_z.push_back(m.to.z);
+        layer = static_cast<int>(out_.layer_z.size()) - 1;
+      }
+      m.layer = layer;
+    }
+  }
+  out_.end_state = st_;
+  return std::move(out_);
+}
+
+}  // namespace
+
+std::string normalise_feature_type(const std::string& type) {
+  struct Alias {
+    const char* cura;
+    const char* prusa;
+  };
+  static const Alias kAliases[] = {
+      {"WALL-OUTER", "External perimeter"},
+      {"WALL-INNER", "Perimeter"},
+      {"SKIN", "Solid infill"},
+      {"FILL", "Internal infill"},
+      {"SUPPORT", "Support material"},
+      {"SUPPORT-INTERFACE", "Support material interface"},
+      {"SUPPORT-ROOF", "Support material interface"},
+      {"SUPPORT-BOTTOM", "Support material interface"},
+      {"SKIRT", "Skirt/Brim"},
+  };
+  for (const Alias& a : kAliases)
+    if (type == a.cura) return a.prusa;
+  return type;
+}
+
+const std::string* find_comment_value(const ParsedGcode& g, std::string_view key) {
+  for (auto it = g.key_values.rbegin(); it != g.key_values.rend(); ++it)
+    if (it->first == key) return &it->second;
+  return nullptr;
+}
+
+ParsedGcode parse_gcode_text(std::string_view text, const std::string& source, const GcodeParseState& start) {
+  Parser parser(source, start);
+  size_t line_no = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
+    const size_t end = nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
+    parser.line(text.substr(pos, end - pos), ++line_no);
+    pos = end + 1;
+  }
+  return parser.finish();
+}
+
+ParsedGcode parse_gcode(std::istream& in, const std::string& source) {
+  std::string text;
+  char buf[1 << 16];
+  while (in) {
+    in.read(buf, sizeof buf);
+    text.append(buf, static_cast<size_t>(in.gcount()));
+  }
+  if (in.bad()) throw Error(ErrorKind::Io, source + ": read error; check the file or stream");
+  return parse_gcode_text(text, source);
+}
+
+ParsedGcode parse_gcode_file(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    throw Error(ErrorKind::Io, "cannot open G-code file '" + path.string() + "'; check the path and permissions");
+  std::string text;
+  f.seekg(0, std::ios::end);
+  const auto size = f.tellg();
+  if (size > 0) {
+    text.resize(static_cast<size_t>(size));
+    f.seekg(0, std::ios::beg);
+    f.read(text.data(), size);
+    text.resize(static_cast<size_t>(f.gcount()));
+  }
+  if (f.bad()) throw Error(ErrorKind::Io, "read error on '" + path.string() + "'; check the file");
+  return parse_gcode_text(text, path.string());
+}
+
+}  // namespace curvy

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <istream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
@@ -34,12 +36,29 @@ struct GcodeCommand {
   size_t line = 0;
 };
 
+/// The machine state the parser tracks; lets a snippet be parsed in context.
+struct GcodeParseState {
+  Vec3d pos;                 ///< mm, absolute machine position
+  double e = 0;              ///< the E register (absolute extrusion position)
+  double feed_mm_s = 0;      ///< last F / 60 (0: none seen yet)
+  bool absolute_xyz = true;  ///< G90 (true) / G91
+  bool absolute_e = true;    ///< M82 (true) / M83
+  std::string type;          ///< last ;TYPE: (normalised)
+};
+
 struct ParsedGcode {
   std::vector<GcodeMove> moves;
   std::vector<GcodeCommand> commands;
   std::vector<double> layer_z;  ///< print_z per layer (from ;Z: or the first extruding Z)
   std::vector<std::string> header_comments;  ///< leading ';' lines
+  /// Whole-line comments of the form `; key = value` (PrusaSlicer's totals and
+  /// settings dump, ours too), in file order.
+  std::vector<std::pair<std::string, std::string>> key_values;
+  GcodeParseState end_state;  ///< state after the last line
 };
+
+/// The value of the last `; key = value` comment with that key, or nullptr.
+const std::string* find_comment_value(const ParsedGcode& g, std::string_view key);
 
 /// Maps CuraEngine and other names (WALL-OUTER, FILL, SUPPORT, ...) to PrusaSlicer's.
 std::string normalise_feature_type(const std::string& type);
@@ -47,5 +66,9 @@ std::string normalise_feature_type(const std::string& type);
 /// Throws Error(BadInput) naming `source` and the line on malformed input.
 ParsedGcode parse_gcode(std::istream& in, const std::string& source = "<stream>");
 ParsedGcode parse_gcode_file(const std::filesystem::path& path);
+/// Parses text already in memory, starting from `start` (the writer uses this
+/// to account for the moves of its start/end templates).
+ParsedGcode parse_gcode_text(std::string_view text, const std::string& source = "<text>",
+                             const GcodeParseState& start = {});
 
 }  // namespace curvy

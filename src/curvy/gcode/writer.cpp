@@ -1,1 +1,414 @@
-// placeholder: implemented by the stage owner
+#include "curvy/gcode/writer.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+
+#include "curvy/core/error.hpp"
+#include "curvy/gcode/reader.hpp"
+#include "curvy/gcode/stats.hpp"
+
+namespace curvy {
+
+namespace {
+
+/// A travel that runs outside its group's travel area for more than this (mm) needs a retraction.
+constexpr double kTravelOutsideTolMm = 0.01;
+/// Written precision: 3 decimals for XYZ (micrometres), 5 for E, 3 for F (mm/min).
+constexpr double kXyzScale = 1e3;
+constexpr double kEScale = 1e5;
+constexpr double kFeedScale = 1e3;
+
+double round_to(double v, double scale) { return std::round(v * scale) / scale; }
+
+void append_fixed(std::string& s, double v, int decimals) {
+  if (v == 0) v = 0;  // no "-0.000"
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  s.append(buf, r.ptr);
+}
+
+/// Shortest text that reads back as the same double.
+void append_shortest(std::string& s, double v) {
+  if (v == 0) v = 0;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+std::string shortest(double v) {
+  std::string s;
+  append_shortest(s, v);
+  return s;
+}
+
+/// PrusaSlicer's duration format: "1d 2h 3m 4s", leading zero units left out.
+std::string format_duration(double seconds) {
+  long long t = std::llround(std::max(0.0, seconds));
+  const long long d = t / 86400, h = (t / 3600) % 24, m = (t / 60) % 60, s = t % 60;
+  std::string out;
+  if (d > 0) out += std::to_string(d) + "d ";
+  if (d > 0 || h > 0) out += std::to_string(h) + "h ";
+  if (d > 0 || h > 0 || m > 0) out += std::to_string(m) + "m ";
+  out += std::to_string(s) + "s";
+  return out;
+}
+
+using Placeholders = std::vector<std::pair<std::string, std::string>>;
+
+/// Replaces {name} placeholders; an unknown one is a settings error.
+std::string expand_template(const std::string& tpl, const char* which, const Placeholders& values) {
+  std::string out;
+  size_t pos = 0;
+  while (pos < tpl.size()) {
+    const size_t open = tpl.find('{', pos);
+    if (open == std::string::npos) { out.append(tpl, pos, std::string::npos); break; }
+    out.append(tpl, pos, open - pos);
+    const size_t close = tpl.find('}', open);
+    std::string known;
+    for (const auto& [k, v] : values) known += (known.empty() ? "{" : ", {") + k + "}";
+    if (close == std::string::npos)
+      throw Error(ErrorKind::BadSettings, std::string(which) + ": '{' at byte " + std::to_string(open) +
+                                              " is not closed; known placeholders: " + known);
+    const std::string name = tpl.substr(open + 1, close - open - 1);
+    const std::string* value = nullptr;
+    for (const auto& [k, v] : values)
+      if (k == name) value = &v;
+    if (!value)
+      throw Error(ErrorKind::BadSettings, std::string(which) + ": unknown placeholder {" + name +
+                                              "}; known placeholders: " + known);
+    out += *value;
+    pos = close + 1;
+  }
+  if (!out.empty() && out.back() != '\n') out += '\n';
+  return out;
+}
+
+/// True if a line of `gcode` (outside comments) starts with command `code`, e.g. "M190".
+bool has_command(const std::string& gcode, std::string_view code) {
+  size_t pos = 0;
+  while (pos < gcode.size()) {
+    size_t end = gcode.find('\n', pos);
+    if (end == std::string::npos) end = gcode.size();
+    size_t i = pos;
+    while (i < end && (gcode[i] == ' ' || gcode[i] == '\t')) ++i;
+    bool match = end - i >= code.size();
+    for (size_t k = 0; match && k < code.size(); ++k)
+      match = std::toupper(static_cast<unsigned char>(gcode[i + k])) == code[k];
+    if (match) {
+      const size_t after = i + code.size();
+      if (after == end || !std::isdigit(static_cast<unsigned char>(gcode[after]))) return true;
+    }
+    pos = end + 1;
+  }
+  return false;
+}
+
+void check_options(const GcodeOptions& o) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v))
+      throw Error(ErrorKind::BadSettings, std::string("gcode option ") + name + " = " + shortest(v) +
+                                              " must be a positive number");
+  };
+  auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0) || !std::isfinite(v))
+      throw Error(ErrorKind::BadSettings, std::string("gcode option ") + name + " = " + shortest(v) +
+                                              " must be zero or positive");
+  };
+  positive(o.filament_diameter_mm, "filament_diameter_mm");
+  positive(o.filament_density_g_cm3, "filament_density_g_cm3");
+  positive(o.extrusion_multiplier, "extrusion_multiplier");
+  positive(o.travel_speed_mm_s, "travel_speed_mm_s");
+  positive(o.first_layer_travel_speed_mm_s, "first_layer_travel_speed_mm_s");
+  positive(o.retract_speed_mm_s, "retract_speed_mm_s");
+  positive(o.z_speed_mm_s, "z_speed_mm_s");
+  positive(o.max_accel_mm_s2, "max_accel_mm_s2");
+  non_negative(o.max_jerk_mm_s, "max_jerk_mm_s");
+  non_negative(o.retract_length_mm, "retract_length_mm");
+  non_negative(o.retract_min_travel_mm, "retract_min_travel_mm");
+  non_negative(o.z_hop_mm, "z_hop_mm");
+  if (o.fan_percent < 0 || o.fan_percent > 100)
+    throw Error(ErrorKind::BadSettings, "gcode option fan_percent = " + std::to_string(o.fan_percent) +
+                                            " must be between 0 and 100");
+}
+
+bool printable(const ExtrusionPath& p) { return p.points.size() >= 2; }
+
+bool layer_printable(const LayerToolpaths& l) {
+  for (const PathGroup& g : l.groups)
+    for (const ExtrusionPath& p : g.paths)
+      if (printable(p)) return true;
+  return false;
+}
+
+/// Renders the body (everything but the header) and records every move it writes.
+class Writer {
+ public:
+  explicit Writer(const GcodeOptions& o) : o_(o) {}
+
+  void start(const Placeholders& values);
+  void layer(const LayerToolpaths& l, size_t n);
+  void finish(const Placeholders& values);
+
+  std::string body;
+  std::vector<GcodeMove> moves;
+
+ private:
+  void line(std::string_view s) { body.append(s); body += '\n'; }
+  void move(bool travel, std::optional<double> x, std::optional<double> y, std::optional<double> z,
+            double e, double feed_mm_s);
+  void travel_to(double x, double y, bool same_group, const PathGroup& g, double speed);
+  void path(const ExtrusionPath& p, const std::string& where);
+  void run_template(const std::string& text, const char* which);
+  bool leaves_area(const geo::ExPolygons& area, double x, double y) const;
+
+  const GcodeOptions& o_;
+  Vec3d pos_;
+  double e_abs_ = 0;          ///< the E register as written (absolute mode)
+  double f_written_ = -1;     ///< last F written (mm/min), -1 when unknown
+  double reader_feed_ = 0;    ///< the feed a reader holds (mm/s)
+  std::string type_;          ///< last ;TYPE: written
+  double width_ = -1;         ///< last ;WIDTH: written
+  std::optional<ExtrusionRole> role_;
+  bool retracted_ = false;
+  std::optional<bool> fan_on_;
+  size_t layer_n_ = 0;
+};
+
+void Writer::move(bool travel, std::optional<double> x, std::optional<double> y, std::optional<double> z,
+                  double e, double feed_mm_s) {
+  Vec3d to = pos_;
+  if (x) to.x = round_to(*x, kXyzScale);
+  if (y) to.y = round_to(*y, kXyzScale);
+  if (z) to.z = round_to(*z, kXyzScale);
+  double e_written = 0, e_new_abs = e_abs_;
+  if (o_.relative_e) {
+    e_written = round_to(e, kEScale);
+    e_new_abs = e_abs_ + e_written;  // the E register a reader keeps
+  } else {
+    e_new_abs = round_to(e_abs_ + e, kEScale);
+    e_written = e_new_abs - e_abs_;
+  }
+  const bool xy = to.x != pos_.x || to.y != pos_.y;
+  if (!xy && to.z == pos_.z && e_written == 0) return;  // nothing would move
+  std::string& s = body;
+  s += travel ? "G0" : "G1";
+  if (xy) {
+    s += " X"; append_fixed(s, to.x, 3);
+    s += " Y"; append_fixed(s, to.y, 3);
+  }
+  if (to.z != pos_.z) { s += " Z"; append_fixed(s, to.z, 3); }
+  if (e_written != 0) { s += " E"; append_fixed(s, o_.relative_e ? e_written : e_new_abs, 5); }
+  const double f = round_to(feed_mm_s * 60.0, kFeedScale);
+  if (f != f_written_) {
+    s += " F"; append_shortest(s, f);
+    f_written_ = f;
+    reader_feed_ = f / 60.0;
+  }
+  s += '\n';
+  GcodeMove m;
+  m.from = pos_;
+  m.to = to;
+  m.e = e_written;
+  m.feed_mm_s = reader_feed_;
+  m.type = type_;
+  moves.push_back(std::move(m));
+  pos_ = to;
+  e_abs_ = e_new_abs;
+}
+
+void Writer::run_template(const std::string& text, const char* which) {
+  line(";TYPE:Custom");
+  type_ = "Custom";
+  body += text;
+  GcodeParseState st;
+  st.pos = pos_;
+  st.e = e_abs_;
+  st.feed_mm_s = reader_feed_;
+  st.absolute_xyz = true;
+  st.absolute_e = !o_.relative_e;
+  st.type = type_;
+  ParsedGcode parsed = parse_gcode_text(text, which, st);
+  for (GcodeMove& m : parsed.moves) moves.push_back(std::move(m));
+  pos_ = parsed.end_state.pos;
+  e_abs_ = parsed.end_state.e;
+  reader_feed_ = parsed.end_state.feed_mm_s;
+  type_ = parsed.end_state.type;
+  f_written_ = -1;
+  role_.reset();
+}
+
+void Writer::start(const Placeholders& values) {
+  const std::string tpl = expand_template(o_.start_template, "start_template", values);
+  const bool bed_wait = !has_command(tpl, "M190"), nozzle_wait = !has_command(tpl, "M109");
+  // Heat before anything can extrude: set both, then wait for both.
+  if (bed_wait) line("M140 S" + std::to_string(o_.first_layer_bed_temp_c) + " ; set bed temperature");
+  if (nozzle_wait) line("M104 S" + std::to_string(o_.first_layer_nozzle_temp_c) + " ; set nozzle temperature");
+  if (bed_wait) line("M190 S" + std::to_string(o_.first_layer_bed_temp_c) + " ; wait for bed temperature");
+  if (nozzle_wait) line("M109 S" + std::to_string(o_.first_layer_nozzle_temp_c) + " ; wait for nozzle temperature");
+  line("G21 ; millimetres");
+  line("G90 ; absolute coordinates");
+  line(o_.relative_e ? "M83 ; relative extrusion" : "M82 ; absolute extrusion");
+  run_template(tpl, "start_template");
+  // The template may have changed modes; set ours again and reset E.
+  line("G90");
+  line(o_.relative_e ? "M83" : "M82");
+  line("G92 E0");
+  e_abs_ = 0;
+}
+
+bool Writer::leaves_area(const geo::ExPolygons& area, double x, double y) const {
+  if (area.empty()) return true;
+  const geo::Paths seg{{geo::to_point({pos_.x, pos_.y}), geo::to_point({x, y})}};
+  double outside = 0;
+  for (const geo::Path& p : geo::difference_polylines(seg, area)) outside += geo::length_mm(p, false);
+  return outside > kTravelOutsideTolMm;
+}
+
+void Writer::travel_to(double x, double y, bool same_group, const PathGroup& g, double speed) {
+  x = round_to(x, kXyzScale);
+  y = round_to(y, kXyzScale);
+  const double dist = std::hypot(x - pos_.x, y - pos_.y);
+  if (dist == 0) return;
+  const bool retract = !retracted_ && o_.retract_length_mm > 0 && dist > o_.retract_min_travel_mm &&
+                       (!o_.avoid_crossing_perimeters || !same_group || leaves_area(g.travel_area, x, y));
+  if (retract) {
+    move(false, {}, {}, {}, -o_.retract_length_mm, o_.retract_speed_mm_s);
+    retracted_ = true;
+  }
+  const bool hop = retracted_ && o_.z_hop_mm > 0;
+  const double z = pos_.z;
+  if (hop) move(false, {}, {}, z + o_.z_hop_mm, 0, o_.z_speed_mm_s);
+  move(true, x, y, {}, 0, speed);
+  if (hop) move(false, {}, {}, z, 0, o_.z_speed_mm_s);
+}
+
+void Writer::path(const ExtrusionPath& p, const std::string& where) {
+  if (!(p.width_mm > 0) || !(p.height_mm > 0) || !(p.speed_mm_s > 0) || !std::isfinite(p.width_mm) ||
+      !std::isfinite(p.height_mm) || !std::isfinite(p.speed_mm_s))
+    throw Error(ErrorKind::BadInput, where + ": width " + shortest(p.width_mm) + ", height " +
+                                         shortest(p.height_mm) + ", speed " + shortest(p.speed_mm_s) +
+                                         " must all be positive (a bug in the stage that made the path)");
+  if (!role_ || *role_ != p.role) {
+    type_ = std::string(role_name(p.role));
+    line(";TYPE:" + type_);
+    role_ = p.role;
+  }
+  if (p.width_mm != width_) {
+    line(";WIDTH:" + shortest(p.width_mm));
+    width_ = p.width_mm;
+  }
+  if (retracted_) {
+    move(false, {}, {}, {}, o_.retract_length_mm, o_.retract_speed_mm_s);
+    retracted_ = false;
+  }
+  const double per_mm =
+      o_.extrusion_multiplier * filament_per_mm(p.width_mm, p.height_mm, o_.filament_diameter_mm);
+  const size_t n = p.points.size() + (p.closed ? 1 : 0);
+  for (size_t i = 1; i < n; ++i) {
+    const geo::Point& q = p.points[i % p.points.size()];
+    const double x = geo::unscaled(q.X), y = geo::unscaled(q.Y);
+    const double len = std::hypot(round_to(x, kXyzScale) - pos_.x, round_to(y, kXyzScale) - pos_.y);
+    move(false, x, y, {}, per_mm * len, p.speed_mm_s);
+  }
+}
+
+void Writer::layer(const LayerToolpaths& l, size_t n) {
+  layer_n_ = n;
+  line(";LAYER_CHANGE");
+  line(";Z:" + shortest(round_to(l.print_z, kXyzScale)));
+  line(";HEIGHT:" + shortest(l.height_mm));
+  line(";LAYER:" + std::to_string(n));
+  if (n == 1) {
+    if (o_.nozzle_temp_c != o_.first_layer_nozzle_temp_c) line("M104 S" + std::to_string(o_.nozzle_temp_c));
+    if (o_.bed_temp_c != o_.first_layer_bed_temp_c) line("M140 S" + std::to_string(o_.bed_temp_c));
+  }
+  const bool fan = o_.fan_percent > 0 && static_cast<long long>(n) >= o_.disable_fan_first_layers;
+  if (!fan_on_ || *fan_on_ != fan) {
+    line(fan ? "M106 S" + std::to_string(static_cast<int>(std::lround(2.55 * o_.fan_percent))) : "M107");
+    fan_on_ = fan;
+  }
+  move(false, {}, {}, l.print_z, 0, o_.z_speed_mm_s);
+  const double travel = n == 0 ? o_.first_layer_travel_speed_mm_s : o_.travel_speed_mm_s;
+  for (size_t gi = 0; gi < l.groups.size(); ++gi) {
+    const PathGroup& g = l.groups[gi];
+    bool in_group = false;
+    for (size_t pi = 0; pi < g.paths.size(); ++pi) {
+      const ExtrusionPath& p = g.paths[pi];
+      if (!printable(p)) continue;
+      travel_to(geo::unscaled(p.points.front().X), geo::unscaled(p.points.front().Y), in_group, g, travel);
+      in_group = true;
+      path(p, "layer " + std::to_string(l.index) + " group " + std::to_string(gi) + " path " +
+                  std::to_string(pi));
+    }
+  }
+}
+
+void Writer::finish(const Placeholders& values) {
+  run_template(expand_template(o_.end_template, "end_template", values), "end_template");
+}
+
+std::string totals_block(const GcodeStats& s) {
+  std::string t;
+  t += "; filament used [mm] = "; append_fixed(t, s.filament_mm, 2); t += '\n';
+  t += "; filament used [cm3] = "; append_fixed(t, s.filament_cm3, 3); t += '\n';
+  t += "; filament used [g] = "; append_fixed(t, s.filament_g, 3); t += '\n';
+  t += "; estimated printing time (normal mode) = " + format_duration(s.print_time_s) + '\n';
+  return t;
+}
+
+}  // namespace
+
+double filament_per_mm(double width_mm, double height_mm, double filament_diameter_mm) {
+  if (!(filament_diameter_mm > 0))
+    throw Error(ErrorKind::BadSettings, "filament diameter " + shortest(filament_diameter_mm) +
+                                            " mm must be positive");
+  const double bead = std::max(0.0, (width_mm - height_mm) * height_mm + kPi * height_mm * height_mm / 4);
+  return bead / (kPi * filament_diameter_mm * filament_diameter_mm / 4);
+}
+
+GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& layers, const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
+  check_options(opt);
+  std::vector<const LayerToolpaths*> printed;
+  for (const LayerToolpaths& l : layers)
+    if (layer_printable(l)) printed.push_back(&l);
+  const Placeholders values = {
+      {"nozzle_temp", std::to_string(opt.nozzle_temp_c)},
+      {"first_layer_nozzle_temp", std::to_string(opt.first_layer_nozzle_temp_c)},
+      {"bed_temp", std::to_string(opt.bed_temp_c)},
+      {"first_layer_bed_temp", std::to_string(opt.first_layer_bed_temp_c)},
+      {"bed_x", shortest(opt.bed_x_mm)},
+      {"bed_y", shortest(opt.bed_y_mm)},
+      {"filament_diameter", shortest(opt.filament_diameter_mm)},
+      {"layer_count", std::to_string(printed.size())},
+      {"printer_name", opt.printer_name},
+  };
+  Writer w(opt);
+  w.start(values);
+  for (size_t n = 0; n < printed.size(); ++n) w.layer(*printed[n], n);
+  w.finish(values);
+
+  const GcodeStats stats = stats_from_moves(w.moves, printed.size(), opt.filament_diameter_mm,
+                                            opt.filament_density_g_cm3, {opt.max_accel_mm_s2, opt.max_jerk_mm_s});
+  const double layer_h = printed.empty() ? 0 : printed[std::min<size_t>(1, printed.size() - 1)]->height_mm;
+  std::string head = "; generated by Curvy 0.1.0 (" + opt.printer_name + ")\n";
+  head += ";FLAVOR:Marlin\n";
+  head += ";TIME:" + std::to_string(std::llround(stats.print_time_s)) + '\n';
+  head += ";Filament used: "; append_fixed(head, stats.filament_mm / 1000.0, 5); head += "m\n";
+  head += ";Layer height: " + shortest(layer_h) + '\n';
+  head += ";LAYER_COUNT:" + std::to_string(printed.size()) + '\n';
+  head += totals_block(stats);
+  head += '\n';
+  out << head << w.body << '\n' << totals_block(stats);
+  for (const auto& [key, value] : settings_dump) {
+    std::string v = value;
+    for (size_t i = 0; (i = v.find('\n', i)) != std::string::npos;) v.replace(i, 1, "\\n");
+    out << "; " << key << " = " << v << '\n';
+  }
+  if (!out)
+    throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");
+  return stats;
+}
+
+}  // namespace curvy

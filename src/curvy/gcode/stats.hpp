@@ -1,0 +1,30 @@
+#pragma once
+// Statistics of G-code moves: filament, per-feature lengths, retractions,
+// travel and print time. The writer and the reader share this one definition,
+// so what the writer reports is what a reader finds in its output.
+#include <cstddef>
+#include <vector>
+
+#include "curvy/gcode/estimate.hpp"
+#include "curvy/gcode/reader.hpp"
+#include "curvy/gcode/writer.hpp"
+
+namespace curvy {
+
+/// The moves as the estimator sees them (XYZ displacement, E, feed).
+std::vector<TimedMove> timed_moves(const std::vector<GcodeMove>& moves);
+
+/// Totals over `moves`: filament mm is the net sum of E (retract/unretract
+/// pairs cancel), cm3 and g from the filament diameter and density; per-type
+/// totals count moves that extrude while moving in XY; a retraction is a move
+/// with E < 0 that follows one with E >= 0; travel is the XY length of moves
+/// that do not extrude; `layers` is passed through.
+GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
+                            double filament_diameter_mm = 1.75, double density_g_cm3 = 1.24,
+                            const KinematicLimits& lim = {});
+
+/// stats_from_moves over a parsed file; layers = parsed layer count.
+GcodeStats stats_from_parsed(const ParsedGcode& g, double filament_diameter_mm = 1.75,
+                             double density_g_cm3 = 1.24, const KinematicLimits& lim = {});
+
+}  // namespace curvy
