@@ -2,6 +2,7 @@
 // algorithms here. Exit codes: 0 ok, 1 bad input or settings, 2 internal error.
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/io/mesh_io.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/settings/schema.hpp"
 
@@ -111,6 +113,23 @@ int cmd_slice(const std::string& model, const std::string& out, const std::strin
   return 0;
 }
 
+int cmd_place(const std::string& model, const std::string& out, const SettingsArgs& a, bool quiet) {
+  const Settings s = build_settings(a);
+  SliceJobResult r;
+  const TriangleMesh mesh = load_placed_mesh(model, s, r);
+  std::string ext = fs::path(out).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".stl") write_stl(mesh, out);
+  else if (ext == ".ply") write_ply(mesh, out);
+  else throw Error(ErrorKind::BadInput, "output '" + out + "': use a .stl or .ply file name");
+  if (!quiet) {
+    for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    std::printf("%s: %zu faces, %.1f x %.1f x %.1f mm\n", out.c_str(), mesh.faces.size(), r.placement.size_mm.x,
+                r.placement.size_mm.y, r.placement.size_mm.z);
+  }
+  return 0;
+}
+
 int cmd_config(bool dump, bool json, const SettingsArgs& a) {
   const Settings s = build_settings(a);
   if (json) std::cout << settings_to_json(s) << "\n";
@@ -136,6 +155,14 @@ int main(int argc, char** argv) {
   slice->add_flag("-q,--quiet", quiet, "no progress or summary");
   add_settings_args(slice, slice_args);
 
+  auto* place = app.add_subcommand("place", "load, repair, scale, rotate and drop a mesh on the bed; write STL or PLY");
+  std::string place_model, place_out;
+  SettingsArgs place_args;
+  place->add_option("model", place_model, "mesh file")->required();
+  place->add_option("-o,--output", place_out, "mesh file to write (.stl or .ply)")->required();
+  place->add_flag("-q,--quiet", quiet, "no summary");
+  add_settings_args(place, place_args);
+
   auto* config = app.add_subcommand("config", "show settings: every key, default, unit, range and meaning");
   bool dump = false, json = false;
   SettingsArgs config_args;
@@ -150,6 +177,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*slice) return cmd_slice(model, out, stats, slice_args, quiet);
+    if (*place) return cmd_place(place_model, place_out, place_args, quiet);
     if (*config) return cmd_config(dump, json, config_args);
   } catch (const Error& e) {
     std::fprintf(stderr, "curvy: error: %s\n", e.what());
