@@ -1,4 +1,10 @@
-# The `curvy` command-line tool: arguments -> settings -> pipeline.
-add_executable(curvy main.cpp)
-target_link_libraries(curvy PRIVATE curvy_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The `curvy` command-line tool: arguments -> settings -> pipeline. One file per command.
+add_executable(curvy
+  main.cpp
+  common.cpp
+  cmd_slice.cpp
+  cmd_place.cpp
+  cmd_config.cpp
+)
+target_link_libraries(curvy PRIVATE curvy_pipeline curvy_flags CLI11::CLI11)
 target_compile_definitions(curvy PRIVATE CURVY_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

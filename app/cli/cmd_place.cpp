@@ -1,0 +1,48 @@
+// curvy place MODEL -o OUT.stl|ply: the repaired, placed mesh (for peers and viewers).
+#include <cctype>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "curvy/core/error.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+
+namespace curvy::cli {
+
+namespace {
+struct PlaceArgs {
+  std::string model, out;
+  bool quiet = false;
+  SettingsArgs settings;
+};
+
+int run_place(const PlaceArgs& a) {
+  const Settings s = build_settings(a.settings);
+  std::string ext = std::filesystem::path(a.out).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".stl" && ext != ".ply")
+    throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");
+  SliceJobResult r;
+  const TriangleMesh mesh = load_placed_mesh(a.model, s, r);
+  if (ext == ".stl") write_stl(mesh, a.out);
+  else write_ply(mesh, a.out);
+  if (!a.quiet) {
+    for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    std::printf("%s: %zu faces, %.1f x %.1f x %.1f mm\n", a.out.c_str(), mesh.faces.size(), r.placement.size_mm.x,
+                r.placement.size_mm.y, r.placement.size_mm.z);
+  }
+  return 0;
+}
+}  // namespace
+
+Command add_place_command(CLI::App& app) {
+  auto a = std::make_shared<PlaceArgs>();
+  auto* cmd = app.add_subcommand("place", "load, repair, scale, rotate and drop a mesh on the bed; write STL or PLY");
+  cmd->add_option("model", a->model, "mesh file")->required();
+  cmd->add_option("-o,--output", a->out, "mesh file to write (.stl or .ply)")->required();
+  cmd->add_flag("-q,--quiet", a->quiet, "no summary");
+  add_settings_args(cmd, a->settings);
+  return {cmd, [a] { return run_place(*a); }};
+}
+
+}  // namespace curvy::cli

@@ -1,0 +1,76 @@
+#include "common.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "curvy/core/error.hpp"
+#include "curvy/settings/schema.hpp"
+
+#ifndef CURVY_SOURCE_DATA_DIR
+#define CURVY_SOURCE_DATA_DIR ""
+#endif
+
+namespace fs = std::filesystem;
+
+namespace curvy::cli {
+
+void add_settings_args(CLI::App* cmd, SettingsArgs& a) {
+  cmd->add_option("--profile", a.profiles,
+                  "bundled printer profile name (see data/profiles) or a JSON file; applied first");
+  cmd->add_option("--config", a.configs, "JSON settings file; later files override earlier ones");
+  cmd->add_option("--set", a.overrides, "override one key: section.key=value (repeatable)");
+}
+
+fs::path profiles_dir() {
+  if (const char* env = std::getenv("CURVY_DATA_DIR")) return fs::path(env) / "profiles";
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const fs::path& cand :
+         {exe.parent_path() / "../share/curvy/profiles", exe.parent_path() / "../../data/profiles"})
+      if (fs::is_directory(cand, ec)) return cand;
+  }
+  return fs::path(CURVY_SOURCE_DATA_DIR) / "profiles";
+}
+
+Settings build_settings(const SettingsArgs& a) {
+  Settings s;
+  for (const auto& p : a.profiles) {
+    fs::path file = p;
+    if (!fs::exists(file)) file = profiles_dir() / (p + ".json");
+    if (!fs::exists(file)) {
+      std::string names;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(profiles_dir(), ec))
+        if (e.path().extension() == ".json") names += " " + e.path().stem().string();
+      throw Error(ErrorKind::BadSettings, "unknown profile '" + p + "'; bundled profiles:" + names);
+    }
+    apply_json_file(s, file);
+  }
+  for (const auto& c : a.configs) apply_json_file(s, c);
+  for (const auto& o : a.overrides) apply_override(s, o);
+  validate_settings(s);
+  return s;
+}
+
+std::string fmt_time(double s) {
+  const long t = std::lround(s);
+  char buf[64];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh %ldm %lds", t / 3600, (t % 3600) / 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%ldm %lds", t / 60, t % 60);
+  return buf;
+}
+
+Progress make_progress(bool quiet) {
+  Progress p;
+  if (quiet) return p;
+  p.report = [last = std::string()](std::string_view stage, double) mutable {
+    if (stage != last) {
+      std::fprintf(stderr, "curvy: %.*s...\n", int(stage.size()), stage.data());
+      last = std::string(stage);
+    }
+  };
+  return p;
+}
+
+}  // namespace curvy::cli

@@ -1,0 +1,38 @@
+#pragma once
+// Pieces every curvy command shares: settings arguments, progress, formatting.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "curvy/core/progress.hpp"
+#include "curvy/settings/settings.hpp"
+
+namespace curvy::cli {
+
+/// --profile / --config / --set, in the order they apply.
+struct SettingsArgs {
+  std::vector<std::string> profiles;
+  std::vector<std::string> configs;
+  std::vector<std::string> overrides;
+};
+
+void add_settings_args(CLI::App* cmd, SettingsArgs& a);
+/// Defaults, then profiles, then --config files, then --set; validated. Throws curvy::Error.
+Settings build_settings(const SettingsArgs& a);
+/// data/profiles next to the executable (build tree or install), or $CURVY_DATA_DIR/profiles.
+std::filesystem::path profiles_dir();
+/// Stage lines on stderr unless quiet.
+Progress make_progress(bool quiet);
+std::string fmt_time(double seconds);
+
+/// A registered subcommand: run() is called when it was selected on the command line.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+}  // namespace curvy::cli
