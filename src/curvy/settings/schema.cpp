@@ -225,6 +225,17 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
   v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern (only none is implemented so far)", F(support.mode)));
+  v.push_back(number("support.overhang_angle_deg", "deg", 0, 90, "phi_t: a face needs support when it tilts more than this from the build direction (-n_z > sin phi_t)", F(support.overhang_angle_deg)));
+  // quality (Sec. 3.2)
+  v.push_back(choice("quality.source", {"auto", "file", "saliency", "uniform"}, "where the quality field Q comes from: auto = the file's per-vertex quality if any, else mesh saliency", F(quality.source)));
+  v.push_back(number("quality.uniform_value", "", 0, 1, "Q everywhere when quality.source = uniform", F(quality.uniform_value)));
+  // orientation (Sec. 3.3)
+  v.push_back(choice("orient.mode", {"none", "auto"}, "auto: choose the build orientation before slicing (eq. 1-2)", F(orient.mode)));
+  v.push_back(choice("orient.method", {"anneal", "global", "both"}, "anneal: simulated annealing (the paper); global: deterministic sphere search + refinement; both: best of the two", F(orient.method)));
+  v.push_back(number("orient.omega", "", 0, 1, "omega in eq. 1: 0 minimises support area, 1 keeps supports off high-quality faces", F(orient.omega)));
+  v.push_back(number("orient.p", "", 0.01, 100, "penalty p in eq. 1 (quality enters as q^(1/p))", F(orient.p)));
+  v.push_back(integer("orient.iterations", "", 1, 10000000, "simulated-annealing evaluations of the objective", F(orient.iterations)));
+  v.push_back(integer("orient.seed", "", 0, 2147483647, "random seed for simulated annealing (same seed, same result)", F(orient.seed)));
   return v;
 }
 

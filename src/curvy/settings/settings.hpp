@@ -78,6 +78,21 @@ struct ModelSettings {
 
 struct SupportSettings {
   std::string mode = "none";        ///< none | zigzag | curvy (only none until supports land)
+  double overhang_angle_deg = 45;   ///< phi_t, measured from the build direction (Cura's convention)
+};
+
+struct QualitySettings {
+  std::string source = "auto";      ///< auto (file's quality, else saliency) | file | saliency | uniform
+  double uniform_value = 0.0;       ///< Q when source = uniform
+};
+
+struct OrientSettings {
+  std::string mode = "none";        ///< none | auto (optimise before slicing)
+  std::string method = "anneal";    ///< anneal (paper, Sec. 3.3) | global (deterministic) | both
+  double omega = 1.0;               ///< eq. 1 weight: 0 = support area only, 1 = quality only
+  double p = 1.0;                   ///< eq. 1 penalty exponent (q^(1/p))
+  int iterations = 4000;            ///< simulated-annealing objective evaluations
+  int seed = 1;                     ///< random seed (reproducible)
 };
 
 struct Settings {
@@ -86,6 +101,8 @@ struct Settings {
   PrintSettings print;
   ModelSettings model;
   SupportSettings support;
+  QualitySettings quality;
+  OrientSettings orient;
 };
 
 }  // namespace curvy
