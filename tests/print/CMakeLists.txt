@@ -1,1 +1,2 @@
-# tests for print (filled by the stage's owner)
+# tests for print: perimeters, skins, infill, bridges, ordering on hand-made slices.
+curvy_add_test(print_tests SOURCES object_print_test.cpp infill_test.cpp LIBS curvy_print)

@@ -2,5 +2,10 @@
 add_library(curvy_print STATIC
   toolpaths.cpp
   object_print.cpp
+  perimeters.cpp
+  skins.cpp
+  infill.cpp
+  ordering.cpp
+  detail/geom.cpp
 )
 target_link_libraries(curvy_print PUBLIC curvy_slicing curvy_geometry PRIVATE TBB::tbb)

@@ -1,1 +1,255 @@
-// placeholder: implemented by the stage owner
+#include "curvy/print/object_print.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "curvy/print/detail/geom.hpp"
+#include "curvy/print/infill.hpp"
+#include "curvy/print/ordering.hpp"
+#include "curvy/print/perimeters.hpp"
+#include "curvy/print/skins.hpp"
+
+namespace curvy {
+
+namespace {
+
+using print_detail::flow_spacing_mm;
+
+// Bridge line ends within this many bead widths of the layer below count as anchored.
+constexpr double kBridgeAnchorWidths = 1.0;
+
+/// Widths and speeds of one layer (the first layer overrides all of them).
+struct LayerStyle {
+  double h = 0.2;
+  double w_ext = 0.45, w_per = 0.45, w_inf = 0.45, w_solid = 0.45, w_top = 0.40, w_skirt = 0.45;
+  double v_ext = 30, v_per = 45, v_inf = 60, v_solid = 50, v_top = 30, v_bridge = 30, v_skirt = 30;
+};
+
+LayerStyle layer_style(const PrintOptions& o, size_t index, double height) {
+  LayerStyle s;
+  s.h = height;
+  if (index == 0) {
+    const double w = o.first_layer_width_mm, v = o.first_layer_speed;
+    s.w_ext = s.w_per = s.w_inf = s.w_solid = s.w_top = s.w_skirt = w;
+    s.v_ext = s.v_per = s.v_inf = s.v_solid = s.v_top = s.v_bridge = s.v_skirt = v;
+    return s;
+  }
+  s.w_ext = o.external_perimeter_width_mm; s.w_per = o.perimeter_width_mm;
+  s.w_inf = o.infill_width_mm; s.w_solid = o.solid_infill_width_mm;
+  s.w_top = o.top_infill_width_mm; s.w_skirt = o.first_layer_width_mm;
+  s.v_ext = o.external_perimeter_speed; s.v_per = o.perimeter_speed; s.v_inf = o.infill_speed;
+  s.v_solid = o.solid_infill_speed; s.v_top = o.top_solid_infill_speed;
+  s.v_bridge = o.bridge_speed; s.v_skirt = o.skirt_speed;
+  return s;
+}
+
+ExtrusionPath style_path(ExtrusionRole role, double width, double height, double speed) {
+  ExtrusionPath p;
+  p.role = role; p.width_mm = width; p.height_mm = height; p.speed_mm_s = speed;
+  return p;
+}
+
+/// Everything computed for the whole object, shared read-only by the per-layer work.
+struct ObjectData {
+  const std::vector<SliceLayer>* layers = nullptr;
+  std::vector<std::vector<IslandPerimeters>> perimeters;  ///< per layer, per island
+  std::vector<geo::ExPolygons> top_window, bottom_window;  ///< window intersections of slices
+};
+
+// Runs body(i) for i in [0, n) in parallel; reports progress from the calling thread only.
+template <class Body>
+void parallel_layers(size_t n, const Progress& progress, double base, double weight, Body body) {
+  const auto caller = std::this_thread::get_id();
+  std::atomic<size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      progress.check();
+      body(i);
+      const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (std::this_thread::get_id() == caller)
+        progress("toolpaths", base + weight * double(d) / double(n));
+    }
+  });
+}
+
+// W[j] = slices j .. j+size-1 intersected (defined for j + size <= n).
+std::vector<geo::ExPolygons> window_intersections(const std::vector<SliceLayer>& layers, int size,
+                                                  const Progress& progress, double base, double weight) {
+  const size_t n = layers.size();
+  std::vector<geo::ExPolygons> w(n);
+  if (size <= 0 || size_t(size) > n) return w;
+  const size_t count = n - size_t(size) + 1;
+  parallel_layers(count, progress, base, weight, [&](size_t j) {
+    geo::ExPolygons acc = layers[j].regions;
+    for (int m = 1; m < size && !acc.empty(); ++m) acc = geo::intersection_ex(acc, layers[j + size_t(m)].regions);
+    w[j] = std::move(acc);
+  });
+  return w;
+}
+
+SkinInputs skin_inputs(const ObjectData& d, const PrintOptions& o, size_t i) {
+  const auto& L = *d.layers;
+  const size_t n = L.size();
+  SkinInputs in;
+  in.top_enabled = o.top_layers > 0;
+  in.bottom_enabled = o.bottom_layers > 0;
+  in.above = i + 1 < n ? &L[i + 1].regions : nullptr;
+  in.below = i > 0 ? &L[i - 1].regions : nullptr;
+  const size_t T = size_t(std::max(o.top_layers, 0)), B = size_t(std::max(o.bottom_layers, 0));
+  in.top_cover = (T > 0 && i + 1 + T <= n) ? &d.top_window[i + 1] : nullptr;
+  in.bottom_cover = (B > 0 && i >= B) ? &d.bottom_window[i - B] : nullptr;
+  return in;
+}
+
+/// Fills one region with chained rectilinear lines at pitch spacing_mm. Like
+/// PrusaSlicer's FillRectilinear the lines end half a bead spacing (flow_spacing_mm)
+/// inside the region, whose boundary already overlaps the perimeters.
+void emit_fill(const geo::ExPolygons& region, const ExtrusionPath& style, double angle_deg,
+               double spacing_mm, double flow_spacing, double tol_mm, geo::Point& pos,
+               std::vector<ExtrusionPath>& out) {
+  if (region.empty()) return;
+  const geo::ExPolygons inner = geo::offset_ex(region, -0.5 * flow_spacing);
+  if (inner.empty()) return;
+  const auto lines = rectilinear_lines(inner, angle_deg, spacing_mm);
+  ChainParams cp;
+  cp.line_spacing_mm = spacing_mm;
+  cp.inside_tolerance_mm = tol_mm;
+  for (auto& chain : chain_lines(lines, inner, cp, pos)) {
+    ExtrusionPath p = style;
+    p.points = std::move(chain);
+    p.closed = false;
+    out.push_back(std::move(p));
+  }
+}
+
+/// The group of one island: perimeters (inner first, external last), then solid, bridge, sparse.
+PathGroup island_group(const ObjectData& d, const PrintOptions& o, size_t i, const IslandPerimeters& ip,
+                       const LayerStyle& st, geo::Point& pos) {
+  PathGroup g;
+  g.travel_area = ip.travel_area;
+  for (size_t k = ip.loops.size(); k-- > 0;) {
+    const bool ext = k == 0;
+    append_loops(ip.loops[k],
+                 style_path(ext ? ExtrusionRole::ExternalPerimeter : ExtrusionRole::Perimeter,
+                            ext ? st.w_ext : st.w_per, st.h, ext ? st.v_ext : st.v_per),
+                 pos, g.paths);
+  }
+  if (ip.infill_area.empty()) return g;
+  SkinParams sp;
+  sp.solid_width_mm = st.w_solid;
+  sp.top_width_mm = st.w_top;
+  sp.min_bridge_area_mm2 = o.min_bridge_area_mm2;
+  sp.solid_infill_below_area_mm2 = o.solid_infill_below_area_mm2;
+  const IslandSurfaces s = classify_surfaces(ip.infill_area, skin_inputs(d, o, i), sp);
+  const double turn = (i % 2 == 1) ? 90.0 : 0.0;
+  const double s_solid = flow_spacing_mm(st.w_solid, st.h);
+  const double tol = o.infill_overlap * s_solid;
+  emit_fill(s.solid, style_path(ExtrusionRole::SolidInfill, st.w_solid, st.h, st.v_solid),
+            o.solid_infill_angle_deg + turn, s_solid, s_solid, tol, pos, g.paths);
+  const double s_top = flow_spacing_mm(st.w_top, st.h);
+  emit_fill(s.top, style_path(ExtrusionRole::TopSolidInfill, st.w_top, st.h, st.v_top),
+            o.solid_infill_angle_deg + turn, s_top, s_top, tol, pos, g.paths);
+  if (!s.bridge.empty()) {
+    const auto& below = (*d.layers)[i - 1].regions;
+    for (const auto& piece : s.bridge) {
+      const geo::ExPolygons one{piece};
+      const double ang = best_bridge_angle(one, below, s_solid, kBridgeAnchorWidths * st.w_solid);
+      emit_fill(one, style_path(ExtrusionRole::BridgeInfill, st.w_solid, st.h, st.v_bridge), ang,
+                s_solid, s_solid, tol, pos, g.paths);
+    }
+  }
+  if (o.infill_density > 0) {
+    const double s_flow = flow_spacing_mm(st.w_inf, st.h);
+    emit_fill(s.sparse, style_path(ExtrusionRole::InternalInfill, st.w_inf, st.h, st.v_inf),
+              o.infill_angle_deg + turn, s_flow / std::min(o.infill_density, 1.0), s_flow, tol, pos,
+              g.paths);
+  }
+  return g;
+}
+
+/// Skirt loops around the convex hull of the first layer, outermost first.
+PathGroup skirt_group(const std::vector<SliceLayer>& layers, const PrintOptions& o, const LayerStyle& st,
+                      geo::Point& pos) {
+  PathGroup g;
+  const geo::Path hull = print_detail::convex_hull(layers.front().regions);
+  if (hull.size() < 3) return g;
+  const geo::ExPolygons base{geo::ExPolygon{hull, {}}};
+  const double s = flow_spacing_mm(st.w_skirt, st.h);
+  for (int k = o.skirt_loops - 1; k >= 0; --k) {
+    const double dist = o.skirt_distance_mm + st.w_skirt / 2 + double(k) * s;
+    append_loops(geo::offset_ex(base, dist, ClipperLib::jtRound),
+                 style_path(ExtrusionRole::Skirt, st.w_skirt, st.h, st.v_skirt), pos, g.paths);
+  }
+  return g;
+}
+
+LayerToolpaths build_layer(const ObjectData& d, const PrintOptions& o, size_t i) {
+  const SliceLayer& L = (*d.layers)[i];
+  LayerToolpaths out;
+  out.index = L.index;
+  out.print_z = L.print_z;
+  out.height_mm = L.height();
+  const LayerStyle st = layer_style(o, i, L.height());
+  // Layers are built in parallel, so each starts from the bed origin (seams
+  // then line up on the side nearest it, like an aligned seam).
+  geo::Point pos{0, 0};
+  if (o.skirt_loops > 0 && int(i) < o.skirt_height_layers) {
+    PathGroup sk = skirt_group(*d.layers, o, layer_style(o, 0, (*d.layers)[0].height()), pos);
+    for (auto& p : sk.paths) { p.height_mm = st.h; p.speed_mm_s = st.v_skirt; }
+    if (!sk.paths.empty()) out.groups.push_back(std::move(sk));
+  }
+  const auto& islands = d.perimeters[i];
+  std::vector<char> done(islands.size(), 0);
+  for (size_t n = 0; n < islands.size(); ++n) {
+    size_t best = 0;
+    double bd = 1e300;
+    for (size_t k = 0; k < islands.size(); ++k) {
+      if (done[k]) continue;
+      const double dd = distance2_to_contour(L.regions[k], pos);
+      if (dd < bd) { bd = dd; best = k; }
+    }
+    done[best] = 1;
+    PathGroup g = island_group(d, o, i, islands[best], st, pos);
+    if (!g.paths.empty()) out.groups.push_back(std::move(g));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<LayerToolpaths> generate_object_toolpaths(const std::vector<SliceLayer>& layers,
+                                                      const PrintOptions& opt,
+                                                      const Progress& progress) {
+  const size_t n = layers.size();
+  std::vector<LayerToolpaths> out(n);
+  if (n == 0) return out;
+  ObjectData d;
+  d.layers = &layers;
+  d.perimeters.resize(n);
+  parallel_layers(n, progress, 0.0, 0.3, [&](size_t i) {
+    PerimeterParams pp;
+    pp.loops = opt.perimeters;
+    const LayerStyle st = layer_style(opt, i, layers[i].height());
+    pp.external_width_mm = st.w_ext;
+    pp.width_mm = st.w_per;
+    pp.solid_infill_width_mm = st.w_solid;
+    pp.height_mm = st.h;
+    pp.infill_overlap = opt.infill_overlap;
+    auto& islands = d.perimeters[i];
+    islands.reserve(layers[i].regions.size());
+    for (const auto& e : layers[i].regions) islands.push_back(make_island_perimeters(e, pp));
+  });
+  d.top_window = window_intersections(layers, opt.top_layers, progress, 0.3, 0.1);
+  d.bottom_window = opt.bottom_layers == opt.top_layers
+                        ? d.top_window
+                        : window_intersections(layers, opt.bottom_layers, progress, 0.4, 0.1);
+  parallel_layers(n, progress, 0.5, 0.5, [&](size_t i) { out[i] = build_layer(d, opt, i); });
+  progress("toolpaths", 1.0);
+  return out;
+}
+
+}  // namespace curvy

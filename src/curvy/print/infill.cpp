@@ -1,0 +1,174 @@
+#include "curvy/print/infill.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "curvy/print/detail/geom.hpp"
+
+namespace curvy {
+
+using print_detail::dist2;
+
+std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double angle_deg,
+                                          double spacing_mm) {
+  std::vector<InfillLine> out;
+  if (region.empty() || spacing_mm <= 0) return out;
+  const geo::BBox2 bb = geo::bbox(region);
+  if (bb.empty()) return out;
+  const double a = angle_deg * M_PI / 180.0;
+  const double ux = std::cos(a), uy = std::sin(a);  // along the lines
+  const double nx = -uy, ny = ux;                   // across the lines
+  const double sp = spacing_mm * geo::kUnitsPerMm;
+  double nmin = 1e300, nmax = -1e300, umin = 1e300, umax = -1e300;
+  for (const double x : {double(bb.min_x), double(bb.max_x)})
+    for (const double y : {double(bb.min_y), double(bb.max_y)}) {
+      nmin = std::min(nmin, x * nx + y * ny); nmax = std::max(nmax, x * nx + y * ny);
+      umin = std::min(umin, x * ux + y * uy); umax = std::max(umax, x * ux + y * uy);
+    }
+  umin -= 10; umax += 10;
+  const auto k0 = static_cast<long long>(std::ceil(nmin / sp));
+  const auto k1 = static_cast<long long>(std::floor(nmax / sp));
+  if (k1 < k0) return out;
+  geo::Paths lines;
+  lines.reserve(size_t(k1 - k0 + 1));
+  for (long long k = k0; k <= k1; ++k) {
+    const double o = double(k) * sp;
+    lines.push_back({geo::Point{std::llround(o * nx + umin * ux), std::llround(o * ny + umin * uy)},
+                     geo::Point{std::llround(o * nx + umax * ux), std::llround(o * ny + umax * uy)}});
+  }
+  const geo::Paths clipped = geo::intersection_polylines(lines, region);
+  out.reserve(clipped.size());
+  for (const auto& c : clipped) {
+    if (c.size() < 2) continue;
+    InfillLine l{c.front(), c.back(), 0};
+    const double ta = double(l.a.X) * ux + double(l.a.Y) * uy;
+    const double tb = double(l.b.X) * ux + double(l.b.Y) * uy;
+    if (tb < ta) std::swap(l.a, l.b);
+    if (l.a == l.b) continue;
+    const double mid_n = 0.5 * (double(l.a.X + l.b.X) * nx + double(l.a.Y + l.b.Y) * ny);
+    l.k = std::llround(mid_n / sp);
+    out.push_back(l);
+  }
+  std::sort(out.begin(), out.end(), [&](const InfillLine& p, const InfillLine& q) {
+    if (p.k != q.k) return p.k < q.k;
+    return double(p.a.X) * ux + double(p.a.Y) * uy < double(q.a.X) * ux + double(q.a.Y) * uy;
+  });
+  return out;
+}
+
+namespace {
+
+// A straight connector is accepted when sample points along it are inside the region (or near it).
+bool connector_inside(const geo::Point& from, const geo::Point& to, const geo::ExPolygons& region,
+                      double tol_units) {
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const geo::Point q{from.X + std::llround(t * double(to.X - from.X)),
+                       from.Y + std::llround(t * double(to.Y - from.Y))};
+    if (!print_detail::inside_or_near(region, q, tol_units)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const geo::ExPolygons& region,
+                                   const ChainParams& p, geo::Point& pos) {
+  std::vector<geo::Path> out;
+  if (lines.empty()) return out;
+  // Bucket lines by grid index (input sorted by k) so zigzag candidates are found fast.
+  const long long kmin = lines.front().k, kmax = lines.back().k;
+  std::vector<size_t> first(size_t(kmax - kmin + 2), 0);
+  for (const auto& l : lines) ++first[size_t(l.k - kmin) + 1];
+  for (size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+  std::vector<char> used(lines.size(), 0);
+  size_t remaining = lines.size();
+  const double max_c = p.max_connect_factor * p.line_spacing_mm * geo::kUnitsPerMm;
+  const double max_c2 = max_c * max_c;
+  const double tol = p.inside_tolerance_mm * geo::kUnitsPerMm;
+  geo::Path cur;
+  long long k_last = 0;
+  int dir = 1;
+  auto take = [&](size_t i, bool reversed) {
+    const InfillLine& l = lines[i];
+    cur.push_back(reversed ? l.b : l.a);
+    cur.push_back(reversed ? l.a : l.b);
+    pos = cur.back();
+    k_last = l.k;
+    used[i] = 1;
+    --remaining;
+  };
+  while (remaining > 0) {
+    if (!cur.empty()) {
+      // Zigzag: the nearest free end on a neighbouring grid line, preferring to keep going.
+      size_t best = SIZE_MAX;
+      bool best_rev = false;
+      double bd = max_c2;
+      int best_dir = dir;
+      for (const int dk : {dir, -dir}) {
+        const long long k = k_last + dk;
+        if (k < kmin || k > kmax) continue;
+        for (size_t i = first[size_t(k - kmin)]; i < first[size_t(k - kmin) + 1]; ++i) {
+          if (used[i]) continue;
+          const double da = dist2(pos, lines[i].a), db = dist2(pos, lines[i].b);
+          if (da <= bd) { bd = da; best = i; best_rev = false; best_dir = dk; }
+          if (db <= bd) { bd = db; best = i; best_rev = true; best_dir = dk; }
+        }
+        if (best != SIZE_MAX) break;
+      }
+      if (best != SIZE_MAX &&
+          connector_inside(pos, best_rev ? lines[best].b : lines[best].a, region, tol)) {
+        dir = best_dir;
+        take(best, best_rev);
+        continue;
+      }
+      out.push_back(std::move(cur));
+      cur.clear();
+    }
+    // Start a new path at the nearest free end.
+    size_t best = 0;
+    bool best_rev = false;
+    double bd = 1e300;
+    for (size_t i = 0; i < lines.size(); ++i) {
+      if (used[i]) continue;
+      const double da = dist2(pos, lines[i].a), db = dist2(pos, lines[i].b);
+      if (da < bd) { bd = da; best = i; best_rev = false; }
+      if (db < bd) { bd = db; best = i; best_rev = true; }
+    }
+    dir = 1;
+    take(best, best_rev);
+  }
+  if (!cur.empty()) out.push_back(std::move(cur));
+  return out;
+}
+
+double best_bridge_angle(const geo::ExPolygons& bridge, const geo::ExPolygons& anchors,
+                         double spacing_mm, double anchor_tolerance_mm) {
+  constexpr double kStepDeg = 15;
+  constexpr double kTieFraction = 0.01;
+  const double tol = anchor_tolerance_mm * geo::kUnitsPerMm;
+  double best_angle = 0, best_score = -1, best_span = 1e300;
+  for (double ang = 0; ang < 180 - 1e-9; ang += kStepDeg) {
+    const auto lines = rectilinear_lines(bridge, ang, spacing_mm);
+    if (lines.empty()) continue;
+    double total = 0, anchored = 0, span = 0;
+    for (const auto& l : lines) {
+      const double len = std::sqrt(dist2(l.a, l.b));
+      total += len;
+      span = std::max(span, len);
+      if (print_detail::inside_or_near(anchors, l.a, tol) &&
+          print_detail::inside_or_near(anchors, l.b, tol))
+        anchored += len;
+    }
+    const double score = total > 0 ? anchored / total : 0;
+    const bool better = score > best_score + kTieFraction ||
+                        (score > best_score - kTieFraction && span < best_span);
+    if (better) {
+      best_angle = ang;
+      best_score = std::max(score, best_score);
+      best_span = span;
+    }
+  }
+  return best_angle;
+}
+
+}  // namespace curvy

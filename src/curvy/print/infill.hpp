@@ -1,0 +1,42 @@
+#pragma once
+// Rectilinear infill: parallel lines on a global grid (aligned layer to layer,
+// anchored at the bed origin), clipped to a region, chained into zigzags
+// where the connector is short and stays inside; bridge direction search.
+#include <vector>
+
+#include "curvy/geometry/polygon.hpp"
+
+namespace curvy {
+
+/// One clipped infill line: from a to b along the line direction; k is the grid line index.
+struct InfillLine {
+  geo::Point a, b;
+  long long k = 0;
+};
+
+/// Lines at angle_deg (from +x, counter-clockwise) at pitch spacing_mm through
+/// the bed origin grid, clipped to region.
+std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double angle_deg,
+                                          double spacing_mm);
+
+/// How infill lines are chained.
+struct ChainParams {
+  double line_spacing_mm = 2.0;      ///< the pitch of the lines
+  double max_connect_factor = 2.0;   ///< connect neighbours at most this many pitches apart
+  double inside_tolerance_mm = 0.1;  ///< a connector may leave the region by this much
+};
+
+/// Orders lines by nearest neighbour from `pos` (updated to the end of the last
+/// path), joining consecutive lines into zigzags where the connector along the
+/// boundary is short and stays inside `region`. Returns open polylines.
+std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const geo::ExPolygons& region,
+                                   const ChainParams& p, geo::Point& pos);
+
+/// The bridge direction (deg) that best anchors lines in `bridge`: angles every
+/// 15 deg; the largest fraction of line length with both ends within
+/// anchor_tolerance_mm of `anchors` (the layer below) wins, ties (within 1%)
+/// go to the shortest longest line.
+double best_bridge_angle(const geo::ExPolygons& bridge, const geo::ExPolygons& anchors,
+                         double spacing_mm, double anchor_tolerance_mm);
+
+}  // namespace curvy
