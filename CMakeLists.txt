@@ -28,6 +28,10 @@ find_package(Threads REQUIRED)
 add_library(curvy_flags INTERFACE)
 target_compile_options(curvy_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion)
+# GCC 12 at -O3 reports bogus -Wrestrict on std::string concatenation (GCC PR 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(curvy_flags INTERFACE -Wno-restrict)
+endif()
 if(CURVY_WERROR)
   target_compile_options(curvy_flags INTERFACE -Werror)
 endif()
