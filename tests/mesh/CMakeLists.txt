@@ -1,1 +1,4 @@
-# tests for mesh (filled by the stage's owner)
+# mesh: welding, validation/repair and placement on constructed meshes.
+curvy_add_test(mesh_tests
+  SOURCES test_validate.cpp test_placement.cpp
+  LIBS curvy_mesh)

@@ -1,0 +1,100 @@
+// 3MF: files written with lib3mf's own writer, read back through load_mesh;
+// build item and component transforms must be applied and objects merged.
+#include <gtest/gtest.h>
+
+#include <Model/COM/NMR_DLLInterfaces.h>
+
+#include "curvy/core/error.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/validate.hpp"
+#include "io_test_util.hpp"
+#include "test_support.hpp"
+
+namespace curvy {
+
+using namespace NMR;
+namespace fs = std::filesystem;
+
+namespace test {
+
+static MODELTRANSFORM translation(float x, float y, float z) {
+  MODELTRANSFORM t{};
+  for (int r = 0; r < 3; ++r) t.m_fFields[r][r] = 1.f;
+  t.m_fFields[0][3] = x;
+  t.m_fFields[1][3] = y;
+  t.m_fFields[2][3] = z;
+  return t;
+}
+
+/// Writes a 3MF with one 10 mm cube used by two build items (translated) and
+/// by a components object (translated again), so three cubes in total.
+void write_test_3mf(const fs::path& path) {
+  PLib3MFModel* model = nullptr;
+  ASSERT_EQ(lib3mf_createmodel(&model), LIB3MF_OK);
+  PLib3MFModelMeshObject* mesh = nullptr;
+  ASSERT_EQ(lib3mf_model_addmeshobject(model, &mesh), LIB3MF_OK);
+  const TriangleMesh box = test::make_box(10, 10, 10);
+  std::vector<MODELMESHVERTEX> v;
+  for (const auto& p : box.vertices) v.push_back({{float(p.x), float(p.y), float(p.z)}});
+  std::vector<MODELMESHTRIANGLE> t;
+  for (const auto& f : box.faces) t.push_back({{f[0], f[1], f[2]}});
+  ASSERT_EQ(lib3mf_meshobject_setgeometry(mesh, v.data(), DWORD(v.size()), t.data(), DWORD(t.size())), LIB3MF_OK);
+  PLib3MFModelBuildItem* item1 = nullptr;
+  PLib3MFModelBuildItem* item2 = nullptr;
+  MODELTRANSFORM t1 = translation(100, 0, 0), t2 = translation(0, 50, 0);
+  ASSERT_EQ(lib3mf_model_addbuilditem(model, mesh, &t1, &item1), LIB3MF_OK);
+  ASSERT_EQ(lib3mf_model_addbuilditem(model, mesh, &t2, &item2), LIB3MF_OK);
+  PLib3MFModelComponentsObject* comp = nullptr;
+  PLib3MFModelComponent* c = nullptr;
+  PLib3MFModelBuildItem* item3 = nullptr;
+  MODELTRANSFORM tc = translation(0, 0, 20), t3 = translation(200, 0, 0);
+  ASSERT_EQ(lib3mf_model_addcomponentsobject(model, &comp), LIB3MF_OK);
+  ASSERT_EQ(lib3mf_componentsobject_addcomponent(comp, mesh, &tc, &c), LIB3MF_OK);
+  ASSERT_EQ(lib3mf_model_addbuilditem(model, comp, &t3, &item3), LIB3MF_OK);
+  PLib3MFModelWriter* writer = nullptr;
+  ASSERT_EQ(lib3mf_model_querywriter(model, "3mf", &writer), LIB3MF_OK);
+  ASSERT_EQ(lib3mf_writer_writetofileutf8(writer, path.c_str()), LIB3MF_OK);
+  for (PLib3MFBase* h : {writer, item3, c, comp, item2, item1, mesh, model}) lib3mf_release(h);
+}
+
+}  // namespace test
+
+namespace {
+
+
+TEST(ThreeMfReader, AppliesBuildItemAndComponentTransformsAndMerges) {
+  const fs::path p = test::temp_dir("3mf") / "cubes.3mf";
+  test::write_test_3mf(p);
+  ASSERT_TRUE(fs::exists(p));
+  TriangleMesh m = load_mesh(p);
+  EXPECT_EQ(m.faces.size(), 36u);
+  EXPECT_EQ(m.vertices.size(), 24u);
+  const BBox3d b = m.bbox();
+  EXPECT_NEAR(b.min.x, 0, 1e-9);
+  EXPECT_NEAR(b.max.x, 210, 1e-9);
+  EXPECT_NEAR(b.max.y, 60, 1e-9);
+  EXPECT_NEAR(b.max.z, 30, 1e-9);
+  // The component cube sits at x 200..210, z 20..30.
+  size_t high = 0;
+  for (const auto& v : m.vertices) high += (v.x >= 200 && v.z >= 20) ? 1 : 0;
+  EXPECT_EQ(high, 8u);
+  const ValidationReport r = validate_and_repair(m, p.string());
+  EXPECT_EQ(r.shells, 3u);
+  EXPECT_TRUE(r.closed());
+  EXPECT_NEAR(m.volume(), 3000, 1e-6);
+}
+
+TEST(ThreeMfReader, NotAZipIsBadInputNamingTheFile) {
+  const fs::path p = test::temp_dir("3mf") / "junk.3mf";
+  test::write_bytes(p, "this is not a zip file at all");
+  try {
+    load_mesh(p);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(int(e.kind()), int(ErrorKind::BadInput));
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace curvy
