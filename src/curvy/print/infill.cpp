@@ -11,48 +11,55 @@ using print_detail::dist2;
 
 std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double angle_deg,
                                           double spacing_mm) {
+  // Scanline clipping: in a frame rotated so the lines are horizontal, every
+  // ring edge adds its crossing with each grid line it spans (half-open in v,
+  // so a vertex on a line counts once); sorted crossings pair up even-odd.
   std::vector<InfillLine> out;
   if (region.empty() || spacing_mm <= 0) return out;
-  const geo::BBox2 bb = geo::bbox(region);
-  if (bb.empty()) return out;
   const double a = angle_deg * M_PI / 180.0;
   const double ux = std::cos(a), uy = std::sin(a);  // along the lines
   const double nx = -uy, ny = ux;                   // across the lines
   const double sp = spacing_mm * geo::kUnitsPerMm;
-  double nmin = 1e300, nmax = -1e300, umin = 1e300, umax = -1e300;
-  for (const double x : {double(bb.min_x), double(bb.max_x)})
-    for (const double y : {double(bb.min_y), double(bb.max_y)}) {
-      nmin = std::min(nmin, x * nx + y * ny); nmax = std::max(nmax, x * nx + y * ny);
-      umin = std::min(umin, x * ux + y * uy); umax = std::max(umax, x * ux + y * uy);
+  struct Crossing {
+    long long k;
+    double t;
+  };
+  std::vector<Crossing> xs;
+  auto add_ring = [&](const geo::Path& ring) {
+    if (ring.size() < 3) return;
+    for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+      const double px = double(ring[j].X), py = double(ring[j].Y);
+      const double qx = double(ring[i].X), qy = double(ring[i].Y);
+      const double vp = px * nx + py * ny, vq = qx * nx + qy * ny;
+      if (vp == vq) continue;
+      const double tp = px * ux + py * uy, tq = qx * ux + qy * uy;
+      const double v0 = std::min(vp, vq), v1 = std::max(vp, vq);
+      for (auto k = static_cast<long long>(std::ceil(v0 / sp)); double(k) * sp < v1; ++k) {
+        const double f = (double(k) * sp - vp) / (vq - vp);
+        xs.push_back({k, tp + f * (tq - tp)});
+      }
     }
-  umin -= 10; umax += 10;
-  const auto k0 = static_cast<long long>(std::ceil(nmin / sp));
-  const auto k1 = static_cast<long long>(std::floor(nmax / sp));
-  if (k1 < k0) return out;
-  geo::Paths lines;
-  lines.reserve(size_t(k1 - k0 + 1));
-  for (long long k = k0; k <= k1; ++k) {
-    const double o = double(k) * sp;
-    lines.push_back({geo::Point{std::llround(o * nx + umin * ux), std::llround(o * ny + umin * uy)},
-                     geo::Point{std::llround(o * nx + umax * ux), std::llround(o * ny + umax * uy)}});
+  };
+  for (const auto& e : region) {
+    add_ring(e.contour);
+    for (const auto& h : e.holes) add_ring(h);
   }
-  const geo::Paths clipped = geo::intersection_polylines(lines, region);
-  out.reserve(clipped.size());
-  for (const auto& c : clipped) {
-    if (c.size() < 2) continue;
-    InfillLine l{c.front(), c.back(), 0};
-    const double ta = double(l.a.X) * ux + double(l.a.Y) * uy;
-    const double tb = double(l.b.X) * ux + double(l.b.Y) * uy;
-    if (tb < ta) std::swap(l.a, l.b);
-    if (l.a == l.b) continue;
-    const double mid_n = 0.5 * (double(l.a.X + l.b.X) * nx + double(l.a.Y + l.b.Y) * ny);
-    l.k = std::llround(mid_n / sp);
-    out.push_back(l);
-  }
-  std::sort(out.begin(), out.end(), [&](const InfillLine& p, const InfillLine& q) {
-    if (p.k != q.k) return p.k < q.k;
-    return double(p.a.X) * ux + double(p.a.Y) * uy < double(q.a.X) * ux + double(q.a.Y) * uy;
+  std::sort(xs.begin(), xs.end(), [](const Crossing& p, const Crossing& q) {
+    return p.k != q.k ? p.k < q.k : p.t < q.t;
   });
+  auto to_point = [&](long long k, double t) {
+    const double v = double(k) * sp;
+    return geo::Point{std::llround(t * ux + v * nx), std::llround(t * uy + v * ny)};
+  };
+  for (size_t i = 0; i + 1 < xs.size();) {
+    if (xs[i + 1].k != xs[i].k) {  // odd count on a line (degenerate input): skip the stray
+      ++i;
+      continue;
+    }
+    InfillLine l{to_point(xs[i].k, xs[i].t), to_point(xs[i].k, xs[i + 1].t), xs[i].k};
+    if (!(l.a == l.b)) out.push_back(l);
+    i += 2;
+  }
   return out;
 }
 
