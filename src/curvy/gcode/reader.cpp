@@ -145,7 +145,8 @@ int Parser::words(std::string_view params, Word* out, bool values_optional, std:
       continue;
     }
     const char* num = (*p == '+') ? p + 1 : p;
-    const auto r = std::from_chars(num, end, w.value);
+    // Fixed notation: G-code has no exponents, so "Y5E-0.1" is Y5 then E-0.1.
+    const auto r = std::from_chars(num, end, w.value, std::chars_format::fixed);
     if (r.ec != std::errc()) fail(std::string("malformed number after ") + w.letter, raw);
     if (!std::isfinite(w.value)) fail(std::string("non-finite number after ") + w.letter, raw);
     p = r.ptr;

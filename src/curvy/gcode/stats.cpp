@@ -1,5 +1,6 @@
 #include "curvy/gcode/stats.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace curvy {
@@ -22,8 +23,10 @@ GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
   GcodeStats s;
   s.layers = layers;
   bool prev_retracting = false;
+  double net_e = 0;
   for (const GcodeMove& m : moves) {
-    s.filament_mm += m.e;
+    net_e += m.e;
+    s.filament_mm = std::max(s.filament_mm, net_e);
     const double xy = m.xy_length();
     if (m.extrudes() && xy > kMinXyMm) {
       s.extrusion_mm_by_type[m.type] += xy;

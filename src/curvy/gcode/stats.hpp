@@ -14,8 +14,10 @@ namespace curvy {
 /// The moves as the estimator sees them (XYZ displacement, E, feed).
 std::vector<TimedMove> timed_moves(const std::vector<GcodeMove>& moves);
 
-/// Totals over `moves`: filament mm is the net sum of E (retract/unretract
-/// pairs cancel), cm3 and g from the filament diameter and density; per-type
+/// Totals over `moves`: filament mm is the highest running net sum of E, so
+/// retract/unretract pairs cancel and a final retraction that is never undone
+/// gives nothing back (as PrusaSlicer and CuraEngine report it); cm3 and g
+/// from the filament diameter and density; per-type
 /// totals count moves that extrude while moving in XY; a retraction is a move
 /// with E < 0 that follows one with E >= 0; travel is the XY length of moves
 /// that do not extrude; `layers` is passed through.
