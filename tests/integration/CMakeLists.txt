@@ -1,1 +1,2 @@
-# tests for integration (filled by the stage's owner)
+curvy_add_test(test_integration SOURCES test_end_to_end.cpp test_cli.cpp LIBS curvy_pipeline nlohmann_json::nlohmann_json)
+add_dependencies(test_integration curvy)

@@ -33,9 +33,4 @@ TEST_P(SliceModels, AreasIntegrateToVolumeAndContoursClose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, SliceModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
-                         [](const auto& info) {
-                           std::string n = info.param.file;
-                           for (auto& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+                         curvy::test::model_case_name);

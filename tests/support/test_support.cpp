@@ -24,6 +24,13 @@ fs::path temp_dir(const std::string& tag) {
   return p;
 }
 
+std::string model_case_name(const ::testing::TestParamInfo<ModelCase>& info) {
+  std::string n = info.param.file;
+  for (auto& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
 std::vector<ModelCase> shared_model_suite() {
   return {
       {"anchor.obj", 50, UpAxis::Z},        {"arc.stl", 1, UpAxis::Z},

@@ -1,6 +1,8 @@
 #pragma once
 // Test support: where the test models are, how to make each printable, and
 // small constructed meshes with known answers.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -26,6 +28,8 @@ struct ModelCase {
   UpAxis up = UpAxis::Z;
   std::filesystem::path path() const { return shared_models_dir() / file; }
 };
+/// A gtest-safe name for a parameterised test over models ("bunny_obj").
+std::string model_case_name(const ::testing::TestParamInfo<ModelCase>& info);
 /// Every model in ../shared/models, scaled to 30..80 mm (SOURCES.md gives units and up axes).
 std::vector<ModelCase> shared_model_suite();
 /// The small ones (fewer than ~12k faces), for the slower end-to-end invariants.

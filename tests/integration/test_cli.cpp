@@ -1,0 +1,128 @@
+// The CLI as a user meets it: help on every command, exit codes, clear errors,
+// no half-written outputs, the stats file.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  ///< stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = curvy::test::cli_path().string() + " " + args + " 2>&1";
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string model(const std::string& name) { return (curvy::test::data_dir() / "models" / name).string(); }
+
+}  // namespace
+
+TEST(Cli, HelpOnEveryCommand) {
+  for (const char* c : {"--help", "slice --help", "config --help", "place --help"}) {
+    const Result r = run(c);
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c << ": " << r.out;
+  }
+  EXPECT_EQ(run("").code, 1);
+}
+
+TEST(Cli, SliceWritesGcodeAndStats) {
+  const auto dir = curvy::test::temp_dir("cli");
+  const Result r = run("slice " + model("gazebo.stl") + " -o " + (dir / "g.gcode").string() + " --stats " +
+                       (dir / "s.json").string() + " --set print.layer_height=0.3 --set print.first_layer_height=0.3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+  for (const char* k : {"layers", "filament_mm", "filament_g", "print_time_s", "extrusion_mm_by_type", "timings_s"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["layers"].get<int>(), 133);  // 40 mm at 0.3 mm: mids 0.15 .. 39.75
+  EXPECT_GT(j["filament_mm"].get<double>(), 100);
+  EXPECT_GT(j["extrusion_mm_by_type"]["External perimeter"].get<double>(), 0);
+  EXPECT_NE(slurp(dir / "g.gcode").find(";TYPE:External perimeter"), std::string::npos);
+}
+
+TEST(Cli, BadInputIsExitOneWithAClearMessageAndNoOutput) {
+  const auto dir = curvy::test::temp_dir("cli-bad");
+  const fs::path out = dir / "o.gcode";
+  {
+    const Result r = run("slice /nonexistent/model.stl -o " + out.string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("/nonexistent/model.stl"), std::string::npos) << r.out;
+  }
+  {
+    std::ofstream(dir / "broken.stl") << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0 zero\n";
+    const Result r = run("slice " + (dir / "broken.stl").string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("broken.stl"), std::string::npos) << r.out;
+  }
+  {
+    const Result r = run("slice " + model("gazebo.stl") + " -o " + out.string() + " --set print.infill_density=2");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("print.infill_density"), std::string::npos) << r.out;
+  }
+  {
+    const Result r = run("slice " + model("gazebo.stl") + " -o " + out.string() + " --set model.scale=10");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("model.scale"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "nothing written on failure";
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().extension(), ".stl") << e.path();
+}
+
+TEST(Cli, FailureKeepsThePreviousOutput) {
+  const auto dir = curvy::test::temp_dir("cli-keep");
+  const fs::path out = dir / "o.gcode";
+  std::ofstream(out) << "previous";
+  const Result r = run("slice " + model("gazebo.stl") + " -o " + out.string() + " --set print.perimetres=3");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("did you mean 'print.perimeters'"), std::string::npos) << r.out;
+  EXPECT_EQ(slurp(out), "previous");
+}
+
+TEST(Cli, ConfigDumpListsKeysAndJsonRoundTrips) {
+  const Result d = run("config --dump");
+  ASSERT_EQ(d.code, 0);
+  for (const char* k : {"printer.bed_x", "print.infill_angle_deg", "model.up", "support.mode"})
+    EXPECT_NE(d.out.find(k), std::string::npos) << k;
+  const auto dir = curvy::test::temp_dir("cli-cfg");
+  const Result j = run("config --json --set print.perimeters=5");
+  ASSERT_EQ(j.code, 0);
+  std::ofstream(dir / "c.json") << j.out;
+  const Result again = run("config --json --config " + (dir / "c.json").string());
+  EXPECT_EQ(again.out, j.out);
+  EXPECT_NE(j.out.find("\"perimeters\": 5"), std::string::npos);
+}
+
+TEST(Cli, ProfilesByName) {
+  const Result r = run("config --json --profile prusa_mk3s");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"bed_x\": 250"), std::string::npos);
+  const Result bad = run("config --profile no_such_printer");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("generic_marlin_220"), std::string::npos) << bad.out;
+}

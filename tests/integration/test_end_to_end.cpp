@@ -1,0 +1,129 @@
+// Mesh -> G-code end to end over every shared model, parsed back and checked
+// for meaning: layer count, extrusions inside the bed and inside their layer's
+// slice, closed perimeters, E per mm from the bead formula, temperatures set
+// before the first extrusion, no extrusion on travel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "curvy/gcode/reader.hpp"
+#include "curvy/gcode/writer.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/settings/schema.hpp"
+#include "curvy/slicing/slicer.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+
+namespace {
+
+Settings settings_for(const curvy::test::ModelCase& mc) {
+  Settings s;
+  s.model.scale = mc.scale;
+  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.print.skirt_loops = 1;  // exercise the skirt too
+  return s;
+}
+
+struct Run {
+  Settings settings;
+  ParsedGcode gcode;
+  SliceJobResult result;
+  std::vector<SliceLayer> layers;  ///< the object's slices, re-computed independently
+};
+
+Run run_model(const curvy::test::ModelCase& mc) {
+  Run r;
+  r.settings = settings_for(mc);
+  const auto dir = curvy::test::temp_dir("e2e");
+  const auto out = dir / "out.gcode";
+  r.result = run_slice_job(mc.path(), r.settings, out);
+  r.gcode = parse_gcode_file(out);
+  SliceJobResult tmp;
+  const TriangleMesh mesh = load_placed_mesh(mc.path(), r.settings, tmp);
+  r.layers = slice_mesh(mesh, slice_options(r.settings)).layers;
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+}  // namespace
+
+class EndToEnd : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+TEST_P(EndToEnd, GcodeInvariants) {
+  const Run r = run_model(GetParam());
+  const auto& moves = r.gcode.moves;
+  const Settings& s = r.settings;
+
+  // Layer count: the schedule's, in the G-code and in the stats.
+  ASSERT_FALSE(r.layers.empty());
+  EXPECT_EQ(r.gcode.layer_z.size(), r.layers.size());
+  EXPECT_EQ(r.result.gcode.layers, r.layers.size());
+
+  // Temperatures before the first extrusion.
+  size_t first_extrusion = moves.size();
+  for (size_t i = 0; i < moves.size(); ++i)
+    if (moves[i].extrudes()) { first_extrusion = i; break; }
+  ASSERT_LT(first_extrusion, moves.size());
+  bool nozzle_wait = false, bed_set = false;
+  for (const auto& c : r.gcode.commands) {
+    if (c.before_move > first_extrusion) break;
+    if (c.code == "M109" && c.value > 150) nozzle_wait = true;
+    if ((c.code == "M190" || c.code == "M140") && c.value > 0) bed_set = true;
+  }
+  EXPECT_TRUE(nozzle_wait) << "M109 before the first extrusion";
+  EXPECT_TRUE(bed_set);
+
+  // Offset slices once per layer: extrusion centrelines may reach w/2 past the
+  // slice (they never should) plus a tolerance for simplification and rounding.
+  std::vector<geo::ExPolygons> allowed(r.layers.size());
+  for (size_t i = 0; i < r.layers.size(); ++i) allowed[i] = geo::offset_ex(r.layers[i].regions, 0.05);
+  const double bed_tol = 1e-3;
+  size_t outside = 0, checked = 0, bad_e = 0;
+  double filament = 0;
+  for (const auto& m : moves) {
+    filament += m.e;
+    if (!m.extrudes()) continue;
+    ASSERT_FALSE(m.type.empty()) << "line " << m.line << ": extrusion without ;TYPE:";
+    ASSERT_GE(m.layer, 0);
+    ASSERT_LT(size_t(m.layer), r.layers.size());
+    EXPECT_NEAR(m.to.z, r.layers[size_t(m.layer)].print_z, 1e-3) << "line " << m.line;
+    for (const Vec3d& p : {m.from, m.to}) {
+      ASSERT_TRUE(p.x >= -bed_tol && p.x <= s.printer.bed_x + bed_tol && p.y >= -bed_tol &&
+                  p.y <= s.printer.bed_y + bed_tol)
+          << "line " << m.line << " outside the bed";
+    }
+    const double len = m.xy_length();
+    ASSERT_GT(len, 0) << "line " << m.line << ": extrusion without XY motion";
+    const double expected = filament_per_mm(m.width_mm, m.height_mm, s.printer.filament_diameter);
+    if (std::abs(m.e / len - expected) > 0.01 * expected + 1e-5 / len) ++bad_e;
+    if (m.type == "Skirt/Brim") continue;
+    const Vec3d mid = (m.from + m.to) * 0.5;
+    ++checked;
+    if (!geo::contains(allowed[size_t(m.layer)], geo::to_point({mid.x, mid.y}))) ++outside;
+  }
+  EXPECT_EQ(bad_e, 0u) << "moves whose E per mm differs from the bead formula";
+  EXPECT_LE(outside, checked / 2000) << outside << " of " << checked << " extrusions outside their slice";
+  EXPECT_NEAR(filament, r.result.gcode.filament_mm, 1e-3 * r.result.gcode.filament_mm + 0.01);
+
+  // Perimeters closed: each maximal run of consecutive extruding moves of type
+  // External perimeter ends where it started.
+  size_t loops = 0, open_loops = 0;
+  for (size_t i = 0; i < moves.size();) {
+    if (!(moves[i].extrudes() && moves[i].type == "External perimeter")) { ++i; continue; }
+    size_t j = i;
+    while (j + 1 < moves.size() && moves[j + 1].extrudes() && moves[j + 1].type == "External perimeter" &&
+           std::hypot(moves[j + 1].from.x - moves[j].to.x, moves[j + 1].from.y - moves[j].to.y) < 1e-6)
+      ++j;
+    ++loops;
+    if (std::hypot(moves[j].to.x - moves[i].from.x, moves[j].to.y - moves[i].from.y) > 0.002) ++open_loops;
+    i = j + 1;
+  }
+  EXPECT_GT(loops, r.layers.size() / 2);
+  EXPECT_EQ(open_loops, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, EndToEnd, ::testing::ValuesIn(curvy::test::shared_model_suite()),
+                         curvy::test::model_case_name);
