@@ -23,9 +23,12 @@ std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double 
   struct Crossing {
     long long k;
     double t;
+    size_t ring, edge;
   };
   std::vector<Crossing> xs;
+  size_t ring_id = 0;
   auto add_ring = [&](const geo::Path& ring) {
+    const size_t rid = ring_id++;
     if (ring.size() < 3) return;
     for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
       const double px = double(ring[j].X), py = double(ring[j].Y);
@@ -36,7 +39,7 @@ std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double 
       const double v0 = std::min(vp, vq), v1 = std::max(vp, vq);
       for (auto k = static_cast<long long>(std::ceil(v0 / sp)); double(k) * sp < v1; ++k) {
         const double f = (double(k) * sp - vp) / (vq - vp);
-        xs.push_back({k, tp + f * (tq - tp)});
+        xs.push_back({k, tp + f * (tq - tp), rid, j});
       }
     }
   };
@@ -56,7 +59,8 @@ std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double 
       ++i;
       continue;
     }
-    InfillLine l{to_point(xs[i].k, xs[i].t), to_point(xs[i].k, xs[i + 1].t), xs[i].k};
+    InfillLine l{to_point(xs[i].k, xs[i].t), to_point(xs[i].k, xs[i + 1].t), xs[i].k,
+                 xs[i].ring,                 xs[i].edge, xs[i + 1].ring, xs[i + 1].edge};
     if (!(l.a == l.b)) out.push_back(l);
     i += 2;
   }
@@ -65,15 +69,31 @@ std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double 
 
 namespace {
 
-// A straight connector is accepted when sample points along it are inside the region (or near it).
-bool connector_inside(const geo::Point& from, const geo::Point& to, const geo::ExPolygons& region,
-                      double tol_units) {
-  for (const double t : {0.25, 0.5, 0.75}) {
-    const geo::Point q{from.X + std::llround(t * double(to.X - from.X)),
-                       from.Y + std::llround(t * double(to.Y - from.Y))};
-    if (!print_detail::inside_or_near(region, q, tol_units)) return false;
+// The boundary path from p (on edge e1) to q (on edge e2) of `ring`, the shorter
+// way round, if it is at most max_len; the intermediate vertices go to `via`.
+bool boundary_path(const geo::Path& ring, const geo::Point& p, size_t e1, const geo::Point& q, size_t e2,
+                   double max_len, geo::Path& via) {
+  const size_t n = ring.size();
+  via.clear();
+  if (e1 == e2) return std::sqrt(dist2(p, q)) <= max_len;
+  for (const int dir : {1, -1}) {
+    via.clear();
+    double len = 0;
+    geo::Point cur = p;
+    size_t v = dir == 1 ? (e1 + 1) % n : e1;  // first vertex in this direction
+    const size_t stop = dir == 1 ? e2 : (e2 + 1) % n;  // last vertex before q
+    bool ok = true;
+    for (size_t steps = 0;; ++steps) {
+      len += std::sqrt(dist2(cur, ring[v]));
+      if (len > max_len || steps > n) { ok = false; break; }
+      via.push_back(ring[v]);
+      cur = ring[v];
+      if (v == stop) break;
+      v = dir == 1 ? (v + 1) % n : (v + n - 1) % n;
+    }
+    if (ok && len + std::sqrt(dist2(cur, q)) <= max_len) return true;
   }
-  return true;
+  return false;
 }
 
 }  // namespace
@@ -87,11 +107,17 @@ std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const g
   std::vector<size_t> first(size_t(kmax - kmin + 2), 0);
   for (const auto& l : lines) ++first[size_t(l.k - kmin) + 1];
   for (size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+  std::vector<const geo::Path*> rings;
+  for (const auto& e : region) {
+    rings.push_back(&e.contour);
+    for (const auto& h : e.holes) rings.push_back(&h);
+  }
   std::vector<char> used(lines.size(), 0);
   size_t remaining = lines.size();
+  size_t pos_ring = 0, pos_edge = 0;
+  geo::Path via;
   const double max_c = p.max_connect_factor * p.line_spacing_mm * geo::kUnitsPerMm;
   const double max_c2 = max_c * max_c;
-  const double tol = p.inside_tolerance_mm * geo::kUnitsPerMm;
   geo::Path cur;
   long long k_last = 0;
   int dir = 1;
@@ -100,6 +126,8 @@ std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const g
     cur.push_back(reversed ? l.b : l.a);
     cur.push_back(reversed ? l.a : l.b);
     pos = cur.back();
+    pos_ring = reversed ? l.a_ring : l.b_ring;
+    pos_edge = reversed ? l.a_edge : l.b_edge;
     k_last = l.k;
     used[i] = 1;
     --remaining;
@@ -122,11 +150,16 @@ std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const g
         }
         if (best != SIZE_MAX) break;
       }
-      if (best != SIZE_MAX &&
-          connector_inside(pos, best_rev ? lines[best].b : lines[best].a, region, tol)) {
-        dir = best_dir;
-        take(best, best_rev);
-        continue;
+      if (best != SIZE_MAX) {
+        const InfillLine& c = lines[best];
+        const size_t r = best_rev ? c.b_ring : c.a_ring, e = best_rev ? c.b_edge : c.a_edge;
+        if (r == pos_ring && r < rings.size() &&
+            boundary_path(*rings[r], pos, pos_edge, best_rev ? c.b : c.a, e, max_c, via)) {
+          cur.insert(cur.end(), via.begin(), via.end());
+          dir = best_dir;
+          take(best, best_rev);
+          continue;
+        }
       }
       out.push_back(std::move(cur));
       cur.clear();

@@ -12,6 +12,9 @@ namespace curvy {
 struct InfillLine {
   geo::Point a, b;
   long long k = 0;
+  /// Where each end meets the boundary: ring (contours and holes of the region
+  /// in order) and edge (from vertex e to e+1), so connectors can follow it.
+  size_t a_ring = 0, a_edge = 0, b_ring = 0, b_edge = 0;
 };
 
 /// Lines at angle_deg (from +x, counter-clockwise) at pitch spacing_mm through
@@ -22,13 +25,14 @@ std::vector<InfillLine> rectilinear_lines(const geo::ExPolygons& region, double 
 /// How infill lines are chained.
 struct ChainParams {
   double line_spacing_mm = 2.0;      ///< the pitch of the lines
-  double max_connect_factor = 2.0;   ///< connect neighbours at most this many pitches apart
-  double inside_tolerance_mm = 0.1;  ///< a connector may leave the region by this much
+  double max_connect_factor = 2.0;   ///< connect neighbours at most this many pitches apart (along the boundary)
 };
 
 /// Orders lines by nearest neighbour from `pos` (updated to the end of the last
-/// path), joining consecutive lines into zigzags where the connector along the
-/// boundary is short and stays inside `region`. Returns open polylines.
+/// path), joining lines on neighbouring grid lines into zigzags where the
+/// boundary of `region` (the region the lines were made from) between their
+/// ends is short; the connector follows that boundary, so it stays inside.
+/// Returns open polylines.
 std::vector<geo::Path> chain_lines(const std::vector<InfillLine>& lines, const geo::ExPolygons& region,
                                    const ChainParams& p, geo::Point& pos);
 

@@ -109,7 +109,7 @@ SkinInputs skin_inputs(const ObjectData& d, const PrintOptions& o, size_t i) {
 /// PrusaSlicer's FillRectilinear the lines end half a bead spacing (flow_spacing_mm)
 /// inside the region, whose boundary already overlaps the perimeters.
 void emit_fill(const geo::ExPolygons& region, const ExtrusionPath& style, double angle_deg,
-               double spacing_mm, double flow_spacing, double tol_mm, geo::Point& pos,
+               double spacing_mm, double flow_spacing, geo::Point& pos,
                std::vector<ExtrusionPath>& out) {
   if (region.empty()) return;
   const geo::ExPolygons inner = geo::offset_ex(region, -0.5 * flow_spacing);
@@ -117,7 +117,6 @@ void emit_fill(const geo::ExPolygons& region, const ExtrusionPath& style, double
   const auto lines = rectilinear_lines(inner, angle_deg, spacing_mm);
   ChainParams cp;
   cp.line_spacing_mm = spacing_mm;
-  cp.inside_tolerance_mm = tol_mm;
   for (auto& chain : chain_lines(lines, inner, cp, pos)) {
     ExtrusionPath p = style;
     p.points = std::move(chain);
@@ -147,25 +146,24 @@ PathGroup island_group(const ObjectData& d, const PrintOptions& o, size_t i, con
   const IslandSurfaces s = classify_surfaces(ip.infill_area, skin_inputs(d, o, i), sp);
   const double turn = (i % 2 == 1) ? 90.0 : 0.0;
   const double s_solid = flow_spacing_mm(st.w_solid, st.h);
-  const double tol = o.infill_overlap * s_solid;
   emit_fill(s.solid, style_path(ExtrusionRole::SolidInfill, st.w_solid, st.h, st.v_solid),
-            o.solid_infill_angle_deg + turn, s_solid, s_solid, tol, pos, g.paths);
+            o.solid_infill_angle_deg + turn, s_solid, s_solid, pos, g.paths);
   const double s_top = flow_spacing_mm(st.w_top, st.h);
   emit_fill(s.top, style_path(ExtrusionRole::TopSolidInfill, st.w_top, st.h, st.v_top),
-            o.solid_infill_angle_deg + turn, s_top, s_top, tol, pos, g.paths);
+            o.solid_infill_angle_deg + turn, s_top, s_top, pos, g.paths);
   if (!s.bridge.empty()) {
     const auto& below = (*d.layers)[i - 1].regions;
     for (const auto& piece : s.bridge) {
       const geo::ExPolygons one{piece};
       const double ang = best_bridge_angle(one, below, s_solid, kBridgeAnchorWidths * st.w_solid);
       emit_fill(one, style_path(ExtrusionRole::BridgeInfill, st.w_solid, st.h, st.v_bridge), ang,
-                s_solid, s_solid, tol, pos, g.paths);
+                s_solid, s_solid, pos, g.paths);
     }
   }
   if (o.infill_density > 0) {
     const double s_flow = flow_spacing_mm(st.w_inf, st.h);
     emit_fill(s.sparse, style_path(ExtrusionRole::InternalInfill, st.w_inf, st.h, st.v_inf),
-              o.infill_angle_deg + turn, s_flow / std::min(o.infill_density, 1.0), s_flow, tol, pos,
+              o.infill_angle_deg + turn, s_flow / std::min(o.infill_density, 1.0), s_flow, pos,
               g.paths);
   }
   return g;
