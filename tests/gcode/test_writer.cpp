@@ -189,10 +189,11 @@ TEST(GcodeWriter, RetractsWhenTheTravelLeavesTheTravelArea) {
   g.paths.push_back(test::line_path({25, 25}, {25, 5}, ExtrusionRole::SolidInfill));
   l.groups.push_back(g);
   const auto w = write_and_parse({l}, GcodeOptions{});
-  EXPECT_EQ(stats_from_parsed(w.parsed).retractions, 2u);  // the first travel onto the bed, then the gap
-  // The same two lines with a travel area that contains the straight travel: one retraction.
+  // The first travel onto the bed, the travel across the gap, and the one before the end template.
+  EXPECT_EQ(stats_from_parsed(w.parsed).retractions, 3u);
+  // The same two lines with a travel area that contains the straight travel: no gap retraction.
   l.groups[0].travel_area = {geo::ExPolygon{test::square_mm(0, 0, 30), {}}};
-  EXPECT_EQ(stats_from_parsed(write_and_parse({l}, GcodeOptions{}).parsed).retractions, 1u);
+  EXPECT_EQ(stats_from_parsed(write_and_parse({l}, GcodeOptions{}).parsed).retractions, 2u);
 }
 
 TEST(GcodeWriter, ZHopLiftsRetractedTravels) {

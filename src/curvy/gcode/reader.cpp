@@ -1,5 +1,6 @@
 #include "curvy/gcode/reader.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -46,6 +47,9 @@ bool comment_number(std::string_view s, double& out) {
 class Parser {
  public:
   Parser(std::string source, const GcodeParseState& start) : source_(std::move(source)), st_(start) {}
+
+  /// Room for `n` moves up front: relocating a growing vector dominated the parse time.
+  void reserve(size_t n) { out_.moves.reserve(n); }
 
   void line(std::string_view text, size_t line_no);
   ParsedGcode finish();
@@ -340,6 +344,7 @@ const std::string* find_comment_value(const ParsedGcode& g, std::string_view key
 
 ParsedGcode parse_gcode_text(std::string_view text, const std::string& source, const GcodeParseState& start) {
   Parser parser(source, start);
+  parser.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   size_t line_no = 0;
   size_t pos = 0;
   while (pos < text.size()) {

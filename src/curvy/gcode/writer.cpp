@@ -345,6 +345,11 @@ void Writer::layer(const LayerToolpaths& l, size_t n) {
 }
 
 void Writer::finish(const Placeholders& values) {
+  // Retract before the end template so the nozzle does not ooze while it parks.
+  if (!retracted_ && o_.retract_length_mm > 0 && !moves.empty()) {
+    move(false, {}, {}, {}, -o_.retract_length_mm, o_.retract_speed_mm_s);
+    retracted_ = true;
+  }
   run_template(expand_template(o_.end_template, "end_template", values), "end_template");
 }
 
