@@ -27,15 +27,15 @@ Settings settings_for(const curvy::test::ModelCase& mc) {
   return s;
 }
 
-struct Run {
+struct ModelRun {
   Settings settings;
   ParsedGcode gcode;
   SliceJobResult result;
   std::vector<SliceLayer> layers;  ///< the object's slices, re-computed independently
 };
 
-Run run_model(const curvy::test::ModelCase& mc) {
-  Run r;
+ModelRun run_model(const curvy::test::ModelCase& mc) {
+  ModelRun r;
   r.settings = settings_for(mc);
   const auto dir = curvy::test::temp_dir("e2e");
   const auto out = dir / "out.gcode";
@@ -53,7 +53,7 @@ Run run_model(const curvy::test::ModelCase& mc) {
 class EndToEnd : public ::testing::TestWithParam<curvy::test::ModelCase> {};
 
 TEST_P(EndToEnd, GcodeInvariants) {
-  const Run r = run_model(GetParam());
+  const ModelRun r = run_model(GetParam());
   const auto& moves = r.gcode.moves;
   const Settings& s = r.settings;
 
