@@ -84,6 +84,35 @@ TEST(ThreeMfReader, AppliesBuildItemAndComponentTransformsAndMerges) {
   EXPECT_NEAR(m.volume(), 3000, 1e-6);
 }
 
+// lib3mf writes m_fFields[0][1] = -1, m_fFields[1][0] = 1 as the 3MF
+// attribute "0 1 0 -1 0 0 0 0 1 0 0 0" (checked by unpacking the file), which
+// by the 3MF specification maps +X to +Y: a rotation of 90 degrees about Z.
+TEST(ThreeMfReader, RotationFollowsTheSpecification) {
+  PLib3MFModel* model = nullptr;
+  ASSERT_EQ(lib3mf_createmodel(&model), LIB3MF_OK);
+  PLib3MFModelMeshObject* mesh = nullptr;
+  ASSERT_EQ(lib3mf_model_addmeshobject(model, &mesh), LIB3MF_OK);
+  MODELMESHVERTEX v[3] = {{{1, 0, 0}}, {{0, 2, 0}}, {{0, 0, 3}}};
+  MODELMESHTRIANGLE t[1] = {{{0, 1, 2}}};
+  ASSERT_EQ(lib3mf_meshobject_setgeometry(mesh, v, 3, t, 1), LIB3MF_OK);
+  MODELTRANSFORM m{};
+  m.m_fFields[0][1] = -1;
+  m.m_fFields[1][0] = 1;
+  m.m_fFields[2][2] = 1;
+  PLib3MFModelBuildItem* item = nullptr;
+  ASSERT_EQ(lib3mf_model_addbuilditem(model, mesh, &m, &item), LIB3MF_OK);
+  PLib3MFModelWriter* writer = nullptr;
+  ASSERT_EQ(lib3mf_model_querywriter(model, "3mf", &writer), LIB3MF_OK);
+  const fs::path p = test::temp_dir("3mf") / "rot.3mf";
+  ASSERT_EQ(lib3mf_writer_writetofileutf8(writer, p.c_str()), LIB3MF_OK);
+  for (PLib3MFBase* h : {writer, item, mesh, model}) lib3mf_release(h);
+  const TriangleMesh r = load_mesh(p);
+  ASSERT_EQ(r.vertices.size(), 3u);
+  EXPECT_EQ(r.vertices[0], (Vec3d{0, 1, 0}));
+  EXPECT_EQ(r.vertices[1], (Vec3d{-2, 0, 0}));
+  EXPECT_EQ(r.vertices[2], (Vec3d{0, 0, 3}));
+}
+
 TEST(ThreeMfReader, NotAZipIsBadInputNamingTheFile) {
   const fs::path p = test::temp_dir("3mf") / "junk.3mf";
   test::write_bytes(p, "this is not a zip file at all");

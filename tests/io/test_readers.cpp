@@ -108,6 +108,14 @@ TEST(ObjReader, OutOfRangeIndexNamesFaceLineAndCount) {
                {p.string(), "line 6", "face 1 refers to vertex 9 but the file has 4 vertices"});
 }
 
+TEST(PlyReader, OutOfRangeAsciiIndexNamesFaceAndLine) {
+  const fs::path p = test::temp_dir("ply") / "bad.ply";
+  write_bytes(p, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n");
+  expect_error([&] { load_mesh(p); }, ErrorKind::BadInput,
+               {p.string(), "line 13", "face 0 refers to vertex 5 but the file has 3 vertices"});
+}
+
 TEST(ObjReader, NoFacesIsAnError) {
   const fs::path p = test::temp_dir("obj") / "points.obj";
   write_bytes(p, "v 0 0 0\nv 1 0 0\nv 0 1 0\n");

@@ -6,6 +6,7 @@
 // header is checked against the bytes that follow before anything is reserved.
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -193,6 +194,14 @@ struct AsciiSource {
   size_t min_size(Type) const { return 2; }  // a digit and a separator (the last may lack it)
 };
 
+/// An index for messages: integral values without decimals.
+std::string index_text(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(int64_t(v));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 struct Layout {
   size_t vertex_element = SIZE_MAX;
   int x = -1, y = -1, z = -1, quality = -1;
@@ -239,7 +248,7 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
         }
         if (!(v >= 0) || v > double(src.remaining())) {
           fail(path, src.where(), e.name + " " + std::to_string(i) + ": list '" + p.name + "' has " +
-                                      std::to_string(v) + " entries, more than the file can hold", kPlyHint);
+                                      index_text(v) + " entries, more than the file can hold", kPlyHint);
         }
         const size_t n = size_t(v);
         const bool keep = is_face && int(pi) == L.face_list;
@@ -249,7 +258,7 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
           if (!src.value(p.type, idx)) truncated();
           if (!keep) continue;
           if (!(idx >= 0) || idx >= double(nverts) || idx != std::floor(idx)) {
-            fail(path, src.where(), "face " + std::to_string(i) + " refers to vertex " + std::to_string(idx) +
+            fail(path, src.where(), "face " + std::to_string(i) + " refers to vertex " + index_text(idx) +
                                         " but the file has " + std::to_string(nverts) + " vertices", kPlyHint);
           }
           poly.push_back(uint32_t(idx));

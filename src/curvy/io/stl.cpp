@@ -42,6 +42,7 @@ bool looks_like_ascii_stl(std::string_view data) {
 }
 
 TriangleMesh read_binary_stl(const std::filesystem::path& path, std::string_view data) {
+  if (data.empty()) fail(path, "", "the file is empty", "export the model again");
   if (data.size() < 84) {
     fail(path, io_detail::at_byte(data.size()),
          "binary STL ends after " + std::to_string(data.size()) +

@@ -64,9 +64,27 @@ EdgeTable build_edges(const std::vector<Face>& faces) {
       const uint64_t lo = std::min(a, b), hi = std::max(a, b);
       t.half[3 * f + k] = {(lo << 32) | hi, uint32_t(f), k, a < b};
     }
-  std::sort(t.half.begin(), t.half.end(), [](const HalfEdge& p, const HalfEdge& q) {
-    return p.key != q.key ? p.key < q.key : (p.face != q.face ? p.face < q.face : p.slot < q.slot);
-  });
+  // Counting sort by the smaller vertex (stable, so faces stay in order),
+  // then a tiny insertion sort inside each vertex's bucket: much faster than
+  // a comparison sort of all 3F half-edges, and fully deterministic.
+  uint32_t nv = 0;
+  for (const HalfEdge& h : t.half) nv = std::max(nv, uint32_t(h.key >> 32) + 1);
+  std::vector<uint32_t> bucket(size_t(nv) + 1, 0);
+  for (const HalfEdge& h : t.half) ++bucket[(h.key >> 32) + 1];
+  for (size_t i = 1; i < bucket.size(); ++i) bucket[i] += bucket[i - 1];
+  std::vector<HalfEdge> sorted(t.half.size());
+  std::vector<uint32_t> fill(bucket.begin(), bucket.end() - 1);
+  for (const HalfEdge& h : t.half) sorted[fill[h.key >> 32]++] = h;
+  for (size_t b = 0; b < nv; ++b) {
+    // Equal keys keep face order because the insertion sort is stable.
+    for (uint32_t i = bucket[b] + 1; i < bucket[b + 1]; ++i) {
+      const HalfEdge h = sorted[i];
+      uint32_t j = i;
+      for (; j > bucket[b] && sorted[j - 1].key > h.key; --j) sorted[j] = sorted[j - 1];
+      sorted[j] = h;
+    }
+  }
+  t.half = std::move(sorted);
   t.group_of.resize(t.half.size());
   for (uint32_t i = 0; i < t.half.size(); ++i) {
     if (i == 0 || t.half[i].key != t.half[i - 1].key) t.start.push_back(i);
