@@ -155,7 +155,13 @@ PathGroup island_group(const ObjectData& d, const PrintOptions& o, size_t i, con
     const auto& below = (*d.layers)[i - 1].regions;
     for (const auto& piece : s.bridge) {
       const geo::ExPolygons one{piece};
-      const double ang = best_bridge_angle(one, below, s_solid, kBridgeAnchorWidths * st.w_solid);
+      // Only the layer below near this piece matters; clipping keeps the anchor tests cheap.
+      geo::BBox2 b = geo::bbox(piece);
+      const geo::Coord m = geo::scaled(2 * st.w_solid);
+      geo::Path box{{b.min_x - m, b.min_y - m}, {b.max_x + m, b.min_y - m}, {b.max_x + m, b.max_y + m},
+                    {b.min_x - m, b.max_y + m}};
+      const geo::ExPolygons near_below = geo::intersection_ex(below, {geo::ExPolygon{box, {}}});
+      const double ang = best_bridge_angle(one, near_below, s_solid, kBridgeAnchorWidths * st.w_solid);
       emit_fill(one, style_path(ExtrusionRole::BridgeInfill, st.w_solid, st.h, st.v_bridge), ang,
                 s_solid, s_solid, pos, g.paths);
     }
