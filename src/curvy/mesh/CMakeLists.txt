@@ -3,5 +3,6 @@ add_library(curvy_mesh STATIC
   mesh.cpp
   validate.cpp
   placement.cpp
+  overhang.cpp
 )
 target_link_libraries(curvy_mesh PUBLIC curvy_core)
