@@ -230,6 +230,15 @@ TEST(GcodeReader, TruncatedAndCorruptedFilesParseOrThrowCurvyError) {
     }
     parse_or_error(bad);
   }
+  // The peers' files too (their first 40 kB: header, start code, first layers).
+  for (const char* name : {"prusa_castle.gcode", "cura_castle.gcode"}) {
+    const std::string peer = read_text(kData / name).substr(0, 40000);
+    for (int round = 0; round < 60; ++round) {
+      std::string bad = peer;
+      for (int k = 0; k < 4; ++k) bad[rng() % bad.size()] = alphabet[rng() % alphabet.size()];
+      parse_or_error(bad);
+    }
+  }
   parse_or_error("");
   parse_or_error(std::string(1000, ';'));
   parse_or_error(std::string("G1 X") + std::string(400, '9') + "\n");

@@ -40,7 +40,8 @@ struct GcodeOptions {
   std::string printer_name = "Generic Marlin 220x220";
 };
 
-/// Totals measured while writing (and, from the reader, when reading back).
+/// Totals measured while writing (and, from the reader, when reading back);
+/// each field is defined once, in stats.hpp (stats_from_moves).
 struct GcodeStats {
   size_t layers = 0;
   double filament_mm = 0;
