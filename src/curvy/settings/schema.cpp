@@ -226,6 +226,19 @@ std::vector<SettingInfo> build_schema() {
   // support
   v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern (only none is implemented so far)", F(support.mode)));
   v.push_back(number("support.overhang_angle_deg", "deg", 0, 90, "phi_t: a face needs support when it tilts more than this from the build direction (-n_z > sin phi_t)", F(support.overhang_angle_deg)));
+  v.push_back(number("support.z_gap", "mm", 0, 5, "top contact distance between support and the object above (rounded to whole layers)", F(support.z_gap)));
+  v.push_back(number("support.bottom_z_gap", "mm", 0, 5, "distance between the object below and support standing on it", F(support.bottom_z_gap)));
+  v.push_back(number("support.xy_gap", "mm", 0, 10, "horizontal distance between support and the object's walls", F(support.xy_gap)));
+  v.push_back(boolean("support.build_plate_only", "support only overhangs that can reach the bed without touching the object", F(support.build_plate_only)));
+  v.push_back(number("support.min_area", "mm^2", 0, 1e6, "support islands smaller than this are dropped", F(support.min_area)));
+  v.push_back(integer("support.interface_layers", "", 0, 50, "dense interface layers at the top of the support (the paper uses 0)", F(support.interface_layers)));
+  v.push_back(number("support.interface_density", "", 0.05, 1, "line density of interface layers (0..1)", F(support.interface_density)));
+  v.push_back(number("support.d_max", "mm", 0.3, 20, "largest centre-to-centre line pitch (the baseline zigzag's pitch; curvy where Q = 0)", F(support.d_max)));
+  v.push_back(number("support.d_min", "mm", 0.3, 20, "smallest line pitch (curvy where Q = 1): d_sep = d_min + (1 - D)(d_max - d_min)", F(support.d_min)));
+  v.push_back(number("support.zigzag_angle_deg", "deg", -360, 360, "direction of the baseline zigzag lines (0 = along X)", F(support.zigzag_angle_deg)));
+  v.push_back(number("support.width", "mm", 0.1, 3, "support line width", F(support.width)));
+  v.push_back(number("support.speed", "mm/s", 1, 1000, "support printing speed", F(support.speed)));
+  v.push_back(number("support.interface_speed", "mm/s", 1, 1000, "support interface printing speed", F(support.interface_speed)));
   // quality (Sec. 3.2)
   v.push_back(choice("quality.source", {"auto", "file", "saliency", "uniform"}, "where the quality field Q comes from: auto = the file's per-vertex quality if any, else mesh saliency", F(quality.source)));
   v.push_back(number("quality.uniform_value", "", 0, 1, "Q everywhere when quality.source = uniform", F(quality.uniform_value)));

@@ -79,6 +79,19 @@ struct ModelSettings {
 struct SupportSettings {
   std::string mode = "none";        ///< none | zigzag | curvy (only none until supports land)
   double overhang_angle_deg = 45;   ///< phi_t, measured from the build direction (Cura's convention)
+  double z_gap = 0.2;               ///< mm between the support top and the object above
+  double bottom_z_gap = 0.2;        ///< mm between the object below and support resting on it
+  double xy_gap = 0.7;              ///< mm between support and the object's walls
+  bool build_plate_only = false;    ///< support only what can reach the bed
+  double min_area = 0.5;            ///< mm^2; smaller support islands are dropped
+  int interface_layers = 0;         ///< dense layers at the top of the support (paper: 0)
+  double interface_density = 0.7;   ///< 0..1, line density of interface layers
+  double d_max = 2.0;               ///< mm, largest line pitch (the zigzag's pitch)
+  double d_min = 0.8;               ///< mm, smallest line pitch (curvy, where Q = 1)
+  double zigzag_angle_deg = 0;      ///< baseline zigzag direction (0 = along X)
+  double width = 0.4;               ///< mm, support line width
+  double speed = 50;                ///< mm/s
+  double interface_speed = 50;      ///< mm/s
 };
 
 struct QualitySettings {
