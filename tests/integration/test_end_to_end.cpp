@@ -48,6 +48,9 @@ ModelRun run_model(const curvy::test::ModelCase& mc) {
   return r;
 }
 
+/// An extrusion moves in XY while pushing filament; E-only moves are retractions.
+bool is_extrusion(const GcodeMove& m) { return m.e > 1e-9 && m.xy_length() > 1e-9; }
+
 }  // namespace
 
 class EndToEnd : public ::testing::TestWithParam<curvy::test::ModelCase> {};
@@ -65,7 +68,7 @@ TEST_P(EndToEnd, GcodeInvariants) {
   // Temperatures before the first extrusion.
   size_t first_extrusion = moves.size();
   for (size_t i = 0; i < moves.size(); ++i)
-    if (moves[i].extrudes()) { first_extrusion = i; break; }
+    if (is_extrusion(moves[i])) { first_extrusion = i; break; }
   ASSERT_LT(first_extrusion, moves.size());
   bool nozzle_wait = false, bed_set = false;
   for (const auto& c : r.gcode.commands) {
@@ -82,10 +85,12 @@ TEST_P(EndToEnd, GcodeInvariants) {
   for (size_t i = 0; i < r.layers.size(); ++i) allowed[i] = geo::offset_ex(r.layers[i].regions, 0.05);
   const double bed_tol = 1e-3;
   size_t outside = 0, checked = 0, bad_e = 0;
-  double filament = 0;
+  double filament = 0, e_only = 0;
   for (const auto& m : moves) {
     filament += m.e;
+    if (m.xy_length() <= 1e-9 && std::abs(m.to.z - m.from.z) <= 1e-9) e_only += m.e;
     if (!m.extrudes()) continue;
+    if (m.xy_length() <= 1e-9) continue;  // an un-retraction
     ASSERT_FALSE(m.type.empty()) << "line " << m.line << ": extrusion without ;TYPE:";
     ASSERT_GE(m.layer, 0);
     ASSERT_LT(size_t(m.layer), r.layers.size());
@@ -96,7 +101,6 @@ TEST_P(EndToEnd, GcodeInvariants) {
           << "line " << m.line << " outside the bed";
     }
     const double len = m.xy_length();
-    ASSERT_GT(len, 0) << "line " << m.line << ": extrusion without XY motion";
     const double expected = filament_per_mm(m.width_mm, m.height_mm, s.printer.filament_diameter);
     if (std::abs(m.e / len - expected) > 0.01 * expected + 1e-5 / len) ++bad_e;
     if (m.type == "Skirt/Brim") continue;
@@ -106,15 +110,17 @@ TEST_P(EndToEnd, GcodeInvariants) {
   }
   EXPECT_EQ(bad_e, 0u) << "moves whose E per mm differs from the bead formula";
   EXPECT_LE(outside, checked / 2000) << outside << " of " << checked << " extrusions outside their slice";
-  EXPECT_NEAR(filament, r.result.gcode.filament_mm, 1e-3 * r.result.gcode.filament_mm + 0.01);
+  // Retractions and un-retractions balance (the last one before the end template may stay).
+  EXPECT_LE(std::abs(e_only), s.print.retract_length + 1e-6);
+  EXPECT_NEAR(filament, r.result.gcode.filament_mm, 1e-3 * r.result.gcode.filament_mm + s.print.retract_length);
 
   // Perimeters closed: each maximal run of consecutive extruding moves of type
   // External perimeter ends where it started.
   size_t loops = 0, open_loops = 0;
   for (size_t i = 0; i < moves.size();) {
-    if (!(moves[i].extrudes() && moves[i].type == "External perimeter")) { ++i; continue; }
+    if (!(is_extrusion(moves[i]) && moves[i].type == "External perimeter")) { ++i; continue; }
     size_t j = i;
-    while (j + 1 < moves.size() && moves[j + 1].extrudes() && moves[j + 1].type == "External perimeter" &&
+    while (j + 1 < moves.size() && is_extrusion(moves[j + 1]) && moves[j + 1].type == "External perimeter" &&
            std::hypot(moves[j + 1].from.x - moves[j].to.x, moves[j + 1].from.y - moves[j].to.y) < 1e-6)
       ++j;
     ++loops;
