@@ -11,6 +11,7 @@
 #include "curvy/gcode/writer.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/slice_job.hpp"
+#include "curvy/print/object_print.hpp"
 #include "curvy/settings/schema.hpp"
 #include "curvy/slicing/slicer.hpp"
 #include "test_support.hpp"
@@ -60,10 +61,17 @@ TEST_P(EndToEnd, GcodeInvariants) {
   const auto& moves = r.gcode.moves;
   const Settings& s = r.settings;
 
-  // Layer count: the schedule's, in the G-code and in the stats.
+  // Layer count: the schedule's, less layers with nothing to print (as PrusaSlicer
+  // does, e.g. a top sliver thinner than one perimeter); those can only be at the top.
   ASSERT_FALSE(r.layers.empty());
-  EXPECT_EQ(r.gcode.layer_z.size(), r.layers.size());
-  EXPECT_EQ(r.result.gcode.layers, r.layers.size());
+  const auto toolpaths = generate_object_toolpaths(r.layers, print_options(s));
+  size_t printable = 0;
+  for (const auto& l : toolpaths) printable += l.groups.empty() ? 0 : 1;
+  EXPECT_EQ(r.gcode.layer_z.size(), printable);
+  EXPECT_EQ(r.result.gcode.layers, printable);
+  EXPECT_LE(r.layers.size() - printable, 2u) << "only slivers at the top may vanish";
+  for (size_t i = 0; i < r.gcode.layer_z.size(); ++i)
+    ASSERT_NEAR(r.gcode.layer_z[i], r.layers[i].print_z, 1e-3) << "layer " << i;
 
   // Temperatures before the first extrusion.
   size_t first_extrusion = moves.size();
