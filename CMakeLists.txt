@@ -51,6 +51,8 @@ add_subdirectory(src/curvy/settings)
 add_subdirectory(src/curvy/slicing)
 add_subdirectory(src/curvy/print)
 add_subdirectory(src/curvy/gcode)
+add_subdirectory(src/curvy/support)
+add_subdirectory(src/curvy/toolpath)
 add_subdirectory(src/curvy/pipeline)
 add_subdirectory(app/cli)
 

@@ -4,4 +4,5 @@ add_library(curvy_pipeline STATIC
   slice_job.cpp
 )
 target_link_libraries(curvy_pipeline PUBLIC curvy_settings curvy_io curvy_slicing curvy_print curvy_gcode
+  curvy_support curvy_toolpath
   PRIVATE nlohmann_json::nlohmann_json)

@@ -81,4 +81,28 @@ GcodeOptions gcode_options(const Settings& s) {
   return o;
 }
 
+SupportOptions support_options(const Settings& s) {
+  SupportOptions o;
+  o.overhang_angle_deg = s.support.overhang_angle_deg;
+  o.z_gap_mm = s.support.z_gap;
+  o.bottom_z_gap_mm = s.support.bottom_z_gap;
+  o.xy_gap_mm = s.support.xy_gap;
+  o.build_plate_only = s.support.build_plate_only;
+  o.min_area_mm2 = s.support.min_area;
+  o.interface_layers = s.support.interface_layers;
+  return o;
+}
+
+ZigzagOptions zigzag_options(const Settings& s) {
+  ZigzagOptions o;
+  o.d_max_mm = s.support.d_max;
+  o.angle_deg = s.support.zigzag_angle_deg;
+  o.width_mm = s.support.width;
+  o.interface_density = s.support.interface_density;
+  o.speed_mm_s = s.support.speed;
+  o.interface_speed_mm_s = s.support.interface_speed;
+  o.first_layer_speed_mm_s = s.print.first_layer_speed;
+  return o;
+}
+
 }  // namespace curvy

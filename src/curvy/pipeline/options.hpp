@@ -5,6 +5,8 @@
 #include "curvy/print/object_print.hpp"
 #include "curvy/settings/settings.hpp"
 #include "curvy/slicing/slicer.hpp"
+#include "curvy/support/support_regions.hpp"
+#include "curvy/toolpath/zigzag.hpp"
 
 namespace curvy {
 
@@ -12,5 +14,9 @@ PlacementOptions placement_options(const Settings& s);
 SliceOptions slice_options(const Settings& s);
 PrintOptions print_options(const Settings& s);
 GcodeOptions gcode_options(const Settings& s);
+/// Where supports go (support.*); support.mode is read by the pipeline.
+SupportOptions support_options(const Settings& s);
+/// How the baseline zigzag is laid out and printed (support.*).
+ZigzagOptions zigzag_options(const Settings& s);
 
 }  // namespace curvy

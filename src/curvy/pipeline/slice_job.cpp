@@ -53,6 +53,11 @@ SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings&
     ScopedStage t(r.timings, "toolpaths");
     toolpaths = generate_object_toolpaths(sliced.layers, print_options(settings), progress);
   }
+  if (settings.support.mode == "zigzag") {
+    ScopedStage t(r.timings, "support");
+    const SupportResult support = generate_support_regions(sliced.layers, support_options(settings), progress);
+    add_zigzag_support(toolpaths, support, zigzag_options(settings), progress);
+  }
   {
     ScopedStage t(r.timings, "gcode");
     progress("gcode", 0);

@@ -1,0 +1,82 @@
+#pragma once
+// Support volume, layer by layer, in the names of the paper (curvy.tex,
+// Sec. 3.4 "Generating Streamlines"): S^i the support polygons of layer i,
+// T^{i+1} the slice of the object that S^i carries, C^i = S^i \ T^{i+1} (the
+// part that only carries support above it) and E^i = T^{i+1} ∩ S^i (the part
+// that touches the object). The pattern that fills S^i (zigzag, later curvy)
+// lives in toolpath/.
+//
+// Layers are the object's own (layer-synchronous support, like PrusaSlicer
+// with max_layer_height = layer height): support layer i is printed at the
+// print_z of object layer i.
+//
+// Overhangs, the layer rule (CuraEngine / PrusaSlicer): with h the distance
+// between the slice planes of layers j-1 and j, the part of layer j farther
+// than h·tan(phi_t) from layer j-1 is unsupported. A wall tilted alpha from
+// horizontal steps out h·cot(alpha) per layer, so it is unsupported exactly
+// when cot(alpha) > tan(phi_t), i.e. alpha < 90 - phi_t, which is the face rule
+// of mesh/overhang.hpp (-n_z = cos(alpha) > sin(phi_t)). As Cura does, the
+// unsupported part is then grown back by h·tan(phi_t) inside layer j, so the
+// whole step of an overhanging wall is supported, not only its outer part:
+// summed over layers this is the projected area of the faces the face rule flags.
+#include <cstddef>
+#include <vector>
+
+#include "curvy/core/progress.hpp"
+#include "curvy/geometry/polygon.hpp"
+#include "curvy/slicing/slicer.hpp"
+
+namespace curvy {
+
+/// Where supports go (the settings support.* map here one to one).
+struct SupportOptions {
+  double overhang_angle_deg = 45;  ///< phi_t, from the build direction
+  /// Top contact distance. Rounded to whole layers: gap layers = round(z_gap / h)
+  /// (h = the regular layer height), as PrusaSlicer does with synchronised layers;
+  /// 0.2 mm at 0.2 mm layers leaves one empty layer between support and object.
+  double z_gap_mm = 0.2;
+  double bottom_z_gap_mm = 0.2;    ///< above the object's upward surfaces; rounded the same way
+  double xy_gap_mm = 0.7;          ///< from the object's walls at every support layer
+  bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
+  double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
+  int interface_layers = 0;        ///< the top this-many layers of each support column are dense
+};
+
+/// The support regions of one layer (index = the object layer it is printed with).
+struct SupportLayer {
+  size_t index = 0;
+  double print_z = 0;          ///< mm, the same as the object layer
+  double height_mm = 0.2;
+  geo::ExPolygons S;           ///< S^i: every support polygon of this layer (base and interface)
+  geo::ExPolygons T_above;     ///< T^{i+1}: the object slice resting on S^i (first layer above the top gap)
+  geo::ExPolygons C;           ///< C^i = S^i \ T^{i+1}
+  geo::ExPolygons E;           ///< E^i = T^{i+1} ∩ S^i
+  geo::ExPolygons interface;   ///< the dense part of S^i (empty unless interface_layers > 0)
+  geo::ExPolygons overhang;    ///< the part of object layer i that needs support (layer rule)
+};
+
+struct SupportResult {
+  std::vector<SupportLayer> layers;  ///< one per object layer, same order (S may be empty)
+  int top_gap_layers = 0;            ///< z_gap in whole layers
+  int bottom_gap_layers = 0;         ///< bottom_z_gap in whole layers
+  /// Whether any layer has support.
+  bool empty() const;
+};
+
+/// Number of whole layers for a gap: round(gap_mm / layer_height_mm) (halves up), at least 0.
+int gap_layers(double gap_mm, double layer_height_mm);
+
+/// The layer rule: the part of `layer` that needs support when `below` is the
+/// slice under it and dz_mm the distance between their slice planes (see the
+/// file comment; nothing needs support when phi_t >= 90).
+geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygons& layer,
+                               double dz_mm, double phi_t_deg);
+
+/// Projects every overhang top-down into support regions S^i (with T^{i+1},
+/// C^i, E^i and the interface part). Support stops at the bed or, unless
+/// build_plate_only, bottom_z_gap above the object; it keeps xy_gap from the
+/// object at every layer, so it never prints inside it.
+SupportResult generate_support_regions(const std::vector<SliceLayer>& object_layers,
+                                       const SupportOptions& opt, const Progress& progress = {});
+
+}  // namespace curvy

@@ -1,0 +1,41 @@
+#pragma once
+// The baseline support pattern the paper compares against (the zigzag of
+// Simplify3D and Cura): parallel lines at pitch d_max in one fixed direction,
+// on a grid anchored at the bed origin so they are identical from layer to
+// layer and stack, joined into zigzags by segments along the region boundary
+// (Cura's "zigzag": consecutive lines connected along the outline).
+// Interface layers: denser lines (pitch width / interface_density) across them.
+#include <vector>
+
+#include "curvy/core/progress.hpp"
+#include "curvy/print/toolpaths.hpp"
+#include "curvy/support/support_regions.hpp"
+
+namespace curvy {
+
+/// How the zigzag is laid out and printed (support.* settings).
+struct ZigzagOptions {
+  double d_max_mm = 2.0;            ///< centre-to-centre pitch of the base lines
+  double angle_deg = 0;             ///< line direction, from +x counter-clockwise
+  double width_mm = 0.4;            ///< line width
+  double interface_density = 0.7;   ///< 0..1: interface pitch = width / density
+  double speed_mm_s = 50;
+  double interface_speed_mm_s = 50;
+  double first_layer_speed_mm_s = 20;  ///< cap on layer 0 (as for the object)
+  /// Neighbouring lines are joined when the boundary between their ends is at
+  /// most this many pitches long (longer connectors would leave the support's shape).
+  double max_connect_pitches = 4.0;
+};
+
+/// The zigzag of one support layer: one PathGroup per island of S^i (travel
+/// area = that island), base lines (SupportMaterial) then interface lines
+/// (SupportMaterialInterface). Lines keep width/2 inside S^i so the bead does too.
+std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt);
+
+/// Adds the zigzag of every support layer to the layer of the same index,
+/// before the object's paths (after a skirt, which opens the layer). `layers`
+/// and `support.layers` are the same schedule. Parallel over layers.
+void add_zigzag_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
+                        const ZigzagOptions& opt, const Progress& progress = {});
+
+}  // namespace curvy
