@@ -6,3 +6,4 @@ add_library(curvy_pipeline STATIC
 target_link_libraries(curvy_pipeline PUBLIC curvy_settings curvy_io curvy_slicing curvy_print curvy_gcode
   curvy_support curvy_toolpath
   PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(curvy_pipeline PUBLIC curvy_orient curvy_saliency curvy_quality)

@@ -6,6 +6,8 @@
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/io/mesh_io.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/quality/quality_io.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/print/object_print.hpp"
 #include "curvy/settings/schema.hpp"
@@ -38,7 +40,13 @@ SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings&
   validate_settings(settings);
   SliceJobResult r;
   progress("load", 0);
-  const TriangleMesh mesh = load_placed_mesh(model, settings, r);
+  TriangleMesh mesh = load_placed_mesh(model, settings, r);
+  if (settings.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
+    ScopedStage t(r.timings, "orient");
+    const QualitySource q = resolve_quality(mesh, settings.quality);
+    r.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, settings, progress)) +
+                         ", quality from " + q.source);
+  }
   SliceResult sliced;
   {
     ScopedStage t(r.timings, "slice");

@@ -1,0 +1,50 @@
+// curvy saliency MODEL -o OUT.ply: mesh saliency (paper Sec. 3.2) as a PLY
+// with per-vertex `quality`, in the model file's own coordinates (so the file
+// lines up vertex for vertex with MODEL for `curvy orient --quality`).
+#include <chrono>
+#include <cctype>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "curvy/core/error.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/validate.hpp"
+#include "curvy/saliency/saliency.hpp"
+
+namespace curvy::cli {
+
+namespace {
+struct SaliencyArgs {
+  std::string model, out;
+  bool quiet = false;
+};
+
+int run_saliency(const SaliencyArgs& a) {
+  std::string ext = std::filesystem::path(a.out).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".ply") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .ply file name (it stores quality)");
+  TriangleMesh mesh = load_mesh(a.model);
+  const ValidationReport v = validate_and_repair(mesh, a.model);
+  const auto t0 = std::chrono::steady_clock::now();
+  mesh.quality = mesh_saliency(mesh);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_ply(mesh, a.out);
+  if (!a.quiet) {
+    for (const auto& m : v.messages()) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    std::printf("%s: saliency of %zu vertices in %.3f s\n", a.out.c_str(), mesh.vertices.size(), secs);
+  }
+  return 0;
+}
+}  // namespace
+
+Command add_saliency_command(CLI::App& app) {
+  auto a = std::make_shared<SaliencyArgs>();
+  auto* cmd = app.add_subcommand(
+      "saliency", "mesh saliency (Lee et al. 2005) as the starting quality; writes a PLY with per-vertex quality");
+  cmd->add_option("model", a->model, "mesh file")->required();
+  cmd->add_option("-o,--output", a->out, "PLY file to write (the model's coordinates, quality in [0, 1])")->required();
+  cmd->add_flag("-q,--quiet", a->quiet, "no summary");
+  return {cmd, [a] { return run_saliency(*a); }};
+}
+
+}  // namespace curvy::cli

@@ -1,0 +1,6 @@
+# orient: quality-aware build orientation (paper Sec. 3.3, eq. 1-2).
+add_library(curvy_orient STATIC
+  objective.cpp
+  optimize.cpp
+)
+target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings PRIVATE TBB::tbb)

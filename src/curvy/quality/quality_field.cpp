@@ -1,0 +1,315 @@
+// Editing the quality field (paper Sec. 3.2): brush, fill by angle, planar
+// face, invert, reset, clear; every edit stored as a diff of changed vertices.
+#include "curvy/quality/quality_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "curvy/core/error.hpp"
+
+namespace curvy {
+
+namespace {
+
+float clamp01(double v) { return float(std::clamp(v, 0.0, 1.0)); }
+
+double falloff_weight(BrushFalloff f, double t) {
+  switch (f) {
+    case BrushFalloff::Constant: return 1.0;
+    case BrushFalloff::Linear: return 1.0 - t;
+    case BrushFalloff::Smooth: return 1.0 - t * t * (3.0 - 2.0 * t);
+  }
+  return 1.0;
+}
+
+void check_size(const std::vector<float>& v, size_t n, const char* what) {
+  if (!v.empty() && v.size() != n)
+    throw Error(ErrorKind::BadInput, std::string(what) + " has " + std::to_string(v.size()) +
+                                         " values but the mesh has " + std::to_string(n) +
+                                         " vertices; use the quality file written for this model");
+}
+
+}  // namespace
+
+QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::vector<float> baseline)
+    : mesh_(std::move(mesh)), q_(std::move(values)), baseline_(std::move(baseline)) {
+  const size_t n = mesh_.vertices.size();
+  check_size(q_, n, "the quality field");
+  check_size(baseline_, n, "the baseline quality");
+  if (q_.empty()) q_.assign(n, 0.0f);
+  for (float& x : q_) x = clamp01(std::isfinite(x) ? x : 0.0);
+  if (baseline_.empty()) baseline_ = q_;
+  mesh_.quality.clear();
+}
+
+std::vector<float> QualityField::face_values() const {
+  std::vector<float> out(mesh_.faces.size());
+  for (size_t f = 0; f < out.size(); ++f) {
+    const Face& t = mesh_.faces[f];
+    out[f] = (q_[t[0]] + q_[t[1]] + q_[t[2]]) / 3.0f;
+  }
+  return out;
+}
+
+TriangleMesh QualityField::mesh_with_quality() const {
+  TriangleMesh m = mesh_;
+  m.quality = q_;
+  return m;
+}
+
+void QualityField::ensure_topology() const {
+  if (topo_ready_) return;
+  const size_t n = mesh_.vertices.size(), nf = mesh_.faces.size();
+  // Vertex 1-rings (with repeats; harmless for the smoothing mean).
+  vstart_.assign(n + 1, 0);
+  for (const Face& f : mesh_.faces)
+    for (uint32_t v : f) vstart_[v + 1] += 2;
+  for (size_t v = 0; v < n; ++v) vstart_[v + 1] += vstart_[v];
+  vnbr_.resize(vstart_[n]);
+  std::vector<uint32_t> fill(vstart_.begin(), vstart_.end() - 1);
+  for (const Face& f : mesh_.faces)
+    for (size_t c = 0; c < 3; ++c) {
+      vnbr_[fill[f[c]]++] = f[(c + 1) % 3];
+      vnbr_[fill[f[c]]++] = f[(c + 2) % 3];
+    }
+  // Faces across each edge: sort (min, max, face) triples, neighbours are runs.
+  struct EdgeRef {
+    uint32_t a, b, face;
+  };
+  std::vector<EdgeRef> edges;
+  edges.reserve(nf * 3);
+  for (size_t f = 0; f < nf; ++f)
+    for (size_t c = 0; c < 3; ++c) {
+      const uint32_t u = mesh_.faces[f][c], w = mesh_.faces[f][(c + 1) % 3];
+      edges.push_back({std::min(u, w), std::max(u, w), uint32_t(f)});
+    }
+  std::sort(edges.begin(), edges.end(),
+            [](const EdgeRef& x, const EdgeRef& y) { return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.face < y.face); });
+  std::vector<std::vector<uint32_t>> nb(nf);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    for (size_t x = i; x < j; ++x)
+      for (size_t y = i; y < j; ++y)
+        if (x != y) nb[edges[x].face].push_back(edges[y].face);
+    i = j;
+  }
+  fstart_.assign(nf + 1, 0);
+  for (size_t f = 0; f < nf; ++f) fstart_[f + 1] = fstart_[f] + uint32_t(nb[f].size());
+  fnbr_.clear();
+  fnbr_.reserve(fstart_[nf]);
+  for (const auto& v : nb) fnbr_.insert(fnbr_.end(), v.begin(), v.end());
+  unit_normal_.resize(nf);
+  for (size_t f = 0; f < nf; ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
+  topo_ready_ = true;
+}
+
+void QualityField::check_face(size_t f) const {
+  if (f >= mesh_.faces.size())
+    throw Error(ErrorKind::BadInput, "face " + std::to_string(f) + " does not exist (the mesh has " +
+                                         std::to_string(mesh_.faces.size()) + " faces)");
+}
+
+size_t QualityField::commit(const std::string& name, const std::vector<uint32_t>& idx, const std::vector<float>& vals) {
+  Edit e;
+  e.name = name;
+  for (size_t i = 0; i < idx.size(); ++i) {
+    const uint32_t v = idx[i];
+    if (q_[v] == vals[i]) continue;
+    e.index.push_back(v);
+    e.before.push_back(q_[v]);
+    e.after.push_back(vals[i]);
+    q_[v] = vals[i];
+  }
+  const size_t changed = e.index.size();
+  if (changed > 0) push(std::move(e));
+  return changed;
+}
+
+void QualityField::push(Edit e) {
+  redo_.clear();
+  if (grouping_) {
+    for (size_t i = 0; i < e.index.size(); ++i) {
+      const auto [it, fresh] = group_slot_.try_emplace(e.index[i], group_.index.size());
+      if (fresh) {
+        group_.index.push_back(e.index[i]);
+        group_.before.push_back(e.before[i]);
+        group_.after.push_back(e.after[i]);
+      } else {
+        group_.after[it->second] = e.after[i];
+      }
+    }
+    return;
+  }
+  undo_.push_back(std::move(e));
+  size_t total = history_bytes();
+  while (undo_.size() > 1 && total > history_limit_) {
+    total -= undo_.front().bytes();
+    undo_.erase(undo_.begin());
+  }
+}
+
+void QualityField::begin_group(const std::string& name) {
+  if (grouping_) end_group();
+  grouping_ = true;
+  group_ = Edit{};
+  group_.name = name;
+  group_slot_.clear();
+}
+
+void QualityField::end_group() {
+  if (!grouping_) return;
+  grouping_ = false;
+  Edit e = std::move(group_);
+  group_slot_.clear();
+  // Drop vertices that ended where they started.
+  Edit kept;
+  kept.name = e.name;
+  for (size_t i = 0; i < e.index.size(); ++i)
+    if (e.before[i] != e.after[i]) {
+      kept.index.push_back(e.index[i]);
+      kept.before.push_back(e.before[i]);
+      kept.after.push_back(e.after[i]);
+    }
+  if (!kept.index.empty()) push(std::move(kept));
+}
+
+bool QualityField::undo() {
+  end_group();
+  if (undo_.empty()) return false;
+  Edit e = std::move(undo_.back());
+  undo_.pop_back();
+  for (size_t i = 0; i < e.index.size(); ++i) q_[e.index[i]] = e.before[i];
+  redo_.push_back(std::move(e));
+  return true;
+}
+
+bool QualityField::redo() {
+  end_group();
+  if (redo_.empty()) return false;
+  Edit e = std::move(redo_.back());
+  redo_.pop_back();
+  for (size_t i = 0; i < e.index.size(); ++i) q_[e.index[i]] = e.after[i];
+  undo_.push_back(std::move(e));
+  return true;
+}
+
+size_t QualityField::history_bytes() const {
+  size_t b = 0;
+  for (const auto& e : undo_) b += e.bytes();
+  for (const auto& e : redo_) b += e.bytes();
+  return b;
+}
+
+size_t QualityField::brush(const BrushStroke& s) {
+  if (!(s.radius > 0) || !is_finite(s.center)) return 0;
+  const double r2 = s.radius * s.radius, strength = std::clamp(s.strength, 0.0, 1.0);
+  if (s.mode == BrushMode::Smooth) ensure_topology();
+  std::vector<uint32_t> idx;
+  std::vector<float> vals;
+  for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
+    const Vec3d d = mesh_.vertices[v] - s.center;
+    const double d2 = dot(d, d);
+    if (d2 > r2) continue;
+    const double w = strength * falloff_weight(s.falloff, std::sqrt(d2) / s.radius);
+    double target = s.mode == BrushMode::Paint ? double(s.value) : 0.0;
+    if (s.mode == BrushMode::Smooth) {
+      if (vstart_[v] == vstart_[v + 1]) continue;
+      double sum = 0;
+      for (uint32_t k = vstart_[v]; k < vstart_[v + 1]; ++k) sum += q_[vnbr_[k]];
+      target = sum / double(vstart_[v + 1] - vstart_[v]);
+    }
+    idx.push_back(uint32_t(v));
+    vals.push_back(clamp01(q_[v] + w * (target - q_[v])));
+  }
+  // Values are computed from the old field first (Jacobi), then written.
+  return commit("brush", idx, vals);
+}
+
+std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, double plane_tol) const {
+  check_face(seed);
+  ensure_topology();
+  const Vec3d n0 = unit_normal_[seed];
+  const double cos_max = std::cos(deg_to_rad(std::clamp(max_angle_deg, 0.0, 180.0)));
+  const Vec3d p0 = mesh_.vertices[mesh_.faces[seed][0]];
+  auto in_plane = [&](size_t f) {
+    if (plane_tol < 0) return true;
+    for (uint32_t v : mesh_.faces[f])
+      if (std::abs(dot(mesh_.vertices[v] - p0, n0)) > plane_tol) return false;
+    return true;
+  };
+  std::vector<char> seen(mesh_.faces.size(), 0);
+  std::vector<uint32_t> out{uint32_t(seed)}, stack{uint32_t(seed)};
+  seen[seed] = 1;
+  while (!stack.empty()) {
+    const uint32_t f = stack.back();
+    stack.pop_back();
+    for (uint32_t k = fstart_[f]; k < fstart_[f + 1]; ++k) {
+      const uint32_t g = fnbr_[k];
+      if (seen[g]) continue;
+      seen[g] = 1;
+      // "Differs by less than the threshold", compared with the seed (not the
+      // neighbour), so a slowly curving surface does not leak everywhere.
+      if (dot(unit_normal_[g], n0) < cos_max || !in_plane(g)) continue;
+      out.push_back(g);
+      stack.push_back(g);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<uint32_t> QualityField::faces_by_angle(size_t seed, double max_angle_deg) const {
+  return flood(seed, max_angle_deg, -1);
+}
+
+std::vector<uint32_t> QualityField::planar_face(size_t seed) const {
+  // Planar within 0.5 degrees and 1e-4 of the model size off the seed's plane.
+  constexpr double kPlanarAngleDeg = 0.5, kPlanarDistRel = 1e-4;
+  return flood(seed, kPlanarAngleDeg, kPlanarDistRel * std::max(mesh_.bbox().diagonal(), 1e-12));
+}
+
+namespace {
+std::vector<uint32_t> vertices_of(const TriangleMesh& m, const std::vector<uint32_t>& faces) {
+  std::vector<uint32_t> v;
+  v.reserve(faces.size() * 3);
+  for (uint32_t f : faces)
+    for (uint32_t x : m.faces[f]) v.push_back(x);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+}  // namespace
+
+size_t QualityField::fill_by_angle(size_t seed, double max_angle_deg, float value) {
+  const auto idx = vertices_of(mesh_, faces_by_angle(seed, max_angle_deg));
+  return commit("fill", idx, std::vector<float>(idx.size(), clamp01(value)));
+}
+
+size_t QualityField::fill_planar_face(size_t seed, float value) {
+  const auto idx = vertices_of(mesh_, planar_face(seed));
+  return commit("planar face", idx, std::vector<float>(idx.size(), clamp01(value)));
+}
+
+size_t QualityField::invert() {
+  std::vector<uint32_t> idx(q_.size());
+  std::vector<float> vals(q_.size());
+  for (size_t v = 0; v < q_.size(); ++v) idx[v] = uint32_t(v), vals[v] = 1.0f - q_[v];
+  return commit("invert", idx, vals);
+}
+
+size_t QualityField::reset_to_baseline() { return set_values(baseline_, "reset"); }
+
+size_t QualityField::clear(float value) { return set_values(std::vector<float>(q_.size(), clamp01(value)), "clear"); }
+
+size_t QualityField::set_values(const std::vector<float>& values, const std::string& name) {
+  if (values.size() != q_.size())
+    throw Error(ErrorKind::BadInput, "the new quality field has " + std::to_string(values.size()) +
+                                         " values but the mesh has " + std::to_string(q_.size()) + " vertices");
+  std::vector<uint32_t> idx(q_.size());
+  std::vector<float> vals(q_.size());
+  for (size_t v = 0; v < q_.size(); ++v) idx[v] = uint32_t(v), vals[v] = clamp01(std::isfinite(values[v]) ? values[v] : 0.0);
+  return commit(name, idx, vals);
+}
+
+}  // namespace curvy

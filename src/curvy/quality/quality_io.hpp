@@ -1,0 +1,49 @@
+#pragma once
+// Where Q comes from (setting quality.source) and how it is stored: a PLY
+// with a per-vertex `quality`, or a project file (JSON: model reference,
+// quality values, settings) the GUI saves and reopens.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/quality/quality_field.hpp"
+#include "curvy/settings/settings.hpp"
+
+namespace curvy {
+
+/// Writes the field's mesh with per-vertex `quality` (binary PLY, atomic).
+void save_quality_ply(const QualityField& field, const std::filesystem::path& path);
+
+/// Reads the per-vertex quality of a PLY (or any mesh file with quality) and
+/// checks it fits `mesh` (same vertex count: written for the same model).
+/// Throws Error(BadInput) naming the file when it has no quality or does not fit.
+std::vector<float> load_quality_for(const TriangleMesh& mesh, const std::filesystem::path& quality_file);
+
+/// Q and where it came from, for messages ("file", "saliency", "uniform").
+struct QualitySource {
+  std::vector<float> values;
+  std::string source;
+};
+
+/// Q per quality.source: "file" = `quality_file` if given, else the mesh's own
+/// quality (error when neither); "saliency"; "uniform" = uniform_value;
+/// "auto" = quality_file, else the mesh's quality, else saliency.
+QualitySource resolve_quality(const TriangleMesh& mesh, const QualitySettings& s,
+                              const std::filesystem::path& quality_file = {});
+
+/// A saved editing session.
+struct Project {
+  std::filesystem::path model;   ///< the mesh file (stored relative to the project file when possible)
+  std::vector<float> quality;    ///< per vertex of the loaded (validated, unplaced) model
+  Settings settings;
+};
+
+/// Writes JSON {"format": "curvy-project", "version": 1, "model", "quality",
+/// "settings"} atomically; settings as settings_to_json.
+void save_project(const std::filesystem::path& path, const Project& p);
+/// Reads a project; a relative model path is resolved against the project's folder.
+/// Throws Error(BadInput) naming the file and the field at fault.
+Project load_project(const std::filesystem::path& path);
+
+}  // namespace curvy

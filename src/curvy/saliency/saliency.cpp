@@ -1,0 +1,257 @@
+// Mesh saliency after Lee, Varshney and Jacobs (2005), the starting quality of
+// the paper's Sec. 3.2. Steps: signed mean curvature (Meyer et al. 2003);
+// Gaussian-weighted averages G(C, v, sigma) over neighbours within 2 sigma;
+// centre-surround levels |G(sigma) - G(2 sigma)|; non-linear suppression of
+// each level by (M - mbar)^2; sum; normalise to [0, 1].
+//
+// Speed: every vertex is compared with its neighbours once, in a uniform grid
+// whose cells are half the widest window, and all eight distinct sigmas are
+// accumulated in that single pass; the Gaussian comes from a table.
+#include "curvy/saliency/saliency.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace curvy {
+
+namespace {
+
+/// Cotangent of the angle at a between (b - a) and (c - a); 0 for degenerate corners.
+double cot_at(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const Vec3d u = b - a, v = c - a;
+  const double s = norm(cross(u, v));
+  return s > 0 ? dot(u, v) / s : 0.0;
+}
+
+/// exp(-t) on [0, t_max] with linear interpolation (error ~1e-5, far below
+/// what the saliency's normalisation can see).
+class GaussTable {
+ public:
+  explicit GaussTable(double t_max) : scale_(double(kN) / t_max) {
+    for (int i = 0; i <= kN + 1; ++i) v_[size_t(i)] = float(std::exp(-double(i) / scale_));
+  }
+  float operator()(float t) const {
+    const float x = t * float(scale_);
+    const int i = std::min(int(x), kN);
+    const float f = x - float(i);
+    return v_[size_t(i)] + f * (v_[size_t(i) + 1] - v_[size_t(i)]);
+  }
+
+ private:
+  static constexpr int kN = 1024;
+  double scale_;
+  std::array<float, kN + 2> v_{};
+};
+
+/// Vertices bucketed in a dense uniform grid (counting sort), positions copied
+/// in bucket order so a neighbourhood scan reads contiguous memory.
+struct VertexGrid {
+  double cell = 1;
+  Vec3d origin;
+  int nx = 1, ny = 1, nz = 1;
+  std::vector<uint32_t> start;  ///< cell -> first slot; size cells + 1
+  std::vector<float> x, y, z, value;
+
+  int cell_of(double p, double o, int n) const { return std::clamp(int((p - o) / cell), 0, n - 1); }
+  size_t index(int i, int j, int k) const { return (size_t(k) * size_t(ny) + size_t(j)) * size_t(nx) + size_t(i); }
+};
+
+VertexGrid build_grid(const TriangleMesh& mesh, const std::vector<double>& values, double cell) {
+  // Cap cells per axis so a tiny epsilon cannot make the grid explode; a
+  // coarser grid is only slower, never wrong.
+  constexpr int kMaxCellsPerAxis = 256;
+  VertexGrid g;
+  const BBox3d box = mesh.bbox();
+  const Vec3d size = box.size();
+  g.cell = std::max({cell, size.x / kMaxCellsPerAxis, size.y / kMaxCellsPerAxis, size.z / kMaxCellsPerAxis});
+  g.origin = box.min;
+  g.nx = std::max(1, int(std::ceil(size.x / g.cell)));
+  g.ny = std::max(1, int(std::ceil(size.y / g.cell)));
+  g.nz = std::max(1, int(std::ceil(size.z / g.cell)));
+  const size_t cells = size_t(g.nx) * size_t(g.ny) * size_t(g.nz);
+  std::vector<uint32_t> cell_of(mesh.vertices.size());
+  g.start.assign(cells + 1, 0);
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3d& p = mesh.vertices[v];
+    cell_of[v] = uint32_t(g.index(g.cell_of(p.x, box.min.x, g.nx), g.cell_of(p.y, box.min.y, g.ny),
+                                  g.cell_of(p.z, box.min.z, g.nz)));
+    ++g.start[cell_of[v] + 1];
+  }
+  for (size_t c = 0; c < cells; ++c) g.start[c + 1] += g.start[c];
+  std::vector<uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  const size_t n = mesh.vertices.size();
+  g.x.resize(n), g.y.resize(n), g.z.resize(n), g.value.resize(n);
+  for (size_t v = 0; v < n; ++v) {
+    const uint32_t s = fill[cell_of[v]]++;
+    g.x[s] = float(mesh.vertices[v].x - g.origin.x);
+    g.y[s] = float(mesh.vertices[v].y - g.origin.y);
+    g.z[s] = float(mesh.vertices[v].z - g.origin.z);
+    g.value[s] = float(values[v]);
+  }
+  return g;
+}
+
+/// Vertex 1-ring as CSR arrays (for the local maxima of each level).
+struct Adjacency {
+  std::vector<uint32_t> start, nbr;
+};
+
+Adjacency vertex_adjacency(const TriangleMesh& mesh) {
+  Adjacency a;
+  const size_t n = mesh.vertices.size();
+  a.start.assign(n + 1, 0);
+  for (const Face& f : mesh.faces)
+    for (int c = 0; c < 3; ++c) a.start[f[size_t(c)] + 1] += 2;
+  for (size_t v = 0; v < n; ++v) a.start[v + 1] += a.start[v];
+  a.nbr.resize(a.start[n]);
+  std::vector<uint32_t> fill(a.start.begin(), a.start.end() - 1);
+  for (const Face& f : mesh.faces)
+    for (size_t c = 0; c < 3; ++c) {
+      a.nbr[fill[f[c]]++] = f[(c + 1) % 3];
+      a.nbr[fill[f[c]]++] = f[(c + 2) % 3];
+    }
+  return a;
+}
+
+/// Lee et al.'s non-linear suppression: normalise the level to [0, 1], then
+/// weight by (M - mbar)^2 with M = 1 its maximum and mbar the mean of the other
+/// local maxima, so a level with one strong peak counts more than one with many.
+void suppress_level(std::vector<double>& s, const Adjacency& adj) {
+  const auto top = std::max_element(s.begin(), s.end());
+  if (top == s.end() || *top <= 0) {
+    std::fill(s.begin(), s.end(), 0.0);
+    return;
+  }
+  const double m = *top;
+  for (double& x : s) x /= m;
+  const size_t global = size_t(top - s.begin());
+  double sum = 0;
+  size_t count = 0;
+  for (size_t v = 0; v < s.size(); ++v) {
+    if (v == global || s[v] <= 0 || adj.start[v] == adj.start[v + 1]) continue;
+    bool is_max = true;
+    for (uint32_t k = adj.start[v]; k < adj.start[v + 1] && is_max; ++k) is_max = s[v] >= s[adj.nbr[k]];
+    if (is_max) sum += s[v], ++count;
+  }
+  const double mbar = count ? sum / double(count) : 0.0;
+  const double w = (1.0 - mbar) * (1.0 - mbar);
+  for (double& x : s) x *= w;
+}
+
+}  // namespace
+
+std::vector<double> mean_curvature(const TriangleMesh& mesh) {
+  // Meyer et al. 2003: K(v) = 1/(2 A_mixed) sum_j (cot a_ij + cot b_ij)(v - v_j) = 2 H n.
+  const size_t n = mesh.vertices.size();
+  std::vector<Vec3d> lap(n), normal(n);
+  std::vector<double> area(n, 0.0);
+  for (const Face& f : mesh.faces) {
+    const Vec3d p[3] = {mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]};
+    const Vec3d fn = cross(p[1] - p[0], p[2] - p[0]);
+    const double a = 0.5 * norm(fn);
+    if (!(a > 0)) continue;
+    double cot[3];
+    for (int c = 0; c < 3; ++c) cot[c] = cot_at(p[c], p[(c + 1) % 3], p[(c + 2) % 3]);
+    int obtuse = -1;
+    for (int c = 0; c < 3; ++c)
+      if (dot(p[(c + 1) % 3] - p[c], p[(c + 2) % 3] - p[c]) < 0) obtuse = c;
+    for (int c = 0; c < 3; ++c) {
+      const int i = (c + 1) % 3, j = (c + 2) % 3;  // the edge opposite corner c
+      const Vec3d e = p[i] - p[j];
+      lap[f[size_t(i)]] += e * cot[c];
+      lap[f[size_t(j)]] += e * -cot[c];
+      normal[f[size_t(c)]] += fn;
+      // Mixed area: Voronoi for non-obtuse triangles, else area/2 or area/4.
+      double ac;
+      if (obtuse < 0) {
+        const Vec3d ei = p[c] - p[i], ej = p[c] - p[j];
+        ac = (dot(ej, ej) * cot[i] + dot(ei, ei) * cot[j]) / 8.0;
+      } else {
+        ac = obtuse == c ? a / 2 : a / 4;
+      }
+      area[f[size_t(c)]] += ac;
+    }
+  }
+  std::vector<double> h(n, 0.0);
+  for (size_t v = 0; v < n; ++v)
+    if (area[v] > 0) h[v] = dot(lap[v], normalized(normal[v])) / (4.0 * area[v]);
+  return h;
+}
+
+std::vector<float> mesh_saliency(const TriangleMesh& mesh, const SaliencyOptions& opt, const Progress& progress) {
+  const size_t n = mesh.vertices.size();
+  if (n == 0 || opt.scales.empty()) return std::vector<float>(n, 0.0f);
+  progress("saliency", 0);
+  const std::vector<double> curv = mean_curvature(mesh);
+  const double eps = opt.epsilon_rel * mesh.bbox().diagonal();
+  if (!(eps > 0)) return std::vector<float>(n, 0.0f);
+  // The distinct sigmas (centre and surround), ascending, in units of epsilon.
+  std::vector<double> sig;
+  for (double k : opt.scales) sig.push_back(k), sig.push_back(2 * k);
+  std::sort(sig.begin(), sig.end());
+  sig.erase(std::unique(sig.begin(), sig.end()), sig.end());
+  const size_t ns = sig.size();
+  std::vector<float> cut2(ns), inv2s2(ns);
+  for (size_t k = 0; k < ns; ++k) {
+    const double s = sig[k] * eps;
+    cut2[k] = float(opt.window_sigmas * opt.window_sigmas * s * s);
+    inv2s2[k] = float(1.0 / (2 * s * s));
+  }
+  const double radius = opt.window_sigmas * sig.back() * eps;
+  const VertexGrid g = build_grid(mesh, curv, radius / 2);
+  const int reach = int(std::ceil(radius / g.cell));
+  const GaussTable gauss(opt.window_sigmas * opt.window_sigmas / 2);
+  // smoothed[k * n + v] = G(C, v, sigma_k)
+  std::vector<double> smoothed(ns * n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
+    progress.check();
+    std::vector<double> sw(ns), swc(ns);
+    for (size_t v = r.begin(); v != r.end(); ++v) {
+      std::fill(sw.begin(), sw.end(), 0.0);
+      std::fill(swc.begin(), swc.end(), 0.0);
+      const Vec3d& pv = mesh.vertices[v];
+      const float px = float(pv.x - g.origin.x), py = float(pv.y - g.origin.y), pz = float(pv.z - g.origin.z);
+      const int ci = g.cell_of(pv.x, g.origin.x, g.nx), cj = g.cell_of(pv.y, g.origin.y, g.ny),
+                ck = g.cell_of(pv.z, g.origin.z, g.nz);
+      for (int k = std::max(0, ck - reach); k <= std::min(g.nz - 1, ck + reach); ++k)
+        for (int j = std::max(0, cj - reach); j <= std::min(g.ny - 1, cj + reach); ++j) {
+          // One row of cells is one contiguous slot range.
+          const uint32_t b = g.start[g.index(std::max(0, ci - reach), j, k)];
+          const uint32_t e = g.start[g.index(std::min(g.nx - 1, ci + reach), j, k) + 1];
+          for (uint32_t s = b; s < e; ++s) {
+            const float dx = g.x[s] - px, dy = g.y[s] - py, dz = g.z[s] - pz;
+            const float d2 = dx * dx + dy * dy + dz * dz;
+            for (size_t q = ns; q-- > 0;) {
+              if (d2 > cut2[q]) break;
+              const double w = gauss(d2 * inv2s2[q]);
+              sw[q] += w;
+              swc[q] += w * double(g.value[s]);
+            }
+          }
+        }
+      for (size_t q = 0; q < ns; ++q) smoothed[q * n + v] = sw[q] > 0 ? swc[q] / sw[q] : curv[v];
+    }
+  });
+  progress("saliency", 0.8);
+  const Adjacency adj = vertex_adjacency(mesh);
+  std::vector<double> total(n, 0.0), level(n);
+  auto slot = [&](double s) { return size_t(std::lower_bound(sig.begin(), sig.end(), s) - sig.begin()); };
+  for (double k : opt.scales) {
+    const size_t a = slot(k), b = slot(2 * k);
+    for (size_t v = 0; v < n; ++v) level[v] = std::abs(smoothed[a * n + v] - smoothed[b * n + v]);
+    suppress_level(level, adj);
+    for (size_t v = 0; v < n; ++v) total[v] += level[v];
+  }
+  const double top = *std::max_element(total.begin(), total.end());
+  std::vector<float> out(n, 0.0f);
+  if (top > 0)
+    for (size_t v = 0; v < n; ++v) out[v] = float(std::clamp(total[v] / top, 0.0, 1.0));
+  progress("saliency", 1);
+  return out;
+}
+
+}  // namespace curvy
