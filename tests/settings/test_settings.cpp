@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 
 #include "curvy/core/error.hpp"
 #include "curvy/settings/schema.hpp"
@@ -112,4 +113,28 @@ TEST(Settings, BundledProfilesLoad) {
 TEST(Settings, DescribeListsEveryKey) {
   const std::string d = describe_settings(Settings{});
   for (const auto& info : settings_schema()) EXPECT_NE(d.find(info.key), std::string::npos) << info.key;
+}
+
+TEST(Settings, TruncatedAndCorruptedJsonIsAClearError) {
+  const std::string good = settings_to_json(Settings{});
+  std::mt19937 rng(7);
+  for (size_t len = 0; len < good.size(); len += 1 + good.size() / 53) {
+    Settings s;
+    try {
+      apply_json_text(s, good.substr(0, len), "cut.json");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::BadSettings);
+      EXPECT_NE(std::string(e.what()).find("cut.json"), std::string::npos) << e.what();
+    }
+  }
+  for (int round = 0; round < 200; ++round) {
+    std::string bad = good;
+    for (int k = 0; k < 3; ++k) bad[rng() % bad.size()] = char(rng() % 128);
+    Settings s;
+    try {
+      apply_json_text(s, bad, "noise.json");
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("noise.json"), std::string::npos) << e.what();
+    }
+  }
 }
