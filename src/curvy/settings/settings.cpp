@@ -89,7 +89,11 @@ void apply_json_text(Settings& s, const std::string& text, const std::string& so
     throw Error(ErrorKind::BadSettings, source + ": not valid JSON (" + std::string(e.what()) +
                                             "); check commas and quotes near byte " + std::to_string(e.byte));
   }
-  apply_json(s, j, "", source);
+  try {
+    apply_json(s, j, "", source);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorKind::BadSettings, source + ": unusable value (" + std::string(e.what()) + ")");
+  }
 }
 
 void apply_json_file(Settings& s, const std::filesystem::path& path) {
