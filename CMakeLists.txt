@@ -57,6 +57,7 @@ add_subdirectory(src/curvy/saliency)
 add_subdirectory(src/curvy/quality)
 add_subdirectory(src/curvy/orient)
 add_subdirectory(src/curvy/pipeline)
+add_subdirectory(src/curvy/analysis)
 add_subdirectory(app/cli)
 
 if(CURVY_BUILD_TESTS)

@@ -5,9 +5,12 @@ add_executable(curvy
   cmd_slice.cpp
   cmd_place.cpp
   cmd_config.cpp
+  cmd_analyze.cpp
+  cmd_preview.cpp
   cmd_orient.cpp
   cmd_saliency.cpp
 )
 target_link_libraries(curvy PRIVATE curvy_pipeline curvy_flags CLI11::CLI11)
 target_link_libraries(curvy PRIVATE curvy_orient curvy_saliency curvy_quality nlohmann_json::nlohmann_json)
+target_link_libraries(curvy PRIVATE curvy_analysis)
 target_compile_definitions(curvy PRIVATE CURVY_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -9,6 +9,8 @@ namespace curvy::cli {
 Command add_slice_command(CLI::App& app);
 Command add_place_command(CLI::App& app);
 Command add_config_command(CLI::App& app);
+Command add_analyze_command(CLI::App& app);
+Command add_preview_command(CLI::App& app);
 Command add_orient_command(CLI::App& app);
 Command add_saliency_command(CLI::App& app);
 

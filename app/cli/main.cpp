@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
       add_slice_command(app),
       add_place_command(app),
       add_config_command(app),
+      add_analyze_command(app),
+      add_preview_command(app),
       add_orient_command(app),
       add_saliency_command(app),
   };

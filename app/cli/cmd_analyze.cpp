@@ -1,0 +1,53 @@
+// curvy analyze OUT.gcode [--json]: printability figures of the supports in a G-code
+// (ours, PrusaSlicer's or CuraEngine's): amounts, support inside the object, bridging
+// spans, crossing angles, spacing.
+#include <cstdio>
+
+#include "commands.hpp"
+#include "curvy/analysis/support_analysis.hpp"
+#include "curvy/core/timer.hpp"
+
+namespace curvy::cli {
+
+namespace {
+struct AnalyzeArgs {
+  std::string gcode;
+  bool json = false, layers = false, quiet = false;
+  SupportAnalysisOptions opt;
+};
+
+int run_analyze(const AnalyzeArgs& a) {
+  const ParsedGcode g = parse_gcode_file(a.gcode);
+  const SupportAnalysis r = analyze_supports(g, a.opt, a.gcode);
+  if (a.json) std::printf("%s\n", support_analysis_json(r).c_str());
+  else std::fputs(support_analysis_table(r, a.layers).c_str(), stdout);
+  if (!a.quiet && r.support_layers == 0) std::fprintf(stderr, "curvy: %s: no support extrusions found\n", a.gcode.c_str());
+  return 0;
+}
+}  // namespace
+
+Command add_analyze_command(CLI::App& app) {
+  auto a = std::make_shared<AnalyzeArgs>();
+  auto* cmd = app.add_subcommand("analyze", "support figures of a G-code: spans, crossing angles, spacing, overlap");
+  cmd->add_option("gcode", a->gcode, "G-code file (Curvy, PrusaSlicer or CuraEngine)")->required();
+  cmd->add_flag("--json", a->json, "print a JSON document (totals and per-layer rows) instead of the table");
+  cmd->add_flag("--layers", a->layers, "add one table row per support layer");
+  cmd->add_option("--d-max", a->opt.d_max_mm, "span length counted as too long, mm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--inside-tolerance", a->opt.inside_tolerance_mm, "overlap allowed before support is inside, mm")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--carry-window", a->opt.carry_window_mm,
+                  "how far below an object layer its carrying support layer may be, mm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--filament-diameter", a->opt.paths.filament_diameter_mm,
+                  "for widths from E when the file has no ;WIDTH: (0: from the file, else 1.75)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("-q,--quiet", a->quiet, "no notes on stderr");
+  return {cmd, [a] { return run_analyze(*a); }};
+}
+
+}  // namespace curvy::cli

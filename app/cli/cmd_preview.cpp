@@ -1,0 +1,55 @@
+// curvy preview OUT.gcode --layer N -o layer.png|svg: a picture of one layer in
+// PrusaSlicer's feature colours, extrusion widths to scale.
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+
+#include "commands.hpp"
+#include "curvy/analysis/preview.hpp"
+#include "curvy/core/error.hpp"
+
+namespace curvy::cli {
+
+namespace {
+struct PreviewArgs {
+  std::string gcode, out;
+  bool quiet = false;
+  PreviewOptions opt;
+};
+
+int run_preview(const PreviewArgs& a) {
+  std::string ext = std::filesystem::path(a.out).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png" && ext != ".svg")
+    throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png or .svg file name");
+  const ParsedGcode g = parse_gcode_file(a.gcode);
+  if (ext == ".svg") {
+    const std::string svg = render_layer_svg(g, a.opt);
+    std::ofstream f(a.out, std::ios::binary);
+    f << svg;
+    if (!f) throw Error(ErrorKind::Io, "cannot write '" + a.out + "': check the directory exists and is writable");
+  } else {
+    write_png(render_layer(g, a.opt), a.out);
+  }
+  if (!a.quiet)
+    std::printf("%s: layer %d of %zu (z %.3f mm)\n", a.out.c_str(), a.opt.layer, g.layer_z.size(),
+                g.layer_z[size_t(a.opt.layer)]);
+  return 0;
+}
+}  // namespace
+
+Command add_preview_command(CLI::App& app) {
+  auto a = std::make_shared<PreviewArgs>();
+  auto* cmd = app.add_subcommand("preview", "draw one layer of a G-code as PNG or SVG, in feature colours");
+  cmd->add_option("gcode", a->gcode, "G-code file (Curvy, PrusaSlicer or CuraEngine)")->required();
+  cmd->add_option("--layer", a->opt.layer, "layer index, from 0 (as `curvy analyze` numbers them)")->required();
+  cmd->add_option("-o,--output", a->out, "image to write (.png or .svg)")->required();
+  cmd->add_option("--width", a->opt.width_px, "image width in pixels")->capture_default_str();
+  cmd->add_flag("--travel", a->opt.travel, "draw travel moves, faint");
+  cmd->add_flag("--below", a->opt.below, "draw the support of the layer below, faint (to see bridging)");
+  cmd->add_flag("--no-text", [a](int64_t) { a->opt.text = false; }, "no title and legend");
+  cmd->add_flag("-q,--quiet", a->quiet, "no summary");
+  return {cmd, [a] { return run_preview(*a); }};
+}
+
+}  // namespace curvy::cli

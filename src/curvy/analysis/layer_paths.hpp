@@ -1,0 +1,67 @@
+#pragma once
+// The extrusion paths of a parsed G-code, grouped by layer, in the plane: the
+// common input of the support analysis and the layer preview.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+#include "curvy/gcode/reader.hpp"
+
+namespace curvy {
+
+/// What an extrusion is for the analysis: the object, its support, or neither (skirt, purge line).
+enum class PathRole { Object, Support, Other };
+
+/// Support material and its interface are Support; skirt, brim, wipe tower and custom
+/// (start/end purge) moves are Other; every other feature type is Object.
+PathRole classify_feature(const std::string& type);
+
+/// One extruding move projected to XY, with the width it was printed at.
+struct PathSegment {
+  Vec2d a, b;
+  double width_mm = 0;
+  uint32_t path = 0;  ///< index into LayerPaths::paths
+};
+
+/// A run of extruding moves of one feature type without travel in between.
+struct LayerPath {
+  std::string type;  ///< PrusaSlicer's feature name
+  PathRole role = PathRole::Object;
+  uint32_t first_segment = 0, segment_count = 0;  ///< range in LayerPaths::segments
+  bool closed = false;                            ///< ends where it starts (a loop)
+  double length_mm = 0;
+  double filament_mm = 0;  ///< E pushed by the run's moves (XY-moving extrusions only)
+};
+
+/// The paths of one layer, in print order.
+struct LayerPaths {
+  int layer = 0;
+  double z_mm = 0;
+  double height_mm = 0;  ///< layer thickness used for widths derived from E
+  std::vector<PathSegment> segments;
+  std::vector<LayerPath> paths;
+  bool has(PathRole r) const;
+};
+
+/// How widths are found when the G-code has no ;WIDTH: comments (CuraEngine).
+struct LayerPathsOptions {
+  /// Filament diameter for widths from E; 0 = the file's `; filament_diameter =` or 1.75 mm.
+  double filament_diameter_mm = 0;
+  /// Derived widths are clamped to [min, max] so a blob or a wipe gives no absurd width.
+  double min_width_mm = 0.05, max_width_mm = 3.0;
+};
+
+/// Groups the extruding moves of `g` by layer (every layer of g.layer_z gets an entry,
+/// possibly empty). Width: the move's ;WIDTH: if given, else E·(filament area)/(length·height)
+/// (a rectangular cross-section, as CuraEngine computes flow); height: ;HEIGHT:, else the
+/// difference of consecutive layer Z.
+std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPathsOptions& opt = {});
+
+/// `given` if > 0, else the file's `; filament_diameter =` (PrusaSlicer, ours), else 1.75 mm.
+double filament_diameter_of(const ParsedGcode& g, double given = 0);
+
+/// Which slicer wrote the file, from its header: "Curvy", "PrusaSlicer", "CuraEngine" or "unknown".
+std::string detect_slicer(const ParsedGcode& g);
+
+}  // namespace curvy

@@ -1,0 +1,55 @@
+#pragma once
+// A picture of one layer of a G-code: object and support paths in PrusaSlicer's feature
+// colours, widths to scale, optionally travels and the support of the layer below.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+#include "curvy/gcode/reader.hpp"
+
+namespace curvy {
+
+/// An 8-bit colour.
+struct Rgb {
+  uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb&) const = default;
+};
+
+/// PrusaSlicer's preview colour of a feature type (normalised names); grey if unknown.
+Rgb feature_colour(const std::string& type);
+
+/// What to draw.
+struct PreviewOptions {
+  int layer = 0;           ///< layer index (0-based, as `curvy analyze` numbers them)
+  int width_px = 1024;     ///< image width; the height follows the drawn area's aspect ratio
+  bool travel = false;     ///< faint travel moves
+  bool below = false;      ///< the support of the layer below, faint, to see what bridges
+  bool text = true;        ///< title (layer, z) and legend in a band at the top
+  double margin_mm = 2.0;  ///< around the drawn paths
+};
+
+/// An RGB image and where millimetres land in it (y up in mm, down in pixels).
+struct PreviewImage {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  ///< row-major, 3 bytes per pixel
+  double px_per_mm = 1, x0_mm = 0, y1_mm = 0;  ///< pixel column = (x − x0)·s, row = top + (y1 − y)·s
+  int top_px = 0;                              ///< height of the text band above the drawing
+  double z_mm = 0;
+  /// Pixel (column, row) whose centre is nearest to the point (mm).
+  std::pair<int, int> pixel_of(Vec2d mm) const;
+  Rgb at(int col, int row) const;
+};
+
+/// Rasterises layer opt.layer with anti-aliased round-capped strokes of the extrusion width.
+/// Throws Error(BadInput) when the layer does not exist (the message gives the layer count).
+PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt = {});
+
+/// The same drawing as SVG (units mm, strokes of the extrusion width).
+std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt = {});
+
+/// Writes a PNG; throws Error(Io) when it cannot.
+void write_png(const PreviewImage& img, const std::filesystem::path& path);
+
+}  // namespace curvy

@@ -1,0 +1,106 @@
+// Text and JSON forms of the support analysis.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "curvy/analysis/support_analysis.hpp"
+
+namespace curvy {
+
+namespace {
+using nlohmann::json;
+
+/// Rounds to 1e-4 so the JSON stays readable; the figures are not more precise than that.
+double r4(double v) { return std::round(v * 1e4) / 1e4; }
+
+json summary_json(const LengthSummary& s) {
+  return {{"count", s.count}, {"total_mm", r4(s.total)}, {"mean_mm", r4(s.mean)}, {"min_mm", r4(s.min)},
+          {"p5_mm", r4(s.p5)},  {"p50_mm", r4(s.p50)},     {"p95_mm", r4(s.p95)},   {"max_mm", r4(s.max)}};
+}
+
+json figures_json(const SupportLayerFigures& f, double bin_deg) {
+  json j;
+  if (f.layer >= 0) {
+    j["layer"] = f.layer;
+    j["z_mm"] = r4(f.z_mm);
+    j["carried_layer"] = f.carried_layer;
+  }
+  j["support"] = {{"length_mm", r4(f.support_length_mm)},
+                  {"filament_mm", r4(f.support_filament_mm)},
+                  {"interface_length_mm", r4(f.interface_length_mm)},
+                  {"paths", f.support_paths}};
+  j["object_length_mm"] = r4(f.object_length_mm);
+  j["inside_object"] = {{"length_mm", r4(f.inside_object_mm)},
+                        {"fraction", f.support_length_mm > 0 ? r4(f.inside_object_mm / f.support_length_mm) : 0.0}};
+  json spans = summary_json(f.spans.spans);
+  spans["over_d_max"] = f.spans.over_d_max;
+  spans["over_d_max_fraction"] = r4(f.spans.over_d_max_fraction);
+  spans["over_d_max_length_mm"] = r4(f.spans.over_d_max_length_mm);
+  spans["contact_length_mm"] = r4(f.spans.contact_length_mm);
+  j["spans"] = std::move(spans);
+  j["crossing_angles"] = {{"count", f.angles.count},
+                          {"mean_deg", r4(f.angles.mean_deg)},
+                          {"bin_deg", bin_deg},
+                          {"histogram", f.angles.histogram}};
+  j["spacing"] = summary_json(f.spacing);
+  return j;
+}
+}  // namespace
+
+std::string support_analysis_json(const SupportAnalysis& a, int indent) {
+  const SupportAnalysisOptions& o = a.options;
+  json j;
+  j["schema"] = "curvy.support_analysis/1";
+  j["source"] = a.source;
+  j["slicer"] = a.slicer;
+  j["options"] = {{"d_max_mm", o.d_max_mm},
+                  {"inside_tolerance_mm", o.inside_tolerance_mm},
+                  {"carry_window_mm", o.carry_window_mm},
+                  {"spacing_step_mm", o.spacing_step_mm},
+                  {"spacing_max_mm", o.spacing_max_mm},
+                  {"angle_bin_deg", o.angle_bin_deg}};
+  j["layers"] = a.layers;
+  j["support_layers"] = a.support_layers;
+  j["object_filament_mm"] = r4(a.object_filament_mm);
+  j["support_volume_mm3"] = r4(a.support_volume_mm3);
+  j["total"] = figures_json(a.total, o.angle_bin_deg);
+  json rows = json::array();
+  for (const auto& f : a.per_layer) rows.push_back(figures_json(f, o.angle_bin_deg));
+  j["per_layer"] = std::move(rows);
+  return j.dump(indent);
+}
+
+std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
+  std::string out;
+  char buf[512];
+  auto add = [&](const char* fmt, auto... v) {
+    std::snprintf(buf, sizeof buf, fmt, v...);
+    out += buf;
+  };
+  const SupportLayerFigures& t = a.total;
+  add("%s (%s): %zu layers, %zu with support\n", a.source.c_str(), a.slicer.c_str(), a.layers, a.support_layers);
+  add("support          %10.1f mm extruded, %.1f mm filament (%.0f mm3), %zu paths; interface %.1f mm\n",
+      t.support_length_mm, t.support_filament_mm, a.support_volume_mm3, t.support_paths, t.interface_length_mm);
+  add("object           %10.1f mm extruded, %.1f mm filament\n", t.object_length_mm, a.object_filament_mm);
+  add("inside object    %10.2f mm of support centreline (%.2f%%)\n", t.inside_object_mm,
+      t.support_length_mm > 0 ? 100 * t.inside_object_mm / t.support_length_mm : 0.0);
+  add("spans            %10zu  max %.2f  p95 %.2f  mean %.2f mm; over d_max=%.2f: %zu (%.1f%%, %.1f mm)\n",
+      t.spans.spans.count, t.spans.spans.max, t.spans.spans.p95, t.spans.spans.mean, a.options.d_max_mm,
+      t.spans.over_d_max, 100 * t.spans.over_d_max_fraction, t.spans.over_d_max_length_mm);
+  add("contact          %10.1f mm of object path on support\n", t.spans.contact_length_mm);
+  add("crossing angles  %10zu  mean %.1f deg; histogram per %.0f deg:", t.angles.count, t.angles.mean_deg,
+      a.options.angle_bin_deg);
+  for (size_t c : t.angles.histogram) add(" %zu", c);
+  add("\nspacing          %10zu  mean %.2f  p5 %.2f  p50 %.2f  p95 %.2f mm\n", t.spacing.count, t.spacing.mean,
+      t.spacing.p5, t.spacing.p50, t.spacing.p95);
+  if (!per_layer || a.per_layer.empty()) return out;
+  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside", "above",
+      "spans", "max", "p95", ">dmax", "angle", "space");
+  for (const auto& f : a.per_layer)
+    add("%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f\n", f.layer, f.z_mm,
+        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_layer, f.spans.spans.count,
+        f.spans.spans.max, f.spans.spans.p95, 100 * f.spans.over_d_max_fraction, f.angles.mean_deg,
+        f.spacing.mean);
+  return out;
+}
+
+}  // namespace curvy

@@ -1,0 +1,106 @@
+#pragma once
+// Printability of a G-code's supports: how much support, how much of it lies inside the
+// object, how far the object's paths bridge between support contacts, at what angle
+// support and object paths cross, and how far apart neighbouring support paths lie.
+// The figures by which support patterns (ours, PrusaSlicer's, CuraEngine's) are compared;
+// the paper wants short spans (Sec. 3.1, "bridging distance") and crossings near 90°
+// ("perpendicular to both perimeter and infill toolpaths").
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "curvy/analysis/layer_paths.hpp"
+#include "curvy/gcode/reader.hpp"
+
+namespace curvy {
+
+/// Parameters of analyze_supports. Defaults match the paper's d_max and 0.2 mm layers.
+struct SupportAnalysisOptions {
+  double d_max_mm = 2.0;                 ///< spans longer than this are counted as too long
+  double inside_tolerance_mm = 0.1;      ///< overlap allowed before support counts as inside the object
+  /// An object layer is carried by the highest support layer at most this far below it
+  /// (top Z gap + one layer, with room for rounding).
+  double carry_window_mm = 0.45;
+  double spacing_step_mm = 0.5;          ///< sample pitch along support paths for the spacing
+  double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
+  double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
+  LayerPathsOptions paths;
+};
+
+/// Summary of a sample of lengths (mm). Percentiles interpolate linearly between the
+/// order statistics (p = rank (n−1)·q); all zero when count == 0.
+struct LengthSummary {
+  size_t count = 0;
+  double total = 0, mean = 0, min = 0, max = 0, p5 = 0, p50 = 0, p95 = 0;
+};
+LengthSummary summarize(std::vector<double> values);
+
+/// Spans: pieces of an object path between points where it is supported.
+struct SpanFigures {
+  LengthSummary spans;
+  size_t over_d_max = 0;            ///< spans longer than d_max
+  double over_d_max_fraction = 0;   ///< over_d_max / count (0 if none)
+  double over_d_max_length_mm = 0;  ///< total length of those spans
+  double contact_length_mm = 0;     ///< object path length resting on support
+};
+
+/// Crossings of object paths over support: one per connected contact piece.
+struct AngleFigures {
+  size_t count = 0;
+  double mean_deg = 0;
+  std::vector<size_t> histogram;  ///< bin k counts angles in [k·bin, (k+1)·bin), the last bin includes 90°
+};
+
+/// Support amounts and figures of one layer (or, summed and pooled, of the whole file).
+struct SupportLayerFigures {
+  int layer = -1;            ///< layer index (-1 for the whole file)
+  double z_mm = 0;
+  double support_length_mm = 0, support_filament_mm = 0;
+  double interface_length_mm = 0;  ///< the part of support_length_mm that is interface
+  size_t support_paths = 0;
+  double object_length_mm = 0;
+  double inside_object_mm = 0;     ///< support centreline overlapping object paths of this layer
+  int carried_layer = -1;          ///< object layer whose spans were measured over this support (-1: none)
+  SpanFigures spans;
+  AngleFigures angles;
+  LengthSummary spacing;           ///< distance to the neighbouring support path, across
+};
+
+/// The whole report.
+struct SupportAnalysis {
+  std::string source, slicer;
+  SupportAnalysisOptions options;
+  size_t layers = 0, support_layers = 0;
+  double object_filament_mm = 0;
+  double support_volume_mm3 = 0;  ///< support filament × filament cross-section
+  SupportLayerFigures total;      ///< sums, pooled distributions
+  std::vector<SupportLayerFigures> per_layer;  ///< layers with support or measured spans only
+};
+
+/// Analyses the parsed G-code. Definitions (all per layer, in XY, on path centrelines):
+/// - a point of an object path is *supported by support* when it lies within
+///   (w_support + w_object)/2 of a support path of the carrying layer (the highest layer
+///   with support at most carry_window_mm below), and *rests on the object* when within
+///   (w_below + w_object)/2 of an object path of the object layer below;
+/// - a *span* is a maximal unsupported piece of an object path that ends on support at
+///   least at one end (or a whole path touching nothing); pieces between two object
+///   contacts are the object's own bridges and are not counted; loops wrap around;
+/// - a *crossing* is a connected piece of support contact; its angle is the acute angle
+///   between the object segment and the support segment that touches it longest;
+/// - *spacing*: from sample points on every support segment, the distance across (along
+///   the segment's normal, both sides, nearer one) to another support segment of the same
+///   layer, not counting the segment's neighbours on its own path;
+/// - *inside the object*: length of support centreline within (w_s + w_o)/2 − tolerance
+///   of an object path of the same layer.
+SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOptions& opt = {},
+                                 const std::string& source = "");
+
+/// The report as JSON (schema "curvy.support_analysis/1": options, totals, per-layer rows),
+/// made to be compared across slicers by a benchmark.
+std::string support_analysis_json(const SupportAnalysis& a, int indent = 2);
+
+/// The report as a human-readable table: totals, then one row per support layer.
+std::string support_analysis_table(const SupportAnalysis& a, bool per_layer = true);
+
+}  // namespace curvy

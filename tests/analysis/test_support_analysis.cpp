@@ -1,0 +1,317 @@
+// Support figures on constructed G-code whose answers are worked out by hand, then on
+// PrusaSlicer's and CuraEngine's output.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "curvy/analysis/detail/segment_grid.hpp"
+#include "curvy/analysis/support_analysis.hpp"
+#include "gcode_builder.hpp"
+
+namespace curvy {
+namespace {
+using test::GcodeBuilder;
+
+constexpr double kTol = 1e-6;
+
+SupportAnalysis analyze(const GcodeBuilder& b, const SupportAnalysisOptions& opt = {}) {
+  return analyze_supports(parse_gcode_text(b.str()), opt, "test");
+}
+
+/// Vertical support lines x = x0, x0 + pitch, ... (n of them), y in [y0, y1], width w.
+void support_lines(GcodeBuilder& b, double x0, double pitch, int n, double y0, double y1, double w) {
+  b.type("Support material").width(w);
+  for (int i = 0; i < n; ++i) b.path(x0 + i * pitch, y0, x0 + i * pitch, y1);
+}
+
+TEST(SupportAnalysis, PerpendicularLinesAtPitchTwo) {
+  // Ten support lines (w 0.4) at x = 1, 3, ..., 19 under an object line (w 0.45) from x = 1
+  // to 19: contact within (0.4 + 0.45)/2 = 0.425 of each line, so 9 spans of 2 − 0.85.
+  GcodeBuilder b;
+  b.layer(0.2);
+  support_lines(b, 1, 2, 10, -5, 5, 0.4);
+  b.layer(0.4).type("Internal infill").width(0.45).path(1, 0, 19, 0);
+  const SupportAnalysis a = analyze(b);
+  const SupportLayerFigures& t = a.total;
+  EXPECT_NEAR(t.support_length_mm, 100, kTol);
+  EXPECT_EQ(t.support_paths, 10u);
+  EXPECT_NEAR(t.support_filament_mm, 1.0, kTol);
+  ASSERT_EQ(t.spans.spans.count, 9u);
+  EXPECT_NEAR(t.spans.spans.min, 1.15, kTol);
+  EXPECT_NEAR(t.spans.spans.max, 1.15, kTol);
+  EXPECT_NEAR(t.spans.spans.p95, 1.15, kTol);
+  EXPECT_EQ(t.spans.over_d_max, 0u);
+  // Contact: 8 full pieces of 0.85 and the two end pieces of 0.425.
+  EXPECT_NEAR(t.spans.contact_length_mm, 8 * 0.85 + 2 * 0.425, kTol);
+  ASSERT_EQ(t.angles.count, 10u);
+  EXPECT_NEAR(t.angles.mean_deg, 90, kTol);
+  EXPECT_EQ(t.angles.histogram.back(), 10u);
+  // Each line's neighbour is 2 mm across; 20 samples per 10 mm line at 0.5 mm.
+  EXPECT_EQ(t.spacing.count, 200u);
+  EXPECT_NEAR(t.spacing.mean, 2, kTol);
+  EXPECT_NEAR(t.spacing.p5, 2, kTol);
+  EXPECT_NEAR(t.spacing.p95, 2, kTol);
+  EXPECT_NEAR(t.inside_object_mm, 0, kTol);
+  ASSERT_EQ(a.per_layer.size(), 1u);
+  EXPECT_EQ(a.per_layer[0].layer, 0);
+  EXPECT_EQ(a.per_layer[0].carried_layer, 1);
+  EXPECT_EQ(a.support_layers, 1u);
+}
+
+TEST(SupportAnalysis, ZigzagSpacingIgnoresItsOwnConnectors) {
+  // One zigzag path: lines at x = 0, 2, 4 joined at the ends; across each line the next
+  // line is 2 mm away, and the connectors (parallel to the rays) are no neighbours.
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).travel(0, 0);
+  b.line(0, 10).line(2, 10).line(2, 0).line(4, 0).line(4, 10);
+  b.layer(0.4).type("Perimeter").width(0.4).path(-1, 5, 5, 5);
+  const SupportAnalysis a = analyze(b);
+  EXPECT_EQ(a.total.support_paths, 1u);
+  // The lines' 3 × 20 samples all see 2 mm; rays from the connectors run along the gaps
+  // between lines and meet nothing within 10 mm, so they are not counted.
+  EXPECT_EQ(a.total.spacing.count, 60u);
+  EXPECT_NEAR(a.total.spacing.mean, 2, kTol);
+  EXPECT_NEAR(a.total.spacing.p5, 2, kTol);
+  EXPECT_NEAR(a.total.spacing.p50, 2, kTol);
+  EXPECT_EQ(a.total.angles.count, 3u);
+  EXPECT_NEAR(a.total.angles.mean_deg, 90, kTol);
+}
+
+TEST(SupportAnalysis, ParallelSupportCrossesAtZeroDegrees) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(0, 0, 20, 0);
+  b.layer(0.4).type("External perimeter").width(0.4).path(0, 0, 20, 0);
+  const SupportAnalysis a = analyze(b);
+  ASSERT_EQ(a.total.angles.count, 1u);
+  EXPECT_NEAR(a.total.angles.mean_deg, 0, kTol);
+  EXPECT_EQ(a.total.angles.histogram.front(), 1u);
+  EXPECT_EQ(a.total.spans.spans.count, 0u);  // supported all along
+  EXPECT_NEAR(a.total.spans.contact_length_mm, 20, kTol);
+}
+
+TEST(SupportAnalysis, NoContactIsOneSpanOfTheWholePath) {
+  // Support 5 mm to the side: the object line touches nothing, one 20 mm span.
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(0, 5, 20, 5);
+  b.layer(0.4).type("External perimeter").width(0.4).path(0, 0, 20, 0);
+  const SupportAnalysis a = analyze(b);
+  ASSERT_EQ(a.total.spans.spans.count, 1u);
+  EXPECT_NEAR(a.total.spans.spans.max, 20, kTol);
+  EXPECT_EQ(a.total.spans.over_d_max, 1u);
+  EXPECT_NEAR(a.total.spans.over_d_max_fraction, 1, kTol);
+  EXPECT_EQ(a.total.angles.count, 0u);
+}
+
+TEST(SupportAnalysis, DiagonalCrossingAt45Degrees) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(5, -5, 15, 5);
+  b.layer(0.4).type("Solid infill").width(0.4).path(0, 0, 20, 0);
+  const SupportAnalysis a = analyze(b);
+  ASSERT_EQ(a.total.angles.count, 1u);
+  EXPECT_NEAR(a.total.angles.mean_deg, 45, 1e-9);
+  EXPECT_EQ(a.total.angles.histogram[4], 1u);  // [40°, 50°)
+  // Contact where |y| ≤ 0.4·√2 along the 45° line's distance: half-length 0.4/sin45.
+  EXPECT_NEAR(a.total.spans.contact_length_mm, 2 * 0.4 * std::sqrt(2.0), 1e-9);
+}
+
+TEST(SupportAnalysis, SpanPercentilesAndFractionOverDmax) {
+  // Supports (w 0.4) at x = 0, 1, 3, 6, 10 under an object line (w 0.4) from 0 to 10:
+  // contact radius 0.4, so spans 1−0.8, 2−0.8, 3−0.8, 4−0.8 = 0.2, 1.2, 2.2, 3.2.
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  for (double x : {0.0, 1.0, 3.0, 6.0, 10.0}) b.path(x, -3, x, 3);
+  b.layer(0.4).type("Internal infill").width(0.4).path(0, 0, 10, 0);
+  const SupportAnalysis a = analyze(b);
+  const SpanFigures& s = a.total.spans;
+  ASSERT_EQ(s.spans.count, 4u);
+  EXPECT_NEAR(s.spans.min, 0.2, kTol);
+  EXPECT_NEAR(s.spans.max, 3.2, kTol);
+  EXPECT_NEAR(s.spans.mean, 1.7, kTol);
+  EXPECT_NEAR(s.spans.p50, 1.7, kTol);           // halfway between 1.2 and 2.2
+  EXPECT_NEAR(s.spans.p95, 2.2 + 0.85 * 1.0, kTol);  // rank 0.95·3 = 2.85
+  EXPECT_EQ(s.over_d_max, 2u);
+  EXPECT_NEAR(s.over_d_max_fraction, 0.5, kTol);
+  EXPECT_NEAR(s.over_d_max_length_mm, 5.4, kTol);
+  // d_max is a parameter.
+  SupportAnalysisOptions o;
+  o.d_max_mm = 1.0;
+  EXPECT_EQ(analyze(b, o).total.spans.over_d_max, 3u);
+}
+
+TEST(SupportAnalysis, SummarizeInterpolatesPercentiles) {
+  const LengthSummary s = summarize({5, 1, 4, 2, 3});
+  EXPECT_EQ(s.count, 5u);
+  EXPECT_NEAR(s.mean, 3, kTol);
+  EXPECT_NEAR(s.p5, 1.2, kTol);
+  EXPECT_NEAR(s.p50, 3, kTol);
+  EXPECT_NEAR(s.p95, 4.8, kTol);
+  EXPECT_NEAR(s.total, 15, kTol);
+  EXPECT_EQ(summarize({}).count, 0u);
+}
+
+TEST(SupportAnalysis, SpanFromTheObjectEdgeCountsBridgesOverTheObjectDoNot) {
+  // Layer 0: a wall from x = 0 to 10 and support lines at x = 12..20; layer 1: one line
+  // from 0 to 20 (all w 0.45, contact radius 0.45). It rests on the wall up to 10.45, then
+  // bridges to the first support at 11.55 (1.1), then 4 spans of 2 − 0.9.
+  GcodeBuilder b;
+  b.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 10, 0);
+  support_lines(b, 12, 2, 5, -3, 3, 0.45);
+  b.layer(0.4).type("Perimeter").width(0.45).path(0, 0, 20, 0);
+  const SupportAnalysis a = analyze(b);
+  ASSERT_EQ(a.total.spans.spans.count, 5u);
+  EXPECT_NEAR(a.total.spans.spans.min, 1.1, kTol);
+  EXPECT_NEAR(a.total.spans.spans.max, 1.1, kTol);
+  EXPECT_EQ(a.total.angles.count, 5u);
+
+  // A bridge between two pieces of the object below is the object's own: no span.
+  GcodeBuilder c;
+  c.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 5, 0).path(10, 0, 15, 0);
+  c.type("Support material").width(0.45).path(0, 50, 15, 50);
+  c.layer(0.4).type("Bridge infill").width(0.45).path(0, 0, 15, 0);
+  EXPECT_EQ(analyze(c).total.spans.spans.count, 0u);
+}
+
+TEST(SupportAnalysis, LoopsWrapAround) {
+  // A 10 × 10 loop over vertical supports at x = 1, 3, ..., 9 (w 0.4; loop w 0.45,
+  // contact 0.425): bottom and top edges cross 5 lines each (4 spans of 1.15 between);
+  // the side edges run parallel 1 mm from the outer lines without touching, so each side
+  // is one span 0.575 + 10 + 0.575, the left one wrapping past the loop's start.
+  GcodeBuilder b;
+  b.layer(0.2);
+  support_lines(b, 1, 2, 5, -2, 12, 0.4);
+  b.layer(0.4).type("External perimeter").width(0.45).travel(0, 0);
+  b.line(10, 0).line(10, 10).line(0, 10).line(0, 0);
+  const SupportAnalysis a = analyze(b);
+  const SpanFigures& s = a.total.spans;
+  ASSERT_EQ(s.spans.count, 10u);
+  EXPECT_NEAR(s.spans.max, 11.15, kTol);
+  EXPECT_NEAR(s.spans.min, 1.15, kTol);
+  EXPECT_EQ(s.over_d_max, 2u);
+  EXPECT_NEAR(s.spans.total, 8 * 1.15 + 2 * 11.15, kTol);
+  EXPECT_EQ(a.total.angles.count, 10u);
+  EXPECT_NEAR(a.total.angles.mean_deg, 90, kTol);
+}
+
+TEST(SupportAnalysis, CarriedAcrossTheTopGapNotBeyond) {
+  // Support at z 0.2, a one-layer gap (z 0.4 holds only a wall standing on the same wall
+  // at 0.2), object at 0.6: carried (0.4 mm above, within the 0.45 mm window); at 0.8 not.
+  for (const double z_obj : {0.6, 0.8}) {
+    GcodeBuilder b;
+    b.layer(0.2).type("Perimeter").width(0.4).path(50, 50, 60, 50);
+    support_lines(b, 1, 2, 3, -3, 3, 0.4);
+    b.layer(0.4).type("Perimeter").width(0.4).path(50, 50, 60, 50);
+    b.layer(z_obj).type("Perimeter").width(0.4).path(1, 0, 5, 0);
+    const SupportAnalysis a = analyze(b);
+    if (z_obj < 0.7) {
+      EXPECT_EQ(a.total.spans.spans.count, 2u);
+      EXPECT_EQ(a.per_layer.at(0).carried_layer, 2);
+    } else {
+      EXPECT_EQ(a.total.spans.spans.count, 0u);
+      EXPECT_EQ(a.total.angles.count, 0u);
+    }
+  }
+}
+
+TEST(SupportAnalysis, SupportInsideTheObject) {
+  // Object line y = 0 (w 0.45), support (w 0.4) 0.2 mm beside it over x ∈ [5, 15]:
+  // closer than (0.4 + 0.45)/2 − 0.1 = 0.325, so all 10 mm are inside.
+  GcodeBuilder b;
+  b.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 20, 0);
+  b.type("Support material").width(0.4).path(5, 0.2, 15, 0.2);
+  EXPECT_NEAR(analyze(b).total.inside_object_mm, 10, kTol);
+  // 1 mm beside it: touching nothing.
+  GcodeBuilder c;
+  c.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 20, 0);
+  c.type("Support material").width(0.4).path(5, 1.0, 15, 1.0);
+  EXPECT_NEAR(analyze(c).total.inside_object_mm, 0, kTol);
+  // Crossing it: 2 × 0.325 of the support line is inside.
+  GcodeBuilder d;
+  d.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 20, 0);
+  d.type("Support material interface").width(0.4).path(10, -3, 10, 3);
+  const SupportAnalysis a = analyze(d);
+  EXPECT_NEAR(a.total.inside_object_mm, 0.65, kTol);
+  EXPECT_NEAR(a.total.interface_length_mm, 6, kTol);
+}
+
+TEST(SupportAnalysis, WidthFromExtrusionWhenNoWidthComment) {
+  // CuraEngine writes no ;WIDTH:. 10 mm at h 0.2 with E = 10·0.4·0.2/(π·1.75²/4) is 0.4 wide.
+  const double e = 10 * 0.4 * 0.2 / (kPi * 1.75 * 1.75 / 4);
+  std::string g = ";FLAVOR:Marlin\nM83\n;LAYER:0\nG0 X0 Y0 Z0.2\n;TYPE:SUPPORT\nG1 X10 Y0 E" + std::to_string(e) + "\n";
+  const auto layers = extract_layer_paths(parse_gcode_text(g));
+  ASSERT_EQ(layers.size(), 1u);
+  ASSERT_EQ(layers[0].segments.size(), 1u);
+  EXPECT_NEAR(layers[0].segments[0].width_mm, 0.4, 1e-5);
+  EXPECT_EQ(layers[0].paths[0].role, PathRole::Support);
+}
+
+TEST(SupportAnalysis, CapsuleIntervalExact) {
+  // The x axis from 0 to 10 against a point-like capsule at (5, 0.6) of radius 1:
+  // |x − 5| ≤ 0.8.
+  auto iv = detail::capsule_interval({0, 0}, {10, 0}, {5, 0.6}, {5, 0.6}, 1.0);
+  ASSERT_TRUE(iv);
+  EXPECT_NEAR(iv->t0, 0.42, kTol);
+  EXPECT_NEAR(iv->t1, 0.58, kTol);
+  EXPECT_FALSE(detail::capsule_interval({0, 0}, {10, 0}, {5, 2}, {6, 2}, 1.0));
+  auto par = detail::capsule_interval({0, 0}, {10, 0}, {2, 0.5}, {4, 0.5}, 1.0);
+  ASSERT_TRUE(par);  // rectangle part [2, 4] widened by the end disks √(1 − 0.25)
+  EXPECT_NEAR(par->t0, (2 - std::sqrt(0.75)) / 10, kTol);
+  EXPECT_NEAR(par->t1, (4 + std::sqrt(0.75)) / 10, kTol);
+}
+
+TEST(SupportAnalysis, JsonHasTheFigures) {
+  GcodeBuilder b;
+  b.layer(0.2);
+  support_lines(b, 1, 2, 10, -5, 5, 0.4);
+  b.layer(0.4).type("Internal infill").width(0.45).path(1, 0, 19, 0);
+  const auto j = nlohmann::json::parse(support_analysis_json(analyze(b)));
+  EXPECT_EQ(j["schema"], "curvy.support_analysis/1");
+  EXPECT_NEAR(j["total"]["support"]["length_mm"].get<double>(), 100, 1e-3);
+  EXPECT_EQ(j["total"]["spans"]["count"].get<int>(), 9);
+  EXPECT_NEAR(j["total"]["crossing_angles"]["mean_deg"].get<double>(), 90, 1e-3);
+  EXPECT_NEAR(j["total"]["spacing"]["p50_mm"].get<double>(), 2, 1e-3);
+  ASSERT_EQ(j["per_layer"].size(), 1u);
+  EXPECT_EQ(j["per_layer"][0]["carried_layer"].get<int>(), 1);
+  EXPECT_NE(support_analysis_table(analyze(b)).find("spans"), std::string::npos);
+}
+
+/// The peers' output for u_overhang (sliced at a 2 mm pitch; tests/analysis/data/README.md),
+/// with the spacing across seen in their previews: PrusaSlicer's lines lie 2 mm apart;
+/// CuraEngine's zigzag adds a line 0.8 mm inside each outer line, so most of its 7 lines
+/// there (4 of 7) have a neighbour at 0.8 mm.
+struct PeerCase {
+  const char* file;
+  double typical_spacing_mm;
+};
+class PeerFixture : public ::testing::TestWithParam<PeerCase> {};
+
+TEST_P(PeerFixture, FindsSupportAndMeasuresIt) {
+  const auto path = std::filesystem::path(CURVY_ANALYSIS_TEST_DATA) / GetParam().file;
+  const SupportAnalysis a = analyze_supports(parse_gcode_file(path), {}, path.filename().string());
+  EXPECT_GT(a.support_layers, 10u);
+  EXPECT_GT(a.total.support_length_mm, 1000);
+  EXPECT_GT(a.total.support_filament_mm, 10);
+  EXPECT_GT(a.total.interface_length_mm, 0);  // both print 2 interface layers
+  // The bridge rests on the support: spans and crossings are found on the layer above it.
+  EXPECT_GT(a.total.spans.spans.count, 0u);
+  EXPECT_GT(a.total.angles.count, 0u);
+  EXPECT_GT(a.total.spans.contact_length_mm, 50);
+  // Peers keep an XY gap from the walls: no support lies in the object.
+  EXPECT_LT(a.total.inside_object_mm, 0.01 * a.total.support_length_mm);
+  // Spacing across on the plain (non-interface) support layers above the first, where
+  // PrusaSlicer doubles its support outline 0.03 mm apart.
+  size_t rows = 0;
+  for (const SupportLayerFigures& f : a.per_layer) {
+    if (f.layer == 0 || f.interface_length_mm > 0 || f.spacing.count < 50) continue;
+    ++rows;
+    EXPECT_NEAR(f.spacing.p50, GetParam().typical_spacing_mm, 0.1) << "layer " << f.layer;
+  }
+  EXPECT_GT(rows, 10u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Peers, PeerFixture,
+                         ::testing::Values(PeerCase{"prusa_u.gcode", 2.0}, PeerCase{"cura_u.gcode", 0.8}),
+                         [](const auto& i) { return std::string(i.param.file).substr(0, 5); });
+
+}  // namespace
+}  // namespace curvy
