@@ -1,2 +1,6 @@
-# Benchmarks live as scripts (bench/run) timing whole CLI runs side by side
-# with the peer slicers; stage micro-benchmarks use Google Benchmark.
+# Benchmarks: bench/run-peers (a script) times whole CLI runs side by side with
+# PrusaSlicer and CuraEngine; the programs below time our stages. None of them
+# runs in ctest: speed is measured here, not in tests.
+add_executable(bench_stages bench_stages.cpp)
+target_link_libraries(bench_stages PRIVATE curvy_pipeline curvy_flags)
+target_compile_definitions(bench_stages PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")

@@ -63,31 +63,6 @@ TEST(SharedModels, UmbrellaSliversAreKeptAndReported) {
   EXPECT_TRUE(noted);
 }
 
-double seconds_to(const std::function<void()>& fn) {
-  const auto t0 = std::chrono::steady_clock::now();
-  fn();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-TEST(SharedModels, BigModelsLoadAndValidateFast) {
-  for (const char* name : {"bunny.obj", "umbrella.stl"}) {
-    TriangleMesh m;
-    double load = 1e9;
-    for (int rep = 0; rep < 3; ++rep)  // best of three: the machine is shared
-      load = std::min(load, seconds_to([&] { m = load_mesh(test::shared_models_dir() / name); }));
-    double check = 1e9;
-    for (int rep = 0; rep < 3; ++rep) {
-      TriangleMesh copy = m;
-      check = std::min(check, seconds_to([&] { validate_and_repair(copy, name); }));
-    }
-    std::printf("[ timing ] %s: load %.1f ms, validate %.1f ms (%zu faces)\n", name, load * 1e3, check * 1e3,
-                m.faces.size());
-#ifdef NDEBUG
-    EXPECT_LT(load, 0.2) << name;
-    EXPECT_LT(check, 0.1) << name;
-#endif
-  }
-}
 
 }  // namespace
 }  // namespace curvy
