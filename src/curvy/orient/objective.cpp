@@ -72,20 +72,32 @@ OrientObjective::OrientObjective(const TriangleMesh& mesh, const std::vector<flo
 }
 
 double OrientObjective::eval_chunk(size_t b, size_t e, const Vec3d& d, double zmin) const {
-  const auto& F = mesh_->faces;
-  double sum = 0;
+  // Branch-free main pass (face normals are in random order, so a branch per
+  // face mispredicts half the time): sum the weights of overhanging faces whose
+  // centroid is clearly above the bed; the centroid is a lower bound for the
+  // highest vertex, so only faces with a low centroid can rest on the bed and
+  // need the exact per-vertex test (rare: a second pass over them).
+  const double bed = zmin + kOnBedTolMm;
+  double acc[4] = {0, 0, 0, 0};
+  size_t low = 0;
   for (size_t f = b; f < e; ++f) {
     const double nz = d.x * nx_[f] + d.y * ny_[f] + d.z * nz_[f];
-    if (!(-nz > sin_phi_)) continue;  // normal_needs_support on the rotated normal
-    // On the bed when every vertex is within kOnBedTolMm of the lowest point;
-    // the centroid is a cheap lower bound for the highest vertex.
     const double cz = d.x * cx_[f] + d.y * cy_[f] + d.z * cz_[f];
-    if (cz - zmin <= kOnBedTolMm) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (uint32_t v : F[f]) top = std::max(top, d.x * vx_[v] + d.y * vy_[v] + d.z * vz_[v]);
-      if (top - zmin <= kOnBedTolMm) continue;
-    }
-    sum += w_[f];
+    const bool over = -nz > sin_phi_;  // normal_needs_support on the rotated normal
+    const bool above = cz > bed;
+    acc[f & 3] += (over && above) ? w_[f] : 0.0;
+    low += (over && !above) ? 1 : 0;
+  }
+  double sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  if (low == 0) return sum;
+  const auto& F = mesh_->faces;
+  for (size_t f = b; f < e; ++f) {
+    const double nz = d.x * nx_[f] + d.y * ny_[f] + d.z * nz_[f];
+    const double cz = d.x * cx_[f] + d.y * cy_[f] + d.z * cz_[f];
+    if (!(-nz > sin_phi_) || cz > bed) continue;
+    double top = -std::numeric_limits<double>::infinity();
+    for (uint32_t v : F[f]) top = std::max(top, d.x * vx_[v] + d.y * vy_[v] + d.z * vz_[v]);
+    if (top - zmin > kOnBedTolMm) sum += w_[f];  // not all vertices on the bed
   }
   return sum;
 }

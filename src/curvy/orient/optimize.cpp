@@ -77,6 +77,44 @@ std::vector<Vec3d> resting_directions(const OrientObjective& obj, int count) {
   return out;
 }
 
+/// Up directions where two heavy face clusters sit just inside the overhang
+/// threshold (-n . d = sin phi_t - tiny): the objective is piecewise constant
+/// and its lowest cells are often slivers between such threshold circles
+/// (chamfers at exactly phi_t in CAD parts), which sampling misses.
+std::vector<Vec3d> threshold_corners(const OrientObjective& obj, double phi_t_deg, int clusters) {
+  constexpr double kNormalBins = 500, kInside = 1e-9;
+  std::map<std::tuple<long, long, long>, std::pair<double, Vec3d>> bins;  // weight sum, area-weighted normal
+  for (size_t f = 0; f < obj.faces(); ++f) {
+    const Vec3d n = obj.unit_normal(f);
+    if (norm(n) == 0 || obj.weights()[f] <= 0) continue;
+    auto& b = bins[std::make_tuple(std::lround(n.x * kNormalBins), std::lround(n.y * kNormalBins),
+                                   std::lround(n.z * kNormalBins))];
+    b.first += obj.weights()[f];
+    b.second += n * obj.area(f);
+  }
+  std::vector<std::pair<double, Vec3d>> order;
+  for (const auto& [k, b] : bins) order.emplace_back(b.first, normalized(b.second));
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (int(order.size()) > clusters) order.resize(size_t(clusters));
+  const double c = std::sin(deg_to_rad(phi_t_deg)) - kInside;
+  std::vector<Vec3d> out;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size(); ++j) {
+      // d . a = c and d . b = c with a = -n_i, b = -n_j, |d| = 1.
+      const Vec3d a = order[i].second * -1.0, b = order[j].second * -1.0, axb = cross(a, b);
+      const double g = dot(a, b), s2 = dot(axb, axb);
+      if (s2 < 1e-12) continue;
+      const double x = (c - g * c) / (1 - g * g), y = x;
+      const Vec3d base = a * x + b * y;
+      const double z2 = (1 - dot(base, base)) / s2;
+      if (z2 < 0) continue;
+      const double z = std::sqrt(z2);
+      out.push_back(normalized(base + axb * z));
+      out.push_back(normalized(base - axb * z));
+    }
+  return out;
+}
+
 struct Best {
   Angles at;
   double cost = 0;
@@ -137,6 +175,9 @@ void anneal(Counted& f, Best& best, const OrientOptions& opt, const Progress& pr
     // Restart from the best point at each quarter, so cooling ends near it.
     if (n >= 4 && (i + 1) % (n / 4) == 0) cur = best.at, cost = best.cost;
   }
+  // Polish: annealing ends with small random steps; a compass search settles
+  // the last fraction of a degree systematically.
+  pattern_search(f, best, best.at, best.cost);
 }
 
 void global_search(Counted& f, Best& best, const OrientOptions& opt, const Progress& progress) {
@@ -196,6 +237,10 @@ OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<fl
   // Shared start: the placed orientation and the resting-face directions.
   Best start{Angles{}, r.cost_initial};
   for (const Vec3d& d : resting_directions(obj, opt.resting_faces)) {
+    const Angles a = angles_of(d);
+    start.offer(a, f(a));
+  }
+  for (const Vec3d& d : threshold_corners(obj, opt.overhang_angle_deg, opt.threshold_clusters)) {
     const Angles a = angles_of(d);
     start.offer(a, f(a));
   }

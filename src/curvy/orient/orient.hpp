@@ -32,7 +32,8 @@ struct OrientOptions {
   int iterations = 4000;            ///< annealing evaluations
   uint64_t seed = 1;                ///< annealing random seed
   int sphere_directions = 1000;     ///< global stage: Fibonacci sphere size
-  int resting_faces = 32;           ///< directions that put the largest flat faces down
+  int resting_faces = 256;          ///< directions that put the largest flat faces down
+  int threshold_clusters = 32;      ///< heaviest normal clusters whose threshold circles are intersected
   int refine_starts = 6;            ///< global stage: best candidates refined by pattern search
 };
 

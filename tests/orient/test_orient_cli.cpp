@@ -1,0 +1,126 @@
+// `curvy orient`, `curvy saliency` and `curvy slice` with orient.mode=auto, as a user meets them.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/quality/quality_io.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace curvy;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = test::cli_path().string() + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string model(const std::string& name) { return (test::shared_models_dir() / name).string(); }
+
+}  // namespace
+
+TEST(OrientCli, ReportHoldsTheObjectiveAtItsAngles) {
+  const auto dir = test::temp_dir("orient-cli");
+  const std::string rep = (dir / "r.json").string();
+  const CliRun r = run("orient " + model("cactus.obj") + " --set model.scale=50 --set model.up=y --set orient.omega=0.5 --report " +
+                    rep + " -o " + (dir / "rot.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(rep);
+  const auto j = nlohmann::json::parse(in);
+  for (const char* k : {"alpha_deg", "beta_deg", "cost", "cost_initial", "evaluations", "seconds"})
+    ASSERT_TRUE(j.contains(k)) << k;
+  EXPECT_LE(j["cost"].get<double>(), j["cost_initial"].get<double>());
+  // Recompute the objective from the library at the reported angles.
+  Settings s;
+  s.model.scale = 50;
+  s.model.up = "y";
+  s.orient.omega = 0.5;
+  SliceJobResult job;
+  const TriangleMesh m = load_placed_mesh(model("cactus.obj"), s, job);
+  const auto q = resolve_quality(m, s.quality);
+  const OrientObjective obj(m, q.values, 0.5, 1.0, 45);
+  EXPECT_NEAR(obj(deg_to_rad(j["alpha_deg"].get<double>()), deg_to_rad(j["beta_deg"].get<double>())),
+              j["cost"].get<double>(), 1e-9);
+  // The rotated mesh rests on the bed and keeps its quality.
+  const TriangleMesh rot = load_mesh(dir / "rot.ply");
+  EXPECT_NEAR(rot.bbox().min.z, 0.0, 1e-4);
+  EXPECT_EQ(rot.quality.size(), rot.vertices.size());
+}
+
+TEST(OrientCli, SaliencyFileFeedsOrient) {
+  const auto dir = test::temp_dir("saliency-cli");
+  const std::string sal = (dir / "s.ply").string();
+  const CliRun a = run("saliency " + model("spot.obj") + " -o " + sal);
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_EQ(load_mesh(sal).quality.size(), load_mesh(sal).vertices.size());
+  const CliRun b = run("orient " + model("spot.obj") + " --set model.scale=35 --set model.up=y --quality " + sal +
+                    " --report " + (dir / "r.json").string());
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("quality from file"), std::string::npos) << b.out;
+}
+
+TEST(OrientCli, BadInputIsExitOneWithAClearMessage) {
+  const auto dir = test::temp_dir("orient-bad");
+  {
+    const CliRun r = run("orient /nonexistent/m.stl --report " + (dir / "r.json").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("/nonexistent/m.stl"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "r.json"));
+  }
+  {
+    const CliRun r = run("orient " + model("u_overhang.obj") + " --set orient.omega=2");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("orient.omega"), std::string::npos) << r.out;
+  }
+  {
+    // A quality file written for another model.
+    const std::string sal = (dir / "other.ply").string();
+    ASSERT_EQ(run("saliency " + model("pinion.obj") + " -o " + sal).code, 0);
+    const CliRun r = run("orient " + model("u_overhang.obj") + " --quality " + sal);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("other.ply"), std::string::npos) << r.out;
+  }
+  {
+    const CliRun r = run("saliency " + model("u_overhang.obj") + " -o " + (dir / "s.stl").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find(".ply"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(run("orient --help").code, 0);
+  EXPECT_EQ(run("saliency --help").code, 0);
+  EXPECT_EQ(run("saliency").code, 1);
+}
+
+TEST(OrientCli, SliceWithAutoOrientSaysWhatItDid) {
+  const auto dir = test::temp_dir("orient-slice");
+  const CliRun r = run("slice " + model("u_overhang.obj") + " -o " + (dir / "g.gcode").string() +
+                    " --set orient.mode=auto --set orient.omega=0 --set quality.source=uniform --stats " +
+                    (dir / "s.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "s.json");
+  const auto j = nlohmann::json::parse(in);
+  bool said = false;
+  for (const auto& m : j["messages"]) said = said || m.get<std::string>().find("orient: rotated alpha=") == 0;
+  EXPECT_TRUE(said) << j["messages"].dump();
+  EXPECT_TRUE(j["timings_s"].contains("orient"));
+}

@@ -1,0 +1,114 @@
+// Saliency (paper Sec. 3.2, Lee et al. 2005) on shapes with known answers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/placement.hpp"
+#include "curvy/saliency/saliency.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+
+namespace {
+
+/// UV sphere of radius r (outward faces), optionally with a Gaussian bump of
+/// height h and width w around direction `bump`.
+TriangleMesh make_sphere(double r, int rings, int sectors, Vec3d bump = {}, double h = 0, double w = 1) {
+  TriangleMesh m;
+  m.vertices.push_back({0, 0, r});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < sectors; ++j) {
+      const double th = kPi * i / rings, ph = 2 * kPi * j / sectors;
+      m.vertices.push_back({r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th)});
+    }
+  m.vertices.push_back({0, 0, -r});
+  const uint32_t s = uint32_t(sectors), last = uint32_t(m.vertices.size() - 1);
+  auto at = [&](int i, int j) { return uint32_t(1 + (i - 1) * sectors + (j % sectors)); };
+  for (int j = 0; j < sectors; ++j) m.faces.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < sectors; ++j) {
+      m.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  for (int j = 0; j < sectors; ++j) m.faces.push_back({last, at(rings - 1, j + 1), at(rings - 1, j)});
+  (void)s;
+  if (h != 0) {
+    const Vec3d b = normalized(bump) * r;
+    for (Vec3d& v : m.vertices) {
+      const Vec3d d = v - b;
+      v = normalized(v) * (r + h * std::exp(-dot(d, d) / (2 * w * w)));
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(MeanCurvature, SphereIsOneOverRadiusAndPositive) {
+  const TriangleMesh m = make_sphere(5.0, 40, 80);
+  const auto h = mean_curvature(m);
+  std::vector<double> sorted(h.begin(), h.end());
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  EXPECT_NEAR(median, 1.0 / 5.0, 0.01);
+  // Every vertex of the convex sphere bends outwards.
+  EXPECT_GT(sorted.front(), 0.0);
+}
+
+TEST(MeanCurvature, InsideOutFlipsTheSign) {
+  TriangleMesh m = make_sphere(5.0, 20, 40);
+  for (Face& f : m.faces) std::swap(f[1], f[2]);
+  const auto h = mean_curvature(m);
+  for (double x : h) EXPECT_LT(x, 0.0);
+}
+
+TEST(Saliency, TheBumpOnASphereIsTheMostSalient) {
+  const Vec3d bump{1, 1, 0.3};
+  const double r = 10;
+  const TriangleMesh m = make_sphere(r, 90, 180, bump, 1.2, 0.8);
+  const auto s = mesh_saliency(m);
+  ASSERT_EQ(s.size(), m.vertices.size());
+  const auto top = size_t(std::max_element(s.begin(), s.end()) - s.begin());
+  EXPECT_FLOAT_EQ(s[top], 1.0f);
+  const Vec3d b = normalized(bump) * r;
+  EXPECT_LT(norm(m.vertices[top] - b), 3.0) << "most salient vertex is far from the bump";
+  // The bump region is far more salient than the rest of the sphere.
+  double in = 0, out = 0;
+  size_t nin = 0, nout = 0;
+  for (size_t v = 0; v < m.vertices.size(); ++v) {
+    if (norm(m.vertices[v] - b) < 3.0) in += s[v], ++nin;
+    else if (norm(m.vertices[v] - b) > 6.0) out += s[v], ++nout;
+  }
+  ASSERT_GT(nin, 0u);
+  EXPECT_GT(in / double(nin), 5 * out / double(nout));
+}
+
+TEST(Saliency, RangeAndDeterminism) {
+  const TriangleMesh box = test::make_box(10, 20, 30);
+  for (float x : mesh_saliency(box)) {
+    EXPECT_GE(x, 0.0f);
+    EXPECT_LE(x, 1.0f);
+  }
+  const TriangleMesh m = make_sphere(3.0, 30, 60, {0, 1, 0}, 0.5, 0.4);
+  EXPECT_EQ(mesh_saliency(m), mesh_saliency(m));
+  // Saliency is a property of the shape: scaling the model changes nothing much.
+  TriangleMesh big = m;
+  for (Vec3d& v : big.vertices) v = v * 7.0;
+  const auto a = mesh_saliency(m), b = mesh_saliency(big);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-3);
+}
+
+TEST(Saliency, EmptyMeshGivesNothing) { EXPECT_TRUE(mesh_saliency(TriangleMesh{}).empty()); }
+
+TEST(Saliency, BunnyPeaksAreConcentrated) {
+  const TriangleMesh m = load_mesh(test::shared_models_dir() / "bunny.obj");
+  const auto s = mesh_saliency(m);  // timed in bench/orient_saliency, not here
+  ASSERT_EQ(s.size(), m.vertices.size());
+  // Saliency is concentrated: most of the surface is far below the peaks.
+  std::vector<float> sorted = s;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_FLOAT_EQ(sorted.back(), 1.0f);
+  EXPECT_LT(sorted[sorted.size() / 2], 0.5f);
+}
