@@ -46,7 +46,7 @@ Command add_preview_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->out, "image to write (.png or .svg)")->required();
   cmd->add_option("--width", a->opt.width_px, "image width in pixels")->capture_default_str();
   cmd->add_flag("--travel", a->opt.travel, "draw travel moves, faint");
-  cmd->add_flag("--below", a->opt.below, "draw the support of the layer below, faint (to see bridging)");
+  cmd->add_flag("--below", a->opt.below, "draw the support of the layers up to 0.45 mm below, faint, over this layer (to see bridging)");
   cmd->add_flag("--no-text", [a](int64_t) { a->opt.text = false; }, "no title and legend");
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   return {cmd, [a] { return run_preview(*a); }};

@@ -53,9 +53,13 @@ TEST(SupportAnalysis, PerpendicularLinesAtPitchTwo) {
   EXPECT_NEAR(t.spacing.p5, 2, kTol);
   EXPECT_NEAR(t.spacing.p95, 2, kTol);
   EXPECT_NEAR(t.inside_object_mm, 0, kTol);
-  ASSERT_EQ(a.per_layer.size(), 1u);
+  // Rows: the support layer, and the object layer measured over it.
+  ASSERT_EQ(a.per_layer.size(), 2u);
   EXPECT_EQ(a.per_layer[0].layer, 0);
-  EXPECT_EQ(a.per_layer[0].carried_layer, 1);
+  EXPECT_NEAR(a.per_layer[0].support_length_mm, 100, kTol);
+  EXPECT_EQ(a.per_layer[1].layer, 1);
+  EXPECT_EQ(a.per_layer[1].carried_by, std::vector<int>{0});
+  EXPECT_EQ(a.per_layer[1].spans.spans.count, 9u);
   EXPECT_EQ(a.support_layers, 1u);
 }
 
@@ -205,12 +209,31 @@ TEST(SupportAnalysis, CarriedAcrossTheTopGapNotBeyond) {
     const SupportAnalysis a = analyze(b);
     if (z_obj < 0.7) {
       EXPECT_EQ(a.total.spans.spans.count, 2u);
-      EXPECT_EQ(a.per_layer.at(0).carried_layer, 2);
+      // Rows: the support layer and the part (the wall at 0.4 rests on the wall: no row).
+      ASSERT_EQ(a.per_layer.size(), 2u);
+      EXPECT_EQ(a.per_layer[1].layer, 2);
+      EXPECT_EQ(a.per_layer[1].carried_by, std::vector<int>{0});
     } else {
       EXPECT_EQ(a.total.spans.spans.count, 0u);
       EXPECT_EQ(a.total.angles.count, 0u);
     }
   }
+}
+
+TEST(SupportAnalysis, EverySupportLayerInTheWindowCarries) {
+  // Support for something higher continues beside the part at z 0.4 (far away), while the
+  // part at 0.6 rests, over the top gap, on the support at 0.2: both layers are searched.
+  GcodeBuilder b;
+  b.layer(0.2);
+  support_lines(b, 1, 2, 3, -3, 3, 0.4);
+  b.layer(0.4);
+  support_lines(b, 30, 2, 3, -3, 3, 0.4);
+  b.layer(0.6).type("Perimeter").width(0.4).path(1, 0, 5, 0);
+  const SupportAnalysis a = analyze(b);
+  EXPECT_EQ(a.total.angles.count, 3u);
+  EXPECT_EQ(a.total.spans.spans.count, 2u);
+  ASSERT_EQ(a.per_layer.size(), 3u);
+  EXPECT_EQ(a.per_layer[2].carried_by, (std::vector<int>{1, 0}));
 }
 
 TEST(SupportAnalysis, SupportInsideTheObject) {
@@ -270,8 +293,8 @@ TEST(SupportAnalysis, JsonHasTheFigures) {
   EXPECT_EQ(j["total"]["spans"]["count"].get<int>(), 9);
   EXPECT_NEAR(j["total"]["crossing_angles"]["mean_deg"].get<double>(), 90, 1e-3);
   EXPECT_NEAR(j["total"]["spacing"]["p50_mm"].get<double>(), 2, 1e-3);
-  ASSERT_EQ(j["per_layer"].size(), 1u);
-  EXPECT_EQ(j["per_layer"][0]["carried_layer"].get<int>(), 1);
+  ASSERT_EQ(j["per_layer"].size(), 2u);
+  EXPECT_EQ(j["per_layer"][1]["carried_by"][0].get<int>(), 0);
   EXPECT_NE(support_analysis_table(analyze(b)).find("spans"), std::string::npos);
 }
 

@@ -16,9 +16,9 @@ namespace {
 /// Drawing colours that are not features.
 constexpr Rgb kBackground{38, 38, 42};
 constexpr Rgb kTravel{150, 160, 220};
-constexpr Rgb kBelow{60, 150, 60};
+constexpr Rgb kBelow{120, 255, 120};
 constexpr Rgb kText{230, 230, 230};
-constexpr double kTravelAlpha = 0.45, kBelowAlpha = 0.45;
+constexpr double kTravelAlpha = 0.45, kBelowAlpha = 0.5;
 constexpr double kTravelWidthPx = 1.0;
 /// stb_easy_font glyphs are drawn at this integer scale; a text line is this many pixels.
 constexpr int kTextScale = 2, kLinePx = 12 * kTextScale, kSwatchPx = 8 * kTextScale;
@@ -52,21 +52,22 @@ Scene build_scene(const ParsedGcode& g, const PreviewOptions& opt) {
   Scene sc;
   const LayerPaths& L = layers[size_t(opt.layer)];
   sc.z_mm = L.z_mm;
-  if (opt.below && opt.layer > 0) {
-    const LayerPaths& B = layers[size_t(opt.layer - 1)];
-    for (const PathSegment& s : B.segments)
-      if (B.paths[s.path].role == PathRole::Support) {
-        sc.strokes.push_back({s.a, s.b, s.width_mm, kBelow, kBelowAlpha});
-        sc.grow(s.a, s.width_mm / 2);
-        sc.grow(s.b, s.width_mm / 2);
-      }
-  }
   for (const PathSegment& s : L.segments) {
     const std::string& type = L.paths[s.path].type;
     sc.strokes.push_back({s.a, s.b, s.width_mm, feature_colour(type), 1.0});
     sc.grow(s.a, s.width_mm / 2);
     sc.grow(s.b, s.width_mm / 2);
     if (std::find(sc.legend.begin(), sc.legend.end(), type) == sc.legend.end()) sc.legend.push_back(type);
+  }
+  // The support that carries this layer, drawn over it so the bridges between it show.
+  for (int j = opt.layer - 1; opt.below && j >= 0 && L.z_mm - layers[size_t(j)].z_mm <= opt.below_window_mm; --j) {
+    const LayerPaths& B = layers[size_t(j)];
+    for (const PathSegment& s : B.segments)
+      if (B.paths[s.path].role == PathRole::Support) {
+        sc.strokes.push_back({s.a, s.b, s.width_mm, kBelow, kBelowAlpha});
+        sc.grow(s.a, s.width_mm / 2);
+        sc.grow(s.b, s.width_mm / 2);
+      }
   }
   if (opt.travel)
     for (const GcodeMove& m : g.moves)

@@ -25,7 +25,8 @@ struct PreviewOptions {
   int layer = 0;           ///< layer index (0-based, as `curvy analyze` numbers them)
   int width_px = 1024;     ///< image width; the height follows the drawn area's aspect ratio
   bool travel = false;     ///< faint travel moves
-  bool below = false;      ///< the support of the layer below, faint, to see what bridges
+  bool below = false;      ///< the support carrying this layer, faint, drawn over it: to see what bridges
+  double below_window_mm = 0.45;  ///< support layers at most this far below count (top Z gap + a layer)
   bool text = true;        ///< title (layer, z) and legend in a band at the top
   double margin_mm = 2.0;  ///< around the drawn paths
 };

@@ -22,7 +22,7 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
   if (f.layer >= 0) {
     j["layer"] = f.layer;
     j["z_mm"] = r4(f.z_mm);
-    j["carried_layer"] = f.carried_layer;
+    j["carried_by"] = f.carried_by;
   }
   j["support"] = {{"length_mm", r4(f.support_length_mm)},
                   {"filament_mm", r4(f.support_filament_mm)},
@@ -93,11 +93,11 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("\nspacing          %10zu  mean %.2f  p5 %.2f  p50 %.2f  p95 %.2f mm\n", t.spacing.count, t.spacing.mean,
       t.spacing.p5, t.spacing.p50, t.spacing.p95);
   if (!per_layer || a.per_layer.empty()) return out;
-  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside", "above",
+  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside", "below",
       "spans", "max", "p95", ">dmax", "angle", "space");
   for (const auto& f : a.per_layer)
     add("%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f\n", f.layer, f.z_mm,
-        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_layer, f.spans.spans.count,
+        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_by.empty() ? -1 : f.carried_by.front(), f.spans.spans.count,
         f.spans.spans.max, f.spans.spans.p95, 100 * f.spans.over_d_max_fraction, f.angles.mean_deg,
         f.spacing.mean);
   return out;

@@ -24,6 +24,7 @@ struct Contact {
   bool support = false;
   uint32_t object_seg = 0;   ///< segment of the object path (layer index)
   uint32_t support_seg = 0;  ///< support segment touching it (support contacts only)
+  const LayerPaths* support_layer = nullptr;  ///< the layer of support_seg
 };
 
 /// The segments of one layer with one role, on a grid, and their widest width.
@@ -48,7 +49,7 @@ RoleGrid make_grid(const LayerPaths& L, PathRole role) {
 struct LayerRaw {
   std::vector<double> spans, spacing, angles;
   double contact_mm = 0;
-  int carried_layer = -1;
+  std::vector<int> carried_by;  ///< support layers whose contacts were measured
 };
 
 /// Pieces of `path` (segments of L) within contact distance of the segments in `other`.
@@ -110,7 +111,7 @@ void spans_of(const std::vector<Piece>& ps, double total, bool closed, std::vect
 }
 
 /// Crossings: connected pieces of support contact; the angle from the longest contributor.
-void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, const LayerPaths& S, LayerRaw& raw) {
+void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, LayerRaw& raw) {
   std::sort(sup.begin(), sup.end(), [](const Contact& a, const Contact& b) { return a.s < b.s; });
   size_t i = 0;
   while (i < sup.size()) {
@@ -124,15 +125,22 @@ void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, const LayerPat
       }
     }
     const PathSegment& o = L.segments[sup[best].object_seg];
-    const PathSegment& t = S.segments[sup[best].support_seg];
+    const PathSegment& t = sup[best].support_layer->segments[sup[best].support_seg];
     raw.angles.push_back(detail::acute_angle_deg(o.b - o.a, t.b - t.a));
     raw.contact_mm += end - sup[i].s;
     i = j;
   }
 }
 
-/// Spans and crossings of object layer L over support layer S (B: the object layer below, or null).
-void measure_carried(const LayerPaths& L, const LayerPaths& S, const RoleGrid& sg, const LayerPaths* B,
+/// A support layer within the carry window below an object layer.
+struct Carrier {
+  const LayerPaths* layer;
+  const RoleGrid* grid;
+};
+
+/// Spans and crossings of object layer L over the support layers below it (B: the object
+/// layer below, or null).
+void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, const LayerPaths* B,
                      const RoleGrid* bg, LayerRaw& raw) {
   std::vector<double> offset;
   std::vector<Contact> all, sup;
@@ -144,13 +152,15 @@ void measure_carried(const LayerPaths& L, const LayerPaths& S, const RoleGrid& s
       offset[k + 1] = offset[k] + norm(s.b - s.a);
     }
     sup.clear();
-    collect_contacts(L, p, offset, S, sg, true, sup);
+    for (const Carrier& c : below) {
+      const size_t before = sup.size();
+      collect_contacts(L, p, offset, *c.layer, *c.grid, true, sup);
+      for (size_t i = before; i < sup.size(); ++i) sup[i].support_layer = c.layer;
+    }
     all = sup;
     if (B) collect_contacts(L, p, offset, *B, *bg, false, all);
-    const size_t before = raw.spans.size();
     spans_of(merge(all), offset.back(), p.closed, raw.spans);
-    if (raw.carried_layer < 0 && (!sup.empty() || raw.spans.size() > before)) raw.carried_layer = L.layer;
-    crossings_of(sup, L, S, raw);
+    crossings_of(sup, L, raw);
   }
 }
 
@@ -315,12 +325,18 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
   std::vector<LayerRaw> raw(layers.size());
   for (size_t l = 0; l < layers.size(); ++l) {
     if (!has_obj[l]) continue;
-    const int s = layer_below(layers, has_sup, l, opt.carry_window_mm);
-    if (s < 0) continue;
+    std::vector<Carrier> below;
+    for (size_t j = l; j-- > 0;) {
+      if (layers[l].z_mm - layers[j].z_mm > opt.carry_window_mm + kZTolMm) break;
+      if (has_sup[j] && layers[j].z_mm < layers[l].z_mm - kZTolMm) {
+        below.push_back({&layers[j], &sgrid[j]});
+        raw[l].carried_by.push_back(static_cast<int>(j));
+      }
+    }
+    if (below.empty()) continue;
     const int b = layer_below(layers, has_obj, l, opt.carry_window_mm);
-    const size_t si = static_cast<size_t>(s);
-    measure_carried(layers[l], layers[si], sgrid[si], b < 0 ? nullptr : &layers[size_t(b)],
-                    b < 0 ? nullptr : &ogrid[size_t(b)], raw[si]);
+    measure_carried(layers[l], below, b < 0 ? nullptr : &layers[size_t(b)], b < 0 ? nullptr : &ogrid[size_t(b)],
+                    raw[l]);
   }
   std::vector<double> all_spans, all_spacing, all_angles;
   double all_contact = 0;
@@ -333,10 +349,10 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     for (const LayerPath& p : layers[l].paths)
       if (p.role == PathRole::Object) a.object_filament_mm += p.filament_mm;
     a.total.object_length_mm += f.object_length_mm;
-    if (!has_sup[l] && raw[l].spans.empty()) continue;
+    if (!has_sup[l] && raw[l].spans.empty() && raw[l].angles.empty()) continue;
     if (has_sup[l]) ++a.support_layers;
     f.inside_object_mm = has_sup[l] ? inside_object(layers[l], ogrid[l], opt.inside_tolerance_mm) : 0;
-    f.carried_layer = raw[l].carried_layer;
+    f.carried_by = raw[l].carried_by;
     f.spans = span_figures(raw[l].spans, raw[l].contact_mm, opt.d_max_mm);
     f.angles = angle_figures(raw[l].angles, opt.angle_bin_deg);
     f.spacing = summarize(raw[l].spacing);

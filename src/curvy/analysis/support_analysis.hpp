@@ -61,9 +61,11 @@ struct SupportLayerFigures {
   size_t support_paths = 0;
   double object_length_mm = 0;
   double inside_object_mm = 0;     ///< support centreline overlapping object paths of this layer
-  int carried_layer = -1;          ///< object layer whose spans were measured over this support (-1: none)
-  SpanFigures spans;
-  AngleFigures angles;
+  /// Support layers below within the carry window, over which this layer's object paths
+  /// were measured (spans and angles belong to the object layer, not to the support).
+  std::vector<int> carried_by;
+  SpanFigures spans;    ///< of this layer's object paths
+  AngleFigures angles;  ///< of this layer's object paths over the support below
   LengthSummary spacing;           ///< distance to the neighbouring support path, across
 };
 
@@ -75,14 +77,15 @@ struct SupportAnalysis {
   double object_filament_mm = 0;
   double support_volume_mm3 = 0;  ///< support filament × filament cross-section
   SupportLayerFigures total;      ///< sums, pooled distributions
-  std::vector<SupportLayerFigures> per_layer;  ///< layers with support or measured spans only
+  std::vector<SupportLayerFigures> per_layer;  ///< layers with support or carried by support only
 };
 
 /// Analyses the parsed G-code. Definitions (all per layer, in XY, on path centrelines):
 /// - a point of an object path is *supported by support* when it lies within
-///   (w_support + w_object)/2 of a support path of the carrying layer (the highest layer
-///   with support at most carry_window_mm below), and *rests on the object* when within
-///   (w_below + w_object)/2 of an object path of the object layer below;
+///   (w_support + w_object)/2 of a support path of a layer at most carry_window_mm below
+///   (all such layers: the contact layer under a top Z gap, and support-only layers that
+///   PrusaSlicer interleaves), and *rests on the object* when within (w_below + w_object)/2
+///   of an object path of the object layer below;
 /// - a *span* is a maximal unsupported piece of an object path that ends on support at
 ///   least at one end (or a whole path touching nothing); pieces between two object
 ///   contacts are the object's own bridges and are not counted; loops wrap around;
