@@ -6,3 +6,9 @@ curvy_add_test(analysis_tests
   LIBS curvy_analysis PkgConfig::STB_TEST)
 target_compile_definitions(analysis_tests PRIVATE
   CURVY_ANALYSIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+curvy_add_test(analysis_cli_tests
+  SOURCES test_analysis_cli.cpp
+  LIBS nlohmann_json::nlohmann_json PkgConfig::STB_TEST)
+target_compile_definitions(analysis_cli_tests PRIVATE
+  CURVY_ANALYSIS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(analysis_cli_tests curvy)

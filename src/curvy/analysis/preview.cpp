@@ -20,6 +20,8 @@ constexpr Rgb kBelow{120, 255, 120};
 constexpr Rgb kText{230, 230, 230};
 constexpr double kTravelAlpha = 0.45, kBelowAlpha = 0.5;
 constexpr double kTravelWidthPx = 1.0;
+/// The legend's name for the support drawn from the layers below.
+constexpr const char* kBelowName = "Support below (faint)";
 /// stb_easy_font glyphs are drawn at this integer scale; a text line is this many pixels.
 constexpr int kTextScale = 2, kLinePx = 12 * kTextScale, kSwatchPx = 8 * kTextScale;
 
@@ -33,6 +35,7 @@ struct Stroke {
 struct Scene {
   std::vector<Stroke> strokes;
   std::vector<std::string> legend;  ///< feature types present, in first-drawn order
+  bool below = false;               ///< support of the layers below is drawn
   double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
   double z_mm = 0;
   void grow(Vec2d p, double r) {
@@ -67,8 +70,10 @@ Scene build_scene(const ParsedGcode& g, const PreviewOptions& opt) {
         sc.strokes.push_back({s.a, s.b, s.width_mm, kBelow, kBelowAlpha});
         sc.grow(s.a, s.width_mm / 2);
         sc.grow(s.b, s.width_mm / 2);
+        sc.below = true;
       }
   }
+  if (sc.below) sc.legend.push_back(kBelowName);
   if (opt.travel)
     for (const GcodeMove& m : g.moves)
       if (m.layer == opt.layer && !m.extrudes() && m.xy_length() > 0)
@@ -151,6 +156,8 @@ std::vector<LegendItem> layout_legend(const std::vector<std::string>& names, int
   return out;
 }
 
+Rgb swatch_colour(const std::string& name) { return name == kBelowName ? kBelow : feature_colour(name); }
+
 std::string title_of(const Scene& sc, const PreviewOptions& opt) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "layer %d   z = %.3f mm", opt.layer, sc.z_mm);
@@ -222,7 +229,7 @@ PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt) {
     fill_rect(img, 0, 0, img.width, img.top_px, kBackground);
     draw_text(img, 6, 4, title_of(sc, opt), kText);
     for (const LegendItem& it : legend) {
-      fill_rect(img, it.x, it.y, it.x + kSwatchPx, it.y + kSwatchPx, feature_colour(it.name));
+      fill_rect(img, it.x, it.y, it.x + kSwatchPx, it.y + kSwatchPx, swatch_colour(it.name));
       draw_text(img, it.x + kSwatchPx + 6, it.y + 1, it.name, kText);
     }
   }
@@ -257,7 +264,7 @@ std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt) {
                   -band + 2.5, kText.r, kText.g, kText.b, title_of(sc, opt).c_str());
     out += buf;
     for (size_t i = 0; i < sc.legend.size(); ++i) {
-      const Rgb c = feature_colour(sc.legend[i]);
+      const Rgb c = swatch_colour(sc.legend[i]);
       const double y = -band + 4.0 + 3.0 * double(i);
       std::snprintf(buf, sizeof buf,
                     "<rect x=\"1\" y=\"%.3f\" width=\"2\" height=\"2\" fill=\"rgb(%d,%d,%d)\"/>"

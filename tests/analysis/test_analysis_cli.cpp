@@ -1,0 +1,83 @@
+// `curvy analyze` and `curvy preview` from the command line: output, exit codes, messages.
+#include <gtest/gtest.h>
+#include <stb/stb_image.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;  ///< stdout, and stderr when `merge`
+};
+
+Result run(const std::string& args, bool merge = true) {
+  const std::string cmd = curvy::test::cli_path().string() + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+const fs::path kData = CURVY_ANALYSIS_TEST_DATA;
+
+TEST(AnalysisCli, AnalyzeJsonOnPeerGcode) {
+  const Result r = run("analyze " + (kData / "cura_u.gcode").string() + " --json", false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["slicer"], "CuraEngine");
+  EXPECT_GT(j["total"]["support"]["length_mm"].get<double>(), 1000);
+  EXPECT_GT(j["support_layers"].get<int>(), 10);
+}
+
+TEST(AnalysisCli, TableAndDmax) {
+  const Result r = run("analyze " + (kData / "prusa_u.gcode").string() + " --d-max 0.5 --layers");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("PrusaSlicer"), std::string::npos);
+  EXPECT_NE(r.out.find("over d_max=0.50"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("crossing angles"), std::string::npos);
+}
+
+TEST(AnalysisCli, BadGcodeExitsOneWithTheLine) {
+  const fs::path bad = curvy::test::temp_dir("analysis_cli") / "bad.gcode";
+  std::ofstream(bad) << "G1 X0 Y0\nG1 X1 Y1 E0.1\nG2 X3 Y3 I1 J1\n";
+  const Result r = run("analyze " + bad.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bad.gcode:3"), std::string::npos) << r.out;
+  const Result missing = run("analyze /nonexistent/x.gcode");
+  EXPECT_EQ(missing.code, 1) << missing.out;
+}
+
+TEST(AnalysisCli, PreviewWritesPngAndRejectsMissingLayer) {
+  const fs::path dir = curvy::test::temp_dir("analysis_cli_preview");
+  const std::string g = (kData / "prusa_u.gcode").string();
+  const Result ok = run("preview " + g + " --layer 30 --below --travel --width 320 -o " + (dir / "l.png").string());
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  int w = 0, h = 0, n = 0;
+  unsigned char* px = stbi_load((dir / "l.png").string().c_str(), &w, &h, &n, 3);
+  ASSERT_NE(px, nullptr);
+  EXPECT_EQ(w, 320);
+  EXPECT_GT(h, 50);
+  stbi_image_free(px);
+  const Result svg = run("preview " + g + " --layer 30 -o " + (dir / "l.svg").string());
+  EXPECT_EQ(svg.code, 0) << svg.out;
+  EXPECT_TRUE(fs::exists(dir / "l.svg"));
+  const Result bad = run("preview " + g + " --layer 999 -o " + (dir / "x.png").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("61 layers"), std::string::npos) << bad.out;
+  const Result ext = run("preview " + g + " --layer 1 -o " + (dir / "x.jpg").string());
+  EXPECT_EQ(ext.code, 1);
+}
+
+}  // namespace
