@@ -2,6 +2,7 @@
 // method) on the bunny, the armadillo and the umbrella. Plain timer; prints
 // one line per model and method. Usage: bench_orient_saliency [MODELS_DIR]
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -31,20 +32,26 @@ int main(int argc, char** argv) {
     po.up = c.up;
     po.bed_x_mm = po.bed_y_mm = po.max_z_mm = 1e6;
     place_on_bed(m, po);
+    // CPU time (all threads) next to wall time: on a shared machine the wall
+    // clock includes waiting for the cores.
+    const std::clock_t c0 = std::clock();
     const auto t0 = now();
     const auto sal = mesh_saliency(m);
     const auto t1 = now();
-    std::printf("%-14s %7zu vertices %7zu faces  saliency %.3f s\n", c.file, m.vertices.size(), m.faces.size(),
-                secs(t0, t1));
+    std::printf("%-14s %7zu vertices %7zu faces  saliency %.3f s wall, %.3f s CPU\n", c.file, m.vertices.size(),
+                m.faces.size(), secs(t0, t1), double(std::clock() - c0) / CLOCKS_PER_SEC);
     for (double omega : {0.0, 1.0})
       for (OrientMethod method : {OrientMethod::Anneal, OrientMethod::Global}) {
         OrientOptions o;
         o.omega = omega;
         o.method = method;
+        const std::clock_t oc = std::clock();
         const OrientResult r = optimize_orientation(m, sal, o);
-        std::printf("  omega %.0f %-7s cost %.6f (initial %.6f)  alpha %7.2f beta %7.2f  %5zu evals  %.3f s (%.1f us/eval)\n",
+        const double cpu = double(std::clock() - oc) / CLOCKS_PER_SEC;
+        std::printf("  omega %.0f %-7s cost %.6f (initial %.6f)  alpha %7.2f beta %7.2f  %5zu evals  %.3f s wall, "
+                    "%.3f s CPU (%.0f us CPU/eval)\n",
                     omega, r.method.c_str(), r.cost, r.cost_initial, rad_to_deg(r.alpha), rad_to_deg(r.beta),
-                    r.evaluations, r.seconds, 1e6 * r.seconds / double(r.evaluations));
+                    r.evaluations, r.seconds, cpu, 1e6 * cpu / double(r.evaluations));
       }
   }
   return 0;

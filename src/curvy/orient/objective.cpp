@@ -50,8 +50,10 @@ OrientObjective::OrientObjective(const TriangleMesh& mesh, const std::vector<flo
                                          " vertices");
   if (!(p > 0)) throw Error(ErrorKind::BadSettings, "orient.p must be positive");
   const size_t nv = mesh.vertices.size(), nf = mesh.faces.size();
+  const Vec3d o = mesh.bbox().empty() ? Vec3d{} : mesh.bbox().center();
   vx_.resize(nv), vy_.resize(nv), vz_.resize(nv);
-  for (size_t v = 0; v < nv; ++v) vx_[v] = mesh.vertices[v].x, vy_[v] = mesh.vertices[v].y, vz_[v] = mesh.vertices[v].z;
+  for (size_t v = 0; v < nv; ++v)
+    vx_[v] = mesh.vertices[v].x - o.x, vy_[v] = mesh.vertices[v].y - o.y, vz_[v] = mesh.vertices[v].z - o.z;
   nx_.resize(nf), ny_.resize(nf), nz_.resize(nf), cx_.resize(nf), cy_.resize(nf), cz_.resize(nf);
   w_.resize(nf), area_.resize(nf);
   double total = 0;
@@ -61,7 +63,7 @@ OrientObjective::OrientObjective(const TriangleMesh& mesh, const std::vector<flo
     const Face& t = mesh.faces[f];
     const Vec3d n = normalized(mesh.face_normal(f));  // same rule as faces_needing_support
     nx_[f] = n.x, ny_[f] = n.y, nz_[f] = n.z;
-    const Vec3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    const Vec3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0 - o;
     cx_[f] = c.x, cy_[f] = c.y, cz_[f] = c.z;
     // q_j = mean of the face's vertex Q (Sec. 3.3); A_j normalised by the total area.
     const double q = quality.empty() ? 0.0
@@ -69,35 +71,42 @@ OrientObjective::OrientObjective(const TriangleMesh& mesh, const std::vector<flo
     const double a = area_[f] * inv_total;
     w_[f] = (1 - omega) * a + omega * a * std::pow(q, 1.0 / p);
   }
+  auto to_float = [](const std::vector<double>& d) { return std::vector<float>(d.begin(), d.end()); };
+  fnx_ = to_float(nx_), fny_ = to_float(ny_), fnz_ = to_float(nz_);
+  fcx_ = to_float(cx_), fcy_ = to_float(cy_), fcz_ = to_float(cz_);
 }
 
 double OrientObjective::eval_chunk(size_t b, size_t e, const Vec3d& d, double zmin) const {
-  // Branch-free main pass (face normals are in random order, so a branch per
-  // face mispredicts half the time): sum the weights of overhanging faces whose
-  // centroid is clearly above the bed; the centroid is a lower bound for the
-  // highest vertex, so only faces with a low centroid can rest on the bed and
-  // need the exact per-vertex test (rare: a second pass over them).
+  // Fast pass in float, branch-free for the common case (face normals come in
+  // random order, so a branch per face mispredicts half the time): sum the
+  // weights of faces that surely overhang and whose centroid is surely above
+  // the bed (the centroid is a lower bound for the highest vertex). Faces
+  // within the float error of the threshold, or with a low centroid, get the
+  // exact double test of the shared rule (mesh/overhang.hpp) afterwards.
+  constexpr double kNormalSlack = 1e-5;  // >> float error of a unit dot product
+  constexpr double kHeightSlack = 1e-3;  // mm, >> float error of a centred coordinate
   const double bed = zmin + kOnBedTolMm;
+  const float dx = float(d.x), dy = float(d.y), dz = float(d.z);
+  const float sure = float(sin_phi_ + kNormalSlack), maybe = float(sin_phi_ - kNormalSlack);
+  const float high = float(bed + kHeightSlack);
   double acc[4] = {0, 0, 0, 0};
-  size_t low = 0;
+  std::vector<uint32_t> recheck;
   for (size_t f = b; f < e; ++f) {
-    const double nz = d.x * nx_[f] + d.y * ny_[f] + d.z * nz_[f];
-    const double cz = d.x * cx_[f] + d.y * cy_[f] + d.z * cz_[f];
-    const bool over = -nz > sin_phi_;  // normal_needs_support on the rotated normal
-    const bool above = cz > bed;
-    acc[f & 3] += (over && above) ? w_[f] : 0.0;
-    low += (over && !above) ? 1 : 0;
+    const float nz = dx * fnx_[f] + dy * fny_[f] + dz * fnz_[f];
+    const float cz = dx * fcx_[f] + dy * fcy_[f] + dz * fcz_[f];
+    const bool clear = -nz > sure && cz > high;
+    acc[f & 3] += clear ? w_[f] : 0.0;
+    if (-nz > maybe && !clear) recheck.push_back(uint32_t(f));  // rare
   }
   double sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-  if (low == 0) return sum;
   const auto& F = mesh_->faces;
-  for (size_t f = b; f < e; ++f) {
+  for (uint32_t f : recheck) {
     const double nz = d.x * nx_[f] + d.y * ny_[f] + d.z * nz_[f];
-    const double cz = d.x * cx_[f] + d.y * cy_[f] + d.z * cz_[f];
-    if (!(-nz > sin_phi_) || cz > bed) continue;
+    if (!(-nz > sin_phi_)) continue;  // normal_needs_support on the rotated normal
+    // On the bed when every vertex is within kOnBedTolMm of the lowest point.
     double top = -std::numeric_limits<double>::infinity();
     for (uint32_t v : F[f]) top = std::max(top, d.x * vx_[v] + d.y * vy_[v] + d.z * vz_[v]);
-    if (top - zmin > kOnBedTolMm) sum += w_[f];  // not all vertices on the bed
+    if (top - zmin > kOnBedTolMm) sum += w_[f];
   }
   return sum;
 }

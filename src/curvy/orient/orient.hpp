@@ -71,8 +71,13 @@ class OrientObjective {
  private:
   double eval_chunk(size_t b, size_t e, const Vec3d& d, double zmin) const;
   const TriangleMesh* mesh_;
+  // Exact data in double, positions relative to the bounding-box centre
+  // (translation does not change the cost; it keeps float copies precise).
   std::vector<double> vx_, vy_, vz_;             // vertices (SoA)
   std::vector<double> nx_, ny_, nz_, cx_, cy_, cz_, w_, area_;  // per face
+  // Float copies for the fast pass (half the memory traffic); faces near a
+  // decision boundary are re-tested exactly in double.
+  std::vector<float> fnx_, fny_, fnz_, fcx_, fcy_, fcz_;
   double sin_phi_ = 0;
 };
 
