@@ -62,6 +62,71 @@ geo::ExPolygons contact_window(const std::vector<geo::ExPolygons>& contact, size
   return acc;
 }
 
+// Boolean operations where only polygons whose boxes overlap take part: the
+// support columns of a large model are mostly far from most of its slice, and
+// Clipper's cost grows with every vertex it is given.
+std::vector<geo::BBox2> boxes(const geo::ExPolygons& es) {
+  std::vector<geo::BBox2> b;
+  b.reserve(es.size());
+  for (const auto& e : es) b.push_back(geo::bbox(e));
+  return b;
+}
+
+// Splits `subject` into the polygons near `other` (box overlap) and the rest;
+// other_near gets the polygons of `other` near some subject polygon.
+void split_near(const geo::ExPolygons& subject, const geo::ExPolygons& other, geo::ExPolygons& near,
+                geo::ExPolygons& far, geo::ExPolygons& other_near) {
+  const auto ob = boxes(other);
+  std::vector<char> used(other.size(), 0);
+  for (const auto& e : subject) {
+    const geo::BBox2 b = geo::bbox(e);
+    bool any = false;
+    for (size_t j = 0; j < ob.size(); ++j)
+      if (b.overlaps(ob[j])) { any = true; used[j] = 1; }
+    (any ? near : far).push_back(e);
+  }
+  for (size_t j = 0; j < other.size(); ++j)
+    if (used[j]) other_near.push_back(other[j]);
+}
+
+geo::ExPolygons difference_near(const geo::ExPolygons& subject, const geo::ExPolygons& clip) {
+  if (subject.empty() || clip.empty()) return subject;
+  geo::ExPolygons near, far, clip_near;
+  split_near(subject, clip, near, far, clip_near);
+  if (near.empty()) return subject;
+  geo::ExPolygons out = geo::difference_ex(near, clip_near);
+  out.insert(out.end(), far.begin(), far.end());
+  return out;
+}
+
+geo::ExPolygons intersection_near(const geo::ExPolygons& a, const geo::ExPolygons& b) {
+  if (a.empty() || b.empty()) return {};
+  geo::ExPolygons near, far, b_near;
+  split_near(a, b, near, far, b_near);
+  return near.empty() ? geo::ExPolygons{} : geo::intersection_ex(near, b_near);
+}
+
+geo::ExPolygons union_near(const geo::ExPolygons& a, const geo::ExPolygons& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  geo::ExPolygons near, far, b_near;
+  split_near(a, b, near, far, b_near);
+  // b's polygons far from a are still unioned among themselves (they may overlap).
+  geo::ExPolygons out = geo::union_ex(near, b);
+  out.insert(out.end(), far.begin(), far.end());
+  return out;
+}
+
+// The polygons of `es` whose boxes come within `margin_mm` of `box`.
+geo::ExPolygons near_box(const geo::ExPolygons& es, geo::BBox2 box, double margin_mm) {
+  const geo::Coord m = geo::scaled(margin_mm);
+  box.min_x -= m; box.min_y -= m; box.max_x += m; box.max_y += m;
+  geo::ExPolygons out;
+  for (const auto& e : es)
+    if (geo::bbox(e).overlaps(box)) out.push_back(e);
+  return out;
+}
+
 }  // namespace
 
 bool SupportResult::empty() const {
@@ -97,8 +162,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   r.bottom_gap_layers = gap_layers(opt.bottom_z_gap_mm, h);
   const size_t g = size_t(r.top_gap_layers);
 
-  // Per layer, independent: the overhang (layer rule) and the object grown by xy_gap.
-  std::vector<geo::ExPolygons> grown(n);
+  // Per layer, independent: the overhang (layer rule).
   parallel_layers(n, progress, 0.0, 0.5, [&](size_t i) {
     SupportLayer& s = r.layers[i];
     s.index = L[i].index;
@@ -107,7 +171,6 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     // Layer 0 rests on the bed (the face rule's kOnBedTolMm case).
     if (i > 0) s.overhang = layer_overhang(L[i - 1].regions, L[i].regions, L[i].slice_z - L[i - 1].slice_z,
                                            opt.overhang_angle_deg);
-    grown[i] = opt.xy_gap_mm > 0 ? geo::offset_ex(L[i].regions, opt.xy_gap_mm) : L[i].regions;
   });
 
   // contact[k]: overhangs whose support tops out at layer k (the object layer
@@ -120,36 +183,56 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     if (opt.build_plate_only && !contact[k].empty()) contact[k] = geo::difference_ex(contact[k], shadow[k]);
   }
 
-  // Top-down: `alive` is the union of support columns reaching down to layer k;
-  // a column ends where it meets the object.
-  geo::ExPolygons alive;
+  // Top-down, the one sequential part: alive[k] is the union of the support
+  // columns reaching down to layer k; a column ends where it meets the object.
+  // above[k] is the outline of the object layers the support of layer k may carry.
+  std::vector<geo::ExPolygons> alive(n), above(n);
+  geo::ExPolygons acc, outline;
   for (size_t k = n; k-- > 0;) {
-    if ((n - k) % 16 == 0) progress("support", 0.5 + 0.5 * double(n - k) / double(n));
-    if (!contact[k].empty()) alive = alive.empty() ? contact[k] : geo::union_ex(alive, contact[k]);
-    if (alive.empty()) continue;
-    alive = geo::difference_ex(alive, L[k].regions);
-    geo::ExPolygons S = geo::difference_ex(alive, grown[k]);
-    // bottom_z_gap: no support in the gap layers right above an upward surface.
-    for (size_t m = k >= size_t(r.bottom_gap_layers) ? k - size_t(r.bottom_gap_layers) : 0; m < k && !S.empty(); ++m)
-      S = geo::difference_ex(S, L[m].regions);
-    S = geo::remove_small(S, opt.min_area_mm2);
+    if ((n - k) % 16 == 0) progress("support", 0.5 + 0.25 * double(n - k) / double(n));
+    if (k + 1 + g < n) outline = union_near(outline, L[k + 1 + g].regions);
+    if (!contact[k].empty()) acc = union_near(acc, contact[k]);
+    if (acc.empty()) continue;
+    acc = difference_near(acc, L[k].regions);
+    alive[k] = acc;
+    above[k] = outline;
+  }
+  // Per layer, independent again: trim to the gaps and name the parts.
+  const size_t gb = size_t(r.bottom_gap_layers);
+  parallel_layers(n, progress, 0.75, 0.25, [&](size_t k) {
+    if (alive[k].empty()) return;
+    // xy_gap from the object at this layer; bottom_z_gap: nothing in the gap
+    // layers right above an upward surface (the slices just below).
+    // Only the object's polygons near the support are grown and subtracted.
+    const geo::BBox2 box = geo::bbox(alive[k]);
+    const double reach = opt.xy_gap_mm + std::max(opt.closing_radius_mm, 0.0) + 0.01;
+    geo::ExPolygons keep_out = near_box(L[k].regions, box, reach);
+    if (opt.xy_gap_mm > 0) keep_out = geo::offset_ex(keep_out, opt.xy_gap_mm);
+    for (size_t m = k >= gb ? k - gb : 0; m < k; ++m) {
+      const auto below = near_box(L[m].regions, box, reach);
+      keep_out.insert(keep_out.end(), below.begin(), below.end());
+    }
+    geo::ExPolygons S = alive[k];
+    if (opt.closing_radius_mm > 0)
+      S = intersection_near(geo::closing_ex(S, opt.closing_radius_mm), above[k]);
+    S = geo::remove_small(difference_near(S, keep_out), opt.min_area_mm2);
     // Dropping small holes may fill one an object passes through: take it out again.
-    if (!S.empty()) S = geo::difference_ex(S, grown[k]);
+    if (!S.empty()) S = difference_near(S, keep_out);
     SupportLayer& s = r.layers[k];
     s.S = std::move(S);
-    if (s.S.empty()) continue;
+    if (s.S.empty()) return;
     if (k + 1 + g < n) {
       s.T_above = L[k + 1 + g].regions;
-      s.E = geo::intersection_ex(s.T_above, s.S);
-      s.C = geo::difference_ex(s.S, s.T_above);
+      s.E = intersection_near(s.S, s.T_above);
+      s.C = difference_near(s.S, s.T_above);
     } else {
       s.C = s.S;
     }
     if (opt.interface_layers > 0) {
       const geo::ExPolygons top = contact_window(contact, k, opt.interface_layers);
-      if (!top.empty()) s.interface = geo::intersection_ex(s.S, top);
+      if (!top.empty()) s.interface = intersection_near(s.S, top);
     }
-  }
+  });
   progress("support", 1.0);
   return r;
 }

@@ -40,6 +40,11 @@ struct SupportOptions {
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
   int interface_layers = 0;        ///< the top this-many layers of each support column are dense
+  /// Gaps narrower than twice this between support columns are closed and the
+  /// staircase the layer strips leave is smoothed (PrusaSlicer's
+  /// support_material_closing_radius; its default is 2); never beyond the
+  /// outline of the object above.
+  double closing_radius_mm = 1.0;
 };
 
 /// The support regions of one layer (index = the object layer it is printed with).

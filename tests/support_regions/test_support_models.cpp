@@ -1,0 +1,155 @@
+// Support invariants over every shared model, and end to end: slice with
+// support.mode=zigzag, read the G-code back and check what the support moves mean.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "curvy/gcode/reader.hpp"
+#include "curvy/gcode/writer.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/settings/schema.hpp"
+#include "support_test_util.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+
+namespace {
+
+constexpr double kAreaTol = 0.01;  // mm^2: Clipper rounding left over from an empty boolean result
+
+Settings settings_for(const curvy::test::ModelCase& mc) {
+  Settings s;
+  s.model.scale = mc.scale;
+  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.support.mode = "zigzag";
+  return s;
+}
+
+std::vector<SliceLayer> placed_slices(const std::filesystem::path& model, const Settings& s) {
+  SliceJobResult tmp;
+  const TriangleMesh mesh = load_placed_mesh(model, s, tmp);
+  return slice_mesh(mesh, slice_options(s)).layers;
+}
+
+}  // namespace
+
+class SupportModels : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+// No support inside the object, no more support layers than object layers, and
+// S^i lies under what is above it (the union of the object's slices above i).
+TEST_P(SupportModels, Invariants) {
+  const Settings s = settings_for(GetParam());
+  const auto L = placed_slices(GetParam().path(), s);
+  const SupportOptions o = support_options(s);
+  const SupportResult r = generate_support_regions(L, o);
+  ASSERT_EQ(r.layers.size(), L.size());
+  constexpr double kTol = 0.01;  // mm: offsets and simplification
+  geo::ExPolygons above;         // union of slices i+1 .. n-1
+  for (size_t i = L.size(); i-- > 0;) {
+    const auto& S = r.layers[i].S;
+    EXPECT_EQ(r.layers[i].index, L[i].index);
+    if (!S.empty()) {
+      const double inside = geo::area_mm2(geo::intersection_ex(S, geo::offset_ex(L[i].regions, o.xy_gap_mm - kTol)));
+      EXPECT_LT(inside, kAreaTol) << "layer " << i << ": support within xy_gap of the object";
+      const double outside = geo::area_mm2(geo::difference_ex(S, above));
+      EXPECT_LT(outside, kAreaTol) << "layer " << i << ": support under nothing";
+      for (const auto& e : S) EXPECT_GE(geo::area_mm2(e), o.min_area_mm2 - kAreaTol);
+      // C and E partition S.
+      EXPECT_NEAR(geo::area_mm2(r.layers[i].C) + geo::area_mm2(r.layers[i].E), geo::area_mm2(S), 0.05);
+    }
+    above = above.empty() ? L[i].regions : geo::union_ex(above, L[i].regions);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, SupportModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
+                         curvy::test::model_case_name);
+
+namespace {
+
+struct SupportRun {
+  Settings settings;
+  ParsedGcode gcode;
+  std::vector<SliceLayer> layers;
+};
+
+SupportRun run(const std::filesystem::path& model, Settings s) {
+  SupportRun r;
+  r.settings = s;
+  const auto dir = curvy::test::temp_dir("support-e2e");
+  run_slice_job(model, s, dir / "out.gcode");
+  r.gcode = parse_gcode_file(dir / "out.gcode");
+  r.layers = placed_slices(model, s);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+// Support moves exist, lie xy_gap (less a tolerance) from the object's slice of
+// their layer, and extrude the bead formula's filament per mm.
+void check_support_moves(const SupportRun& r, const std::string& type) {
+  const Settings& s = r.settings;
+  constexpr double kTol = 0.02;  // mm: the writer's 3-decimal coordinates and simplification
+  std::vector<geo::ExPolygons> keep_out(r.layers.size());
+  for (size_t i = 0; i < r.layers.size(); ++i) keep_out[i] = geo::offset_ex(r.layers[i].regions, s.support.xy_gap - kTol);
+  size_t n = 0;
+  for (const auto& m : r.gcode.moves) {
+    if (m.type != type || !m.extrudes()) continue;
+    ++n;
+    ASSERT_GE(m.layer, 0);
+    ASSERT_LT(size_t(m.layer), r.layers.size());
+    const auto& L = r.layers[size_t(m.layer)];
+    EXPECT_NEAR(m.to.z, L.print_z, 1e-3) << "line " << m.line;
+    for (const double t : {0.0, 0.5, 1.0}) {
+      const Vec2d p{m.from.x + t * (m.to.x - m.from.x), m.from.y + t * (m.to.y - m.from.y)};
+      EXPECT_FALSE(geo::contains(keep_out[size_t(m.layer)], geo::to_point(p)))
+          << "line " << m.line << ": support within xy_gap of the object at (" << p.x << ", " << p.y << ")";
+    }
+    const double len = m.xy_length();
+    if (len > 0.05) {
+      const double per_mm = filament_per_mm(s.support.width, L.height(), s.printer.filament_diameter) *
+                            s.filament.extrusion_multiplier;
+      EXPECT_NEAR(m.e / len, per_mm, per_mm * 0.02 + 0.0005 / len) << "line " << m.line;
+    }
+  }
+  EXPECT_GT(n, 0u) << "no " << type << " moves";
+}
+
+}  // namespace
+
+TEST(SupportEndToEnd, TShapeZigzag) {
+  const auto dir = curvy::test::temp_dir("support-t");
+  write_stl(curvy::test::make_t_shape(), dir / "t.stl");
+  Settings s;
+  s.support.mode = "zigzag";
+  s.model.up = "z";
+  const SupportRun r = run(dir / "t.stl", s);
+  check_support_moves(r, "Support material");
+  // Support is printed before the object on each layer.
+  int last_layer = -1;
+  bool object_seen = false;
+  for (const auto& m : r.gcode.moves) {
+    if (!m.extrudes()) continue;
+    if (m.layer != last_layer) { last_layer = m.layer; object_seen = false; }
+    if (m.type == "Support material") EXPECT_FALSE(object_seen) << "line " << m.line;
+    else object_seen = true;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SupportEndToEnd, UOverhangWithInterface) {
+  Settings s;
+  s.support.mode = "zigzag";
+  s.support.interface_layers = 2;
+  const SupportRun r = run(curvy::test::shared_models_dir() / "u_overhang.obj", s);
+  check_support_moves(r, "Support material");
+  check_support_moves(r, "Support material interface");
+}
+
+TEST(SupportEndToEnd, NoneMeansNoSupportAndCurvyIsNotYetThere) {
+  Settings s;
+  const SupportRun r = run(curvy::test::shared_models_dir() / "u_overhang.obj", s);
+  for (const auto& m : r.gcode.moves) EXPECT_EQ(m.type.find("Support"), std::string::npos) << "line " << m.line;
+  s.support.mode = "curvy";
+  EXPECT_THROW(validate_settings(s), Error);
+}
