@@ -1,2 +1,2 @@
 # tests for print: perimeters, skins, infill, bridges, ordering on hand-made slices.
-curvy_add_test(print_tests SOURCES object_print_test.cpp infill_test.cpp LIBS curvy_print)
+curvy_add_test(print_tests SOURCES object_print_test.cpp infill_test.cpp skin_margin_test.cpp LIBS curvy_print)

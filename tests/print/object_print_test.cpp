@@ -131,7 +131,11 @@ TEST(ObjectPrint, TShapeBridgesOnlyTheOverhangOfTheFirstBarLayer) {
   const auto layers = make_layers(125, [](size_t i) {
     return i < 100 ? geo::ExPolygons{rect(15, 0, 25, 10)} : geo::ExPolygons{rect(0, 0, 40, 10)};
   });
-  const auto tp = generate_object_toolpaths(layers, PrintOptions{});
+  // Without the skin margin, so the 10 mm post keeps sparse infill above it
+  // (the margin is tested in skin_margin_test.cpp).
+  PrintOptions opt;
+  opt.external_infill_margin_mm = 0;
+  const auto tp = generate_object_toolpaths(layers, opt);
   for (size_t i = 0; i < tp.size(); ++i) {
     const auto bridges = paths_with(tp[i], ExtrusionRole::BridgeInfill);
     if (i != 100) {

@@ -37,6 +37,7 @@ PrintOptions print_options(const Settings& s) {
   o.solid_infill_angle_deg = p.solid_infill_angle_deg;
   o.infill_overlap = p.infill_overlap;
   o.solid_infill_below_area_mm2 = p.solid_infill_below_area;
+  o.external_infill_margin_mm = p.external_infill_margin;
   o.skirt_loops = p.skirt_loops;
   o.skirt_distance_mm = p.skirt_distance;
   o.skirt_height_layers = p.skirt_height;

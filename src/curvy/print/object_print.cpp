@@ -58,6 +58,10 @@ struct ObjectData {
   const std::vector<SliceLayer>* layers = nullptr;
   std::vector<std::vector<IslandPerimeters>> perimeters;  ///< per layer, per island
   std::vector<geo::ExPolygons> top_window, bottom_window;  ///< window intersections of slices
+  /// Per layer, the exposed top / bottom grown by the external infill margin
+  /// into the layer's fill area, and the unions over the top / bottom windows
+  /// (all empty when the margin is 0).
+  std::vector<geo::ExPolygons> top_grown, top_margin, bottom_margin;
 };
 
 // Runs body(i) for i in [0, n) in parallel; reports progress from the calling thread only.
@@ -91,6 +95,70 @@ std::vector<geo::ExPolygons> window_intersections(const std::vector<SliceLayer>&
   return w;
 }
 
+// PrusaSlicer drops exposed slivers thinner than a tenth of the external
+// perimeter width before growing the surfaces (detect_surfaces_type).
+constexpr double kExposedOpeningWidths = 0.1;
+
+// The layer's fill area (its islands' infill regions; islands are disjoint).
+geo::ExPolygons fill_area(const std::vector<IslandPerimeters>& islands) {
+  geo::ExPolygons out;
+  for (const auto& ip : islands) out.insert(out.end(), ip.infill_area.begin(), ip.infill_area.end());
+  return out;
+}
+
+// The part of fill_j not covered by `neighbour` (null: all of it), opened
+// slightly, grown by margin_mm and clipped to fill_j again.
+geo::ExPolygons grown_exposure(const geo::ExPolygons& fill, const geo::ExPolygons* neighbour,
+                               double margin_mm, double opening_mm) {
+  if (fill.empty()) return {};
+  if (neighbour == nullptr) return fill;
+  geo::ExPolygons exposed = geo::difference_ex(fill, *neighbour);
+  if (!exposed.empty() && opening_mm > 0) exposed = geo::opening_ex(exposed, opening_mm / 2);
+  if (exposed.empty()) return {};
+  return geo::intersection_ex(geo::offset_ex(exposed, margin_mm, ClipperLib::jtSquare), fill);
+}
+
+// out[i] = union of grown[j] for j in [i - before, i + after] (clamped to the layers).
+std::vector<geo::ExPolygons> window_unions(const std::vector<geo::ExPolygons>& grown, size_t before,
+                                           size_t after, const Progress& progress, double base,
+                                           double weight) {
+  const size_t n = grown.size();
+  std::vector<geo::ExPolygons> out(n);
+  parallel_layers(n, progress, base, weight, [&](size_t i) {
+    geo::ExPolygons all;
+    size_t pieces = 0;
+    for (size_t j = i >= before ? i - before : 0; j <= std::min(n - 1, i + after); ++j) {
+      if (grown[j].empty()) continue;
+      all.insert(all.end(), grown[j].begin(), grown[j].end());
+      ++pieces;
+    }
+    out[i] = pieces > 1 ? geo::union_ex(all) : std::move(all);
+  });
+  return out;
+}
+
+// Fills the margin fields of `d` (PrusaSlicer's process_external_surfaces).
+void compute_margins(ObjectData& d, const PrintOptions& o, const Progress& progress) {
+  const auto& L = *d.layers;
+  const size_t n = L.size();
+  const double margin = o.external_infill_margin_mm;
+  if (!(margin > 0) || n == 0) return;
+  const double opening = kExposedOpeningWidths * o.external_perimeter_width_mm;
+  std::vector<geo::ExPolygons> bottom_grown;
+  d.top_grown.resize(n);
+  if (o.bottom_layers > 0) bottom_grown.resize(n);
+  parallel_layers(n, progress, 0.5, 0.05, [&](size_t j) {
+    const geo::ExPolygons fill = fill_area(d.perimeters[j]);
+    if (o.top_layers > 0) d.top_grown[j] = grown_exposure(fill, j + 1 < n ? &L[j + 1].regions : nullptr, margin, opening);
+    // The first layer is solid throughout anyway.
+    if (o.bottom_layers > 0 && j > 0) bottom_grown[j] = grown_exposure(fill, &L[j - 1].regions, margin, opening);
+  });
+  if (o.top_layers > 0) d.top_margin = window_unions(d.top_grown, 0, size_t(o.top_layers - 1), progress, 0.55, 0.05);
+  else d.top_grown.clear();
+  if (o.bottom_layers > 0)
+    d.bottom_margin = window_unions(bottom_grown, size_t(o.bottom_layers - 1), 0, progress, 0.6, 0.05);
+}
+
 SkinInputs skin_inputs(const ObjectData& d, const PrintOptions& o, size_t i) {
   const auto& L = *d.layers;
   const size_t n = L.size();
@@ -102,6 +170,11 @@ SkinInputs skin_inputs(const ObjectData& d, const PrintOptions& o, size_t i) {
   const size_t T = size_t(std::max(o.top_layers, 0)), B = size_t(std::max(o.bottom_layers, 0));
   in.top_cover = (T > 0 && i + 1 + T <= n) ? &d.top_window[i + 1] : nullptr;
   in.bottom_cover = (B > 0 && i >= B) ? &d.bottom_window[i - B] : nullptr;
+  if (!d.top_margin.empty()) {
+    in.top_margin = &d.top_margin[i];
+    in.own_top_margin = &d.top_grown[i];
+  }
+  if (!d.bottom_margin.empty()) in.bottom_margin = &d.bottom_margin[i];
   return in;
 }
 
@@ -143,6 +216,7 @@ PathGroup island_group(const ObjectData& d, const PrintOptions& o, size_t i, con
   sp.top_width_mm = st.w_top;
   sp.min_bridge_area_mm2 = o.min_bridge_area_mm2;
   sp.solid_infill_below_area_mm2 = o.solid_infill_below_area_mm2;
+  sp.narrow_solid_growth_mm = std::max(0.0, o.narrow_solid_growth_widths) * st.w_solid;
   const IslandSurfaces s = classify_surfaces(ip.infill_area, skin_inputs(d, o, i), sp);
   const double turn = (i % 2 == 1) ? 90.0 : 0.0;
   const double s_solid = flow_spacing_mm(st.w_solid, st.h);
@@ -251,7 +325,8 @@ std::vector<LayerToolpaths> generate_object_toolpaths(const std::vector<SliceLay
   d.bottom_window = opt.bottom_layers == opt.top_layers
                         ? d.top_window
                         : window_intersections(layers, opt.bottom_layers, progress, 0.4, 0.1);
-  parallel_layers(n, progress, 0.5, 0.5, [&](size_t i) { out[i] = build_layer(d, opt, i); });
+  compute_margins(d, opt, progress);
+  parallel_layers(n, progress, 0.65, 0.35, [&](size_t i) { out[i] = build_layer(d, opt, i); });
   progress("toolpaths", 1.0);
   return out;
 }

@@ -25,6 +25,14 @@ struct PrintOptions {
   double solid_infill_angle_deg = 45;   ///< solid skins; alternates by 90 deg per layer
   double infill_overlap = 0.25;         ///< fraction of the perimeter width infill overlaps it
   double solid_infill_below_area_mm2 = 70;  ///< sparse regions smaller than this print solid (PrusaSlicer)
+  /// Exposed top and bottom skins grow this far (mm) into their layer's
+  /// sparse area before the solid shells are propagated top_layers /
+  /// bottom_layers deep, so skins are anchored on the infill (PrusaSlicer's
+  /// EXTERNAL_INFILL_MARGIN, 3 mm). 0: skins only where the surface is exposed.
+  double external_infill_margin_mm = 3;
+  /// Solid shells narrower than twice this many solid widths grow by that
+  /// much into the sparse area (PrusaSlicer's discover_horizontal_shells: 3). 0: off.
+  double narrow_solid_growth_widths = 3;
   double min_bridge_area_mm2 = 0.5;     ///< smaller unsupported areas are printed as solid infill
   int skirt_loops = 0;
   double skirt_distance_mm = 6;

@@ -10,6 +10,16 @@ geo::ExPolygons uncovered(const geo::ExPolygons& region, const geo::ExPolygons* 
   return geo::difference_ex(region, *cover);
 }
 
+// `base` plus the part of `region` inside `extra` (null: base unchanged).
+geo::ExPolygons with_margin(geo::ExPolygons base, const geo::ExPolygons& region,
+                            const geo::ExPolygons* extra) {
+  if (extra == nullptr || extra->empty()) return base;
+  geo::ExPolygons add = geo::intersection_ex(region, *extra);
+  if (add.empty()) return base;
+  if (base.empty()) return add;
+  return geo::union_ex(base, add);
+}
+
 geo::ExPolygons opened(const geo::ExPolygons& es, double width_mm) {
   if (es.empty()) return {};
   return geo::opening_ex(es, width_mm / 2);
@@ -23,16 +33,16 @@ IslandSurfaces classify_surfaces(const geo::ExPolygons& infill, const SkinInputs
   if (infill.empty()) return out;
   geo::ExPolygons bottom_solid, top_solid, exposed;
   if (in.bottom_enabled) {
-    bottom_solid = uncovered(infill, in.bottom_cover);
+    bottom_solid = with_margin(uncovered(infill, in.bottom_cover), infill, in.bottom_margin);
     if (in.below != nullptr && !bottom_solid.empty()) {
       out.bridge = geo::remove_small(opened(geo::difference_ex(bottom_solid, *in.below), p.solid_width_mm),
                                      p.min_bridge_area_mm2);
     }
   }
   if (in.top_enabled) {
-    top_solid = uncovered(infill, in.top_cover);
+    top_solid = with_margin(uncovered(infill, in.top_cover), infill, in.top_margin);
     if (!top_solid.empty()) {
-      exposed = uncovered(top_solid, in.above);
+      exposed = with_margin(uncovered(top_solid, in.above), infill, in.own_top_margin);
       if (!out.bridge.empty()) exposed = geo::difference_ex(exposed, out.bridge);
       out.top = opened(exposed, p.top_width_mm);
     }
@@ -42,8 +52,19 @@ IslandSurfaces classify_surfaces(const geo::ExPolygons& infill, const SkinInputs
     solid = bottom_solid.empty() ? top_solid
             : top_solid.empty()  ? bottom_solid
                                  : geo::union_ex(bottom_solid, top_solid);
-    if (!out.bridge.empty()) solid = geo::difference_ex(solid, out.bridge);
-    if (!out.top.empty()) solid = geo::difference_ex(solid, out.top);
+    auto remove_bridge_and_top = [&] {
+      if (!out.bridge.empty()) solid = geo::difference_ex(solid, out.bridge);
+      if (!out.top.empty()) solid = geo::difference_ex(solid, out.top);
+    };
+    remove_bridge_and_top();
+    if (p.narrow_solid_growth_mm > 0 && !solid.empty()) {
+      const double g = p.narrow_solid_growth_mm;
+      const geo::ExPolygons narrow = geo::difference_ex(solid, geo::opening_ex(solid, g));
+      if (!narrow.empty()) {
+        solid = geo::union_ex(solid, geo::intersection_ex(geo::offset_ex(narrow, g), infill));
+        remove_bridge_and_top();
+      }
+    }
     solid = opened(solid, p.solid_width_mm);
   }
   // Everything else is sparse; small sparse pieces become solid (PrusaSlicer's

@@ -198,6 +198,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("print.solid_infill_angle_deg", "deg", -360, 360, "solid infill direction; alternates by 90 per layer", F(print.solid_infill_angle_deg)));
   v.push_back(number("print.infill_overlap", "", 0, 1, "overlap of infill with the innermost perimeter, fraction of its width", F(print.infill_overlap)));
   v.push_back(number("print.solid_infill_below_area", "mm^2", 0, kBig, "sparse regions smaller than this print solid", F(print.solid_infill_below_area)));
+  v.push_back(number("print.external_infill_margin", "mm", 0, 20, "top/bottom skins extend this far into the sparse infill to anchor them (PrusaSlicer: 3 mm)", F(print.external_infill_margin)));
   v.push_back(number("print.extrusion_width", "mm", 0.1, 3, "width of perimeters and infill", F(print.extrusion_width)));
   v.push_back(number("print.external_perimeter_width", "mm", 0.1, 3, "width of the outermost perimeter", F(print.external_perimeter_width)));
   v.push_back(number("print.top_infill_width", "mm", 0.1, 3, "width of top solid infill", F(print.top_infill_width)));

@@ -47,6 +47,7 @@ struct PrintSettings {
   double solid_infill_angle_deg = 45;
   double infill_overlap = 0.25;     ///< fraction of the perimeter width
   double solid_infill_below_area = 70;  ///< mm^2
+  double external_infill_margin = 3;    ///< mm, top/bottom skins reach this far into the sparse infill
   double extrusion_width = 0.45;    ///< mm, perimeters and infill
   double external_perimeter_width = 0.45;
   double top_infill_width = 0.40;
