@@ -53,15 +53,6 @@ std::vector<geo::ExPolygons> shadows_from_below(const std::vector<SliceLayer>& L
   return shadow;
 }
 
-// The union of the contact regions of layers k .. k+count-1: where support is
-// within `count` layers of the surface it carries (its interface).
-geo::ExPolygons contact_window(const std::vector<geo::ExPolygons>& contact, size_t k, int count) {
-  geo::ExPolygons acc;
-  for (size_t m = k; m < contact.size() && m < k + size_t(std::max(count, 0)); ++m)
-    if (!contact[m].empty()) acc = acc.empty() ? contact[m] : geo::union_ex(acc, contact[m]);
-  return acc;
-}
-
 // Boolean operations where only polygons whose boxes overlap take part: the
 // support columns of a large model are mostly far from most of its slice, and
 // Clipper's cost grows with every vertex it is given.
@@ -229,8 +220,14 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       s.C = s.S;
     }
     if (opt.interface_layers > 0) {
-      const geo::ExPolygons top = contact_window(contact, k, opt.interface_layers);
-      if (!top.empty()) s.interface = intersection_near(s.S, top);
+      // Dense where the object is within interface_layers above the top gap
+      // (CuraEngine's roof): under slopes, xy_gap trims a column's top below its
+      // contact layer, so "the layers under a contact" would miss most of it.
+      geo::ExPolygons over;
+      const geo::BBox2 sb = geo::bbox(s.S);
+      for (size_t m = k + 1; m < n && m <= k + g + size_t(opt.interface_layers); ++m)
+        over = union_near(over, near_box(L[m].regions, sb, 0.0));
+      if (!over.empty()) s.interface = intersection_near(s.S, over);
     }
   });
   progress("support", 1.0);

@@ -39,7 +39,7 @@ struct SupportOptions {
   double xy_gap_mm = 0.7;          ///< from the object's walls at every support layer
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
-  int interface_layers = 0;        ///< the top this-many layers of each support column are dense
+  int interface_layers = 0;        ///< dense support where the object is this many layers above the top gap
   /// Gaps narrower than twice this between support columns are closed and the
   /// staircase the layer strips leave is smoothed (PrusaSlicer's
   /// support_material_closing_radius; its default is 2); never beyond the
