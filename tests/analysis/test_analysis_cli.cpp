@@ -12,23 +12,8 @@
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;  ///< stdout, and stderr when `merge`
-};
-
-Result run(const std::string& args, bool merge = true) {
-  const std::string cmd = curvy::test::cli_path().string() + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = curvy::test::CliResult;
+Result run(const std::string& args, bool merge = true) { return curvy::test::run_cli(args, merge); }
 
 const fs::path kData = CURVY_ANALYSIS_TEST_DATA;
 

@@ -1,7 +1,9 @@
 #include "test_support.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace curvy::test {
@@ -14,6 +16,19 @@ fs::path shared_models_dir() {
 }
 fs::path data_dir() { return CURVY_DATA_DIR; }
 fs::path cli_path() { return CURVY_CLI_PATH; }
+
+CliResult run_cli(const std::string& args, bool merge_stderr) {
+  const std::string cmd = cli_path().string() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliResult r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
 
 fs::path temp_dir(const std::string& tag) {
   static std::atomic<int> counter{0};

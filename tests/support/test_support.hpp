@@ -18,6 +18,13 @@ std::filesystem::path shared_models_dir();
 std::filesystem::path data_dir();
 /// build/bin/curvy.
 std::filesystem::path cli_path();
+/// Exit code and output of one run of the curvy CLI.
+struct CliResult {
+  int code = -1;
+  std::string out;  ///< stdout, and stderr too when merged
+};
+/// Runs `curvy ARGS` through the shell; stderr joins stdout when merge_stderr.
+CliResult run_cli(const std::string& args, bool merge_stderr = true);
 /// A fresh empty temporary folder, removed at process exit is not guaranteed.
 std::filesystem::path temp_dir(const std::string& tag);
 
