@@ -3,4 +3,4 @@ add_library(curvy_orient STATIC
   objective.cpp
   optimize.cpp
 )
-target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings PRIVATE TBB::tbb)
+target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings)

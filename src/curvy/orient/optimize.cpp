@@ -10,9 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
-#include <tuple>
 
 #include "curvy/mesh/placement.hpp"
 #include "curvy/orient/orient.hpp"
@@ -52,23 +50,49 @@ void tangent_frame(const Vec3d& d, Vec3d& e1, Vec3d& e2) {
 /// d moved by `angle` radians along the tangent direction t.
 Vec3d move(const Vec3d& d, const Vec3d& t, double angle) { return normalized(d * std::cos(angle) + t * std::sin(angle)); }
 
-/// Up directions that put the largest flat faces (normal clusters by area) down.
-std::vector<Vec3d> resting_directions(const OrientObjective& obj, int count) {
-  // Normals agreeing to ~0.1 degree form one cluster; the cluster's largest
-  // face gives the exact direction (so that face's vertices are level).
+/// Faces with a non-zero normal, grouped by their normal rounded to ~0.1
+/// degree: (bin key, face) sorted by key then face. The key packs the rounded
+/// components so that its order is the lexicographic order of (x, y, z).
+std::vector<std::pair<uint64_t, uint32_t>> normal_bins(const OrientObjective& obj) {
   constexpr double kNormalBins = 500;
-  std::map<std::tuple<long, long, long>, std::pair<double, size_t>> clusters;  // area sum, largest face
+  auto q = [](double c) { return uint64_t(std::lround(c * kNormalBins) + long(kNormalBins)); };
+  std::vector<std::pair<uint64_t, uint32_t>> out;
+  out.reserve(obj.faces());
   for (size_t f = 0; f < obj.faces(); ++f) {
     const Vec3d n = obj.unit_normal(f);
     if (norm(n) == 0) continue;
-    const auto key = std::make_tuple(std::lround(n.x * kNormalBins), std::lround(n.y * kNormalBins),
-                                     std::lround(n.z * kNormalBins));
-    auto& c = clusters[key];
-    if (c.first == 0 || obj.area(f) > obj.area(c.second)) c.second = f;
-    c.first += obj.area(f);
+    out.emplace_back((q(n.x) << 22) | (q(n.y) << 11) | q(n.z), uint32_t(f));
   }
-  std::vector<std::pair<double, size_t>> order;
-  for (const auto& [k, c] : clusters) order.push_back(c);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Calls fn(begin, end) for each run of equal keys.
+template <class Fn>
+void for_each_bin(const std::vector<std::pair<uint64_t, uint32_t>>& bins, Fn&& fn) {
+  for (size_t b = 0; b < bins.size();) {
+    size_t e = b;
+    while (e < bins.size() && bins[e].first == bins[b].first) ++e;
+    fn(b, e);
+    b = e;
+  }
+}
+
+/// Up directions that put the largest flat faces (normal clusters by area) down.
+std::vector<Vec3d> resting_directions(const OrientObjective& obj,
+                                      const std::vector<std::pair<uint64_t, uint32_t>>& bins, int count) {
+  // Normals agreeing to ~0.1 degree form one cluster; the cluster's largest
+  // face gives the exact direction (so that face's vertices are level).
+  std::vector<std::pair<double, size_t>> order;  // area sum, largest face
+  for_each_bin(bins, [&](size_t b, size_t e) {
+    std::pair<double, size_t> c{0.0, bins[b].second};
+    for (size_t i = b; i < e; ++i) {
+      const size_t f = bins[i].second;
+      if (obj.area(f) > obj.area(c.second)) c.second = f;
+      c.first += obj.area(f);
+    }
+    order.push_back(c);
+  });
   std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
   });
@@ -81,19 +105,21 @@ std::vector<Vec3d> resting_directions(const OrientObjective& obj, int count) {
 /// threshold (-n . d = sin phi_t - tiny): the objective is piecewise constant
 /// and its lowest cells are often slivers between such threshold circles
 /// (chamfers at exactly phi_t in CAD parts), which sampling misses.
-std::vector<Vec3d> threshold_corners(const OrientObjective& obj, double phi_t_deg, int clusters) {
-  constexpr double kNormalBins = 500, kInside = 1e-9;
-  std::map<std::tuple<long, long, long>, std::pair<double, Vec3d>> bins;  // weight sum, area-weighted normal
-  for (size_t f = 0; f < obj.faces(); ++f) {
-    const Vec3d n = obj.unit_normal(f);
-    if (norm(n) == 0 || obj.weights()[f] <= 0) continue;
-    auto& b = bins[std::make_tuple(std::lround(n.x * kNormalBins), std::lround(n.y * kNormalBins),
-                                   std::lround(n.z * kNormalBins))];
-    b.first += obj.weights()[f];
-    b.second += n * obj.area(f);
-  }
-  std::vector<std::pair<double, Vec3d>> order;
-  for (const auto& [k, b] : bins) order.emplace_back(b.first, normalized(b.second));
+std::vector<Vec3d> threshold_corners(const OrientObjective& obj,
+                                     const std::vector<std::pair<uint64_t, uint32_t>>& bins, double phi_t_deg,
+                                     int clusters) {
+  constexpr double kInside = 1e-9;
+  std::vector<std::pair<double, Vec3d>> order;  // weight sum, area-weighted normal
+  for_each_bin(bins, [&](size_t b, size_t e) {
+    std::pair<double, Vec3d> c{0.0, Vec3d{}};
+    for (size_t i = b; i < e; ++i) {
+      const size_t f = bins[i].second;
+      if (obj.weights()[f] <= 0) continue;
+      c.first += obj.weights()[f];
+      c.second += obj.unit_normal(f) * obj.area(f);
+    }
+    if (c.first > 0) order.emplace_back(c.first, normalized(c.second));
+  });
   std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   if (int(order.size()) > clusters) order.resize(size_t(clusters));
   const double c = std::sin(deg_to_rad(phi_t_deg)) - kInside;
@@ -236,11 +262,12 @@ OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<fl
   r.cost_initial = f(Angles{});
   // Shared start: the placed orientation and the resting-face directions.
   Best start{Angles{}, r.cost_initial};
-  for (const Vec3d& d : resting_directions(obj, opt.resting_faces)) {
+  const auto bins = normal_bins(obj);
+  for (const Vec3d& d : resting_directions(obj, bins, opt.resting_faces)) {
     const Angles a = angles_of(d);
     start.offer(a, f(a));
   }
-  for (const Vec3d& d : threshold_corners(obj, opt.overhang_angle_deg, opt.threshold_clusters)) {
+  for (const Vec3d& d : threshold_corners(obj, bins, opt.overhang_angle_deg, opt.threshold_clusters)) {
     const Angles a = angles_of(d);
     start.offer(a, f(a));
   }

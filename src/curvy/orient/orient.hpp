@@ -49,9 +49,17 @@ Vec3d orient_rotate(double alpha, double beta, const Vec3d& p);
 /// Rotates every vertex (about the origin; re-place the mesh afterwards).
 void orient_rotate_mesh(TriangleMesh& mesh, double alpha, double beta);
 
-/// Eq. 1-2 precomputed for fast evaluation: unit normals, centroids and face
-/// weights (1 - omega) A_j + omega A_j q_j^(1/p); each evaluation takes one dot
-/// product per vertex (lowest point) and per face. Thread-safe; deterministic.
+/// Eq. 1-2 precomputed for fast evaluation. Only the up direction d changes
+/// between evaluations, and the cost is a sum over faces of a test on d . n plus
+/// the on-bed exception, so faces are grouped twice:
+///  - by normal (cones on the unit sphere): a cone entirely inside or outside
+///    the overhang threshold adds its precomputed weight sum or nothing, and only
+///    the faces of cones that straddle the threshold circle are tested one by one;
+///  - by position (bounding spheres of Morton-ordered vertex blocks): the lowest
+///    point and the vertices at the bed are looked for only in blocks whose
+///    sphere reaches that low, and resting faces only around those vertices.
+/// Every per-face decision is the exact double test of the shared rule, so the
+/// value is the objective, not an approximation. Thread-safe; deterministic.
 class OrientObjective {
  public:
   /// `quality` per vertex in [0, 1]; empty means Q = 0 everywhere. Throws
@@ -69,16 +77,34 @@ class OrientObjective {
   double area(size_t f) const { return area_[f]; }
 
  private:
-  double eval_chunk(size_t b, size_t e, const Vec3d& d, double zmin) const;
+  /// A group of faces (or vertices) with a bound: a normal cone or a bounding sphere.
+  struct Group {
+    double x = 0, y = 0, z = 0;  ///< cone axis or sphere centre
+    double a = 0, b = 0;         ///< cone: cos bounds (all in above a, all out below b); sphere: radius in a
+    double sum = 0;              ///< cone: weight sum of its faces
+    uint32_t begin = 0, end = 0; ///< range in the sorted arrays
+  };
+  void build_normal_cones(double overhang_angle_deg);
+  void build_position_blocks();
+  double lowest(const Vec3d& d) const;
+  void faces_on_bed(const Vec3d& d, double zmin, std::vector<uint32_t>& pos) const;
+  void faces_at_low_vertices(const Vec3d& d, double zmin, const Group& block, std::vector<uint32_t>& pos) const;
+
   const TriangleMesh* mesh_;
-  // Exact data in double, positions relative to the bounding-box centre
-  // (translation does not change the cost; it keeps float copies precise).
-  std::vector<double> vx_, vy_, vz_;             // vertices (SoA)
-  std::vector<double> nx_, ny_, nz_, cx_, cy_, cz_, w_, area_;  // per face
-  // Float copies for the fast pass (half the memory traffic); faces near a
-  // decision boundary are re-tested exactly in double.
-  std::vector<float> fnx_, fny_, fnz_, fcx_, fcy_, fcz_;
+  // Positions relative to the bounding-box centre (translation does not
+  // change the cost), per original vertex.
+  std::vector<double> vx_, vy_, vz_;
+  std::vector<double> nx_, ny_, nz_, w_, area_;  // per original face
   double sin_phi_ = 0;
+  // Normal cones; faces in cone order: normal and weight, and each face's position.
+  std::vector<Group> cones_;
+  std::vector<double> snx_, sny_, snz_, sw_;
+  std::vector<uint32_t> cone_pos_;  // original face -> position in cone order
+  // Position blocks over Morton-ordered vertex copies (svid_: original index);
+  // vertex -> face lists (CSR) for the faces around the lowest vertices.
+  std::vector<Group> vblocks_, vsupers_;  // super-blocks: ranges of blocks
+  std::vector<double> svx_, svy_, svz_;
+  std::vector<uint32_t> svid_, vface_start_, vface_;
 };
 
 /// What the optimiser found.
