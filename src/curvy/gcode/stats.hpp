@@ -3,6 +3,8 @@
 // travel and print time. The writer and the reader share this one definition,
 // so what the writer reports is what a reader finds in its output.
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "curvy/gcode/estimate.hpp"
@@ -23,6 +25,21 @@ std::vector<TimedMove> timed_moves(const std::vector<GcodeMove>& moves);
 /// that do not extrude; `layers` is passed through.
 GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
                             double filament_diameter_mm = 1.75, double density_g_cm3 = 1.24,
+                            const KinematicLimits& lim = {});
+
+/// A move as the writer records it: like GcodeMove, but the feature type is an
+/// index into a table of names (no string per move).
+struct CompactMove {
+  Vec3d from, to;
+  double e = 0;          ///< mm, relative
+  double feed_mm_s = 0;
+  std::uint32_t type = 0;  ///< index into the type name table
+};
+
+/// stats_from_moves for compact moves (the same definitions; `type_names[m.type]`
+/// is the move's feature type).
+GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::vector<std::string>& type_names,
+                            size_t layers, double filament_diameter_mm = 1.75, double density_g_cm3 = 1.24,
                             const KinematicLimits& lim = {});
 
 /// stats_from_moves over a parsed file; layers = parsed layer count.

@@ -1,7 +1,9 @@
 #include "curvy/gcode/writer.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 #include "curvy/core/error.hpp"
@@ -26,6 +28,31 @@ void append_fixed(std::string& s, double v, int decimals) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
   s.append(buf, r.ptr);
+}
+
+/// append_fixed for a value already rounded to `decimals` (10^decimals = scale):
+/// integer digits, no to_chars. Falls back to append_fixed for anything else.
+void append_rounded(std::string& s, double v, int decimals, double scale) {
+  const double scaled = v * scale;
+  if (!(std::abs(scaled) < 1e15)) { append_fixed(s, v, decimals); return; }
+  long long n = std::llround(scaled);
+  if (std::abs(scaled - double(n)) > 1e-6) { append_fixed(s, v, decimals); return; }
+  char buf[32];
+  char* const end = buf + sizeof buf;
+  char* p = end;
+  const bool negative = n < 0;
+  if (negative) n = -n;
+  for (int d = 0; d < decimals; ++d) {
+    *--p = char('0' + n % 10);
+    n /= 10;
+  }
+  *--p = '.';
+  do {
+    *--p = char('0' + n % 10);
+    n /= 10;
+  } while (n > 0);
+  if (negative) *--p = '-';
+  s.append(p, end);
 }
 
 /// Shortest text that reads back as the same double.
@@ -151,16 +178,19 @@ class Writer {
   void finish(const Placeholders& values);
 
   std::string body;
-  std::vector<GcodeMove> moves;
+  std::vector<CompactMove> moves;
+  std::vector<std::string> type_names{std::string()};  ///< moves' type table; 0 = none yet
 
  private:
   void line(std::string_view s) { body.append(s); body += '\n'; }
   void move(bool travel, std::optional<double> x, std::optional<double> y, std::optional<double> z,
             double e, double feed_mm_s);
   void travel_to(double x, double y, bool same_group, const PathGroup& g, double speed);
-  void path(const ExtrusionPath& p, const std::string& where);
+  void path(const ExtrusionPath& p, size_t layer_index, size_t group, size_t index);
   void run_template(const std::string& text, const char* which);
-  bool leaves_area(const geo::ExPolygons& area, double x, double y) const;
+  bool leaves_area(const geo::ExPolygons& area, double x, double y);
+  bool inside_area(const geo::ExPolygons& area, double x, double y) const;
+  std::uint32_t intern(const std::string& type);
 
   const GcodeOptions& o_;
   Vec3d pos_;
@@ -168,6 +198,11 @@ class Writer {
   double f_written_ = -1;     ///< last F written (mm/min), -1 when unknown
   double reader_feed_ = 0;    ///< the feed a reader holds (mm/s)
   std::string type_;          ///< last ;TYPE: written
+  std::uint32_t type_id_ = 0; ///< its index in type_names
+  /// Bounding boxes of the rings of the travel area last tested (per ExPolygon: contour box).
+  const geo::ExPolygons* boxed_area_ = nullptr;
+  std::vector<geo::BBox2> area_boxes_;
+  std::vector<double> cut_params_;  ///< scratch for leaves_area
   double width_ = -1;         ///< last ;WIDTH: written
   std::optional<ExtrusionRole> role_;
   bool retracted_ = false;
@@ -194,11 +229,11 @@ void Writer::move(bool travel, std::optional<double> x, std::optional<double> y,
   std::string& s = body;
   s += travel ? "G0" : "G1";
   if (xy) {
-    s += " X"; append_fixed(s, to.x, 3);
-    s += " Y"; append_fixed(s, to.y, 3);
+    s += " X"; append_rounded(s, to.x, 3, kXyzScale);
+    s += " Y"; append_rounded(s, to.y, 3, kXyzScale);
   }
-  if (to.z != pos_.z) { s += " Z"; append_fixed(s, to.z, 3); }
-  if (e_written != 0) { s += " E"; append_fixed(s, o_.relative_e ? e_written : e_new_abs, 5); }
+  if (to.z != pos_.z) { s += " Z"; append_rounded(s, to.z, 3, kXyzScale); }
+  if (e_written != 0) { s += " E"; append_rounded(s, o_.relative_e ? e_written : e_new_abs, 5, kEScale); }
   const double f = round_to(feed_mm_s * 60.0, kFeedScale);
   if (f != f_written_) {
     s += " F"; append_shortest(s, f);
@@ -206,13 +241,7 @@ void Writer::move(bool travel, std::optional<double> x, std::optional<double> y,
     reader_feed_ = f / 60.0;
   }
   s += '\n';
-  GcodeMove m;
-  m.from = pos_;
-  m.to = to;
-  m.e = e_written;
-  m.feed_mm_s = reader_feed_;
-  m.type = type_;
-  moves.push_back(std::move(m));
+  moves.push_back(CompactMove{pos_, to, e_written, reader_feed_, type_id_});
   pos_ = to;
   e_abs_ = e_new_abs;
 }
@@ -220,6 +249,7 @@ void Writer::move(bool travel, std::optional<double> x, std::optional<double> y,
 void Writer::run_template(const std::string& text, const char* which) {
   line(";TYPE:Custom");
   type_ = "Custom";
+  type_id_ = intern(type_);
   body += text;
   GcodeParseState st;
   st.pos = pos_;
@@ -229,11 +259,12 @@ void Writer::run_template(const std::string& text, const char* which) {
   st.absolute_e = !o_.relative_e;
   st.type = type_;
   ParsedGcode parsed = parse_gcode_text(text, which, st);
-  for (GcodeMove& m : parsed.moves) moves.push_back(std::move(m));
+  for (const GcodeMove& m : parsed.moves) moves.push_back(CompactMove{m.from, m.to, m.e, m.feed_mm_s, intern(m.type)});
   pos_ = parsed.end_state.pos;
   e_abs_ = parsed.end_state.e;
   reader_feed_ = parsed.end_state.feed_mm_s;
   type_ = parsed.end_state.type;
+  type_id_ = intern(type_);
   f_written_ = -1;
   role_.reset();
 }
@@ -257,12 +288,76 @@ void Writer::start(const Placeholders& values) {
   e_abs_ = 0;
 }
 
-bool Writer::leaves_area(const geo::ExPolygons& area, double x, double y) const {
+std::uint32_t Writer::intern(const std::string& type) {
+  for (size_t i = 0; i < type_names.size(); ++i)
+    if (type_names[i] == type) return std::uint32_t(i);
+  type_names.push_back(type);
+  return std::uint32_t(type_names.size() - 1);
+}
+
+/// Whether (x, y) (units) is inside `area` or on its boundary.
+bool Writer::inside_area(const geo::ExPolygons& area, double x, double y) const {
+  const geo::Point p{std::llround(x), std::llround(y)};
+  for (size_t i = 0; i < area.size(); ++i) {
+    const geo::BBox2& b = area_boxes_[i];
+    if (p.X < b.min_x || p.X > b.max_x || p.Y < b.min_y || p.Y > b.max_y) continue;
+    if (geo::contains(area[i], p)) return true;
+  }
+  return false;
+}
+
+/// Whether the straight travel from pos_ to (x, y) runs outside `area` for more
+/// than kTravelOutsideTolMm: the segment is cut where it crosses the rings'
+/// edges and the midpoint of each piece is tested (boundary counts as inside).
+bool Writer::leaves_area(const geo::ExPolygons& area, double x, double y) {
   if (area.empty()) return true;
-  const geo::Paths seg{{geo::to_point({pos_.x, pos_.y}), geo::to_point({x, y})}};
-  double outside = 0;
-  for (const geo::Path& p : geo::difference_polylines(seg, area)) outside += geo::length_mm(p, false);
-  return outside > kTravelOutsideTolMm;
+  if (boxed_area_ != &area) {
+    boxed_area_ = &area;
+    area_boxes_.clear();
+    for (const auto& e : area) area_boxes_.push_back(geo::bbox(e.contour));
+  }
+  const geo::Point pa = geo::to_point({pos_.x, pos_.y}), pb = geo::to_point({x, y});
+  const double ax = double(pa.X), ay = double(pa.Y), dx = double(pb.X) - ax, dy = double(pb.Y) - ay;
+  const geo::Coord lo_x = std::min(pa.X, pb.X), hi_x = std::max(pa.X, pb.X);
+  const geo::Coord lo_y = std::min(pa.Y, pb.Y), hi_y = std::max(pa.Y, pb.Y);
+  std::vector<double>& ts = cut_params_;
+  ts.clear();
+  auto cut_ring = [&](const geo::Path& ring) {
+    for (size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+      const geo::Point& p = ring[j];
+      const geo::Point& q = ring[i];
+      if (std::max(p.X, q.X) < lo_x || std::min(p.X, q.X) > hi_x || std::max(p.Y, q.Y) < lo_y ||
+          std::min(p.Y, q.Y) > hi_y)
+        continue;
+      const double ex = double(q.X - p.X), ey = double(q.Y - p.Y);
+      const double den = dx * ey - dy * ex;
+      if (den == 0) continue;  // parallel: the midpoint tests decide
+      const double px = double(p.X) - ax, py = double(p.Y) - ay;
+      const double t = (px * ey - py * ex) / den, u = (px * dy - py * dx) / den;
+      if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t);
+    }
+  };
+  for (size_t i = 0; i < area.size(); ++i) {
+    const geo::BBox2& b = area_boxes_[i];
+    if (b.max_x < lo_x || b.min_x > hi_x || b.max_y < lo_y || b.min_y > hi_y) continue;
+    cut_ring(area[i].contour);
+    for (const auto& h : area[i].holes) cut_ring(h);
+  }
+  std::sort(ts.begin(), ts.end());
+  ts.push_back(1.0);
+  const double len_mm = std::hypot(dx, dy) / geo::kUnitsPerMm;
+  double outside = 0, t0 = 0;
+  for (const double t1 : ts) {
+    if (t1 > t0) {
+      const double tm = 0.5 * (t0 + t1);
+      if (!inside_area(area, ax + tm * dx, ay + tm * dy)) {
+        outside += (t1 - t0) * len_mm;
+        if (outside > kTravelOutsideTolMm) return true;
+      }
+    }
+    t0 = t1;
+  }
+  return false;
 }
 
 void Writer::travel_to(double x, double y, bool same_group, const PathGroup& g, double speed) {
@@ -283,15 +378,18 @@ void Writer::travel_to(double x, double y, bool same_group, const PathGroup& g, 
   if (hop) move(false, {}, {}, z, 0, o_.z_speed_mm_s);
 }
 
-void Writer::path(const ExtrusionPath& p, const std::string& where) {
+void Writer::path(const ExtrusionPath& p, size_t layer_index, size_t group, size_t index) {
   if (!(p.width_mm > 0) || !(p.height_mm > 0) || !(p.speed_mm_s > 0) || !std::isfinite(p.width_mm) ||
       !std::isfinite(p.height_mm) || !std::isfinite(p.speed_mm_s))
-    throw Error(ErrorKind::BadInput, where + ": width " + shortest(p.width_mm) + ", height " +
+    throw Error(ErrorKind::BadInput, "layer " + std::to_string(layer_index) + " group " + std::to_string(group) +
+                                         " path " + std::to_string(index) + ": width " + shortest(p.width_mm) + ", height " +
                                          shortest(p.height_mm) + ", speed " + shortest(p.speed_mm_s) +
                                          " must all be positive (a bug in the stage that made the path)");
   if (!role_ || *role_ != p.role) {
     type_ = std::string(role_name(p.role));
-    line(";TYPE:" + type_);
+    type_id_ = intern(type_);
+    body += ";TYPE:";
+    line(type_);
     role_ = p.role;
   }
   if (p.width_mm != width_) {
@@ -338,8 +436,7 @@ void Writer::layer(const LayerToolpaths& l, size_t n) {
       if (!printable(p)) continue;
       travel_to(geo::unscaled(p.points.front().X), geo::unscaled(p.points.front().Y), in_group, g, travel);
       in_group = true;
-      path(p, "layer " + std::to_string(l.index) + " group " + std::to_string(gi) + " path " +
-                  std::to_string(pi));
+      path(p, l.index, gi, pi);
     }
   }
 }
@@ -390,11 +487,19 @@ GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& lay
       {"printer_name", opt.printer_name},
   };
   Writer w(opt);
+  // About one move and 30 bytes of text per path point (plus travels): reserving
+  // avoids re-copying the growing buffers.
+  size_t points = 0;
+  for (const LayerToolpaths* l : printed)
+    for (const PathGroup& g : l->groups)
+      for (const ExtrusionPath& p : g.paths) points += p.points.size() + 4;
+  w.moves.reserve(points + 1024);
+  w.body.reserve(32 * points + 4096);
   w.start(values);
   for (size_t n = 0; n < printed.size(); ++n) w.layer(*printed[n], n);
   w.finish(values);
 
-  const GcodeStats stats = stats_from_moves(w.moves, printed.size(), opt.filament_diameter_mm,
+  const GcodeStats stats = stats_from_moves(w.moves, w.type_names, printed.size(), opt.filament_diameter_mm,
                                             opt.filament_density_g_cm3, {opt.max_accel_mm_s2, opt.max_jerk_mm_s});
   const double layer_h = printed.empty() ? 0 : printed[std::min<size_t>(1, printed.size() - 1)]->height_mm;
   std::string head = "; generated by Curvy 0.1.0 (" + opt.printer_name + ")\n";
