@@ -4,9 +4,13 @@
 // centre-surround levels |G(sigma) - G(2 sigma)|; non-linear suppression of
 // each level by (M - mbar)^2; sum; normalise to [0, 1].
 //
-// Speed: every vertex is compared with its neighbours once, in a uniform grid
-// whose cells are half the widest window, and all eight distinct sigmas are
-// accumulated in that single pass; the Gaussian comes from a table.
+// Speed: every vertex gathers its neighbours once, from a uniform grid whose
+// cells are a quarter of the widest window (rows cut to the window's ball),
+// bucketed by the narrowest window holding them; each of the eight distinct sigmas then sums over a contiguous prefix
+// with register accumulators. The Gaussian comes from a table. The work per
+// vertex is the number of vertices within 2 * 12 epsilon, so meshes with
+// dense regions (umbrella.stl's finely tessellated pole and ribs: ~5000 scanned
+// per vertex against ~1400 on the bunny) cost more per vertex.
 #include "curvy/saliency/saliency.hpp"
 
 #include <algorithm>
@@ -117,6 +121,69 @@ Adjacency vertex_adjacency(const TriangleMesh& mesh) {
   return a;
 }
 
+/// The neighbours of one vertex within the widest window, bucketed by the
+/// narrowest window that still holds them (a counting sort): the neighbours of
+/// window q are then the contiguous prefix [0, start[q + 1]).
+struct NeighbourBuffer {
+  explicit NeighbourBuffer(size_t levels) : start(levels + 1), count(levels + 1) {}
+  std::vector<uint32_t> start, count;
+  std::vector<float> d2, value;          // bucketed
+  std::vector<float> raw_d2, raw_value;  // in scan order
+  std::vector<uint8_t> raw_level;
+};
+
+/// Fills `buf` with the vertices within sqrt(cut2.back()) of p (cut2 ascending).
+void gather_neighbours(const VertexGrid& g, const Vec3d& pv, int reach, const std::vector<float>& cut2,
+                       NeighbourBuffer& buf) {
+  const size_t ns = cut2.size();
+  const float px = float(pv.x - g.origin.x), py = float(pv.y - g.origin.y), pz = float(pv.z - g.origin.z);
+  const int ci = g.cell_of(pv.x, g.origin.x, g.nx), cj = g.cell_of(pv.y, g.origin.y, g.ny),
+            ck = g.cell_of(pv.z, g.origin.z, g.nz);
+  const float widest = cut2.back(), cell = float(g.cell);
+  // Distance from t to the cell interval [c * cell, (c + 1) * cell] (0 inside).
+  auto gap = [cell](float t, int c) { return std::max({0.0f, float(c) * cell - t, t - float(c + 1) * cell}); };
+  size_t m = 0;
+  for (int k = std::max(0, ck - reach); k <= std::min(g.nz - 1, ck + reach); ++k)
+    for (int j = std::max(0, cj - reach); j <= std::min(g.ny - 1, cj + reach); ++j) {
+      // Rows of cells that the widest window cannot reach are skipped, and
+      // each row is cut to the window's extent along x.
+      const float gy = gap(py, j), gz = gap(pz, k), rest = widest - gy * gy - gz * gz;
+      if (rest < 0) continue;
+      const float half = std::sqrt(rest);
+      const int i0 = std::max({0, ci - reach, int(std::floor((px - half) / cell))});
+      const int i1 = std::min({g.nx - 1, ci + reach, int(std::floor((px + half) / cell))});
+      if (i0 > i1) continue;
+      // One row of cells is one contiguous slot range.
+      const uint32_t b = g.start[g.index(i0, j, k)], e = g.start[g.index(i1, j, k) + 1];
+      if (buf.raw_d2.size() < m + (e - b)) buf.raw_d2.resize(2 * (m + (e - b))), buf.raw_value.resize(buf.raw_d2.size());
+      float* rd = buf.raw_d2.data();
+      float* rv = buf.raw_value.data();
+      for (uint32_t s = b; s < e; ++s) {
+        const float dx = g.x[s] - px, dy = g.y[s] - py, dz = g.z[s] - pz;
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        rd[m] = d2, rv[m] = g.value[s];  // branch-free compaction: kept when inside
+        m += d2 <= widest ? 1 : 0;
+      }
+    }
+  // Counting sort by the narrowest window that holds each neighbour.
+  buf.raw_level.resize(m);
+  std::fill(buf.count.begin(), buf.count.end(), 0u);
+  for (size_t i = 0; i < m; ++i) {
+    uint32_t q = 0;  // windows that do not hold it; a count, not a loop exit: no branch to mispredict
+    for (size_t l = 0; l + 1 < ns; ++l) q += buf.raw_d2[i] > cut2[l] ? 1u : 0u;
+    buf.raw_level[i] = uint8_t(q);
+    ++buf.count[q];
+  }
+  buf.start[0] = 0;
+  for (size_t q = 0; q < ns; ++q) buf.start[q + 1] = buf.start[q] + buf.count[q];
+  buf.d2.resize(m), buf.value.resize(m);
+  std::copy(buf.start.begin(), buf.start.end() - 1, buf.count.begin());  // fill cursors
+  for (size_t i = 0; i < m; ++i) {
+    const uint32_t at = buf.count[buf.raw_level[i]]++;
+    buf.d2[at] = buf.raw_d2[i], buf.value[at] = buf.raw_value[i];
+  }
+}
+
 /// Lee et al.'s non-linear suppression: normalise the level to [0, 1], then
 /// weight by (M - mbar)^2 with M = 1 its maximum and mbar the mean of the other
 /// local maxima, so a level with one strong peak counts more than one with many.
@@ -202,38 +269,30 @@ std::vector<float> mesh_saliency(const TriangleMesh& mesh, const SaliencyOptions
     inv2s2[k] = float(1.0 / (2 * s * s));
   }
   const double radius = opt.window_sigmas * sig.back() * eps;
-  const VertexGrid g = build_grid(mesh, curv, radius / 2);
+  // Cells of a quarter window: rows are cut to the window, so finer cells
+  // scan less outside it (the box of half-window cells scans 3.7x the ball).
+  const VertexGrid g = build_grid(mesh, curv, radius / 4);
   const int reach = int(std::ceil(radius / g.cell));
   const GaussTable gauss(opt.window_sigmas * opt.window_sigmas / 2);
   // smoothed[k * n + v] = G(C, v, sigma_k)
   std::vector<double> smoothed(ns * n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
     progress.check();
-    std::vector<double> sw(ns), swc(ns);
+    NeighbourBuffer buf(ns);
     for (size_t v = r.begin(); v != r.end(); ++v) {
-      std::fill(sw.begin(), sw.end(), 0.0);
-      std::fill(swc.begin(), swc.end(), 0.0);
-      const Vec3d& pv = mesh.vertices[v];
-      const float px = float(pv.x - g.origin.x), py = float(pv.y - g.origin.y), pz = float(pv.z - g.origin.z);
-      const int ci = g.cell_of(pv.x, g.origin.x, g.nx), cj = g.cell_of(pv.y, g.origin.y, g.ny),
-                ck = g.cell_of(pv.z, g.origin.z, g.nz);
-      for (int k = std::max(0, ck - reach); k <= std::min(g.nz - 1, ck + reach); ++k)
-        for (int j = std::max(0, cj - reach); j <= std::min(g.ny - 1, cj + reach); ++j) {
-          // One row of cells is one contiguous slot range.
-          const uint32_t b = g.start[g.index(std::max(0, ci - reach), j, k)];
-          const uint32_t e = g.start[g.index(std::min(g.nx - 1, ci + reach), j, k) + 1];
-          for (uint32_t s = b; s < e; ++s) {
-            const float dx = g.x[s] - px, dy = g.y[s] - py, dz = g.z[s] - pz;
-            const float d2 = dx * dx + dy * dy + dz * dz;
-            for (size_t q = ns; q-- > 0;) {
-              if (d2 > cut2[q]) break;
-              const double w = gauss(d2 * inv2s2[q]);
-              sw[q] += w;
-              swc[q] += w * double(g.value[s]);
-            }
-          }
+      gather_neighbours(g, mesh.vertices[v], reach, cut2, buf);
+      for (size_t q = 0; q < ns; ++q) {
+        // Level q's neighbours are the prefix of buckets 0..q; accumulating in
+        // locals keeps the sums in registers.
+        double sw = 0, swc = 0;
+        const float f = inv2s2[q];
+        for (uint32_t i = 0, e = buf.start[q + 1]; i < e; ++i) {
+          const double w = gauss(buf.d2[i] * f);
+          sw += w;
+          swc += w * double(buf.value[i]);
         }
-      for (size_t q = 0; q < ns; ++q) smoothed[q * n + v] = sw[q] > 0 ? swc[q] / sw[q] : curv[v];
+        smoothed[q * n + v] = sw > 0 ? swc / sw : curv[v];
+      }
     }
   });
   progress("saliency", 0.8);
