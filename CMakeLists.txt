@@ -58,6 +58,7 @@ add_subdirectory(src/curvy/quality)
 add_subdirectory(src/curvy/orient)
 add_subdirectory(src/curvy/pipeline)
 add_subdirectory(src/curvy/analysis)
+add_subdirectory(src/curvy/render)
 add_subdirectory(app/cli)
 
 if(CURVY_BUILD_TESTS)

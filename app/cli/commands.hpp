@@ -13,5 +13,6 @@ Command add_analyze_command(CLI::App& app);
 Command add_preview_command(CLI::App& app);
 Command add_orient_command(CLI::App& app);
 Command add_saliency_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
 
 }  // namespace curvy::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       add_preview_command(app),
       add_orient_command(app),
       add_saliency_command(app),
+      add_render_command(app),
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,77 @@
+// curvy render MODEL -o view.png [--quality Q.ply] [--view iso] [--width PX]
+// [--overhangs]: a picture of the quality field Q (blue low, grey, red high)
+// and, with --overhangs, the faces that need support in green. With
+// orient.mode=auto the model is oriented first (paper Sec. 3.3).
+#include <cctype>
+#include <cstdio>
+
+#include "commands.hpp"
+#include "curvy/core/error.hpp"
+#include "curvy/mesh/overhang.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/quality/quality_io.hpp"
+#include "curvy/render/render.hpp"
+
+namespace curvy::cli {
+
+namespace {
+struct RenderArgs {
+  std::string model, quality, out, view = "iso";
+  int width = 800, height = 0;
+  bool overhangs = false, flat = false, quiet = false;
+  SettingsArgs settings;
+};
+
+int run_render(const RenderArgs& a) {
+  const Settings s = build_settings(a.settings);
+  std::string ext = std::filesystem::path(a.out).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".png") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png file name");
+  RenderOptions ro;
+  ro.view = parse_render_view(a.view);
+  ro.width = a.width;
+  ro.height = a.height;
+  ro.smooth = !a.flat;
+  SliceJobResult job;
+  TriangleMesh mesh = load_placed_mesh(a.model, s, job);
+  const QualitySource q = resolve_quality(mesh, s.quality, a.quality);
+  if (s.orient.mode == "auto")  // the same orientation `curvy slice` would apply
+    job.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, s)));
+  std::vector<char> green;
+  if (a.overhangs) green = faces_needing_support(mesh, s.support.overhang_angle_deg);
+  const Image img = render_mesh(mesh, q.values, green, ro);
+  write_png(img, a.out);
+  if (!a.quiet) {
+    for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    size_t n = 0;
+    for (char g : green) n += g ? 1 : 0;
+    std::printf("%s: %d x %d px, %s view, quality from %s", a.out.c_str(), img.width, img.height, a.view.c_str(),
+                q.source.c_str());
+    if (a.overhangs) std::printf(", %zu of %zu faces need support (green)", n, mesh.faces.size());
+    std::printf("\n");
+  }
+  return 0;
+}
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto a = std::make_shared<RenderArgs>();
+  auto* cmd = app.add_subcommand("render", "picture of the quality field (blue low, grey, red high) as PNG; "
+                                           "--overhangs paints the faces that need support green");
+  cmd->add_option("model", a->model, "mesh file")->required();
+  cmd->add_option("-o,--output", a->out, "PNG file to write")->required();
+  cmd->add_option("--quality", a->quality,
+                  "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor); "
+                  "default per quality.source");
+  cmd->add_option("--view", a->view, "front | side | top | bottom | iso (default iso)");
+  cmd->add_option("--width", a->width, "image width in pixels (default 800)");
+  cmd->add_option("--height", a->height, "image height in pixels (default 3/4 of the width)");
+  cmd->add_flag("--overhangs", a->overhangs, "paint the faces that need support (support.overhang_angle_deg) green");
+  cmd->add_flag("--flat", a->flat, "flat shading instead of smooth");
+  cmd->add_flag("-q,--quiet", a->quiet, "no summary");
+  add_settings_args(cmd, a->settings);
+  return {cmd, [a] { return run_render(*a); }};
+}
+
+}  // namespace curvy::cli
