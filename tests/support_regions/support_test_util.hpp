@@ -54,4 +54,17 @@ inline double xor_area(const geo::ExPolygons& a, const geo::ExPolygons& b) {
   return geo::area_mm2(geo::difference_ex(a, b)) + geo::area_mm2(geo::difference_ex(b, a));
 }
 
+/// How far support comes into the object's keep-out zones, the worst layer's
+/// area (mm^2) of each: S^i within xy_gap_overhang of the slice O_i (anywhere);
+/// S^i within xy_gap of O_i yet farther than 2 xy_gap from the overhang right
+/// above (O_{i+1} .. O_{i+1+g} beyond O_i: a wall near it is within xy_gap of
+/// it, a support point near that wall within xy_gap more); S^i inside the
+/// object's slices of the top-gap layers. All three should be ~0.
+struct GapViolations {
+  double near_overhang = 0;  ///< closer than xy_gap_overhang anywhere
+  double away = 0;           ///< closer than xy_gap away from overhangs
+  double top_gap = 0;        ///< inside O_{i+1} .. O_{i+g}
+};
+GapViolations gap_violations(const SupportResult& r, const std::vector<SliceLayer>& L, const SupportOptions& o);
+
 }  // namespace curvy::support_test

@@ -45,14 +45,13 @@ TEST_P(SupportModels, Invariants) {
   const SupportOptions o = support_options(s);
   const SupportResult r = generate_support_regions(L, o);
   ASSERT_EQ(r.layers.size(), L.size());
-  constexpr double kTol = 0.01;  // mm: offsets and simplification
-  geo::ExPolygons above;         // union of slices i+1 .. n-1
+  geo::ExPolygons above;  // union of slices i+1 .. n-1
   for (size_t i = L.size(); i-- > 0;) {
     const auto& S = r.layers[i].S;
     EXPECT_EQ(r.layers[i].index, L[i].index);
     if (!S.empty()) {
-      const double inside = geo::area_mm2(geo::intersection_ex(S, geo::offset_ex(L[i].regions, o.xy_gap_mm - kTol)));
-      EXPECT_LT(inside, kAreaTol) << "layer " << i << ": support within xy_gap of the object";
+      const double inside = geo::area_mm2(geo::intersection_ex(S, L[i].regions));
+      EXPECT_LT(inside, kAreaTol) << "layer " << i << ": support inside the object";
       const double outside = geo::area_mm2(geo::difference_ex(S, above));
       EXPECT_LT(outside, kAreaTol) << "layer " << i << ": support under nothing";
       for (const auto& e : S) EXPECT_GE(geo::area_mm2(e), o.min_area_mm2 - kAreaTol);
@@ -61,6 +60,11 @@ TEST_P(SupportModels, Invariants) {
     }
     above = above.empty() ? L[i].regions : geo::union_ex(above, L[i].regions);
   }
+  // xy_gap_overhang everywhere, xy_gap away from overhangs, nothing in the top gap.
+  const auto v = support_test::gap_violations(r, L, o);
+  EXPECT_LT(v.near_overhang, kAreaTol) << "support within xy_gap_overhang of the object";
+  EXPECT_LT(v.away, kAreaTol) << "support within xy_gap of a wall away from any overhang";
+  EXPECT_LT(v.top_gap, kAreaTol) << "support inside the object within the top gap";
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, SupportModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
@@ -85,13 +89,13 @@ SupportRun run(const std::filesystem::path& model, Settings s) {
   return r;
 }
 
-// Support moves exist, lie xy_gap (less a tolerance) from the object's slice of
-// their layer, and extrude the bead formula's filament per mm.
+// Support moves exist, lie xy_gap_overhang (less a tolerance) from the object's
+// slice of their layer (xy_gap away from overhangs: the region tests check that), and extrude the bead formula's filament per mm.
 void check_support_moves(const SupportRun& r, const std::string& type) {
   const Settings& s = r.settings;
   constexpr double kTol = 0.02;  // mm: the writer's 3-decimal coordinates and simplification
   std::vector<geo::ExPolygons> keep_out(r.layers.size());
-  for (size_t i = 0; i < r.layers.size(); ++i) keep_out[i] = geo::offset_ex(r.layers[i].regions, s.support.xy_gap - kTol);
+  for (size_t i = 0; i < r.layers.size(); ++i) keep_out[i] = geo::offset_ex(r.layers[i].regions, s.support.xy_gap_overhang - kTol);
   size_t n = 0;
   for (const auto& m : r.gcode.moves) {
     if (m.type != type || !m.extrudes()) continue;
@@ -103,7 +107,7 @@ void check_support_moves(const SupportRun& r, const std::string& type) {
     for (const double t : {0.0, 0.5, 1.0}) {
       const Vec2d p{m.from.x + t * (m.to.x - m.from.x), m.from.y + t * (m.to.y - m.from.y)};
       EXPECT_FALSE(geo::contains(keep_out[size_t(m.layer)], geo::to_point(p)))
-          << "line " << m.line << ": support within xy_gap of the object at (" << p.x << ", " << p.y << ")";
+          << "line " << m.line << ": support within xy_gap_overhang of the object at (" << p.x << ", " << p.y << ")";
     }
     const double len = m.xy_length();
     if (len > 0.05) {

@@ -33,16 +33,25 @@ std::pair<size_t, size_t> support_span(const SupportResult& r) {
   return {lo, hi};
 }
 
-// The overlap of S^i with the object at its own layer grown by xy_gap - tol.
-double overlap_with_object(const SupportResult& r, const std::vector<SliceLayer>& L, double xy_gap) {
+// The overlap of S^i with the object at its own layer grown by gap - tol, over
+// the layers [from, to).
+double overlap_with_object(const SupportResult& r, const std::vector<SliceLayer>& L, double gap, size_t from = 0,
+                           size_t to = SIZE_MAX) {
   constexpr double kTol = 0.01;  // mm: offsets and simplification
   double worst = 0;
-  for (size_t i = 0; i < L.size(); ++i) {
+  for (size_t i = from; i < std::min(to, L.size()); ++i) {
     if (r.layers[i].S.empty()) continue;
-    const auto grown = geo::offset_ex(L[i].regions, xy_gap - kTol);
+    const auto grown = geo::offset_ex(L[i].regions, gap - kTol);
     worst = std::max(worst, geo::area_mm2(geo::intersection_ex(r.layers[i].S, grown)));
   }
   return worst;
+}
+
+void expect_gaps_kept(const SupportResult& r, const std::vector<SliceLayer>& L, const SupportOptions& o) {
+  const GapViolations v = gap_violations(r, L, o);
+  EXPECT_LT(v.near_overhang, kAreaTol) << "support within xy_gap_overhang of the object";
+  EXPECT_LT(v.away, kAreaTol) << "support within xy_gap of a wall away from any overhang";
+  EXPECT_LT(v.top_gap, kAreaTol) << "support inside the object within the top gap";
 }
 
 TriangleMesh u_overhang() { return load_mesh(curvy::test::shared_models_dir() / "u_overhang.obj"); }
@@ -121,12 +130,16 @@ TEST(SupportRegions, TShapeSupportedUnderTheWholeBarAndNowhereElse) {
   const auto L = slice(curvy::test::make_t_shape());
   const SupportOptions o;
   const auto r = generate_support_regions(L, o);
-  // Under the bar, minus the post grown by xy_gap (miter offsets keep it square).
-  const auto expected = geo::difference_ex(rect(0, 0, 40, 10), rect(15 - o.xy_gap_mm, -o.xy_gap_mm, 25 + o.xy_gap_mm, 10 + o.xy_gap_mm));
+  // Under the bar, minus the post grown by xy_gap (miter offsets keep it square)...
+  const auto post = [](double d) { return rect(15 - d, -d, 25 + d, 10 + d); };
+  const auto expected = geo::difference_ex(rect(0, 0, 40, 10), post(o.xy_gap_mm));
   ASSERT_NEAR(geo::area_mm2(expected), 400 - 114, 1e-6);
-  EXPECT_LT(xor_area(footprint(r), expected), 0.5);
   // It reaches the bed, with the whole footprint.
   EXPECT_LT(xor_area(r.layers[0].S, expected), 0.5);
+  // ...except at the contact layer right under the bar, where the post's walls
+  // are under the overhang and keep only xy_gap_overhang: the footprint.
+  const auto contact = geo::difference_ex(rect(0, 0, 40, 10), post(o.xy_gap_overhang_mm));
+  EXPECT_LT(xor_area(footprint(r), contact), 0.5);
   // Its top is one layer (z_gap 0.2) under the bar's bottom at z = 20.
   const auto [lo, hi] = support_span(r);
   EXPECT_EQ(lo, 0u);
@@ -141,7 +154,10 @@ TEST(SupportRegions, TShapeSupportedUnderTheWholeBarAndNowhereElse) {
   // Below, nothing of the object rests on it: C^i = S^i.
   EXPECT_NEAR(geo::area_mm2(r.layers[10].C), geo::area_mm2(r.layers[10].S), kAreaTol);
   EXPECT_TRUE(r.layers[10].E.empty());
-  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm), kAreaTol);
+  EXPECT_LT(xor_area(top.S, contact), 0.5);
+  // Every layer below the contact layer keeps the full xy_gap from the post.
+  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm, 0, hi), kAreaTol);
+  expect_gaps_kept(r, L, o);
 }
 
 TEST(SupportRegions, UOverhangStandsOnTheLowerLedge) {
@@ -152,14 +168,18 @@ TEST(SupportRegions, UOverhangStandsOnTheLowerLedge) {
   // The top plate's underside (face rule) minus the back wall grown by xy_gap.
   const auto flagged = flagged_face_projection(m, o.overhang_angle_deg);
   EXPECT_NEAR(geo::area_mm2(flagged), 90, 1e-6);  // 10 x 9
-  const auto expected = geo::difference_ex(flagged, rect(-1, -1, 11, 1 + o.xy_gap_mm));
+  // At the contact layer the back wall is under the plate: xy_gap_overhang from it.
+  const auto expected = geo::difference_ex(flagged, rect(-1, -1, 11, 1 + o.xy_gap_overhang_mm));
   EXPECT_LT(xor_area(footprint(r), expected), 0.5);
   // From bottom_z_gap above the lower plate (top at z = 1) to z_gap under the upper one (z = 10).
   const auto [lo, hi] = support_span(r);
   ASSERT_NE(lo, SIZE_MAX);
   EXPECT_NEAR(r.layers[lo].print_z - r.layers[lo].height_mm, 1 + o.bottom_z_gap_mm, 1e-9);
   EXPECT_NEAR(r.layers[hi].print_z, 10 - o.z_gap_mm, 1e-9);
-  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm), kAreaTol);
+  // Below the contact layer, the full xy_gap from the back wall.
+  EXPECT_LT(xor_area(r.layers[lo].S, geo::difference_ex(flagged, rect(-1, -1, 11, 1 + o.xy_gap_mm))), 0.5);
+  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm, 0, hi), kAreaTol);
+  expect_gaps_kept(r, L, o);
 }
 
 TEST(SupportRegions, GapsInWholeLayers) {
@@ -233,7 +253,16 @@ TEST(SupportRegions, WedgeSupportReachesTheBedAndKeepsItsDistance) {
   const auto r = generate_support_regions(L, o);
   ASSERT_FALSE(r.empty());
   EXPECT_FALSE(r.layers[0].S.empty());
-  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm), kAreaTol);
+  expect_gaps_kept(r, L, o);
+  // Under the slope the wall is under the overhang: support comes closer than
+  // xy_gap (its columns reach their contact layers), but never within xy_gap_overhang.
+  EXPECT_GT(overlap_with_object(r, L, o.xy_gap_mm), 1.0);
+  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_overhang_mm), kAreaTol);
+  // With xy_gap_overhang = xy_gap, the full distance everywhere (the old rule).
+  SupportOptions full = o;
+  full.xy_gap_overhang_mm = o.xy_gap_mm;
+  const auto rf = generate_support_regions(L, full);
+  EXPECT_LT(overlap_with_object(rf, L, o.xy_gap_mm), kAreaTol);
   // S^i lies under the slope: within the flagged faces' projection.
   const auto proj = flagged_face_projection(overhanging_wedge(30), 45);
   EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), proj)), kAreaTol);

@@ -225,11 +225,12 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
-  v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern (only none is implemented so far)", F(support.mode)));
+  v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern: none, zigzag (the baseline) or curvy (not implemented yet)", F(support.mode)));
   v.push_back(number("support.overhang_angle_deg", "deg", 0, 90, "phi_t: a face needs support when it tilts more than this from the build direction (-n_z > sin phi_t)", F(support.overhang_angle_deg)));
   v.push_back(number("support.z_gap", "mm", 0, 5, "top contact distance between support and the object above (rounded to whole layers)", F(support.z_gap)));
   v.push_back(number("support.bottom_z_gap", "mm", 0, 5, "distance between the object below and support standing on it", F(support.bottom_z_gap)));
   v.push_back(number("support.xy_gap", "mm", 0, 10, "horizontal distance between support and the object's walls", F(support.xy_gap)));
+  v.push_back(number("support.xy_gap_overhang", "mm", 0, 10, "horizontal distance to the object's walls where the object above overhangs (CuraEngine's 'Minimum Support X/Y Distance', Z overrides X/Y)", F(support.xy_gap_overhang)));
   v.push_back(boolean("support.build_plate_only", "support only overhangs that can reach the bed without touching the object", F(support.build_plate_only)));
   v.push_back(number("support.min_area", "mm^2", 0, 1e6, "support islands smaller than this are dropped", F(support.min_area)));
   v.push_back(integer("support.interface_layers", "", 0, 50, "dense interface layers at the top of the support (the paper uses 0)", F(support.interface_layers)));

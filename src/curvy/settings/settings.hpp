@@ -78,11 +78,12 @@ struct ModelSettings {
 };
 
 struct SupportSettings {
-  std::string mode = "none";        ///< none | zigzag | curvy (only none until supports land)
+  std::string mode = "none";        ///< none | zigzag | curvy (zigzag implemented, curvy not yet)
   double overhang_angle_deg = 45;   ///< phi_t, measured from the build direction (Cura's convention)
   double z_gap = 0.2;               ///< mm between the support top and the object above
   double bottom_z_gap = 0.2;        ///< mm between the object below and support resting on it
   double xy_gap = 0.7;              ///< mm between support and the object's walls
+  double xy_gap_overhang = 0.2;     ///< mm to the walls right under the object above (Cura's Z overrides X/Y)
   bool build_plate_only = false;    ///< support only what can reach the bed
   double min_area = 0.5;            ///< mm^2; smaller support islands are dropped
   int interface_layers = 0;         ///< dense layers at the top of the support (paper: 0)

@@ -142,6 +142,23 @@ geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygo
   return geo::intersection_ex(layer, geo::offset_ex(basic, reach + kStripOverlapMm));
 }
 
+geo::ExPolygons wall_keep_out(const geo::ExPolygons& here, const geo::ExPolygons& overhang_above,
+                              double xy_gap_mm, double xy_gap_overhang_mm) {
+  if (here.empty()) return {};
+  const double near_gap = std::min(xy_gap_overhang_mm, xy_gap_mm);
+  const auto grow = [](const geo::ExPolygons& es, double d) { return d > 0 ? geo::offset_ex(es, d) : es; };
+  if (overhang_above.empty() || near_gap >= xy_gap_mm) return grow(here, xy_gap_mm);
+  // Full distance from the parts of the slice farther than xy_gap from the
+  // overhang, the small one from all of it: a point of S closer than xy_gap to
+  // the object is then within 2 xy_gap of the overhang above.
+  geo::ExPolygons out = grow(here, near_gap);
+  // Round joins: a miter would reach up to 3 xy_gap beyond a sharp corner of the overhang.
+  const geo::ExPolygons far = difference_near(here, geo::offset_ex(overhang_above, xy_gap_mm, ClipperLib::jtRound));
+  const geo::ExPolygons far_out = grow(far, xy_gap_mm);
+  out.insert(out.end(), far_out.begin(), far_out.end());
+  return out;
+}
+
 SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const SupportOptions& opt,
                                        const Progress& progress) {
   SupportResult r;
@@ -192,13 +209,34 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   const size_t gb = size_t(r.bottom_gap_layers);
   parallel_layers(n, progress, 0.75, 0.25, [&](size_t k) {
     if (alive[k].empty()) return;
-    // xy_gap from the object at this layer; bottom_z_gap: nothing in the gap
-    // layers right above an upward surface (the slices just below).
-    // Only the object's polygons near the support are grown and subtracted.
+    // Only the object's polygons near the support take part (bbox culling).
     const geo::BBox2 box = geo::bbox(alive[k]);
     const double reach = opt.xy_gap_mm + std::max(opt.closing_radius_mm, 0.0) + 0.01;
-    geo::ExPolygons keep_out = near_box(L[k].regions, box, reach);
-    if (opt.xy_gap_mm > 0) keep_out = geo::offset_ex(keep_out, opt.xy_gap_mm);
+    const geo::ExPolygons here = near_box(L[k].regions, box, reach);
+    // The xy rule (CuraEngine's "Z overrides X/Y"): the object of the layers
+    // k+1 .. k+1+g (through the top gap to the layer S^k carries) where it sticks
+    // out beyond layer k is an overhang right above; walls within xy_gap of it
+    // keep only xy_gap_overhang, so a column under a slope reaches up to its
+    // contact layer instead of being cut 2-4 layers below it. Elsewhere xy_gap.
+    geo::ExPolygons overhang_above;
+    if (opt.xy_gap_overhang_mm < opt.xy_gap_mm) {
+      for (size_t m = k + 1; m < n && m <= k + 1 + g; ++m) {
+        const auto a = near_box(L[m].regions, box, reach + opt.xy_gap_mm);
+        overhang_above.insert(overhang_above.end(), a.begin(), a.end());
+      }
+      // Matters within xy_gap of `here`: subtract every slice polygon near that zone.
+      if (!overhang_above.empty())
+        overhang_above = difference_near(geo::union_ex(overhang_above), near_box(L[k].regions, box, reach + opt.xy_gap_mm));
+    }
+    geo::ExPolygons keep_out = wall_keep_out(here, overhang_above, opt.xy_gap_mm, opt.xy_gap_overhang_mm);
+    // Top gap: nothing inside the object's slices of the gap layers above (an
+    // overhang flatter than 45 degrees steps out more than xy_gap_overhang per
+    // layer); bottom_z_gap: nothing in the gap layers right above an upward
+    // surface (the slices just below).
+    for (size_t m = k + 1; m < n && m <= k + g; ++m) {
+      const auto a = near_box(L[m].regions, box, reach);
+      keep_out.insert(keep_out.end(), a.begin(), a.end());
+    }
     for (size_t m = k >= gb ? k - gb : 0; m < k; ++m) {
       const auto below = near_box(L[m].regions, box, reach);
       keep_out.insert(keep_out.end(), below.begin(), below.end());

@@ -36,7 +36,12 @@ struct SupportOptions {
   /// 0.2 mm at 0.2 mm layers leaves one empty layer between support and object.
   double z_gap_mm = 0.2;
   double bottom_z_gap_mm = 0.2;    ///< above the object's upward surfaces; rounded the same way
-  double xy_gap_mm = 0.7;          ///< from the object's walls at every support layer
+  double xy_gap_mm = 0.7;          ///< from the object's walls, except right under an overhang
+  /// From the walls right under the object above (CuraEngine's "Minimum Support
+  /// X/Y Distance" with Z overrides X/Y): at layer i, within xy_gap_mm of where
+  /// the object of the layers i+1 .. i+1+top_gap_layers sticks out beyond layer
+  /// i's own slice, support keeps only this distance (never more than xy_gap_mm).
+  double xy_gap_overhang_mm = 0.2;
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
   int interface_layers = 0;        ///< dense support where the object is this many layers above the top gap
@@ -80,7 +85,16 @@ geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygo
 /// Projects every overhang top-down into support regions S^i (with T^{i+1},
 /// C^i, E^i and the interface part). Support stops at the bed or, unless
 /// build_plate_only, bottom_z_gap above the object; it keeps xy_gap from the
-/// object at every layer, so it never prints inside it.
+/// object's walls (xy_gap_overhang right under an overhang, see wall_keep_out)
+/// and stays out of the object's slices within the top and bottom gaps, so it
+/// never prints inside the object.
+/// Where support of one layer may not go near the object's slice `here`:
+/// `here` grown by xy_gap, except that the parts of `here` within xy_gap of
+/// `overhang_above` (the object just above, where it sticks out beyond `here`)
+/// are grown only by min(xy_gap_overhang, xy_gap). Pieces may overlap (use as a clip).
+geo::ExPolygons wall_keep_out(const geo::ExPolygons& here, const geo::ExPolygons& overhang_above,
+                              double xy_gap_mm, double xy_gap_overhang_mm);
+
 SupportResult generate_support_regions(const std::vector<SliceLayer>& object_layers,
                                        const SupportOptions& opt, const Progress& progress = {});
 
