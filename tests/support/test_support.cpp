@@ -1,6 +1,7 @@
 #include "test_support.hpp"
 
 #include <atomic>
+#include <ostream>
 #include <cstdio>
 #include <cstdlib>
 #include <sys/wait.h>
@@ -37,6 +38,10 @@ fs::path temp_dir(const std::string& tag) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+void PrintTo(const ModelCase& m, std::ostream* os) {
+  *os << m.file << " x" << m.scale << (m.up == UpAxis::Y ? " up y" : " up z");
 }
 
 std::string model_case_name(const ::testing::TestParamInfo<ModelCase>& info) {

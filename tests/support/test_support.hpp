@@ -35,6 +35,8 @@ struct ModelCase {
   UpAxis up = UpAxis::Z;
   std::filesystem::path path() const { return shared_models_dir() / file; }
 };
+/// Prints "bunny.obj x40 up y" instead of the bytes, in test names and failures.
+void PrintTo(const ModelCase& m, std::ostream* os);
 /// A gtest-safe name for a parameterised test over models ("bunny_obj").
 std::string model_case_name(const ::testing::TestParamInfo<ModelCase>& info);
 /// Every model in ../shared/models, scaled to 30..80 mm (SOURCES.md gives units and up axes).

@@ -2,4 +2,4 @@
 add_library(curvy_core STATIC
   atomic_file.cpp
 )
-target_link_libraries(curvy_core PUBLIC curvy_flags)
+target_link_libraries(curvy_core PUBLIC curvy_flags TBB::tbb)

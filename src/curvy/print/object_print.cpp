@@ -1,3 +1,4 @@
+#include "curvy/core/parallel.hpp"
 #include "curvy/print/object_print.hpp"
 
 #include <tbb/blocked_range.h>
@@ -64,21 +65,6 @@ struct ObjectData {
   std::vector<geo::ExPolygons> top_grown, top_margin, bottom_margin;
 };
 
-// Runs body(i) for i in [0, n) in parallel; reports progress from the calling thread only.
-template <class Body>
-void parallel_layers(size_t n, const Progress& progress, double base, double weight, Body body) {
-  const auto caller = std::this_thread::get_id();
-  std::atomic<size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      progress.check();
-      body(i);
-      const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (std::this_thread::get_id() == caller)
-        progress("toolpaths", base + weight * double(d) / double(n));
-    }
-  });
-}
 
 // W[j] = slices j .. j+size-1 intersected (defined for j + size <= n).
 std::vector<geo::ExPolygons> window_intersections(const std::vector<SliceLayer>& layers, int size,
@@ -87,7 +73,7 @@ std::vector<geo::ExPolygons> window_intersections(const std::vector<SliceLayer>&
   std::vector<geo::ExPolygons> w(n);
   if (size <= 0 || size_t(size) > n) return w;
   const size_t count = n - size_t(size) + 1;
-  parallel_layers(count, progress, base, weight, [&](size_t j) {
+  parallel_for_layers(count, progress, "toolpaths", base, weight, [&](size_t j) {
     geo::ExPolygons acc = layers[j].regions;
     for (int m = 1; m < size && !acc.empty(); ++m) acc = geo::intersection_ex(acc, layers[j + size_t(m)].regions);
     w[j] = std::move(acc);
@@ -124,7 +110,7 @@ std::vector<geo::ExPolygons> window_unions(const std::vector<geo::ExPolygons>& g
                                            double weight) {
   const size_t n = grown.size();
   std::vector<geo::ExPolygons> out(n);
-  parallel_layers(n, progress, base, weight, [&](size_t i) {
+  parallel_for_layers(n, progress, "toolpaths", base, weight, [&](size_t i) {
     geo::ExPolygons all;
     size_t pieces = 0;
     for (size_t j = i >= before ? i - before : 0; j <= std::min(n - 1, i + after); ++j) {
@@ -147,7 +133,7 @@ void compute_margins(ObjectData& d, const PrintOptions& o, const Progress& progr
   std::vector<geo::ExPolygons> bottom_grown;
   d.top_grown.resize(n);
   if (o.bottom_layers > 0) bottom_grown.resize(n);
-  parallel_layers(n, progress, 0.5, 0.05, [&](size_t j) {
+  parallel_for_layers(n, progress, "toolpaths", 0.5, 0.05, [&](size_t j) {
     const geo::ExPolygons fill = fill_area(d.perimeters[j]);
     if (o.top_layers > 0) d.top_grown[j] = grown_exposure(fill, j + 1 < n ? &L[j + 1].regions : nullptr, margin, opening);
     // The first layer is solid throughout anyway.
@@ -308,7 +294,7 @@ std::vector<LayerToolpaths> generate_object_toolpaths(const std::vector<SliceLay
   ObjectData d;
   d.layers = &layers;
   d.perimeters.resize(n);
-  parallel_layers(n, progress, 0.0, 0.3, [&](size_t i) {
+  parallel_for_layers(n, progress, "toolpaths", 0.0, 0.3, [&](size_t i) {
     PerimeterParams pp;
     pp.loops = opt.perimeters;
     const LayerStyle st = layer_style(opt, i, layers[i].height());
@@ -326,7 +312,7 @@ std::vector<LayerToolpaths> generate_object_toolpaths(const std::vector<SliceLay
                         ? d.top_window
                         : window_intersections(layers, opt.bottom_layers, progress, 0.4, 0.1);
   compute_margins(d, opt, progress);
-  parallel_layers(n, progress, 0.65, 0.35, [&](size_t i) { out[i] = build_layer(d, opt, i); });
+  parallel_for_layers(n, progress, "toolpaths", 0.65, 0.35, [&](size_t i) { out[i] = build_layer(d, opt, i); });
   progress("toolpaths", 1.0);
   return out;
 }

@@ -1,3 +1,4 @@
+#include "curvy/core/parallel.hpp"
 #include "curvy/support/support_regions.hpp"
 
 #include <tbb/blocked_range.h>
@@ -21,20 +22,6 @@ constexpr double kOverhangNoiseMm = 0.02;
 // The grown-back overhang is made this much wider so the strips of neighbouring
 // layers overlap instead of touching (CuraEngine adds 50 micrometres for the same reason).
 constexpr double kStripOverlapMm = 0.005;
-
-template <class Body>
-void parallel_layers(size_t n, const Progress& progress, double base, double weight, Body body) {
-  const auto caller = std::this_thread::get_id();
-  std::atomic<size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      progress.check();
-      body(i);
-      const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (std::this_thread::get_id() == caller) progress("support", base + weight * double(d) / double(n));
-    }
-  });
-}
 
 // The regular layer height (layer 0 may differ): what gaps are rounded against.
 double regular_layer_height(const std::vector<SliceLayer>& L) {
@@ -171,7 +158,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   const size_t g = size_t(r.top_gap_layers);
 
   // Per layer, independent: the overhang (layer rule).
-  parallel_layers(n, progress, 0.0, 0.5, [&](size_t i) {
+  parallel_for_layers(n, progress, "support", 0.0, 0.5, [&](size_t i) {
     SupportLayer& s = r.layers[i];
     s.index = L[i].index;
     s.print_z = L[i].print_z;
@@ -207,7 +194,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   }
   // Per layer, independent again: trim to the gaps and name the parts.
   const size_t gb = size_t(r.bottom_gap_layers);
-  parallel_layers(n, progress, 0.75, 0.25, [&](size_t k) {
+  parallel_for_layers(n, progress, "support", 0.75, 0.25, [&](size_t k) {
     if (alive[k].empty()) return;
     // Only the object's polygons near the support take part (bbox culling).
     const geo::BBox2 box = geo::bbox(alive[k]);
