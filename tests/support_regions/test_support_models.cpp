@@ -52,8 +52,10 @@ TEST_P(SupportModels, Invariants) {
     if (!S.empty()) {
       const double inside = geo::area_mm2(geo::intersection_ex(S, L[i].regions));
       EXPECT_LT(inside, kAreaTol) << "layer " << i << ": support inside the object";
-      const double outside = geo::area_mm2(geo::difference_ex(S, above));
-      EXPECT_LT(outside, kAreaTol) << "layer " << i << ": support under nothing";
+      // Contact areas grow by contact_expansion beyond the overhang, no farther.
+      const auto reach = o.contact_expansion_mm > 0 ? geo::offset_ex(above, o.contact_expansion_mm + 0.01) : above;
+      const double outside = geo::area_mm2(geo::difference_ex(S, reach));
+      EXPECT_LT(outside, kAreaTol) << "layer " << i << ": support beyond contact_expansion from anything above";
       for (const auto& e : S) EXPECT_GE(geo::area_mm2(e), o.min_area_mm2 - kAreaTol);
       // C and E partition S.
       EXPECT_NEAR(geo::area_mm2(r.layers[i].C) + geo::area_mm2(r.layers[i].E), geo::area_mm2(S), 0.05);
@@ -111,9 +113,14 @@ void check_support_moves(const SupportRun& r, const std::string& type) {
     }
     const double len = m.xy_length();
     if (len > 0.05) {
-      const double per_mm = filament_per_mm(s.support.width, L.height(), s.printer.filament_diameter) *
-                            s.filament.extrusion_multiplier;
-      EXPECT_NEAR(m.e / len, per_mm, per_mm * 0.02 + 0.0005 / len) << "line " << m.line;
+      // Full width, or half width (the two passes of a line along a part too thin for the zigzag).
+      const auto per_mm = [&](double w) {
+        return filament_per_mm(w, L.height(), s.printer.filament_diameter) * s.filament.extrusion_multiplier;
+      };
+      const double full = per_mm(s.support.width), half = per_mm(s.support.width / 2);
+      const double got = m.e / len;
+      const bool ok = std::abs(got - full) <= full * 0.02 + 0.0005 / len || std::abs(got - half) <= half * 0.02 + 0.0005 / len;
+      EXPECT_TRUE(ok) << "line " << m.line << ": " << got << " mm/mm, expected " << full << " or " << half;
     }
   }
   EXPECT_GT(n, 0u) << "no " << type << " moves";

@@ -128,7 +128,8 @@ TEST(OverhangRules, WholeStepOfTheWallIsOverhang) {
 
 TEST(SupportRegions, TShapeSupportedUnderTheWholeBarAndNowhereElse) {
   const auto L = slice(curvy::test::make_t_shape());
-  const SupportOptions o;
+  SupportOptions o;
+  o.contact_expansion_mm = 0;  // exactly under the bar (the expansion: TShapeContactExpansion)
   const auto r = generate_support_regions(L, o);
   // Under the bar, minus the post grown by xy_gap (miter offsets keep it square)...
   const auto post = [](double d) { return rect(15 - d, -d, 25 + d, 10 + d); };
@@ -160,10 +161,55 @@ TEST(SupportRegions, TShapeSupportedUnderTheWholeBarAndNowhereElse) {
   expect_gaps_kept(r, L, o);
 }
 
+TEST(SupportRegions, TShapeContactExpansion) {
+  // The contact area (the bar beside the post) grows by e on every side and
+  // the column goes down with it: at the bed, the two halves of the bar beside
+  // the post grown by e (round joins: rectangles with quarter-circle corners)
+  // minus the post grown by xy_gap.
+  const auto L = slice(curvy::test::make_t_shape());
+  const SupportOptions o;
+  const double e = o.contact_expansion_mm;
+  ASSERT_GT(e, 0);
+  const auto r = generate_support_regions(L, o);
+  const auto post = [](double d) { return rect(15 - d, -d, 25 + d, 10 + d); };
+  const auto grown_halves = geo::offset_ex(geo::union_ex(rect(0, 0, 15, 10), rect(25, 0, 40, 10)), e, ClipperLib::jtRound);
+  EXPECT_LT(xor_area(r.layers[0].S, geo::difference_ex(grown_halves, post(o.xy_gap_mm))), 0.5);
+  // Never beyond e from the bar, never within xy_gap_overhang of the post.
+  EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), rect(-e - 0.01, -e - 0.01, 40 + e + 0.01, 10 + e + 0.01))), kAreaTol);
+  EXPECT_LT(geo::area_mm2(geo::intersection_ex(footprint(r), post(o.xy_gap_overhang_mm - 0.01))), kAreaTol);
+  expect_gaps_kept(r, L, o);
+  // Below the contact layer the full xy_gap from the post.
+  const auto [lo, hi] = support_span(r);
+  ASSERT_NE(hi, SIZE_MAX);
+  EXPECT_LT(overlap_with_object(r, L, o.xy_gap_mm, 0, hi), kAreaTol);
+  EXPECT_NEAR(r.layers[hi].print_z, 20 - o.z_gap_mm, 1e-9);
+  // At the top E^i is the part under the bar, C^i the expansion beyond it.
+  const auto& top = r.layers[hi];
+  EXPECT_NEAR(geo::area_mm2(top.E), geo::area_mm2(geo::intersection_ex(top.S, rect(0, 0, 40, 10))), kAreaTol);
+  EXPECT_NEAR(geo::area_mm2(top.C) + geo::area_mm2(top.E), geo::area_mm2(top.S), kAreaTol);
+  EXPECT_GT(geo::area_mm2(top.C), 2 * 15 * e);  // at least the long sides beside the bar
+}
+
+TEST(SupportRegions, UOverhangExpansionReachesTheBedBesideTheLedge) {
+  // Grown by e, the plate's contact area overhangs the lower ledge's outline
+  // (x < 0, x > 10, y > 10): there the columns go down to the bed.
+  const auto L = slice(u_overhang());
+  const SupportOptions o;
+  const double e = o.contact_expansion_mm;
+  const auto r = generate_support_regions(L, o);
+  ASSERT_FALSE(r.layers[0].S.empty());
+  EXPECT_LT(geo::area_mm2(geo::intersection_ex(r.layers[0].S, rect(0, 0, 10, 10))), kAreaTol);
+  // Strips e - xy_gap wide beside the ledge's three open sides (about 32 mm of them).
+  EXPECT_GT(geo::area_mm2(r.layers[0].S), 0.8 * (e - o.xy_gap_mm) * 30);
+  EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), rect(-e - 0.01, -0.01, 10 + e + 0.01, 10 + e + 0.01))), kAreaTol);
+  expect_gaps_kept(r, L, o);
+}
+
 TEST(SupportRegions, UOverhangStandsOnTheLowerLedge) {
   const TriangleMesh m = u_overhang();
   const auto L = slice(m);
-  const SupportOptions o;
+  SupportOptions o;
+  o.contact_expansion_mm = 0;  // exactly the face
   const auto r = generate_support_regions(L, o);
   // The top plate's underside (face rule) minus the back wall grown by xy_gap.
   const auto flagged = flagged_face_projection(m, o.overhang_angle_deg);
@@ -185,6 +231,7 @@ TEST(SupportRegions, UOverhangStandsOnTheLowerLedge) {
 TEST(SupportRegions, GapsInWholeLayers) {
   const auto L = slice(u_overhang());
   SupportOptions o;
+  o.contact_expansion_mm = 0;  // all of it on the ledge
   o.z_gap_mm = 0.4;
   o.bottom_z_gap_mm = 0.0;
   const auto r = generate_support_regions(L, o);
@@ -197,12 +244,13 @@ TEST(SupportRegions, GapsInWholeLayers) {
 TEST(SupportRegions, BuildPlateOnlyKeepsSupportOffTheModel) {
   SupportOptions o;
   o.build_plate_only = true;
+  o.contact_expansion_mm = 0;  // grown, the U's contact would reach the bed beside the ledge
   // The U's overhang is entirely above its lower ledge: nothing reaches the bed.
   EXPECT_TRUE(generate_support_regions(slice(u_overhang()), o).empty());
   // The T's bar reaches the bed beside the post: the same support as without the option.
   const auto L = slice(curvy::test::make_t_shape());
   const auto with = generate_support_regions(L, o);
-  const auto without = generate_support_regions(L, SupportOptions{});
+  const auto without = generate_support_regions(L, [&] { SupportOptions w; w.contact_expansion_mm = 0; return w; }());
   EXPECT_LT(xor_area(footprint(with), footprint(without)), kAreaTol);
   EXPECT_FALSE(with.layers[0].S.empty());
 }
@@ -241,6 +289,7 @@ TEST(SupportRegions, InterfaceIsTheTopLayers) {
 TEST(SupportRegions, MinAreaDropsSmallIslands) {
   const auto L = slice(curvy::test::make_t_shape());
   SupportOptions o;
+  o.contact_expansion_mm = 0;  // the areas below are the bar's exactly
   o.min_area_mm2 = 150;  // each side of the post has 143 mm^2
   EXPECT_TRUE(generate_support_regions(L, o).empty());
   o.min_area_mm2 = 140;
@@ -263,8 +312,8 @@ TEST(SupportRegions, WedgeSupportReachesTheBedAndKeepsItsDistance) {
   full.xy_gap_overhang_mm = o.xy_gap_mm;
   const auto rf = generate_support_regions(L, full);
   EXPECT_LT(overlap_with_object(rf, L, o.xy_gap_mm), kAreaTol);
-  // S^i lies under the slope: within the flagged faces' projection.
-  const auto proj = flagged_face_projection(overhanging_wedge(30), 45);
+  // S^i lies under the slope: within the flagged faces' projection grown by the contact expansion.
+  const auto proj = geo::offset_ex(flagged_face_projection(overhanging_wedge(30), 45), o.contact_expansion_mm + 0.01);
   EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), proj)), kAreaTol);
 }
 

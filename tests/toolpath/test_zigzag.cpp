@@ -170,6 +170,41 @@ TEST(Zigzag, AddedBeforeTheObjectAfterTheSkirt) {
 
 TEST(Zigzag, EmptyRegionGivesNothing) {
   EXPECT_TRUE(zigzag_support_layer(layer_with({}), ZigzagOptions{}).empty());
-  // Thinner than a bead: nothing fits.
-  EXPECT_TRUE(zigzag_support_layer(layer_with(rect(0, 0, 10, 0.3)), ZigzagOptions{}).empty());
+  // A numerical sliver (0.03 mm): nothing.
+  EXPECT_TRUE(zigzag_support_layer(layer_with(rect(0, 0, 10, 0.03)), ZigzagOptions{}).empty());
+}
+
+TEST(Zigzag, TooThinForALineGetsOneAlongItsMiddle) {
+  // 0.3 mm wide: no zigzag line fits half a width inside, yet the strip (an
+  // overhang's rim) must be carried: one line of width w along y = 0.15, as two
+  // half-width passes close to the middle.
+  ZigzagOptions o;
+  for (const double t : {0.3, 0.1}) {
+    const auto groups = zigzag_support_layer(layer_with(rect(0, 0, 10, t)), o);
+    ASSERT_EQ(groups.size(), 1u) << t;
+    double len = 0;
+    for (const auto& p : groups[0].paths) {
+      EXPECT_EQ(p.role, ExtrusionRole::SupportMaterial);
+      EXPECT_NEAR(p.width_mm, o.width_mm / 2, 1e-12);
+      len += p.length_mm();
+      for (const auto& q : p.points) {
+        EXPECT_NEAR(geo::unscaled(q.Y), t / 2, o.width_mm / 4 + 1e-3) << t;
+        EXPECT_GE(geo::unscaled(q.X), 0.0);
+        EXPECT_LE(geo::unscaled(q.X), 10.0);
+      }
+    }
+    // Two passes along most of the strip: the material of one full line.
+    EXPECT_GT(len, 2 * (10 - o.width_mm)) << t;
+    EXPECT_LT(len, 2 * 10.0 + 1) << t;
+  }
+  // A ring 0.2 mm wide around a wide region's hole... a thin ring on its own: closed loops on it.
+  const auto ring = geo::difference_ex(rect(0, 0, 20, 20), rect(0.2, 0.2, 19.8, 19.8));
+  const auto groups = zigzag_support_layer(layer_with(ring), o);
+  ASSERT_EQ(groups.size(), 1u);
+  double len = 0;
+  for (const auto& p : groups[0].paths) len += p.length_mm();
+  EXPECT_NEAR(len, 2 * 4 * 19.8, 2.0);
+  // A wide region gets no extra loops beside its zigzag (only chips smaller than w^2 are left).
+  for (const auto& g : zigzag_support_layer(layer_with(rect(0, 0, 20, 20)), o))
+    for (const auto& p : g.paths) EXPECT_NEAR(p.width_mm, o.width_mm, 1e-12);
 }

@@ -89,6 +89,7 @@ SupportOptions support_options(const Settings& s) {
   o.bottom_z_gap_mm = s.support.bottom_z_gap;
   o.xy_gap_mm = s.support.xy_gap;
   o.xy_gap_overhang_mm = s.support.xy_gap_overhang;
+  o.contact_expansion_mm = s.support.contact_expansion;
   o.build_plate_only = s.support.build_plate_only;
   o.min_area_mm2 = s.support.min_area;
   o.interface_layers = s.support.interface_layers;

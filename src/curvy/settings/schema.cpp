@@ -231,6 +231,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("support.bottom_z_gap", "mm", 0, 5, "distance between the object below and support standing on it", F(support.bottom_z_gap)));
   v.push_back(number("support.xy_gap", "mm", 0, 10, "horizontal distance between support and the object's walls", F(support.xy_gap)));
   v.push_back(number("support.xy_gap_overhang", "mm", 0, 10, "horizontal distance to the object's walls where the object above overhangs (CuraEngine's 'Minimum Support X/Y Distance', Z overrides X/Y)", F(support.xy_gap_overhang)));
+  v.push_back(number("support.contact_expansion", "mm", 0, 10, "contact areas grow this far beyond the overhang so its edge is carried (PrusaSlicer 1.5 mm); never closer to the object than xy_gap / xy_gap_overhang", F(support.contact_expansion)));
   v.push_back(boolean("support.build_plate_only", "support only overhangs that can reach the bed without touching the object", F(support.build_plate_only)));
   v.push_back(number("support.min_area", "mm^2", 0, 1e6, "support islands smaller than this are dropped", F(support.min_area)));
   v.push_back(integer("support.interface_layers", "", 0, 50, "dense interface layers at the top of the support (the paper uses 0)", F(support.interface_layers)));

@@ -175,6 +175,11 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   const auto shadow = opt.build_plate_only ? shadows_from_below(L) : std::vector<geo::ExPolygons>{};
   for (size_t k = 0; k + 1 + g < n; ++k) {
     contact[k] = r.layers[k + 1 + g].overhang;
+    // Grown before projecting down: the keep-outs of the trim below take the
+    // object back out (the parts over the object's own slices go with them).
+    if (opt.contact_expansion_mm > 0 && !contact[k].empty())
+      // Round joins: the grown area stays within contact_expansion of the overhang (a miter reaches 3x at sharp corners).
+      contact[k] = geo::offset_ex(contact[k], opt.contact_expansion_mm, ClipperLib::jtRound);
     if (opt.build_plate_only && !contact[k].empty()) contact[k] = geo::difference_ex(contact[k], shadow[k]);
   }
 
@@ -229,8 +234,10 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       keep_out.insert(keep_out.end(), below.begin(), below.end());
     }
     geo::ExPolygons S = alive[k];
+    // Closing adds only within the outline above; the columns themselves (with
+    // their contact expansion beyond that outline) all stay.
     if (opt.closing_radius_mm > 0)
-      S = intersection_near(geo::closing_ex(S, opt.closing_radius_mm), above[k]);
+      S = union_near(intersection_near(geo::closing_ex(S, opt.closing_radius_mm), above[k]), alive[k]);
     S = geo::remove_small(difference_near(S, keep_out), opt.min_area_mm2);
     // Dropping small holes may fill one an object passes through: take it out again.
     if (!S.empty()) S = difference_near(S, keep_out);
@@ -252,6 +259,13 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       const geo::BBox2 sb = geo::bbox(s.S);
       for (size_t m = k + 1; m < n && m <= k + g + size_t(opt.interface_layers); ++m)
         over = union_near(over, near_box(L[m].regions, sb, 0.0));
+      // The contact expansion around the object above is the top of the support
+      // too: grown, only the parts sticking out beyond this layer's slice (S
+      // keeps out of that slice anyway; grown, a wall would reach the columns beside it).
+      if (!over.empty() && opt.contact_expansion_mm > 0) {
+        over = difference_near(over, near_box(L[k].regions, sb, 0.0));
+        if (!over.empty()) over = geo::offset_ex(over, opt.contact_expansion_mm + 0.01);
+      }
       if (!over.empty()) s.interface = intersection_near(s.S, over);
     }
   });

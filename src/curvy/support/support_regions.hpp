@@ -42,6 +42,11 @@ struct SupportOptions {
   /// the object of the layers i+1 .. i+1+top_gap_layers sticks out beyond layer
   /// i's own slice, support keeps only this distance (never more than xy_gap_mm).
   double xy_gap_overhang_mm = 0.2;
+  /// Contact areas (the overhangs, before they are projected down) grow this
+  /// far, so an overhang's edge is carried and not left on the last line's
+  /// edge (PrusaSlicer's SUPPORT_MATERIAL_MARGIN = 1.5; CuraEngine adds none).
+  /// The keep-outs (xy_gap, xy_gap_overhang, the gap layers) still apply.
+  double contact_expansion_mm = 1.0;
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
   int interface_layers = 0;        ///< dense support where the object is this many layers above the top gap

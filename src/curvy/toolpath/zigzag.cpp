@@ -27,6 +27,55 @@ void append_zigzag(const geo::ExPolygons& region, double angle_deg, double pitch
   }
 }
 
+// Thin parts (see zigzag.hpp): narrower than this they are numerical slivers
+// of the booleans, not support; smaller in area than kThinMinAreaWidths line
+// widths squared they are the chips an acute corner leaves beside the zigzag.
+constexpr double kThinMinWidthMm = 0.04;
+constexpr double kThinMinAreaWidths = 1.0;
+// The part the zigzag covers is grown this much more than the half width it
+// was shrunk by, so the seam between it and a thin part leaves no hairline.
+constexpr double kThinSlackMm = 0.01;
+
+// The parts of `island` too thin for a zigzag line (its opening by w/2 misses
+// them), each dropped if thinner than kThinMinWidthMm or smaller than the chip area.
+geo::ExPolygons thin_parts(const geo::ExPolygons& island, const geo::ExPolygons& inner, double w) {
+  geo::ExPolygons thin = inner.empty() ? island : geo::difference_ex(island, geo::offset_ex(inner, w / 2 + kThinSlackMm));
+  geo::ExPolygons keep;
+  for (auto& piece : geo::remove_small(thin, kThinMinAreaWidths * w * w))
+    if (!geo::offset_ex(geo::ExPolygons{piece}, -kThinMinWidthMm / 2).empty()) keep.push_back(std::move(piece));
+  return keep;
+}
+
+// One line along a thin part's middle, without a medial axis: the part shrunk
+// until it is almost a line (by w/4, else w/8, ... while it vanishes) and its
+// outline printed as closed loops at half width. A strip of width t < w shrunk
+// by s leaves t - 2s < w/2, so the loop's two sides run that close and two
+// half-width beads make one line of width w over the strip's middle (the
+// material of one line, as CuraEngine prints a region too thin for its pattern).
+void append_thin(const geo::ExPolygons& thin, double w, const ExtrusionPath& style, const ExtrusionPath& dense_style,
+                 const geo::ExPolygons& interface, std::vector<ExtrusionPath>& out) {
+  for (const auto& piece : thin) {
+    const geo::ExPolygons one{piece};
+    geo::ExPolygons core;
+    for (double s = w / 4; s >= kThinMinWidthMm / 4 && core.empty(); s /= 2) core = geo::offset_ex(one, -s);
+    if (core.empty()) core = one;
+    const bool dense = !interface.empty() &&
+                       2 * geo::area_mm2(geo::intersection_ex(one, interface)) > geo::area_mm2(one);
+    for (const auto& e : core) {
+      geo::Paths rings{e.contour};
+      rings.insert(rings.end(), e.holes.begin(), e.holes.end());
+      for (auto& ring : rings) {
+        if (ring.size() < 2) continue;
+        ExtrusionPath p = dense ? dense_style : style;
+        p.width_mm = w / 2;
+        p.closed = true;
+        p.points = std::move(ring);
+        out.push_back(std::move(p));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt) {
@@ -48,9 +97,8 @@ std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const Zig
     const geo::ExPolygons one{island};
     // Centre lines keep half a width inside S, so the bead stays in S (and xy_gap from the object).
     const geo::ExPolygons inner = geo::offset_ex(one, -w / 2);
-    if (inner.empty()) continue;
     geo::ExPolygons dense, sparse = inner;
-    if (!layer.interface.empty()) {
+    if (!inner.empty() && !layer.interface.empty()) {
       dense = geo::intersection_ex(inner, layer.interface);
       if (!dense.empty()) sparse = geo::difference_ex(inner, dense);
     }
@@ -58,6 +106,7 @@ std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const Zig
     g.travel_area = one;
     append_zigzag(sparse, opt.angle_deg, opt.d_max_mm, opt.max_connect_pitches, base, pos, g.paths);
     append_zigzag(dense, opt.angle_deg + 90, top_pitch, opt.max_connect_pitches, top, pos, g.paths);
+    append_thin(thin_parts(one, inner, w), w, base, top, layer.interface, g.paths);
     if (!g.paths.empty()) groups.push_back(std::move(g));
   }
   return groups;

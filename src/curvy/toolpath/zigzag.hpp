@@ -30,6 +30,10 @@ struct ZigzagOptions {
 /// The zigzag of one support layer: one PathGroup per island of S^i (travel
 /// area = that island), base lines (SupportMaterial) then interface lines
 /// (SupportMaterialInterface). Lines keep width/2 inside S^i so the bead does too.
+/// Parts of S^i too thin for that (outside its opening by width/2, e.g. the
+/// sliver under an overhang's rim) get one line along their middle instead,
+/// printed as closed loops of half width around the part shrunk almost to a
+/// line; such a bead may reach up to width/2 beyond S^i (into the xy_gap).
 std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt);
 
 /// Adds the zigzag of every support layer to the layer of the same index,
