@@ -194,7 +194,10 @@ TEST(SupportRegions, UOverhangExpansionReachesTheBedBesideTheLedge) {
   // Grown by e, the plate's contact area overhangs the lower ledge's outline
   // (x < 0, x > 10, y > 10): there the columns go down to the bed.
   const auto L = slice(u_overhang());
-  const SupportOptions o;
+  SupportOptions o;
+  // The hand-computed footprint is for 1 mm: with 1.5 mm a strip also survives
+  // beside the back wall (past its 0.7 mm keep-out).
+  o.contact_expansion_mm = 1.0;
   const double e = o.contact_expansion_mm;
   const auto r = generate_support_regions(L, o);
   ASSERT_FALSE(r.layers[0].S.empty());

@@ -84,7 +84,7 @@ struct SupportSettings {
   double bottom_z_gap = 0.2;        ///< mm between the object below and support resting on it
   double xy_gap = 0.7;              ///< mm between support and the object's walls
   double xy_gap_overhang = 0.2;     ///< mm to the walls right under the object above (Cura's Z overrides X/Y)
-  double contact_expansion = 1.0;   ///< mm contact areas grow beyond the overhang (PrusaSlicer 1.5, Cura 0)
+  double contact_expansion = 1.5;   ///< mm contact areas grow beyond the overhang (PrusaSlicer 1.5, Cura 0)
   bool build_plate_only = false;    ///< support only what can reach the bed
   double min_area = 0.5;            ///< mm^2; smaller support islands are dropped
   int interface_layers = 0;         ///< dense layers at the top of the support (paper: 0)

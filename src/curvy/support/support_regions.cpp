@@ -239,8 +239,12 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     if (opt.closing_radius_mm > 0)
       S = union_near(intersection_near(geo::closing_ex(S, opt.closing_radius_mm), above[k]), alive[k]);
     S = geo::remove_small(difference_near(S, keep_out), opt.min_area_mm2);
-    // Dropping small holes may fill one an object passes through: take it out again.
-    if (!S.empty()) S = difference_near(S, keep_out);
+    // Dropping small holes may fill one an object passes through: take it out
+    // again, and drop the slivers that cut leaves.
+    if (!S.empty()) {
+      S = difference_near(S, keep_out);
+      std::erase_if(S, [&](const geo::ExPolygon& e) { return geo::area_mm2(e) < opt.min_area_mm2; });
+    }
     SupportLayer& s = r.layers[k];
     s.S = std::move(S);
     if (s.S.empty()) return;

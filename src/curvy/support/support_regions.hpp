@@ -46,7 +46,7 @@ struct SupportOptions {
   /// far, so an overhang's edge is carried and not left on the last line's
   /// edge (PrusaSlicer's SUPPORT_MATERIAL_MARGIN = 1.5; CuraEngine adds none).
   /// The keep-outs (xy_gap, xy_gap_overhang, the gap layers) still apply.
-  double contact_expansion_mm = 1.0;
+  double contact_expansion_mm = 1.5;
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
   int interface_layers = 0;        ///< dense support where the object is this many layers above the top gap
