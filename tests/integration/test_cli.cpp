@@ -79,6 +79,13 @@ TEST(Cli, BadInputIsExitOneWithAClearMessageAndNoOutput) {
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().extension(), ".stl") << e.path();
 }
 
+TEST(Cli, MissingOutputFolderFailsBeforeSlicing) {
+  const Result r = run("slice " + model("gazebo.stl") + " -o /nonexistent-folder/o.gcode");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("slicing"), std::string::npos) << "no work before the check: " << r.out;
+}
+
 TEST(Cli, FailureKeepsThePreviousOutput) {
   const auto dir = curvy::test::temp_dir("cli-keep");
   const fs::path out = dir / "o.gcode";
