@@ -52,6 +52,7 @@ SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings&
     const QualitySource q = resolve_quality(mesh, settings.quality);
     r.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, settings, progress)) +
                          ", quality from " + q.source);
+    r.placement.size_mm = mesh.bbox().size();  // the summary reports the oriented size
   }
   SliceResult sliced;
   {
