@@ -23,15 +23,9 @@ struct OrientArgs {
   SettingsArgs settings;
 };
 
-std::string lower_ext(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 int run_orient(const OrientArgs& a) {
   const Settings s = build_settings(a.settings);
-  const std::string ext = lower_ext(a.out);
+  const std::string ext = lower_extension(a.out);
   if (!a.out.empty() && ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");
   SliceJobResult job;

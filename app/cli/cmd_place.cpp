@@ -18,8 +18,7 @@ struct PlaceArgs {
 
 int run_place(const PlaceArgs& a) {
   const Settings s = build_settings(a.settings);
-  std::string ext = std::filesystem::path(a.out).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(a.out);
   if (ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");
   SliceJobResult r;

@@ -18,8 +18,7 @@ struct PreviewArgs {
 };
 
 int run_preview(const PreviewArgs& a) {
-  std::string ext = std::filesystem::path(a.out).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(a.out);
   if (ext != ".png" && ext != ".svg")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png or .svg file name");
   const ParsedGcode g = parse_gcode_file(a.gcode);

@@ -25,8 +25,7 @@ struct RenderArgs {
 
 int run_render(const RenderArgs& a) {
   const Settings s = build_settings(a.settings);
-  std::string ext = std::filesystem::path(a.out).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(a.out);
   if (ext != ".png") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png file name");
   RenderOptions ro;
   ro.view = parse_render_view(a.view);

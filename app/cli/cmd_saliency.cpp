@@ -20,8 +20,7 @@ struct SaliencyArgs {
 };
 
 int run_saliency(const SaliencyArgs& a) {
-  std::string ext = std::filesystem::path(a.out).extension().string();
-  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(a.out);
   if (ext != ".ply") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .ply file name (it stores quality)");
   TriangleMesh mesh = load_mesh(a.model);
   const ValidationReport v = validate_and_repair(mesh, a.model);

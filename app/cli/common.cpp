@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -51,6 +52,12 @@ Settings build_settings(const SettingsArgs& a) {
   for (const auto& o : a.overrides) apply_override(s, o);
   validate_settings(s);
   return s;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 std::string fmt_time(double s) {

@@ -28,6 +28,8 @@ std::filesystem::path profiles_dir();
 /// Stage lines on stderr unless quiet.
 Progress make_progress(bool quiet);
 std::string fmt_time(double seconds);
+/// The file name's extension in lower case (".stl"), for choosing output formats.
+std::string lower_extension(const std::string& path);
 
 /// A registered subcommand: run() is called when it was selected on the command line.
 struct Command {
