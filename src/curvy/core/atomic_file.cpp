@@ -7,8 +7,7 @@
 
 namespace curvy {
 
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& write, bool binary) {
+void check_output_folder(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
@@ -16,6 +15,14 @@ void write_file_atomically(const std::filesystem::path& path,
     throw Error(ErrorKind::Io, "cannot write '" + path.string() + "': folder '" + dir.string() +
                                    "' does not exist; create it or choose another output path");
   }
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write, bool binary) {
+  namespace fs = std::filesystem;
+  check_output_folder(path);
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
   const fs::path tmp = dir / ("." + path.filename().string() + "." + std::to_string(::getpid()) + ".tmp");
   try {
     {

@@ -8,6 +8,10 @@
 
 namespace curvy {
 
+/// Throws Error(Io) when the folder `path` would be written into does not exist,
+/// so long work can fail before it starts rather than at the end.
+void check_output_folder(const std::filesystem::path& path);
+
 /// Calls write(stream) on a temporary file next to `path` and renames it to
 /// `path` on success. On any exception the temporary is removed and the
 /// previous content of `path` (if any) is left untouched. Throws Error(Io).

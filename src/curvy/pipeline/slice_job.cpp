@@ -39,11 +39,7 @@ TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings
 SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
                              const std::filesystem::path& out_gcode, const Progress& progress) {
   validate_settings(settings);
-  // Fail before minutes of work, not after: the output folder must exist.
-  const auto out_dir = out_gcode.has_parent_path() ? out_gcode.parent_path() : std::filesystem::path(".");
-  if (std::error_code ec; !std::filesystem::is_directory(out_dir, ec))
-    throw Error(ErrorKind::Io, "cannot write '" + out_gcode.string() + "': folder '" + out_dir.string() +
-                                   "' does not exist; create it or choose another output path");
+  check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
   progress("load", 0);
   TriangleMesh mesh = load_placed_mesh(model, settings, r);
