@@ -4,19 +4,47 @@
 #include "commands.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/pipeline/slice_job.hpp"
+#include "curvy/toolpath/debug_pictures.hpp"
+#include <filesystem>
 
 namespace curvy::cli {
 
 namespace {
 struct SliceArgs {
-  std::string model, out, stats;
-  bool quiet = false;
+  std::string model, out, stats, debug_dir;
+  std::vector<size_t> debug_layers;
+  bool quiet = false, supports = false;
   SettingsArgs settings;
 };
 
 int run_slice(const SliceArgs& a) {
-  const Settings s = build_settings(a.settings);
-  const SliceJobResult r = run_slice_job(a.model, s, a.out, make_progress(a.quiet));
+  Settings s = build_settings(a.settings);
+  if (a.supports && s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
+  SliceJobOptions job;
+  job.debug_layers = a.debug_layers;
+  if (!a.debug_layers.empty()) {
+    if (s.support.mode != SupportMode::Curvy)
+      throw Error(ErrorKind::BadSettings, "--debug-layers draws the curvy pattern; add --supports (support.mode=curvy)");
+    if (a.debug_dir.empty()) throw Error(ErrorKind::BadSettings, "--debug-layers needs --debug-dir DIR (where the pictures go)");
+    std::error_code ec;
+    std::filesystem::create_directories(a.debug_dir, ec);
+    if (ec || !std::filesystem::is_directory(a.debug_dir))
+      throw Error(ErrorKind::Io, "cannot create the debug folder " + a.debug_dir + ": " + ec.message());
+  }
+  const SliceJobResult r = run_slice_job(a.model, s, a.out, make_progress(a.quiet), job);
+  for (const CurvyLayerDebug& d : r.curvy_debug) {
+    const auto base = std::filesystem::path(a.debug_dir) / ("layer_" + std::to_string(d.index));
+    write_curvy_debug_png(d, base.string() + ".png");
+    const std::string svg = curvy_debug_svg(d);
+    write_file_atomically(base.string() + ".svg", [&](std::ostream& o) { o << svg; });
+    if (!a.quiet) std::fprintf(stderr, "curvy: wrote %s.png and .svg\n", base.string().c_str());
+  }
+  if (!a.quiet)
+    for (size_t L : a.debug_layers) {
+      bool found = false;
+      for (const auto& d : r.curvy_debug) found = found || d.index == L;
+      if (!found) std::fprintf(stderr, "curvy: layer %zu has no support; no debug picture\n", L);
+    }
   if (!a.quiet)
     for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
   if (!a.stats.empty()) {
@@ -32,6 +60,14 @@ int run_slice(const SliceArgs& a) {
     for (size_t i = 0; i < r.timings.stages.size(); ++i)
       std::printf("%s%s %.2f", i ? ", " : "", r.timings.stages[i].first.c_str(), r.timings.stages[i].second);
     std::printf(")\n");
+    if (r.has_curvy) {
+      const CurvyLayerReport t = r.curvy.total();
+      std::printf("  curvy supports: %zu layers, %zu streamlines (%zu carried, %zu gap-filling) joined into %zu paths;"
+                  " widest gap under the object %.2f mm, %.1f of %.1f mm2 farther than d_max/2 from a line;"
+                  " %zu short lines dropped (%.1f mm); quality from %s\n",
+                  r.curvy.layers.size(), t.lines, t.carried, t.gap_fill_lines, t.paths, t.max_gap_mm, t.uncovered_mm2,
+                  t.e_area_mm2, t.dropped_short, t.dropped_length_mm, r.quality_source.c_str());
+    }
   }
   return 0;
 }
@@ -44,6 +80,12 @@ Command add_slice_command(CLI::App& app) {
   cmd->add_option("-o,--output", a->out, "G-code file to write (written atomically)")->required();
   cmd->add_option("--stats", a->stats, "write statistics (layers, filament, time, timings) as JSON");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress or summary");
+  cmd->add_flag("--supports", a->supports,
+                "generate supports with the curvy pattern (same as --set support.mode=curvy; an explicit support.mode wins)");
+  cmd->add_option("--debug-layers", a->debug_layers,
+                  "curvy: write pictures of these layers (regions, D, B, streamlines, connectors), e.g. 40,80")
+      ->delimiter(',');
+  cmd->add_option("--debug-dir", a->debug_dir, "folder for the --debug-layers pictures (layer_N.png / .svg)");
   add_settings_args(cmd, a->settings);
   return {cmd, [a] { return run_slice(*a); }};
 }

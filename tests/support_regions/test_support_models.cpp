@@ -23,7 +23,7 @@ Settings settings_for(const curvy::test::ModelCase& mc) {
   Settings s;
   s.model.scale = mc.scale;
   s.model.up = mc.up == UpAxis::Y ? "y" : "z";
-  s.support.mode = "zigzag";
+  s.support.mode = SupportMode::Zigzag;
   return s;
 }
 
@@ -132,7 +132,7 @@ TEST(SupportEndToEnd, TShapeZigzag) {
   const auto dir = curvy::test::temp_dir("support-t");
   write_stl(curvy::test::make_t_shape(), dir / "t.stl");
   Settings s;
-  s.support.mode = "zigzag";
+  s.support.mode = SupportMode::Zigzag;
   s.model.up = "z";
   const SupportRun r = run(dir / "t.stl", s);
   check_support_moves(r, "Support material");
@@ -150,17 +150,15 @@ TEST(SupportEndToEnd, TShapeZigzag) {
 
 TEST(SupportEndToEnd, UOverhangWithInterface) {
   Settings s;
-  s.support.mode = "zigzag";
+  s.support.mode = SupportMode::Zigzag;
   s.support.interface_layers = 2;
   const SupportRun r = run(curvy::test::shared_models_dir() / "u_overhang.obj", s);
   check_support_moves(r, "Support material");
   check_support_moves(r, "Support material interface");
 }
 
-TEST(SupportEndToEnd, NoneMeansNoSupportAndCurvyIsNotYetThere) {
+TEST(SupportEndToEnd, NoneMeansNoSupport) {
   Settings s;
   const SupportRun r = run(curvy::test::shared_models_dir() / "u_overhang.obj", s);
   for (const auto& m : r.gcode.moves) EXPECT_EQ(m.type.find("Support"), std::string::npos) << "line " << m.line;
-  s.support.mode = "curvy";
-  EXPECT_THROW(validate_settings(s), Error);
 }

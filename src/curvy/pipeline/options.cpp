@@ -108,4 +108,17 @@ ZigzagOptions zigzag_options(const Settings& s) {
   return o;
 }
 
+CurvyOptions curvy_options(const Settings& s) {
+  CurvyOptions o;
+  o.print = zigzag_options(s);
+  o.d_min_ratio = s.support.d_min_ratio;
+  o.transition_width_mm = s.support.transition_width;
+  o.min_length_mm = s.support.min_path_length;
+  o.infill_angle_deg = s.print.infill_angle_deg;
+  o.representation = s.support.field == "paper" ? FieldRepresentation::Paper : FieldRepresentation::DoubledAngle;
+  o.join = s.support.join == "paper" ? JoinMethod::Paper : JoinMethod::Global;
+  o.gap_fill = s.support.gap_fill;
+  return o;
+}
+
 }  // namespace curvy

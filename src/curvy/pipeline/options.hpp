@@ -6,6 +6,7 @@
 #include "curvy/settings/settings.hpp"
 #include "curvy/slicing/slicer.hpp"
 #include "curvy/support/support_regions.hpp"
+#include "curvy/toolpath/curvy_zigzag.hpp"
 #include "curvy/toolpath/zigzag.hpp"
 
 namespace curvy {
@@ -18,5 +19,7 @@ GcodeOptions gcode_options(const Settings& s);
 SupportOptions support_options(const Settings& s);
 /// How the baseline zigzag is laid out and printed (support.*).
 ZigzagOptions zigzag_options(const Settings& s);
+/// The curvy zigzag (support.*, with the zigzag's line settings and print.infill_angle_deg as f's fallback).
+CurvyOptions curvy_options(const Settings& s);
 
 }  // namespace curvy

@@ -37,17 +37,27 @@ TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings
 }
 
 SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
-                             const std::filesystem::path& out_gcode, const Progress& progress) {
+                             const std::filesystem::path& out_gcode, const Progress& progress,
+                             const SliceJobOptions& job) {
   validate_settings(settings);
   check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
   progress("load", 0);
   TriangleMesh mesh = load_placed_mesh(model, settings, r);
+  // Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4); resolved
+  // once, on the placed mesh, whose vertex order orientation keeps.
+  std::vector<float> quality;
+  const bool curvy = settings.support.mode == SupportMode::Curvy;
+  if (settings.orient.mode == "auto" || curvy) {
+    ScopedStage t(r.timings, "quality");
+    const QualitySource q = resolve_quality(mesh, settings.quality);
+    quality = q.values;
+    r.quality_source = q.source;
+  }
   if (settings.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
     ScopedStage t(r.timings, "orient");
-    const QualitySource q = resolve_quality(mesh, settings.quality);
-    r.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, settings, progress)) +
-                         ", quality from " + q.source);
+    r.messages.push_back(orient_message(orient_placed_mesh(mesh, quality, settings, progress)) +
+                         ", quality from " + r.quality_source);
     r.placement.size_mm = mesh.bbox().size();  // the summary reports the oriented size
   }
   SliceResult sliced;
@@ -64,10 +74,22 @@ SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings&
     ScopedStage t(r.timings, "toolpaths");
     toolpaths = generate_object_toolpaths(sliced.layers, print_options(settings), progress);
   }
-  if (settings.support.mode == "zigzag") {
-    ScopedStage t(r.timings, "support");
-    const SupportResult support = generate_support_regions(sliced.layers, support_options(settings), progress);
-    add_zigzag_support(toolpaths, support, zigzag_options(settings), progress);
+  if (settings.support.mode != SupportMode::None) {
+    SupportResult support;
+    {
+      ScopedStage t(r.timings, "support_regions");
+      support = generate_support_regions(sliced.layers, support_options(settings), progress);
+    }
+    ScopedStage t(r.timings, "support_pattern");
+    if (settings.support.mode == SupportMode::Zigzag) {
+      add_zigzag_support(toolpaths, support, zigzag_options(settings), progress);
+    } else {
+      CurvyOptions copt = curvy_options(settings);
+      copt.debug_layers = job.debug_layers;
+      r.curvy = add_curvy_support(toolpaths, support, mesh, quality, copt, progress,
+                                  job.debug_layers.empty() ? nullptr : &r.curvy_debug);
+      r.has_curvy = true;
+    }
   }
   {
     ScopedStage t(r.timings, "gcode");
@@ -105,6 +127,34 @@ std::string slice_stats_json(const SliceJobResult& r) {
   for (const auto& [name, secs] : r.timings.stages) stages[name] = secs;
   j["timings_s"] = stages;
   j["total_s"] = r.timings.total();
+  if (r.has_curvy) {
+    const CurvyLayerReport t = r.curvy.total();
+    nlohmann::ordered_json c;
+    c["layers"] = r.curvy.layers.size();
+    c["streamlines"] = t.lines;
+    c["carried"] = t.carried;
+    c["gap_fill_lines"] = t.gap_fill_lines;
+    c["dropped_short"] = t.dropped_short;
+    c["dropped_length_mm"] = t.dropped_length_mm;
+    c["paths"] = t.paths;
+    c["connectors_straight"] = t.connectors_straight;
+    c["connectors_boundary"] = t.connectors_boundary;
+    c["line_length_mm"] = t.line_length_mm;
+    c["under_object_mm2"] = t.e_area_mm2;
+    c["uncovered_mm2"] = t.uncovered_mm2;
+    c["max_gap_mm"] = t.max_gap_mm;
+    static const char* names[] = {"boundary", "singular", "too_close", "sharp_turn", "max_length", "carried"};
+    nlohmann::ordered_json stops;
+    for (int k = 0; k < 6; ++k) stops[names[k]] = t.stops[k];
+    c["stops"] = stops;
+    c["cpu_s"] = {{"fields", r.curvy.fields_s}, {"streamlines", r.curvy.streamlines_s}, {"connect", r.curvy.connect_s}};
+    nlohmann::ordered_json per;
+    for (const auto& l : r.curvy.layers)
+      per.push_back({{"layer", l.index}, {"streamlines", l.lines}, {"paths", l.paths}, {"max_gap_mm", l.max_gap_mm},
+                     {"uncovered_mm2", l.uncovered_mm2}});
+    c["per_layer"] = per;
+    j["curvy"] = c;
+  }
   j["messages"] = r.messages;
   return j.dump(2);
 }

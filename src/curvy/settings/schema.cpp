@@ -133,6 +133,29 @@ SettingInfo choice(std::string key, std::vector<std::string> choices, std::strin
   return i;
 }
 
+// A choice stored as an enum: names[k] is the text of value k.
+template <class E, class Acc>
+SettingInfo enum_choice(std::string key, std::vector<std::pair<std::string, E>> names, std::string doc, Acc acc) {
+  std::vector<std::string> choices;
+  for (const auto& n : names) choices.push_back(n.first);
+  SettingInfo i{std::move(key), SettingType::Choice, "", std::move(doc), 1, 0, choices, {}, {}};
+  i.get = [acc, names](const Settings& s) {
+    Settings c = s;
+    for (const auto& [text, value] : names)
+      if (acc(c) == value) return text;
+    return std::string("?");
+  };
+  i.set = [acc, i, names](Settings& s, const std::string& v) {
+    const std::string t = unquote(v);
+    for (const auto& [text, value] : names)
+      if (text == t) { acc(s) = value; return; }
+    std::string all;
+    for (const auto& c : i.choices) all += (all.empty() ? "" : ", ") + c;
+    bad(i.key, "'" + t + "' is not one of: " + all);
+  };
+  return i;
+}
+
 template <class Acc>
 SettingInfo vec3(std::string key, std::string unit, std::string doc, Acc acc) {
   SettingInfo i{std::move(key), SettingType::Vec3, std::move(unit), std::move(doc), 1, 0, {}, {}, {}};
@@ -225,7 +248,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
-  v.push_back(choice("support.mode", {"none", "zigzag", "curvy"}, "support pattern: none, zigzag (the baseline) or curvy (not implemented yet)", F(support.mode)));
+  v.push_back(enum_choice<SupportMode>("support.mode", {{"none", SupportMode::None}, {"zigzag", SupportMode::Zigzag}, {"curvy", SupportMode::Curvy}}, "support pattern: none (no supports), curvy (field-aligned, density from the quality field; what --supports turns on) or zigzag (the paper's baseline)", F(support.mode)));
   v.push_back(number("support.overhang_angle_deg", "deg", 0, 90, "phi_t: a face needs support when it tilts more than this from the build direction (-n_z > sin phi_t)", F(support.overhang_angle_deg)));
   v.push_back(number("support.z_gap", "mm", 0, 5, "top contact distance between support and the object above (rounded to whole layers)", F(support.z_gap)));
   v.push_back(number("support.bottom_z_gap", "mm", 0, 5, "distance between the object below and support standing on it", F(support.bottom_z_gap)));
@@ -237,7 +260,12 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(integer("support.interface_layers", "", 0, 50, "dense interface layers at the top of the support (the paper uses 0)", F(support.interface_layers)));
   v.push_back(number("support.interface_density", "", 0.05, 1, "line density of interface layers (0..1)", F(support.interface_density)));
   v.push_back(number("support.d_max", "mm", 0.3, 20, "largest centre-to-centre line pitch (the baseline zigzag's pitch; curvy where Q = 0)", F(support.d_max)));
-  v.push_back(number("support.d_min", "mm", 0.3, 20, "smallest line pitch (curvy where Q = 1): d_sep = d_min + (1 - D)(d_max - d_min)", F(support.d_min)));
+  v.push_back(number("support.d_min_ratio", "", 0.05, 1, "curvy: d_min = ratio * d_max, the pitch where Q = 1; d_sep = d_min + (1 - D)(d_max - d_min) (paper 0.3)", F(support.d_min_ratio)));
+  v.push_back(number("support.transition_width", "mm", 0, 20, "curvy: width of the band inside the object's outline where lines turn from crossing the outline at 90 deg to crossing the infill at 90 deg", F(support.transition_width)));
+  v.push_back(number("support.min_path_length", "mm", 0, 50, "curvy: streamlines shorter than this are dropped (too short to print)", F(support.min_path_length)));
+  v.push_back(choice("support.field", {"doubled_angle", "paper"}, "curvy: line-field representation: doubled_angle (cos 2t, sin 2t; default, measured smoother) or paper (angle to the infill axis)", F(support.field)));
+  v.push_back(choice("support.join", {"global", "paper"}, "curvy: joining streamlines: global (shortest connectors first, no cycles; fewer paths) or paper (closest-end walk from the shortest line)", F(support.join)));
+  v.push_back(boolean("support.gap_fill", "curvy: seed lines into every gap wider than d_sep so no gap under the object exceeds d_max", F(support.gap_fill)));
   v.push_back(number("support.zigzag_angle_deg", "deg", -360, 360, "direction of the baseline zigzag lines (0 = along X)", F(support.zigzag_angle_deg)));
   v.push_back(number("support.width", "mm", 0.1, 3, "support line width", F(support.width)));
   v.push_back(number("support.speed", "mm/s", 1, 1000, "support printing speed", F(support.speed)));

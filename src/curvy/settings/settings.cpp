@@ -122,8 +122,6 @@ void validate_settings(const Settings& s) {
       fail(std::string("setting '") + key + "' must be at least the layer height (a bead is wider than tall)");
     if (w > 3 * nozzle) fail(std::string("setting '") + key + "' is over 3x the nozzle diameter");
   }
-  if (s.support.mode == "curvy")
-    fail("setting 'support.mode' = curvy: not implemented yet, use zigzag or none");
 }
 
 std::vector<std::pair<std::string, std::string>> settings_values(const Settings& s) {

@@ -77,8 +77,13 @@ struct ModelSettings {
   std::array<double, 3> rotate_deg{0, 0, 0};
 };
 
+/// The support pattern (support.mode). None: no supports (the default, as in
+/// PrusaSlicer and Cura); turning supports on (`curvy slice --supports`, the
+/// Studio) gives Curvy, the product's pattern; Zigzag is the paper's baseline.
+enum class SupportMode { None, Zigzag, Curvy };
+
 struct SupportSettings {
-  std::string mode = "none";        ///< none | zigzag | curvy (zigzag implemented, curvy not yet)
+  SupportMode mode = SupportMode::None;
   double overhang_angle_deg = 45;   ///< phi_t, measured from the build direction (Cura's convention)
   double z_gap = 0.2;               ///< mm between the support top and the object above
   double bottom_z_gap = 0.2;        ///< mm between the object below and support resting on it
@@ -90,7 +95,12 @@ struct SupportSettings {
   int interface_layers = 0;         ///< dense layers at the top of the support (paper: 0)
   double interface_density = 0.7;   ///< 0..1, line density of interface layers
   double d_max = 2.0;               ///< mm, largest line pitch (the zigzag's pitch)
-  double d_min = 0.8;               ///< mm, smallest line pitch (curvy, where Q = 1)
+  double d_min_ratio = 0.3;         ///< d_min = ratio * d_max, the curvy pitch where Q = 1 (paper: 0.3)
+  double transition_width = 2.0;    ///< mm, curvy: band from the object's outline to the region where lines run ⊥ infill
+  double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
+  std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
+  std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
+  bool gap_fill = true;             ///< curvy: seed into every gap wider than d_sep (d_max a hard limit)
   double zigzag_angle_deg = 0;      ///< baseline zigzag direction (0 = along X)
   double width = 0.4;               ///< mm, support line width
   double speed = 50;                ///< mm/s

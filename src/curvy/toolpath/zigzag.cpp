@@ -78,20 +78,45 @@ void append_thin(const geo::ExPolygons& thin, double w, const ExtrusionPath& sty
 
 }  // namespace
 
-std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt) {
-  std::vector<PathGroup> groups;
-  if (layer.S.empty()) return groups;
-  const double w = opt.width_mm;
+std::pair<ExtrusionPath, ExtrusionPath> support_styles(const SupportLayer& layer, const ZigzagOptions& opt) {
   const bool first = layer.index == 0;
   ExtrusionPath base;
   base.role = ExtrusionRole::SupportMaterial;
-  base.width_mm = w;
+  base.width_mm = opt.width_mm;
   base.height_mm = layer.height_mm;
   base.speed_mm_s = first ? std::min(opt.speed_mm_s, opt.first_layer_speed_mm_s) : opt.speed_mm_s;
   ExtrusionPath top = base;
   top.role = ExtrusionRole::SupportMaterialInterface;
   top.speed_mm_s = first ? std::min(opt.interface_speed_mm_s, opt.first_layer_speed_mm_s) : opt.interface_speed_mm_s;
-  const double top_pitch = w / std::clamp(opt.interface_density, 0.05, 1.0);
+  return {base, top};
+}
+
+void append_interface_lines(const geo::ExPolygons& dense, const ZigzagOptions& opt, const ExtrusionPath& top,
+                            geo::Point& pos, std::vector<ExtrusionPath>& out) {
+  const double top_pitch = opt.width_mm / std::clamp(opt.interface_density, 0.05, 1.0);
+  append_zigzag(dense, opt.angle_deg + 90, top_pitch, opt.max_connect_pitches, top, pos, out);
+}
+
+void append_thin_support(const geo::ExPolygon& island, const geo::ExPolygons& inner, const SupportLayer& layer,
+                         double w, const ExtrusionPath& base, const ExtrusionPath& top, std::vector<ExtrusionPath>& out) {
+  const geo::ExPolygons one{island};
+  append_thin(thin_parts(one, inner, w), w, base, top, layer.interface, out);
+}
+
+void insert_support_groups(LayerToolpaths& layer, std::vector<PathGroup> groups) {
+  if (groups.empty()) return;
+  auto& dst = layer.groups;
+  auto at = std::find_if(dst.begin(), dst.end(), [](const PathGroup& pg) {
+    return pg.paths.empty() || pg.paths.front().role != ExtrusionRole::Skirt;
+  });
+  dst.insert(at, std::make_move_iterator(groups.begin()), std::make_move_iterator(groups.end()));
+}
+
+std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt) {
+  std::vector<PathGroup> groups;
+  if (layer.S.empty()) return groups;
+  const double w = opt.width_mm;
+  const auto [base, top] = support_styles(layer, opt);
   geo::Point pos{0, 0};
   for (const geo::ExPolygon& island : layer.S) {
     const geo::ExPolygons one{island};
@@ -105,8 +130,8 @@ std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const Zig
     PathGroup g;
     g.travel_area = one;
     append_zigzag(sparse, opt.angle_deg, opt.d_max_mm, opt.max_connect_pitches, base, pos, g.paths);
-    append_zigzag(dense, opt.angle_deg + 90, top_pitch, opt.max_connect_pitches, top, pos, g.paths);
-    append_thin(thin_parts(one, inner, w), w, base, top, layer.interface, g.paths);
+    append_interface_lines(dense, opt, top, pos, g.paths);
+    append_thin_support(island, inner, layer, w, base, top, g.paths);
     if (!g.paths.empty()) groups.push_back(std::move(g));
   }
   return groups;
@@ -117,14 +142,7 @@ void add_zigzag_support(std::vector<LayerToolpaths>& layers, const SupportResult
   const size_t n = std::min(layers.size(), support.layers.size());
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
     progress.check();
-    std::vector<PathGroup> groups = zigzag_support_layer(support.layers[i], opt);
-    if (groups.empty()) return;
-    auto& dst = layers[i].groups;
-    // After the skirt (it opens the layer), before the object.
-    auto at = std::find_if(dst.begin(), dst.end(), [](const PathGroup& pg) {
-      return pg.paths.empty() || pg.paths.front().role != ExtrusionRole::Skirt;
-    });
-    dst.insert(at, std::make_move_iterator(groups.begin()), std::make_move_iterator(groups.end()));
+    insert_support_groups(layers[i], zigzag_support_layer(support.layers[i], opt));
   });
   progress("support", 1.0);
 }

@@ -36,6 +36,22 @@ struct ZigzagOptions {
 /// line; such a bead may reach up to width/2 beyond S^i (into the xy_gap).
 std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const ZigzagOptions& opt);
 
+/// The styles of a support layer's paths: base (SupportMaterial) and interface
+/// (SupportMaterialInterface), speeds capped on layer 0. Shared with the curvy pattern.
+std::pair<ExtrusionPath, ExtrusionPath> support_styles(const SupportLayer& layer, const ZigzagOptions& opt);
+
+/// Dense interface lines over `dense` (at 90° to the base lines, pitch width / density).
+void append_interface_lines(const geo::ExPolygons& dense, const ZigzagOptions& opt, const ExtrusionPath& top,
+                            geo::Point& pos, std::vector<ExtrusionPath>& out);
+
+/// One-line paths for the parts of `island` too thin for a line (outside the
+/// opening `inner` = island shrunk by w/2), see zigzag_support_layer.
+void append_thin_support(const geo::ExPolygon& island, const geo::ExPolygons& inner, const SupportLayer& layer,
+                         double w, const ExtrusionPath& base, const ExtrusionPath& top, std::vector<ExtrusionPath>& out);
+
+/// Puts support groups into a layer after its skirt (which opens the layer), before the object.
+void insert_support_groups(LayerToolpaths& layer, std::vector<PathGroup> groups);
+
 /// Adds the zigzag of every support layer to the layer of the same index,
 /// before the object's paths (after a skirt, which opens the layer). `layers`
 /// and `support.layers` are the same schedule. Parallel over layers.

@@ -1,0 +1,336 @@
+#include "curvy/toolpath/connect_streamlines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace curvy {
+
+bool segments_cross(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  const double eps = 1e-12;
+  return ((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps));
+}
+
+namespace {
+
+struct Seg {
+  Vec2d a, b;
+};
+
+// Buckets of segments that grow as connectors are accepted.
+class SegIndex {
+ public:
+  SegIndex(double x0, double y0, double x1, double y1, double cell) : x0_(x0), y0_(y0), cs_(cell) {
+    nx_ = std::max(1, int((x1 - x0) / cell) + 1);
+    ny_ = std::max(1, int((y1 - y0) / cell) + 1);
+    b_.resize(size_t(nx_) * size_t(ny_));
+  }
+  void add(const Vec2d& a, const Vec2d& b) {
+    const uint32_t id = uint32_t(segs_.size());
+    segs_.push_back({a, b});
+    for_cells(a, b, [&](size_t c) { b_[c].push_back(id); });
+  }
+  bool crosses(const Vec2d& a, const Vec2d& b) const {
+    bool hit = false;
+    for_cells(a, b, [&](size_t c) {
+      if (hit) return;
+      for (uint32_t s : b_[c])
+        if (segments_cross(a, b, segs_[s].a, segs_[s].b)) { hit = true; return; }
+    });
+    return hit;
+  }
+
+ private:
+  template <class F>
+  void for_cells(const Vec2d& a, const Vec2d& b, F f) const {
+    const int x0 = bx(std::min(a.x, b.x)), x1 = bx(std::max(a.x, b.x));
+    const int y0 = by(std::min(a.y, b.y)), y1 = by(std::max(a.y, b.y));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) f(size_t(y) * size_t(nx_) + size_t(x));
+  }
+  int bx(double x) const { return std::clamp(int((x - x0_) / cs_), 0, nx_ - 1); }
+  int by(double y) const { return std::clamp(int((y - y0_) / cs_), 0, ny_ - 1); }
+  double x0_, y0_, cs_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<Seg> segs_;
+  std::vector<std::vector<uint32_t>> b_;
+};
+
+struct Ring {
+  std::vector<Vec2d> pts;
+  std::vector<double> cum;  // cum[k] = arc length at pts[k]; cum.back() = perimeter
+};
+
+struct EndOnRing {
+  int ring = -1;
+  double s = 0;
+};
+
+struct Candidate {
+  double length;
+  size_t e1, e2;               // end indices: 2·line (front) or 2·line + 1 (back)
+  std::vector<Vec2d> pts;      // from end e1 to end e2
+  bool boundary;
+};
+
+struct Dsu {
+  std::vector<size_t> p;
+  explicit Dsu(size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  size_t find(size_t x) { while (p[x] != x) x = p[x] = p[p[x]]; return x; }
+  bool unite(size_t a, size_t b) {
+    a = find(a); b = find(b);
+    if (a == b) return false;
+    p[a] = b;
+    return true;
+  }
+};
+
+std::vector<Vec2d> arc_points(const Ring& r, double s1, double s2) {
+  // Forward from s1 to s2 (wrapping).
+  const double L = r.cum.back();
+  auto at = [&](double s) {
+    s = std::fmod(s, L);
+    if (s < 0) s += L;
+    const size_t k = size_t(std::upper_bound(r.cum.begin(), r.cum.end(), s) - r.cum.begin()) - 1;
+    const size_t k1 = (k + 1) % r.pts.size();
+    const double seg = r.cum[k + 1] - r.cum[k];
+    const double t = seg > 0 ? (s - r.cum[k]) / seg : 0;
+    return std::pair<Vec2d, size_t>{r.pts[k] + (r.pts[k1] - r.pts[k]) * t, k};
+  };
+  double e = s2;
+  if (e < s1) e += L;
+  std::vector<Vec2d> out;
+  auto [p1, k1] = at(s1);
+  out.push_back(p1);
+  // Ring vertices strictly after s1 and before e.
+  size_t k = k1 + 1;
+  double sk = r.cum[k1 + 1];
+  if (sk <= s1) sk += L;
+  for (size_t guard = 0; guard <= r.pts.size() && sk < e; ++guard) {
+    out.push_back(r.pts[k % r.pts.size()]);
+    const size_t kn = k % r.pts.size();
+    sk += r.cum[kn + 1] - r.cum[kn];
+    ++k;
+  }
+  out.push_back(at(e).first);
+  return out;
+}
+
+double poly_length(const std::vector<Vec2d>& p) {
+  double l = 0;
+  for (size_t k = 1; k < p.size(); ++k) l += norm(p[k] - p[k - 1]);
+  return l;
+}
+
+}  // namespace
+
+ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
+                                  const ConnectOptions& opt) {
+  ConnectResult out;
+  const size_t n = lines.size();
+  if (n == 0) return out;
+  // Extent.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& l : lines)
+    for (const auto& p : l) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
+  const double cell = std::max(1.0, opt.straight_max_mm);
+  x0 -= cell; y0 -= cell; x1 += cell; y1 += cell;
+  SegIndex line_segs(x0, y0, x1, y1, cell), taken(x0, y0, x1, y1, cell), ring_segs(x0, y0, x1, y1, cell);
+  for (const auto& l : lines)
+    for (size_t k = 1; k < l.size(); ++k) line_segs.add(l[k - 1], l[k]);
+  // Domain rings, for the boundary projection and the inside test.
+  std::vector<Ring> rings;
+  for (const auto& e : domain) {
+    auto add = [&](const geo::Path& path) {
+      Ring r;
+      for (const auto& p : path) r.pts.push_back(geo::to_vec(p));
+      if (r.pts.size() < 2) return;
+      r.cum.push_back(0);
+      for (size_t k = 0; k < r.pts.size(); ++k) r.cum.push_back(r.cum.back() + norm(r.pts[(k + 1) % r.pts.size()] - r.pts[k]));
+      for (size_t k = 0; k < r.pts.size(); ++k) ring_segs.add(r.pts[k], r.pts[(k + 1) % r.pts.size()]);
+      rings.push_back(std::move(r));
+    };
+    add(e.contour);
+    for (const auto& h : e.holes) add(h);
+  }
+  auto end_pt = [&](size_t e) { return e % 2 == 0 ? lines[e / 2].front() : lines[e / 2].back(); };
+  // Which ends lie on the boundary (brute force per ring is fine: rings are few, but use bboxes).
+  std::vector<EndOnRing> on(2 * n);
+  for (size_t e = 0; e < 2 * n; ++e) {
+    const Vec2d p = end_pt(e);
+    double best = opt.on_boundary_mm;
+    for (size_t r = 0; r < rings.size(); ++r) {
+      const Ring& R = rings[r];
+      for (size_t k = 0; k < R.pts.size(); ++k) {
+        const Vec2d a = R.pts[k], b = R.pts[(k + 1) % R.pts.size()];
+        if (std::min(a.x, b.x) > p.x + best || std::max(a.x, b.x) < p.x - best || std::min(a.y, b.y) > p.y + best ||
+            std::max(a.y, b.y) < p.y - best)
+          continue;
+        const Vec2d ab = b - a;
+        const double l2 = dot(ab, ab);
+        const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+        const double d = norm(p - (a + ab * t));
+        if (d <= best) { best = d; on[e] = {int(r), R.cum[k] + t * (R.cum[k + 1] - R.cum[k])}; }
+      }
+    }
+  }
+  std::vector<Candidate> cands;
+  // Boundary-following candidates: consecutive ends along each ring.
+  std::vector<std::vector<size_t>> per_ring(rings.size());
+  for (size_t e = 0; e < 2 * n; ++e)
+    if (on[e].ring >= 0) per_ring[size_t(on[e].ring)].push_back(e);
+  for (size_t r = 0; r < rings.size(); ++r) {
+    auto& v = per_ring[r];
+    if (v.size() < 2) continue;
+    std::sort(v.begin(), v.end(), [&](size_t a, size_t b) { return on[a].s < on[b].s; });
+    const double L = rings[r].cum.back();
+    const size_t m = v.size();
+    for (size_t k = 0; k < (m == 2 ? 1 : m); ++k) {
+      const size_t a = v[k], b = v[(k + 1) % m];
+      if (a / 2 == b / 2) continue;
+      double fwd = on[b].s - on[a].s;
+      if (fwd < 0) fwd += L;
+      const bool forward = m > 2 || fwd <= L - fwd;
+      const double len = forward ? fwd : L - fwd;
+      if (len > opt.boundary_max_mm) continue;
+      Candidate c{len, a, b, forward ? arc_points(rings[r], on[a].s, on[b].s) : arc_points(rings[r], on[b].s, on[a].s), true};
+      if (!forward) std::reverse(c.pts.begin(), c.pts.end());
+      cands.push_back(std::move(c));
+    }
+  }
+  // Straight candidates: close ends, at least one of them interior.
+  {
+    const double r = opt.straight_max_mm;
+    
+
+    const int nx = std::max(1, int((x1 - x0) / r) + 1), ny = std::max(1, int((y1 - y0) / r) + 1);
+    std::vector<std::vector<size_t>> buckets(size_t(nx) * size_t(ny));
+    auto bk = [&](const Vec2d& p) {
+      return std::pair<int, int>{std::clamp(int((p.x - x0) / r), 0, nx - 1), std::clamp(int((p.y - y0) / r), 0, ny - 1)};
+    };
+    for (size_t e = 0; e < 2 * n; ++e) {
+      auto [bx, by] = bk(end_pt(e));
+      buckets[size_t(by) * size_t(nx) + size_t(bx)].push_back(e);
+    }
+    for (size_t e = 0; e < 2 * n; ++e) {
+      const Vec2d p = end_pt(e);
+      auto [bx, by] = bk(p);
+      for (int y = std::max(0, by - 1); y <= std::min(ny - 1, by + 1); ++y)
+        for (int x = std::max(0, bx - 1); x <= std::min(nx - 1, bx + 1); ++x)
+          for (size_t f : buckets[size_t(y) * size_t(nx) + size_t(x)]) {
+            if (f <= e || f / 2 == e / 2) continue;
+            if (on[e].ring >= 0 && on[f].ring >= 0) continue;  // both on the boundary: follow it
+            const Vec2d q = end_pt(f);
+            const double len = norm(q - p);
+            if (len > r || len < 1e-6) continue;
+            if (line_segs.crosses(p, q) || ring_segs.crosses(p, q)) continue;
+            const Vec2d mid = (p + q) * 0.5;
+            if (!geo::contains(domain, geo::to_point(mid))) continue;
+            cands.push_back({len, e, f, {p, q}, false});
+          }
+    }
+  }
+  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.length < b.length; });
+  std::vector<long> partner(2 * n, -1);  // candidate index per end
+  std::vector<uint8_t> used(2 * n, 0);
+  Dsu dsu(n);
+  auto ok = [&](const Candidate& c) {
+    if (used[c.e1] || used[c.e2]) return false;
+    if (dsu.find(c.e1 / 2) == dsu.find(c.e2 / 2)) return false;
+    for (size_t k = 1; k < c.pts.size(); ++k)
+      if (taken.crosses(c.pts[k - 1], c.pts[k])) return false;
+    return true;
+  };
+  auto take = [&](size_t ci) {
+    const Candidate& c = cands[ci];
+    used[c.e1] = used[c.e2] = 1;
+    dsu.unite(c.e1 / 2, c.e2 / 2);
+    partner[c.e1] = long(ci);
+    partner[c.e2] = long(ci);
+    for (size_t k = 1; k < c.pts.size(); ++k) taken.add(c.pts[k - 1], c.pts[k]);
+  };
+  if (opt.method == JoinMethod::Global) {
+    for (size_t ci = 0; ci < cands.size(); ++ci)
+      if (ok(cands[ci])) take(ci);
+  } else {
+    // The paper's walk: from the shortest unvisited line, join the closest valid end, go on from the far end.
+    std::vector<std::vector<size_t>> by_end(2 * n);
+    for (size_t ci = 0; ci < cands.size(); ++ci) {  // sorted: closest first
+      by_end[cands[ci].e1].push_back(ci);
+      by_end[cands[ci].e2].push_back(ci);
+    }
+    std::vector<size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<double> len(n);
+    for (size_t i = 0; i < n; ++i) len[i] = poly_length(lines[i]);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return len[a] < len[b]; });
+    std::vector<uint8_t> visited(n, 0);
+    auto extend = [&](size_t end) {
+      while (true) {
+        long best = -1;
+        for (size_t ci : by_end[end]) {
+          const Candidate& c = cands[ci];
+          const size_t other = c.e1 == end ? c.e2 : c.e1;
+          if (visited[other / 2] || !ok(c)) continue;
+          best = long(ci);
+          break;
+        }
+        if (best < 0) return;
+        take(size_t(best));
+        const Candidate& c = cands[size_t(best)];
+        const size_t other = c.e1 == end ? c.e2 : c.e1;
+        visited[other / 2] = 1;
+        end = other ^ 1;  // continue from the opposite end of the joined line
+      }
+    };
+    for (size_t i : order) {
+      if (visited[i]) continue;
+      visited[i] = 1;
+      extend(2 * i + 1);
+      extend(2 * i);
+    }
+  }
+  // Assemble the chains.
+  std::vector<uint8_t> done(n, 0);
+  for (size_t start = 0; start < n; ++start) {
+    if (done[start]) continue;
+    // Walk to one end of the chain.
+    size_t line = start, from_end = 2 * start;  // we enter `line` at from_end
+    {
+      size_t guard = 0;
+      while (partner[from_end] >= 0 && guard++ <= n) {
+        const Candidate& c = cands[size_t(partner[from_end])];
+        const size_t other = c.e1 == from_end ? c.e2 : c.e1;
+        line = other / 2;
+        from_end = other ^ 1;
+      }
+    }
+    std::vector<Vec2d> path;
+    size_t enter = from_end;
+    while (true) {
+      done[line] = 1;
+      const auto& l = lines[line];
+      if (enter % 2 == 0) path.insert(path.end(), l.begin(), l.end());
+      else path.insert(path.end(), l.rbegin(), l.rend());
+      const size_t exit = enter ^ 1;
+      if (partner[exit] < 0) break;
+      const Candidate& c = cands[size_t(partner[exit])];
+      std::vector<Vec2d> con = c.pts;
+      if (c.e1 != exit) std::reverse(con.begin(), con.end());
+      out.connectors.push_back(con);
+      (c.boundary ? out.along_boundary : out.straight)++;
+      path.insert(path.end(), con.begin() + 1, con.end() - 1);
+      const size_t next = c.e1 == exit ? c.e2 : c.e1;
+      line = next / 2;
+      enter = next;
+      if (done[line]) break;
+    }
+    out.paths.push_back(std::move(path));
+  }
+  return out;
+}
+
+}  // namespace curvy

@@ -1,0 +1,50 @@
+#pragma once
+// Joining streamlines into toolpaths (curvy.tex, Sec. 3.4.3 "Toolpath
+// Generation"): neighbouring lines are connected end to end when (i) the ends
+// are close, (ii) the connector crosses no streamline and no other connector,
+// and (iii) it stays inside S^i. Between two interior ends the connector is
+// straight; between two ends on the boundary of S^i it follows the boundary
+// (the shorter arc, never over another line's end).
+//
+// Methods:
+// - Paper: "starting from the shortest streamline, our algorithm visits each
+//   streamline in order and connects it to another unvisited streamline in
+//   close proximity ... extension continues from the opposite end" (the
+//   closest-end walk the paper names as its limitation). We also extend the
+//   walk from the first line's other end once the first direction is done.
+// - Global (default): every valid connector is a candidate edge between line
+//   ends; they are taken shortest first, each end at most once and never
+//   closing a cycle (Kruskal on the lines, with the non-crossing test against
+//   connectors already taken). A walk commits to a neighbour that may be
+//   needed elsewhere; the global order keeps the short, sure joins and leaves
+//   fewer, longer paths (measured in bench and README).
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+#include "curvy/geometry/polygon.hpp"
+
+namespace curvy {
+
+enum class JoinMethod { Paper, Global };
+
+struct ConnectOptions {
+  JoinMethod method = JoinMethod::Global;
+  double straight_max_mm = 3.0;   ///< a straight connector is at most this long
+  double boundary_max_mm = 6.0;   ///< a boundary-following connector is at most this long
+  double on_boundary_mm = 0.02;   ///< an end this close to the domain boundary lies on it
+};
+
+struct ConnectResult {
+  std::vector<std::vector<Vec2d>> paths;       ///< open toolpaths (lines and connectors), mm
+  std::vector<std::vector<Vec2d>> connectors;  ///< the connectors alone, for pictures and tests
+  size_t straight = 0, along_boundary = 0;
+};
+
+/// Connects `lines` (open polylines inside `domain`, mm).
+ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
+                                  const ConnectOptions& opt);
+
+/// Whether segments ab and cd cross at a point interior to both (touching ends do not count).
+bool segments_cross(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d);
+
+}  // namespace curvy

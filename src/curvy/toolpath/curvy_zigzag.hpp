@@ -1,0 +1,83 @@
+#pragma once
+// The curvy zigzag (curvy.tex, Sec. 3.4): every support polygon filled with
+// connected streamlines of a bidirectional field that crosses the object's
+// perimeter and infill above near 90°, spaced by a density field from the
+// quality field Q, so that high-quality surfaces get dense support and the
+// rest d_max. Per layer i, from the top down:
+//   1. Q^i, D^i from the slab of Q above (density.hpp);
+//   2. B^i from ∂E^i, d ⊥ f and ∂S^i (bidirectional_field.hpp); f is the
+//      direction of the object's own lines printed on the layer it carries;
+//   3. the streamlines of S^{i+1} carried into C^i and trimmed, elongated from
+//      their ends, then new evenly spaced lines, then gap filling (streamlines.hpp);
+//   4. trimmed to S^i and joined end to end (connect_streamlines.hpp).
+// Fields are built in parallel and ahead; the streamlines run top-down in
+// order (carry-over); joining and toolpaths run in parallel again.
+#include <string>
+#include <vector>
+
+#include "curvy/core/progress.hpp"
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/print/toolpaths.hpp"
+#include "curvy/support/support_regions.hpp"
+#include "curvy/toolpath/bidirectional_field.hpp"
+#include "curvy/toolpath/connect_streamlines.hpp"
+#include "curvy/toolpath/streamlines.hpp"
+#include "curvy/toolpath/zigzag.hpp"
+
+namespace curvy {
+
+struct CurvyOptions {
+  ZigzagOptions print;               ///< d_max, width, speeds, interface (shared with the zigzag)
+  double d_min_ratio = 0.3;          ///< d_min = ratio · d_max (paper: 0.3)
+  double transition_width_mm = 2.0;  ///< ∂E^i to O^i
+  double min_length_mm = 1.0;        ///< shorter streamlines are dropped
+  double step_mm = 0.2;              ///< Euler step h
+  double cell_mm = 0.2;              ///< grid of the fields
+  double d_test_ratio = 0.7;
+  double infill_angle_deg = 90;      ///< f where no object line is above (alternates by 90° per layer)
+  FieldRepresentation representation = FieldRepresentation::DoubledAngle;
+  JoinMethod join = JoinMethod::Global;
+  bool gap_fill = true;
+  std::vector<size_t> debug_layers;  ///< layers whose fields and lines are kept for pictures
+};
+
+/// Figures of one layer.
+struct CurvyLayerReport {
+  size_t index = 0;
+  size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0, paths = 0;
+  size_t connectors_straight = 0, connectors_boundary = 0;
+  double line_length_mm = 0, dropped_length_mm = 0;
+  double e_area_mm2 = 0;       ///< E^i inside the line domain
+  double uncovered_mm2 = 0;    ///< the part of it farther than d_max/2 from every line (a gap wider than d_max)
+  double max_gap_mm = 0;       ///< twice the largest distance from E^i to a line
+  size_t stops[6] = {0, 0, 0, 0, 0, 0};
+};
+
+struct CurvyReport {
+  std::vector<CurvyLayerReport> layers;  ///< layers with support only
+  double fields_s = 0, streamlines_s = 0, connect_s = 0;  ///< CPU seconds summed over threads
+  CurvyLayerReport total() const;
+};
+
+/// What a debug picture of one layer shows (the paper's Fig. 5, 8, 9).
+struct CurvyLayerDebug {
+  size_t index = 0;
+  detail::Grid2 grid;
+  std::vector<float> D;
+  std::vector<float> angle;      ///< B^i's line angle per cell (radians)
+  geo::ExPolygons S, T, C, E, O;
+  std::vector<Streamline> lines; ///< in creation order
+  std::vector<std::vector<Vec2d>> connectors;
+};
+
+/// Fills every support layer with curvy zigzags and adds them to the layer of
+/// the same index (after a skirt, before the object). `mesh` is the placed mesh
+/// that was sliced and `quality` its per-vertex Q (empty: Q = 0 everywhere).
+CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
+                              const TriangleMesh& mesh, const std::vector<float>& quality, const CurvyOptions& opt,
+                              const Progress& progress = {}, std::vector<CurvyLayerDebug>* debug = nullptr);
+
+/// The object's lines on a layer that f is taken from (infill, solid, bridge: not perimeters).
+std::vector<geo::Path> object_fill_lines(const LayerToolpaths& layer);
+
+}  // namespace curvy

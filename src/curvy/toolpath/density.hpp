@@ -1,0 +1,51 @@
+#pragma once
+// Q^i and D^i of the paper (curvy.tex, Sec. 3.4 "Generating Streamlines"):
+// "taking a slab of Q between the layers i and i+1, and projecting the
+// per-vertex quality values on the surface of this slab onto the ith layer"
+// gives samples on the perimeter and inside of T^{i+1}; "the density field
+// corresponds to the linear interpolation of the quality samples".
+//
+// Our reading, written down:
+// - The slab of support layer i runs from its top (print_z_i) to the top of the
+//   object layer it carries (T^{i+1}, the first layer above the top gap), so the
+//   surface the support touches is in it, also with a Z gap.
+// - Only faces that face down or sideways (n_z <= 0.1 |n|) count: an upward face
+//   in the slab is the top of something below, never supported by this layer.
+// - Each face is clipped to the slab and its projection rasterised with its Q
+//   interpolated linearly (barycentric) across it. That is the exact linear
+//   interpolation of the surface's own samples, with no triangulation of
+//   scattered points; a coarse CAD face with three vertices is still one
+//   linearly interpolated piece, not three samples. Where projections overlap,
+//   the highest Q wins (the denser support is the safe side).
+// - Beyond the samples (the parts of S^i under no sampled surface, i.e. C^i and
+//   the rim of E^i outside T^{i+1}) D takes the value of the nearest sample:
+//   nearest-neighbour extension. It keeps a dense patch dense right up to the
+//   support's edge and never invents a value between two far samples.
+#include <cstdint>
+#include <vector>
+
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/toolpath/detail/raster.hpp"
+
+namespace curvy {
+
+/// Faces of a mesh bucketed by the z-slabs they meet, for D^i of many layers.
+class QualitySlabs {
+ public:
+  /// slabs[k] = {z_lo, z_hi}; faces are listed per slab they touch (down/side faces only).
+  QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& quality,
+               const std::vector<std::pair<double, double>>& slabs);
+  /// D over grid `g` for slab k: Q of the sampled surface where there is one,
+  /// the nearest sample's elsewhere; all zero when the slab holds no face.
+  /// `sampled` (optional) receives 1 for the cells covered by the slab's surface.
+  std::vector<float> density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled = nullptr) const;
+  size_t faces_in(size_t k) const { return faces_[k].size(); }
+
+ private:
+  const TriangleMesh& mesh_;
+  const std::vector<float>& q_;
+  std::vector<std::pair<double, double>> slabs_;
+  std::vector<std::vector<uint32_t>> faces_;
+};
+
+}  // namespace curvy

@@ -1,0 +1,99 @@
+#include "curvy/toolpath/detail/raster.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace curvy::detail {
+
+Grid2 Grid2::covering(const geo::BBox2& box, double cell_mm, double margin_mm) {
+  Grid2 g;
+  g.cell = cell_mm;
+  if (box.empty()) return g;
+  g.x0 = geo::unscaled(box.min_x) - margin_mm;
+  g.y0 = geo::unscaled(box.min_y) - margin_mm;
+  g.nx = std::max(1, int(std::ceil((geo::unscaled(box.max_x) + margin_mm - g.x0) / cell_mm)));
+  g.ny = std::max(1, int(std::ceil((geo::unscaled(box.max_y) + margin_mm - g.y0) / cell_mm)));
+  return g;
+}
+
+bool Grid2::locate(const Vec2d& p, int& ix, int& iy) const {
+  const double fx = std::floor((p.x - x0) / cell), fy = std::floor((p.y - y0) / cell);
+  if (!(fx >= 0 && fy >= 0 && fx < nx && fy < ny)) return false;
+  ix = int(fx);
+  iy = int(fy);
+  return true;
+}
+
+std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
+  std::vector<uint8_t> mask(g.size(), 0);
+  if (g.size() == 0) return mask;
+  // Scanline fill at the cell centres: every ring edge toggles the cells to its right.
+  std::vector<std::vector<double>> xs(size_t(g.ny));
+  auto add_ring = [&](const geo::Path& ring) {
+    const size_t n = ring.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2d a = geo::to_vec(ring[k]), b = geo::to_vec(ring[(k + 1) % n]);
+      if (a.y == b.y) continue;
+      const double ylo = std::min(a.y, b.y), yhi = std::max(a.y, b.y);
+      int r0 = std::max(0, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
+      int r1 = std::min(g.ny - 1, int(std::ceil((yhi - g.y0) / g.cell - 0.5)) - 1);
+      for (int r = r0; r <= r1; ++r) {
+        const double y = g.y0 + (r + 0.5) * g.cell;
+        if (y < ylo || y >= yhi) continue;
+        xs[size_t(r)].push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
+    }
+  };
+  for (const auto& e : region) {
+    add_ring(e.contour);
+    for (const auto& h : e.holes) add_ring(h);
+  }
+  for (int r = 0; r < g.ny; ++r) {
+    auto& row = xs[size_t(r)];
+    std::sort(row.begin(), row.end());
+    for (size_t k = 0; k + 1 < row.size(); k += 2) {
+      const int c0 = std::max(0, int(std::ceil((row[k] - g.x0) / g.cell - 0.5)));
+      const int c1 = std::min(g.nx - 1, int(std::floor((row[k + 1] - g.x0) / g.cell - 0.5)));
+      for (int c = c0; c <= c1; ++c) mask[g.index(c, r)] = 1;
+    }
+  }
+  return mask;
+}
+
+float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p) {
+  double fx = (p.x - g.x0) / g.cell - 0.5, fy = (p.y - g.y0) / g.cell - 0.5;
+  fx = std::clamp(fx, 0.0, double(g.nx - 1));
+  fy = std::clamp(fy, 0.0, double(g.ny - 1));
+  const int ix = std::min(int(fx), g.nx - 2 < 0 ? 0 : g.nx - 2), iy = std::min(int(fy), g.ny - 2 < 0 ? 0 : g.ny - 2);
+  const int jx = std::min(ix + 1, g.nx - 1), jy = std::min(iy + 1, g.ny - 1);
+  const double tx = fx - ix, ty = fy - iy;
+  const double a = f[g.index(ix, iy)], b = f[g.index(jx, iy)], c = f[g.index(ix, jy)], d = f[g.index(jx, jy)];
+  return float((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
+}
+
+bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector<uint8_t>& known) {
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> dist(g.size(), inf);
+  bool any = false;
+  for (size_t i = 0; i < g.size(); ++i)
+    if (known[i]) { dist[i] = 0; any = true; }
+  if (!any) return false;
+  const float a = 1.0f, b = 1.41421356f;
+  auto relax = [&](int x, int y, int dx, int dy, float w) {
+    if (!g.inside(x + dx, y + dy)) return;
+    const size_t i = g.index(x, y), j = g.index(x + dx, y + dy);
+    if (dist[j] + w < dist[i]) { dist[i] = dist[j] + w; value[i] = value[j]; }
+  };
+  for (int y = 0; y < g.ny; ++y)
+    for (int x = 0; x < g.nx; ++x) {
+      relax(x, y, -1, 0, a); relax(x, y, 0, -1, a); relax(x, y, -1, -1, b); relax(x, y, 1, -1, b);
+    }
+  for (int y = g.ny - 1; y >= 0; --y)
+    for (int x = g.nx - 1; x >= 0; --x) {
+      relax(x, y, 1, 0, a); relax(x, y, 0, 1, a); relax(x, y, 1, 1, b); relax(x, y, -1, 1, b);
+    }
+  return true;
+}
+
+}  // namespace curvy::detail

@@ -1,0 +1,41 @@
+#pragma once
+// A regular grid over one support layer, in millimetres, on which the curvy
+// pattern keeps its per-layer fields (D^i, B^i, the domain mask, distances to
+// the streamlines). Cell (ix, iy) has its centre at origin + (ix + 0.5, iy + 0.5)·cell.
+#include <cstdint>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+#include "curvy/geometry/polygon.hpp"
+
+namespace curvy::detail {
+
+struct Grid2 {
+  double x0 = 0, y0 = 0;  ///< mm, lower-left corner
+  double cell = 0.25;     ///< mm
+  int nx = 0, ny = 0;
+
+  /// A grid covering `box` (integer units) grown by margin_mm.
+  static Grid2 covering(const geo::BBox2& box, double cell_mm, double margin_mm);
+  size_t size() const { return size_t(nx) * size_t(ny); }
+  size_t index(int ix, int iy) const { return size_t(iy) * size_t(nx) + size_t(ix); }
+  Vec2d center(int ix, int iy) const { return {x0 + (ix + 0.5) * cell, y0 + (iy + 0.5) * cell}; }
+  Vec2d center(size_t i) const { return center(int(i % size_t(nx)), int(i / size_t(nx))); }
+  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx && iy < ny; }
+  /// The cell holding p, or false when p is off the grid.
+  bool locate(const Vec2d& p, int& ix, int& iy) const;
+};
+
+/// 1 for the cells whose centre is inside `region` (even-odd over all rings,
+/// which is the inside of properly nested polygons with holes), else 0.
+std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region);
+
+/// Bilinear interpolation of a float field at p (clamped to the grid).
+float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p);
+
+/// Fills the cells where known[i] == 0 with the value of (approximately) the
+/// nearest known cell: two-pass 3x3 chamfer propagation (Borgefors), which
+/// carries each source's value with its distance. Returns false if nothing was known.
+bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector<uint8_t>& known);
+
+}  // namespace curvy::detail

@@ -1,0 +1,326 @@
+#include "curvy/toolpath/streamlines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <queue>
+
+namespace curvy {
+
+double Streamline::length_mm() const {
+  double l = 0;
+  for (size_t k = 1; k < pts.size(); ++k) l += norm(pts[k] - pts[k - 1]);
+  return l;
+}
+
+double SpacingField::d_sep(const Vec2d& p) const {
+  const double d = D && grid && grid->size() ? std::clamp(double(detail::sample_bilinear(*grid, *D, p)), 0.0, 1.0) : 0.0;
+  return d_min + (1 - d) * (d_max - d_min);  // eq. 3
+}
+
+namespace {
+
+// Uniform buckets of streamline points for the distance tests (Jobard & Lefer's grid).
+class PointIndex {
+ public:
+  PointIndex(const detail::Grid2& g, double cell) : cs_(cell) {
+    x0_ = g.x0; y0_ = g.y0;
+    nx_ = std::max(1, int(std::ceil(g.nx * g.cell / cell)) + 1);
+    ny_ = std::max(1, int(std::ceil(g.ny * g.cell / cell)) + 1);
+    b_.resize(size_t(nx_) * size_t(ny_));
+  }
+  void add(const Vec2d& p, int line) { b_[bucket(p)].push_back({p, line}); }
+  // Whether a point of a line other than `exclude` lies within r of p.
+  bool any_within(const Vec2d& p, double r, int exclude) const {
+    const double r2 = r * r;
+    const int rr = int(std::ceil(r / cs_));
+    const int cx = bx(p.x), cy = by(p.y);
+    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
+        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)])
+          if (e.line != exclude && dot(e.p - p, e.p - p) < r2) return true;
+    return false;
+  }
+
+ private:
+  struct Entry {
+    Vec2d p;
+    int line;
+  };
+  int bx(double x) const { return std::clamp(int((x - x0_) / cs_), 0, nx_ - 1); }
+  int by(double y) const { return std::clamp(int((y - y0_) / cs_), 0, ny_ - 1); }
+  size_t bucket(const Vec2d& p) const { return size_t(by(p.y)) * size_t(nx_) + size_t(bx(p.x)); }
+  double cs_, x0_ = 0, y0_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<Entry>> b_;
+};
+
+void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<Vec2d>& pts, double radius) {
+  const int rr = int(std::ceil(radius / g.cell));
+  for (const Vec2d& p : pts) {
+    int cx, cy;
+    if (!g.locate(p, cx, cy)) {
+      cx = std::clamp(int((p.x - g.x0) / g.cell), -rr - 1, g.nx + rr);
+      cy = std::clamp(int((p.y - g.y0) / g.cell), -rr - 1, g.ny + rr);
+    }
+    for (int y = std::max(0, cy - rr); y <= std::min(g.ny - 1, cy + rr); ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(g.nx - 1, cx + rr); ++x) {
+        const Vec2d c = g.center(x, y);
+        const float d = float(norm(c - p));
+        float& v = dist[g.index(x, y)];
+        if (d < v) v = d;
+      }
+  }
+}
+
+class Placer {
+ public:
+  Placer(const BidirectionalField& B, const SpacingField& sp, const std::vector<uint8_t>& domain,
+         const StreamlineOptions& opt, StreamlineStats& st)
+      : B_(B), sp_(sp), dom_(domain), opt_(opt), st_(st), g_(B.grid()),
+        index_(g_, std::max(opt.d_max_mm, 4 * g_.cell)) {}
+
+  bool in_domain(const Vec2d& p) const {
+    int ix, iy;
+    return g_.locate(p, ix, iy) && dom_[g_.index(ix, iy)];
+  }
+
+  // Integrates from pts.back() in the direction closest to `prev` (unit), appending points.
+  StopReason trace(std::vector<Vec2d>& pts, Vec2d prev, double test_ratio, int self, double length0) {
+    const double h = opt_.step_mm;
+    const double cos_turn = std::cos(opt_.max_turn_rad);
+    double length = length0;
+    const size_t max_steps = size_t(opt_.max_length_mm / h) + 1;
+    for (size_t k = 0; k < max_steps; ++k) {
+      const Vec2d p = pts.back();
+      double strength = 1;
+      Vec2d b = B_.direction(p, &strength);
+      if (strength < opt_.singular_strength) return StopReason::Singular;
+      if (dot(b, prev) < 0) b = b * -1.0;               // eq. 5
+      if (dot(b, prev) < cos_turn) return StopReason::SharpTurn;
+      const Vec2d q = p + b * h;                        // eq. 4
+      if (!in_domain(q)) {
+        pts.push_back(q);  // overshoot; the trim to S^i cuts it at the boundary
+        return StopReason::Boundary;
+      }
+      if (index_.any_within(q, test_ratio * sp_.d_sep(q), self)) return StopReason::TooClose;
+      pts.push_back(q);
+      prev = b;
+      length += h;
+      if (length > opt_.max_length_mm) return StopReason::MaxLength;
+    }
+    return StopReason::MaxLength;
+  }
+
+  void commit(Streamline&& s) {
+    const int id = int(lines_.size());
+    for (const auto& p : s.pts) index_.add(p, id);
+    s.order = id;
+    st_.stops[int(s.stop_front)]++;
+    st_.stops[int(s.stop_back)]++;
+    lines_.push_back(std::move(s));
+    queue_.push_back(size_t(id));
+  }
+
+  // A new line through `seed`, both ways; kept if long enough.
+  bool grow(const Vec2d& seed, SeedKind kind, double test_ratio) {
+    if (!in_domain(seed)) return false;
+    double strength = 1;
+    const Vec2d b = B_.direction(seed, &strength);
+    if (strength < opt_.singular_strength) return false;
+    const int self = int(lines_.size());
+    std::vector<Vec2d> fwd{seed}, bwd{seed};
+    Streamline s;
+    s.stop_back = trace(fwd, b, test_ratio, self, 0);
+    s.stop_front = trace(bwd, b * -1.0, test_ratio, self, 0);
+    s.pts.assign(bwd.rbegin(), bwd.rend());
+    s.pts.insert(s.pts.end(), fwd.begin() + 1, fwd.end());
+    s.seed = kind;
+    s.test_ratio = float(test_ratio);
+    const double len = s.length_mm();
+    if (len < opt_.min_length_mm) {
+      st_.dropped_short++;
+      st_.dropped_length_mm += len;
+      return false;
+    }
+    commit(std::move(s));
+    return true;
+  }
+
+  bool seed_ok(const Vec2d& p) const {
+    return in_domain(p) && !index_.any_within(p, 0.999 * sp_.d_sep(p), -1);
+  }
+
+  // Elongates a carried line from both ends in the new field, then smooths the junctions.
+  void elongate(Streamline& c, int self) {
+    if (c.pts.size() < 2) return;
+    const size_t n0 = c.pts.size();
+    auto unit = [](Vec2d v) { const double l = norm(v); return l > 0 ? v * (1 / l) : v; };
+    std::vector<Vec2d> back{c.pts.back()};
+    c.stop_back = trace(back, unit(c.pts[n0 - 1] - c.pts[n0 - 2]), opt_.d_test_ratio, self, 0);
+    std::vector<Vec2d> front{c.pts.front()};
+    c.stop_front = trace(front, unit(c.pts[0] - c.pts[1]), opt_.d_test_ratio, self, 0);
+    std::vector<Vec2d> pts(front.rbegin(), front.rend() - 1);
+    c.front_new = pts.size();
+    c.carried_points = n0;
+    pts.insert(pts.end(), c.pts.begin(), c.pts.end());
+    pts.insert(pts.end(), back.begin() + 1, back.end());
+    c.pts = std::move(pts);
+    smooth_junctions(c);
+  }
+
+  // Laplacian smoothing (Botsch et al.) of the new points next to each
+  // junction; the carried points stay where they are, so the stack is exact.
+  void smooth_junctions(Streamline& c) const {
+    const int m = opt_.junction_smooth_points;
+    if (m <= 0) return;
+    const size_t lo = c.front_new, hi = c.front_new + c.carried_points;  // carried: [lo, hi)
+    for (int pass = 0; pass < 3; ++pass) {
+      for (size_t k = hi; k < std::min(c.pts.size() - 1, hi + size_t(m)); ++k)
+        c.pts[k] = c.pts[k] * 0.5 + (c.pts[k - 1] + c.pts[k + 1]) * 0.25;
+      for (size_t k = lo > size_t(m) ? lo - size_t(m) : 1; k < lo && k + 1 < c.pts.size(); ++k)
+        c.pts[k] = c.pts[k] * 0.5 + (c.pts[k - 1] + c.pts[k + 1]) * 0.25;
+    }
+  }
+
+  void offset_seeds(size_t id) {
+    // Copy: growing lines may reallocate lines_.
+    const std::vector<Vec2d> pts = lines_[id].pts;
+    if (pts.size() < 3) return;
+    double since = 1e9;
+    const double every = std::max(opt_.step_mm, 0.25 * opt_.d_min_mm);
+    for (size_t k = 1; k + 1 < pts.size(); ++k) {
+      since += norm(pts[k] - pts[k - 1]);
+      if (since < every) continue;
+      since = 0;
+      Vec2d t = pts[k + 1] - pts[k - 1];
+      const double l = norm(t);
+      if (l <= 0) continue;
+      const Vec2d n{-t.y / l, t.x / l};
+      const double d = sp_.d_sep(pts[k]);
+      for (double side : {1.0, -1.0}) {
+        const Vec2d s = pts[k] + n * (side * d);
+        if (seed_ok(s)) grow(s, SeedKind::Offset, opt_.d_test_ratio);
+      }
+    }
+  }
+
+  void drain() {
+    while (!queue_.empty()) {
+      const size_t id = queue_.front();
+      queue_.pop_front();
+      offset_seeds(id);
+    }
+  }
+
+  void gap_fill() {
+    const double radius = 0.5 * opt_.d_max_mm + 2 * g_.cell;
+    std::vector<float> dist(g_.size(), std::numeric_limits<float>::infinity());
+    for (const auto& l : lines_) stamp(g_, dist, l.pts, radius);
+    using Item = std::pair<float, size_t>;  // excess over d_sep/2, cell
+    std::priority_queue<Item> heap;
+    std::vector<float> half(g_.size(), 0.f);
+    for (size_t i = 0; i < g_.size(); ++i) {
+      if (!dom_[i]) continue;
+      half[i] = float(0.5 * sp_.d_sep(g_.center(i)));
+      const float ex = std::min(dist[i], float(radius)) - half[i];
+      if (ex > 0) heap.push({ex, i});
+    }
+    std::vector<uint8_t> blocked(g_.size(), 0);
+    while (!heap.empty()) {
+      const auto [ex, i] = heap.top();
+      heap.pop();
+      if (blocked[i]) continue;
+      const float now = std::min(dist[i], float(radius)) - half[i];
+      if (now <= 0) continue;
+      if (now < ex - 1e-4f) { heap.push({now, i}); continue; }
+      const size_t before = lines_.size();
+      if (grow(g_.center(i), SeedKind::GapFill, opt_.fill_test_ratio)) {
+        st_.gap_fill_lines++;
+        for (size_t k = before; k < lines_.size(); ++k) stamp(g_, dist, lines_[k].pts, radius);
+        queue_.clear();
+      } else {
+        // Nothing long enough fits here: do not try this neighbourhood again.
+        const double r = 0.5 * half[i];
+        const int rr = int(std::ceil(r / g_.cell));
+        const int cx = int(i % size_t(g_.nx)), cy = int(i / size_t(g_.nx));
+        for (int y = std::max(0, cy - rr); y <= std::min(g_.ny - 1, cy + rr); ++y)
+          for (int x = std::max(0, cx - rr); x <= std::min(g_.nx - 1, cx + rr); ++x) blocked[g_.index(x, y)] = 1;
+      }
+    }
+  }
+
+  std::vector<Streamline> run(std::vector<Streamline> carried, const std::vector<Vec2d>& boundary_seeds) {
+    // Carried lines first: in the index before any is elongated.
+    const int base = int(lines_.size());
+    for (size_t k = 0; k < carried.size(); ++k)
+      for (const auto& p : carried[k].pts) index_.add(p, base + int(k));
+    for (size_t k = 0; k < carried.size(); ++k) {
+      Streamline c = std::move(carried[k]);
+      c.seed = SeedKind::Carried;
+      const size_t old = c.pts.size();
+      elongate(c, base + int(k));
+      const int id = int(lines_.size());
+      for (size_t j = 0; j < c.pts.size(); ++j)
+        if (j < c.front_new || j >= c.front_new + old) index_.add(c.pts[j], id);
+      c.order = id;
+      st_.stops[int(c.stop_front)]++;
+      st_.stops[int(c.stop_back)]++;
+      st_.carried++;
+      lines_.push_back(std::move(c));
+      queue_.push_back(size_t(id));
+    }
+    drain();
+    for (const Vec2d& s : boundary_seeds) {
+      if (seed_ok(s) && grow(s, SeedKind::BoundarySeed, opt_.d_test_ratio)) drain();
+    }
+    const double pitch = 0.5 * opt_.d_max_mm;
+    const int step = std::max(1, int(std::round(pitch / g_.cell)));
+    for (int y = step / 2; y < g_.ny; y += step)
+      for (int x = step / 2; x < g_.nx; x += step) {
+        const Vec2d s = g_.center(x, y);
+        if (dom_[g_.index(x, y)] && seed_ok(s) && grow(s, SeedKind::GridSeed, opt_.d_test_ratio)) drain();
+      }
+    if (opt_.gap_fill) gap_fill();
+    st_.lines = lines_.size();
+    return std::move(lines_);
+  }
+
+ private:
+  const BidirectionalField& B_;
+  const SpacingField& sp_;
+  const std::vector<uint8_t>& dom_;
+  const StreamlineOptions& opt_;
+  StreamlineStats& st_;
+  const detail::Grid2& g_;
+  PointIndex index_;
+  std::vector<Streamline> lines_;
+  std::deque<size_t> queue_;
+};
+
+}  // namespace
+
+std::vector<Streamline> place_streamlines_seeded(const BidirectionalField& B, const SpacingField& spacing,
+                                                 const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
+                                                 const std::vector<Vec2d>& boundary_seeds,
+                                                 const StreamlineOptions& opt, StreamlineStats* stats) {
+  StreamlineStats local;
+  StreamlineStats& st = stats ? *stats : local;
+  Placer placer(B, spacing, domain, opt, st);
+  return placer.run(std::move(carried), boundary_seeds);
+}
+
+std::vector<Streamline> place_streamlines(const BidirectionalField& B, const SpacingField& spacing,
+                                          const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
+                                          const StreamlineOptions& opt, StreamlineStats* stats) {
+  return place_streamlines_seeded(B, spacing, domain, std::move(carried), {}, opt, stats);
+}
+
+std::vector<float> distance_to_lines(const detail::Grid2& g, const std::vector<Streamline>& lines, double radius_mm) {
+  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
+  for (const auto& l : lines) stamp(g, dist, l.pts, radius_mm);
+  return dist;
+}
+
+}  // namespace curvy

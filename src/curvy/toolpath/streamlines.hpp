@@ -1,0 +1,99 @@
+#pragma once
+// Evenly spaced streamlines of B^i with local spacing (curvy.tex, Sec. 3.4.2
+// "Streamline Spacing", after Jobard & Lefer 1997), plus farthest-point gap
+// filling (after Mebarki et al. 2005) so that d_max holds as a hard limit.
+//
+// - Spacing: d_sep(x, y) = d_min + (1 − D(x, y))(d_max − d_min) (paper, eq. 3),
+//   d_test = 0.7·d_sep.
+// - Integration: fixed-step Euler p_{k+1} = p_k + h·b̄(p_k) (eq. 4), b̄ the one of
+//   ±b closest to the previous step (eq. 5).
+// - A line stops, and records why (as VTK's vtkEvenlySpacedStreamlines2D does):
+//   it left the domain, the field is near-singular, it came closer than d_test
+//   to another line, it would turn by more than π/3, or it grew too long.
+// - Seeds, in order: the end points of the lines carried over from the layer
+//   above (they are elongated first, Sec. 3.4.2), a point on the boundary of
+//   E^i, points offset by d_sep on both sides of every line (Jobard–Lefer), then
+//   a regular grid over S^i so no component is skipped.
+// - Plain Jobard–Lefer leaves gaps of up to 2·d_sep where lines diverge (a seed
+//   must be d_sep from every line). The paper calls d_max "the maximum distance
+//   for successful bridging", so we then seed farthest-point first into every
+//   cell farther than d_sep/2 from all lines (a gap wider than d_sep); such a
+//   gap-filling line keeps fill_test_ratio·d_sep (default 0.45) from the others,
+//   so it runs into the wedge until the gap left beside its end is below d_sep.
+//   After that no point of the domain is farther than d_sep/2 ≤ d_max/2 from a
+//   line, up to the grid cell, except in corners no line long enough fits.
+// - Lines shorter than min_length are dropped; what that leaves uncovered is reported.
+#include <cstdint>
+#include <vector>
+
+#include "curvy/toolpath/bidirectional_field.hpp"
+#include "curvy/toolpath/detail/raster.hpp"
+
+namespace curvy {
+
+/// Why one end of a streamline stopped.
+enum class StopReason : uint8_t { Boundary, Singular, TooClose, SharpTurn, MaxLength, Carried };
+
+/// How a streamline was started.
+enum class SeedKind : uint8_t { Carried, BoundarySeed, Offset, GridSeed, GapFill };
+
+struct Streamline {
+  std::vector<Vec2d> pts;  ///< mm
+  StopReason stop_front = StopReason::Boundary, stop_back = StopReason::Boundary;
+  SeedKind seed = SeedKind::Offset;
+  float test_ratio = 0.7f;   ///< d_test / d_sep this line keeps from the others
+  size_t carried_points = 0; ///< for a carried line: its points [front_new, front_new + carried) came from above
+  size_t front_new = 0;      ///< points prepended at the front by elongation
+  int order = 0;             ///< creation order
+  double length_mm() const;
+};
+
+struct StreamlineOptions {
+  double d_max_mm = 2.0;
+  double d_min_mm = 0.6;
+  double d_test_ratio = 0.7;
+  double fill_test_ratio = 0.45;
+  double step_mm = 0.2;                 ///< h
+  double max_turn_rad = kPi / 3;
+  double singular_strength = 0.15;      ///< doubled-angle |v| below this is singular
+  double min_length_mm = 1.0;
+  double max_length_mm = 2000.0;
+  bool gap_fill = true;
+  /// Laplacian smoothing at the junction of a carried line and its elongation:
+  /// this many new points next to the junction, a few passes.
+  int junction_smooth_points = 4;
+};
+
+struct StreamlineStats {
+  size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0;
+  double dropped_length_mm = 0;
+  size_t stops[6] = {0, 0, 0, 0, 0, 0};  ///< by StopReason, over both ends of every line
+};
+
+/// The spacing field: d_sep from D on the grid.
+struct SpacingField {
+  const detail::Grid2* grid = nullptr;
+  const std::vector<float>* D = nullptr;
+  double d_min = 0.6, d_max = 2.0;
+  double d_sep(const Vec2d& p) const;
+};
+
+/// Places the streamlines of one layer. `domain` is the mask where line centres
+/// may go (S^i shrunk by half a line width); `carried` are the lines of the
+/// layer above trimmed to C^i (they keep their points and are elongated).
+std::vector<Streamline> place_streamlines(const BidirectionalField& B, const SpacingField& spacing,
+                                          const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
+                                          const StreamlineOptions& opt, StreamlineStats* stats = nullptr);
+
+/// The same, with seed points on the boundary of E^i tried (in order) after the
+/// carried lines and their offsets and before the grid (the paper's first seed).
+std::vector<Streamline> place_streamlines_seeded(const BidirectionalField& B, const SpacingField& spacing,
+                                                 const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
+                                                 const std::vector<Vec2d>& boundary_seeds,
+                                                 const StreamlineOptions& opt, StreamlineStats* stats = nullptr);
+
+/// Distance (mm) from every grid cell centre to the nearest streamline point,
+/// exact up to `radius_mm` (infinity beyond).
+std::vector<float> distance_to_lines(const detail::Grid2& g, const std::vector<Streamline>& lines, double radius_mm);
+
+}  // namespace curvy
