@@ -29,8 +29,9 @@ int run_orient(const OrientArgs& a) {
   if (!a.out.empty() && ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");
   SliceJobResult job;
-  TriangleMesh mesh = load_placed_mesh(a.model, s, job);
-  const QualitySource q = resolve_quality(mesh, s.quality, a.quality);
+  const SliceJobInput in{a.model, a.quality};
+  TriangleMesh mesh = load_placed_mesh(in, s, job);  // matches a.quality before placement
+  const QualitySource q = placed_quality(mesh, in, s);
   const double phi = s.support.overhang_angle_deg;
   const double area_before = overhang_area_mm2(mesh, phi);
   const OrientResult r = orient_placed_mesh(mesh, q.values, s);

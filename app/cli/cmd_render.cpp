@@ -33,8 +33,9 @@ int run_render(const RenderArgs& a) {
   ro.height = a.height;
   ro.smooth = !a.flat;
   SliceJobResult job;
-  TriangleMesh mesh = load_placed_mesh(a.model, s, job);
-  const QualitySource q = resolve_quality(mesh, s.quality, a.quality);
+  const SliceJobInput in{a.model, a.quality};
+  TriangleMesh mesh = load_placed_mesh(in, s, job);  // matches a.quality before placement
+  const QualitySource q = placed_quality(mesh, in, s);
   if (s.orient.mode == "auto")  // the same orientation `curvy slice` would apply
     job.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, s)));
   std::vector<char> green;

@@ -1,4 +1,4 @@
-// curvy slice MODEL -o OUT.gcode: the whole pipeline.
+// curvy slice MODEL -o OUT.gcode [--quality Q.ply]: the whole pipeline.
 #include <cstdio>
 
 #include "commands.hpp"
@@ -9,14 +9,14 @@ namespace curvy::cli {
 
 namespace {
 struct SliceArgs {
-  std::string model, out, stats;
+  std::string model, quality, out, stats;
   bool quiet = false;
   SettingsArgs settings;
 };
 
 int run_slice(const SliceArgs& a) {
   const Settings s = build_settings(a.settings);
-  const SliceJobResult r = run_slice_job(a.model, s, a.out, make_progress(a.quiet));
+  const SliceJobResult r = run_slice_job(SliceJobInput{a.model, a.quality}, s, a.out, make_progress(a.quiet));
   if (!a.quiet)
     for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
   if (!a.stats.empty()) {
@@ -42,6 +42,9 @@ Command add_slice_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("slice", "slice a mesh (STL, OBJ, PLY, 3MF) into G-code");
   cmd->add_option("model", a->model, "mesh file")->required();
   cmd->add_option("-o,--output", a->out, "G-code file to write (written atomically)")->required();
+  cmd->add_option("--quality", a->quality,
+                  "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor), in MODEL's own "
+                  "coordinates; vertices are matched by position. Default per quality.source");
   cmd->add_option("--stats", a->stats, "write statistics (layers, filament, time, timings) as JSON");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress or summary");
   add_settings_args(cmd, a->settings);

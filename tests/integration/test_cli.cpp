@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "curvy/io/mesh_io.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -117,4 +118,44 @@ TEST(Cli, ProfilesByName) {
   const Result bad = run("config --profile no_such_printer");
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.out.find("generic_marlin_220"), std::string::npos) << bad.out;
+}
+
+TEST(Cli, SliceWithAMatchingQualityFile) {
+  const auto dir = curvy::test::temp_dir("cli-quality");
+  const std::string t = (dir / "t.stl").string(), q = (dir / "q.ply").string();
+  curvy::write_stl(curvy::test::make_t_shape(), t);
+  ASSERT_EQ(run("saliency " + t + " -o " + q).code, 0);
+  // Matched in the model's own coordinates, so scaling and orienting afterwards are fine.
+  const Result r = run("slice " + t + " --quality " + q + " -o " + (dir / "t.gcode").string() + " --stats " +
+                       (dir / "s.json").string() + " --set model.scale=1.5 --set orient.mode=auto");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("quality from file " + q), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+  EXPECT_EQ(j["quality_source"], "file " + q);
+  EXPECT_GT(j["layers"].get<int>(), 0);
+}
+
+TEST(Cli, SliceWithAMismatchedQualityFileIsExitOne) {
+  const auto dir = curvy::test::temp_dir("cli-quality-bad");
+  const std::string t = (dir / "t.stl").string(), out = (dir / "t.gcode").string();
+  curvy::write_stl(curvy::test::make_t_shape(), t);
+  {  // another mesh: another vertex count
+    const std::string box = (dir / "box.stl").string(), q = (dir / "box_q.ply").string();
+    curvy::write_stl(curvy::test::make_box(10, 10, 10), box);
+    ASSERT_EQ(run("saliency " + box + " -o " + q).code, 0);
+    const Result r = run("slice " + t + " --quality " + q + " -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("box_q.ply"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("vertices"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("curvy saliency"), std::string::npos) << r.out;  // what to do
+  }
+  {  // the same mesh, placed and turned by 'curvy orient -o': positions do not match the model file
+    const std::string rot = (dir / "rot.ply").string();
+    ASSERT_EQ(run("orient " + t + " --set orient.omega=0 -o " + rot + " --set model.scale=2").code, 0);
+    const Result r = run("slice " + t + " --quality " + rot + " -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("rot.ply"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("same position"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "nothing written on failure";
 }

@@ -1,6 +1,8 @@
 // The editable quality field (paper Sec. 3.2): edits, undo/redo, storage, sources.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "curvy/core/error.hpp"
@@ -205,6 +207,65 @@ TEST(QualityIo, PlyRoundTrip) {
   }
   write_ply(make_grid(11), dir / "plain.ply");
   EXPECT_THROW(load_quality_for(q.mesh(), dir / "plain.ply"), Error);
+}
+
+/// `m` with its vertices renumbered by `order` (new vertex k = old vertex order[k]), faces and quality following.
+TriangleMesh renumbered(const TriangleMesh& m, const std::vector<uint32_t>& order) {
+  TriangleMesh out;
+  std::vector<uint32_t> new_of(order.size());
+  for (uint32_t k = 0; k < order.size(); ++k) {
+    new_of[order[k]] = k;
+    out.vertices.push_back(m.vertices[order[k]]);
+    if (!m.quality.empty()) out.quality.push_back(m.quality[order[k]]);
+  }
+  for (const Face& f : m.faces) out.faces.push_back({new_of[f[0]], new_of[f[1]], new_of[f[2]]});
+  return out;
+}
+
+TEST(QualityIo, MatchesVerticesByPositionInAnyOrder) {
+  const auto dir = test::temp_dir("quality-match");
+  // Coordinates that float32 cannot hold exactly (the PLY stores float32), off the origin.
+  TriangleMesh model = make_grid(9);
+  for (Vec3d& v : model.vertices) v = Vec3d{v.x * 0.1 + 100.03, v.y * 0.1 - 7.7, 0.01 * v.x * v.y};
+  // Q as a function of position, so a wrong match shows.
+  auto q_at = [](const Vec3d& v) { return float(std::clamp(0.5 + 0.3 * std::sin(7 * v.x) * std::cos(5 * v.y), 0.0, 1.0)); };
+  TriangleMesh painted = model;
+  for (const Vec3d& v : painted.vertices) painted.quality.push_back(q_at(v));
+  // The file lists the vertices in reverse, rotated order.
+  std::vector<uint32_t> order;
+  for (uint32_t k = 0; k < painted.vertices.size(); ++k)
+    order.push_back(uint32_t((painted.vertices.size() - 1 - k + 17) % painted.vertices.size()));
+  write_ply(renumbered(painted, order), dir / "shuffled.ply");
+  const auto back = load_quality_for(model, dir / "shuffled.ply");
+  ASSERT_EQ(back.size(), model.vertices.size());
+  for (size_t i = 0; i < back.size(); ++i) EXPECT_FLOAT_EQ(back[i], q_at(model.vertices[i])) << "vertex " << i;
+  // The same order is accepted too (the usual case).
+  write_ply(painted, dir / "same.ply");
+  EXPECT_EQ(load_quality_for(model, dir / "same.ply"), painted.quality);
+}
+
+TEST(QualityIo, PositionMismatchSaysWhichVertexAndWhatToDo) {
+  const auto dir = test::temp_dir("quality-mismatch");
+  TriangleMesh painted = make_grid(6);
+  painted.quality.assign(painted.vertices.size(), 0.5f);
+  painted.vertices[7].z += 0.2;  // one vertex moved: the same count, not the same mesh
+  write_ply(painted, dir / "moved.ply");
+  try {
+    load_quality_for(make_grid(6), dir / "moved.ply");
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::BadInput);
+    EXPECT_NE(m.find("moved.ply"), std::string::npos) << m;
+    EXPECT_NE(m.find("vertex 7 at (1, 1, 0)"), std::string::npos) << m;
+    EXPECT_NE(m.find("curvy saliency"), std::string::npos) << m;
+  }
+  // A scaled copy (e.g. a placed mesh) does not fit the model's own coordinates either.
+  TriangleMesh scaled = make_grid(6);
+  for (Vec3d& v : scaled.vertices) v = v * 40.0;
+  scaled.quality.assign(scaled.vertices.size(), 0.5f);
+  write_ply(scaled, dir / "scaled.ply");
+  EXPECT_THROW(load_quality_for(make_grid(6), dir / "scaled.ply"), Error);
 }
 
 TEST(QualityIo, ProjectRoundTrip) {

@@ -15,19 +15,35 @@
 
 namespace curvy {
 
-TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings& settings,
-                              SliceJobResult& r) {
-  r.model = model;
+namespace {
+/// Whether a step of the job reads Q: orientation (paper Sec. 3.3) for now.
+bool job_uses_quality(const Settings& s) { return s.orient.mode == "auto"; }
+
+bool quality_file_used(const Settings& s) { return s.quality.source == "auto" || s.quality.source == "file"; }
+}  // namespace
+
+TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings, SliceJobResult& r) {
+  r.model = in.model;
   TriangleMesh mesh;
   {
     ScopedStage t(r.timings, "load");
-    mesh = load_mesh(model);
+    mesh = load_mesh(in.model);
     r.input_faces = mesh.faces.size();
   }
   {
     ScopedStage t(r.timings, "validate");
-    r.validation = validate_and_repair(mesh, model.string());
+    r.validation = validate_and_repair(mesh, in.model.string());
     for (auto& m : r.validation.messages()) r.messages.push_back(std::move(m));
+  }
+  if (!in.quality.empty()) {
+    if (quality_file_used(settings)) {
+      ScopedStage t(r.timings, "quality_file");
+      // In the model file's coordinates, so before placement; repair kept every vertex.
+      mesh.quality = load_quality_for(mesh, in.quality);
+    } else {
+      r.messages.push_back("quality: " + in.quality.string() + " not used because quality.source=" +
+                           settings.quality.source);
+    }
   }
   {
     ScopedStage t(r.timings, "place");
@@ -36,20 +52,56 @@ TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings
   return mesh;
 }
 
+TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings& settings, SliceJobResult& r) {
+  return load_placed_mesh(SliceJobInput{model, {}}, settings, r);
+}
+
+QualitySource placed_quality(const TriangleMesh& placed, const SliceJobInput& in, const Settings& settings) {
+  QualitySource q = resolve_quality(placed, settings.quality);
+  if (q.source == "file" && !in.quality.empty()) q.source = "file " + in.quality.string();
+  return q;
+}
+
+PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, SliceJobResult& r,
+                            const Progress& progress) {
+  PreparedModel p;
+  p.mesh = load_placed_mesh(in, settings, r);
+  const bool cheap = settings.quality.source == "uniform" ||
+                     (quality_file_used(settings) && p.mesh.quality.size() == p.mesh.vertices.size() &&
+                      !p.mesh.quality.empty());
+  if (job_uses_quality(settings) || cheap) {
+    ScopedStage t(r.timings, "quality");
+    QualitySource q = placed_quality(p.mesh, in, settings);
+    p.quality = std::move(q.values);
+    p.quality_source = std::move(q.source);
+    r.quality_source = p.quality_source;
+  }
+  if (settings.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
+    ScopedStage t(r.timings, "orient");
+    // Rotates and re-places the vertices in place: p.quality stays aligned with them.
+    r.messages.push_back(orient_message(orient_placed_mesh(p.mesh, p.quality, settings, progress)) +
+                         ", quality from " + p.quality_source);
+    r.placement.size_mm = p.mesh.bbox().size();  // the summary reports the oriented size
+  }
+  return p;
+}
+
 SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
+                             const std::filesystem::path& out_gcode, const Progress& progress) {
+  return run_slice_job(SliceJobInput{model, {}}, settings, out_gcode, progress);
+}
+
+SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
                              const std::filesystem::path& out_gcode, const Progress& progress) {
   validate_settings(settings);
   check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
   progress("load", 0);
-  TriangleMesh mesh = load_placed_mesh(model, settings, r);
-  if (settings.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
-    ScopedStage t(r.timings, "orient");
-    const QualitySource q = resolve_quality(mesh, settings.quality);
-    r.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, settings, progress)) +
-                         ", quality from " + q.source);
-    r.placement.size_mm = mesh.bbox().size();  // the summary reports the oriented size
-  }
+  PreparedModel prepared = prepare_model(in, settings, r, progress);
+  const TriangleMesh& mesh = prepared.mesh;
+  // Q per vertex of `mesh`, the mesh that is sliced (same indexing), for the steps below.
+  const std::vector<float> quality = std::move(prepared.quality);
+  (void)quality;  // no step after slicing reads Q yet; the curvy support will
   SliceResult sliced;
   {
     ScopedStage t(r.timings, "slice");
@@ -105,6 +157,7 @@ std::string slice_stats_json(const SliceJobResult& r) {
   for (const auto& [name, secs] : r.timings.stages) stages[name] = secs;
   j["timings_s"] = stages;
   j["total_s"] = r.timings.total();
+  if (!r.quality_source.empty()) j["quality_source"] = r.quality_source;
   j["messages"] = r.messages;
   return j.dump(2);
 }

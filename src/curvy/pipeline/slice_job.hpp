@@ -11,6 +11,7 @@
 #include "curvy/gcode/writer.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
+#include "curvy/quality/quality_io.hpp"
 #include "curvy/settings/settings.hpp"
 #include "curvy/slicing/slicer.hpp"
 
@@ -24,14 +25,54 @@ struct SliceJobResult {
   SliceReport slicing;
   GcodeStats gcode;
   StageTimings timings;
+  std::string quality_source;          ///< where Q came from ("" when the job did not resolve Q)
   std::vector<std::string> messages;  ///< warnings and repairs to show the user
 };
 
-/// Loads, repairs and places the model per `settings` (build coordinates, mm).
+/// The files a job reads.
+struct SliceJobInput {
+  std::filesystem::path model;  ///< mesh file (STL, OBJ, PLY, 3MF)
+  /// Optional PLY with a per-vertex `quality` for `model` (from `curvy saliency` or the
+  /// editor), in the model file's own coordinates; matched to the loaded model vertex by
+  /// vertex by position (load_quality_for). Empty: Q per quality.source alone. Used when
+  /// quality.source is auto or file; with saliency or uniform it is ignored (with a message).
+  std::filesystem::path quality;
+};
+
+/// The mesh that is sliced and its Q, vertex for vertex.
+struct PreparedModel {
+  TriangleMesh mesh;  ///< placed and, with orient.mode=auto, oriented (build coordinates, mm)
+  /// Q per vertex of `mesh` (same indexing; placement and orientation move vertices,
+  /// never renumber them). Empty only when no step of the job uses Q and it would cost
+  /// a saliency computation (see prepare_model).
+  std::vector<float> quality;
+  std::string quality_source;  ///< "file Q.ply", "file" (the model's own), "saliency", "uniform"; "" when empty
+};
+
+/// Loads, repairs and places the model per `settings` (build coordinates, mm). A quality
+/// file is matched on the loaded, repaired mesh, before placement, and kept in
+/// mesh.quality (repair removes faces only and placement moves vertices only, so the
+/// indexing holds). Throws Error(BadInput) when the quality file does not fit the model.
+TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings, SliceJobResult& result);
+/// The same without a quality file.
 TriangleMesh load_placed_mesh(const std::filesystem::path& model, const Settings& settings,
                               SliceJobResult& result);
 
+/// Q of a mesh from load_placed_mesh per quality.source (the file's Q kept in
+/// mesh.quality counts as the model's own; its source is reported as "file <path>").
+QualitySource placed_quality(const TriangleMesh& placed, const SliceJobInput& in, const Settings& settings);
+
+/// The steps before slicing: load, repair, place, Q, orient (orient.mode=auto, paper
+/// Sec. 3.3, using Q). Q is resolved when a step uses it (orientation) and otherwise
+/// whenever it is cheap (a quality file, the model's own quality, uniform); saliency is
+/// not computed for nothing. Throws curvy::Error.
+PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, SliceJobResult& result,
+                            const Progress& progress = {});
+
 /// Runs every step and writes `out_gcode` atomically. Throws curvy::Error.
+SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
+                             const std::filesystem::path& out_gcode, const Progress& progress = {});
+/// The same without a quality file.
 SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
                              const std::filesystem::path& out_gcode, const Progress& progress = {});
 

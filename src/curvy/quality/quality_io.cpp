@@ -1,7 +1,10 @@
 // Quality sources and storage (paper Sec. 3.2: Q is stored per vertex).
 #include "curvy/quality/quality_io.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -21,17 +24,130 @@ void save_quality_ply(const QualityField& field, const fs::path& path) {
   write_ply(field.mesh_with_quality(), path);
 }
 
+namespace {
+
+/// Two positions are the same vertex when closer than this fraction of (bbox diagonal +
+/// largest |coordinate|): a PLY stores float32 (about 6e-8 relative) and ASCII writers
+/// often 6 significant digits (5e-7), while distinct vertices of a mesh lie orders of
+/// magnitude further apart.
+constexpr double kMatchRel = 1e-6;
+
+std::string fmt_point(const Vec3d& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x, v.y, v.z);
+  return buf;
+}
+
+/// Q vertex positions hashed into cells of edge >= tol, for nearest-within-tol queries.
+class PointCells {
+ public:
+  PointCells(const std::vector<Vec3d>& pts, double tol) : pts_(pts), tol_(tol) {
+    BBox3d box;
+    for (const Vec3d& p : pts)
+      if (is_finite(p)) box.add(p);
+    cell_ = std::max(2 * tol, box.diagonal() / double(kAxisCells / 2));
+    if (!(cell_ > 0)) cell_ = 1;  // every point at one place (a degenerate file): any cell will do
+    origin_ = box.empty() ? Vec3d{} : box.min - Vec3d{cell_, cell_, cell_};
+    for (uint32_t i = 0; i < pts.size(); ++i)
+      if (is_finite(pts[i])) keys_.push_back({key(cell_of(pts[i])), i});
+    std::sort(keys_.begin(), keys_.end());
+  }
+  /// Index of the nearest point within tol of p, or -1.
+  int64_t nearest(const Vec3d& p) const {
+    if (!is_finite(p)) return -1;
+    const auto c = cell_of(p);
+    int64_t best = -1;
+    double best_d = tol_;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::array<int64_t, 3> n{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (!inside(n)) continue;
+          const uint64_t k = key(n);
+          auto it = std::lower_bound(keys_.begin(), keys_.end(), std::pair<uint64_t, uint32_t>{k, 0});
+          for (; it != keys_.end() && it->first == k; ++it) {
+            const double d = norm(pts_[it->second] - p);
+            if (d <= best_d) {
+              best_d = d;
+              best = it->second;
+            }
+          }
+        }
+    return best;
+  }
+
+ private:
+  static constexpr int64_t kAxisCells = int64_t(1) << 21;  // 3 x 21 bits fit one key
+  std::array<int64_t, 3> cell_of(const Vec3d& p) const {
+    std::array<int64_t, 3> c{};
+    for (int a = 0; a < 3; ++a)
+      c[size_t(a)] = int64_t(std::clamp(std::floor((p[a] - origin_[a]) / cell_), -1.0, double(kAxisCells)));
+    return c;
+  }
+  static bool inside(const std::array<int64_t, 3>& c) {
+    for (int64_t v : c)
+      if (v < 0 || v >= kAxisCells) return false;
+    return true;
+  }
+  static uint64_t key(const std::array<int64_t, 3>& c) {
+    return (uint64_t(c[0]) << 42) | (uint64_t(c[1]) << 21) | uint64_t(c[2]);
+  }
+  const std::vector<Vec3d>& pts_;
+  double tol_, cell_ = 1;
+  Vec3d origin_;
+  std::vector<std::pair<uint64_t, uint32_t>> keys_;
+};
+
+}  // namespace
+
 std::vector<float> load_quality_for(const TriangleMesh& mesh, const fs::path& quality_file) {
   const TriangleMesh q = load_mesh(quality_file);
+  const std::string where = quality_file.string() + ": ";
+  const std::string what_to_do =
+      "; a quality file holds the model's own vertices in the model file's coordinates (before model.scale, "
+      "model.up and placement): write it from this model with 'curvy saliency MODEL -o Q.ply' or save it "
+      "from the editor";
   if (q.quality.empty())
-    throw Error(ErrorKind::BadInput, quality_file.string() +
-                                         ": no per-vertex 'quality' property; write one with 'curvy saliency' or the editor");
+    throw Error(ErrorKind::BadInput,
+                where + "no per-vertex 'quality' property; write one with 'curvy saliency' or the editor");
   if (q.quality.size() != mesh.vertices.size())
-    throw Error(ErrorKind::BadInput, quality_file.string() + ": has " + std::to_string(q.quality.size()) +
+    throw Error(ErrorKind::BadInput, where + "has " + std::to_string(q.quality.size()) +
                                          " vertex qualities but the model has " +
-                                         std::to_string(mesh.vertices.size()) +
-                                         " vertices; use a quality file written for this model");
-  return q.quality;
+                                         std::to_string(mesh.vertices.size()) + " vertices" + what_to_do);
+  const size_t n = mesh.vertices.size();
+  double max_abs = 0;
+  for (const Vec3d& v : mesh.vertices)
+    if (is_finite(v)) max_abs = std::max({max_abs, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  const double tol = kMatchRel * (mesh.bbox().diagonal() + max_abs);
+  // Usually the file lists the vertices in the model's order (it was written from it).
+  bool same_order = true;
+  for (size_t i = 0; i < n && same_order; ++i) same_order = norm(q.vertices[i] - mesh.vertices[i]) <= tol;
+  if (same_order) return q.quality;
+  // Otherwise match each model vertex to the file's vertex at its position, one to one.
+  const PointCells cells(q.vertices, tol);
+  std::vector<float> out(n);
+  std::vector<char> used(n, 0);
+  size_t unmatched = 0, first = n;
+  for (size_t i = 0; i < n; ++i) {
+    const int64_t j = cells.nearest(mesh.vertices[i]);
+    if (j < 0 || used[size_t(j)]) {
+      if (unmatched++ == 0) first = i;
+      continue;
+    }
+    used[size_t(j)] = 1;
+    out[i] = q.quality[size_t(j)];
+  }
+  if (unmatched > 0) {
+    char tol_text[32];
+    std::snprintf(tol_text, sizeof tol_text, "%.3g", tol);
+    throw Error(ErrorKind::BadInput, where + std::to_string(unmatched) + " of the model's " + std::to_string(n) +
+                                         " vertices have no vertex of their own at the same position in the quality "
+                                         "file (within " + tol_text + "), the first is vertex " +
+                                         std::to_string(first) + " at " + fmt_point(mesh.vertices[first]) +
+                                         "; the file was written for another mesh or for a moved or scaled copy" +
+                                         what_to_do);
+  }
+  return out;
 }
 
 QualitySource resolve_quality(const TriangleMesh& mesh, const QualitySettings& s, const fs::path& quality_file) {

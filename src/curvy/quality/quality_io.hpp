@@ -16,8 +16,14 @@ namespace curvy {
 void save_quality_ply(const QualityField& field, const std::filesystem::path& path);
 
 /// Reads the per-vertex quality of a PLY (or any mesh file with quality) and
-/// checks it fits `mesh` (same vertex count: written for the same model).
-/// Throws Error(BadInput) naming the file when it has no quality or does not fit.
+/// matches it to `mesh` vertex by vertex by position: `mesh` must be the model as
+/// loaded and validated, in the model file's own coordinates (before placement),
+/// which is how `curvy saliency` and the editor write quality files. The result is
+/// indexed like mesh.vertices. Positions agree within 1e-6 of (bbox diagonal +
+/// largest |coordinate|), enough for float32 and 6-digit ASCII files; the file may
+/// list the vertices in another order. Throws Error(BadInput) naming the file when
+/// it has no quality, another vertex count, or a vertex without a partner (the
+/// first one is named with its position).
 std::vector<float> load_quality_for(const TriangleMesh& mesh, const std::filesystem::path& quality_file);
 
 /// Q and where it came from, for messages ("file", "saliency", "uniform").
@@ -26,7 +32,8 @@ struct QualitySource {
   std::string source;
 };
 
-/// Q per quality.source: "file" = `quality_file` if given, else the mesh's own
+/// Q per quality.source: "file" = `quality_file` if given (matched as by
+/// load_quality_for, so `mesh` must still be in the file's coordinates), else the mesh's own
 /// quality (error when neither); "saliency"; "uniform" = uniform_value;
 /// "auto" = quality_file, else the mesh's quality, else saliency.
 QualitySource resolve_quality(const TriangleMesh& mesh, const QualitySettings& s,
