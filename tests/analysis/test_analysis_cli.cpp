@@ -24,6 +24,12 @@ TEST(AnalysisCli, AnalyzeJsonOnPeerGcode) {
   EXPECT_EQ(j["slicer"], "CuraEngine");
   EXPECT_GT(j["total"]["support"]["length_mm"].get<double>(), 1000);
   EXPECT_GT(j["support_layers"].get<int>(), 10);
+  for (const char* k : {"perimeter_unsupported_fraction_by_length", "infill_unsupported_fraction_by_length"}) {
+    const double v = j["total"]["spans"][k].get<double>();
+    EXPECT_GE(v, 0) << k;
+    EXPECT_LE(v, 1) << k;
+    EXPECT_TRUE(j["per_layer"][0]["spans"].contains(k)) << k;
+  }
 }
 
 TEST(AnalysisCli, TableAndDmax) {
@@ -32,6 +38,8 @@ TEST(AnalysisCli, TableAndDmax) {
   EXPECT_NE(r.out.find("PrusaSlicer"), std::string::npos);
   EXPECT_NE(r.out.find("over d_max=0.50"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("crossing angles"), std::string::npos);
+  EXPECT_NE(r.out.find("by length      perimeter"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("perim"), std::string::npos) << r.out;  // --layers column
 }
 
 TEST(AnalysisCli, BadGcodeExitsOneWithTheLine) {

@@ -197,6 +197,102 @@ TEST(SupportAnalysis, LoopsWrapAround) {
   EXPECT_NEAR(a.total.angles.mean_deg, 90, kTol);
 }
 
+TEST(SupportAnalysis, ByLengthALongEdgeAlongTheSupportWithNoCrossingCountsInFull) {
+  // Support lines along X at y = 0, 2, 4 (w 0.4). Above: a perimeter edge along X at y = 1,
+  // 20 mm long, 1 mm from the lines on both sides (contact needs 0.4): no crossing, nothing
+  // below, so all 20 mm are unsupported. An infill line across at x = 10 crosses all three:
+  // contacts 0.4 + 0.8 + 0.4, spans 1.2 and 1.2 (< d_max): over support 4.0, none unsupported.
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  for (double y : {0.0, 2.0, 4.0}) b.path(0, y, 20, y);
+  b.layer(0.4).type("External perimeter").width(0.4).path(0, 1, 20, 1);
+  b.type("Internal infill").width(0.4).path(10, 0, 10, 4);
+  const SpanFigures& s = analyze(b).total.spans;
+  // By count one span in three is too long...
+  EXPECT_EQ(s.spans.count, 3u);
+  EXPECT_EQ(s.over_d_max, 1u);
+  // ...by length the whole perimeter edge is.
+  EXPECT_NEAR(s.perimeter.over_support_mm, 20, kTol);
+  EXPECT_NEAR(s.perimeter.unsupported_mm, 20, kTol);
+  EXPECT_NEAR(s.perimeter.fraction, 1, kTol);
+  EXPECT_NEAR(s.infill.over_support_mm, 4.0, kTol);
+  EXPECT_NEAR(s.infill.unsupported_mm, 0, kTol);
+  EXPECT_NEAR(s.infill.fraction, 0, kTol);
+}
+
+TEST(SupportAnalysis, ByLengthFarFromBothEndsOfASpan) {
+  // The spans of SpanPercentilesAndFractionOverDmax (0.2, 1.2, 2.2, 3.2 between crossings;
+  // contacts 0.4 + 3·0.8 + 0.4): the whole 10 mm line is over support, and the points more
+  // than d_max/2 from both ends of a span are L − d_max of each: 0.2 + 1.2 = 1.4.
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  for (double x : {0.0, 1.0, 3.0, 6.0, 10.0}) b.path(x, -3, x, 3);
+  b.layer(0.4).type("Solid infill").width(0.4).path(0, 0, 10, 0);
+  const SpanFigures& s = analyze(b).total.spans;
+  EXPECT_NEAR(s.infill.over_support_mm, 10, kTol);
+  EXPECT_NEAR(s.infill.unsupported_mm, 1.4, kTol);
+  EXPECT_NEAR(s.infill.fraction, 0.14, kTol);
+  EXPECT_NEAR(s.perimeter.over_support_mm, 0, kTol);  // no perimeter here
+  EXPECT_NEAR(s.perimeter.fraction, 0, kTol);
+  SupportAnalysisOptions o;
+  o.d_max_mm = 1.0;  // 0 + 0.2 + 1.2 + 2.2
+  EXPECT_NEAR(analyze(b, o).total.spans.infill.unsupported_mm, 3.6, kTol);
+
+  // A line running on past its last crossing: that end span (2.4 .. 6) rests on one end only.
+  GcodeBuilder c;
+  c.layer(0.2).type("Support material").width(0.4).path(0, -3, 0, 3).path(2, -3, 2, 3);
+  c.layer(0.4).type("Internal infill").width(0.4).path(0, 0, 6, 0);
+  const SpanFigures& t = analyze(c).total.spans;
+  EXPECT_NEAR(t.infill.over_support_mm, 6, kTol);
+  EXPECT_NEAR(t.infill.unsupported_mm, 3.6 - 1.0, kTol);
+}
+
+TEST(SupportAnalysis, ByLengthLeavesOutWhatRestsOnTheObject) {
+  // SpanFromTheObjectEdge...: the perimeter rests on the wall below up to 10.45; the rest
+  // (9.55 mm) is over support, in spans of 1.1 between contacts: nothing unsupported.
+  GcodeBuilder b;
+  b.layer(0.2).type("Perimeter").width(0.45).path(0, 0, 10, 0);
+  support_lines(b, 12, 2, 5, -3, 3, 0.45);
+  b.layer(0.4).type("Perimeter").width(0.45).path(0, 0, 20, 0);
+  const SpanFigures& s = analyze(b).total.spans;
+  EXPECT_NEAR(s.perimeter.over_support_mm, 20 - 10.45, kTol);
+  EXPECT_NEAR(s.perimeter.unsupported_mm, 0, kTol);
+  // The loop of LoopsWrapAround: its two sides run along the lines, spans of 11.15 between
+  // the crossings of the top and bottom edges, so 2·(11.15 − 2) of its 40 mm are unsupported.
+  GcodeBuilder c;
+  c.layer(0.2);
+  support_lines(c, 1, 2, 5, -2, 12, 0.4);
+  c.layer(0.4).type("External perimeter").width(0.45).travel(0, 0);
+  c.line(10, 0).line(10, 10).line(0, 10).line(0, 0);
+  const SupportAnalysis a = analyze(c);
+  EXPECT_NEAR(a.total.spans.perimeter.over_support_mm, 40, kTol);
+  EXPECT_NEAR(a.total.spans.perimeter.unsupported_mm, 2 * 9.15, kTol);
+  EXPECT_NEAR(a.total.spans.over_d_max_fraction, 0.2, kTol);  // by count: 2 of 10 spans
+  // The per-layer row holds the same (one carried layer).
+  ASSERT_EQ(a.per_layer.size(), 2u);
+  EXPECT_NEAR(a.per_layer[1].spans.perimeter.fraction, 18.3 / 40, kTol);
+  const auto j = nlohmann::json::parse(support_analysis_json(a));
+  EXPECT_NEAR(j["total"]["spans"]["perimeter_unsupported_fraction_by_length"].get<double>(), 0.4575, 1e-4);
+  EXPECT_NEAR(j["total"]["spans"]["perimeter_unsupported_length_mm"].get<double>(), 18.3, 1e-4);
+  EXPECT_NEAR(j["total"]["spans"]["perimeter_over_support_length_mm"].get<double>(), 40, 1e-4);
+  EXPECT_NEAR(j["per_layer"][1]["spans"]["infill_unsupported_fraction_by_length"].get<double>(), 0, 1e-4);
+  const std::string table = support_analysis_table(a);
+  EXPECT_NE(table.find("by length      perimeter 45."), std::string::npos) << table;
+  EXPECT_NE(table.find("(18.3 of 40.0 mm)"), std::string::npos) << table;
+}
+
+TEST(SupportAnalysis, ObjectPartsByFeatureType) {
+  for (const char* t : {"External perimeter", "Perimeter", "Overhang perimeter"})
+    EXPECT_EQ(classify_object_part(t), ObjectPart::Perimeter) << t;
+  for (const char* t : {"Internal infill", "Solid infill", "Top solid infill", "Bridge infill"})
+    EXPECT_EQ(classify_object_part(t), ObjectPart::Infill) << t;
+  for (const char* t : {"Gap fill", "Support material", "Skirt/Brim", ""})
+    EXPECT_EQ(classify_object_part(t), ObjectPart::Other) << t;
+  // CuraEngine's names arrive normalised by the reader.
+  EXPECT_EQ(classify_object_part(normalise_feature_type("WALL-INNER")), ObjectPart::Perimeter);
+  EXPECT_EQ(classify_object_part(normalise_feature_type("SKIN")), ObjectPart::Infill);
+}
+
 TEST(SupportAnalysis, CarriedAcrossTheTopGapNotBeyond) {
   // Support at z 0.2, a one-layer gap (z 0.4 holds only a wall standing on the same wall
   // at 0.2), object at 0.6: carried (0.4 mm above, within the 0.45 mm window); at 0.8 not.
@@ -330,6 +426,24 @@ TEST_P(PeerFixture, FindsSupportAndMeasuresIt) {
     EXPECT_NEAR(f.spacing.p50, GetParam().typical_spacing_mm, 0.1) << "layer " << f.layer;
   }
   EXPECT_GT(rows, 10u);
+  // By length: shares in [0, 1], over support there is something, and the rows add up.
+  double perimeter_over = 0, infill_over = 0;
+  for (const SupportLayerFigures& f : a.per_layer) {
+    for (const UnsupportedLength* u : {&f.spans.perimeter, &f.spans.infill}) {
+      EXPECT_GE(u->fraction, 0) << "layer " << f.layer;
+      EXPECT_LE(u->fraction, 1) << "layer " << f.layer;
+      EXPECT_LE(u->unsupported_mm, u->over_support_mm + kTol) << "layer " << f.layer;
+    }
+    perimeter_over += f.spans.perimeter.over_support_mm;
+    infill_over += f.spans.infill.over_support_mm;
+  }
+  for (const UnsupportedLength* u : {&a.total.spans.perimeter, &a.total.spans.infill}) {
+    EXPECT_GE(u->fraction, 0);
+    EXPECT_LE(u->fraction, 1);
+    EXPECT_GT(u->over_support_mm, 0);
+  }
+  EXPECT_NEAR(a.total.spans.perimeter.over_support_mm, perimeter_over, 1e-6);
+  EXPECT_NEAR(a.total.spans.infill.over_support_mm, infill_over, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Peers, PeerFixture,

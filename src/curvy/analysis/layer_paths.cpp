@@ -1,5 +1,6 @@
 #include "curvy/analysis/layer_paths.hpp"
 
+#include <cctype>
 #include <cmath>
 
 namespace curvy {
@@ -42,6 +43,15 @@ PathRole classify_feature(const std::string& type) {
       type == "Custom" || type == "PRIME-TOWER")
     return PathRole::Other;
   return PathRole::Object;
+}
+
+ObjectPart classify_object_part(const std::string& type) {
+  if (classify_feature(type) != PathRole::Object) return ObjectPart::Other;
+  std::string t = type;
+  for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (t.find("perimeter") != std::string::npos) return ObjectPart::Perimeter;
+  if (t.find("infill") != std::string::npos) return ObjectPart::Infill;
+  return ObjectPart::Other;
 }
 
 bool LayerPaths::has(PathRole r) const {

@@ -17,6 +17,14 @@ enum class PathRole { Object, Support, Other };
 /// (start/end purge) moves are Other; every other feature type is Object.
 PathRole classify_feature(const std::string& type);
 
+/// Which part of the object a feature type prints, for the by-length span figures.
+enum class ObjectPart { Perimeter, Infill, Other };
+
+/// Perimeter: external, internal and overhang perimeters (CuraEngine's walls, after
+/// normalise_feature_type); Infill: every infill type (internal, solid, top solid,
+/// bridge; Cura's skin and fill); Other: the rest (gap fill, ironing, support, skirt).
+ObjectPart classify_object_part(const std::string& type);
+
 /// One extruding move projected to XY, with the width it was printed at.
 struct PathSegment {
   Vec2d a, b;

@@ -36,6 +36,12 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
   spans["over_d_max_fraction"] = r4(f.spans.over_d_max_fraction);
   spans["over_d_max_length_mm"] = r4(f.spans.over_d_max_length_mm);
   spans["contact_length_mm"] = r4(f.spans.contact_length_mm);
+  for (const auto& [name, u] : {std::pair{"perimeter", &f.spans.perimeter}, std::pair{"infill", &f.spans.infill}}) {
+    const std::string n = name;
+    spans[n + "_over_support_length_mm"] = r4(u->over_support_mm);
+    spans[n + "_unsupported_length_mm"] = r4(u->unsupported_mm);
+    spans[n + "_unsupported_fraction_by_length"] = r4(u->fraction);
+  }
   j["spans"] = std::move(spans);
   j["crossing_angles"] = {{"count", f.angles.count},
                           {"mean_deg", r4(f.angles.mean_deg)},
@@ -86,6 +92,10 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("spans            %10zu  max %.2f  p95 %.2f  mean %.2f mm; over d_max=%.2f: %zu (%.1f%%, %.1f mm)\n",
       t.spans.spans.count, t.spans.spans.max, t.spans.spans.p95, t.spans.spans.mean, a.options.d_max_mm,
       t.spans.over_d_max, 100 * t.spans.over_d_max_fraction, t.spans.over_d_max_length_mm);
+  add("  by length      perimeter %.1f%% (%.1f of %.1f mm), infill %.1f%% (%.1f of %.1f mm) over support "
+      "lie farther than d_max/2 from a contact\n",
+      100 * t.spans.perimeter.fraction, t.spans.perimeter.unsupported_mm, t.spans.perimeter.over_support_mm,
+      100 * t.spans.infill.fraction, t.spans.infill.unsupported_mm, t.spans.infill.over_support_mm);
   add("contact          %10.1f mm of object path on support\n", t.spans.contact_length_mm);
   add("crossing angles  %10zu  mean %.1f deg; histogram per %.0f deg:", t.angles.count, t.angles.mean_deg,
       a.options.angle_bin_deg);
@@ -93,13 +103,13 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("\nspacing          %10zu  mean %.2f  p5 %.2f  p50 %.2f  p95 %.2f mm\n", t.spacing.count, t.spacing.mean,
       t.spacing.p5, t.spacing.p50, t.spacing.p95);
   if (!per_layer || a.per_layer.empty()) return out;
-  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside", "below",
-      "spans", "max", "p95", ">dmax", "angle", "space");
+  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside",
+      "below", "spans", "max", "p95", ">dmax", "angle", "space", "perim", "infill");
   for (const auto& f : a.per_layer)
-    add("%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f\n", f.layer, f.z_mm,
-        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_by.empty() ? -1 : f.carried_by.front(), f.spans.spans.count,
-        f.spans.spans.max, f.spans.spans.p95, 100 * f.spans.over_d_max_fraction, f.angles.mean_deg,
-        f.spacing.mean);
+    add("%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f %5.0f%% %5.0f%%\n", f.layer, f.z_mm,
+        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_by.empty() ? -1 : f.carried_by.front(),
+        f.spans.spans.count, f.spans.spans.max, f.spans.spans.p95, 100 * f.spans.over_d_max_fraction,
+        f.angles.mean_deg, f.spacing.mean, 100 * f.spans.perimeter.fraction, 100 * f.spans.infill.fraction);
   return out;
 }
 

@@ -50,6 +50,7 @@ RoleGrid make_grid(const LayerPaths& L, PathRole role) {
 struct LayerRaw {
   std::vector<double> spans, spacing, angles;
   double contact_mm = 0;
+  UnsupportedLength perimeter, infill;  ///< sums; fraction set when summarised
   std::vector<int> carried_by;  ///< support layers whose contacts were measured
 };
 
@@ -93,22 +94,30 @@ std::vector<Piece> merge(std::vector<Contact>& cs) {
   return out;
 }
 
-/// Spans of one path from its merged contacts (see analyze_supports for the rule).
-void spans_of(const std::vector<Piece>& ps, double total, bool closed, std::vector<double>& spans) {
+/// Spans of one path from its merged contacts (see analyze_supports for the rule). Returns
+/// their unsupported length: the points farther than d_max/2 from the nearer span end that
+/// rests on something (a contact piece; a path's open end rests on nothing).
+double spans_of(const std::vector<Piece>& ps, double total, bool closed, double d_max, std::vector<double>& spans) {
   if (ps.empty()) {
     spans.push_back(total);
-    return;
+    return total;  // touches nothing: every point is unsupported
   }
-  auto gap = [&](double from, double to, bool left_support, bool right_support) {
-    if (to - from > kMergeTolMm && (left_support || right_support)) spans.push_back(to - from);
+  double unsupported = 0;
+  auto gap = [&](double from, double to, bool left_support, bool right_support, int resting_ends) {
+    if (to - from > kMergeTolMm && (left_support || right_support)) {
+      spans.push_back(to - from);
+      unsupported += std::max(0.0, to - from - resting_ends * d_max / 2);
+    }
   };
-  for (size_t i = 0; i + 1 < ps.size(); ++i) gap(ps[i].e, ps[i + 1].s, ps[i].end_support, ps[i + 1].start_support);
+  for (size_t i = 0; i + 1 < ps.size(); ++i)
+    gap(ps[i].e, ps[i + 1].s, ps[i].end_support, ps[i + 1].start_support, 2);
   if (closed) {
-    gap(ps.back().e, total + ps.front().s, ps.back().end_support, ps.front().start_support);
+    gap(ps.back().e, total + ps.front().s, ps.back().end_support, ps.front().start_support, 2);
   } else {
-    gap(0, ps.front().s, false, ps.front().start_support);
-    gap(ps.back().e, total, ps.back().end_support, false);
+    gap(0, ps.front().s, false, ps.front().start_support, 1);
+    gap(ps.back().e, total, ps.back().end_support, false, 1);
   }
+  return unsupported;
 }
 
 /// Crossings: connected pieces of support contact; the angle from the longest contributor.
@@ -142,7 +151,7 @@ struct Carrier {
 /// Spans and crossings of object layer L over the support layers below it (B: the object
 /// layer below, or null).
 void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, const LayerPaths* B,
-                     const RoleGrid* bg, LayerRaw& raw) {
+                     const RoleGrid* bg, double d_max, LayerRaw& raw) {
   std::vector<double> offset;
   std::vector<Contact> all, sup;
   for (const LayerPath& p : L.paths) {
@@ -160,8 +169,16 @@ void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, con
     }
     all = sup;
     if (B) collect_contacts(L, p, offset, *B, *bg, false, all);
-    spans_of(merge(all), offset.back(), p.closed, raw.spans);
+    const size_t spans_before = raw.spans.size();
+    const double contact_before = raw.contact_mm;
+    const double unsupported = spans_of(merge(all), offset.back(), p.closed, d_max, raw.spans);
     crossings_of(sup, L, raw);
+    const ObjectPart part = classify_object_part(p.type);
+    if (part == ObjectPart::Other) continue;
+    UnsupportedLength& acc = part == ObjectPart::Perimeter ? raw.perimeter : raw.infill;
+    acc.over_support_mm += raw.contact_mm - contact_before;
+    for (size_t i = spans_before; i < raw.spans.size(); ++i) acc.over_support_mm += raw.spans[i];
+    acc.unsupported_mm += unsupported;
   }
 }
 
@@ -253,8 +270,21 @@ AngleFigures angle_figures(const std::vector<double>& angles, double bin_deg) {
   return a;
 }
 
-SpanFigures span_figures(const std::vector<double>& spans, double contact_mm, double d_max) {
+UnsupportedLength with_fraction(UnsupportedLength u) {
+  u.fraction = u.over_support_mm > 0 ? std::min(1.0, u.unsupported_mm / u.over_support_mm) : 0;
+  return u;
+}
+
+void add_to(UnsupportedLength& sum, const UnsupportedLength& u) {
+  sum.over_support_mm += u.over_support_mm;
+  sum.unsupported_mm += u.unsupported_mm;
+}
+
+SpanFigures span_figures(const std::vector<double>& spans, double contact_mm, double d_max,
+                         const UnsupportedLength& perimeter, const UnsupportedLength& infill) {
   SpanFigures f;
+  f.perimeter = with_fraction(perimeter);
+  f.infill = with_fraction(infill);
   f.spans = summarize(spans);
   for (double s : spans)
     if (s > d_max) {
@@ -337,10 +367,11 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     if (below.empty()) continue;
     const int b = layer_below(layers, has_obj, l, opt.carry_window_mm);
     measure_carried(layers[l], below, b < 0 ? nullptr : &layers[size_t(b)], b < 0 ? nullptr : &ogrid[size_t(b)],
-                    raw[l]);
+                    opt.d_max_mm, raw[l]);
   }
   std::vector<double> all_spans, all_spacing, all_angles;
   double all_contact = 0;
+  UnsupportedLength all_perimeter, all_infill;
   for (size_t l = 0; l < layers.size(); ++l) {
     if (has_sup[l]) spacing_of(layers[l], sgrid[l], opt, raw[l]);
     SupportLayerFigures f;
@@ -354,7 +385,7 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     if (has_sup[l]) ++a.support_layers;
     f.inside_object_mm = has_sup[l] ? inside_object(layers[l], ogrid[l], opt.inside_tolerance_mm) : 0;
     f.carried_by = raw[l].carried_by;
-    f.spans = span_figures(raw[l].spans, raw[l].contact_mm, opt.d_max_mm);
+    f.spans = span_figures(raw[l].spans, raw[l].contact_mm, opt.d_max_mm, raw[l].perimeter, raw[l].infill);
     f.angles = angle_figures(raw[l].angles, opt.angle_bin_deg);
     f.spacing = summarize(raw[l].spacing);
     a.total.support_length_mm += f.support_length_mm;
@@ -366,9 +397,11 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     all_spacing.insert(all_spacing.end(), raw[l].spacing.begin(), raw[l].spacing.end());
     all_angles.insert(all_angles.end(), raw[l].angles.begin(), raw[l].angles.end());
     all_contact += raw[l].contact_mm;
+    add_to(all_perimeter, raw[l].perimeter);
+    add_to(all_infill, raw[l].infill);
     a.per_layer.push_back(std::move(f));
   }
-  a.total.spans = span_figures(all_spans, all_contact, opt.d_max_mm);
+  a.total.spans = span_figures(all_spans, all_contact, opt.d_max_mm, all_perimeter, all_infill);
   a.total.angles = angle_figures(all_angles, opt.angle_bin_deg);
   a.total.spacing = summarize(std::move(all_spacing));
   const double d = filament_diameter_of(g, opt.paths.filament_diameter_mm);

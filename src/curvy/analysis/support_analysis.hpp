@@ -36,6 +36,13 @@ struct LengthSummary {
 };
 LengthSummary summarize(std::vector<double> values);
 
+/// Object path length over support, and how much of it is too far from a contact.
+struct UnsupportedLength {
+  double over_support_mm = 0;  ///< span length plus support contact length
+  double unsupported_mm = 0;   ///< points of spans farther than d_max/2 from both span ends
+  double fraction = 0;         ///< unsupported_mm / over_support_mm (0 if none)
+};
+
 /// Spans: pieces of an object path between points where it is supported.
 struct SpanFigures {
   LengthSummary spans;
@@ -43,6 +50,10 @@ struct SpanFigures {
   double over_d_max_fraction = 0;   ///< over_d_max / count (0 if none)
   double over_d_max_length_mm = 0;  ///< total length of those spans
   double contact_length_mm = 0;     ///< object path length resting on support
+  /// By length instead of by count, for perimeters (external + internal) and infill (all
+  /// infill types) apart: a long span weighs by its length, so an edge that runs along
+  /// the support lines without crossing them shows.
+  UnsupportedLength perimeter, infill;
 };
 
 /// Crossings of object paths over support: one per connected contact piece.
@@ -89,6 +100,12 @@ struct SupportAnalysis {
 /// - a *span* is a maximal unsupported piece of an object path that ends on support at
 ///   least at one end (or a whole path touching nothing); pieces between two object
 ///   contacts are the object's own bridges and are not counted; loops wrap around;
+/// - *unsupported by length*: a point of a span is unsupported when its distance along the
+///   path to the nearer span end that rests on something (a support crossing, or the object
+///   below where the span starts from the object) exceeds d_max/2: a span of length L
+///   between two such ends adds max(0, L − d_max), one open at a path end adds
+///   max(0, L − d_max/2), and a whole path touching nothing adds all of it. Over support
+///   = spans + support contact; reported for perimeters and for infill;
 /// - a *crossing* is a connected piece of support contact; its angle is the acute angle
 ///   between the object segment and the support segment that touches it longest;
 /// - *spacing*: from sample points on every support segment, the distance across (along
