@@ -1,4 +1,4 @@
-// curvy slice MODEL -o OUT.gcode: the whole pipeline.
+// curvy slice MODEL -o OUT.gcode [--quality Q.ply]: the whole pipeline.
 #include <cstdio>
 
 #include "commands.hpp"
@@ -11,7 +11,7 @@ namespace curvy::cli {
 
 namespace {
 struct SliceArgs {
-  std::string model, out, stats, debug_dir;
+  std::string model, quality, out, stats, debug_dir;
   std::vector<size_t> debug_layers;
   bool quiet = false, supports = false;
   SettingsArgs settings;
@@ -31,7 +31,7 @@ int run_slice(const SliceArgs& a) {
     if (ec || !std::filesystem::is_directory(a.debug_dir))
       throw Error(ErrorKind::Io, "cannot create the debug folder " + a.debug_dir + ": " + ec.message());
   }
-  const SliceJobResult r = run_slice_job(a.model, s, a.out, make_progress(a.quiet), job);
+  const SliceJobResult r = run_slice_job(SliceJobInput{a.model, a.quality}, s, a.out, make_progress(a.quiet), job);
   for (const CurvyLayerDebug& d : r.curvy_debug) {
     const auto base = std::filesystem::path(a.debug_dir) / ("layer_" + std::to_string(d.index));
     write_curvy_debug_png(d, base.string() + ".png");
@@ -78,6 +78,9 @@ Command add_slice_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("slice", "slice a mesh (STL, OBJ, PLY, 3MF) into G-code");
   cmd->add_option("model", a->model, "mesh file")->required();
   cmd->add_option("-o,--output", a->out, "G-code file to write (written atomically)")->required();
+  cmd->add_option("--quality", a->quality,
+                  "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor), in MODEL's own "
+                  "coordinates; vertices are matched by position. Default per quality.source");
   cmd->add_option("--stats", a->stats, "write statistics (layers, filament, time, timings) as JSON");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress or summary");
   cmd->add_flag("--supports", a->supports,
