@@ -45,6 +45,7 @@ target_include_directories(curvy_flags INTERFACE ${CMAKE_SOURCE_DIR}/src)
 # stage can only include the stages below it.
 add_subdirectory(src/curvy/core)
 add_subdirectory(src/curvy/geometry)
+add_subdirectory(src/curvy/path)
 add_subdirectory(src/curvy/mesh)
 add_subdirectory(src/curvy/io)
 add_subdirectory(src/curvy/settings)

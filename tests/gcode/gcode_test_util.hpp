@@ -7,7 +7,7 @@
 
 #include "curvy/gcode/reader.hpp"
 #include "curvy/gcode/writer.hpp"
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 
 namespace curvy::test {
 

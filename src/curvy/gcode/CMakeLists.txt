@@ -5,4 +5,4 @@ add_library(curvy_gcode STATIC
   reader.cpp
   stats.cpp
 )
-target_link_libraries(curvy_gcode PUBLIC curvy_print)
+target_link_libraries(curvy_gcode PUBLIC curvy_path)

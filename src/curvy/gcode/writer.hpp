@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 
 namespace curvy {
 

@@ -53,6 +53,11 @@ double area_mm2(const ExPolygon& e);
 double area_mm2(const ExPolygons& es);
 /// Length in mm of an open polyline (closed = also the closing segment).
 double length_mm(const Path& p, bool closed);
+/// Squared distance in units^2 (double: products of coordinates may exceed 2^53 only on absurd beds).
+inline double dist2(const Point& a, const Point& b) {
+  const double dx = double(a.X - b.X), dy = double(a.Y - b.Y);
+  return dx * dx + dy * dy;
+}
 BBox2 bbox(const Path& p);
 BBox2 bbox(const ExPolygon& e);
 BBox2 bbox(const ExPolygons& es);

@@ -1,6 +1,5 @@
 # print: the object's own toolpaths (perimeters, skins, infill, bridges, skirt).
 add_library(curvy_print STATIC
-  toolpaths.cpp
   object_print.cpp
   perimeters.cpp
   skins.cpp
@@ -8,4 +7,4 @@ add_library(curvy_print STATIC
   ordering.cpp
   detail/geom.cpp
 )
-target_link_libraries(curvy_print PUBLIC curvy_slicing curvy_geometry PRIVATE TBB::tbb)
+target_link_libraries(curvy_print PUBLIC curvy_slicing curvy_path curvy_geometry PRIVATE TBB::tbb)

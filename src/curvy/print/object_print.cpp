@@ -8,6 +8,7 @@
 #include <cmath>
 #include <thread>
 
+#include "curvy/path/path_helpers.hpp"
 #include "curvy/print/detail/geom.hpp"
 #include "curvy/print/infill.hpp"
 #include "curvy/print/ordering.hpp"

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "curvy/core/progress.hpp"
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 #include "curvy/slicing/slicer.hpp"
 
 namespace curvy {

@@ -4,7 +4,7 @@
 
 namespace curvy {
 
-using print_detail::dist2;
+using geo::dist2;
 using print_detail::nearest_vertex;
 
 void append_loops(const geo::ExPolygons& regions, const ExtrusionPath& style, geo::Point& pos,

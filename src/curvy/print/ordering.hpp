@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "curvy/geometry/polygon.hpp"
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 
 namespace curvy {
 

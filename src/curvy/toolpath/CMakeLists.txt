@@ -2,4 +2,4 @@
 add_library(curvy_toolpath STATIC
   zigzag.cpp
 )
-target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_print curvy_geometry curvy_flags PRIVATE TBB::tbb)
+target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_geometry curvy_flags PRIVATE TBB::tbb)

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "curvy/print/infill.hpp"
+#include "curvy/path/path_helpers.hpp"
 
 namespace curvy {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "curvy/core/progress.hpp"
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 #include "curvy/support/support_regions.hpp"
 
 namespace curvy {

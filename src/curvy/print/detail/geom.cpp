@@ -39,7 +39,7 @@ size_t nearest_vertex(const geo::Path& ring, const geo::Point& p) {
   size_t best = 0;
   double bd = 1e300;
   for (size_t i = 0; i < ring.size(); ++i) {
-    const double d = dist2(ring[i], p);
+    const double d = geo::dist2(ring[i], p);
     if (d < bd) { bd = d; best = i; }
   }
   return best;

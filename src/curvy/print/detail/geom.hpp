@@ -15,12 +15,6 @@ inline double flow_spacing_mm(double width_mm, double height_mm) {
   return width_mm - height_mm * (1.0 - M_PI / 4.0);
 }
 
-/// Squared distance in units^2 (double: products of coordinates may exceed 2^53 only on absurd beds).
-inline double dist2(const geo::Point& a, const geo::Point& b) {
-  const double dx = double(a.X - b.X), dy = double(a.Y - b.Y);
-  return dx * dx + dy * dy;
-}
-
 /// Squared distance from p to the segment ab.
 double seg_dist2(const geo::Point& p, const geo::Point& a, const geo::Point& b);
 

@@ -1,6 +1,6 @@
 #pragma once
 // What gets printed on a layer: extrusion paths with a role, width and speed,
-// in print order. Produced by print/ (the object) and later support/; consumed
+// in print order. Produced by print/ (the object) and toolpath/ (supports); consumed
 // by gcode/. Paths are in integer coordinates (geo::Point, micrometres).
 #include <cstddef>
 #include <string_view>

@@ -1,4 +1,4 @@
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 
 namespace curvy {
 
