@@ -21,6 +21,7 @@ function(curvy_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(geometry)
 add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(settings)

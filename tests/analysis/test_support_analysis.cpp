@@ -5,7 +5,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "curvy/analysis/detail/segment_grid.hpp"
 #include "curvy/analysis/support_analysis.hpp"
 #include "gcode_builder.hpp"
 
@@ -266,20 +265,6 @@ TEST(SupportAnalysis, WidthFromExtrusionWhenNoWidthComment) {
   ASSERT_EQ(layers[0].segments.size(), 1u);
   EXPECT_NEAR(layers[0].segments[0].width_mm, 0.4, 1e-5);
   EXPECT_EQ(layers[0].paths[0].role, PathRole::Support);
-}
-
-TEST(SupportAnalysis, CapsuleIntervalExact) {
-  // The x axis from 0 to 10 against a point-like capsule at (5, 0.6) of radius 1:
-  // |x − 5| ≤ 0.8.
-  auto iv = detail::capsule_interval({0, 0}, {10, 0}, {5, 0.6}, {5, 0.6}, 1.0);
-  ASSERT_TRUE(iv);
-  EXPECT_NEAR(iv->t0, 0.42, kTol);
-  EXPECT_NEAR(iv->t1, 0.58, kTol);
-  EXPECT_FALSE(detail::capsule_interval({0, 0}, {10, 0}, {5, 2}, {6, 2}, 1.0));
-  auto par = detail::capsule_interval({0, 0}, {10, 0}, {2, 0.5}, {4, 0.5}, 1.0);
-  ASSERT_TRUE(par);  // rectangle part [2, 4] widened by the end disks √(1 − 0.25)
-  EXPECT_NEAR(par->t0, (2 - std::sqrt(0.75)) / 10, kTol);
-  EXPECT_NEAR(par->t1, (4 + std::sqrt(0.75)) / 10, kTol);
 }
 
 TEST(SupportAnalysis, JsonHasTheFigures) {

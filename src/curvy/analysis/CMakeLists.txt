@@ -3,7 +3,6 @@
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 add_library(curvy_analysis STATIC
   layer_paths.cpp
-  segment_grid.cpp
   support_analysis.cpp
   report.cpp
   preview.cpp

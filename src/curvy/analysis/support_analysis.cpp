@@ -5,12 +5,12 @@
 #include <limits>
 #include <memory>
 
-#include "curvy/analysis/detail/segment_grid.hpp"
+#include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy {
 
 namespace {
-using detail::SegmentGrid;
+using geo::SegmentGrid;
 
 /// Grid cell edge (mm): about two extrusion widths, so a contact query touches few cells.
 constexpr double kCellMm = 1.0;
@@ -63,7 +63,7 @@ void collect_contacts(const LayerPaths& L, const LayerPath& path, const std::vec
     const double len = norm(s.b - s.a);
     other.grid->visit(s.a, s.b, (s.width_mm + other.max_width) / 2, [&](uint32_t id) {
       const PathSegment& t = O.segments[id];
-      const auto iv = detail::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2);
+      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2);
       if (!iv) return;
       out.push_back({offset[k] + iv->t0 * len, offset[k] + iv->t1 * len, support, sid, id});
     });
@@ -127,7 +127,7 @@ void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, LayerRaw& raw)
     }
     const PathSegment& o = L.segments[sup[best].object_seg];
     const PathSegment& t = sup[best].support_layer->segments[sup[best].support_seg];
-    raw.angles.push_back(detail::acute_angle_deg(o.b - o.a, t.b - t.a));
+    raw.angles.push_back(geo::acute_angle_deg(o.b - o.a, t.b - t.a));
     raw.contact_mm += end - sup[i].s;
     i = j;
   }
@@ -169,13 +169,13 @@ void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, con
 double inside_object(const LayerPaths& L, const RoleGrid& og, double tol) {
   if (og.grid->empty()) return 0;
   double total = 0;
-  std::vector<detail::ParamInterval> ivs;
+  std::vector<geo::ParamInterval> ivs;
   for (const PathSegment& s : L.segments) {
     if (L.paths[s.path].role != PathRole::Support) continue;
     ivs.clear();
     og.grid->visit(s.a, s.b, (s.width_mm + og.max_width) / 2 - tol, [&](uint32_t id) {
       const PathSegment& t = L.segments[id];
-      if (auto iv = detail::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2 - tol))
+      if (auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2 - tol))
         ivs.push_back(*iv);
     });
     std::sort(ivs.begin(), ivs.end(), [](auto& a, auto& b) { return a.t0 < b.t0; });
@@ -214,7 +214,7 @@ double nearest_across(const LayerPaths& L, const SegmentGrid& grid, uint32_t sel
     const double to = std::min(max_mm, from + kCellMm);
     grid.visit(o + dir * from, o + dir * to, 0, [&](uint32_t id) {
       if (path_neighbours(L, self, id)) return;
-      const auto t = detail::ray_hit(o, dir, L.segments[id].a, L.segments[id].b);
+      const auto t = geo::ray_hit(o, dir, L.segments[id].a, L.segments[id].b);
       if (t && *t > 0 && *t < best) best = *t;
     });
   }

@@ -1,25 +1,21 @@
 #include "curvy/print/skins.hpp"
 
+#include "curvy/geometry/culled_booleans.hpp"
+
 namespace curvy {
 
 namespace {
 
-// Whether the bounding boxes of a and b overlap (a cheap test before a Clipper call).
-bool boxes_overlap(const geo::ExPolygons& a, const geo::ExPolygons& b) {
-  const geo::BBox2 p = geo::bbox(a), q = geo::bbox(b);
-  return p.min_x <= q.max_x && q.min_x <= p.max_x && p.min_y <= q.max_y && q.min_y <= p.max_y;
-}
-
 // The part of `region` not covered (`cover` null means nothing covers it).
 geo::ExPolygons uncovered(const geo::ExPolygons& region, const geo::ExPolygons* cover) {
-  if (cover == nullptr || cover->empty() || !boxes_overlap(region, *cover)) return region;
+  if (cover == nullptr || cover->empty() || !geo::boxes_overlap(region, *cover)) return region;
   return geo::difference_ex(region, *cover);
 }
 
 // `base` plus the part of `region` inside `extra` (null: base unchanged).
 geo::ExPolygons with_margin(geo::ExPolygons base, const geo::ExPolygons& region,
                             const geo::ExPolygons* extra) {
-  if (extra == nullptr || extra->empty() || !boxes_overlap(region, *extra)) return base;
+  if (extra == nullptr || extra->empty() || !geo::boxes_overlap(region, *extra)) return base;
   geo::ExPolygons add = geo::intersection_ex(region, *extra);
   if (add.empty()) return base;
   if (base.empty()) return add;

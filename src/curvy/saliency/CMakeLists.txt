@@ -2,4 +2,4 @@
 add_library(curvy_saliency STATIC
   saliency.cpp
 )
-target_link_libraries(curvy_saliency PUBLIC curvy_mesh PRIVATE TBB::tbb)
+target_link_libraries(curvy_saliency PUBLIC curvy_mesh PRIVATE curvy_geometry TBB::tbb)

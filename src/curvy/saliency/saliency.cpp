@@ -20,6 +20,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "curvy/geometry/point_grid.hpp"
+
 namespace curvy {
 
 namespace {
@@ -50,54 +52,6 @@ class GaussTable {
   double scale_;
   std::array<float, kN + 2> v_{};
 };
-
-/// Vertices bucketed in a dense uniform grid (counting sort), positions copied
-/// in bucket order so a neighbourhood scan reads contiguous memory.
-struct VertexGrid {
-  double cell = 1;
-  Vec3d origin;
-  int nx = 1, ny = 1, nz = 1;
-  std::vector<uint32_t> start;  ///< cell -> first slot; size cells + 1
-  std::vector<float> x, y, z, value;
-
-  int cell_of(double p, double o, int n) const { return std::clamp(int((p - o) / cell), 0, n - 1); }
-  size_t index(int i, int j, int k) const { return (size_t(k) * size_t(ny) + size_t(j)) * size_t(nx) + size_t(i); }
-};
-
-VertexGrid build_grid(const TriangleMesh& mesh, const std::vector<double>& values, double cell) {
-  // Cap cells per axis so a tiny epsilon cannot make the grid explode; a
-  // coarser grid is only slower, never wrong.
-  constexpr int kMaxCellsPerAxis = 256;
-  VertexGrid g;
-  const BBox3d box = mesh.bbox();
-  const Vec3d size = box.size();
-  g.cell = std::max({cell, size.x / kMaxCellsPerAxis, size.y / kMaxCellsPerAxis, size.z / kMaxCellsPerAxis});
-  g.origin = box.min;
-  g.nx = std::max(1, int(std::ceil(size.x / g.cell)));
-  g.ny = std::max(1, int(std::ceil(size.y / g.cell)));
-  g.nz = std::max(1, int(std::ceil(size.z / g.cell)));
-  const size_t cells = size_t(g.nx) * size_t(g.ny) * size_t(g.nz);
-  std::vector<uint32_t> cell_of(mesh.vertices.size());
-  g.start.assign(cells + 1, 0);
-  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vec3d& p = mesh.vertices[v];
-    cell_of[v] = uint32_t(g.index(g.cell_of(p.x, box.min.x, g.nx), g.cell_of(p.y, box.min.y, g.ny),
-                                  g.cell_of(p.z, box.min.z, g.nz)));
-    ++g.start[cell_of[v] + 1];
-  }
-  for (size_t c = 0; c < cells; ++c) g.start[c + 1] += g.start[c];
-  std::vector<uint32_t> fill(g.start.begin(), g.start.end() - 1);
-  const size_t n = mesh.vertices.size();
-  g.x.resize(n), g.y.resize(n), g.z.resize(n), g.value.resize(n);
-  for (size_t v = 0; v < n; ++v) {
-    const uint32_t s = fill[cell_of[v]]++;
-    g.x[s] = float(mesh.vertices[v].x - g.origin.x);
-    g.y[s] = float(mesh.vertices[v].y - g.origin.y);
-    g.z[s] = float(mesh.vertices[v].z - g.origin.z);
-    g.value[s] = float(values[v]);
-  }
-  return g;
-}
 
 /// Vertex 1-ring as CSR arrays (for the local maxima of each level).
 struct Adjacency {
@@ -133,7 +87,7 @@ struct NeighbourBuffer {
 };
 
 /// Fills `buf` with the vertices within sqrt(cut2.back()) of p (cut2 ascending).
-void gather_neighbours(const VertexGrid& g, const Vec3d& pv, int reach, const std::vector<float>& cut2,
+void gather_neighbours(const geo::PointGrid& g, const Vec3d& pv, int reach, const std::vector<float>& cut2,
                        NeighbourBuffer& buf) {
   const size_t ns = cut2.size();
   const float px = float(pv.x - g.origin.x), py = float(pv.y - g.origin.y), pz = float(pv.z - g.origin.z);
@@ -271,7 +225,7 @@ std::vector<float> mesh_saliency(const TriangleMesh& mesh, const SaliencyOptions
   const double radius = opt.window_sigmas * sig.back() * eps;
   // Cells of a quarter window: rows are cut to the window, so finer cells
   // scan less outside it (the box of half-window cells scans 3.7x the ball).
-  const VertexGrid g = build_grid(mesh, curv, radius / 4);
+  const geo::PointGrid g = geo::build_point_grid(mesh.vertices, curv, radius / 4);
   const int reach = int(std::ceil(radius / g.cell));
   const GaussTable gauss(opt.window_sigmas * opt.window_sigmas / 2);
   // smoothed[k * n + v] = G(C, v, sigma_k)

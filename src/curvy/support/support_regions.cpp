@@ -10,10 +10,16 @@
 #include <thread>
 
 #include "curvy/core/vec.hpp"
+#include "curvy/geometry/culled_booleans.hpp"
 
 namespace curvy {
 
 namespace {
+
+using geo::difference_near;
+using geo::intersection_near;
+using geo::near_box;
+using geo::union_near;
 
 // Slices are simplified to 0.01 mm (SliceOptions::simplify_tolerance_mm), so two
 // layers of a vertical wall may differ by about that much: differences below
@@ -38,71 +44,6 @@ std::vector<geo::ExPolygons> shadows_from_below(const std::vector<SliceLayer>& L
     shadow[k] = acc;
   }
   return shadow;
-}
-
-// Boolean operations where only polygons whose boxes overlap take part: the
-// support columns of a large model are mostly far from most of its slice, and
-// Clipper's cost grows with every vertex it is given.
-std::vector<geo::BBox2> boxes(const geo::ExPolygons& es) {
-  std::vector<geo::BBox2> b;
-  b.reserve(es.size());
-  for (const auto& e : es) b.push_back(geo::bbox(e));
-  return b;
-}
-
-// Splits `subject` into the polygons near `other` (box overlap) and the rest;
-// other_near gets the polygons of `other` near some subject polygon.
-void split_near(const geo::ExPolygons& subject, const geo::ExPolygons& other, geo::ExPolygons& near,
-                geo::ExPolygons& far, geo::ExPolygons& other_near) {
-  const auto ob = boxes(other);
-  std::vector<char> used(other.size(), 0);
-  for (const auto& e : subject) {
-    const geo::BBox2 b = geo::bbox(e);
-    bool any = false;
-    for (size_t j = 0; j < ob.size(); ++j)
-      if (b.overlaps(ob[j])) { any = true; used[j] = 1; }
-    (any ? near : far).push_back(e);
-  }
-  for (size_t j = 0; j < other.size(); ++j)
-    if (used[j]) other_near.push_back(other[j]);
-}
-
-geo::ExPolygons difference_near(const geo::ExPolygons& subject, const geo::ExPolygons& clip) {
-  if (subject.empty() || clip.empty()) return subject;
-  geo::ExPolygons near, far, clip_near;
-  split_near(subject, clip, near, far, clip_near);
-  if (near.empty()) return subject;
-  geo::ExPolygons out = geo::difference_ex(near, clip_near);
-  out.insert(out.end(), far.begin(), far.end());
-  return out;
-}
-
-geo::ExPolygons intersection_near(const geo::ExPolygons& a, const geo::ExPolygons& b) {
-  if (a.empty() || b.empty()) return {};
-  geo::ExPolygons near, far, b_near;
-  split_near(a, b, near, far, b_near);
-  return near.empty() ? geo::ExPolygons{} : geo::intersection_ex(near, b_near);
-}
-
-geo::ExPolygons union_near(const geo::ExPolygons& a, const geo::ExPolygons& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  geo::ExPolygons near, far, b_near;
-  split_near(a, b, near, far, b_near);
-  // b's polygons far from a are still unioned among themselves (they may overlap).
-  geo::ExPolygons out = geo::union_ex(near, b);
-  out.insert(out.end(), far.begin(), far.end());
-  return out;
-}
-
-// The polygons of `es` whose boxes come within `margin_mm` of `box`.
-geo::ExPolygons near_box(const geo::ExPolygons& es, geo::BBox2 box, double margin_mm) {
-  const geo::Coord m = geo::scaled(margin_mm);
-  box.min_x -= m; box.min_y -= m; box.max_x += m; box.max_y += m;
-  geo::ExPolygons out;
-  for (const auto& e : es)
-    if (geo::bbox(e).overlaps(box)) out.push_back(e);
-  return out;
 }
 
 }  // namespace

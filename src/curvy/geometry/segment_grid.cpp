@@ -1,15 +1,12 @@
-#include "curvy/analysis/detail/segment_grid.hpp"
+#include "curvy/geometry/segment_grid.hpp"
 
 #include <cmath>
-#include <limits>
 
-namespace curvy::detail {
+namespace curvy::geo {
 
 namespace {
 /// Squared lengths below this (mm²) are degenerate segments.
 constexpr double kDegenerate2 = 1e-18;
-/// The grid never has more cells than this; the cell grows instead.
-constexpr double kMaxCells = 4e6;
 
 /// {t : lo <= c0 + c1·t <= hi} intersected with [0, 1], as [t0, t1] (t0 > t1: empty).
 ParamInterval linear_band(double c0, double c1, double lo, double hi) {
@@ -76,53 +73,4 @@ double acute_angle_deg(Vec2d u, Vec2d v) {
   return rad_to_deg(std::acos(c));
 }
 
-SegmentGrid::SegmentGrid(const std::vector<PathSegment>& segs, std::vector<uint32_t> ids, double cell_mm)
-    : segs_(segs), ids_(std::move(ids)), cell_(cell_mm) {
-  if (ids_.empty()) return;
-  double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
-  for (uint32_t id : ids_) {
-    const PathSegment& s = segs_[id];
-    xmin = std::min({xmin, s.a.x, s.b.x});
-    xmax = std::max({xmax, s.a.x, s.b.x});
-    ymin = std::min({ymin, s.a.y, s.b.y});
-    ymax = std::max({ymax, s.a.y, s.b.y});
-  }
-  const double w = xmax - xmin + 1e-6, h = ymax - ymin + 1e-6;
-  if (w * h / (cell_ * cell_) > kMaxCells) cell_ = std::sqrt(w * h / kMaxCells);
-  x0_ = xmin;
-  y0_ = ymin;
-  nx_ = static_cast<int>(std::floor(w / cell_)) + 1;
-  ny_ = static_cast<int>(std::floor(h / cell_)) + 1;
-  const size_t cells = size_t(nx_) * size_t(ny_);
-  start_.assign(cells + 1, 0);
-  for (uint32_t id : ids_) cells_of(segs_[id], [&](size_t c) { ++start_[c + 1]; });
-  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-  items_.resize(start_[cells]);
-  std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
-  for (uint32_t id : ids_) cells_of(segs_[id], [&](size_t c) { items_[fill[c]++] = id; });
-  seen_.assign(segs_.size(), 0);
-}
-
-template <class F>
-void SegmentGrid::cells_of(const PathSegment& s, F&& f) const {
-  // Each piece adds its cells; a cell touched by two consecutive pieces is listed once.
-  const double len = norm(s.b - s.a);
-  const int pieces = std::max(1, static_cast<int>(std::ceil(len / cell_)));
-  int px0 = -1, px1 = -2, py0 = -1, py1 = -2;  // the previous piece's cell range
-  for (int k = 0; k < pieces; ++k) {
-    const Vec2d p = s.a + (s.b - s.a) * (double(k) / pieces), q = s.a + (s.b - s.a) * (double(k + 1) / pieces);
-    const int x0 = cx(std::min(p.x, q.x)), x1 = cx(std::max(p.x, q.x));
-    const int y0 = cy(std::min(p.y, q.y)), y1 = cy(std::max(p.y, q.y));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        if (x >= px0 && x <= px1 && y >= py0 && y <= py1) continue;
-        f(size_t(y) * size_t(nx_) + size_t(x));
-      }
-    px0 = x0;
-    px1 = x1;
-    py0 = y0;
-    py1 = y1;
-  }
-}
-
-}  // namespace curvy::detail
+}  // namespace curvy::geo

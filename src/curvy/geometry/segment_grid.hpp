@@ -1,0 +1,132 @@
+#pragma once
+// A uniform grid over a set of 2D segments (mm, double), and the small exact
+// segment/capsule/ray tests used with it (the support analysis is built from them).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+
+namespace curvy::geo {
+
+/// Parameter interval [t0, t1] ⊆ [0, 1] along a segment.
+struct ParamInterval {
+  double t0 = 0, t1 = 0;
+};
+
+/// Where the segment p0→p1 lies within distance r of the segment a–b (the capsule of
+/// radius r around it): an interval, since the capsule is convex; nullopt if nowhere.
+std::optional<ParamInterval> capsule_interval(Vec2d p0, Vec2d p1, Vec2d a, Vec2d b, double r);
+
+/// Distance t >= 0 along the ray o + t·dir (dir a unit vector) to the segment a–b, if hit.
+std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b);
+
+/// Acute angle between two directions, degrees in [0, 90].
+double acute_angle_deg(Vec2d u, Vec2d v);
+
+/// Uniform grid over a subset of a list of segments. A segment is listed in every cell
+/// that a piece of it (pieces no longer than a cell) touches, so long diagonal infill lines
+/// do not fill their whole bounding box. Queries visit each candidate once.
+class SegmentGrid {
+ public:
+  /// `ids` index into `segs`, whose elements have their ends as Vec2d members a and b;
+  /// the grid does not keep `segs`.
+  template <class Segment>
+  SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t> ids, double cell_mm);
+  bool empty() const { return ids_.empty(); }
+  /// Calls f(id) once for every listed segment that may lie within r of segment p–q.
+  template <class F>
+  void visit(Vec2d p, Vec2d q, double r, F&& f) const {
+    if (ids_.empty()) return;
+    ++stamp_;
+    const double len = norm(q - p);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(len / cell_)));
+    for (int k = 0; k < pieces; ++k) {
+      const Vec2d s = p + (q - p) * (double(k) / pieces), e = p + (q - p) * (double(k + 1) / pieces);
+      const int x0 = cx(std::min(s.x, e.x) - r), x1 = cx(std::max(s.x, e.x) + r);
+      const int y0 = cy(std::min(s.y, e.y) - r), y1 = cy(std::max(s.y, e.y) + r);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const size_t c = size_t(y) * size_t(nx_) + size_t(x);
+          for (uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
+            const uint32_t id = items_[i];
+            if (seen_[id] == stamp_) continue;
+            seen_[id] = stamp_;
+            f(id);
+          }
+        }
+    }
+  }
+
+ private:
+  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1); }
+  template <class F>
+  void cells_of(Vec2d a, Vec2d b, F&& f) const;
+
+  /// The grid never has more cells than this; the cell grows instead.
+  static constexpr double kMaxCells = 4e6;
+
+  std::vector<uint32_t> ids_;
+  double cell_ = 1, x0_ = 0, y0_ = 0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<uint32_t> start_, items_;  ///< CSR: cell c lists items_[start_[c] .. start_[c+1])
+  mutable std::vector<uint32_t> seen_;   ///< per segment: stamp of the last query that visited it
+  mutable uint32_t stamp_ = 0;
+};
+
+template <class Segment>
+SegmentGrid::SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t> ids, double cell_mm)
+    : ids_(std::move(ids)), cell_(cell_mm) {
+  if (ids_.empty()) return;
+  double xmin = std::numeric_limits<double>::infinity(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+  for (uint32_t id : ids_) {
+    const Segment& s = segs[id];
+    xmin = std::min({xmin, s.a.x, s.b.x});
+    xmax = std::max({xmax, s.a.x, s.b.x});
+    ymin = std::min({ymin, s.a.y, s.b.y});
+    ymax = std::max({ymax, s.a.y, s.b.y});
+  }
+  const double w = xmax - xmin + 1e-6, h = ymax - ymin + 1e-6;
+  if (w * h / (cell_ * cell_) > kMaxCells) cell_ = std::sqrt(w * h / kMaxCells);
+  x0_ = xmin;
+  y0_ = ymin;
+  nx_ = static_cast<int>(std::floor(w / cell_)) + 1;
+  ny_ = static_cast<int>(std::floor(h / cell_)) + 1;
+  const size_t cells = size_t(nx_) * size_t(ny_);
+  start_.assign(cells + 1, 0);
+  for (uint32_t id : ids_) cells_of(segs[id].a, segs[id].b, [&](size_t c) { ++start_[c + 1]; });
+  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  items_.resize(start_[cells]);
+  std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+  for (uint32_t id : ids_) cells_of(segs[id].a, segs[id].b, [&](size_t c) { items_[fill[c]++] = id; });
+  seen_.assign(segs.size(), 0);
+}
+
+template <class F>
+void SegmentGrid::cells_of(Vec2d a, Vec2d b, F&& f) const {
+  // Each piece adds its cells; a cell touched by two consecutive pieces is listed once.
+  const double len = norm(b - a);
+  const int pieces = std::max(1, static_cast<int>(std::ceil(len / cell_)));
+  int px0 = -1, px1 = -2, py0 = -1, py1 = -2;  // the previous piece's cell range
+  for (int k = 0; k < pieces; ++k) {
+    const Vec2d p = a + (b - a) * (double(k) / pieces), q = a + (b - a) * (double(k + 1) / pieces);
+    const int x0 = cx(std::min(p.x, q.x)), x1 = cx(std::max(p.x, q.x));
+    const int y0 = cy(std::min(p.y, q.y)), y1 = cy(std::max(p.y, q.y));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        if (x >= px0 && x <= px1 && y >= py0 && y <= py1) continue;
+        f(size_t(y) * size_t(nx_) + size_t(x));
+      }
+    px0 = x0;
+    px1 = x1;
+    py0 = y0;
+    py1 = y1;
+  }
+}
+
+}  // namespace curvy::geo
