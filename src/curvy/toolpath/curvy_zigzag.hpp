@@ -17,7 +17,7 @@
 
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
-#include "curvy/print/toolpaths.hpp"
+#include "curvy/path/toolpaths.hpp"
 #include "curvy/support/support_regions.hpp"
 #include "curvy/toolpath/bidirectional_field.hpp"
 #include "curvy/toolpath/connect_streamlines.hpp"
