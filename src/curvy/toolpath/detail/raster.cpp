@@ -28,20 +28,23 @@ bool Grid2::locate(const Vec2d& p, int& ix, int& iy) const {
 std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
   std::vector<uint8_t> mask(g.size(), 0);
   if (g.size() == 0) return mask;
-  // Scanline fill at the cell centres: every ring edge toggles the cells to its right.
-  std::vector<std::vector<double>> xs(size_t(g.ny));
+  // Scanline fill at the cell centres with the non-zero winding rule: each ring
+  // edge crossing a row adds its direction (contours counter-clockwise, holes
+  // clockwise), so touching or overlapping rings cannot flip a whole row.
+  std::vector<std::vector<std::pair<double, int>>> xs(size_t(g.ny));
   auto add_ring = [&](const geo::Path& ring) {
     const size_t n = ring.size();
     for (size_t k = 0; k < n; ++k) {
       const Vec2d a = geo::to_vec(ring[k]), b = geo::to_vec(ring[(k + 1) % n]);
       if (a.y == b.y) continue;
+      const int dir = b.y > a.y ? 1 : -1;
       const double ylo = std::min(a.y, b.y), yhi = std::max(a.y, b.y);
-      int r0 = std::max(0, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
-      int r1 = std::min(g.ny - 1, int(std::ceil((yhi - g.y0) / g.cell - 0.5)) - 1);
+      const int r0 = std::max(0, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
+      const int r1 = std::min(g.ny - 1, int(std::ceil((yhi - g.y0) / g.cell - 0.5)));
       for (int r = r0; r <= r1; ++r) {
         const double y = g.y0 + (r + 0.5) * g.cell;
         if (y < ylo || y >= yhi) continue;
-        xs[size_t(r)].push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+        xs[size_t(r)].push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), dir});
       }
     }
   };
@@ -52,9 +55,12 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
   for (int r = 0; r < g.ny; ++r) {
     auto& row = xs[size_t(r)];
     std::sort(row.begin(), row.end());
-    for (size_t k = 0; k + 1 < row.size(); k += 2) {
-      const int c0 = std::max(0, int(std::ceil((row[k] - g.x0) / g.cell - 0.5)));
-      const int c1 = std::min(g.nx - 1, int(std::floor((row[k + 1] - g.x0) / g.cell - 0.5)));
+    int wind = 0;
+    for (size_t k = 0; k + 1 < row.size(); ++k) {
+      wind += row[k].second;
+      if (wind == 0) continue;
+      const int c0 = std::max(0, int(std::ceil((row[k].first - g.x0) / g.cell - 0.5)));
+      const int c1 = std::min(g.nx - 1, int(std::floor((row[k + 1].first - g.x0) / g.cell - 0.5)));
       for (int c = c0; c <= c1; ++c) mask[g.index(c, r)] = 1;
     }
   }

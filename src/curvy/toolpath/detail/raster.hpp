@@ -26,8 +26,8 @@ struct Grid2 {
   bool locate(const Vec2d& p, int& ix, int& iy) const;
 };
 
-/// 1 for the cells whose centre is inside `region` (even-odd over all rings,
-/// which is the inside of properly nested polygons with holes), else 0.
+/// 1 for the cells whose centre is inside `region` (non-zero winding over all
+/// rings: contours counter-clockwise, holes clockwise), else 0.
 std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region);
 
 /// Bilinear interpolation of a float field at p (clamped to the grid).
