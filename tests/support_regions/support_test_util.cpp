@@ -22,20 +22,23 @@ GapViolations gap_violations(const SupportResult& r, const std::vector<SliceLaye
   const auto grow = [](const geo::ExPolygons& es, double d) { return geo::offset_ex(es, d, ClipperLib::jtRound); };
   GapViolations v;
   const size_t g = size_t(r.top_gap_layers);
+  // The object as printed: islands too thin for a perimeter are not there (printed_islands).
+  std::vector<geo::ExPolygons> O(L.size());
+  for (size_t i = 0; i < L.size(); ++i) O[i] = printed_islands(L[i].regions, o.min_printed_width_mm);
   for (size_t i = 0; i < L.size(); ++i) {
     const auto& S = r.layers[i].S;
     if (S.empty()) continue;
     const auto worst = [&](double& w, const geo::ExPolygons& zone) {
       w = std::max(w, geo::area_mm2(geo::intersection_ex(S, zone)));
     };
-    worst(v.near_overhang, grow(L[i].regions, std::min(o.xy_gap_overhang_mm, o.xy_gap_mm) - kTol));
+    worst(v.near_overhang, grow(O[i], std::min(o.xy_gap_overhang_mm, o.xy_gap_mm) - kTol));
     geo::ExPolygons above, gap_slices;
     for (size_t m = i + 1; m < L.size() && m <= i + 1 + g; ++m) {
-      above = geo::union_ex(above, L[m].regions);
-      if (m <= i + g) gap_slices = geo::union_ex(gap_slices, L[m].regions);
+      above = geo::union_ex(above, O[m]);
+      if (m <= i + g) gap_slices = geo::union_ex(gap_slices, O[m]);
     }
-    const auto overhang = geo::difference_ex(above, L[i].regions);
-    geo::ExPolygons near_wall = grow(L[i].regions, o.xy_gap_mm - kTol);
+    const auto overhang = geo::difference_ex(above, O[i]);
+    geo::ExPolygons near_wall = grow(O[i], o.xy_gap_mm - kTol);
     if (!overhang.empty()) near_wall = geo::difference_ex(near_wall, grow(overhang, 2 * o.xy_gap_mm + kTol));
     worst(v.away, near_wall);
     worst(v.top_gap, gap_slices);

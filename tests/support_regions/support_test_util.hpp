@@ -59,7 +59,8 @@ inline double xor_area(const geo::ExPolygons& a, const geo::ExPolygons& b) {
 /// S^i within xy_gap of O_i yet farther than 2 xy_gap from the overhang right
 /// above (O_{i+1} .. O_{i+1+g} beyond O_i: a wall near it is within xy_gap of
 /// it, a support point near that wall within xy_gap more); S^i inside the
-/// object's slices of the top-gap layers. All three should be ~0.
+/// object's slices of the top-gap layers. All three should be ~0. O_i is what
+/// the object prints of slice i (printed_islands with o.min_printed_width_mm).
 struct GapViolations {
   double near_overhang = 0;  ///< closer than xy_gap_overhang anywhere
   double away = 0;           ///< closer than xy_gap away from overhangs

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "curvy/analysis/support_analysis.hpp"
 #include "curvy/gcode/reader.hpp"
 #include "curvy/gcode/writer.hpp"
 #include "curvy/io/mesh_io.hpp"
@@ -49,8 +50,10 @@ TEST_P(SupportModels, Invariants) {
   for (size_t i = L.size(); i-- > 0;) {
     const auto& S = r.layers[i].S;
     EXPECT_EQ(r.layers[i].index, L[i].index);
+    // What the object prints: islands too thin for its external perimeter print nothing.
+    const auto printed = printed_islands(L[i].regions, o.min_printed_width_mm);
     if (!S.empty()) {
-      const double inside = geo::area_mm2(geo::intersection_ex(S, L[i].regions));
+      const double inside = geo::area_mm2(geo::intersection_ex(S, printed));
       EXPECT_LT(inside, kAreaTol) << "layer " << i << ": support inside the object";
       // Contact areas grow by contact_expansion beyond the overhang, no farther.
       const auto reach = o.contact_expansion_mm > 0 ? geo::offset_ex(above, o.contact_expansion_mm + 0.01) : above;
@@ -146,6 +149,29 @@ TEST(SupportEndToEnd, TShapeZigzag) {
     else object_seen = true;
   }
   std::filesystem::remove_all(dir);
+}
+
+// Regression (issue 7): on the umbrella the canopy's first printed loop (121.6 mm,
+// the rim) had no support contact at all: `curvy analyze` read a 121.6 mm span.
+// Parsed back, every object path carried by support touches it within a few
+// d_max, and no support lies inside the object's printed paths.
+TEST(SupportEndToEnd, UmbrellaRimIsCarried) {
+  Settings s;
+  s.support.mode = "zigzag";
+  s.support.interface_layers = 2;  // as bench/run-support-peers
+  const SupportRun r = run(curvy::test::shared_models_dir() / "umbrella.stl", s);
+  SupportAnalysisOptions ao;
+  ao.d_max_mm = s.support.d_max;
+  const SupportAnalysis a = analyze_supports(r.gcode, ao);
+  EXPECT_LT(a.total.spans.spans.max, 4 * s.support.d_max) << "an object path bridges that far between support contacts";
+  EXPECT_EQ(a.total.inside_object_mm, 0.0);
+  // The first layer with the rim's loop (an object path ~39 mm across) rests on support.
+  bool found = false;
+  for (const auto& f : a.per_layer) {
+    if (f.carried_by.empty() || f.z_mm < 25 || f.z_mm > 28) continue;
+    if (f.spans.contact_length_mm > 0 && f.object_length_mm > 100) found = true;
+  }
+  EXPECT_TRUE(found) << "no layer near the rim (z 25..28) touches support";
 }
 
 TEST(SupportEndToEnd, UOverhangWithInterface) {

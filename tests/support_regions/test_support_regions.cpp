@@ -320,6 +320,62 @@ TEST(SupportRegions, WedgeSupportReachesTheBedAndKeepsItsDistance) {
   EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), proj)), kAreaTol);
 }
 
+TEST(PrintedIslands, DropsIslandsTooThinForAPerimeter) {
+  // A 0.3 mm strip prints nothing at 0.45 mm perimeters; a 10 mm square does.
+  geo::ExPolygons both = rect(0, 0, 10, 10);
+  const auto strip = rect(20, 0, 20.3, 10);
+  both.insert(both.end(), strip.begin(), strip.end());
+  const auto kept = printed_islands(both, 0.45);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_NEAR(geo::area_mm2(kept), 100, 1e-6);
+  EXPECT_EQ(printed_islands(both, 0.0).size(), 2u);
+  EXPECT_EQ(printed_islands(both, 0.2).size(), 2u);
+}
+
+// Regression (issue 7): the umbrella's canopy (two spheres' difference, rim at
+// z = 25) starts as a ring too thin for a perimeter; the first loop the object
+// prints, several layers up, got no support: the thin layers under it counted
+// as carrying it and kept the support xy_gap away. The support must top out
+// right under that first printed loop and cover its centreline.
+TEST(SupportRegions, UmbrellaRimFirstPrintedLoopIsCarried) {
+  const auto L = slice(load_mesh(curvy::test::shared_models_dir() / "umbrella.stl"));
+  const SupportOptions o;
+  const auto r = generate_support_regions(L, o);
+  const size_t g = size_t(r.top_gap_layers);
+  // The first layer whose printed islands include the rim (the canopy, ~39 mm across).
+  size_t rim = SIZE_MAX;
+  geo::ExPolygons canopy;
+  for (size_t i = 0; i < L.size() && rim == SIZE_MAX; ++i)
+    for (const auto& e : printed_islands(L[i].regions, o.min_printed_width_mm)) {
+      const auto b = geo::bbox(e);
+      if (geo::unscaled(b.max_x - b.min_x) > 35) {
+        rim = i;
+        canopy.push_back(e);
+      }
+    }
+  ASSERT_NE(rim, SIZE_MAX);
+  ASSERT_GT(rim, g + 1);
+  // Thin rings of the canopy are sliced below it (what the object does not print).
+  bool thin_below = false;
+  for (const auto& e : L[rim - 1].regions) thin_below |= geo::unscaled(geo::bbox(e).max_x - geo::bbox(e).min_x) > 35;
+  EXPECT_TRUE(thin_below);
+  // The external perimeter's centreline, as a 0.1 mm band: covered by S of the contact layer.
+  const auto centre = geo::offset_ex(canopy, -o.min_printed_width_mm / 2);
+  ASSERT_FALSE(centre.empty());
+  const auto band = geo::difference_ex(geo::offset_ex(centre, 0.05), geo::offset_ex(centre, -0.05));
+  const auto& contact = r.layers[rim - 1 - g];
+  const double covered = geo::area_mm2(geo::intersection_ex(band, contact.S));
+  EXPECT_GT(covered, 0.95 * geo::area_mm2(band)) << "layer " << rim - 1 - g << " covers " << covered << " of "
+                                                 << geo::area_mm2(band) << " mm^2 under the rim's first loop";
+  // And S there carries the rim: it is in E^i (T^{i+1} is the printed rim).
+  EXPECT_GT(geo::area_mm2(geo::intersection_ex(band, contact.E)), 0.95 * geo::area_mm2(band));
+  // The gaps from what is printed, with the model sweep's tolerance (a real mesh: Clipper slivers).
+  const GapViolations v = gap_violations(r, L, o);
+  EXPECT_LT(v.near_overhang, 0.01);
+  EXPECT_LT(v.away, 0.01);
+  EXPECT_LT(v.top_gap, 0.01);
+}
+
 TEST(SupportRegions, EmptyInput) {
   EXPECT_TRUE(generate_support_regions({}, SupportOptions{}).layers.empty());
 }

@@ -93,6 +93,9 @@ SupportOptions support_options(const Settings& s) {
   o.build_plate_only = s.support.build_plate_only;
   o.min_area_mm2 = s.support.min_area;
   o.interface_layers = s.support.interface_layers;
+  // Islands the object prints nothing of (too thin for its external perimeter)
+  // neither carry nor block support; without perimeters every island is infill.
+  o.min_printed_width_mm = s.print.perimeters > 0 ? s.print.external_perimeter_width : 0.0;
   return o;
 }
 

@@ -30,11 +30,11 @@ double regular_layer_height(const std::vector<SliceLayer>& L) {
 
 // shadow[k] = union of the slices 0..k: what a column from above layer k would
 // meet on its way to the bed (for build_plate_only).
-std::vector<geo::ExPolygons> shadows_from_below(const std::vector<SliceLayer>& L) {
-  std::vector<geo::ExPolygons> shadow(L.size());
+std::vector<geo::ExPolygons> shadows_from_below(const std::vector<geo::ExPolygons>& P) {
+  std::vector<geo::ExPolygons> shadow(P.size());
   geo::ExPolygons acc;
-  for (size_t k = 0; k < L.size(); ++k) {
-    acc = acc.empty() ? L[k].regions : geo::union_ex(acc, L[k].regions);
+  for (size_t k = 0; k < P.size(); ++k) {
+    acc = acc.empty() ? P[k] : geo::union_ex(acc, P[k]);
     shadow[k] = acc;
   }
   return shadow;
@@ -129,6 +129,14 @@ geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygo
   return geo::intersection_ex(layer, geo::offset_ex(basic, reach + kStripOverlapMm));
 }
 
+geo::ExPolygons printed_islands(const geo::ExPolygons& regions, double min_width_mm) {
+  if (min_width_mm <= 0) return regions;
+  geo::ExPolygons out;
+  for (const auto& e : regions)
+    if (!geo::offset_ex(geo::ExPolygons{e}, -min_width_mm / 2).empty()) out.push_back(e);
+  return out;
+}
+
 geo::ExPolygons wall_keep_out(const geo::ExPolygons& here, const geo::ExPolygons& overhang_above,
                               double xy_gap_mm, double xy_gap_overhang_mm) {
   if (here.empty()) return {};
@@ -157,22 +165,29 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   r.bottom_gap_layers = gap_layers(opt.bottom_z_gap_mm, h);
   const size_t g = size_t(r.top_gap_layers);
 
+  // P[i]: what the object prints of slice i. An island too thin for a
+  // perimeter (the knife edge of the umbrella's rim, 0.05 mm wide at its first
+  // layer) carries nothing: were it counted, the layers above would rest on it
+  // and the first printed loop of the rim would get no support; nor does it
+  // keep support away (the rim's loop would then lie beside the support).
+  std::vector<geo::ExPolygons> P(n);
+  parallel_for_layers(n, progress, "support", 0.0, 0.1,
+                      [&](size_t i) { P[i] = printed_islands(L[i].regions, opt.min_printed_width_mm); });
   // Per layer, independent: the overhang (layer rule).
-  parallel_for_layers(n, progress, "support", 0.0, 0.5, [&](size_t i) {
+  parallel_for_layers(n, progress, "support", 0.1, 0.4, [&](size_t i) {
     SupportLayer& s = r.layers[i];
     s.index = L[i].index;
     s.print_z = L[i].print_z;
     s.height_mm = L[i].height();
     // Layer 0 rests on the bed (the face rule's kOnBedTolMm case).
-    if (i > 0) s.overhang = layer_overhang(L[i - 1].regions, L[i].regions, L[i].slice_z - L[i - 1].slice_z,
-                                           opt.overhang_angle_deg);
+    if (i > 0) s.overhang = layer_overhang(P[i - 1], P[i], L[i].slice_z - L[i - 1].slice_z, opt.overhang_angle_deg);
   });
 
   // contact[k]: overhangs whose support tops out at layer k (the object layer
   // k+1+g rests on it across the g empty gap layers). An overhang within g+1
   // layers of the bed needs none: the bed is that close.
   std::vector<geo::ExPolygons> contact(n);
-  const auto shadow = opt.build_plate_only ? shadows_from_below(L) : std::vector<geo::ExPolygons>{};
+  const auto shadow = opt.build_plate_only ? shadows_from_below(P) : std::vector<geo::ExPolygons>{};
   for (size_t k = 0; k + 1 + g < n; ++k) {
     contact[k] = r.layers[k + 1 + g].overhang;
     // Grown before projecting down: the keep-outs of the trim below take the
@@ -190,10 +205,10 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   geo::ExPolygons acc, outline;
   for (size_t k = n; k-- > 0;) {
     if ((n - k) % 16 == 0) progress("support", 0.5 + 0.25 * double(n - k) / double(n));
-    if (k + 1 + g < n) outline = union_near(outline, L[k + 1 + g].regions);
+    if (k + 1 + g < n) outline = union_near(outline, P[k + 1 + g]);
     if (!contact[k].empty()) acc = union_near(acc, contact[k]);
     if (acc.empty()) continue;
-    acc = difference_near(acc, L[k].regions);
+    acc = difference_near(acc, P[k]);
     alive[k] = acc;
     above[k] = outline;
   }
@@ -204,7 +219,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     // Only the object's polygons near the support take part (bbox culling).
     const geo::BBox2 box = geo::bbox(alive[k]);
     const double reach = opt.xy_gap_mm + std::max(opt.closing_radius_mm, 0.0) + 0.01;
-    const geo::ExPolygons here = near_box(L[k].regions, box, reach);
+    const geo::ExPolygons here = near_box(P[k], box, reach);
     // The xy rule (CuraEngine's "Z overrides X/Y"): the object of the layers
     // k+1 .. k+1+g (through the top gap to the layer S^k carries) where it sticks
     // out beyond layer k is an overhang right above; walls within xy_gap of it
@@ -213,12 +228,12 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     geo::ExPolygons overhang_above;
     if (opt.xy_gap_overhang_mm < opt.xy_gap_mm) {
       for (size_t m = k + 1; m < n && m <= k + 1 + g; ++m) {
-        const auto a = near_box(L[m].regions, box, reach + opt.xy_gap_mm);
+        const auto a = near_box(P[m], box, reach + opt.xy_gap_mm);
         overhang_above.insert(overhang_above.end(), a.begin(), a.end());
       }
       // Matters within xy_gap of `here`: subtract every slice polygon near that zone.
       if (!overhang_above.empty())
-        overhang_above = difference_near(geo::union_ex(overhang_above), near_box(L[k].regions, box, reach + opt.xy_gap_mm));
+        overhang_above = difference_near(geo::union_ex(overhang_above), near_box(P[k], box, reach + opt.xy_gap_mm));
     }
     geo::ExPolygons keep_out = wall_keep_out(here, overhang_above, opt.xy_gap_mm, opt.xy_gap_overhang_mm);
     // Top gap: nothing inside the object's slices of the gap layers above (an
@@ -226,11 +241,11 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     // layer); bottom_z_gap: nothing in the gap layers right above an upward
     // surface (the slices just below).
     for (size_t m = k + 1; m < n && m <= k + g; ++m) {
-      const auto a = near_box(L[m].regions, box, reach);
+      const auto a = near_box(P[m], box, reach);
       keep_out.insert(keep_out.end(), a.begin(), a.end());
     }
     for (size_t m = k >= gb ? k - gb : 0; m < k; ++m) {
-      const auto below = near_box(L[m].regions, box, reach);
+      const auto below = near_box(P[m], box, reach);
       keep_out.insert(keep_out.end(), below.begin(), below.end());
     }
     geo::ExPolygons S = alive[k];
@@ -249,7 +264,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     s.S = std::move(S);
     if (s.S.empty()) return;
     if (k + 1 + g < n) {
-      s.T_above = L[k + 1 + g].regions;
+      s.T_above = P[k + 1 + g];
       s.E = intersection_near(s.S, s.T_above);
       s.C = difference_near(s.S, s.T_above);
     } else {
@@ -262,12 +277,12 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       geo::ExPolygons over;
       const geo::BBox2 sb = geo::bbox(s.S);
       for (size_t m = k + 1; m < n && m <= k + g + size_t(opt.interface_layers); ++m)
-        over = union_near(over, near_box(L[m].regions, sb, 0.0));
+        over = union_near(over, near_box(P[m], sb, 0.0));
       // The contact expansion around the object above is the top of the support
       // too: grown, only the parts sticking out beyond this layer's slice (S
       // keeps out of that slice anyway; grown, a wall would reach the columns beside it).
       if (!over.empty() && opt.contact_expansion_mm > 0) {
-        over = difference_near(over, near_box(L[k].regions, sb, 0.0));
+        over = difference_near(over, near_box(P[k], sb, 0.0));
         if (!over.empty()) over = geo::offset_ex(over, opt.contact_expansion_mm + 0.01);
       }
       if (!over.empty()) s.interface = intersection_near(s.S, over);

@@ -55,6 +55,12 @@ struct SupportOptions {
   /// support_material_closing_radius; its default is 2); never beyond the
   /// outline of the object above.
   double closing_radius_mm = 1.0;
+  /// The object's external perimeter width: an island of a slice narrower than
+  /// this everywhere gets no perimeter, so nothing of it is printed (the knife
+  /// edge of a rim, the tip of a cone). Support treats such islands as absent:
+  /// they carry nothing above them and support may pass through them. 0: every
+  /// island counts.
+  double min_printed_width_mm = 0.45;
 };
 
 /// The support regions of one layer (index = the object layer it is printed with).
@@ -87,12 +93,11 @@ int gap_layers(double gap_mm, double layer_height_mm);
 geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygons& layer,
                                double dz_mm, double phi_t_deg);
 
-/// Projects every overhang top-down into support regions S^i (with T^{i+1},
-/// C^i, E^i and the interface part). Support stops at the bed or, unless
-/// build_plate_only, bottom_z_gap above the object; it keeps xy_gap from the
-/// object's walls (xy_gap_overhang right under an overhang, see wall_keep_out)
-/// and stays out of the object's slices within the top and bottom gaps, so it
-/// never prints inside the object.
+/// The islands of `regions` the object prints anything of: those whose
+/// erosion by min_width_mm / 2 is not empty (the external perimeter's centreline
+/// runs half a width inside the slice; see print/perimeters.hpp). All of them when min_width_mm <= 0.
+geo::ExPolygons printed_islands(const geo::ExPolygons& regions, double min_width_mm);
+
 /// Where support of one layer may not go near the object's slice `here`:
 /// `here` grown by xy_gap, except that the parts of `here` within xy_gap of
 /// `overhang_above` (the object just above, where it sticks out beyond `here`)
@@ -100,6 +105,13 @@ geo::ExPolygons layer_overhang(const geo::ExPolygons& below, const geo::ExPolygo
 geo::ExPolygons wall_keep_out(const geo::ExPolygons& here, const geo::ExPolygons& overhang_above,
                               double xy_gap_mm, double xy_gap_overhang_mm);
 
+/// Projects every overhang top-down into support regions S^i (with T^{i+1},
+/// C^i, E^i and the interface part). Support stops at the bed or, unless
+/// build_plate_only, bottom_z_gap above the object; it keeps xy_gap from the
+/// object's walls (xy_gap_overhang right under an overhang, see wall_keep_out)
+/// and stays out of the object's slices within the top and bottom gaps, so it
+/// never prints inside the object. The object here is what is printed of each
+/// slice: islands too thin for a perimeter are left out (printed_islands).
 SupportResult generate_support_regions(const std::vector<SliceLayer>& object_layers,
                                        const SupportOptions& opt, const Progress& progress = {});
 
