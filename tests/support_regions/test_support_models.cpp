@@ -139,6 +139,21 @@ TEST(SupportEndToEnd, TShapeZigzag) {
   s.model.up = "z";
   const SupportRun r = run(dir / "t.stl", s);
   check_support_moves(r, "Support material");
+  // The contact expansion runs on in front of the post (issue 7): on the layer
+  // under the bar a support line passes in front of the post's middle, not only its corners.
+  const geo::BBox2 post = geo::bbox(r.layers[50].regions);
+  const double z_top = 20 - s.support.z_gap;
+  bool in_front = false;
+  for (const auto& m : r.gcode.moves) {
+    if (m.type != "Support material" || !m.extrudes() || std::abs(m.to.z - z_top) > 1e-3) continue;
+    for (const double t : {0.0, 0.5, 1.0}) {
+      const Vec2d p{m.from.x + t * (m.to.x - m.from.x), m.from.y + t * (m.to.y - m.from.y)};
+      in_front |= p.x > geo::unscaled(post.min_x) + 3 && p.x < geo::unscaled(post.max_x) - 3 &&
+                  p.y < geo::unscaled(post.min_y) - s.support.xy_gap_overhang &&
+                  p.y > geo::unscaled(post.min_y) - s.support.contact_expansion;
+    }
+  }
+  EXPECT_TRUE(in_front) << "no support line in front of the post under the bar";
   // Support is printed before the object on each layer.
   int last_layer = -1;
   bool object_seen = false;

@@ -164,8 +164,8 @@ TEST(SupportRegions, TShapeSupportedUnderTheWholeBarAndNowhereElse) {
 TEST(SupportRegions, TShapeContactExpansion) {
   // The contact area (the bar beside the post) grows by e on every side and
   // the column goes down with it: at the bed, the two halves of the bar beside
-  // the post grown by e (round joins: rectangles with quarter-circle corners)
-  // minus the post grown by xy_gap.
+  // the post grown by e (round joins: rectangles with quarter-circle corners),
+  // joined by the strips in front of and behind the post, minus the post grown by xy_gap.
   const auto L = slice(curvy::test::make_t_shape());
   const SupportOptions o;
   const double e = o.contact_expansion_mm;
@@ -173,7 +173,11 @@ TEST(SupportRegions, TShapeContactExpansion) {
   const auto r = generate_support_regions(L, o);
   const auto post = [](double d) { return rect(15 - d, -d, 25 + d, 10 + d); };
   const auto grown_halves = geo::offset_ex(geo::union_ex(rect(0, 0, 15, 10), rect(25, 0, 40, 10)), e, ClipperLib::jtRound);
-  EXPECT_LT(xor_area(r.layers[0].S, geo::difference_ex(grown_halves, post(o.xy_gap_mm))), 0.5);
+  // The expansion runs on in front of and behind the post (contact_bridge): one island.
+  geo::ExPolygons grown = grown_halves;
+  for (const auto& strip : {rect(15, -e, 25, 0), rect(15, 10, 25, 10 + e)}) grown = geo::union_ex(grown, strip);
+  EXPECT_LT(xor_area(r.layers[0].S, geo::difference_ex(grown, post(o.xy_gap_mm))), 0.5);
+  EXPECT_EQ(r.layers[0].S.size(), 1u);
   // Never beyond e from the bar, never within xy_gap_overhang of the post.
   EXPECT_LT(geo::area_mm2(geo::difference_ex(footprint(r), rect(-e - 0.01, -e - 0.01, 40 + e + 0.01, 10 + e + 0.01))), kAreaTol);
   EXPECT_LT(geo::area_mm2(geo::intersection_ex(footprint(r), post(o.xy_gap_overhang_mm - 0.01))), kAreaTol);
@@ -188,6 +192,39 @@ TEST(SupportRegions, TShapeContactExpansion) {
   EXPECT_NEAR(geo::area_mm2(top.E), geo::area_mm2(geo::intersection_ex(top.S, rect(0, 0, 40, 10))), kAreaTol);
   EXPECT_NEAR(geo::area_mm2(top.C) + geo::area_mm2(top.E), geo::area_mm2(top.S), kAreaTol);
   EXPECT_GT(geo::area_mm2(top.C), 2 * 15 * e);  // at least the long sides beside the bar
+}
+
+// Regression (issue 7): the grown halves of the T's bar ended e past the post's
+// corners, 7 mm apart, so the expansion did not run on in front of (and behind)
+// the post: two islands, and the arms' edge at the post had only the round tip
+// of a quarter disc under it. Now every layer of the column is one island with
+// a strip in front of the post, e - xy_gap wide, and the top layers' interface covers it.
+TEST(SupportRegions, TShapeExpansionBridgesTheFrontOfThePost) {
+  const auto L = slice(curvy::test::make_t_shape());
+  SupportOptions o;
+  o.interface_layers = 2;
+  const double e = o.contact_expansion_mm;
+  const auto r = generate_support_regions(L, o);
+  const auto [lo, hi] = support_span(r);
+  ASSERT_EQ(lo, 0u);
+  ASSERT_NE(hi, SIZE_MAX);
+  const auto front = rect(17, -e, 23, 0), back = rect(17, 10, 23, 10 + e);
+  for (size_t i = lo; i <= hi; ++i) {
+    SCOPED_TRACE("layer " + std::to_string(i));
+    const auto& S = r.layers[i].S;
+    EXPECT_EQ(S.size(), 1u);
+    // Away from the bar's overhang the post's front wall keeps the full xy_gap.
+    const double strip = 6 * (e - o.xy_gap_mm);
+    EXPECT_NEAR(geo::area_mm2(geo::intersection_ex(S, front)), strip, 0.1 * strip);
+    EXPECT_NEAR(geo::area_mm2(geo::intersection_ex(S, back)), strip, 0.1 * strip);
+    if (i + 2 > hi) {
+      EXPECT_NEAR(geo::area_mm2(r.layers[i].interface), geo::area_mm2(S), kAreaTol) << "interface covers the strips";
+    }
+  }
+  expect_gaps_kept(r, L, o);
+  // Off: the old two islands.
+  o.contact_bridge_mm = 0;
+  EXPECT_EQ(generate_support_regions(L, o).layers[0].S.size(), 2u);
 }
 
 TEST(SupportRegions, UOverhangExpansionReachesTheBedBesideTheLedge) {

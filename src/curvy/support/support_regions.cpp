@@ -105,6 +105,32 @@ geo::ExPolygons near_box(const geo::ExPolygons& es, geo::BBox2 box, double margi
   return out;
 }
 
+// The grown contacts `grown` of one layer joined along the edge of the layer
+// `carried` they hold up: the belt around `carried` (within contact_expansion
+// outside it) up to contact_bridge from the grown contacts, where a piece of it
+// touches two or more of them (a piece touching one would only run on beside a
+// wall the object below already carries).
+geo::ExPolygons bridge_contacts(const geo::ExPolygons& grown, const geo::ExPolygons& carried,
+                                const SupportOptions& opt) {
+  if (grown.size() < 2 || carried.empty()) return grown;
+  const geo::ExPolygons near_carried = near_box(carried, geo::bbox(grown), opt.contact_bridge_mm);
+  const geo::ExPolygons belt = geo::difference_ex(
+      geo::offset_ex(near_carried, opt.contact_expansion_mm, ClipperLib::jtRound), near_carried);
+  const geo::ExPolygons pieces = geo::difference_ex(
+      geo::intersection_ex(belt, geo::offset_ex(grown, opt.contact_bridge_mm, ClipperLib::jtRound)), grown);
+  constexpr double kTouchMm = 0.01;  // a piece cut from `grown` touches it along the cut
+  geo::ExPolygons joins;
+  for (const auto& piece : pieces) {
+    const geo::ExPolygons touch = geo::offset_ex(geo::ExPolygons{piece}, kTouchMm);
+    const geo::BBox2 tb = geo::bbox(touch);
+    int touched = 0;
+    for (const auto& e : grown)
+      if (geo::bbox(e).overlaps(tb) && !geo::intersection_ex(touch, geo::ExPolygons{e}).empty()) ++touched;
+    if (touched >= 2) joins.push_back(piece);
+  }
+  return joins.empty() ? grown : geo::union_ex(grown, joins);
+}
+
 }  // namespace
 
 bool SupportResult::empty() const {
@@ -192,9 +218,14 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     contact[k] = r.layers[k + 1 + g].overhang;
     // Grown before projecting down: the keep-outs of the trim below take the
     // object back out (the parts over the object's own slices go with them).
-    if (opt.contact_expansion_mm > 0 && !contact[k].empty())
+    if (opt.contact_expansion_mm > 0 && !contact[k].empty()) {
       // Round joins: the grown area stays within contact_expansion of the overhang (a miter reaches 3x at sharp corners).
       contact[k] = geo::offset_ex(contact[k], opt.contact_expansion_mm, ClipperLib::jtRound);
+      // Grown overhangs end contact_expansion past the object below (the T's
+      // post): join those near each other along the carried layer's edge,
+      // within that layer grown by the expansion (never farther out).
+      if (opt.contact_bridge_mm > 0) contact[k] = bridge_contacts(contact[k], P[k + 1 + g], opt);
+    }
     if (opt.build_plate_only && !contact[k].empty()) contact[k] = geo::difference_ex(contact[k], shadow[k]);
   }
 
@@ -281,9 +312,12 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       // The contact expansion around the object above is the top of the support
       // too: grown, only the parts sticking out beyond this layer's slice (S
       // keeps out of that slice anyway; grown, a wall would reach the columns beside it).
+      // Joined along the object's edge as the contacts are (bridge_contacts).
       if (!over.empty() && opt.contact_expansion_mm > 0) {
+        const geo::ExPolygons carried = over;
         over = difference_near(over, near_box(P[k], sb, 0.0));
         if (!over.empty()) over = geo::offset_ex(over, opt.contact_expansion_mm + 0.01);
+        if (!over.empty() && opt.contact_bridge_mm > 0) over = bridge_contacts(over, carried, opt);
       }
       if (!over.empty()) s.interface = intersection_near(s.S, over);
     }

@@ -47,6 +47,12 @@ struct SupportOptions {
   /// edge (PrusaSlicer's SUPPORT_MATERIAL_MARGIN = 1.5; CuraEngine adds none).
   /// The keep-outs (xy_gap, xy_gap_overhang, the gap layers) still apply.
   double contact_expansion_mm = 1.5;
+  /// Grown contact areas of one layer up to twice this apart along the edge of
+  /// the object layer they carry are joined there, within contact_expansion_mm
+  /// outside that layer: the expansion runs on across a stretch the object below
+  /// carries (the T's bar in front of and behind its post), so the columns on
+  /// both sides are one island. Keep-outs still apply. 0: off.
+  double contact_bridge_mm = 5.0;
   bool build_plate_only = false;   ///< only support that reaches the bed without meeting the object
   double min_area_mm2 = 0.5;       ///< support islands (and holes) smaller than this are dropped
   int interface_layers = 0;        ///< dense support where the object is this many layers above the top gap
