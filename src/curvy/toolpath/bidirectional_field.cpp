@@ -69,6 +69,9 @@ class SegBuckets {
   std::vector<std::vector<uint32_t>> b_;
 };
 
+// Width of the band of ∂S^i normals in C^i (mm).
+constexpr double kSBandMm = 0.6;
+
 double wrap_pi(double a) {
   a = std::fmod(a, kPi);
   return a < 0 ? a + kPi : a;
@@ -80,42 +83,145 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
                                        const InfillDirections& f, const FieldOptions& opt)
     : g_(g), rep_(opt.representation), a_(g.size(), 0.f), b_(g.size(), 0.f), island_(g.size(), -1) {
   const double tw = std::max(opt.transition_width_mm, g.cell);
-  std::vector<uint8_t> in_s = detail::rasterize(g, S);
   for (size_t k = 0; k < E.size(); ++k) {
     const auto m = detail::rasterize(g, geo::ExPolygons{E[k]});
     for (size_t i = 0; i < m.size(); ++i)
       if (m[i]) island_[i] = int(k);
   }
-  std::vector<Seg> e_segs, all_segs;
+  std::vector<Seg> e_segs, s_segs;
   add_segments(E, e_segs);
-  all_segs = e_segs;
-  add_segments(S, all_segs);
-  const SegBuckets eb(e_segs, g, tw), ab(all_segs, g, tw);
+  add_segments(S, s_segs);
+  // In C^i the normals of ∂S^i hold only in a narrow band: deeper in, lines
+  // carried from above run on, and a wide band of normals there would turn
+  // every line that runs along the edge through a singular point.
+  const double tw_s = std::min(tw, kSBandMm);
+  const SegBuckets eb(e_segs, g, tw), sb(s_segs, g, tw_s);
+  auto normal_of = [](const Seg& sg) { const Vec2d v = sg.b - sg.a; return std::atan2(v.y, v.x) + kPi / 2; };
+  auto lerp_dir = [&](double& a, double& b, double line_rad, double t) {
+    if (rep_ == FieldRepresentation::DoubledAngle) {
+      a = (1 - t) * std::cos(2 * line_rad) + t * a;
+      b = (1 - t) * std::sin(2 * line_rad) + t * b;
+    } else {
+      a = (1 - t) * line_rad + t * a;  // θ from Γ; b keeps Γ
+    }
+  };
+  detail::Grid2 cg;
+  std::vector<float> c_field[2];
+  for (const bool e_pass : {true, false}) {
+    if (!e_pass) {
+  // The field over C^i (S^i \ T^{i+1}): lines that leave E^i must run on into
+  // C^i ("extend the streamlines towards C^i", Sec. 3.4.1). The paper blends
+  // the normals of ∂E^i and ∂S^i; we take the smoothest field that matches the
+  // normals of ∂E^i on E^i (Dirichlet) and is free along ∂S^i (Neumann): a
+  // Laplace equation on the doubled-angle vector (geometry-central's smoothest
+  // line field, on a grid), by Gauss-Seidel on a grid 4x coarser, read
+  // bilinearly. The normals of ∂S^i then hold only in a narrow band at the
+  // edge: as Dirichlet values they met the E normals at right angles in the
+  // middle of C (a singular band that broke every line, seen on a tilted
+  // cube). Without E on the layer C keeps d of the constant infill angle (its
+  // lines all come from above).
+  if (!E.empty() && !S.empty()) {
+    constexpr int K = 4;
+    cg = g;
+    cg.cell = g.cell * K;
+    cg.nx = (g.nx + K - 1) / K;
+    cg.ny = (g.ny + K - 1) / K;
+    const std::vector<uint8_t> in_s = detail::rasterize(cg, S);
+    std::vector<float> ca(cg.size(), 0.f), cb(cg.size(), 0.f);
+    std::vector<int> ne(cg.size(), 0);
+    std::vector<uint8_t> state(cg.size(), 0);  // 0 outside, 1 free, 2 fixed
+    // Dirichlet: the mean of E's own field over the fine E cells of a coarse cell.
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.index(x, y);
+        if (island_[i] < 0) continue;
+        const size_t ci = cg.index(x / K, y / K);
+        ca[ci] += a_[i];
+        cb[ci] += b_[i];
+        ne[ci]++;
+      }
+    const double dc = f.c_rad + kPi / 2;
+    for (size_t ci = 0; ci < cg.size(); ++ci) {
+      if (ne[ci]) {
+        ca[ci] /= float(ne[ci]);
+        cb[ci] /= float(ne[ci]);
+        state[ci] = 2;
+      } else if (in_s[ci]) {
+        ca[ci] = float(rep_ == FieldRepresentation::DoubledAngle ? std::cos(2 * dc) : kPi / 2);
+        cb[ci] = float(rep_ == FieldRepresentation::DoubledAngle ? std::sin(2 * dc) : f.c_rad);
+        state[ci] = 1;
+      }
+    }
+    // Start from the nearest fixed value (so a few sweeps suffice), then relax.
+    {
+      std::vector<uint8_t> fixed(cg.size());
+      for (size_t ci = 0; ci < cg.size(); ++ci) fixed[ci] = state[ci] == 2;
+      std::vector<float> ia = ca, ib = cb;
+      if (detail::extend_nearest(cg, ia, fixed) && detail::extend_nearest(cg, ib, fixed))
+        for (size_t ci = 0; ci < cg.size(); ++ci)
+          if (state[ci] == 1) { ca[ci] = ia[ci]; cb[ci] = ib[ci]; }
+    }
+    for (int sweep = 0; sweep < 60; ++sweep) {
+      const bool fwd = sweep % 2 == 0;
+      for (int yy = 0; yy < cg.ny; ++yy)
+        for (int xx = 0; xx < cg.nx; ++xx) {
+          const int x = fwd ? xx : cg.nx - 1 - xx, y = fwd ? yy : cg.ny - 1 - yy;
+          const size_t ci = cg.index(x, y);
+          if (state[ci] != 1) continue;
+          double sa = 0, sbv = 0;
+          int n = 0;
+          const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+          for (const auto& d : nb) {
+            if (!cg.inside(x + d[0], y + d[1])) continue;
+            const size_t j = cg.index(x + d[0], y + d[1]);
+            if (!state[j]) continue;
+            sa += ca[j];
+            sbv += cb[j];
+            ++n;
+          }
+          if (n) { ca[ci] = float(sa / n); cb[ci] = float(sbv / n); }
+        }
+    }
+    std::vector<uint8_t> known(cg.size());
+    for (size_t ci = 0; ci < cg.size(); ++ci) known[ci] = state[ci] != 0;
+    detail::extend_nearest(cg, ca, known);
+    detail::extend_nearest(cg, cb, known);
+    c_field[0] = std::move(ca);
+    c_field[1] = std::move(cb);
+  }
+    }
   for (size_t i = 0; i < g.size(); ++i) {
     const int isl = island_[i];
+    if ((isl >= 0) != e_pass) continue;
     const double f_rad = isl >= 0 ? (size_t(isl) < f.per_island_rad.size() ? f.per_island_rad[size_t(isl)] : f.fallback_rad) : f.c_rad;
     const double d_rad = f_rad + kPi / 2;  // d ⊥ f
-    // Cells just outside S keep a value too, so bilinear reads at the rim are sane.
-    double dist = 0;
-    const int s = isl >= 0 ? eb.nearest(g.center(i), dist) : ab.nearest(g.center(i), dist);
-    const std::vector<Seg>& segs = isl >= 0 ? e_segs : all_segs;
-    double t = 1;  // 0 on the boundary, 1 in O^i
-    double n_rad = d_rad;
-    if (s >= 0) {
-      const Vec2d ab_ = segs[size_t(s)].b - segs[size_t(s)].a;
-      n_rad = std::atan2(ab_.y, ab_.x) + kPi / 2;  // the boundary normal's line
-      t = std::clamp(dist / tw, 0.0, 1.0);
-    }
-    if (!in_s[i] && s < 0) t = 1;
+    const Vec2d c = g.center(i);
+    // Start from d (O^i, and the inside of C^i), then blend in the normals:
+    // of ∂E^i over the transition band, and in C^i of ∂S^i over a narrow band.
+    double a, b;
     if (rep_ == FieldRepresentation::DoubledAngle) {
-      a_[i] = float((1 - t) * std::cos(2 * n_rad) + t * std::cos(2 * d_rad));
-      b_[i] = float((1 - t) * std::sin(2 * n_rad) + t * std::sin(2 * d_rad));
+      a = std::cos(2 * d_rad);
+      b = std::sin(2 * d_rad);
     } else {
-      // θ from Γ = f, in [0, π); d is at θ = π/2 exactly.
-      const double th_n = wrap_pi(n_rad - f_rad), th_d = kPi / 2;
-      a_[i] = float((1 - t) * th_n + t * th_d);
-      b_[i] = float(f_rad);
+      a = kPi / 2;  // θ of d from Γ = f
+      b = f_rad;
     }
+    auto theta = [&](double line_rad) { return rep_ == FieldRepresentation::DoubledAngle ? line_rad : wrap_pi(line_rad - f_rad); };
+    double dist = 0;
+    if (isl >= 0) {
+      const int se = eb.nearest(c, dist);
+      if (se >= 0) lerp_dir(a, b, theta(normal_of(e_segs[size_t(se)])), std::clamp(dist / tw, 0.0, 1.0));
+    } else if (!c_field[0].empty()) {
+      // C^i: the smooth extension of E's field and ∂S^i's normals (below), then the band of ∂S^i.
+      const double ca = detail::sample_bilinear(cg, c_field[0], c), cb = detail::sample_bilinear(cg, c_field[1], c);
+      a = ca;
+      if (rep_ == FieldRepresentation::DoubledAngle) b = cb;
+      const int ss = sb.nearest(c, dist);
+      if (ss >= 0) lerp_dir(a, b, theta(normal_of(s_segs[size_t(ss)])), std::clamp(dist / tw_s, 0.0, 1.0));
+    }
+    a_[i] = float(a);
+    b_[i] = float(b);
+  }
   }
 }
 

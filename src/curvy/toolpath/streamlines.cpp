@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <queue>
@@ -104,7 +106,10 @@ class Placer {
         pts.push_back(q);  // overshoot; the trim to S^i cuts it at the boundary
         return StopReason::Boundary;
       }
-      if (index_.any_within(q, test_ratio * sp_.d_sep(q), self)) return StopReason::TooClose;
+      if (index_.any_within(q, test_ratio * sp_.d_sep(q), self)) {
+        if (std::getenv("CURVY_TRACE3")) std::fprintf(stderr, "tooclose at (%.2f %.2f) self %d r %.2f\n", q.x, q.y, self, test_ratio * sp_.d_sep(q));
+        return StopReason::TooClose;
+      }
       pts.push_back(q);
       prev = b;
       length += h;
@@ -140,6 +145,9 @@ class Placer {
     s.test_ratio = float(test_ratio);
     const double len = s.length_mm();
     if (len < opt_.min_length_mm) {
+      if (std::getenv("CURVY_TRACE2"))
+        std::fprintf(stderr, "drop kind %d at (%.2f %.2f) len %.2f stops %d %d npts %zu\n", int(kind), seed.x, seed.y, len,
+                     int(s.stop_front), int(s.stop_back), s.pts.size());
       st_.dropped_short++;
       st_.dropped_length_mm += len;
       return false;
@@ -223,7 +231,10 @@ class Placer {
     std::vector<float> half(g_.size(), 0.f);
     for (size_t i = 0; i < g_.size(); ++i) {
       if (!dom_[i]) continue;
-      half[i] = float(0.5 * sp_.d_sep(g_.center(i)));
+      // A gap wider than d_sep (with 10% slack: Jobard–Lefer lines drift a
+      // little apart after seeding), and never wider than d_max, is filled;
+      // plus a quarter cell for measuring on the grid of points.
+      half[i] = float(0.5 * std::min(1.1 * sp_.d_sep(g_.center(i)), opt_.d_max_mm) + 0.25 * g_.cell);
       const float ex = std::min(dist[i], float(radius)) - half[i];
       if (ex > 0) heap.push({ex, i});
     }
