@@ -138,7 +138,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     for (const auto& p : l) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
   const double cell = std::max(1.0, opt.straight_max_mm);
   x0 -= cell; y0 -= cell; x1 += cell; y1 += cell;
-  SegIndex line_segs(x0, y0, x1, y1, cell), taken(x0, y0, x1, y1, cell), ring_segs(x0, y0, x1, y1, cell);
+  SegIndex line_segs(x0, y0, x1, y1, cell), ring_segs(x0, y0, x1, y1, cell);
   for (const auto& l : lines)
     for (size_t k = 1; k < l.size(); ++k) line_segs.add(l[k - 1], l[k]);
   // Domain rings, for the boundary projection and the inside test.
@@ -234,64 +234,88 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     }
   }
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.length < b.length; });
-  std::vector<long> partner(2 * n, -1);  // candidate index per end
-  std::vector<uint8_t> used(2 * n, 0);
-  Dsu dsu(n);
-  auto ok = [&](const Candidate& c) {
-    if (used[c.e1] || used[c.e2]) return false;
-    if (dsu.find(c.e1 / 2) == dsu.find(c.e2 / 2)) return false;
-    for (size_t k = 1; k < c.pts.size(); ++k)
-      if (taken.crosses(c.pts[k - 1], c.pts[k])) return false;
-    return true;
-  };
-  auto take = [&](size_t ci) {
-    const Candidate& c = cands[ci];
-    used[c.e1] = used[c.e2] = 1;
-    dsu.unite(c.e1 / 2, c.e2 / 2);
-    partner[c.e1] = long(ci);
-    partner[c.e2] = long(ci);
-    for (size_t k = 1; k < c.pts.size(); ++k) taken.add(c.pts[k - 1], c.pts[k]);
-  };
-  if (opt.method == JoinMethod::Global) {
-    for (size_t ci = 0; ci < cands.size(); ++ci)
-      if (ok(cands[ci])) take(ci);
-  } else {
-    // The paper's walk: from the shortest unvisited line, join the closest valid end, go on from the far end.
-    std::vector<std::vector<size_t>> by_end(2 * n);
-    for (size_t ci = 0; ci < cands.size(); ++ci) {  // sorted: closest first
-      by_end[cands[ci].e1].push_back(ci);
-      by_end[cands[ci].e2].push_back(ci);
-    }
-    std::vector<size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::vector<double> len(n);
-    for (size_t i = 0; i < n; ++i) len[i] = poly_length(lines[i]);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return len[a] < len[b]; });
-    std::vector<uint8_t> visited(n, 0);
-    auto extend = [&](size_t end) {
-      while (true) {
-        long best = -1;
-        for (size_t ci : by_end[end]) {
-          const Candidate& c = cands[ci];
-          const size_t other = c.e1 == end ? c.e2 : c.e1;
-          if (visited[other / 2] || !ok(c)) continue;
-          best = long(ci);
-          break;
-        }
-        if (best < 0) return;
-        take(size_t(best));
-        const Candidate& c = cands[size_t(best)];
-        const size_t other = c.e1 == end ? c.e2 : c.e1;
-        visited[other / 2] = 1;
-        end = other ^ 1;  // continue from the opposite end of the joined line
-      }
+  // One selection run: returns the candidate taken at each end (-1: none).
+  auto select = [&](JoinMethod method) {
+    std::vector<long> partner(2 * n, -1);
+    std::vector<uint8_t> used(2 * n, 0);
+    Dsu dsu(n);
+    SegIndex taken(x0, y0, x1, y1, cell);
+    auto ok = [&](const Candidate& c) {
+      if (used[c.e1] || used[c.e2]) return false;
+      if (dsu.find(c.e1 / 2) == dsu.find(c.e2 / 2)) return false;
+      for (size_t k = 1; k < c.pts.size(); ++k)
+        if (taken.crosses(c.pts[k - 1], c.pts[k])) return false;
+      return true;
     };
-    for (size_t i : order) {
-      if (visited[i]) continue;
-      visited[i] = 1;
-      extend(2 * i + 1);
-      extend(2 * i);
+    auto take = [&](size_t ci) {
+      const Candidate& c = cands[ci];
+      used[c.e1] = used[c.e2] = 1;
+      dsu.unite(c.e1 / 2, c.e2 / 2);
+      partner[c.e1] = long(ci);
+      partner[c.e2] = long(ci);
+      for (size_t k = 1; k < c.pts.size(); ++k) taken.add(c.pts[k - 1], c.pts[k]);
+    };
+    if (method == JoinMethod::Global) {
+      // Ends with the fewest options first (the classic greedy-matching order:
+      // an end with one candidate loses nothing by taking it), then shortest.
+      std::vector<int> deg(2 * n, 0);
+      for (const auto& c : cands) { deg[c.e1]++; deg[c.e2]++; }
+      std::vector<size_t> order(cands.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return std::min(deg[cands[a].e1], deg[cands[a].e2]) < std::min(deg[cands[b].e1], deg[cands[b].e2]);
+      });
+      for (size_t ci : order)
+        if (ok(cands[ci])) take(ci);
+      // Then anything still possible, shortest first.
+      for (size_t ci = 0; ci < cands.size(); ++ci)
+        if (ok(cands[ci])) take(ci);
+    } else {
+      // The paper's walk: from the shortest unvisited line, join the closest valid end, go on from the far end.
+      std::vector<std::vector<size_t>> by_end(2 * n);
+      for (size_t ci = 0; ci < cands.size(); ++ci) {  // sorted: closest first
+        by_end[cands[ci].e1].push_back(ci);
+        by_end[cands[ci].e2].push_back(ci);
+      }
+      std::vector<size_t> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      std::vector<double> len(n);
+      for (size_t i = 0; i < n; ++i) len[i] = poly_length(lines[i]);
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return len[a] < len[b]; });
+      std::vector<uint8_t> visited(n, 0);
+      auto extend = [&](size_t end) {
+        while (true) {
+          long best = -1;
+          for (size_t ci : by_end[end]) {
+            const Candidate& c = cands[ci];
+            const size_t other = c.e1 == end ? c.e2 : c.e1;
+            if (visited[other / 2] || !ok(c)) continue;
+            best = long(ci);
+            break;
+          }
+          if (best < 0) return;
+          take(size_t(best));
+          const Candidate& c = cands[size_t(best)];
+          const size_t other = c.e1 == end ? c.e2 : c.e1;
+          visited[other / 2] = 1;
+          end = other ^ 1;  // continue from the opposite end of the joined line
+        }
+      };
+      for (size_t i : order) {
+        if (visited[i]) continue;
+        visited[i] = 1;
+        extend(2 * i + 1);
+        extend(2 * i);
+      }
     }
+    return partner;
+  };
+  auto joins = [](const std::vector<long>& p) { return std::count_if(p.begin(), p.end(), [](long v) { return v >= 0; }); };
+  std::vector<long> partner = select(opt.method);
+  if (opt.method == JoinMethod::Global) {
+    // Never worse than the paper's walk: keep whichever joins more (fewer paths).
+    std::vector<long> walk = select(JoinMethod::Paper);
+    if (joins(walk) > joins(partner)) partner = std::move(walk);
   }
   // Assemble the chains.
   std::vector<uint8_t> done(n, 0);

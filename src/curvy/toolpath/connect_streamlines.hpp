@@ -13,11 +13,13 @@
 //   closest-end walk the paper names as its limitation). We also extend the
 //   walk from the first line's other end once the first direction is done.
 // - Global (default): every valid connector is a candidate edge between line
-//   ends; they are taken shortest first, each end at most once and never
-//   closing a cycle (Kruskal on the lines, with the non-crossing test against
-//   connectors already taken). A walk commits to a neighbour that may be
-//   needed elsewhere; the global order keeps the short, sure joins and leaves
-//   fewer, longer paths (measured in bench and README).
+//   ends; each end is used at most once and no cycle is closed (union-find on
+//   the lines), with the non-crossing test against connectors already taken.
+//   Candidates are taken ends-with-fewest-options first, then shortest (the
+//   greedy-matching order; shortest-first alone joined fewer lines than the
+//   walk on the bunny), and the result is compared with the paper's walk on
+//   the same candidates: the one with more joins (fewer paths) is kept, so
+//   Global is never worse than Paper (measured in the README).
 #include <vector>
 
 #include "curvy/core/vec.hpp"

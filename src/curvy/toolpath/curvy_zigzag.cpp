@@ -7,8 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <thread>
 
@@ -250,12 +248,6 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 SpacingField sp{&p->g, &p->D, d_min, d_max};
                 StreamlineStats st;
                 std::vector<Streamline> sl = place_streamlines_seeded(p->B, sp, p->dom, std::move(carried), p->seeds, sopt, &st);
-                if (std::getenv("CURVY_TRACE") && size_t(std::atoi(std::getenv("CURVY_TRACE"))) == i) {
-                  for (const auto& s : sl)
-                    std::fprintf(stderr, "line %d seed %d len %.2f stops %d %d first (%.2f %.2f) last (%.2f %.2f)\n", s.order, int(s.seed),
-                                 s.length_mm(), int(s.stop_front), int(s.stop_back), s.pts.front().x, s.pts.front().y, s.pts.back().x, s.pts.back().y);
-                  std::fprintf(stderr, "dropped %zu\n", st.dropped_short);
-                }
                 Lines raw;
                 for (const auto& s : sl) raw.push_back(s.pts);
                 Lines trimmed;
@@ -286,11 +278,7 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                     if (!p->in_e[c]) continue;
                     const double d = std::min(double(dist[c]), d_max + 2 * opt.cell_mm);
                     out->rep.max_gap_mm = std::max(out->rep.max_gap_mm, 2 * d);
-                    if (d > 0.5 * d_max) {
-                      out->rep.uncovered_mm2 += cell2;
-                      if (std::getenv("CURVY_TRACE") && size_t(std::atoi(std::getenv("CURVY_TRACE"))) == i)
-                        std::fprintf(stderr, "uncovered (%.2f %.2f) d %.2f dom %d\n", p->g.center(c).x, p->g.center(c).y, d, int(p->dom[c]));
-                    }
+                    if (d > 0.5 * d_max) out->rep.uncovered_mm2 += cell2;
                   }
                 }
                 carry = trimmed;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <queue>
@@ -106,10 +104,7 @@ class Placer {
         pts.push_back(q);  // overshoot; the trim to S^i cuts it at the boundary
         return StopReason::Boundary;
       }
-      if (index_.any_within(q, test_ratio * sp_.d_sep(q), self)) {
-        if (std::getenv("CURVY_TRACE3")) std::fprintf(stderr, "tooclose at (%.2f %.2f) self %d r %.2f\n", q.x, q.y, self, test_ratio * sp_.d_sep(q));
-        return StopReason::TooClose;
-      }
+      if (index_.any_within(q, test_ratio * sp_.d_sep(q), self)) return StopReason::TooClose;
       pts.push_back(q);
       prev = b;
       length += h;
@@ -145,9 +140,6 @@ class Placer {
     s.test_ratio = float(test_ratio);
     const double len = s.length_mm();
     if (len < opt_.min_length_mm) {
-      if (std::getenv("CURVY_TRACE2"))
-        std::fprintf(stderr, "drop kind %d at (%.2f %.2f) len %.2f stops %d %d npts %zu\n", int(kind), seed.x, seed.y, len,
-                     int(s.stop_front), int(s.stop_back), s.pts.size());
       st_.dropped_short++;
       st_.dropped_length_mm += len;
       return false;
