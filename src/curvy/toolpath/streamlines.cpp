@@ -56,21 +56,28 @@ class PointIndex {
   std::vector<std::vector<Entry>> b_;
 };
 
+// Lowers dist (mm, per cell) to the distance to the points of `pts` within
+// `radius`. Every other point is enough: points lie h apart, so skipping one
+// overestimates a distance r by at most (2h)²/(8r), a few µm.
 void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<Vec2d>& pts, double radius) {
   const int rr = int(std::ceil(radius / g.cell));
-  for (const Vec2d& p : pts) {
-    int cx, cy;
-    if (!g.locate(p, cx, cy)) {
-      cx = std::clamp(int((p.x - g.x0) / g.cell), -rr - 1, g.nx + rr);
-      cy = std::clamp(int((p.y - g.y0) / g.cell), -rr - 1, g.ny + rr);
-    }
-    for (int y = std::max(0, cy - rr); y <= std::min(g.ny - 1, cy + rr); ++y)
-      for (int x = std::max(0, cx - rr); x <= std::min(g.nx - 1, cx + rr); ++x) {
-        const Vec2d c = g.center(x, y);
-        const float d = float(norm(c - p));
-        float& v = dist[g.index(x, y)];
-        if (d < v) v = d;
+  const double r2 = radius * radius;
+  for (size_t k = 0; k < pts.size(); k += (k + 2 < pts.size() ? 2 : 1)) {
+    const Vec2d p = pts[k];
+    const int cx = int(std::floor((p.x - g.x0) / g.cell)), cy = int(std::floor((p.y - g.y0) / g.cell));
+    const int y0 = std::max(0, cy - rr), y1 = std::min(g.ny - 1, cy + rr);
+    const int x0 = std::max(0, cx - rr), x1 = std::min(g.nx - 1, cx + rr);
+    for (int y = y0; y <= y1; ++y) {
+      const double dy = g.y0 + (y + 0.5) * g.cell - p.y;
+      const double dy2 = dy * dy;
+      if (dy2 > r2) continue;
+      float* row = &dist[g.index(0, y)];
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = g.x0 + (x + 0.5) * g.cell - p.x;
+        const double d2 = dx * dx + dy2;
+        if (d2 < double(row[x]) * double(row[x])) row[x] = float(std::sqrt(d2));
       }
+    }
   }
 }
 
@@ -188,11 +195,18 @@ class Placer {
     // Copy: growing lines may reallocate lines_.
     const std::vector<Vec2d> pts = lines_[id].pts;
     if (pts.size() < 3) return;
+    // A carried line's own points lie where the layer above already seeded
+    // from them: only its new points (the elongations) seed here. Where S^i
+    // grew beside it, the grid seeds and the gap filling take over.
+    const bool carried = lines_[id].seed == SeedKind::Carried;
+    const size_t lo = lines_[id].front_new, hi = lo + lines_[id].carried_points;
     double since = 1e9;
-    const double every = std::max(opt_.step_mm, 0.25 * opt_.d_min_mm);
     for (size_t k = 1; k + 1 < pts.size(); ++k) {
       since += norm(pts[k] - pts[k - 1]);
-      if (since < every) continue;
+      if (carried && k >= lo && k < hi) continue;
+      // Every third of the local spacing (Jobard & Lefer try every point; a
+      // third of d_sep finds the same seeds at a fraction of the queries).
+      if (since < std::max(opt_.step_mm, sp_.d_sep(pts[k]) / 3)) continue;
       since = 0;
       Vec2d t = pts[k + 1] - pts[k - 1];
       const double l = norm(t);
