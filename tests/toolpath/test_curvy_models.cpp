@@ -1,0 +1,275 @@
+// The curvy pattern over every shared model, end to end: slice with
+// support.mode=curvy, read the G-code back and check what the support moves
+// mean (where support is, where it is not, that it stacks where lines are
+// carried over), with every G-code invariant of the end-to-end tests. And the
+// joining on real layers: connectors cross nothing, Global leaves no more paths
+// than the paper's walk.
+//
+// Runtime (< 60 s for all curvy tests on 2 cores): 0.3 mm layers, the suite's
+// scales times 0.6 (u_overhang, 10 mm, kept at 1), and Q uniform 0
+// (quality.source=uniform: no saliency; density is test_curvy_density.cpp's job).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "../integration/gcode_invariants.hpp"
+#include "curvy/gcode/reader.hpp"
+#include "curvy/gcode/writer.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/print/object_print.hpp"
+#include "curvy/support/support_regions.hpp"
+#include "curvy/toolpath/zigzag.hpp"
+#include "curvy_test_util.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+using namespace curvy::curvy_test;
+
+namespace {
+
+Settings curvy_settings(const curvy::test::ModelCase& mc) {
+  Settings s;
+  s.model.scale = mc.scale * (mc.file == "u_overhang.obj" ? 1.0 : 0.6);
+  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.print.skirt_loops = 1;
+  s.print.layer_height = 0.3;
+  s.print.first_layer_height = 0.3;
+  s.support.mode = SupportMode::Curvy;
+  s.quality.source = "uniform";
+  s.quality.uniform_value = 0.0;
+  return s;
+}
+
+struct CurvyRun {
+  Settings settings;
+  SliceJobResult result;
+  ParsedGcode gcode;
+  std::vector<SliceLayer> layers;  ///< the object's slices, re-computed independently
+  SupportResult support;           ///< S, C, E per layer, re-computed from them
+};
+
+CurvyRun run_curvy(const curvy::test::ModelCase& mc) {
+  CurvyRun r;
+  r.settings = curvy_settings(mc);
+  const auto dir = curvy::test::temp_dir("curvy-e2e");
+  r.result = run_slice_job(mc.path(), r.settings, dir / "out.gcode");
+  r.gcode = parse_gcode_file(dir / "out.gcode");
+  std::filesystem::remove_all(dir);
+  SliceJobResult tmp;
+  const TriangleMesh mesh = load_placed_mesh(mc.path(), r.settings, tmp);
+  r.layers = slice_mesh(mesh, slice_options(r.settings)).layers;
+  r.support = generate_support_regions(r.layers, support_options(r.settings));
+  return r;
+}
+
+struct Seg2 {
+  Vec2d a, b;
+  double width;
+};
+
+/// Support extrusions per layer (types Support material / interface), as segments.
+std::vector<std::vector<Seg2>> support_segments(const ParsedGcode& g, size_t n, bool base_only) {
+  std::vector<std::vector<Seg2>> out(n);
+  for (const auto& m : g.moves) {
+    if (!curvy::test::is_extrusion(m) || !curvy::test::is_support_type(m.type)) continue;
+    if (base_only && m.type != "Support material") continue;
+    if (m.layer < 0 || size_t(m.layer) >= n) continue;
+    out[size_t(m.layer)].push_back({{m.from.x, m.from.y}, {m.to.x, m.to.y}, m.width_mm});
+  }
+  return out;
+}
+
+}  // namespace
+
+class CurvyModels : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+TEST_P(CurvyModels, EndToEnd) {
+  const CurvyRun r = run_curvy(GetParam());
+  if (r.support.empty()) GTEST_SKIP() << "no support needed";
+  const Settings& s = r.settings;
+  const size_t n = r.layers.size();
+  ASSERT_EQ(r.support.layers.size(), n);
+  ASSERT_TRUE(r.result.has_curvy);
+  std::vector<geo::ExPolygons> S(n);
+  for (size_t i = 0; i < n; ++i) S[i] = r.support.layers[i].S;
+
+  // Every invariant of the end-to-end tests; support moves inside their layer's S (+0.05 mm).
+  curvy::test::check_gcode_invariants(r.gcode, r.result, s, r.layers, &S);
+
+  const double w = s.support.width;
+  constexpr double kTol = 0.02;  // mm: the writer's 3-decimal coordinates and simplification
+  const auto segs = support_segments(r.gcode, n, false);
+
+  // Per support move: outside the object's slice (xy_gap_overhang from it), the
+  // bead inside S (a full-width centreline w/2 inside it; the half-width passes
+  // along parts too thin for a line, inside S), the bead formula's E per mm.
+  size_t moves = 0, in_object = 0, outside_S = 0, bad_e = 0, bad_width = 0;
+  std::string first_bad;
+  {
+    std::vector<geo::ExPolygons> keep_out(n), inner(n), grown(n);
+    for (size_t i = 0; i < n; ++i) {
+      keep_out[i] = geo::offset_ex(r.layers[i].regions, s.support.xy_gap_overhang - kTol);
+      if (S[i].empty()) continue;
+      inner[i] = geo::offset_ex(S[i], -w / 2 + kTol);
+      grown[i] = geo::offset_ex(S[i], kTol);
+    }
+    for (const auto& m : r.gcode.moves) {
+      if (!curvy::test::is_extrusion(m) || !curvy::test::is_support_type(m.type)) continue;
+      ++moves;
+      const size_t i = size_t(m.layer);
+      const bool full = std::abs(m.width_mm - w) < 1e-3, half = std::abs(m.width_mm - w / 2) < 1e-3;
+      if (!full && !half) ++bad_width;
+      for (const double t : {0.0, 0.5, 1.0}) {
+        const Vec2d p{m.from.x + t * (m.to.x - m.from.x), m.from.y + t * (m.to.y - m.from.y)};
+        const geo::Point q = geo::to_point(p);
+        if (geo::contains(keep_out[i], q)) {
+          if (in_object++ == 0) first_bad = "line " + std::to_string(m.line) + " in the object";
+        }
+        if (!geo::contains(full ? inner[i] : grown[i], q)) {
+          if (outside_S++ == 0 && first_bad.empty()) first_bad = "line " + std::to_string(m.line) + " outside S";
+        }
+      }
+      const double per_mm = filament_per_mm(m.width_mm, r.layers[i].height(), s.printer.filament_diameter) *
+                            s.filament.extrusion_multiplier;
+      if (m.xy_length() > 0.05 && std::abs(m.e / m.xy_length() - per_mm) > 0.02 * per_mm + 0.0005 / m.xy_length()) ++bad_e;
+    }
+  }
+  EXPECT_GT(moves, 0u) << "no support moves";
+  EXPECT_EQ(in_object, 0u) << "support samples within xy_gap_overhang of the object's slice of their layer; " << first_bad;
+  EXPECT_EQ(outside_S, 0u) << "support beads outside S of their layer; " << first_bad;
+  EXPECT_EQ(bad_width, 0u) << "support moves neither the support width nor half of it";
+  EXPECT_EQ(bad_e, 0u) << "support moves whose E per mm is not the bead formula's";
+
+  // Support where the zigzag has support: every island of S^i that the
+  // baseline zigzag prints on gets curvy support extrusion too.
+  const ZigzagOptions zo = zigzag_options(s);
+  size_t islands = 0, missing = 0;
+  std::string first_missing;
+  for (size_t i = 0; i < n; ++i) {
+    if (S[i].empty()) continue;
+    for (const PathGroup& g : zigzag_support_layer(r.support.layers[i], zo)) {
+      if (g.paths.empty()) continue;
+      ++islands;
+      const auto area = geo::offset_ex(g.travel_area, kTol);
+      bool found = false;
+      for (const auto& sg : segs[i])
+        if (geo::contains(area, geo::to_point((sg.a + sg.b) * 0.5))) { found = true; break; }
+      if (!found && missing++ == 0) {
+        std::ostringstream os;
+        os << "layer " << i << ", island of " << geo::area_mm2(g.travel_area) << " mm^2";
+        first_missing = os.str();
+      }
+    }
+  }
+  EXPECT_GT(islands, 0u);
+  // FAILS against 6c6606a (implementation, not test): anchor, extruder_idler, hilbert_cube, moai, mushroom, pinion, teapot, u_overhang
+  // (islands of up to 26 mm^2 with no curvy support at all).
+  EXPECT_EQ(missing, 0u) << missing << " of " << islands << " zigzag islands without curvy support; first: " << first_missing;
+
+  // Carried-over lines stack: for a layer i with C^i ≠ ∅, layer i+1's support
+  // paths inside C^i shrunk by a line width lie over layer i's support: at
+  // least 95% of their length within one line width of a layer-i support path
+  // (layers where that length is under 5 mm are not judged).
+  const auto base = support_segments(r.gcode, n, true);
+  size_t judged = 0, bad_layers = 0;
+  double worst = 1;
+  size_t worst_layer = 0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const auto& C = r.support.layers[i].C;
+    if (C.empty() || base[i + 1].empty() || segs[i].empty()) continue;
+    const auto Cw = geo::offset_ex(C, -w);
+    if (Cw.empty()) continue;
+    std::vector<Polyline> below;
+    for (const auto& sg : segs[i]) below.push_back({sg.a, sg.b});
+    const LineIndex idx(below, 1.0);
+    std::vector<Polyline> above;
+    for (const auto& sg : base[i + 1]) above.push_back({sg.a, sg.b});
+    double len = 0, over = 0;
+    for (const auto& piece : to_polylines(geo::intersection_polylines(to_paths(above), Cw)))
+      for (size_t k = 1; k < piece.size(); ++k) {
+        const Vec2d a = piece[k - 1], b = piece[k];
+        const double l = norm(b - a);
+        const int m = std::max(1, int(std::ceil(l / 0.1)));
+        for (int j = 0; j < m; ++j) {
+          const Vec2d q = a + (b - a) * ((j + 0.5) / m);
+          len += l / m;
+          if (idx.nearest(q, w + 1e-6) <= w) over += l / m;
+        }
+      }
+    if (len < 5.0) continue;
+    ++judged;
+    const double frac = over / len;
+    if (frac < 0.95) ++bad_layers;
+    if (frac < worst) { worst = frac; worst_layer = i; }
+  }
+  // FAILS against 6c6606a (implementation, not test): 15 of 17 models, on a few layers each (mostly near the top), 80-95% stacked.
+  EXPECT_EQ(bad_layers, 0u) << bad_layers << " of " << judged << " layers where less than 95% of the support above C^i"
+                            << " lies over support; worst layer " << worst_layer << ": " << 100 * worst << "%";
+  RecordProperty("stack_layers_judged", int(judged));
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, CurvyModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
+                         curvy::test::model_case_name);
+
+// Joining on real layers: the streamlines of sampled support layers of a few
+// models (kept by add_curvy_support's debug output) trimmed and joined the way
+// the pipeline does; connectors checked as on the synthetic layers, and Global
+// leaves no more paths than Paper on every layer.
+class CurvyRealLayers : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+TEST_P(CurvyRealLayers, ConnectorsAndGlobalVersusPaper) {
+  Settings s = curvy_settings(GetParam());
+  SliceJobResult tmp;
+  const TriangleMesh mesh = load_placed_mesh(GetParam().path(), s, tmp);
+  const auto layers = slice_mesh(mesh, slice_options(s)).layers;
+  auto toolpaths = generate_object_toolpaths(layers, print_options(s));
+  const SupportResult support = generate_support_regions(layers, support_options(s));
+  ASSERT_FALSE(support.empty());
+  std::vector<size_t> with_s;
+  for (size_t i = 0; i < support.layers.size(); ++i)
+    if (!support.layers[i].S.empty()) with_s.push_back(i);
+  CurvyOptions co = curvy_options(s);
+  const size_t samples = 8;
+  for (size_t k = 0; k < samples; ++k) co.debug_layers.push_back(with_s[k * with_s.size() / samples]);
+  std::vector<CurvyLayerDebug> debug;
+  const CurvyReport rep = add_curvy_support(toolpaths, support, mesh, {}, co, {}, &debug);
+  ASSERT_FALSE(debug.empty());
+  size_t paper_total = 0, global_total = 0, layers_checked = 0;
+  for (const auto& d : debug) {
+    const auto inner = geo::offset_ex(d.S, -co.print.width_mm / 2);
+    const auto lines = trimmed(d.lines, inner, co.min_length_mm);
+    if (lines.size() < 2) continue;
+    ++layers_checked;
+    ConnectOptions c = pipeline_connect_options(JoinMethod::Paper);
+    c.straight_max_mm = 1.5 * co.print.d_max_mm;
+    c.boundary_max_mm = 3.0 * co.print.d_max_mm;
+    const ConnectResult paper = connect_streamlines(lines, inner, c);
+    c.method = JoinMethod::Global;
+    const ConnectResult global = connect_streamlines(lines, inner, c);
+    const std::string what = "layer " + std::to_string(d.index);
+    check_connectors(lines, inner, paper, what + " paper");
+    check_connectors(lines, inner, global, what + " global");
+  // FAILS against 6c6606a (implementation, not test): every sampled layer of u_overhang (5 vs 2),
+    // mushroom (totals 64 vs 62), anchor (67 vs 54), at the suite scale x 0.6.
+    EXPECT_LE(global.paths.size(), paper.paths.size()) << what << ", " << lines.size() << " lines";
+    paper_total += paper.paths.size();
+    global_total += global.paths.size();
+    // The re-join is the pipeline's own (same lines, same options).
+    for (const auto& l : rep.layers)
+      if (l.index == d.index) {
+        EXPECT_EQ(l.paths, global.paths.size()) << what;
+      }
+  }
+  EXPECT_GT(layers_checked, 0u);
+  EXPECT_LE(global_total, paper_total);
+  RecordProperty("paths_paper", int(paper_total));
+  RecordProperty("paths_global", int(global_total));
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, CurvyRealLayers,
+                         ::testing::Values(curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z},
+                                           curvy::test::ModelCase{"mushroom.obj", 10, UpAxis::Y},
+                                           curvy::test::ModelCase{"anchor.obj", 50, UpAxis::Z}),
+                         curvy::test::model_case_name);
