@@ -185,6 +185,7 @@ std::string slice_stats_json(const SliceJobResult& r) {
     c["paths"] = t.paths;
     c["connectors_straight"] = t.connectors_straight;
     c["connectors_boundary"] = t.connectors_boundary;
+    c["zigzag_islands"] = t.zigzag_islands;
     c["line_length_mm"] = t.line_length_mm;
     c["under_object_mm2"] = t.e_area_mm2;
     c["uncovered_mm2"] = t.uncovered_mm2;

@@ -15,7 +15,7 @@ struct Seg {
 // Segments of rings simplified to a tolerance, so a staircase of layer steps or
 // Clipper's tiny edges do not make the normals jitter.
 void add_segments(const geo::ExPolygons& es, std::vector<Seg>& out) {
-  for (const auto& e : geo::simplify(es, 0.1)) {
+  for (const auto& e : geo::simplify(es, 0.05)) {
     auto ring = [&](const geo::Path& r) {
       for (size_t k = 0; k < r.size(); ++k) out.push_back({geo::to_vec(r[k]), geo::to_vec(r[(k + 1) % r.size()])});
     };

@@ -198,6 +198,10 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (len > opt.boundary_max_mm) continue;
       Candidate c{len, a, b, forward ? arc_points(rings[r], on[a].s, on[b].s) : arc_points(rings[r], on[b].s, on[a].s), true};
       if (!forward) std::reverse(c.pts.begin(), c.pts.end());
+      // The arc runs from exactly one line end to the other (the projection
+      // onto the ring is within on_boundary_mm of them).
+      c.pts.front() = end_pt(a);
+      c.pts.back() = end_pt(b);
       cands.push_back(std::move(c));
     }
   }

@@ -30,6 +30,7 @@ CurvyLayerReport CurvyReport::total() const {
     t.lines += l.lines; t.carried += l.carried; t.gap_fill_lines += l.gap_fill_lines;
     t.dropped_short += l.dropped_short; t.paths += l.paths;
     t.connectors_straight += l.connectors_straight; t.connectors_boundary += l.connectors_boundary;
+    t.zigzag_islands += l.zigzag_islands;
     t.line_length_mm += l.line_length_mm; t.dropped_length_mm += l.dropped_length_mm;
     t.e_area_mm2 += l.e_area_mm2; t.uncovered_mm2 += l.uncovered_mm2;
     t.max_gap_mm = std::max(t.max_gap_mm, l.max_gap_mm);
@@ -41,6 +42,10 @@ CurvyLayerReport CurvyReport::total() const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Carried pieces shorter than this are dropped after all (below a line width
+// they are dots, not lines).
+constexpr double kMinCarriedMm = 0.4;
 
 struct Timer {
   std::atomic<int64_t>& acc;
@@ -251,9 +256,14 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 Lines raw;
                 for (const auto& s : sl) raw.push_back(s.pts);
                 Lines trimmed;
+                // Pieces of carried lines stay whatever their length: they
+                // carry the piece above them (the stack must hold).
+                geo::ExPolygons carried_area = geo::offset_ex(p->C_inner, 0.01);
                 for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p->inner))) {
                   const double len = poly_length(l);
-                  if (len < opt.min_length_mm) {
+                  const bool carried_piece = !l.empty() && !carried_area.empty() &&
+                                             geo::contains(carried_area, geo::to_point(l[l.size() / 2]));
+                  if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm)) {
                     out->rep.dropped_short++;
                     out->rep.dropped_length_mm += len;
                     continue;
@@ -329,7 +339,7 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                     if (used[k] || paths[k].size() < 2) continue;
                     const geo::Point& a = paths[k].front();
                     if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
-                    if (!geo::contains(island, a)) continue;
+                    if (!geo::contains(island, a) && !geo::contains(geo::offset_ex(geo::ExPolygons{island}, 0.05), a)) continue;
                     used[k] = 1;
                     mine.push_back(k);
                   }
@@ -354,6 +364,13 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                     g.paths.push_back(std::move(e));
                   }
                   const geo::ExPolygons island_inner = geo::offset_ex(geo::ExPolygons{island}, -w / 2);
+                  if (g.paths.empty() && !island_inner.empty()) {
+                    // No streamline long enough fits this island (a small
+                    // column top): the baseline zigzag fills it, so no island
+                    // the zigzag would carry goes without support.
+                    append_zigzag_lines(island_inner, opt.print.angle_deg, d_max, opt.print.max_connect_pitches, base, pos, g.paths);
+                    r->rep.zigzag_islands++;
+                  }
                   if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
                   append_thin_support(island, island_inner, L, w, base, top, g.paths);
                   if (!g.paths.empty()) out_groups[i].push_back(std::move(g));

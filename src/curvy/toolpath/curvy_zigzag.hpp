@@ -46,6 +46,7 @@ struct CurvyLayerReport {
   size_t index = 0;
   size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0, paths = 0;
   size_t connectors_straight = 0, connectors_boundary = 0;
+  size_t zigzag_islands = 0;   ///< islands too small for a streamline, filled with the baseline zigzag
   double line_length_mm = 0, dropped_length_mm = 0;
   double e_area_mm2 = 0;       ///< E^i inside the line domain
   double uncovered_mm2 = 0;    ///< the part of it farther than d_max/2 from every line (a gap wider than d_max)

@@ -30,7 +30,21 @@ class PointIndex {
     ny_ = std::max(1, int(std::ceil(g.ny * g.cell / cell)) + 1);
     b_.resize(size_t(nx_) * size_t(ny_));
   }
-  void add(const Vec2d& p, int line) { b_[bucket(p)].push_back({p, line}); }
+  void add(const Vec2d& p, int line, Vec2d tangent = {}) { b_[bucket(p)].push_back({p, line, tangent}); }
+  // The tangent at the nearest point within r (false if none).
+  bool nearest_tangent(const Vec2d& p, double r, Vec2d& t) const {
+    double best = r * r;
+    bool found = false;
+    const int rr = int(std::ceil(r / cs_));
+    const int cx = bx(p.x), cy = by(p.y);
+    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
+        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)]) {
+          const double d2 = dot(e.p - p, e.p - p);
+          if (d2 < best && dot(e.t, e.t) > 0) { best = d2; t = e.t; found = true; }
+        }
+    return found;
+  }
   // Whether a point of a line other than `exclude` lies within r of p.
   bool any_within(const Vec2d& p, double r, int exclude) const {
     const double r2 = r * r;
@@ -47,6 +61,7 @@ class PointIndex {
   struct Entry {
     Vec2d p;
     int line;
+    Vec2d t;  // unit tangent of the line there
   };
   int bx(double x) const { return std::clamp(int((x - x0_) / cs_), 0, nx_ - 1); }
   int by(double y) const { return std::clamp(int((y - y0_) / cs_), 0, ny_ - 1); }
@@ -81,6 +96,14 @@ void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<V
   }
 }
 
+// Unit tangent of a polyline at point k.
+Vec2d tangent_at(const std::vector<Vec2d>& pts, size_t k) {
+  if (pts.size() < 2) return {};
+  const Vec2d v = pts[std::min(k + 1, pts.size() - 1)] - pts[k > 0 ? k - 1 : 0];
+  const double l = norm(v);
+  return l > 0 ? v * (1 / l) : Vec2d{};
+}
+
 class Placer {
  public:
   Placer(const BidirectionalField& B, const SpacingField& sp, const std::vector<uint8_t>& domain,
@@ -94,7 +117,8 @@ class Placer {
   }
 
   // Integrates from pts.back() in the direction closest to `prev` (unit), appending points.
-  StopReason trace(std::vector<Vec2d>& pts, Vec2d prev, double test_ratio, int self, double length0) {
+  StopReason trace(std::vector<Vec2d>& pts, Vec2d prev, double test_ratio, int self, double length0,
+                   const Vec2d* fixed = nullptr) {
     const double h = opt_.step_mm;
     const double cos_turn = std::cos(opt_.max_turn_rad);
     double length = length0;
@@ -102,7 +126,7 @@ class Placer {
     for (size_t k = 0; k < max_steps; ++k) {
       const Vec2d p = pts.back();
       double strength = 1;
-      Vec2d b = B_.direction(p, &strength);
+      Vec2d b = fixed ? *fixed : B_.direction(p, &strength);
       if (strength < opt_.singular_strength) return StopReason::Singular;
       if (dot(b, prev) < 0) b = b * -1.0;               // eq. 5
       if (dot(b, prev) < cos_turn) return StopReason::SharpTurn;
@@ -122,7 +146,7 @@ class Placer {
 
   void commit(Streamline&& s) {
     const int id = int(lines_.size());
-    for (const auto& p : s.pts) index_.add(p, id);
+    for (size_t k = 0; k < s.pts.size(); ++k) index_.add(s.pts[k], id, tangent_at(s.pts, k));
     s.order = id;
     st_.stops[int(s.stop_front)]++;
     st_.stops[int(s.stop_back)]++;
@@ -131,16 +155,18 @@ class Placer {
   }
 
   // A new line through `seed`, both ways; kept if long enough.
-  bool grow(const Vec2d& seed, SeedKind kind, double test_ratio) {
+  // With `fixed`, the line runs straight along it instead of the field (gap
+  // filling next to a singular point, where the field has no direction).
+  bool grow(const Vec2d& seed, SeedKind kind, double test_ratio, const Vec2d* fixed = nullptr) {
     if (!in_domain(seed)) return false;
     double strength = 1;
-    const Vec2d b = B_.direction(seed, &strength);
+    const Vec2d b = fixed ? *fixed : B_.direction(seed, &strength);
     if (strength < opt_.singular_strength) return false;
     const int self = int(lines_.size());
     std::vector<Vec2d> fwd{seed}, bwd{seed};
     Streamline s;
-    s.stop_back = trace(fwd, b, test_ratio, self, 0);
-    s.stop_front = trace(bwd, b * -1.0, test_ratio, self, 0);
+    s.stop_back = trace(fwd, b, test_ratio, self, 0, fixed);
+    s.stop_front = trace(bwd, b * -1.0, test_ratio, self, 0, fixed);
     s.pts.assign(bwd.rbegin(), bwd.rend());
     s.pts.insert(s.pts.end(), fwd.begin() + 1, fwd.end());
     s.seed = kind;
@@ -253,7 +279,14 @@ class Placer {
       if (now <= 0) continue;
       if (now < ex - 1e-4f) { heap.push({now, i}); continue; }
       const size_t before = lines_.size();
-      if (grow(g_.center(i), SeedKind::GapFill, opt_.fill_test_ratio)) {
+      // Along the field; failing that (near-singular, or too short), straight
+      // along the nearest line, which is the direction that fits a wedge.
+      Vec2d t;
+      const Vec2d at = g_.center(i);
+      const bool ok = grow(at, SeedKind::GapFill, opt_.fill_test_ratio) ||
+                      (index_.nearest_tangent(at, 2 * opt_.d_max_mm, t) &&
+                       grow(at, SeedKind::GapFill, opt_.fill_test_ratio, &t));
+      if (ok) {
         st_.gap_fill_lines++;
         for (size_t k = before; k < lines_.size(); ++k) stamp(g_, dist, lines_[k].pts, radius);
         queue_.clear();
@@ -272,7 +305,8 @@ class Placer {
     // Carried lines first: in the index before any is elongated.
     const int base = int(lines_.size());
     for (size_t k = 0; k < carried.size(); ++k)
-      for (const auto& p : carried[k].pts) index_.add(p, base + int(k));
+      for (size_t j = 0; j < carried[k].pts.size(); ++j)
+        index_.add(carried[k].pts[j], base + int(k), tangent_at(carried[k].pts, j));
     for (size_t k = 0; k < carried.size(); ++k) {
       Streamline c = std::move(carried[k]);
       c.seed = SeedKind::Carried;
@@ -280,7 +314,7 @@ class Placer {
       elongate(c, base + int(k));
       const int id = int(lines_.size());
       for (size_t j = 0; j < c.pts.size(); ++j)
-        if (j < c.front_new || j >= c.front_new + old) index_.add(c.pts[j], id);
+        if (j < c.front_new || j >= c.front_new + old) index_.add(c.pts[j], id, tangent_at(c.pts, j));
       c.order = id;
       st_.stops[int(c.stop_front)]++;
       st_.stops[int(c.stop_back)]++;

@@ -78,6 +78,11 @@ void append_thin(const geo::ExPolygons& thin, double w, const ExtrusionPath& sty
 
 }  // namespace
 
+void append_zigzag_lines(const geo::ExPolygons& region, double angle_deg, double pitch_mm, double connect_pitches,
+                         const ExtrusionPath& style, geo::Point& pos, std::vector<ExtrusionPath>& out) {
+  append_zigzag(region, angle_deg, pitch_mm, connect_pitches, style, pos, out);
+}
+
 std::pair<ExtrusionPath, ExtrusionPath> support_styles(const SupportLayer& layer, const ZigzagOptions& opt) {
   const bool first = layer.index == 0;
   ExtrusionPath base;

@@ -40,6 +40,11 @@ std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const Zig
 /// (SupportMaterialInterface), speeds capped on layer 0. Shared with the curvy pattern.
 std::pair<ExtrusionPath, ExtrusionPath> support_styles(const SupportLayer& layer, const ZigzagOptions& opt);
 
+/// Lines of `region` at `angle_deg` and `pitch_mm` on the bed-origin grid,
+/// zigzagged along its boundary (connectors up to connect_pitches pitches long).
+void append_zigzag_lines(const geo::ExPolygons& region, double angle_deg, double pitch_mm, double connect_pitches,
+                         const ExtrusionPath& style, geo::Point& pos, std::vector<ExtrusionPath>& out);
+
 /// Dense interface lines over `dense` (at 90° to the base lines, pitch width / density).
 void append_interface_lines(const geo::ExPolygons& dense, const ZigzagOptions& opt, const ExtrusionPath& top,
                             geo::Point& pos, std::vector<ExtrusionPath>& out);
