@@ -14,6 +14,8 @@
 #include "curvy_test_util.hpp"
 #include "test_support.hpp"
 
+#include <cstdlib>
+#include "curvy/toolpath/debug_pictures.hpp"
 using namespace curvy;
 using namespace curvy::curvy_test;
 
@@ -26,15 +28,19 @@ struct Spacing {
 };
 
 // Median distance from samples on one line to the nearest other line, for the
-// samples on the given side of x = 20 that are more than d_max inside the line domain.
+// samples on the given side of x = 20 that are more than `margin` inside the
+// line domain: the transition width plus d_max/2, i.e. inside O^i, where the
+// field is d and neighbouring lines run parallel (in the band they run across
+// the outline, and the distance from a line's end to the line it meets there
+// is d_test, not the spacing).
 Spacing spacing_on_side(const CurvyLayerDebug& d, const std::vector<Polyline>& lines, const geo::ExPolygons& inner,
-                        bool left, double d_max) {
+                        bool left, double d_max, double margin) {
   const LineIndex idx(lines, 1.0), boundary(rings_of(inner), 1.0);
   std::vector<double> gaps;
   for (size_t a = 0; a < lines.size(); ++a)
     for (const Vec2d& q : resample(lines[a], 0.5)) {
       if ((q.x < 20) != left) continue;
-      if (!geo::contains(inner, geo::to_point(q)) || boundary.nearest(q, d_max) < d_max) continue;
+      if (!geo::contains(inner, geo::to_point(q)) || boundary.nearest(q, margin) < margin) continue;
       gaps.push_back(std::min(3 * d_max, idx.nearest(q, 3 * d_max, int(a))));
     }
   Spacing s;
@@ -79,10 +85,12 @@ TEST(CurvyDensity, SpacingFollowsQ) {
   ASSERT_EQ(debug.size(), 2u);
   const double d_max = co.print.d_max_mm, d_min = co.d_min_ratio * d_max;
   for (const auto& d : debug) {
+    if (std::getenv("CURVY_TEST_PICTURES")) write_curvy_debug_png(d, "/tmp/density_" + std::to_string(d.index) + ".png");
     const auto inner = geo::offset_ex(d.S, -co.print.width_mm / 2);
-    const auto lines = trimmed(d.lines, inner, co.min_length_mm);
-    const Spacing dense = spacing_on_side(d, lines, inner, true, d_max);
-    const Spacing sparse = spacing_on_side(d, lines, inner, false, d_max);
+    const auto& lines = d.printed_lines;
+    const double margin = co.transition_width_mm + d_max / 2;
+    const Spacing dense = spacing_on_side(d, lines, inner, true, d_max, margin);
+    const Spacing sparse = spacing_on_side(d, lines, inner, false, d_max, margin);
     const std::string what = d.index == top ? "top support layer " + std::to_string(d.index)
                                             : "carried-over layer " + std::to_string(d.index);
     ASSERT_GT(dense.samples, 20u) << what;
@@ -92,8 +100,6 @@ TEST(CurvyDensity, SpacingFollowsQ) {
       EXPECT_LT(sparse.mean_D, 0.1) << what << ": D under the Q = 0 half";
     }
     EXPECT_NEAR(dense.median / d_min, 1.0, 0.2) << what << ": spacing under Q = 1 " << dense.median << " mm, d_min " << d_min;
-  // FAILS against 6c6606a (implementation, not test): spacing under Q = 0 is 1.0 mm = d_max/2 (gap-fill lines
-    // in the middle), so the ratio is 0.60; the Q = 1 side is at d_min (0.6 mm) and D itself is right.
     EXPECT_NEAR(sparse.median / d_max, 1.0, 0.2) << what << ": spacing under Q = 0 " << sparse.median << " mm, d_max " << d_max;
     const double ratio = dense.median / sparse.median;
     EXPECT_GE(ratio, 0.2) << what;

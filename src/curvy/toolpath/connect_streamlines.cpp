@@ -237,6 +237,33 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
           }
     }
   }
+  // A connector must not run over a third line's end (it would print over it
+  // and join three lines in one point): drop those passing within kEndClearMm.
+  {
+    constexpr double kEndClearMm = 0.05;
+    const double ec = 1.0;
+    const int nx = std::max(1, int((x1 - x0) / ec) + 1), ny = std::max(1, int((y1 - y0) / ec) + 1);
+    std::vector<std::vector<size_t>> eb(size_t(nx) * size_t(ny));
+    auto cx = [&](double x) { return std::clamp(int((x - x0) / ec), 0, nx - 1); };
+    auto cy = [&](double y) { return std::clamp(int((y - y0) / ec), 0, ny - 1); };
+    for (size_t e = 0; e < 2 * n; ++e) eb[size_t(cy(end_pt(e).y)) * size_t(nx) + size_t(cx(end_pt(e).x))].push_back(e);
+    auto clear = [&](const Candidate& c) {
+      for (size_t k = 1; k < c.pts.size(); ++k) {
+        const Vec2d a = c.pts[k - 1], b = c.pts[k];
+        for (int y = cy(std::min(a.y, b.y) - kEndClearMm); y <= cy(std::max(a.y, b.y) + kEndClearMm); ++y)
+          for (int x = cx(std::min(a.x, b.x) - kEndClearMm); x <= cx(std::max(a.x, b.x) + kEndClearMm); ++x)
+            for (size_t e : eb[size_t(y) * size_t(nx) + size_t(x)]) {
+              if (e == c.e1 || e == c.e2) continue;
+              const Vec2d p = end_pt(e), ab = b - a;
+              const double l2 = dot(ab, ab);
+              const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+              if (norm(p - (a + ab * t)) < kEndClearMm) return false;
+            }
+      }
+      return true;
+    };
+    cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
+  }
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.length < b.length; });
   // One selection run: returns the candidate taken at each end (-1: none).
   auto select = [&](JoinMethod method) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <thread>
 
+#include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/density.hpp"
 
 namespace curvy {
@@ -271,6 +272,25 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                   out->rep.line_length_mm += len;
                   trimmed.push_back(std::move(l));
                 }
+                // Islands where no streamline long enough fits (small column
+                // tops): straight lines at d_max along d on the bed-origin grid
+                // (the baseline zigzag's lines), so no island the zigzag would
+                // carry goes without support; they are carried and joined like
+                // streamlines.
+                for (const geo::ExPolygon& island : p->inner) {
+                  const geo::BBox2 bb = geo::bbox(island);
+                  bool any = false;
+                  for (const auto& l : trimmed) {
+                    const geo::Point a = geo::to_point(l[l.size() / 2]);
+                    if (a.X >= bb.min_x && a.X <= bb.max_x && a.Y >= bb.min_y && a.Y <= bb.max_y &&
+                        geo::contains(island, a)) { any = true; break; }
+                  }
+                  if (any) continue;
+                  const auto zl = rectilinear_lines(geo::ExPolygons{island}, opt.print.angle_deg, d_max);
+                  if (zl.empty()) continue;
+                  out->rep.zigzag_islands++;
+                  for (const auto& z : zl) trimmed.push_back({geo::to_vec(z.a), geo::to_vec(z.b)});
+                }
                 out->rep.lines = trimmed.size();
                 out->rep.carried = st.carried;
                 out->rep.gap_fill_lines = st.gap_fill_lines;
@@ -315,6 +335,7 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                   if (!dense.empty()) lines = to_lines(geo::difference_polylines(to_paths(lines), dense));
                 }
                 ConnectResult cr = connect_streamlines(lines, p.inner, copt);
+                if (want_debug[i]) dbg[i].printed_lines = lines;
                 r->rep.paths = cr.paths.size();
                 r->rep.connectors_straight = cr.straight;
                 r->rep.connectors_boundary = cr.along_boundary;
@@ -364,13 +385,6 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                     g.paths.push_back(std::move(e));
                   }
                   const geo::ExPolygons island_inner = geo::offset_ex(geo::ExPolygons{island}, -w / 2);
-                  if (g.paths.empty() && !island_inner.empty()) {
-                    // No streamline long enough fits this island (a small
-                    // column top): the baseline zigzag fills it, so no island
-                    // the zigzag would carry goes without support.
-                    append_zigzag_lines(island_inner, opt.print.angle_deg, d_max, opt.print.max_connect_pitches, base, pos, g.paths);
-                    r->rep.zigzag_islands++;
-                  }
                   if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
                   append_thin_support(island, island_inner, L, w, base, top, g.paths);
                   if (!g.paths.empty()) out_groups[i].push_back(std::move(g));

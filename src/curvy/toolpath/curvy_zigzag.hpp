@@ -67,7 +67,8 @@ struct CurvyLayerDebug {
   std::vector<float> D;
   std::vector<float> angle;      ///< B^i's line angle per cell (radians)
   geo::ExPolygons S, T, C, E, O;
-  std::vector<Streamline> lines; ///< in creation order
+  std::vector<Streamline> lines; ///< in creation order (before the trim to S^i)
+  std::vector<std::vector<Vec2d>> printed_lines;  ///< the lines as joined: trimmed, short ones dropped
   std::vector<std::vector<Vec2d>> connectors;
 };
 
