@@ -83,11 +83,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
                                        const InfillDirections& f, const FieldOptions& opt)
     : g_(g), rep_(opt.representation), a_(g.size(), 0.f), b_(g.size(), 0.f), island_(g.size(), -1) {
   const double tw = std::max(opt.transition_width_mm, g.cell);
-  for (size_t k = 0; k < E.size(); ++k) {
-    const auto m = detail::rasterize(g, geo::ExPolygons{E[k]});
-    for (size_t i = 0; i < m.size(); ++i)
-      if (m[i]) island_[i] = int(k);
-  }
+  island_ = detail::rasterize_labels(g, E);
   std::vector<Seg> e_segs, s_segs;
   add_segments(E, e_segs);
   add_segments(S, s_segs);

@@ -33,6 +33,13 @@ class SegIndex {
     segs_.push_back({a, b});
     for_cells(a, b, [&](size_t c) { b_[c].push_back(id); });
   }
+  // Calls f(id) for the segments in the buckets within r of p.
+  template <class F>
+  void visit_near(const Vec2d& p, double r, F f) const {
+    for (int y = by(p.y - r); y <= by(p.y + r); ++y)
+      for (int x = bx(p.x - r); x <= bx(p.x + r); ++x)
+        for (uint32_t s : b_[size_t(y) * size_t(nx_) + size_t(x)]) f(s);
+  }
   bool crosses(const Vec2d& a, const Vec2d& b) const {
     bool hit = false;
     for_cells(a, b, [&](size_t c) {
@@ -143,6 +150,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     for (size_t k = 1; k < l.size(); ++k) line_segs.add(l[k - 1], l[k]);
   // Domain rings, for the boundary projection and the inside test.
   std::vector<Ring> rings;
+  std::vector<std::pair<size_t, size_t>> seg_ring;  // ring segment id -> (ring, edge)
   for (const auto& e : domain) {
     auto add = [&](const geo::Path& path) {
       Ring r;
@@ -150,32 +158,32 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (r.pts.size() < 2) return;
       r.cum.push_back(0);
       for (size_t k = 0; k < r.pts.size(); ++k) r.cum.push_back(r.cum.back() + norm(r.pts[(k + 1) % r.pts.size()] - r.pts[k]));
-      for (size_t k = 0; k < r.pts.size(); ++k) ring_segs.add(r.pts[k], r.pts[(k + 1) % r.pts.size()]);
+      for (size_t k = 0; k < r.pts.size(); ++k) {
+        ring_segs.add(r.pts[k], r.pts[(k + 1) % r.pts.size()]);
+        seg_ring.push_back({rings.size(), k});
+      }
       rings.push_back(std::move(r));
     };
     add(e.contour);
     for (const auto& h : e.holes) add(h);
   }
   auto end_pt = [&](size_t e) { return e % 2 == 0 ? lines[e / 2].front() : lines[e / 2].back(); };
-  // Which ends lie on the boundary (brute force per ring is fine: rings are few, but use bboxes).
+  // Which ends lie on the boundary: the nearest ring segment within
+  // on_boundary_mm, found through the ring segments' buckets.
   std::vector<EndOnRing> on(2 * n);
   for (size_t e = 0; e < 2 * n; ++e) {
     const Vec2d p = end_pt(e);
     double best = opt.on_boundary_mm;
-    for (size_t r = 0; r < rings.size(); ++r) {
+    ring_segs.visit_near(p, best, [&](uint32_t sid) {
+      const auto [r, k] = seg_ring[sid];
       const Ring& R = rings[r];
-      for (size_t k = 0; k < R.pts.size(); ++k) {
-        const Vec2d a = R.pts[k], b = R.pts[(k + 1) % R.pts.size()];
-        if (std::min(a.x, b.x) > p.x + best || std::max(a.x, b.x) < p.x - best || std::min(a.y, b.y) > p.y + best ||
-            std::max(a.y, b.y) < p.y - best)
-          continue;
-        const Vec2d ab = b - a;
-        const double l2 = dot(ab, ab);
-        const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-        const double d = norm(p - (a + ab * t));
-        if (d <= best) { best = d; on[e] = {int(r), R.cum[k] + t * (R.cum[k + 1] - R.cum[k])}; }
-      }
-    }
+      const Vec2d a = R.pts[k], b = R.pts[(k + 1) % R.pts.size()];
+      const Vec2d ab = b - a;
+      const double l2 = dot(ab, ab);
+      const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+      const double d = norm(p - (a + ab * t));
+      if (d <= best) { best = d; on[e] = {int(r), R.cum[k] + t * (R.cum[k + 1] - R.cum[k])}; }
+    });
   }
   std::vector<Candidate> cands;
   // Boundary-following candidates: consecutive ends along each ring.

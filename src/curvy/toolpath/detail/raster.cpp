@@ -25,13 +25,20 @@ bool Grid2::locate(const Vec2d& p, int& ix, int& iy) const {
   return true;
 }
 
-std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
-  std::vector<uint8_t> mask(g.size(), 0);
-  if (g.size() == 0) return mask;
-  // Scanline fill at the cell centres with the non-zero winding rule: each ring
-  // edge crossing a row adds its direction (contours counter-clockwise, holes
-  // clockwise), so touching or overlapping rings cannot flip a whole row.
-  std::vector<std::vector<std::pair<double, int>>> xs(size_t(g.ny));
+namespace {
+
+// Scanline fill at the cell centres with the non-zero winding rule: each ring
+// edge crossing a row adds its direction (contours counter-clockwise, holes
+// clockwise), so touching or overlapping rings cannot flip a whole row. Calls
+// fill(row, c0, c1) for the runs inside; only the rows the polygons span.
+template <class Fill>
+void scan(const Grid2& g, const geo::ExPolygons& region, Fill fill) {
+  if (g.size() == 0 || region.empty()) return;
+  const geo::BBox2 bb = geo::bbox(region);
+  const int rlo = std::max(0, int(std::floor((geo::unscaled(bb.min_y) - g.y0) / g.cell)) - 1);
+  const int rhi = std::min(g.ny - 1, int(std::ceil((geo::unscaled(bb.max_y) - g.y0) / g.cell)) + 1);
+  if (rlo > rhi) return;
+  std::vector<std::vector<std::pair<double, int>>> xs(size_t(rhi - rlo + 1));
   auto add_ring = [&](const geo::Path& ring) {
     const size_t n = ring.size();
     for (size_t k = 0; k < n; ++k) {
@@ -39,12 +46,12 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
       if (a.y == b.y) continue;
       const int dir = b.y > a.y ? 1 : -1;
       const double ylo = std::min(a.y, b.y), yhi = std::max(a.y, b.y);
-      const int r0 = std::max(0, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
-      const int r1 = std::min(g.ny - 1, int(std::ceil((yhi - g.y0) / g.cell - 0.5)));
+      const int r0 = std::max(rlo, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
+      const int r1 = std::min(rhi, int(std::ceil((yhi - g.y0) / g.cell - 0.5)));
       for (int r = r0; r <= r1; ++r) {
         const double y = g.y0 + (r + 0.5) * g.cell;
         if (y < ylo || y >= yhi) continue;
-        xs[size_t(r)].push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), dir});
+        xs[size_t(r - rlo)].push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), dir});
       }
     }
   };
@@ -52,8 +59,8 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
     add_ring(e.contour);
     for (const auto& h : e.holes) add_ring(h);
   }
-  for (int r = 0; r < g.ny; ++r) {
-    auto& row = xs[size_t(r)];
+  for (int r = rlo; r <= rhi; ++r) {
+    auto& row = xs[size_t(r - rlo)];
     std::sort(row.begin(), row.end());
     int wind = 0;
     for (size_t k = 0; k + 1 < row.size(); ++k) {
@@ -61,10 +68,28 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
       if (wind == 0) continue;
       const int c0 = std::max(0, int(std::ceil((row[k].first - g.x0) / g.cell - 0.5)));
       const int c1 = std::min(g.nx - 1, int(std::floor((row[k + 1].first - g.x0) / g.cell - 0.5)));
-      for (int c = c0; c <= c1; ++c) mask[g.index(c, r)] = 1;
+      if (c0 <= c1) fill(r, c0, c1);
     }
   }
+}
+
+}  // namespace
+
+std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
+  std::vector<uint8_t> mask(g.size(), 0);
+  scan(g, region, [&](int r, int c0, int c1) {
+    for (int c = c0; c <= c1; ++c) mask[g.index(c, r)] = 1;
+  });
   return mask;
+}
+
+std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region) {
+  std::vector<int> label(g.size(), -1);
+  for (size_t k = 0; k < region.size(); ++k)
+    scan(g, geo::ExPolygons{region[k]}, [&](int r, int c0, int c1) {
+      for (int c = c0; c <= c1; ++c) label[g.index(c, r)] = int(k);
+    });
+  return label;
 }
 
 float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p) {

@@ -30,6 +30,10 @@ struct Grid2 {
 /// rings: contours counter-clockwise, holes clockwise), else 0.
 std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region);
 
+/// For each cell, the index of the polygon of `region` whose inside holds its
+/// centre (non-zero winding per polygon), or -1. One pass over each polygon's rows.
+std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region);
+
 /// Bilinear interpolation of a float field at p (clamped to the grid).
 float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p);
 
