@@ -45,6 +45,17 @@ class PointIndex {
         }
     return found;
   }
+  // Whether a point of a line other than `a` and `b` lies within r of p.
+  bool any_within_except(const Vec2d& p, double r, int a, int b) const {
+    const double r2 = r * r;
+    const int rr = int(std::ceil(r / cs_));
+    const int cx = bx(p.x), cy = by(p.y);
+    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
+        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)])
+          if (e.line != a && e.line != b && dot(e.p - p, e.p - p) < r2) return true;
+    return false;
+  }
   // Whether a point of a line other than `exclude` lies within r of p.
   bool any_within(const Vec2d& p, double r, int exclude) const {
     const double r2 = r * r;
@@ -301,6 +312,133 @@ class Placer {
     }
   }
 
+  // Joins lines that stopped head-on at each other's ends into one line.
+  // Lines carried down from the tops of columns meet end to end along one
+  // track, each stopped d_test short of the next (Jobard–Lefer's rule); as
+  // separate lines every one of them would need a connector and stay short
+  // layer after layer. Joined, the track is one line, carried whole. An end
+  // joins the nearest end within d_sep of another line when the gap runs on
+  // in both lines' directions (within 35°), no other line comes within
+  // d_test of the gap (so the joined line keeps d_test too), and no cycle forms. The gap becomes a straight piece.
+  void heal_tracks() {
+    const size_t n = lines_.size();
+    if (n < 2) return;
+    const double cos_tol = std::cos(deg_to_rad(35.0));
+    auto end_pt = [&](size_t e) { const auto& l = lines_[e / 2].pts; return e % 2 ? l.back() : l.front(); };
+    // Outward unit tangent at an end.
+    auto out_dir = [&](size_t e) {
+      const auto& l = lines_[e / 2].pts;
+      Vec2d v = e % 2 ? l[l.size() - 1] - l[l.size() - 2] : l[0] - l[1];
+      const double len = norm(v);
+      return len > 0 ? v * (1 / len) : v;
+    };
+    struct Join {
+      double d;
+      size_t e, f;
+    };
+    std::vector<Join> joins;
+    // Ends in buckets of d_max.
+    const double cs = opt_.d_max_mm;
+    std::vector<std::vector<size_t>> bk(size_t(std::max(1, int(g_.nx * g_.cell / cs) + 2)) *
+                                        size_t(std::max(1, int(g_.ny * g_.cell / cs) + 2)));
+    const int bnx = std::max(1, int(g_.nx * g_.cell / cs) + 2), bny = std::max(1, int(g_.ny * g_.cell / cs) + 2);
+    auto bx = [&](double x) { return std::clamp(int((x - g_.x0) / cs), 0, bnx - 1); };
+    auto by = [&](double y) { return std::clamp(int((y - g_.y0) / cs), 0, bny - 1); };
+    for (size_t e = 0; e < 2 * n; ++e) {
+      if (lines_[e / 2].pts.size() < 2) continue;
+      const Vec2d p = end_pt(e);
+      bk[size_t(by(p.y)) * size_t(bnx) + size_t(bx(p.x))].push_back(e);
+    }
+    for (size_t e = 0; e < 2 * n; ++e) {
+      if (lines_[e / 2].pts.size() < 2) continue;
+      const StopReason why = e % 2 ? lines_[e / 2].stop_back : lines_[e / 2].stop_front;
+      if (why != StopReason::TooClose) continue;
+      const Vec2d p = end_pt(e), oe = out_dir(e);
+      const double r = sp_.d_sep(p);
+      for (int y = by(p.y - r); y <= by(p.y + r); ++y)
+        for (int x = bx(p.x - r); x <= bx(p.x + r); ++x)
+          for (size_t f : bk[size_t(y) * size_t(bnx) + size_t(x)]) {
+            if (f / 2 == e / 2 || f < e) continue;
+            const Vec2d q = end_pt(f);
+            const Vec2d gap = q - p;
+            const double d = norm(gap);
+            if (d > r || d < 1e-6) continue;
+            const Vec2d u = gap * (1 / d), of = out_dir(f);
+            if (dot(oe, u) < cos_tol || dot(of, u * -1.0) < cos_tol) continue;
+            joins.push_back({d, e, f});
+          }
+    }
+    if (joins.empty()) return;
+    std::sort(joins.begin(), joins.end(), [](const Join& a, const Join& b) { return a.d < b.d; });
+    std::vector<size_t> parent(n);
+    for (size_t i = 0; i < n; ++i) parent[i] = i;
+    auto find = [&](size_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+    std::vector<long> partner(2 * n, -1);
+    for (const Join& j : joins) {
+      if (partner[j.e] >= 0 || partner[j.f] >= 0) continue;
+      if (find(j.e / 2) == find(j.f / 2)) continue;
+      // The gap must be clear of every other line.
+      const Vec2d a = end_pt(j.e), b = end_pt(j.f);
+      bool clear = true;
+      const int steps = std::max(1, int(std::ceil(norm(b - a) / opt_.step_mm)));
+      for (int k = 1; k < steps && clear; ++k) {
+        const Vec2d m = a + (b - a) * (double(k) / steps);
+        const double ratio = std::min(lines_[j.e / 2].test_ratio, lines_[j.f / 2].test_ratio);
+        clear = !index_.any_within_except(m, ratio * sp_.d_sep(m), int(j.e / 2), int(j.f / 2));
+      }
+      if (!clear) continue;
+      partner[j.e] = long(j.f);
+      partner[j.f] = long(j.e);
+      parent[find(j.e / 2)] = find(j.f / 2);
+    }
+    // Rebuild the chains as single lines.
+    std::vector<Streamline> out;
+    std::vector<uint8_t> done(n, 0);
+    for (size_t start = 0; start < n; ++start) {
+      if (done[start]) continue;
+      // Walk to a chain end: enter `line` at end `from`.
+      size_t line = start, from = 2 * start;
+      for (size_t guard = 0; partner[from] >= 0 && guard <= n; ++guard) {
+        const size_t other = size_t(partner[from]);
+        line = other / 2;
+        from = other ^ 1;
+      }
+      Streamline merged;
+      bool first = true;
+      size_t enter = from;
+      while (true) {
+        done[line] = 1;
+        Streamline& l = lines_[line];
+        if (first) {
+          merged = l;  // keeps seed kind, order, stop reasons of the first piece
+          merged.pts.clear();
+          merged.stop_front = enter % 2 == 0 ? l.stop_front : l.stop_back;
+          first = false;
+        } else {
+          // The joined line keeps the smallest d_test of its pieces, and the
+          // latest creation order (every line made after it kept its own
+          // d_test from all of its pieces).
+          merged.test_ratio = std::min(merged.test_ratio, l.test_ratio);
+          merged.order = std::max(merged.order, l.order);
+          if (l.seed == SeedKind::Carried) merged.seed = SeedKind::Carried;
+        }
+        if (enter % 2 == 0) merged.pts.insert(merged.pts.end(), l.pts.begin(), l.pts.end());
+        else merged.pts.insert(merged.pts.end(), l.pts.rbegin(), l.pts.rend());
+        const size_t exit = enter ^ 1;
+        merged.stop_back = exit % 2 ? l.stop_back : l.stop_front;
+        if (partner[exit] < 0) break;
+        enter = size_t(partner[exit]);
+        line = enter / 2;
+        if (done[line]) break;
+        st_.healed++;
+      }
+      // Carried points of a merged line: not tracked per piece; 0 = none.
+      if (merged.seed == SeedKind::Carried) { merged.front_new = 0; merged.carried_points = 0; }
+      out.push_back(std::move(merged));
+    }
+    lines_ = std::move(out);
+  }
+
   std::vector<Streamline> run(std::vector<Streamline> carried, const std::vector<Vec2d>& boundary_seeds) {
     // Carried lines first: in the index before any is elongated.
     const int base = int(lines_.size());
@@ -334,6 +472,7 @@ class Placer {
         if (dom_[g_.index(x, y)] && seed_ok(s) && grow(s, SeedKind::GridSeed, opt_.d_test_ratio)) drain();
       }
     if (opt_.gap_fill) gap_fill();
+    heal_tracks();
     st_.lines = lines_.size();
     return std::move(lines_);
   }

@@ -66,6 +66,7 @@ struct StreamlineOptions {
 
 struct StreamlineStats {
   size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0;
+  size_t healed = 0;  ///< lines joined head-on to the line they stopped at (heal_tracks)
   double dropped_length_mm = 0;
   size_t stops[6] = {0, 0, 0, 0, 0, 0};  ///< by StopReason, over both ends of every line
 };
