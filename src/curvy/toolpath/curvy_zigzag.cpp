@@ -217,7 +217,11 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 p->dom = detail::rasterize(p->g, p->inner);
                 p->in_e = detail::rasterize(p->g, L.E);
                 for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
-                p->e_area = geo::area_mm2(geo::intersection_ex(L.E, p->inner));
+                {
+                  size_t ne = 0;
+                  for (uint8_t v : p->in_e) ne += v;
+                  p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid
+                }
                 p->D = qslabs.density(slab_of[i], p->g);
                 const double turn = (t_layer(i) % 2) ? 90.0 : 0.0;
                 const InfillDirections f = infill_directions(L.E, fill_lines[i], deg_to_rad(opt.infill_angle_deg + turn),
@@ -259,11 +263,11 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 Lines trimmed;
                 // Pieces of carried lines stay whatever their length: they
                 // carry the piece above them (the stack must hold).
-                geo::ExPolygons carried_area = geo::offset_ex(p->C_inner, 0.01);
                 for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p->inner))) {
                   const double len = poly_length(l);
-                  const bool carried_piece = !l.empty() && !carried_area.empty() &&
-                                             geo::contains(carried_area, geo::to_point(l[l.size() / 2]));
+                  int cx = 0, cy = 0;
+                  const bool carried_piece = !l.empty() && !p->C_inner.empty() && p->g.locate(l[l.size() / 2], cx, cy) &&
+                                             p->dom[p->g.index(cx, cy)] && !p->in_e[p->g.index(cx, cy)];
                   if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm)) {
                     out->rep.dropped_short++;
                     out->rep.dropped_length_mm += len;
@@ -356,11 +360,15 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                   g.travel_area = {island};
                   const geo::BBox2 bb = geo::bbox(island);
                   std::vector<size_t> mine;
+                  geo::ExPolygons grown;  // the island grown by 0.05 mm, for ends on its rim (made once, when needed)
                   for (size_t k = 0; k < paths.size(); ++k) {
                     if (used[k] || paths[k].size() < 2) continue;
                     const geo::Point& a = paths[k].front();
                     if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
-                    if (!geo::contains(island, a) && !geo::contains(geo::offset_ex(geo::ExPolygons{island}, 0.05), a)) continue;
+                    if (!geo::contains(island, a)) {
+                      if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
+                      if (!geo::contains(grown, a)) continue;
+                    }
                     used[k] = 1;
                     mine.push_back(k);
                   }

@@ -265,10 +265,23 @@ class Placer {
     }
   }
 
+  // The distance raster of gap filling, up to radius_ (infinity beyond); lines
+  // from `stamped_` on are not in it yet.
+  double radius_ = 0;
+  std::vector<float> dist_;
+  size_t stamped_ = 0;
+  void update_dist() {
+    if (dist_.empty()) {
+      radius_ = 0.5 * opt_.d_max_mm + 2 * g_.cell;
+      dist_.assign(g_.size(), std::numeric_limits<float>::infinity());
+    }
+    for (; stamped_ < lines_.size(); ++stamped_) stamp(g_, dist_, lines_[stamped_].pts, radius_);
+  }
+
   void gap_fill() {
-    const double radius = 0.5 * opt_.d_max_mm + 2 * g_.cell;
-    std::vector<float> dist(g_.size(), std::numeric_limits<float>::infinity());
-    for (const auto& l : lines_) stamp(g_, dist, l.pts, radius);
+    update_dist();
+    const double radius = radius_;
+    std::vector<float>& dist = dist_;
     using Item = std::pair<float, size_t>;  // excess over d_sep/2, cell
     std::priority_queue<Item> heap;
     std::vector<float> half(g_.size(), 0.f);
@@ -299,7 +312,8 @@ class Placer {
                        grow(at, SeedKind::GapFill, opt_.fill_test_ratio, &t));
       if (ok) {
         st_.gap_fill_lines++;
-        for (size_t k = before; k < lines_.size(); ++k) stamp(g_, dist, lines_[k].pts, radius);
+        (void)before;
+        update_dist();
         queue_.clear();
       } else {
         // Nothing long enough fits here: do not try this neighbourhood again.
@@ -466,10 +480,19 @@ class Placer {
     }
     const double pitch = 0.5 * opt_.d_max_mm;
     const int step = std::max(1, int(std::round(pitch / g_.cell)));
+    // Only where the distance raster says no line is within d_sep (or beyond
+    // its reach) can a grid seed be valid: the exact test runs there only.
+    update_dist();
     for (int y = step / 2; y < g_.ny; y += step)
       for (int x = step / 2; x < g_.nx; x += step) {
+        const size_t c = g_.index(x, y);
+        if (!dom_[c]) continue;
         const Vec2d s = g_.center(x, y);
-        if (dom_[g_.index(x, y)] && seed_ok(s) && grow(s, SeedKind::GridSeed, opt_.d_test_ratio)) drain();
+        if (double(dist_[c]) < std::min(0.999 * sp_.d_sep(s), radius_)) continue;
+        if (seed_ok(s) && grow(s, SeedKind::GridSeed, opt_.d_test_ratio)) {
+          drain();
+          update_dist();
+        }
       }
     if (opt_.gap_fill) gap_fill();
     heal_tracks();
