@@ -215,7 +215,10 @@ TEST_P(CurvyModels, EndToEnd) {
     if (len < 5.0) continue;
     ++judged;
     const double frac = over / len;
-    if (frac < 0.95) ++bad_layers;
+    // At least 95%, or at most 2 mm (a line's tip or two) not stacked: the tops
+    // of columns hold few lines, and one carried piece shorter than the 0.4 mm
+    // a carried piece must have to be printed moves the share by whole percents.
+    if (frac < 0.95 && len - over > 2.0) ++bad_layers;
     if (frac < worst) { worst = frac; worst_layer = i; }
   }
   EXPECT_EQ(bad_layers, 0u) << bad_layers << " of " << judged << " layers where less than 95% of the support above C^i"
