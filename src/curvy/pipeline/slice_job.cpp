@@ -190,9 +190,10 @@ std::string slice_stats_json(const SliceJobResult& r) {
     c["under_object_mm2"] = t.e_area_mm2;
     c["uncovered_mm2"] = t.uncovered_mm2;
     c["max_gap_mm"] = t.max_gap_mm;
-    static const char* names[] = {"boundary", "singular", "too_close", "sharp_turn", "max_length", "carried"};
+    c["healed"] = t.healed;
+    static const char* names[kStopReasons] = {"boundary", "singular", "too_close", "sharp_turn", "max_length"};
     nlohmann::ordered_json stops;
-    for (int k = 0; k < 6; ++k) stops[names[k]] = t.stops[k];
+    for (int k = 0; k < kStopReasons; ++k) stops[names[k]] = t.stops[k];
     c["stops"] = stops;
     c["cpu_s"] = {{"fields", r.curvy.fields_s}, {"streamlines", r.curvy.streamlines_s}, {"connect", r.curvy.connect_s}};
     nlohmann::ordered_json per;

@@ -35,7 +35,8 @@ CurvyLayerReport CurvyReport::total() const {
     t.line_length_mm += l.line_length_mm; t.dropped_length_mm += l.dropped_length_mm;
     t.e_area_mm2 += l.e_area_mm2; t.uncovered_mm2 += l.uncovered_mm2;
     t.max_gap_mm = std::max(t.max_gap_mm, l.max_gap_mm);
-    for (int k = 0; k < 6; ++k) t.stops[k] += l.stops[k];
+    t.healed += l.healed;
+    for (int k = 0; k < kStopReasons; ++k) t.stops[k] += l.stops[k];
   }
   return t;
 }
@@ -300,7 +301,8 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 out->rep.gap_fill_lines = st.gap_fill_lines;
                 out->rep.dropped_short += st.dropped_short;
                 out->rep.dropped_length_mm += st.dropped_length_mm;
-                for (int k = 0; k < 6; ++k) out->rep.stops[k] = st.stops[k];
+                out->rep.healed = st.healed;
+                for (int k = 0; k < kStopReasons; ++k) out->rep.stops[k] = st.stops[k];
                 // Gaps under the object, measured on the lines as printed.
                 {
                   std::vector<Streamline> as_printed(trimmed.size());

@@ -51,7 +51,8 @@ struct CurvyLayerReport {
   double e_area_mm2 = 0;       ///< E^i inside the line domain
   double uncovered_mm2 = 0;    ///< the part of it farther than d_max/2 from every line (a gap wider than d_max)
   double max_gap_mm = 0;       ///< twice the largest distance from E^i to a line
-  size_t stops[6] = {0, 0, 0, 0, 0, 0};
+  size_t healed = 0;           ///< lines joined head-on into one (streamlines.cpp, heal_tracks)
+  size_t stops[kStopReasons] = {};
 };
 
 struct CurvyReport {

@@ -57,16 +57,7 @@ class PointIndex {
     return false;
   }
   // Whether a point of a line other than `exclude` lies within r of p.
-  bool any_within(const Vec2d& p, double r, int exclude) const {
-    const double r2 = r * r;
-    const int rr = int(std::ceil(r / cs_));
-    const int cx = bx(p.x), cy = by(p.y);
-    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
-      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
-        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)])
-          if (e.line != exclude && dot(e.p - p, e.p - p) < r2) return true;
-    return false;
-  }
+  bool any_within(const Vec2d& p, double r, int exclude) const { return any_within_except(p, r, exclude, exclude); }
 
  private:
   struct Entry {

@@ -32,7 +32,8 @@
 namespace curvy {
 
 /// Why one end of a streamline stopped.
-enum class StopReason : uint8_t { Boundary, Singular, TooClose, SharpTurn, MaxLength, Carried };
+enum class StopReason : uint8_t { Boundary, Singular, TooClose, SharpTurn, MaxLength };
+inline constexpr int kStopReasons = 5;
 
 /// How a streamline was started.
 enum class SeedKind : uint8_t { Carried, BoundarySeed, Offset, GridSeed, GapFill };
@@ -68,7 +69,7 @@ struct StreamlineStats {
   size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0;
   size_t healed = 0;  ///< lines joined head-on to the line they stopped at (heal_tracks)
   double dropped_length_mm = 0;
-  size_t stops[6] = {0, 0, 0, 0, 0, 0};  ///< by StopReason, over both ends of every line
+  size_t stops[kStopReasons] = {};  ///< by StopReason, over both ends of every line
 };
 
 /// The spacing field: d_sep from D on the grid.
