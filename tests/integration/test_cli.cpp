@@ -159,3 +159,37 @@ TEST(Cli, SliceWithAMismatchedQualityFileIsExitOne) {
   }
   EXPECT_FALSE(fs::exists(out)) << "nothing written on failure";
 }
+
+// `--supports` gives the curvy pattern (support moves in the G-code, a "curvy"
+// section in the stats); `--debug-layers` writes a PNG and an SVG per layer
+// with support and says which asked-for layers had none; it refuses to run
+// without the curvy pattern or without --debug-dir, before any work.
+TEST(Cli, SupportsAndDebugPictures) {
+  const auto dir = curvy::test::temp_dir("cli-curvy");
+  const std::string u = (curvy::test::shared_models_dir() / "u_overhang.obj").string();
+  const std::string out = (dir / "u.gcode").string(), stats = (dir / "u.json").string();
+  const Result r = run("slice " + u + " -o " + out + " --supports --set quality.source=uniform --stats " + stats +
+                       " --debug-layers 20,999 --debug-dir " + (dir / "pics").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(slurp(out).find(";TYPE:Support material"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  ASSERT_TRUE(j.contains("curvy"));
+  EXPECT_GT(j["curvy"]["streamlines"].get<int>(), 0);
+  EXPECT_GT(j["curvy"]["paths"].get<int>(), 0);
+  const std::string png = slurp(dir / "pics" / "layer_20.png"), svg = slurp(dir / "pics" / "layer_20.svg");
+  EXPECT_EQ(png.substr(0, 4), std::string("\x89PNG"));
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(r.out.find("layer 999 has no support"), std::string::npos) << r.out;
+
+  const std::string out2 = (dir / "v.gcode").string();
+  const Result zig = run("slice " + u + " -o " + out2 + " --set support.mode=zigzag --debug-layers 20 --debug-dir " +
+                         (dir / "pics2").string());
+  EXPECT_EQ(zig.code, 1);
+  EXPECT_NE(zig.out.find("--debug-layers draws the curvy pattern"), std::string::npos) << zig.out;
+  EXPECT_FALSE(fs::exists(out2));
+  const Result nodir = run("slice " + u + " -o " + out2 + " --supports --debug-layers 20");
+  EXPECT_EQ(nodir.code, 1);
+  EXPECT_NE(nodir.out.find("--debug-dir"), std::string::npos) << nodir.out;
+  EXPECT_FALSE(fs::exists(out2));
+  fs::remove_all(dir);
+}
