@@ -60,7 +60,9 @@ int run_slice(const SliceArgs& a) {
     for (size_t i = 0; i < r.timings.stages.size(); ++i)
       std::printf("%s%s %.2f", i ? ", " : "", r.timings.stages[i].first.c_str(), r.timings.stages[i].second);
     std::printf(")\n");
-    if (r.has_curvy) {
+    if (r.has_curvy && r.curvy.layers.empty()) {
+      std::printf("  curvy supports: none needed (no face overhangs more than support.overhang_angle_deg)\n");
+    } else if (r.has_curvy) {
       const CurvyLayerReport t = r.curvy.total();
       std::printf("  curvy supports: %zu layers, %zu streamlines (%zu carried, %zu gap-filling) joined into %zu paths;"
                   " widest gap under the object %.2f mm, %.1f of %.1f mm2 farther than d_max/2 from a line;"
