@@ -77,6 +77,8 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
                            const std::vector<std::pair<double, double>>& slabs)
     : mesh_(mesh), q_(quality), slabs_(slabs), faces_(slabs.size()) {
   if (slabs.empty() || quality.size() != mesh.vertices.size()) return;
+  uniform_ = std::all_of(quality.begin(), quality.end(), [&](float v) { return v == quality.front(); });
+  uniform_value_ = quality.empty() ? 0.f : std::clamp(quality.front(), 0.0f, 1.0f);
   // Slabs are sorted by z_lo (one per support layer, bottom up); find the range by bisection.
   std::vector<double> lo(slabs.size());
   double widest = 0;
@@ -97,6 +99,7 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
 }
 
 std::vector<float> QualitySlabs::density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled) const {
+  if (uniform_ && !sampled) return std::vector<float>(g.size(), uniform_value_);  // D ≡ Q: nothing to interpolate
   std::vector<float> d(g.size(), 0.0f);
   std::vector<uint8_t> known(g.size(), 0);
   if (k < faces_.size()) {

@@ -46,6 +46,8 @@ class QualitySlabs {
   const std::vector<float>& q_;
   std::vector<std::pair<double, double>> slabs_;
   std::vector<std::vector<uint32_t>> faces_;
+  bool uniform_ = false;      ///< every vertex has the same Q: D is that value everywhere
+  float uniform_value_ = 0.f;
 };
 
 }  // namespace curvy
