@@ -1,8 +1,9 @@
-# mesh: indexed triangle mesh, welding, validation/repair, placement on the bed.
+# mesh: indexed triangle mesh, welding, validation/repair, placement on the bed, ray casting.
 add_library(curvy_mesh STATIC
   mesh.cpp
   validate.cpp
   placement.cpp
   overhang.cpp
+  raycast.cpp
 )
 target_link_libraries(curvy_mesh PUBLIC curvy_core)
