@@ -24,6 +24,12 @@ struct OrientArgs {
 };
 
 int run_orient(const OrientArgs& a) {
+  OutputSet io;
+  io.add_input(a.model, "the model");
+  io.add_input(a.quality, "the --quality file");
+  add_settings_inputs(io, a.settings);
+  if (!a.report.empty()) io.add_output(a.report, "--report");
+  if (!a.out.empty()) io.add_output(a.out, "-o");
   const Settings s = build_settings(a.settings);
   const std::string ext = lower_extension(a.out);
   if (!a.out.empty() && ext != ".stl" && ext != ".ply")
@@ -63,6 +69,7 @@ int run_orient(const OrientArgs& a) {
     if (ext == ".stl") write_stl(mesh, a.out);
     else write_ply(mesh, a.out);
   }
+  io.commit();
   if (!a.quiet) {
     for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
     std::printf("%s; quality from %s; support area %.1f -> %.1f mm^2\n", orient_message(r).c_str(), q.source.c_str(),
@@ -80,8 +87,10 @@ Command add_orient_command(CLI::App& app) {
   cmd->add_option("--quality", a->quality,
                   "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor); "
                   "default per quality.source");
-  cmd->add_option("--report", a->report, "JSON file: alpha_deg, beta_deg, cost, cost_initial, evaluations, seconds");
-  cmd->add_option("-o,--output", a->out, "rotated, placed mesh to write (.stl or .ply with quality)");
+  cmd->add_option("--report", a->report, "JSON file: alpha_deg, beta_deg, cost, cost_initial, evaluations, seconds")
+      ->check(NonEmptyFileName);
+  cmd->add_option("-o,--output", a->out, "rotated, placed mesh to write (.stl or .ply with quality)")
+      ->check(NonEmptyFileName);
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   add_settings_args(cmd, a->settings);
   return {cmd, [a] { return run_orient(*a); }};

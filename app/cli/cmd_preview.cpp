@@ -2,10 +2,10 @@
 // PrusaSlicer's feature colours, extrusion widths to scale.
 #include <cctype>
 #include <cstdio>
-#include <fstream>
 
 #include "commands.hpp"
 #include "curvy/analysis/preview.hpp"
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 
 namespace curvy::cli {
@@ -21,15 +21,17 @@ int run_preview(const PreviewArgs& a) {
   const std::string ext = lower_extension(a.out);
   if (ext != ".png" && ext != ".svg")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png or .svg file name");
+  OutputSet io;
+  io.add_input(a.gcode, "the G-code file");
+  io.add_output(a.out, "-o");
   const ParsedGcode g = parse_gcode_file(a.gcode);
   if (ext == ".svg") {
     const std::string svg = render_layer_svg(g, a.opt);
-    std::ofstream f(a.out, std::ios::binary);
-    f << svg;
-    if (!f) throw Error(ErrorKind::Io, "cannot write '" + a.out + "': check the directory exists and is writable");
+    write_file_atomically(a.out, [&](std::ostream& f) { f << svg; }, true);
   } else {
     write_png(render_layer(g, a.opt), a.out);
   }
+  io.commit();
   if (!a.quiet)
     std::printf("%s: layer %d of %zu (z %.3f mm)\n", a.out.c_str(), a.opt.layer, g.layer_z.size(),
                 g.layer_z[size_t(a.opt.layer)]);
@@ -42,7 +44,7 @@ Command add_preview_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("preview", "draw one layer of a G-code as PNG or SVG, in feature colours");
   cmd->add_option("gcode", a->gcode, "G-code file (Curvy, PrusaSlicer or CuraEngine)")->required();
   cmd->add_option("--layer", a->opt.layer, "layer index, from 0 (as `curvy analyze` numbers them)")->required();
-  cmd->add_option("-o,--output", a->out, "image to write (.png or .svg)")->required();
+  cmd->add_option("-o,--output", a->out, "image to write (.png or .svg)")->required()->check(NonEmptyFileName);
   cmd->add_option("--width", a->opt.width_px, "image width in pixels")->capture_default_str();
   cmd->add_flag("--travel", a->opt.travel, "draw travel moves, faint");
   cmd->add_flag("--below", a->opt.below, "draw the support of the layers up to 0.45 mm below, faint, over this layer (to see bridging)");

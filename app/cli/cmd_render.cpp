@@ -24,6 +24,11 @@ struct RenderArgs {
 };
 
 int run_render(const RenderArgs& a) {
+  OutputSet io;
+  io.add_input(a.model, "the model");
+  io.add_input(a.quality, "the --quality file");
+  add_settings_inputs(io, a.settings);
+  io.add_output(a.out, "-o");
   const Settings s = build_settings(a.settings);
   const std::string ext = lower_extension(a.out);
   if (ext != ".png") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png file name");
@@ -42,6 +47,7 @@ int run_render(const RenderArgs& a) {
   if (a.overhangs) green = faces_needing_support(mesh, s.support.overhang_angle_deg);
   const Image img = render_mesh(mesh, q.values, green, ro);
   write_png(img, a.out);
+  io.commit();
   if (!a.quiet) {
     for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
     size_t n = 0;
@@ -60,7 +66,7 @@ Command add_render_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("render", "picture of the quality field (blue low, grey, red high) as PNG; "
                                            "--overhangs paints the faces that need support green");
   cmd->add_option("model", a->model, "mesh file")->required();
-  cmd->add_option("-o,--output", a->out, "PNG file to write")->required();
+  cmd->add_option("-o,--output", a->out, "PNG file to write")->required()->check(NonEmptyFileName);
   cmd->add_option("--quality", a->quality,
                   "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor); "
                   "default per quality.source");

@@ -22,12 +22,16 @@ struct SaliencyArgs {
 int run_saliency(const SaliencyArgs& a) {
   const std::string ext = lower_extension(a.out);
   if (ext != ".ply") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .ply file name (it stores quality)");
+  OutputSet io;
+  io.add_input(a.model, "the model");
+  io.add_output(a.out, "-o");
   TriangleMesh mesh = load_mesh(a.model);
   const ValidationReport v = validate_and_repair(mesh, a.model);
   const auto t0 = std::chrono::steady_clock::now();
   mesh.quality = mesh_saliency(mesh);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_ply(mesh, a.out);
+  io.commit();
   if (!a.quiet) {
     for (const auto& m : v.messages()) std::fprintf(stderr, "curvy: %s\n", m.c_str());
     std::printf("%s: saliency of %zu vertices in %.3f s\n", a.out.c_str(), mesh.vertices.size(), secs);
@@ -41,7 +45,9 @@ Command add_saliency_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "saliency", "mesh saliency (Lee et al. 2005) as the starting quality; writes a PLY with per-vertex quality");
   cmd->add_option("model", a->model, "mesh file")->required();
-  cmd->add_option("-o,--output", a->out, "PLY file to write (the model's coordinates, quality in [0, 1])")->required();
+  cmd->add_option("-o,--output", a->out, "PLY file to write (the model's coordinates, quality in [0, 1])")
+      ->required()
+      ->check(NonEmptyFileName);
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   return {cmd, [a] { return run_saliency(*a); }};
 }

@@ -18,6 +18,13 @@ struct SliceArgs {
 };
 
 int run_slice(const SliceArgs& a) {
+  // Every output is checked before any work and renamed into place only when the whole run succeeded.
+  OutputSet io;
+  io.add_input(a.model, "the model");
+  io.add_input(a.quality, "the --quality file");
+  add_settings_inputs(io, a.settings);
+  io.add_output(a.out, "-o");
+  if (!a.stats.empty()) io.add_output(a.stats, "--stats");
   Settings s = build_settings(a.settings);
   if (a.supports && s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
   SliceJobOptions job;
@@ -30,6 +37,11 @@ int run_slice(const SliceArgs& a) {
     std::filesystem::create_directories(a.debug_dir, ec);
     if (ec || !std::filesystem::is_directory(a.debug_dir))
       throw Error(ErrorKind::Io, "cannot create the debug folder " + a.debug_dir + ": " + ec.message());
+    for (size_t L : a.debug_layers) {
+      const auto base = std::filesystem::path(a.debug_dir) / ("layer_" + std::to_string(L));
+      io.add_output(base.string() + ".png", "the --debug-dir picture");
+      io.add_output(base.string() + ".svg", "the --debug-dir picture");
+    }
   }
   const SliceJobResult r = run_slice_job(SliceJobInput{a.model, a.quality}, s, a.out, make_progress(a.quiet), job);
   for (const CurvyLayerDebug& d : r.curvy_debug) {
@@ -51,6 +63,7 @@ int run_slice(const SliceArgs& a) {
     const std::string json = slice_stats_json(r);
     write_file_atomically(a.stats, [&](std::ostream& o) { o << json << "\n"; });
   }
+  io.commit();
   if (!a.quiet) {
     std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", a.out.c_str(), r.gcode.layers, r.placement.size_mm.x,
                 r.placement.size_mm.y, r.placement.size_mm.z);
@@ -77,18 +90,22 @@ Command add_slice_command(CLI::App& app) {
   auto a = std::make_shared<SliceArgs>();
   auto* cmd = app.add_subcommand("slice", "slice a mesh (STL, OBJ, PLY, 3MF) into G-code");
   cmd->add_option("model", a->model, "mesh file")->required();
-  cmd->add_option("-o,--output", a->out, "G-code file to write (written atomically)")->required();
+  cmd->add_option("-o,--output", a->out, "G-code file to write (written atomically)")
+      ->required()
+      ->check(NonEmptyFileName);
   cmd->add_option("--quality", a->quality,
                   "PLY with per-vertex quality for MODEL (from 'curvy saliency' or the editor), in MODEL's own "
                   "coordinates; vertices are matched by position. Default per quality.source");
-  cmd->add_option("--stats", a->stats, "write statistics (layers, filament, time, timings) as JSON");
+  cmd->add_option("--stats", a->stats, "write statistics (layers, filament, time, timings) as JSON")
+      ->check(NonEmptyFileName);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress or summary");
   cmd->add_flag("--supports", a->supports,
                 "generate supports with the curvy pattern (same as --set support.mode=curvy; an explicit support.mode wins)");
   cmd->add_option("--debug-layers", a->debug_layers,
                   "curvy: write pictures of these layers (regions, D, B, streamlines, connectors), e.g. 40,80")
       ->delimiter(',');
-  cmd->add_option("--debug-dir", a->debug_dir, "folder for the --debug-layers pictures (layer_N.png / .svg)");
+  cmd->add_option("--debug-dir", a->debug_dir, "folder for the --debug-layers pictures (layer_N.png / .svg)")
+      ->check(NonEmptyFileName);
   add_settings_args(cmd, a->settings);
   return {cmd, [a] { return run_slice(*a); }};
 }

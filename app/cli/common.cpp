@@ -34,12 +34,30 @@ fs::path profiles_dir() {
   return fs::path(CURVY_SOURCE_DATA_DIR) / "profiles";
 }
 
+namespace {
+// The file a --profile argument names: a JSON file, else a bundled profile; empty if neither exists.
+fs::path profile_file(const std::string& p) {
+  std::error_code ec;
+  if (fs::exists(p, ec)) return p;
+  const fs::path bundled = profiles_dir() / (p + ".json");
+  if (fs::exists(bundled, ec)) return bundled;
+  return {};
+}
+}  // namespace
+
+const CLI::Validator NonEmptyFileName(
+    [](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); }, "");
+
+void add_settings_inputs(OutputSet& io, const SettingsArgs& a) {
+  for (const auto& p : a.profiles) io.add_input(profile_file(p), "the profile");
+  for (const auto& c : a.configs) io.add_input(c, "the --config file");
+}
+
 Settings build_settings(const SettingsArgs& a) {
   Settings s;
   for (const auto& p : a.profiles) {
-    fs::path file = p;
-    if (!fs::exists(file)) file = profiles_dir() / (p + ".json");
-    if (!fs::exists(file)) {
+    const fs::path file = profile_file(p);
+    if (file.empty()) {
       std::string names;
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(profiles_dir(), ec))

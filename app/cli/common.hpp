@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/progress.hpp"
 #include "curvy/settings/settings.hpp"
 
@@ -23,6 +24,10 @@ struct SettingsArgs {
 void add_settings_args(CLI::App* cmd, SettingsArgs& a);
 /// Defaults, then profiles, then --config files, then --set; validated. Throws curvy::Error.
 Settings build_settings(const SettingsArgs& a);
+/// The settings files a run reads (--profile files, --config files), as inputs of `io`.
+void add_settings_inputs(OutputSet& io, const SettingsArgs& a);
+/// For output file options: "" is an error at parse time, before any work.
+extern const CLI::Validator NonEmptyFileName;
 /// data/profiles next to the executable (build tree or install), or $CURVY_DATA_DIR/profiles.
 std::filesystem::path profiles_dir();
 /// Stage lines on stderr unless quiet.

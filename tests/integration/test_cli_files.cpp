@@ -1,0 +1,134 @@
+// Issue 9, hostile input: the CLI must never lose user data (an output naming an
+// input, a failed run, a device node, odd names) and must turn bad files into
+// exit 1 with a clear message, never a crash or an internal error.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "curvy/io/mesh_io.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Result = curvy::test::CliResult;
+Result run(const std::string& args) { return curvy::test::run_cli(args); }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every regular file in `dir` (recursively) with its content.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (fs::is_symlink(e.symlink_status())) m[e.path().string()] = "-> " + fs::read_symlink(e.path()).string();
+    else if (e.is_regular_file()) m[e.path().string()] = slurp(e.path());
+  return m;
+}
+
+struct Folder {
+  fs::path dir = curvy::test::temp_dir("cli-files");
+  std::string box = (dir / "box.stl").string();
+  Folder() { curvy::write_stl(curvy::test::make_box(10, 10, 5), box); }
+  std::string operator/(const std::string& name) const { return (dir / name).string(); }
+};
+
+// A run that must fail with `code` and `message`, doing no work and changing no file.
+void expect_refused(const Folder& f, const std::string& args, const std::string& message, int code = 1) {
+  const auto before = snapshot(f.dir);
+  const Result r = run(args);
+  EXPECT_EQ(r.code, code) << args << "\n" << r.out;
+  EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
+  EXPECT_EQ(r.out.find("slicing"), std::string::npos) << "no work before the check: " << args << "\n" << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << args << "\n" << r.out;
+  EXPECT_EQ(snapshot(f.dir), before) << "files changed: " << args;
+}
+
+}  // namespace
+
+TEST(CliFiles, OutputNamingAnInputIsRefused) {
+  const Folder f;
+  const std::string refuse = "refusing to overwrite the input";
+  expect_refused(f, "slice " + f.box + " -o " + f.box, refuse);
+  expect_refused(f, "slice " + f.box + " -o " + f / "./box.stl", refuse);
+  fs::create_directories(f.dir / "sub");
+  expect_refused(f, "slice " + f.box + " -o " + f / "sub/../box.stl", refuse);
+  fs::create_symlink(f.box, f.dir / "link.gcode");
+  expect_refused(f, "slice " + f.box + " -o " + f / "link.gcode", refuse);
+  fs::create_hard_link(f.box, f.dir / "hard.gcode");
+  expect_refused(f, "slice " + f.box + " -o " + f / "hard.gcode", refuse);
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode" + " --stats " + f.box, refuse);
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode" + " --stats " + f / "./link.gcode", refuse);
+  std::ofstream(f.dir / "c.json") << "{\"print\": {\"perimeters\": 3}}\n";
+  expect_refused(f, "slice " + f.box + " --config " + f / "c.json" + " -o " + f / "c.json", refuse);
+  std::ofstream(f.dir / "q.ply") << "not read before the check\n";
+  expect_refused(f, "slice " + f.box + " --quality " + f / "q.ply" + " -o " + f / "q.ply", refuse);
+  // Two outputs of one run.
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode" + " --stats " + f / "./o.gcode",
+                 "is the same file as -o");
+  // Every command that writes.
+  expect_refused(f, "place " + f.box + " -o " + f.box, refuse);
+  expect_refused(f, "place " + f.box + " -o " + f / "o.stl --config " + f / "o.stl", refuse);
+  expect_refused(f, "orient " + f.box + " -o " + f / "./box.stl", refuse);
+  expect_refused(f, "orient " + f.box + " --report " + f.box, refuse);
+  expect_refused(f, "orient " + f.box + " --report " + f / "r.json -o " + f / "r.json", "the same file as --report");
+  expect_refused(f, "render " + f.box + " --quality " + f / "q.png -o " + f / "q.png", refuse);
+  curvy::write_ply(curvy::test::make_box(10, 10, 5), f / "box.ply");
+  expect_refused(f, "saliency " + f / "box.ply" + " -o " + f / "box.ply", refuse);
+  std::ofstream(f.dir / "p.svg") << "G1 X1 Y1\n";
+  expect_refused(f, "preview " + f / "p.svg" + " --layer 0 -o " + f / "p.svg", refuse);
+}
+
+TEST(CliFiles, AFailedRunLeavesEveryExistingOutputUntouched) {
+  const Folder f;
+  std::ofstream(f.dir / "o.gcode") << "previous";
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode" + " --stats /nonexistent-folder/s.json",
+                 "does not exist");
+  EXPECT_EQ(slurp(f.dir / "o.gcode"), "previous");
+  // A run that succeeds writes both.
+  const Result ok = run("slice " + f.box + " -o " + f / "o.gcode" + " --stats " + f / "s.json");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(slurp(f.dir / "o.gcode"), "previous");
+  EXPECT_TRUE(fs::exists(f.dir / "s.json"));
+  for (const auto& e : fs::directory_iterator(f.dir))
+    EXPECT_EQ(e.path().extension() == ".tmp", false) << "temporary left: " << e.path();
+}
+
+TEST(CliFiles, OutputsThatAreNotRegularFilesAreRefused) {
+  const Folder f;
+  for (const std::string& o : {std::string("/dev/null"), f / "sub"}) {
+    fs::create_directories(f.dir / "sub");
+    expect_refused(f, "slice " + f.box + " -o " + o, "not a regular file");
+    const Result r = run("slice " + f.box + " -o " + f / "o.gcode --stats " + o);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("writable"), std::string::npos) << "does not blame permissions: " << r.out;
+    EXPECT_EQ(r.out.find("permission"), std::string::npos) << "does not blame permissions: " << r.out;
+  }
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  ASSERT_EQ(::mkfifo((f.dir / "fifo.gcode").c_str(), 0600), 0);
+  expect_refused(f, "slice " + f.box + " -o " + f / "fifo.gcode", "a named pipe, not a regular file");
+  EXPECT_TRUE(fs::is_fifo(f.dir / "fifo.gcode"));
+}
+
+TEST(CliFiles, LongNamesWorkAndEmptyNamesFailFirst) {
+  const Folder f;
+  const std::string name = std::string(234, 'a') + ".gcode";  // 240 bytes: valid on every common file system
+  const Result r = run("slice " + f.box + " -o " + f / name + " --stats " + f / (std::string(235, 's') + ".json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(slurp(f.dir / name).find("G1"), std::string::npos);
+  expect_refused(f, "slice " + f.box + " -o ''", "empty");
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode --stats ''", "empty");
+  expect_refused(f, "place " + f.box + " -o ''", "empty");
+  expect_refused(f, "orient " + f.box + " --report ''", "empty");
+  expect_refused(f, "slice " + f.box + " -o " + f / (std::string(300, 'b') + ".gcode"), "255");
+}
