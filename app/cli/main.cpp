@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
       add_saliency_command(app),
       add_render_command(app),
   };
+  curvy::install_signal_cleanup();  // a signal while writing removes the temporary files
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,12 +1,16 @@
 // Outputs are written atomically: a failed write leaves the old file intact.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
 #include <sstream>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 #include "test_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace curvy;
 
@@ -120,4 +124,29 @@ TEST(AtomicFile, TemporaryNamesAreShort) {
   const auto f = dir / (std::string(250, 'x') + ".txt");  // 254 bytes
   write_file_atomically(f, [](std::ostream& o) { o << "long"; });
   EXPECT_EQ(slurp(f), "long");
+}
+
+TEST(AtomicFile, ASignalWhileWritingRemovesTheTemporary) {
+  const auto dir = curvy::test::temp_dir("atomic-signal");
+  std::filesystem::path target = dir / "out.gcode";
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      install_signal_cleanup();
+      OutputSet io;
+      write_file_atomically(target, [&](std::ostream& o) {
+        o << "half a file" << std::flush;
+        ::raise(sig);
+      });
+      ::_exit(0);  // not reached
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status)) << sig;
+    if (WIFSIGNALED(status)) {
+      EXPECT_EQ(WTERMSIG(status), sig);
+    }
+    EXPECT_EQ(count_files(dir), 0u) << "signal " << sig << " left a file";
+  }
 }

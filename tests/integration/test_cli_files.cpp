@@ -3,7 +3,13 @@
 // exit 1 with a clear message, never a crash or an internal error.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
 
 #include <fstream>
 #include <map>
@@ -131,4 +137,47 @@ TEST(CliFiles, LongNamesWorkAndEmptyNamesFailFirst) {
   expect_refused(f, "place " + f.box + " -o ''", "empty");
   expect_refused(f, "orient " + f.box + " --report ''", "empty");
   expect_refused(f, "slice " + f.box + " -o " + f / (std::string(300, 'b') + ".gcode"), "255");
+}
+
+// SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
+// removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
+// shows up in the folder; a run that ends before that is not counted.
+TEST(CliFiles, ASignalWhileWritingLeavesNoTemporary) {
+  const Folder f;
+  const std::string model = (curvy::test::data_dir() / "models" / "gazebo.stl").string();
+  int caught = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    const fs::path out = f.dir / ("o" + std::to_string(sig) + ".gcode");
+    const std::string cli = curvy::test::cli_path().string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int null_fd = ::open("/dev/null", O_WRONLY);
+      ::dup2(null_fd, 1);
+      ::dup2(null_fd, 2);
+      ::execl(cli.c_str(), "curvy", "slice", model.c_str(), "-o", out.string().c_str(), "--set",
+              "print.layer_height=0.1", "--set", "print.first_layer_height=0.1", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    int status = 0;
+    bool sent = false;
+    for (;;) {
+      const pid_t w = ::waitpid(pid, &status, sent ? 0 : WNOHANG);
+      if (w == pid) break;
+      for (const auto& e : fs::directory_iterator(f.dir))
+        if (!sent && e.path().filename().string().rfind(".curvy-", 0) == 0) {
+          ::kill(pid, sig);
+          sent = true;
+        }
+      if (!sent) ::usleep(200);
+    }
+    if (sent && WIFSIGNALED(status)) {
+      ++caught;
+      EXPECT_EQ(WTERMSIG(status), sig);
+    }
+    for (const auto& e : fs::directory_iterator(f.dir))
+      EXPECT_EQ(e.path().filename().string().rfind(".curvy-", 0), std::string::npos)
+          << "signal " << sig << " left " << e.path();
+  }
+  if (caught == 0) GTEST_SKIP() << "every run ended before the signal arrived";
 }

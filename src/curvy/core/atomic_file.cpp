@@ -1,6 +1,8 @@
 #include "curvy/core/atomic_file.hpp"
 
 #include <atomic>
+#include <csignal>
+#include <cstring>
 #include <system_error>
 #include <unistd.h>
 
@@ -11,6 +13,46 @@ namespace curvy {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Temporaries in progress, for the signal handlers: fixed slots so that the
+// handler only reads plain memory and calls unlink(). state 0 free, 1 being
+// filled, 2 holds a path. Without a free slot a write still works, it is only
+// not cleaned up on a signal.
+constexpr int kSlots = 256;
+constexpr size_t kPathBytes = 4096;
+struct TempSlot {
+  std::atomic<int> state{0};
+  char path[kPathBytes];
+};
+TempSlot g_slots[kSlots];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+int register_temporary(const fs::path& tmp) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(tmp, ec);
+  if (ec) abs = tmp;
+  const std::string s = abs.string();
+  if (s.size() >= kPathBytes) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_slots[i].path, s.c_str(), s.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0) g_slots[slot].state.store(0);
+}
+
+void cleanup_and_die(int sig) {
+  remove_temporaries_signal_safe();
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);  // delivered when the handler returns: the process ends by `sig`
+}
 
 OutputSet* g_active = nullptr;
 
@@ -85,6 +127,7 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
   if (!set) check_output_path(path, "output");
   else if (!set->declares(path)) set->add_output(path, "'" + path.filename().string() + "'");
   const fs::path tmp = temporary_name(folder_of(path));
+  const int slot = register_temporary(tmp);
   std::error_code ec;
   try {
     {
@@ -100,7 +143,7 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
       }
     }
     if (set) {
-      set->defer(tmp, path);
+      set->defer(tmp, path, slot);
       return;
     }
     fs::rename(tmp, path, ec);
@@ -108,8 +151,10 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
       throw Error(ErrorKind::Io, "cannot rename '" + tmp.string() + "' to '" + path.string() +
                                      "': " + ec.message());
     }
+    unregister_temporary(slot);
   } catch (...) {
     fs::remove(tmp, ec);
+    unregister_temporary(slot);
     throw;
   }
 }
@@ -120,6 +165,7 @@ OutputSet::~OutputSet() {
   std::error_code ec;
   for (const Pending& p : pending_) {
     fs::remove(p.tmp, ec);
+    unregister_temporary(p.slot);
   }
   g_active = previous_;
 }
@@ -153,7 +199,7 @@ bool OutputSet::declares(const fs::path& path) const {
   return false;
 }
 
-void OutputSet::defer(const fs::path& tmp, const fs::path& target) { pending_.push_back({tmp, target}); }
+void OutputSet::defer(const fs::path& tmp, const fs::path& target, int slot) { pending_.push_back({tmp, target, slot}); }
 
 void OutputSet::commit() {
   std::error_code ec;
@@ -163,7 +209,25 @@ void OutputSet::commit() {
     if (ec)
       throw Error(ErrorKind::Io, "cannot rename '" + p.tmp.string() + "' to '" + p.target.string() +
                                      "': " + ec.message());
+    unregister_temporary(p.slot);
     pending_.erase(pending_.begin());
+  }
+}
+
+void remove_temporaries_signal_safe() noexcept {
+  for (TempSlot& s : g_slots)
+    if (s.state.load() == 2) ::unlink(s.path);
+}
+
+void install_signal_cleanup() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old{};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction sa{};
+    sa.sa_handler = cleanup_and_die;
+    sigemptyset(&sa.sa_mask);
+    for (int other : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&sa.sa_mask, other);
+    ::sigaction(sig, &sa, nullptr);
   }
 }
 

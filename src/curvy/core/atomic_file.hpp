@@ -26,7 +26,8 @@ void check_output_path(const std::filesystem::path& path, const std::string& wha
 /// `path` on success. On any exception the temporary is removed and the
 /// previous content of `path` (if any) is left untouched. Throws Error(Io).
 /// While an OutputSet is active, the rename waits for OutputSet::commit().
-/// The temporary has a short name (".curvy-PID-N.tmp"), so any valid `path` works.
+/// The temporary has a short name (".curvy-PID-N.tmp"), so any valid `path`
+/// works, and is removed by the handlers of install_signal_cleanup().
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write,
                            bool binary = false);
@@ -54,7 +55,7 @@ class OutputSet {
   void commit();
 
   /// Called by write_file_atomically(): `tmp` is complete and waits for commit().
-  void defer(const std::filesystem::path& tmp, const std::filesystem::path& target);
+  void defer(const std::filesystem::path& tmp, const std::filesystem::path& target, int slot);
   /// The active set, or nullptr.
   static OutputSet* active();
 
@@ -65,10 +66,19 @@ class OutputSet {
   };
   struct Pending {
     std::filesystem::path tmp, target;
+    int slot;
   };
   std::vector<File> inputs_, outputs_;
   std::vector<Pending> pending_;
   OutputSet* previous_ = nullptr;
 };
+
+/// Removes every temporary file that write_file_atomically() has open or pending.
+/// Async-signal-safe (only unlink()), for signal handlers.
+void remove_temporaries_signal_safe() noexcept;
+
+/// SIGINT, SIGTERM and SIGHUP remove the temporaries, then end the process by
+/// the same signal (signals that are ignored, e.g. under nohup, stay ignored).
+void install_signal_cleanup();
 
 }  // namespace curvy
