@@ -17,6 +17,8 @@ struct AnalyzeArgs {
 };
 
 int run_analyze(const AnalyzeArgs& a) {
+  OutputSet io;  // no outputs, but the same input checks as every command
+  io.add_input(a.gcode, "the G-code file");
   const ParsedGcode g = parse_gcode_file(a.gcode);
   const SupportAnalysis r = analyze_supports(g, a.opt, a.gcode);
   if (a.json) std::printf("%s\n", support_analysis_json(r).c_str());

@@ -117,6 +117,7 @@ TEST(OutputSet, RefusesInputsAndDuplicates) {
   EXPECT_THROW(io.add_output(dir / "./o.gcode", "--stats"), Error);
   EXPECT_THROW(io.add_output("", "--stats"), Error);
   EXPECT_THROW(io.add_output("/dev/null", "--stats"), Error);
+  EXPECT_THROW(io.add_input(dir, "the model"), Error);
 }
 
 TEST(AtomicFile, TemporaryNamesAreShort) {

@@ -139,6 +139,27 @@ TEST(CliFiles, LongNamesWorkAndEmptyNamesFailFirst) {
   expect_refused(f, "slice " + f.box + " -o " + f / (std::string(300, 'b') + ".gcode"), "255");
 }
 
+TEST(CliFiles, DirectoriesAsInputsAreAClearError) {
+  const Folder f;
+  fs::create_directories(f.dir / "d.gcode");
+  fs::create_directories(f.dir / "d.stl");
+  fs::create_directories(f.dir / "d.3mf");
+  fs::create_directories(f.dir / "d.json");
+  const std::string dir = " is a directory";
+  expect_refused(f, "analyze " + f / "d.gcode", dir);
+  expect_refused(f, "preview " + f / "d.gcode --layer 0 -o " + f / "p.png", dir);
+  expect_refused(f, "slice " + f / "d.stl -o " + f / "o.gcode", dir);
+  expect_refused(f, "slice " + f / "d.3mf -o " + f / "o.gcode", dir);
+  expect_refused(f, "slice " + f.box + " --quality " + f / "d.stl -o " + f / "o.gcode", dir);
+  expect_refused(f, "slice " + f.box + " --config " + f / "d.json -o " + f / "o.gcode", dir);
+  expect_refused(f, "config --json --config " + f / "d.json", dir);
+  expect_refused(f, "config --json --profile " + f / "d.json", dir);
+  expect_refused(f, "place " + f / "d.3mf -o " + f / "o.stl", dir);
+  expect_refused(f, "saliency " + f / "d.stl -o " + f / "o.ply", dir);
+  expect_refused(f, "orient " + f / "d.stl", dir);
+  expect_refused(f, "render " + f / "d.stl -o " + f / "o.png", dir);
+}
+
 // SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
 // removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
 // shows up in the folder; a run that ends before that is not counted.

@@ -174,6 +174,9 @@ OutputSet* OutputSet::active() { return g_active; }
 
 void OutputSet::add_input(const fs::path& path, const std::string& what) {
   if (path.empty()) return;
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw Error(ErrorKind::BadInput, what + " '" + path.string() + "' is a directory, not a file");
   inputs_.push_back({path, identity_key(path), what});
 }
 

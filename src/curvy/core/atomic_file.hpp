@@ -44,7 +44,8 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
-  /// A file the run reads (it need not exist: missing files are left to the reader).
+  /// A file the run reads. Throws Error(BadInput) when it is a directory.
+  /// Missing files are left to the reader (which names them in its message).
   void add_input(const std::filesystem::path& path, const std::string& what);
   /// A file the run writes: check_output_path(), and refused when it is the same
   /// file (after ./, .., symlinks and hard links) as an input or another output.

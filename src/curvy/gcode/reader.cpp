@@ -368,6 +368,9 @@ ParsedGcode parse_gcode(std::istream& in, const std::string& source) {
 }
 
 ParsedGcode parse_gcode_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorKind::BadInput, "G-code file '" + path.string() + "' is a directory, not a file");
   std::ifstream f(path, std::ios::binary);
   if (!f)
     throw Error(ErrorKind::Io, "cannot open G-code file '" + path.string() + "'; check the path and permissions");

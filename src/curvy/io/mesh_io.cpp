@@ -44,6 +44,9 @@ void check_writable(const TriangleMesh& mesh, const std::filesystem::path& path)
 
 TriangleMesh load_mesh(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
+  std::error_code dir_ec;
+  if (std::filesystem::is_directory(path, dir_ec))  // every format, 3MF (lib3mf) included
+    throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it is a directory, not a file");
   if (ext == ".stl") return read_stl(path);
   if (ext == ".obj") return read_obj(path);
   if (ext == ".ply") return read_ply(path);

@@ -14,7 +14,7 @@ std::string read_whole_file(const std::filesystem::path& path) {
   }
   if (std::filesystem::is_directory(path, ec)) {
     throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() +
-                                   "': it is a folder, not a file");
+                                   "': it is a directory, not a file");
   }
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) {
