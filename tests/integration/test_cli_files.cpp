@@ -160,6 +160,17 @@ TEST(CliFiles, DirectoriesAsInputsAreAClearError) {
   expect_refused(f, "render " + f / "d.stl -o " + f / "o.png", dir);
 }
 
+TEST(CliFiles, SettingsFilesThatAreNotSmallRegularFiles) {
+  const Folder f;
+  expect_refused(f, "config --json --config /dev/zero", "not a regular file");
+  expect_refused(f, "config --json --config /dev/urandom", "not a regular file");
+  {
+    std::ofstream big(f.dir / "big.json");
+    big << "{\"print\": {\"name\": \"" << std::string(17u << 20, 'x') << "\"}}";
+  }
+  expect_refused(f, "config --json --config " + f / "big.json", "16 MiB");
+}
+
 // SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
 // removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
 // shows up in the folder; a run that ends before that is not counted.

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -97,11 +99,31 @@ void apply_json_text(Settings& s, const std::string& text, const std::string& so
 }
 
 void apply_json_file(Settings& s, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the path");
+  if (fs::is_directory(st))
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is a directory, not a file");
+  if (!fs::is_regular_file(st))
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() +
+                                            "' is not a regular file (a device or pipe); settings are read from files");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxBytes)
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is " + std::to_string(size >> 20) +
+                                            " MiB; the limit is 16 MiB (a settings file is a few KiB)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the path");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  apply_json_text(s, ss.str(), path.string());
+  if (!in) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the permissions");
+  std::string text;
+  char buf[1 << 16];
+  while (in && text.size() <= kMaxBytes) {
+    in.read(buf, sizeof buf);
+    text.append(buf, size_t(in.gcount()));
+  }
+  if (text.size() > kMaxBytes)  // grew since file_size
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is over the limit of 16 MiB");
+  apply_json_text(s, text, path.string());
 }
 
 void validate_settings(const Settings& s) {
