@@ -171,6 +171,28 @@ TEST(CliFiles, SettingsFilesThatAreNotSmallRegularFiles) {
   expect_refused(f, "config --json --config " + f / "big.json", "16 MiB");
 }
 
+TEST(CliFiles, HostileSettingsJson) {
+  const Folder f;
+  std::ofstream(f.dir / "deep.json") << std::string(100000, '[') << std::string(100000, ']');
+  expect_refused(f, "config --json --config " + f / "deep.json", "nested deeper than 64 levels");
+  {
+    std::ofstream o(f.dir / "deep_obj.json");
+    for (int i = 0; i < 100000; ++i) o << "{\"a\":";
+    o << "1";
+    for (int i = 0; i < 100000; ++i) o << "}";
+  }
+  expect_refused(f, "config --json --config " + f / "deep_obj.json", "nested deeper than 64 levels");
+  std::ofstream(f.dir / "big_number.json") << "{\"print\": {\"layer_height\": 1e999}}";
+  expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode --config " + f / "big_number.json", "print.layer_height");
+  expect_refused(f, "config --json --config " + f / "big_number.json", "out of range");
+  std::ofstream(f.dir / "flat_number.json") << "{\"print.infill_density\": -1e999}";
+  expect_refused(f, "config --json --config " + f / "flat_number.json", "print.infill_density");
+  // Nesting within the limit still works as before.
+  std::ofstream(f.dir / "ok.json") << "{\"print\": {\"perimeters\": 4}}";
+  const Result ok = run("config --json --config " + f / "ok.json");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
 // SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
 // removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
 // shows up in the folder; a run that ends before that is not counted.

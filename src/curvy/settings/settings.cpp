@@ -67,6 +67,58 @@ void apply_json(Settings& s, const nlohmann::json& j, const std::string& prefix,
   }
 }
 
+// A first pass over the text that builds nothing: refuses nesting deeper than
+// kMaxJsonDepth (the DOM and apply_json recurse) and names the key of a number
+// out of the double range (1e999), which nlohmann reports without the key.
+constexpr int kMaxJsonDepth = 64;
+
+std::string cut(const std::string& s, size_t n = 40) { return s.size() <= n ? s : s.substr(0, n) + "..."; }
+
+struct JsonChecker {
+  using json = nlohmann::json;
+  std::vector<std::string> path{""};  // the key at each open level
+  std::string error;
+
+  std::string where() const {
+    std::string k;
+    for (const auto& p : path)
+      if (!p.empty()) k += (k.empty() ? "" : ".") + p;
+    return k;
+  }
+  bool value() { return true; }
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
+  bool string(json::string_t&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool open() {
+    if (path.size() > size_t(kMaxJsonDepth)) {
+      error = "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels" +
+              (where().empty() ? "" : " (under '" + cut(where(), 200) + "')") + "; settings files are flat sections";
+      return false;
+    }
+    path.emplace_back();
+    return true;
+  }
+  bool start_object(std::size_t) { return open(); }
+  bool start_array(std::size_t) { return open(); }
+  bool end_object() { path.pop_back(); return true; }
+  bool end_array() { path.pop_back(); return true; }
+  bool key(json::string_t& k) {
+    path.back() = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string& token, const nlohmann::detail::exception& e) {
+    if (e.id == 406)  // number overflow
+      error = "setting '" + cut(where(), 200) + "': the number " + cut(token) + " is out of range";
+    else
+      error = "not valid JSON (" + cut(e.what(), 300) + ")";
+    return false;
+  }
+};
+
 }  // namespace
 
 void apply_setting(Settings& s, const std::string& key, const std::string& value) {
@@ -84,6 +136,11 @@ void apply_override(Settings& s, const std::string& assignment) {
 }
 
 void apply_json_text(Settings& s, const std::string& text, const std::string& source) {
+  {
+    JsonChecker check;
+    if (!nlohmann::json::sax_parse(text, &check) && !check.error.empty())
+      throw Error(ErrorKind::BadSettings, source + ": " + check.error);
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
