@@ -36,17 +36,21 @@ Command add_analyze_command(CLI::App& app) {
   cmd->add_flag("--layers", a->layers, "add one table row per support layer");
   cmd->add_option("--d-max", a->opt.d_max_mm, "span length counted as too long, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::PositiveNumber);
   cmd->add_option("--inside-tolerance", a->opt.inside_tolerance_mm, "overlap allowed before support is inside, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--carry-window", a->opt.carry_window_mm,
                   "how far below an object layer its carrying support layer may be, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::PositiveNumber);
   cmd->add_option("--filament-diameter", a->opt.paths.filament_diameter_mm,
                   "for widths from E when the file has no ;WIDTH: (0: from the file, else 1.75)")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", a->quiet, "no notes on stderr");
   return {cmd, [a] { return run_analyze(*a); }};

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "curvy/core/error.hpp"
 #include "curvy/settings/schema.hpp"
@@ -47,6 +48,15 @@ fs::path profile_file(const std::string& p) {
 
 const CLI::Validator NonEmptyFileName(
     [](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); }, "");
+
+const CLI::Validator FiniteNumber(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end != s.c_str() && !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "");
 
 void add_settings_inputs(OutputSet& io, const SettingsArgs& a) {
   for (const auto& p : a.profiles) io.add_input(profile_file(p), "the profile");

@@ -28,6 +28,8 @@ Settings build_settings(const SettingsArgs& a);
 void add_settings_inputs(OutputSet& io, const SettingsArgs& a);
 /// For output file options: "" is an error at parse time, before any work.
 extern const CLI::Validator NonEmptyFileName;
+/// For float options: NaN and infinity are errors.
+extern const CLI::Validator FiniteNumber;
 /// data/profiles next to the executable (build tree or install), or $CURVY_DATA_DIR/profiles.
 std::filesystem::path profiles_dir();
 /// Stage lines on stderr unless quiet.

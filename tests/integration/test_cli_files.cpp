@@ -193,6 +193,17 @@ TEST(CliFiles, HostileSettingsJson) {
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
 
+TEST(CliFiles, FloatOptionsRejectNanAndInfinity) {
+  const Folder f;
+  std::ofstream(f.dir / "g.gcode") << "G1 X1 Y1\n";
+  for (const char* v : {"nan", "NaN", "inf", "-inf", "infinity", "1e999"})
+    for (const char* opt : {"--d-max", "--inside-tolerance", "--carry-window", "--filament-diameter"}) {
+      const Result r = run("analyze " + f / "g.gcode " + opt + " " + v);
+      EXPECT_EQ(r.code, 1) << opt << " " << v << ": " << r.out;
+      EXPECT_NE(r.out.find(opt), std::string::npos) << opt << " " << v << ": " << r.out;
+    }
+}
+
 // SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
 // removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
 // shows up in the folder; a run that ends before that is not counted.
