@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "curvy/analysis/support_analysis.hpp"
+#include "curvy/core/error.hpp"
 #include "curvy/core/timer.hpp"
 
 namespace curvy::cli {
@@ -20,6 +21,8 @@ int run_analyze(const AnalyzeArgs& a) {
   OutputSet io;  // no outputs, but the same input checks as every command
   io.add_input(a.gcode, "the G-code file");
   const ParsedGcode g = parse_gcode_file(a.gcode);
+  if (g.moves.empty())  // a mesh, an image, random bytes: not an empty print
+    throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
   const SupportAnalysis r = analyze_supports(g, a.opt, a.gcode);
   if (a.json) std::printf("%s\n", support_analysis_json(r).c_str());
   else std::fputs(support_analysis_table(r, a.layers).c_str(), stdout);

@@ -25,6 +25,8 @@ int run_preview(const PreviewArgs& a) {
   io.add_input(a.gcode, "the G-code file");
   io.add_output(a.out, "-o");
   const ParsedGcode g = parse_gcode_file(a.gcode);
+  if (g.moves.empty())
+    throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
   if (ext == ".svg") {
     const std::string svg = render_layer_svg(g, a.opt);
     write_file_atomically(a.out, [&](std::ostream& f) { f << svg; }, true);

@@ -204,6 +204,29 @@ TEST(CliFiles, FloatOptionsRejectNanAndInfinity) {
     }
 }
 
+TEST(CliFiles, InputWithoutMovesIsNotGcode) {
+  const Folder f;
+  {
+    std::ofstream r(f.dir / "random.bin", std::ios::binary);
+    unsigned x = 12345;
+    for (int i = 0; i < 100000; ++i) {
+      x = x * 1103515245u + 12345u;
+      r.put(char(x >> 24));
+    }
+  }
+  std::ofstream(f.dir / "empty.gcode") << "";
+  std::ofstream(f.dir / "comments.gcode") << "; just a comment\nM104 S200\n";
+  for (const std::string& in : {f.box, f / "random.bin", f / "empty.gcode", f / "comments.gcode"}) {
+    const Result r = run("analyze " + in);
+    EXPECT_EQ(r.code, 1) << in << ": " << r.out;
+    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+    if (in != f / "random.bin") {  // random bytes may also fail earlier, on a line that looks like a command
+      EXPECT_NE(r.out.find("not G-code"), std::string::npos) << in << ": " << r.out;
+    }
+  }
+  expect_refused(f, "preview " + f.box + " --layer 0 -o " + f / "p.png", "not G-code");
+}
+
 // SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
 // removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
 // shows up in the folder; a run that ends before that is not counted.
