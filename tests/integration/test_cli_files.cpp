@@ -193,6 +193,33 @@ TEST(CliFiles, HostileSettingsJson) {
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
 
+TEST(CliFiles, HugeBadValuesAreCutInMessages) {
+  const Folder f;
+  {
+    std::ofstream o(f.dir / "array.json");
+    o << "{\"model\": {\"rotate_deg\": [";
+    for (int i = 0; i < 200000; ++i) o << (i ? "," : "") << "1.5";
+    o << "]}}";
+  }
+  {
+    std::ofstream o(f.dir / "enum.json");
+    o << "{\"support\": {\"mode\": \"" << std::string(1u << 20, 'x') << "\"}}";
+  }
+  {
+    std::ofstream o(f.dir / "key.json");
+    o << "{\"print\": {\"" << std::string(1u << 20, 'k') << "\": 1}}";
+  }
+  for (const char* file : {"array.json", "enum.json", "key.json"}) {
+    const Result r = run("config --json --config " + f / file);
+    EXPECT_EQ(r.code, 1) << file;
+    EXPECT_LT(r.out.size(), 1000u) << file << ": " << r.out.substr(0, 300);
+    EXPECT_NE(r.out.find("characters)"), std::string::npos) << file << ": " << r.out.substr(0, 300);
+  }
+  const Result r = run("config --json --set " + std::string(100000, 'a'));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_LT(r.out.size(), 1000u) << r.out.substr(0, 300);
+}
+
 TEST(CliFiles, FloatOptionsRejectNanAndInfinity) {
   const Folder f;
   std::ofstream(f.dir / "g.gcode") << "G1 X1 Y1\n";

@@ -19,6 +19,14 @@ std::string trim(std::string v) {
   return v.substr(b, e - b + 1);
 }
 
+// A value as messages quote it: cut to 60 characters, so a 100 MB value is not
+// echoed back in full.
+std::string quoted(const std::string& v) {
+  constexpr size_t kMax = 60;
+  if (v.size() <= kMax) return "'" + v + "'";
+  return "'" + v.substr(0, kMax) + "...' (" + std::to_string(v.size()) + " characters)";
+}
+
 [[noreturn]] void bad(const std::string& key, const std::string& what) {
   throw Error(ErrorKind::BadSettings, "setting '" + key + "': " + what);
 }
@@ -35,7 +43,7 @@ double parse_number(const std::string& key, const std::string& text) {
   const auto* end = t.data() + t.size();
   const auto r = std::from_chars(t.data(), end, v);
   if (t.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-    bad(key, "'" + text + "' is not a number");
+    bad(key, quoted(text) + " is not a number");
   return v;
 }
 
@@ -44,7 +52,7 @@ long long parse_integer(const std::string& key, const std::string& text) {
   long long v = 0;
   const auto* end = t.data() + t.size();
   const auto r = std::from_chars(t.data(), end, v);
-  if (t.empty() || r.ec != std::errc() || r.ptr != end) bad(key, "'" + text + "' is not a whole number");
+  if (t.empty() || r.ec != std::errc() || r.ptr != end) bad(key, quoted(text) + " is not a whole number");
   return v;
 }
 
@@ -95,7 +103,7 @@ SettingInfo boolean(std::string key, std::string doc, Acc acc) {
     const std::string t = unquote(v);
     if (t == "true" || t == "1") acc(s) = true;
     else if (t == "false" || t == "0") acc(s) = false;
-    else bad(i.key, "'" + v + "' is not a boolean; use true or false");
+    else bad(i.key, quoted(v) + " is not a boolean; use true or false");
   };
   return i;
 }
@@ -128,7 +136,7 @@ SettingInfo choice(std::string key, std::vector<std::string> choices, std::strin
       if (c == t) { acc(s) = t; return; }
     std::string all;
     for (const auto& c : i.choices) all += (all.empty() ? "" : ", ") + c;
-    bad(i.key, "'" + t + "' is not one of: " + all);
+    bad(i.key, quoted(t) + " is not one of: " + all);
   };
   return i;
 }
@@ -151,7 +159,7 @@ SettingInfo enum_choice(std::string key, std::vector<std::pair<std::string, E>> 
       if (text == t) { acc(s) = value; return; }
     std::string all;
     for (const auto& c : i.choices) all += (all.empty() ? "" : ", ") + c;
-    bad(i.key, "'" + t + "' is not one of: " + all);
+    bad(i.key, quoted(t) + " is not one of: " + all);
   };
   return i;
 }
@@ -175,10 +183,10 @@ SettingInfo vec3(std::string key, std::string unit, std::string doc, Acc acc) {
     std::string part;
     int n = 0;
     while (std::getline(ss, part, ',')) {
-      if (n >= 3) bad(i.key, "'" + v + "' has more than 3 numbers; use [x, y, z]");
+      if (n >= 3) bad(i.key, quoted(v) + " has more than 3 numbers; use [x, y, z]");
       out[size_t(n++)] = parse_number(i.key, part);
     }
-    if (n != 3) bad(i.key, "'" + v + "' needs 3 numbers; use [x, y, z]");
+    if (n != 3) bad(i.key, quoted(v) + " needs 3 numbers; use [x, y, z]");
     acc(s) = out;
   };
   return i;

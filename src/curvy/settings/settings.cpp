@@ -123,14 +123,20 @@ struct JsonChecker {
 
 void apply_setting(Settings& s, const std::string& key, const std::string& value) {
   const SettingInfo* info = find_setting(key);
-  if (!info) throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'" + suggestion(key));
+  if (!info) {
+    if (key.size() > 100)  // no edit distances on a huge key, and no echo of it in full
+      throw Error(ErrorKind::BadSettings, "unknown setting '" + key.substr(0, 60) + "...' (" +
+                                              std::to_string(key.size()) + " characters)" + suggestion(""));
+    throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'" + suggestion(key));
+  }
   info->set(s, value);
 }
 
 void apply_override(Settings& s, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw Error(ErrorKind::BadSettings, "--set '" + assignment + "': expected section.key=value, e.g. print.layer_height=0.1");
+    throw Error(ErrorKind::BadSettings, "--set '" + cut(assignment, 60) +
+                                            "': expected section.key=value, e.g. print.layer_height=0.1");
   }
   apply_setting(s, assignment.substr(0, eq), assignment.substr(eq + 1));
 }
