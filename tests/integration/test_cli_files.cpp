@@ -220,6 +220,39 @@ TEST(CliFiles, HugeBadValuesAreCutInMessages) {
   EXPECT_LT(r.out.size(), 1000u) << r.out.substr(0, 300);
 }
 
+TEST(CliFiles, ExtremeCoordinatesGiveUsableAdvice) {
+  const Folder f;
+  auto tetra = [&](const std::string& name, const char* big) {
+    std::ofstream o(f.dir / name);
+    o << "v 0 0 0\nv " << big << " 0 0\nv 0 " << big << " 0\nv 0 0 " << big << "\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    return f / name;
+  };
+  {  // 1e20 mm: no scale >= 1e-6 fits; never "model.scale=0", never 20 digits
+    const Result r = run("place " + tetra("far.obj", "1e20") + " -o " + f / "o.stl");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_EQ(r.out.find("model.scale=0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1e+20 mm in X"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("units"), std::string::npos) << r.out;
+  }
+  {  // 1e308: the size overflows
+    const Result r = run("place " + tetra("huge.obj", "1e308") + " -o " + f / "o.stl --set model.scale=10");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("overflow"), std::string::npos) << r.out;
+  }
+  {  // a huge angle is taken modulo 360
+    const Result r = run("place " + f.box + " -o " + f / "o.stl --set model.rotate_deg=[1e308,0,0]");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  }
+  {  // a suggestion that needs more than 3 decimals is not rounded to 0
+    const Result r = run("place " + tetra("big.obj", "1e7") + " -o " + f / "o.stl");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("model.scale=2.2e-05"), std::string::npos) << r.out;
+  }
+}
+
 TEST(CliFiles, FloatOptionsRejectNanAndInfinity) {
   const Folder f;
   std::ofstream(f.dir / "g.gcode") << "G1 X1 Y1\n";

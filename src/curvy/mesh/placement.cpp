@@ -28,6 +28,8 @@ struct Mat3 {
 };
 
 Mat3 rotation(int axis, double deg) {
+  // fmod is exact; deg_to_rad(1e308) would overflow to inf (and cos to NaN).
+  deg = std::fmod(deg, 360.0);
   // Exact values for multiples of 90 degrees, so axis-aligned boxes stay axis-aligned.
   double c = std::cos(deg_to_rad(deg)), s = std::sin(deg_to_rad(deg));
   if (std::fmod(deg, 90.0) == 0.0) {
@@ -49,6 +51,11 @@ std::string fmt(double v, const char* f = "%.1f") {
   return buf;
 }
 
+/// A length in mm for messages: 0.1 mm steps, but 4 significant digits above 1e6 mm (not 63 digits).
+std::string fmt_mm(double v) { return std::fabs(v) < 1e6 ? fmt(v) : fmt(v, "%.4g"); }
+
+constexpr double kMinScale = 1e-6;  // the schema's minimum of model.scale
+
 void check_fits(const Vec3d& size, const PlacementOptions& opt) {
   const double limit[3] = {opt.bed_x_mm, opt.bed_y_mm, opt.max_z_mm};
   const char* name[3] = {"X", "Y", "Z"};
@@ -62,12 +69,17 @@ void check_fits(const Vec3d& size, const PlacementOptions& opt) {
     }
   }
   if (worst < 0) return;
-  // Round the suggestion down so it really fits.
-  const double suggest = std::floor(opt.scale * ratio * 1000.0) / 1000.0;
-  throw Error(ErrorKind::BadInput,
-              "model is " + fmt(size[worst]) + " mm in " + name[worst] + ", " + fmt(size[worst] - limit[worst]) +
-                  " mm more than " + what[worst] + " (" + fmt(limit[worst], "%g") +
-                  " mm); scale it down with --set model.scale=" + fmt(suggest, "%g"));
+  // Round the suggestion down to 3 significant digits so it really fits (and is never 0).
+  const double exact = opt.scale * ratio;
+  const double inv = std::pow(10.0, 2 - std::floor(std::log10(exact)));
+  const double suggest = std::floor(exact * inv) / inv;
+  const std::string head = "model is " + fmt_mm(size[worst]) + " mm in " + name[worst] + ", " +
+                           fmt_mm(size[worst] - limit[worst]) + " mm more than " + what[worst] + " (" +
+                           fmt(limit[worst], "%g") + " mm)";
+  if (!(suggest >= kMinScale))
+    throw Error(ErrorKind::BadInput, head + "; even model.scale=" + fmt(kMinScale, "%g") +
+                                         " does not fit; check the file's units and coordinates");
+  throw Error(ErrorKind::BadInput, head + "; scale it down with --set model.scale=" + fmt(suggest, "%g"));
 }
 
 }  // namespace
@@ -92,6 +104,9 @@ PlacementResult place_on_bed(TriangleMesh& mesh, const PlacementOptions& opt) {
     box.add(placed[i]);
   }
   const Vec3d size = box.size();
+  if (!std::isfinite(size.x) || !std::isfinite(size.y) || !std::isfinite(size.z))
+    throw Error(ErrorKind::BadInput, "model coordinates overflow after scaling (the size is not a finite number); "
+                                     "check the file's units and model.scale");
   check_fits(size, opt);
   Vec3d offset{0, 0, -box.min.z};
   if (opt.center) {
