@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "curvy/analysis/support_analysis.hpp"
+#include "curvy/core/error.hpp"
 #include "curvy/core/timer.hpp"
 
 namespace curvy::cli {
@@ -17,7 +18,11 @@ struct AnalyzeArgs {
 };
 
 int run_analyze(const AnalyzeArgs& a) {
+  OutputSet io;  // no outputs, but the same input checks as every command
+  io.add_input(a.gcode, "the G-code file");
   const ParsedGcode g = parse_gcode_file(a.gcode);
+  if (g.moves.empty())  // a mesh, an image, random bytes: not an empty print
+    throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
   const SupportAnalysis r = analyze_supports(g, a.opt, a.gcode);
   if (a.json) std::printf("%s\n", support_analysis_json(r).c_str());
   else std::fputs(support_analysis_table(r, a.layers).c_str(), stdout);
@@ -34,17 +39,21 @@ Command add_analyze_command(CLI::App& app) {
   cmd->add_flag("--layers", a->layers, "add one table row per support layer");
   cmd->add_option("--d-max", a->opt.d_max_mm, "span length counted as too long, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::PositiveNumber);
   cmd->add_option("--inside-tolerance", a->opt.inside_tolerance_mm, "overlap allowed before support is inside, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--carry-window", a->opt.carry_window_mm,
                   "how far below an object layer its carrying support layer may be, mm")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::PositiveNumber);
   cmd->add_option("--filament-diameter", a->opt.paths.filament_diameter_mm,
                   "for widths from E when the file has no ;WIDTH: (0: from the file, else 1.75)")
       ->capture_default_str()
+      ->check(FiniteNumber)
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", a->quiet, "no notes on stderr");
   return {cmd, [a] { return run_analyze(*a); }};

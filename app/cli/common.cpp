@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "curvy/core/error.hpp"
 #include "curvy/settings/schema.hpp"
@@ -34,12 +35,39 @@ fs::path profiles_dir() {
   return fs::path(CURVY_SOURCE_DATA_DIR) / "profiles";
 }
 
+namespace {
+// The file a --profile argument names: a JSON file, else a bundled profile; empty if neither exists.
+fs::path profile_file(const std::string& p) {
+  std::error_code ec;
+  if (fs::exists(p, ec)) return p;
+  const fs::path bundled = profiles_dir() / (p + ".json");
+  if (fs::exists(bundled, ec)) return bundled;
+  return {};
+}
+}  // namespace
+
+const CLI::Validator NonEmptyFileName(
+    [](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); }, "");
+
+const CLI::Validator FiniteNumber(
+    [](std::string& s) {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end != s.c_str() && !std::isfinite(v)) return "must be a finite number, not '" + s + "'";
+      return std::string();
+    },
+    "");
+
+void add_settings_inputs(OutputSet& io, const SettingsArgs& a) {
+  for (const auto& p : a.profiles) io.add_input(profile_file(p), "the profile");
+  for (const auto& c : a.configs) io.add_input(c, "the --config file");
+}
+
 Settings build_settings(const SettingsArgs& a) {
   Settings s;
   for (const auto& p : a.profiles) {
-    fs::path file = p;
-    if (!fs::exists(file)) file = profiles_dir() / (p + ".json");
-    if (!fs::exists(file)) {
+    const fs::path file = profile_file(p);
+    if (file.empty()) {
       std::string names;
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(profiles_dir(), ec))

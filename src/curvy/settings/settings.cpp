@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -65,23 +67,86 @@ void apply_json(Settings& s, const nlohmann::json& j, const std::string& prefix,
   }
 }
 
+// A first pass over the text that builds nothing: refuses nesting deeper than
+// kMaxJsonDepth (the DOM and apply_json recurse) and names the key of a number
+// out of the double range (1e999), which nlohmann reports without the key.
+constexpr int kMaxJsonDepth = 64;
+
+std::string cut(const std::string& s, size_t n = 40) { return s.size() <= n ? s : s.substr(0, n) + "..."; }
+
+struct JsonChecker {
+  using json = nlohmann::json;
+  std::vector<std::string> path{""};  // the key at each open level
+  std::string error;
+
+  std::string where() const {
+    std::string k;
+    for (const auto& p : path)
+      if (!p.empty()) k += (k.empty() ? "" : ".") + p;
+    return k;
+  }
+  bool value() { return true; }
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
+  bool string(json::string_t&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool open() {
+    if (path.size() > size_t(kMaxJsonDepth)) {
+      error = "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels" +
+              (where().empty() ? "" : " (under '" + cut(where(), 200) + "')") + "; settings files are flat sections";
+      return false;
+    }
+    path.emplace_back();
+    return true;
+  }
+  bool start_object(std::size_t) { return open(); }
+  bool start_array(std::size_t) { return open(); }
+  bool end_object() { path.pop_back(); return true; }
+  bool end_array() { path.pop_back(); return true; }
+  bool key(json::string_t& k) {
+    path.back() = k;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string& token, const nlohmann::detail::exception& e) {
+    if (e.id == 406)  // number overflow
+      error = "setting '" + cut(where(), 200) + "': the number " + cut(token) + " is out of range";
+    else
+      error = "not valid JSON (" + cut(e.what(), 300) + ")";
+    return false;
+  }
+};
+
 }  // namespace
 
 void apply_setting(Settings& s, const std::string& key, const std::string& value) {
   const SettingInfo* info = find_setting(key);
-  if (!info) throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'" + suggestion(key));
+  if (!info) {
+    if (key.size() > 100)  // no edit distances on a huge key, and no echo of it in full
+      throw Error(ErrorKind::BadSettings, "unknown setting '" + key.substr(0, 60) + "...' (" +
+                                              std::to_string(key.size()) + " characters)" + suggestion(""));
+    throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'" + suggestion(key));
+  }
   info->set(s, value);
 }
 
 void apply_override(Settings& s, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw Error(ErrorKind::BadSettings, "--set '" + assignment + "': expected section.key=value, e.g. print.layer_height=0.1");
+    throw Error(ErrorKind::BadSettings, "--set '" + cut(assignment, 60) +
+                                            "': expected section.key=value, e.g. print.layer_height=0.1");
   }
   apply_setting(s, assignment.substr(0, eq), assignment.substr(eq + 1));
 }
 
 void apply_json_text(Settings& s, const std::string& text, const std::string& source) {
+  {
+    JsonChecker check;
+    if (!nlohmann::json::sax_parse(text, &check) && !check.error.empty())
+      throw Error(ErrorKind::BadSettings, source + ": " + check.error);
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -97,11 +162,31 @@ void apply_json_text(Settings& s, const std::string& text, const std::string& so
 }
 
 void apply_json_file(Settings& s, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  constexpr std::uintmax_t kMaxBytes = 16u << 20;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the path");
+  if (fs::is_directory(st))
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is a directory, not a file");
+  if (!fs::is_regular_file(st))
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() +
+                                            "' is not a regular file (a device or pipe); settings are read from files");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxBytes)
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is " + std::to_string(size >> 20) +
+                                            " MiB; the limit is 16 MiB (a settings file is a few KiB)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the path");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  apply_json_text(s, ss.str(), path.string());
+  if (!in) throw Error(ErrorKind::Io, "cannot open settings file '" + path.string() + "': check the permissions");
+  std::string text;
+  char buf[1 << 16];
+  while (in && text.size() <= kMaxBytes) {
+    in.read(buf, sizeof buf);
+    text.append(buf, size_t(in.gcount()));
+  }
+  if (text.size() > kMaxBytes)  // grew since file_size
+    throw Error(ErrorKind::BadSettings, "settings file '" + path.string() + "' is over the limit of 16 MiB");
+  apply_json_text(s, text, path.string());
 }
 
 void validate_settings(const Settings& s) {
