@@ -193,3 +193,55 @@ TEST(Cli, SupportsAndDebugPictures) {
   EXPECT_FALSE(fs::exists(out2));
   fs::remove_all(dir);
 }
+
+// Issue 9, injection: text that goes into a G-code comment must stay one line.
+// A newline in printer.name (from --set, where \n is a line break, or a JSON
+// config) is refused, exit 1, naming the key; the templates still take several lines.
+TEST(Cli, NoLineBreaksIntoGcodeComments) {
+  const auto dir = curvy::test::temp_dir("cli-inject");
+  const std::string out = (dir / "x.gcode").string();
+  const Result r = run("slice " + model("castle.stl") + " -o " + out + " --set 'printer.name=x\\nG1 Z-50'");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("printer.name"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("one line"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  {
+    std::ofstream cfg(dir / "c.json");
+    cfg << R"({"printer": {"name": "x\rG1 Z-50"}})";
+  }
+  const Result j = run("slice " + model("castle.stl") + " -o " + out + " --config " + (dir / "c.json").string());
+  EXPECT_EQ(j.code, 1) << j.out;
+  EXPECT_NE(j.out.find("printer.name"), std::string::npos) << j.out;
+  EXPECT_FALSE(fs::exists(out));
+  // A multi-line template is fine (\n in --set is a line break there).
+  const Result ok = run("slice " + model("castle.stl") + " -o " + out + " -q --set 'printer.name=my printer'" +
+                        " --set 'printer.end_gcode=M104 S0\\nM140 S0\\nM84'");
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  const std::string g = slurp(out);
+  EXPECT_NE(g.find("\nM140 S0\n"), std::string::npos);
+  std::istringstream lines(g);
+  for (std::string line; std::getline(lines, line);) EXPECT_NE(line.rfind("G1 Z-50", 0), 0u) << line;
+  fs::remove_all(dir);
+}
+
+// Issue 9, empty results: a model thinner than one layer (every vertex at one
+// z, or scaled to a micrometre) is exit 1 with the height and what to check,
+// not "0 layers" and an empty print.
+TEST(Cli, ModelThinnerThanALayerIsAnError) {
+  const auto dir = curvy::test::temp_dir("cli-thin");
+  {
+    std::ofstream obj(dir / "flat.obj");
+    obj << "v 0 0 5\nv 10 0 5\nv 10 10 5\nv 0 10 5\nf 1 2 3\nf 1 3 4\nf 1 3 2\nf 1 4 3\n";
+  }
+  const std::string out = (dir / "x.gcode").string();
+  const Result flat = run("slice " + (dir / "flat.obj").string() + " -o " + out);
+  EXPECT_EQ(flat.code, 1) << flat.out;
+  EXPECT_NE(flat.out.find("thinner than one layer"), std::string::npos) << flat.out;
+  EXPECT_NE(flat.out.find("model.scale"), std::string::npos) << flat.out;
+  EXPECT_FALSE(fs::exists(out));
+  const Result tiny = run("slice " + model("castle.stl") + " -o " + out + " --set model.scale=0.001");
+  EXPECT_EQ(tiny.code, 1) << tiny.out;
+  EXPECT_NE(tiny.out.find("thinner than one layer"), std::string::npos) << tiny.out;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}

@@ -1,5 +1,6 @@
 #include "curvy/pipeline/slice_job.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -111,6 +112,15 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
     ScopedStage t(r.timings, "slice");
     sliced = slice_mesh(mesh, slice_options(settings), progress);
     r.slicing = sliced.report;
+    bool any = false;
+    for (const auto& l : sliced.layers) any = any || !l.regions.empty();
+    if (!any) {
+      char h[160];
+      std::snprintf(h, sizeof h, "the model is thinner than one layer (height %.4g mm, first layer %.3g mm)",
+                    mesh.bbox().size().z, settings.print.first_layer_height);
+      throw Error(ErrorKind::BadInput, std::string(h) + ": nothing to print; check model.scale and the file's units "
+                                                        "(and model.up for +Y-up files)");
+    }
     if (sliced.report.open_chains_closed > 0)
       r.messages.push_back("slicing: closed " + std::to_string(sliced.report.open_chains_closed) +
                            " open contours (holes in the mesh)");

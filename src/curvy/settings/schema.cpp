@@ -108,19 +108,27 @@ SettingInfo boolean(std::string key, std::string doc, Acc acc) {
   return i;
 }
 
+// multiline: a G-code template (lines are meant as G-code). Otherwise the text
+// ends up inside a G-code comment, where a line break or another control
+// character would start a live command: such text is refused.
 template <class Acc>
-SettingInfo text(std::string key, std::string doc, Acc acc) {
+SettingInfo text(std::string key, std::string doc, Acc acc, bool multiline = false) {
   SettingInfo i{std::move(key), SettingType::String, "", std::move(doc), 1, 0, {}, {}, {}};
   i.get = [acc](const Settings& s) { Settings c = s; return acc(c); };
   // Text is kept as given (no trimming); a literal backslash-n becomes a newline so
   // templates can be written on one command line, as in PrusaSlicer's .ini files.
-  i.set = [acc](Settings& s, const std::string& v) {
+  i.set = [acc, multiline, key = i.key](Settings& s, const std::string& v) {
     std::string t = v.size() >= 2 && v.front() == '"' && v.back() == '"' ? v.substr(1, v.size() - 2) : v;
     std::string out;
     for (size_t k = 0; k < t.size(); ++k) {
       if (t[k] == '\\' && k + 1 < t.size() && t[k + 1] == 'n') { out += '\n'; ++k; }
       else out += t[k];
     }
+    if (!multiline)
+      for (const char c : out)
+        if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f)
+          bad(key, "must be one line without control characters (it is written into a G-code comment, "
+                   "where a line break would start a command); only start_gcode / end_gcode take several lines");
     acc(s) = out;
   };
   return i;
@@ -207,8 +215,8 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("printer.max_accel", "mm/s^2", 10, 100000, "acceleration used by the print-time estimate", F(printer.max_accel)));
   v.push_back(number("printer.max_jerk", "mm/s", 0, 100, "jerk (instant speed change) used by the print-time estimate", F(printer.max_jerk)));
   v.push_back(number("printer.z_speed", "mm/s", 0.5, 100, "speed of Z moves at layer changes", F(printer.z_speed)));
-  v.push_back(text("printer.start_gcode", "start G-code; placeholders {nozzle_temp} {first_layer_nozzle_temp} {bed_temp} {first_layer_bed_temp} {bed_x} {bed_y} {filament_diameter} {layer_count} {printer_name}", F(printer.start_gcode)));
-  v.push_back(text("printer.end_gcode", "end G-code; same placeholders as start_gcode", F(printer.end_gcode)));
+  v.push_back(text("printer.start_gcode", "start G-code; placeholders {nozzle_temp} {first_layer_nozzle_temp} {bed_temp} {first_layer_bed_temp} {bed_x} {bed_y} {filament_diameter} {layer_count} {printer_name}", F(printer.start_gcode), true));
+  v.push_back(text("printer.end_gcode", "end G-code; same placeholders as start_gcode", F(printer.end_gcode), true));
   // filament
   v.push_back(number("filament.density", "g/cm^3", 0.5, 5, "filament density, for the weight estimate", F(filament.density)));
   v.push_back(number("filament.extrusion_multiplier", "", 0.5, 2, "flow factor applied to every extrusion", F(filament.extrusion_multiplier)));
