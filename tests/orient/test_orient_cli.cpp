@@ -109,3 +109,32 @@ TEST(OrientCli, SliceWithAutoOrientSaysWhatItDid) {
   EXPECT_TRUE(said) << j["messages"].dump();
   EXPECT_TRUE(j["timings_s"].contains("orient"));
 }
+
+// Issue 9, orientation that fits: a 150 mm pyramid stands best upright (no
+// overhang), which is taller than a 100 mm printer. `orient.mode=auto` takes
+// the best orientation that fits and says so; the G-code stays under the
+// height limit. When no orientation fits, the error says that, exit 1.
+TEST(OrientCli, TakesTheBestOrientationThatFits) {
+  const auto dir = test::temp_dir("orient-fit");
+  {
+    std::ofstream obj(dir / "pyramid.obj");
+    obj << "v 0 0 0\nv 20 0 0\nv 20 20 0\nv 0 20 0\nv 10 10 150\n"
+           "f 1 3 2\nf 1 4 3\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+  }
+  const std::string in = (dir / "pyramid.obj").string(), out = (dir / "p.gcode").string();
+  const CliRun r = run("slice " + in + " -o " + out + " --set orient.mode=auto --set printer.max_z=100");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("does not fit the build volume; took the best orientation that fits"), std::string::npos) << r.out;
+  std::ifstream g(out);
+  double max_z = 0;
+  for (std::string line; std::getline(g, line);)
+    if (line.rfind(";Z:", 0) == 0) max_z = std::max(max_z, std::stod(line.substr(3)));
+  EXPECT_GT(max_z, 10.0);
+  EXPECT_LE(max_z, 100.0);
+  const CliRun none = run("slice " + in + " -o " + (dir / "q.gcode").string() +
+                          " --set orient.mode=auto --set printer.max_z=100 --set printer.bed_x=15 --set printer.bed_y=15");
+  EXPECT_EQ(none.code, 1) << none.out;
+  EXPECT_NE(none.out.find("no orientation of the model fits the build volume"), std::string::npos) << none.out;
+  EXPECT_FALSE(fs::exists(dir / "q.gcode"));
+  fs::remove_all(dir);
+}

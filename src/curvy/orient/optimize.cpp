@@ -7,11 +7,13 @@
 // on-bed rule makes a face cost nothing only when it lies exactly flat, a
 // measure-zero set that no random or grid search hits.
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
+#include "curvy/core/error.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/orient/orient.hpp"
 
@@ -298,7 +300,45 @@ OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<fl
 
 OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& quality, const Settings& s,
                                 const Progress& progress) {
-  const OrientResult r = optimize_orientation(mesh, quality, orient_options(s), progress);
+  OrientResult r = optimize_orientation(mesh, quality, orient_options(s), progress);
+  // Whether the model turned by (alpha, beta) fits the bed and the height (placement only translates).
+  auto fits = [&](double a, double b) {
+    BBox3d box;
+    for (const Vec3d& v : mesh.vertices) box.add(orient_rotate(a, b, v));
+    const Vec3d size = box.size();
+    return size.x <= s.printer.bed_x && size.y <= s.printer.bed_y && size.z <= s.printer.max_z;
+  };
+  if (!fits(r.alpha, r.beta)) {
+    const OrientOptions oo = orient_options(s);
+    const OrientObjective obj(mesh, quality, oo.omega, oo.p, oo.overhang_angle_deg);
+    double best = std::numeric_limits<double>::infinity(), ba = 0, bb = 0;
+    for (int bdeg = 0; bdeg <= 180; bdeg += 5)
+      for (int adeg = -180; adeg < 180; adeg += 5) {
+        const double a = deg_to_rad(adeg), b = deg_to_rad(bdeg);
+        const double c = obj(a, b);
+        ++r.evaluations;
+        if (c < best && fits(a, b)) { best = c; ba = a; bb = b; }
+        if (bdeg == 0 || bdeg == 180) break;  // alpha only spins about the build direction there
+      }
+    if (!std::isfinite(best)) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "no orientation of the model fits the build volume (bed %.0f x %.0f mm, height %.0f mm); "
+                    "scale it down with --set model.scale=... or check the file's units",
+                    s.printer.bed_x, s.printer.bed_y, s.printer.max_z);
+      throw Error(ErrorKind::BadInput, buf);
+    }
+    {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the optimum (cost %.5f) does not fit the build volume; took the best orientation that fits "
+                    "(cost %.5f, 5 deg grid)", r.cost, best);
+      r.note = buf;
+      r.alpha = ba;
+      r.beta = bb;
+      r.cost = best;
+    }
+  }
   orient_rotate_mesh(mesh, r.alpha, r.beta);
   PlacementOptions place;  // already scaled and turned: only drop and centre
   place.bed_x_mm = s.printer.bed_x;
@@ -313,7 +353,7 @@ std::string orient_message(const OrientResult& r) {
   std::snprintf(buf, sizeof buf, "orient: rotated alpha=%.2f beta=%.2f deg (cost %.5f -> %.5f, %s, %zu evaluations, %.2f s)",
                 rad_to_deg(r.alpha), rad_to_deg(r.beta), r.cost_initial, r.cost, r.method.c_str(), r.evaluations,
                 r.seconds);
-  return buf;
+  return r.note.empty() ? std::string(buf) : std::string(buf) + "; " + r.note;
 }
 
 }  // namespace curvy

@@ -117,6 +117,9 @@ struct OrientResult {
   std::string method;            ///< "anneal", "global", or "both:<winner>"
   double anneal_cost = -1, global_cost = -1;        ///< per method when run (-1: not run)
   double anneal_seconds = 0, global_seconds = 0;
+  /// Set when the optimum did not fit the build volume and the best
+  /// orientation that fits was taken instead (orient_placed_mesh).
+  std::string note;
 };
 
 /// Minimises eq. 2 over alpha in [-pi, pi], beta in [0, pi]. Never returns a
@@ -125,8 +128,10 @@ OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<fl
                                   const OrientOptions& opt, const Progress& progress = {});
 
 /// For the pipeline (orient.mode = auto): optimises the placed mesh, rotates
-/// it and drops and centres it again on the bed (scale 1, up z). Throws
-/// Error(BadInput) when the rotated model does not fit the build volume.
+/// it and drops and centres it again on the bed (scale 1, up z). When the
+/// optimum does not fit the build volume, the lowest-cost orientation on a 5°
+/// grid of (alpha, beta) that fits is taken instead and `note` says so; throws
+/// Error(BadInput) only when no orientation fits.
 OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& quality, const Settings& s,
                                 const Progress& progress = {});
 

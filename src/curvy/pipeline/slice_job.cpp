@@ -51,7 +51,11 @@ TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings,
   }
   {
     ScopedStage t(r.timings, "place");
-    r.placement = place_on_bed(mesh, placement_options(settings));
+    PlacementOptions place = placement_options(settings);
+    // With orientation to come, the size is checked after it (the optimiser
+    // takes the best orientation that fits): here only scale, turn and drop.
+    if (settings.orient.mode == "auto") place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
+    r.placement = place_on_bed(mesh, place);
   }
   return mesh;
 }
