@@ -1,15 +1,14 @@
 #include "curvy/analysis/preview.hpp"
 
 #include <stb/stb_easy_font.h>
-#include <stb/stb_image_write.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "curvy/analysis/layer_paths.hpp"
-#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/png_file.hpp"
 
 namespace curvy {
 
@@ -279,14 +278,7 @@ std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt) {
 }
 
 void write_png(const PreviewImage& img, const std::filesystem::path& path) {
-  if (img.width <= 0 || img.height <= 0) throw Error(ErrorKind::Internal, "write_png: empty image");
-  std::string png;
-  auto append = [](void* ctx, void* data, int size) {
-    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
-  };
-  if (!stbi_write_png_to_func(append, &png, img.width, img.height, 3, img.rgb.data(), img.width * 3))
-    throw Error(ErrorKind::Io, "'" + path.string() + "': PNG encoding failed");
-  write_file_atomically(path, [&](std::ostream& out) { out.write(png.data(), std::streamsize(png.size())); }, true);
+  write_png_rgb(path, img.width, img.height, img.rgb);
 }
 
 }  // namespace curvy

@@ -3,15 +3,13 @@
 // interpolate Q and the headlight shading per pixel.
 #include "curvy/render/render.hpp"
 
-#include <stb/stb_image_write.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/png_file.hpp"
 
 namespace curvy {
 
@@ -166,14 +164,6 @@ Image render_mesh(const TriangleMesh& mesh, const std::vector<float>& quality, c
   return img;
 }
 
-void write_png(const Image& img, const std::filesystem::path& path) {
-  std::string png;
-  auto append = [](void* ctx, void* data, int size) {
-    static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
-  };
-  if (!stbi_write_png_to_func(append, &png, img.width, img.height, 3, img.rgb.data(), img.width * 3))
-    throw Error(ErrorKind::Io, "'" + path.string() + "': PNG encoding failed");
-  write_file_atomically(path, [&](std::ostream& out) { out.write(png.data(), std::streamsize(png.size())); }, true);
-}
+void write_png(const Image& img, const std::filesystem::path& path) { write_png_rgb(path, img.width, img.height, img.rgb); }
 
 }  // namespace curvy

@@ -10,5 +10,4 @@ add_library(curvy_toolpath STATIC
   debug_pictures.cpp
   detail/raster.cpp
 )
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb PkgConfig::STB)
+target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb)

@@ -1,14 +1,12 @@
 #include "curvy/toolpath/debug_pictures.hpp"
 
-#include <stb/stb_image_write.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/png_file.hpp"
 
 namespace curvy {
 
@@ -186,11 +184,7 @@ void write_curvy_debug_png(const CurvyLayerDebug& d, const std::filesystem::path
         }
     }
   }
-  std::string png;
-  auto append = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size_t(size)); };
-  if (!stbi_write_png_to_func(append, &png, W, H, 3, img.data(), W * 3))
-    throw Error(ErrorKind::Internal, "PNG encoding failed for " + path.string());
-  write_file_atomically(path, [&](std::ostream& out) { out.write(png.data(), std::streamsize(png.size())); });
+  write_png_rgb(path, W, H, img);
 }
 
 }  // namespace curvy
