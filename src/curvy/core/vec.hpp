@@ -2,6 +2,7 @@
 // Small value types for 3D/2D floating-point geometry (millimetres unless named otherwise).
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace curvy {
@@ -38,6 +39,13 @@ struct Vec2d {
 inline constexpr double dot(const Vec2d& a, const Vec2d& b) { return a.x * b.x + a.y * b.y; }
 inline constexpr double cross(const Vec2d& a, const Vec2d& b) { return a.x * b.y - a.y * b.x; }
 inline double norm(const Vec2d& a) { return std::sqrt(dot(a, a)); }
+/// Length of an open polyline (sum of its segments).
+template <class Points>
+double polyline_length(const Points& p) {
+  double l = 0;
+  for (size_t k = 1; k < p.size(); ++k) l += norm(p[k] - p[k - 1]);
+  return l;
+}
 
 /// Axis-aligned box; empty until something is added.
 struct BBox3d {

@@ -126,11 +126,6 @@ std::vector<Vec2d> arc_points(const Ring& r, double s1, double s2) {
   return out;
 }
 
-double poly_length(const std::vector<Vec2d>& p) {
-  double l = 0;
-  for (size_t k = 1; k < p.size(); ++k) l += norm(p[k] - p[k - 1]);
-  return l;
-}
 
 }  // namespace
 
@@ -319,7 +314,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       std::vector<size_t> order(n);
       std::iota(order.begin(), order.end(), 0);
       std::vector<double> len(n);
-      for (size_t i = 0; i < n; ++i) len[i] = poly_length(lines[i]);
+      for (size_t i = 0; i < n; ++i) len[i] = polyline_length(lines[i]);
       std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return len[a] < len[b]; });
       std::vector<uint8_t> visited(n, 0);
       auto extend = [&](size_t end) {

@@ -83,11 +83,6 @@ Lines to_lines(const geo::Paths& paths) {
   return out;
 }
 
-double poly_length(const std::vector<Vec2d>& l) {
-  double s = 0;
-  for (size_t k = 1; k < l.size(); ++k) s += norm(l[k] - l[k - 1]);
-  return s;
-}
 
 // Points along the rings of E at `pitch` (the paper's first seed is "an
 // arbitrary point on the boundary of E^i"; we offer the whole boundary, in order).
@@ -265,7 +260,7 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                 // Pieces of carried lines stay whatever their length: they
                 // carry the piece above them (the stack must hold).
                 for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p->inner))) {
-                  const double len = poly_length(l);
+                  const double len = polyline_length(l);
                   int cx = 0, cy = 0;
                   const bool carried_piece = !l.empty() && !p->C_inner.empty() && p->g.locate(l[l.size() / 2], cx, cy) &&
                                              p->dom[p->g.index(cx, cy)] && !p->in_e[p->g.index(cx, cy)];

@@ -8,11 +8,7 @@
 
 namespace curvy {
 
-double Streamline::length_mm() const {
-  double l = 0;
-  for (size_t k = 1; k < pts.size(); ++k) l += norm(pts[k] - pts[k - 1]);
-  return l;
-}
+double Streamline::length_mm() const { return polyline_length(pts); }
 
 double SpacingField::d_sep(const Vec2d& p) const {
   const double d = D && grid && grid->size() ? std::clamp(double(detail::sample_bilinear(*grid, *D, p)), 0.0, 1.0) : 0.0;
