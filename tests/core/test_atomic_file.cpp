@@ -14,20 +14,14 @@
 
 using namespace curvy;
 
-static std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(AtomicFile, WritesAndReplaces) {
   const auto dir = curvy::test::temp_dir("atomic");
   const auto f = dir / "out.txt";
   write_file_atomically(f, [](std::ostream& o) { o << "first"; });
-  EXPECT_EQ(slurp(f), "first");
+  EXPECT_EQ(curvy::test::read_file(f), "first");
   write_file_atomically(f, [](std::ostream& o) { o << "second"; });
-  EXPECT_EQ(slurp(f), "second");
+  EXPECT_EQ(curvy::test::read_file(f), "second");
 }
 
 TEST(AtomicFile, FailureKeepsOldContentAndLeavesNoTemporary) {
@@ -39,7 +33,7 @@ TEST(AtomicFile, FailureKeepsOldContentAndLeavesNoTemporary) {
                  throw Error(ErrorKind::BadInput, "boom");
                }),
                Error);
-  EXPECT_EQ(slurp(f), "keep me");
+  EXPECT_EQ(curvy::test::read_file(f), "keep me");
   size_t n = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
   EXPECT_EQ(n, 1u);
@@ -70,12 +64,12 @@ TEST(OutputSet, RenamesOnlyOnCommit) {
     io.add_output(a, "-o");
     io.add_output(b, "--stats");
     write_file_atomically(a, [](std::ostream& o) { o << "new a"; });
-    EXPECT_EQ(slurp(a), "old a") << "not before commit";
+    EXPECT_EQ(curvy::test::read_file(a), "old a") << "not before commit";
     write_file_atomically(b, [](std::ostream& o) { o << "new b"; });
     io.commit();
   }
-  EXPECT_EQ(slurp(a), "new a");
-  EXPECT_EQ(slurp(b), "new b");
+  EXPECT_EQ(curvy::test::read_file(a), "new a");
+  EXPECT_EQ(curvy::test::read_file(b), "new b");
   EXPECT_EQ(count_files(dir), 2u);
 }
 
@@ -94,7 +88,7 @@ TEST(OutputSet, AFailureAfterTheFirstOutputReplacesNothing) {
     FAIL();
   } catch (const Error&) {
   }
-  EXPECT_EQ(slurp(a), "old a");
+  EXPECT_EQ(curvy::test::read_file(a), "old a");
   EXPECT_EQ(count_files(dir), 1u) << "no temporary left";
 }
 
@@ -124,7 +118,7 @@ TEST(AtomicFile, TemporaryNamesAreShort) {
   const auto dir = curvy::test::temp_dir("atomic-long");
   const auto f = dir / (std::string(250, 'x') + ".txt");  // 254 bytes
   write_file_atomically(f, [](std::ostream& o) { o << "long"; });
-  EXPECT_EQ(slurp(f), "long");
+  EXPECT_EQ(curvy::test::read_file(f), "long");
 }
 
 TEST(AtomicFile, ASignalWhileWritingRemovesTheTemporary) {

@@ -18,12 +18,6 @@ namespace {
 using Result = curvy::test::CliResult;
 Result run(const std::string& args) { return curvy::test::run_cli(args); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string model(const std::string& name) { return (curvy::test::data_dir() / "models" / name).string(); }
 
@@ -43,13 +37,13 @@ TEST(Cli, SliceWritesGcodeAndStats) {
   const Result r = run("slice " + model("gazebo.stl") + " -o " + (dir / "g.gcode").string() + " --stats " +
                        (dir / "s.json").string() + " --set print.layer_height=0.3 --set print.first_layer_height=0.3");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+  const auto j = nlohmann::json::parse(curvy::test::read_file(dir / "s.json"));
   for (const char* k : {"layers", "filament_mm", "filament_g", "print_time_s", "extrusion_mm_by_type", "timings_s"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["layers"].get<int>(), 133);  // 40 mm at 0.3 mm: mids 0.15 .. 39.75
   EXPECT_GT(j["filament_mm"].get<double>(), 100);
   EXPECT_GT(j["extrusion_mm_by_type"]["External perimeter"].get<double>(), 0);
-  EXPECT_NE(slurp(dir / "g.gcode").find(";TYPE:External perimeter"), std::string::npos);
+  EXPECT_NE(curvy::test::read_file(dir / "g.gcode").find(";TYPE:External perimeter"), std::string::npos);
 }
 
 TEST(Cli, BadInputIsExitOneWithAClearMessageAndNoOutput) {
@@ -94,7 +88,7 @@ TEST(Cli, FailureKeepsThePreviousOutput) {
   const Result r = run("slice " + model("gazebo.stl") + " -o " + out.string() + " --set print.perimetres=3");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("did you mean 'print.perimeters'"), std::string::npos) << r.out;
-  EXPECT_EQ(slurp(out), "previous");
+  EXPECT_EQ(curvy::test::read_file(out), "previous");
 }
 
 TEST(Cli, ConfigDumpListsKeysAndJsonRoundTrips) {
@@ -130,7 +124,7 @@ TEST(Cli, SliceWithAMatchingQualityFile) {
                        (dir / "s.json").string() + " --set model.scale=1.5 --set orient.mode=auto");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("quality from file " + q), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(dir / "s.json"));
+  const auto j = nlohmann::json::parse(curvy::test::read_file(dir / "s.json"));
   EXPECT_EQ(j["quality_source"], "file " + q);
   EXPECT_GT(j["layers"].get<int>(), 0);
 }
@@ -171,12 +165,12 @@ TEST(Cli, SupportsAndDebugPictures) {
   const Result r = run("slice " + u + " -o " + out + " --supports --set quality.source=uniform --stats " + stats +
                        " --debug-layers 20,999 --debug-dir " + (dir / "pics").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(slurp(out).find(";TYPE:Support material"), std::string::npos);
-  const auto j = nlohmann::json::parse(slurp(stats));
+  EXPECT_NE(curvy::test::read_file(out).find(";TYPE:Support material"), std::string::npos);
+  const auto j = nlohmann::json::parse(curvy::test::read_file(stats));
   ASSERT_TRUE(j.contains("curvy"));
   EXPECT_GT(j["curvy"]["streamlines"].get<int>(), 0);
   EXPECT_GT(j["curvy"]["paths"].get<int>(), 0);
-  const std::string png = slurp(dir / "pics" / "layer_20.png"), svg = slurp(dir / "pics" / "layer_20.svg");
+  const std::string png = curvy::test::read_file(dir / "pics" / "layer_20.png"), svg = curvy::test::read_file(dir / "pics" / "layer_20.svg");
   EXPECT_EQ(png.substr(0, 4), std::string("\x89PNG"));
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(r.out.find("layer 999 has no support"), std::string::npos) << r.out;
@@ -217,7 +211,7 @@ TEST(Cli, NoLineBreaksIntoGcodeComments) {
   const Result ok = run("slice " + model("castle.stl") + " -o " + out + " -q --set 'printer.name=my printer'" +
                         " --set 'printer.end_gcode=M104 S0\\nM140 S0\\nM84'");
   ASSERT_EQ(ok.code, 0) << ok.out;
-  const std::string g = slurp(out);
+  const std::string g = curvy::test::read_file(out);
   EXPECT_NE(g.find("\nM140 S0\n"), std::string::npos);
   std::istringstream lines(g);
   for (std::string line; std::getline(lines, line);) EXPECT_NE(line.rfind("G1 Z-50", 0), 0u) << line;

@@ -25,19 +25,13 @@ namespace {
 using Result = curvy::test::CliResult;
 Result run(const std::string& args) { return curvy::test::run_cli(args); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Every regular file in `dir` (recursively) with its content.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (fs::is_symlink(e.symlink_status())) m[e.path().string()] = "-> " + fs::read_symlink(e.path()).string();
-    else if (e.is_regular_file()) m[e.path().string()] = slurp(e.path());
+    else if (e.is_regular_file()) m[e.path().string()] = curvy::test::read_file(e.path());
   return m;
 }
 
@@ -99,11 +93,11 @@ TEST(CliFiles, AFailedRunLeavesEveryExistingOutputUntouched) {
   std::ofstream(f.dir / "o.gcode") << "previous";
   expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode" + " --stats /nonexistent-folder/s.json",
                  "does not exist");
-  EXPECT_EQ(slurp(f.dir / "o.gcode"), "previous");
+  EXPECT_EQ(curvy::test::read_file(f.dir / "o.gcode"), "previous");
   // A run that succeeds writes both.
   const Result ok = run("slice " + f.box + " -o " + f / "o.gcode" + " --stats " + f / "s.json");
   ASSERT_EQ(ok.code, 0) << ok.out;
-  EXPECT_NE(slurp(f.dir / "o.gcode"), "previous");
+  EXPECT_NE(curvy::test::read_file(f.dir / "o.gcode"), "previous");
   EXPECT_TRUE(fs::exists(f.dir / "s.json"));
   for (const auto& e : fs::directory_iterator(f.dir))
     EXPECT_EQ(e.path().extension() == ".tmp", false) << "temporary left: " << e.path();
@@ -131,7 +125,7 @@ TEST(CliFiles, LongNamesWorkAndEmptyNamesFailFirst) {
   const std::string name = std::string(234, 'a') + ".gcode";  // 240 bytes: valid on every common file system
   const Result r = run("slice " + f.box + " -o " + f / name + " --stats " + f / (std::string(235, 's') + ".json"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(slurp(f.dir / name).find("G1"), std::string::npos);
+  EXPECT_NE(curvy::test::read_file(f.dir / name).find("G1"), std::string::npos);
   expect_refused(f, "slice " + f.box + " -o ''", "empty");
   expect_refused(f, "slice " + f.box + " -o " + f / "o.gcode --stats ''", "empty");
   expect_refused(f, "place " + f.box + " -o ''", "empty");

@@ -1,6 +1,8 @@
 #include "test_support.hpp"
 
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <ostream>
 #include <cstdio>
 #include <cstdlib>
@@ -29,6 +31,13 @@ CliResult run_cli(const std::string& args, bool merge_stderr) {
   const int status = ::pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 fs::path temp_dir(const std::string& tag) {

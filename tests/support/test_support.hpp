@@ -25,6 +25,8 @@ struct CliResult {
 };
 /// Runs `curvy ARGS` through the shell; stderr joins stdout when merge_stderr.
 CliResult run_cli(const std::string& args, bool merge_stderr = true);
+/// The whole content of a file (binary), "" when it cannot be read.
+std::string read_file(const std::filesystem::path& p);
 /// A fresh empty temporary folder, removed at process exit is not guaranteed.
 std::filesystem::path temp_dir(const std::string& tag);
 
