@@ -45,6 +45,11 @@ Command add_analyze_command(CLI::App& app) {
       ->capture_default_str()
       ->check(FiniteNumber)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--contact-overlap", a->opt.contact_overlap_mm,
+                  "how far a bead must overlap the one below (XY) to rest on it, mm")
+      ->capture_default_str()
+      ->check(FiniteNumber)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--carry-window", a->opt.carry_window_mm,
                   "how far below an object layer its carrying support layer may be, mm")
       ->capture_default_str()

@@ -93,6 +93,38 @@ TEST(SupportAnalysis, ParallelSupportCrossesAtZeroDegrees) {
   EXPECT_NEAR(a.total.spans.contact_length_mm, 20, kTol);
 }
 
+// Crossings are split by the object path's part: a perimeter along a support line
+// (0 degrees) and an infill line across one (90 degrees).
+TEST(SupportAnalysis, CrossingAnglesByPart) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(0, 0, 20, 0).path(30, -5, 30, 5);
+  b.layer(0.4).type("External perimeter").width(0.4).path(0, 0, 20, 0);
+  b.type("Internal infill").width(0.45).path(25, 0, 35, 0);
+  const SupportAnalysis a = analyze(b);
+  ASSERT_EQ(a.total.angles.count, 2u);
+  EXPECT_NEAR(a.total.angles.at_least_30_fraction, 0.5, kTol);
+  ASSERT_EQ(a.total.angles_perimeter.count, 1u);
+  EXPECT_NEAR(a.total.angles_perimeter.mean_deg, 0, kTol);
+  EXPECT_NEAR(a.total.angles_perimeter.at_least_30_fraction, 0, kTol);
+  ASSERT_EQ(a.total.angles_infill.count, 1u);
+  EXPECT_NEAR(a.total.angles_infill.mean_deg, 90, kTol);
+  EXPECT_NEAR(a.total.angles_infill.at_least_30_fraction, 1, kTol);
+}
+
+// contact_overlap_mm: beads side by side (centrelines (w1 + w2)/2 apart) touch, and
+// count as contact only with the default 0; with 0.1 they carry nothing.
+TEST(SupportAnalysis, ContactOverlapLeavesOutBeadsSideBySide) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(0, 0.4, 20, 0.4);
+  b.layer(0.4).type("External perimeter").width(0.4).path(0, 0, 20, 0);
+  EXPECT_NEAR(analyze(b).total.spans.contact_length_mm, 20, kTol);
+  SupportAnalysisOptions strict;
+  strict.contact_overlap_mm = 0.1;
+  const SupportAnalysis a = analyze(b, strict);
+  EXPECT_NEAR(a.total.spans.contact_length_mm, 0, kTol);
+  EXPECT_EQ(a.total.angles.count, 0u);
+}
+
 TEST(SupportAnalysis, NoContactIsOneSpanOfTheWholePath) {
   // Support 5 mm to the side: the object line touches nothing, one 20 mm span.
   GcodeBuilder b;

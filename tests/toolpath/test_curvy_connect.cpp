@@ -86,3 +86,40 @@ TEST(CurvyConnectPrimitives, BoundaryAndStraightConnectors) {
     EXPECT_NEAR(polyline_length(c), 2.0, 1e-6);
   }
 }
+
+// Connectors keep clear of the perimeters above (ConnectOptions::keep_clear): a
+// perimeter 0.2 mm inside the bottom edge, which the lines cross at 90 degrees,
+// gets no connector along it (those ends stay open; the top ones still join);
+// where a line stops short of it, the connector along it is what carries it and
+// stays.
+TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
+  const auto dom = rect(0, 0, 20, 10);
+  ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
+  opt.keep_clear = {{{0, 0.2}, {20, 0.2}}};
+  opt.keep_clear_radius_mm = 0.45;
+  auto along_bottom = [](const ConnectResult& r) {
+    size_t n = 0;
+    for (const auto& c : r.connectors) {
+      bool bottom = true;
+      for (const auto& q : c) bottom = bottom && q.y < 0.5;
+      n += bottom;
+    }
+    return n;
+  };
+  const std::vector<Polyline> crossing{{{5, 0}, {5, 8}}, {{7, 0}, {7, 8}}, {{9, 0}, {9, 8}}, {{11, 0}, {11, 8}}};
+  const ConnectResult free = connect_streamlines(crossing, dom, pipeline_connect_options(JoinMethod::Global));
+  const ConnectResult clear = connect_streamlines(crossing, dom, opt);
+  check_connectors(crossing, dom, clear, "keep clear");
+  EXPECT_GT(along_bottom(free), 0u) << "without keep_clear the bottom ends join along the edge";
+  EXPECT_EQ(along_bottom(clear), 0u) << "no connector runs along the crossed perimeter";
+  EXPECT_GT(clear.kept_clear, 0u);
+  EXPECT_EQ(clear.connectors.size(), 2u) << "the top ends still join (straight, away from the perimeter)";
+  for (const auto& c : clear.connectors)
+    for (const auto& q : c) EXPECT_NEAR(q.y, 8.0, 1e-6);
+  // A perimeter that runs along the edge where one line bends along it (meets it at a
+  // shallow angle): its connector stays.
+  const std::vector<Polyline> shallow{{{5, 0}, {5.1, 0.1}, {6, 0.15}, {6, 8}}, {{8, 0}, {8, 8}}};
+  const ConnectResult kept = connect_streamlines(shallow, dom, opt);
+  check_connectors(shallow, dom, kept, "shallow");
+  EXPECT_EQ(kept.kept_clear, 0u);
+}

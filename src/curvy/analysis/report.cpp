@@ -43,10 +43,16 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
     spans[n + "_unsupported_fraction_by_length"] = r4(u->fraction);
   }
   j["spans"] = std::move(spans);
-  j["crossing_angles"] = {{"count", f.angles.count},
-                          {"mean_deg", r4(f.angles.mean_deg)},
-                          {"bin_deg", bin_deg},
-                          {"histogram", f.angles.histogram}};
+  auto angles_json = [&](const AngleFigures& a) {
+    return json{{"count", a.count},
+                {"mean_deg", r4(a.mean_deg)},
+                {"at_least_30_deg_fraction", r4(a.at_least_30_fraction)},
+                {"bin_deg", bin_deg},
+                {"histogram", a.histogram}};
+  };
+  j["crossing_angles"] = angles_json(f.angles);
+  j["crossing_angles_perimeter"] = angles_json(f.angles_perimeter);
+  j["crossing_angles_infill"] = angles_json(f.angles_infill);
   j["spacing"] = summary_json(f.spacing);
   return j;
 }
@@ -60,6 +66,7 @@ std::string support_analysis_json(const SupportAnalysis& a, int indent) {
   j["slicer"] = a.slicer;
   j["options"] = {{"d_max_mm", o.d_max_mm},
                   {"inside_tolerance_mm", o.inside_tolerance_mm},
+                  {"contact_overlap_mm", o.contact_overlap_mm},
                   {"carry_window_mm", o.carry_window_mm},
                   {"spacing_step_mm", o.spacing_step_mm},
                   {"spacing_max_mm", o.spacing_max_mm},
@@ -100,6 +107,9 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("crossing angles  %10zu  mean %.1f deg; histogram per %.0f deg:", t.angles.count, t.angles.mean_deg,
       a.options.angle_bin_deg);
   for (size_t c : t.angles.histogram) add(" %zu", c);
+  add("\n  at 30 deg or more: %.1f%% of all, perimeters %.1f%% of %zu, infill %.1f%% of %zu",
+      100 * t.angles.at_least_30_fraction, 100 * t.angles_perimeter.at_least_30_fraction, t.angles_perimeter.count,
+      100 * t.angles_infill.at_least_30_fraction, t.angles_infill.count);
   add("\nspacing          %10zu  mean %.2f  p5 %.2f  p50 %.2f  p95 %.2f mm\n", t.spacing.count, t.spacing.mean,
       t.spacing.p5, t.spacing.p50, t.spacing.p95);
   if (!per_layer || a.per_layer.empty()) return out;

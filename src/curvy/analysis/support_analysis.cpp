@@ -49,6 +49,7 @@ RoleGrid make_grid(const LayerPaths& L, PathRole role) {
 /// Raw samples of one layer, summarised at the end.
 struct LayerRaw {
   std::vector<double> spans, spacing, angles;
+  std::vector<double> angles_perimeter, angles_infill;  ///< the same angles by the object path's part
   double contact_mm = 0;
   UnsupportedLength perimeter, infill;  ///< sums; fraction set when summarised
   std::vector<int> carried_by;  ///< support layers whose contacts were measured
@@ -56,7 +57,8 @@ struct LayerRaw {
 
 /// Pieces of `path` (segments of L) within contact distance of the segments in `other`.
 void collect_contacts(const LayerPaths& L, const LayerPath& path, const std::vector<double>& offset,
-                      const LayerPaths& O, const RoleGrid& other, bool support, std::vector<Contact>& out) {
+                      const LayerPaths& O, const RoleGrid& other, bool support, double overlap,
+                      std::vector<Contact>& out) {
   if (other.grid->empty()) return;
   for (uint32_t k = 0; k < path.segment_count; ++k) {
     const uint32_t sid = path.first_segment + k;
@@ -64,7 +66,9 @@ void collect_contacts(const LayerPaths& L, const LayerPath& path, const std::vec
     const double len = norm(s.b - s.a);
     other.grid->visit(s.a, s.b, (s.width_mm + other.max_width) / 2, [&](uint32_t id) {
       const PathSegment& t = O.segments[id];
-      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2);
+      const double r = (s.width_mm + t.width_mm) / 2 - overlap;
+      if (r <= 0) return;
+      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, r);
       if (!iv) return;
       out.push_back({offset[k] + iv->t0 * len, offset[k] + iv->t1 * len, support, sid, id});
     });
@@ -151,7 +155,7 @@ struct Carrier {
 /// Spans and crossings of object layer L over the support layers below it (B: the object
 /// layer below, or null).
 void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, const LayerPaths* B,
-                     const RoleGrid* bg, double d_max, LayerRaw& raw) {
+                     const RoleGrid* bg, double d_max, double overlap, LayerRaw& raw) {
   std::vector<double> offset;
   std::vector<Contact> all, sup;
   for (const LayerPath& p : L.paths) {
@@ -164,16 +168,21 @@ void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, con
     sup.clear();
     for (const Carrier& c : below) {
       const size_t before = sup.size();
-      collect_contacts(L, p, offset, *c.layer, *c.grid, true, sup);
+      collect_contacts(L, p, offset, *c.layer, *c.grid, true, overlap, sup);
       for (size_t i = before; i < sup.size(); ++i) sup[i].support_layer = c.layer;
     }
     all = sup;
-    if (B) collect_contacts(L, p, offset, *B, *bg, false, all);
+    if (B) collect_contacts(L, p, offset, *B, *bg, false, overlap, all);
     const size_t spans_before = raw.spans.size();
     const double contact_before = raw.contact_mm;
     const double unsupported = spans_of(merge(all), offset.back(), p.closed, d_max, raw.spans);
+    const size_t angles_before = raw.angles.size();
     crossings_of(sup, L, raw);
     const ObjectPart part = classify_object_part(p.type);
+    if (part != ObjectPart::Other) {
+      auto& to = part == ObjectPart::Perimeter ? raw.angles_perimeter : raw.angles_infill;
+      to.insert(to.end(), raw.angles.begin() + long(angles_before), raw.angles.end());
+    }
     if (part == ObjectPart::Other) continue;
     UnsupportedLength& acc = part == ObjectPart::Perimeter ? raw.perimeter : raw.infill;
     acc.over_support_mm += raw.contact_mm - contact_before;
@@ -267,6 +276,8 @@ AngleFigures angle_figures(const std::vector<double>& angles, double bin_deg) {
     a.histogram[std::min(bins - 1, static_cast<size_t>(v / bin_deg))]++;
   }
   a.mean_deg = angles.empty() ? 0 : sum / double(angles.size());
+  const size_t steep = static_cast<size_t>(std::count_if(angles.begin(), angles.end(), [](double v) { return v >= 30.0; }));
+  a.at_least_30_fraction = angles.empty() ? 0 : double(steep) / double(angles.size());
   return a;
 }
 
@@ -367,9 +378,9 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     if (below.empty()) continue;
     const int b = layer_below(layers, has_obj, l, opt.carry_window_mm);
     measure_carried(layers[l], below, b < 0 ? nullptr : &layers[size_t(b)], b < 0 ? nullptr : &ogrid[size_t(b)],
-                    opt.d_max_mm, raw[l]);
+                    opt.d_max_mm, opt.contact_overlap_mm, raw[l]);
   }
-  std::vector<double> all_spans, all_spacing, all_angles;
+  std::vector<double> all_spans, all_spacing, all_angles, all_angles_perimeter, all_angles_infill;
   double all_contact = 0;
   UnsupportedLength all_perimeter, all_infill;
   for (size_t l = 0; l < layers.size(); ++l) {
@@ -387,6 +398,8 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     f.carried_by = raw[l].carried_by;
     f.spans = span_figures(raw[l].spans, raw[l].contact_mm, opt.d_max_mm, raw[l].perimeter, raw[l].infill);
     f.angles = angle_figures(raw[l].angles, opt.angle_bin_deg);
+    f.angles_perimeter = angle_figures(raw[l].angles_perimeter, opt.angle_bin_deg);
+    f.angles_infill = angle_figures(raw[l].angles_infill, opt.angle_bin_deg);
     f.spacing = summarize(raw[l].spacing);
     a.total.support_length_mm += f.support_length_mm;
     a.total.support_filament_mm += f.support_filament_mm;
@@ -396,6 +409,8 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     all_spans.insert(all_spans.end(), raw[l].spans.begin(), raw[l].spans.end());
     all_spacing.insert(all_spacing.end(), raw[l].spacing.begin(), raw[l].spacing.end());
     all_angles.insert(all_angles.end(), raw[l].angles.begin(), raw[l].angles.end());
+    all_angles_perimeter.insert(all_angles_perimeter.end(), raw[l].angles_perimeter.begin(), raw[l].angles_perimeter.end());
+    all_angles_infill.insert(all_angles_infill.end(), raw[l].angles_infill.begin(), raw[l].angles_infill.end());
     all_contact += raw[l].contact_mm;
     add_to(all_perimeter, raw[l].perimeter);
     add_to(all_infill, raw[l].infill);
@@ -403,6 +418,8 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
   }
   a.total.spans = span_figures(all_spans, all_contact, opt.d_max_mm, all_perimeter, all_infill);
   a.total.angles = angle_figures(all_angles, opt.angle_bin_deg);
+  a.total.angles_perimeter = angle_figures(all_angles_perimeter, opt.angle_bin_deg);
+  a.total.angles_infill = angle_figures(all_angles_infill, opt.angle_bin_deg);
   a.total.spacing = summarize(std::move(all_spacing));
   const double d = filament_diameter_of(g, opt.paths.filament_diameter_mm);
   a.support_volume_mm3 = a.total.support_filament_mm * kPi * d * d / 4;

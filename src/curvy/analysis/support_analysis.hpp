@@ -19,6 +19,10 @@ namespace curvy {
 struct SupportAnalysisOptions {
   double d_max_mm = 2.0;                 ///< spans longer than this are counted as too long
   double inside_tolerance_mm = 0.1;      ///< overlap allowed before support counts as inside the object
+  /// A bead rests on a bead one layer below only where the two overlap in XY by at least
+  /// this much (0: touching counts). Beads side by side, one layer apart, only touch; a
+  /// stricter test (0.1) shows how much of the contact is such touching.
+  double contact_overlap_mm = 0.0;
   /// An object layer is carried by the highest support layer at most this far below it
   /// (top Z gap + one layer, with room for rounding).
   double carry_window_mm = 0.45;
@@ -60,6 +64,7 @@ struct SpanFigures {
 struct AngleFigures {
   size_t count = 0;
   double mean_deg = 0;
+  double at_least_30_fraction = 0;  ///< share of crossings at 30° or more (0 if none)
   std::vector<size_t> histogram;  ///< bin k counts angles in [k·bin, (k+1)·bin), the last bin includes 90°
 };
 
@@ -77,6 +82,7 @@ struct SupportLayerFigures {
   std::vector<int> carried_by;
   SpanFigures spans;    ///< of this layer's object paths
   AngleFigures angles;  ///< of this layer's object paths over the support below
+  AngleFigures angles_perimeter, angles_infill;  ///< the same, perimeters (external + internal) and infill apart
   LengthSummary spacing;           ///< distance to the neighbouring support path, across
 };
 
@@ -93,10 +99,10 @@ struct SupportAnalysis {
 
 /// Analyses the parsed G-code. Definitions (all per layer, in XY, on path centrelines):
 /// - a point of an object path is *supported by support* when it lies within
-///   (w_support + w_object)/2 of a support path of a layer at most carry_window_mm below
+///   (w_support + w_object)/2 − contact_overlap_mm of a support path of a layer at most carry_window_mm below
 ///   (all such layers: the contact layer under a top Z gap, and support-only layers that
 ///   PrusaSlicer interleaves), and *rests on the object* when within (w_below + w_object)/2
-///   of an object path of the object layer below;
+///   − contact_overlap_mm of an object path of the object layer below;
 /// - a *span* is a maximal unsupported piece of an object path that ends on support at
 ///   least at one end (or a whole path touching nothing); pieces between two object
 ///   contacts are the object's own bridges and are not counted; loops wrap around;

@@ -121,6 +121,8 @@ CurvyOptions curvy_options(const Settings& s) {
   o.representation = s.support.field == "paper" ? FieldRepresentation::Paper : FieldRepresentation::DoubledAngle;
   o.join = s.support.join == "paper" ? JoinMethod::Paper : JoinMethod::Global;
   o.gap_fill = s.support.gap_fill;
+  o.connectors_clear_perimeters = s.support.clear_perimeters;
+  o.perimeter_width_mm = std::max(s.print.extrusion_width, s.print.external_perimeter_width);
   return o;
 }
 

@@ -100,6 +100,7 @@ struct SupportSettings {
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
   std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
   std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
+  bool clear_perimeters = true;     ///< curvy: connectors never run along the carried perimeters
   bool gap_fill = true;             ///< curvy: seed into every gap wider than d_sep (d_max a hard limit)
   double zigzag_angle_deg = 0;      ///< baseline zigzag direction (0 = along X)
   double width = 0.4;               ///< mm, support line width

@@ -1,5 +1,7 @@
 #include "curvy/toolpath/connect_streamlines.hpp"
 
+#include "curvy/geometry/segment_grid.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -266,6 +268,61 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       return true;
     };
     cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
+  }
+  // Connectors along the carried perimeters (ConnectOptions::keep_clear).
+  if (!opt.keep_clear.empty()) {
+    struct KSeg { Vec2d a, b; };
+    std::vector<KSeg> ks;
+    for (const auto& pl : opt.keep_clear)
+      for (size_t k = 1; k < pl.size(); ++k)
+        if (norm(pl[k] - pl[k - 1]) > 1e-9) ks.push_back({pl[k - 1], pl[k]});
+    std::vector<uint32_t> ids(ks.size());
+    std::iota(ids.begin(), ids.end(), 0u);
+    const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
+    const double r = opt.keep_clear_radius_mm;
+    // Whether line end e crosses a keep-clear path: within r of it, its last piece
+    // (0.5 mm) at keep_clear_min_angle_deg or more to it.
+    auto crosses_at_end = [&](size_t e) {
+      const auto& l = lines[e / 2];
+      const Vec2d p = e % 2 == 0 ? l.front() : l.back();
+      Vec2d q = p;
+      for (size_t k = 1; k < l.size(); ++k) {
+        q = e % 2 == 0 ? l[k] : l[l.size() - 1 - k];
+        if (norm(q - p) >= 0.5) break;
+      }
+      if (norm(q - p) < 1e-9) return false;
+      bool hit = false;
+      grid.visit(p, q, r, [&](uint32_t id) {
+        if (hit) return;
+        const KSeg& s = ks[id];
+        if (geo::acute_angle_deg(q - p, s.b - s.a) < opt.keep_clear_min_angle_deg) return;
+        if (geo::capsule_interval(p, q, s.a, s.b, r)) hit = true;
+      });
+      return hit;
+    };
+    auto runs_along = [&](const Candidate& c) {
+      // Needed where a line stops short of the path or meets it at a shallow angle: the
+      // connector is then what carries it. Where both lines cross it, they carry it.
+      if (!crosses_at_end(c.e1) || !crosses_at_end(c.e2)) return false;
+      for (size_t k = 1; k < c.pts.size(); ++k) {
+        const Vec2d a = c.pts[k - 1], b = c.pts[k];
+        const double len = norm(b - a);
+        if (len < 1e-9) continue;
+        bool hit = false;
+        grid.visit(a, b, r, [&](uint32_t id) {
+          if (hit) return;
+          const KSeg& s = ks[id];
+          if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt.keep_clear_min_angle_deg) return;
+          const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
+          if (iv && (iv->t1 - iv->t0) * len > opt.keep_clear_contact_mm) hit = true;
+        });
+        if (hit) return true;
+      }
+      return false;
+    };
+    const size_t before = cands.size();
+    cands.erase(std::remove_if(cands.begin(), cands.end(), runs_along), cands.end());
+    out.kept_clear = before - cands.size();
   }
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.length < b.length; });
   // One selection run: returns the candidate taken at each end (-1: none).

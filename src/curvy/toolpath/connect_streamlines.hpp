@@ -34,12 +34,26 @@ struct ConnectOptions {
   double straight_max_mm = 3.0;   ///< a straight connector is at most this long
   double boundary_max_mm = 6.0;   ///< a boundary-following connector is at most this long
   double on_boundary_mm = 0.02;   ///< an end this close to the domain boundary lies on it
+  /// Object paths the connectors must not run along (the perimeters of the object layers
+  /// this support layer carries): a connector piece within keep_clear_radius_mm of one of
+  /// them, for more than keep_clear_contact_mm and at less than keep_clear_min_angle_deg to
+  /// it, is no candidate. Along the outline a zigzag's connectors lie right under the
+  /// perimeters above and print a long parallel contact (a scar on the surface and a bond
+  /// that is hard to break), where the paper wants crossings near 90 degrees (Sec. 3.4:
+  /// "perpendicular to both perimeter and infill toolpaths"). Such line ends stay open.
+  /// Only where both of the connector's ends touch the path: the two lines then cross it
+  /// and carry it; where a line stops short, the connector is what carries the path.
+  std::vector<std::vector<Vec2d>> keep_clear;  ///< closed loops repeat their first point at the end
+  double keep_clear_radius_mm = 0.45;
+  double keep_clear_contact_mm = 0.25;
+  double keep_clear_min_angle_deg = 30;
 };
 
 struct ConnectResult {
   std::vector<std::vector<Vec2d>> paths;       ///< open toolpaths (lines and connectors), mm
   std::vector<std::vector<Vec2d>> connectors;  ///< the connectors alone, for pictures and tests
   size_t straight = 0, along_boundary = 0;
+  size_t kept_clear = 0;  ///< candidates refused because they ran along a keep_clear path
 };
 
 /// Connects `lines` (open polylines inside `domain`, mm).

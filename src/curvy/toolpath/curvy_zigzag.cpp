@@ -25,12 +25,28 @@ std::vector<geo::Path> object_fill_lines(const LayerToolpaths& layer) {
   return out;
 }
 
+/// The perimeters of an object layer as polylines (mm); loops repeat their first point.
+std::vector<std::vector<Vec2d>> object_perimeters(const LayerToolpaths& layer) {
+  std::vector<std::vector<Vec2d>> out;
+  for (const auto& g : layer.groups)
+    for (const auto& p : g.paths)
+      if ((p.role == ExtrusionRole::ExternalPerimeter || p.role == ExtrusionRole::Perimeter) && p.points.size() >= 2) {
+        std::vector<Vec2d> v;
+        v.reserve(p.points.size() + 1);
+        for (const auto& q : p.points) v.push_back(geo::to_vec(q));
+        if (p.closed) v.push_back(v.front());
+        out.push_back(std::move(v));
+      }
+  return out;
+}
+
 CurvyLayerReport CurvyReport::total() const {
   CurvyLayerReport t;
   for (const auto& l : layers) {
     t.lines += l.lines; t.carried += l.carried; t.gap_fill_lines += l.gap_fill_lines;
     t.dropped_short += l.dropped_short; t.paths += l.paths;
     t.connectors_straight += l.connectors_straight; t.connectors_boundary += l.connectors_boundary;
+    t.connectors_kept_clear += l.connectors_kept_clear;
     t.zigzag_islands += l.zigzag_islands;
     t.line_length_mm += l.line_length_mm; t.dropped_length_mm += l.dropped_length_mm;
     t.e_area_mm2 += l.e_area_mm2; t.uncovered_mm2 += l.uncovered_mm2;
@@ -159,6 +175,17 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
     const size_t t = t_layer(order[k]);
     if (t < layers.size()) fill_lines[order[k]] = object_fill_lines(layers[t]);
   });
+  // The perimeters the connectors keep clear of: those of every object layer the support
+  // layer carries (i+1 up to the contact layer t_layer(i)).
+  std::vector<std::vector<std::vector<Vec2d>>> perims(n);
+  if (opt.connectors_clear_perimeters)
+    tbb::parallel_for(size_t(0), order.size(), [&](size_t k) {
+      const size_t i = order[k];
+      for (size_t t = i + 1; t <= t_layer(i) && t < layers.size(); ++t) {
+        auto v = object_perimeters(layers[t]);
+        std::move(v.begin(), v.end(), std::back_inserter(perims[i]));
+      }
+    });
 
   std::atomic<int64_t> t_fields{0}, t_lines{0}, t_connect{0};
   FieldOptions fopt;
@@ -335,11 +362,19 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
                   dense = geo::intersection_ex(p.inner, L.interface);
                   if (!dense.empty()) lines = to_lines(geo::difference_polylines(to_paths(lines), dense));
                 }
-                ConnectResult cr = connect_streamlines(lines, p.inner, copt);
-                if (want_debug[i]) dbg[i].printed_lines = lines;
+                ConnectOptions lopt = copt;
+                lopt.keep_clear = std::move(perims[i]);
+                lopt.keep_clear_radius_mm = (w + opt.perimeter_width_mm) / 2 + 0.02;
+                ConnectResult cr = connect_streamlines(lines, p.inner, lopt);
+                if (want_debug[i]) {
+                  dbg[i].printed_lines = lines;
+                  dbg[i].keep_clear = lopt.keep_clear;
+                  dbg[i].keep_clear_radius_mm = lopt.keep_clear_radius_mm;
+                }
                 r->rep.paths = cr.paths.size();
                 r->rep.connectors_straight = cr.straight;
                 r->rep.connectors_boundary = cr.along_boundary;
+                r->rep.connectors_kept_clear = cr.kept_clear;
                 // One group per island; paths in nearest-neighbour order.
                 geo::Point pos{0, 0};
                 std::vector<uint8_t> used(cr.paths.size(), 0);

@@ -38,6 +38,10 @@ struct CurvyOptions {
   FieldRepresentation representation = FieldRepresentation::DoubledAngle;
   JoinMethod join = JoinMethod::Global;
   bool gap_fill = true;
+  /// No connector runs along a perimeter of the object layers this layer carries
+  /// (ConnectOptions::keep_clear): the perimeters then cross support at steep angles only.
+  bool connectors_clear_perimeters = true;
+  double perimeter_width_mm = 0.45;  ///< the object's perimeter width (for the contact distance)
   std::vector<size_t> debug_layers;  ///< layers whose fields and lines are kept for pictures
 };
 
@@ -46,6 +50,7 @@ struct CurvyLayerReport {
   size_t index = 0;
   size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0, paths = 0;
   size_t connectors_straight = 0, connectors_boundary = 0;
+  size_t connectors_kept_clear = 0;  ///< candidates refused along a crossed perimeter (clear_perimeters)
   size_t zigzag_islands = 0;   ///< islands too small for a streamline, filled with the baseline zigzag
   double line_length_mm = 0, dropped_length_mm = 0;
   double e_area_mm2 = 0;       ///< E^i inside the line domain
@@ -69,6 +74,8 @@ struct CurvyLayerDebug {
   std::vector<float> angle;      ///< B^i's line angle per cell (radians)
   geo::ExPolygons S, T, C, E, O;
   std::vector<Streamline> lines; ///< in creation order (before the trim to S^i)
+  std::vector<std::vector<Vec2d>> keep_clear;     ///< the perimeters the connectors kept clear of
+  double keep_clear_radius_mm = 0;
   std::vector<std::vector<Vec2d>> printed_lines;  ///< the lines as joined: trimmed, short ones dropped
   std::vector<std::vector<Vec2d>> connectors;
 };
