@@ -1,4 +1,5 @@
-# mesh: welding, validation/repair, placement and ray casting on constructed meshes.
+# mesh: topology invariants over the shared models; welding, validation/repair,
+# placement and ray casting on constructed meshes.
 curvy_add_test(mesh_tests
-  SOURCES test_validate.cpp test_placement.cpp test_raycast.cpp
-  LIBS curvy_mesh)
+  SOURCES test_topology.cpp test_validate.cpp test_placement.cpp test_raycast.cpp
+  LIBS curvy_mesh curvy_io)

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <latch>
+#include <thread>
 
 #include "curvy/core/error.hpp"
 #include "curvy/io/mesh_io.hpp"
@@ -172,6 +174,45 @@ TEST(QualityField, PlanarFaceSelectsTheWholeBoxSide) {
   EXPECT_EQ(q.fill_planar_face(top, 0.8f), 4u);
   for (size_t v = 0; v < box.vertices.size(); ++v) EXPECT_FLOAT_EQ(q.value(v), box.vertices[v].z == 10 ? 0.8f : 0.0f);
   EXPECT_THROW(q.fill_planar_face(999, 1.0f), Error);
+}
+
+// A GUI thread highlights a selection while a worker reads the same field:
+// const queries must not race (they did when the topology was a lazily filled
+// mutable cache). Both threads start on a fresh field, at the same moment, and
+// must each get what one thread alone gets. Run it under -fsanitize=thread
+// (CURVY_SANITIZE=thread) to have the race checked, not only the results.
+TEST(QualityField, TwoThreadsQueryAFreshFieldAtOnce) {
+  const TriangleMesh m = load_mesh(test::shared_models_dir() / "spot.obj");
+  const QualityField alone(m);
+  std::vector<size_t> seeds;
+  for (size_t f = 0; f < m.faces.size(); f += m.faces.size() / 16) seeds.push_back(f);
+  std::vector<std::vector<uint32_t>> by_angle, planar;
+  for (size_t f : seeds) by_angle.push_back(alone.faces_by_angle(f, 30)), planar.push_back(alone.planar_face(f));
+
+  const QualityField shared(m);  // nothing queried yet
+  std::latch start(2);
+  std::vector<std::vector<uint32_t>> got_angle(seeds.size()), got_planar(seeds.size());
+  std::thread a([&] {
+    start.arrive_and_wait();
+    for (size_t i = 0; i < seeds.size(); ++i) got_angle[i] = shared.faces_by_angle(seeds[i], 30);
+  });
+  std::thread b([&] {
+    start.arrive_and_wait();
+    for (size_t i = 0; i < seeds.size(); ++i) got_planar[i] = shared.planar_face(seeds[i]);
+  });
+  a.join();
+  b.join();
+  size_t grown = 0;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    EXPECT_EQ(got_angle[i], by_angle[i]) << "seed " << seeds[i];
+    EXPECT_EQ(got_planar[i], planar[i]) << "seed " << seeds[i];
+    // What a fill by angle means: the seed and only faces within 30 degrees of it.
+    EXPECT_TRUE(std::binary_search(got_angle[i].begin(), got_angle[i].end(), uint32_t(seeds[i])));
+    const Vec3d n0 = normalized(m.face_normal(seeds[i]));
+    for (uint32_t f : got_angle[i]) EXPECT_GE(dot(normalized(m.face_normal(f)), n0), std::cos(deg_to_rad(30)) - 1e-12);
+    grown += got_angle[i].size() > 1;
+  }
+  EXPECT_GT(grown, seeds.size() / 2);  // the fills did spread, the test compared real work
 }
 
 TEST(QualityField, InvertResetClear) {

@@ -1,6 +1,7 @@
-# mesh: indexed triangle mesh, welding, validation/repair, placement on the bed, ray casting.
+# mesh: indexed triangle mesh, its topology, welding, validation/repair, placement on the bed, ray casting.
 add_library(curvy_mesh STATIC
   mesh.cpp
+  topology.cpp
   validate.cpp
   placement.cpp
   overhang.cpp

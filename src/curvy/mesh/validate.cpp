@@ -1,5 +1,5 @@
 // Mesh validation and repair. See validate.hpp for the rules. Everything is
-// O(F log F) (one sort of the 3F half-edges), with no per-face allocation.
+// O(V + F): the edges come from the mesh topology (two counting sorts).
 #include "curvy/mesh/validate.hpp"
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "curvy/core/error.hpp"
+#include "curvy/mesh/topology.hpp"
 
 namespace curvy {
 
@@ -36,62 +37,6 @@ Bits3 bits_of(const Vec3d& v) {
   // + 0.0 turns -0.0 into +0.0, so the two zeros weld.
   return {std::bit_cast<uint64_t>(v.x + 0.0), std::bit_cast<uint64_t>(v.y + 0.0),
           std::bit_cast<uint64_t>(v.z + 0.0)};
-}
-
-/// One directed half-edge of a face, keyed by its undirected edge.
-struct HalfEdge {
-  uint64_t key;   ///< (min vertex << 32) | max vertex
-  uint32_t face;
-  uint8_t slot;   ///< edge k goes from corner k to corner k+1
-  bool forward;   ///< goes from the smaller to the larger vertex index
-};
-
-/// Undirected edges with the faces using them.
-struct EdgeTable {
-  std::vector<HalfEdge> half;      ///< sorted by key, then face
-  std::vector<uint32_t> start;     ///< group g is half[start[g] .. start[g+1])
-  std::vector<uint32_t> group_of;  ///< group of face-edge slot 3f+k
-  uint32_t size(uint32_t g) const { return start[g + 1] - start[g]; }
-  size_t groups() const { return start.size() - 1; }
-};
-
-EdgeTable build_edges(const std::vector<Face>& faces) {
-  EdgeTable t;
-  t.half.resize(faces.size() * 3);
-  for (size_t f = 0; f < faces.size(); ++f)
-    for (uint8_t k = 0; k < 3; ++k) {
-      const uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
-      const uint64_t lo = std::min(a, b), hi = std::max(a, b);
-      t.half[3 * f + k] = {(lo << 32) | hi, uint32_t(f), k, a < b};
-    }
-  // Counting sort by the smaller vertex (stable, so faces stay in order),
-  // then a tiny insertion sort inside each vertex's bucket: much faster than
-  // a comparison sort of all 3F half-edges, and fully deterministic.
-  uint32_t nv = 0;
-  for (const HalfEdge& h : t.half) nv = std::max(nv, uint32_t(h.key >> 32) + 1);
-  std::vector<uint32_t> bucket(size_t(nv) + 1, 0);
-  for (const HalfEdge& h : t.half) ++bucket[(h.key >> 32) + 1];
-  for (size_t i = 1; i < bucket.size(); ++i) bucket[i] += bucket[i - 1];
-  std::vector<HalfEdge> sorted(t.half.size());
-  std::vector<uint32_t> fill(bucket.begin(), bucket.end() - 1);
-  for (const HalfEdge& h : t.half) sorted[fill[h.key >> 32]++] = h;
-  for (size_t b = 0; b < nv; ++b) {
-    // Equal keys keep face order because the insertion sort is stable.
-    for (uint32_t i = bucket[b] + 1; i < bucket[b + 1]; ++i) {
-      const HalfEdge h = sorted[i];
-      uint32_t j = i;
-      for (; j > bucket[b] && sorted[j - 1].key > h.key; --j) sorted[j] = sorted[j - 1];
-      sorted[j] = h;
-    }
-  }
-  t.half = std::move(sorted);
-  t.group_of.resize(t.half.size());
-  for (uint32_t i = 0; i < t.half.size(); ++i) {
-    if (i == 0 || t.half[i].key != t.half[i - 1].key) t.start.push_back(i);
-    t.group_of[3 * size_t(t.half[i].face) + t.half[i].slot] = uint32_t(t.start.size() - 1);
-  }
-  t.start.push_back(uint32_t(t.half.size()));
-  return t;
 }
 
 void check_fatal(const TriangleMesh& mesh, const std::string& source) {
@@ -152,8 +97,8 @@ void remove_degenerate_and_duplicates(TriangleMesh& mesh, ValidationReport& r) {
 
 /// Removes zero-area faces unless that would open the mesh (an edge of the
 /// face shared with exactly one other face would become a boundary edge).
-/// Returns true when faces were removed (the edge table is then stale).
-bool remove_zero_area(TriangleMesh& mesh, const EdgeTable& et, ValidationReport& r) {
+/// Returns true when faces were removed (the topology is then stale).
+bool remove_zero_area(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& r) {
   const double d = mesh.bbox().diagonal();
   const double min_area = kZeroAreaRel * d * d;
   std::vector<char> remove(mesh.faces.size(), 0);
@@ -161,7 +106,7 @@ bool remove_zero_area(TriangleMesh& mesh, const EdgeTable& et, ValidationReport&
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     if (!(mesh.face_area(f) < min_area)) continue;
     bool needed = false;
-    for (size_t k = 0; k < 3; ++k) needed |= et.size(et.group_of[3 * f + k]) == 2;
+    for (size_t k = 0; k < 3; ++k) needed |= topo.edge_face_count(topo.side_edge(3 * f + k)) == 2;
     if (needed) {
       ++r.zero_area_faces_kept;
     } else {
@@ -182,8 +127,9 @@ bool remove_zero_area(TriangleMesh& mesh, const EdgeTable& et, ValidationReport&
 void flip(Face& f) { std::swap(f[1], f[2]); }
 
 /// Makes every edge-connected patch (over manifold edges) consistently
-/// oriented, flipping the minority so the fewest faces change.
-void orient_patches(TriangleMesh& mesh, const EdgeTable& et, ValidationReport& r) {
+/// oriented, flipping the minority so the fewest faces change. Directions are
+/// read from the topology's snapshot of the faces, taken before any flip.
+void orient_patches(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& r) {
   const size_t nf = mesh.faces.size();
   std::vector<int8_t> state(nf, -1);  // -1 unvisited, 0 keep, 1 flip
   std::vector<uint32_t> patch, queue;
@@ -196,16 +142,16 @@ void orient_patches(TriangleMesh& mesh, const EdgeTable& et, ValidationReport& r
       const uint32_t f = queue[qi];
       patch.push_back(f);
       for (size_t k = 0; k < 3; ++k) {
-        const uint32_t g = et.group_of[3 * size_t(f) + k];
-        if (et.size(g) != 2) continue;
-        const HalfEdge& a = et.half[et.start[g]];
-        const HalfEdge& b = et.half[et.start[g] + 1];
-        const HalfEdge& mine = a.face == f ? a : b;
-        const HalfEdge& other = a.face == f ? b : a;
-        if (state[other.face] >= 0) continue;  // conflicts (non-orientable) are left as they are
-        const bool consistent = mine.forward != other.forward;
-        state[other.face] = int8_t(state[f] ^ (consistent ? 0 : 1));
-        queue.push_back(other.face);
+        const uint32_t e = topo.side_edge(3 * size_t(f) + k);
+        if (topo.edge_kind(e) != EdgeKind::Manifold) continue;
+        const auto sides = topo.edge_sides(e);
+        const uint32_t mine = sides[0] / 3 == f ? sides[0] : sides[1];
+        const uint32_t other = sides[0] / 3 == f ? sides[1] : sides[0];
+        if (state[other / 3] >= 0) continue;  // conflicts (non-orientable) are left as they are
+        // Consistent neighbours run along their shared edge in opposite directions.
+        const bool consistent = topo.side_tail(mine) != topo.side_tail(other);
+        state[other / 3] = int8_t(state[f] ^ (consistent ? 0 : 1));
+        queue.push_back(other / 3);
       }
     }
     size_t ones = 0;
@@ -226,17 +172,17 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
 
 /// Counts shells (faces joined by any shared edge) and turns closed shells
 /// with negative signed volume inside out.
-void fix_shells(TriangleMesh& mesh, const EdgeTable& et, ValidationReport& r) {
+void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& r) {
   const size_t nf = mesh.faces.size();
   std::vector<uint32_t> parent(nf);
   std::iota(parent.begin(), parent.end(), 0u);
-  for (size_t g = 0; g < et.groups(); ++g) {
-    const uint32_t s = et.start[g], n = et.size(uint32_t(g));
-    if (n == 1) ++r.boundary_edges;
-    if (n > 2) ++r.non_manifold_edges;
-    const uint32_t r0 = find_root(parent, et.half[s].face);
-    for (uint32_t i = 1; i < n; ++i) {
-      const uint32_t ri = find_root(parent, et.half[s + i].face);
+  r.boundary_edges = topo.boundary_edge_count();
+  r.non_manifold_edges = topo.non_manifold_edge_count();
+  for (uint32_t e = 0; e < topo.edge_count(); ++e) {
+    const auto sides = topo.edge_sides(e);
+    const uint32_t r0 = find_root(parent, sides[0] / 3);
+    for (size_t i = 1; i < sides.size(); ++i) {
+      const uint32_t ri = find_root(parent, sides[i] / 3);
       if (ri != r0) parent[ri] = r0;
     }
   }
@@ -247,9 +193,9 @@ void fix_shells(TriangleMesh& mesh, const EdgeTable& et, ValidationReport& r) {
     shell_of[f] = root_to_shell[root];
   }
   std::vector<char> closed(r.shells, 1);
-  for (size_t g = 0; g < et.groups(); ++g)
-    if (et.size(uint32_t(g)) != 2)
-      for (uint32_t i = et.start[g]; i < et.start[g + 1]; ++i) closed[shell_of[et.half[i].face]] = 0;
+  for (uint32_t e = 0; e < topo.edge_count(); ++e)
+    if (topo.edge_kind(e) != EdgeKind::Manifold)
+      for (const uint32_t side : topo.edge_sides(e)) closed[shell_of[side / 3]] = 0;
   // Volumes relative to the bbox centre, to keep the sums well conditioned.
   const Vec3d c = mesh.bbox().center();
   std::vector<double> volume(r.shells, 0.0);
@@ -302,15 +248,15 @@ ValidationReport validate_and_repair(TriangleMesh& mesh, const std::string& sour
     throw Error(ErrorKind::BadInput, "mesh '" + source + "': all " + std::to_string(r.degenerate_faces) +
                                          " faces are degenerate; there is nothing to print");
   }
-  EdgeTable et = build_edges(mesh.faces);
-  if (remove_zero_area(mesh, et, r)) {
+  MeshTopology topo(mesh);
+  if (remove_zero_area(mesh, topo, r)) {
     if (mesh.faces.empty()) {
       throw Error(ErrorKind::BadInput, "mesh '" + source + "': all faces have zero area; there is nothing to print");
     }
-    et = build_edges(mesh.faces);
+    topo = MeshTopology(mesh);
   }
-  orient_patches(mesh, et, r);
-  fix_shells(mesh, et, r);
+  orient_patches(mesh, topo, r);
+  fix_shells(mesh, topo, r);
   r.vertices = mesh.vertices.size();
   r.faces = mesh.faces.size();
   return r;

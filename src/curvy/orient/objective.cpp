@@ -78,7 +78,7 @@ void orient_rotate_mesh(TriangleMesh& mesh, double alpha, double beta) {
 
 OrientObjective::OrientObjective(const TriangleMesh& mesh, const std::vector<float>& quality, double omega,
                                  double p, double overhang_angle_deg)
-    : mesh_(&mesh), sin_phi_(std::sin(deg_to_rad(overhang_angle_deg))) {
+    : mesh_(&mesh), topo_(mesh), sin_phi_(std::sin(deg_to_rad(overhang_angle_deg))) {
   if (!quality.empty() && quality.size() != mesh.vertices.size())
     throw Error(ErrorKind::BadInput, "orientation: " + std::to_string(quality.size()) +
                                          " quality values for a mesh of " + std::to_string(mesh.vertices.size()) +
@@ -157,7 +157,7 @@ void OrientObjective::build_normal_cones(double overhang_angle_deg) {
 }
 
 void OrientObjective::build_position_blocks() {
-  const size_t nv = vx_.size(), nf = w_.size();
+  const size_t nv = vx_.size();
   BBox3d box;
   for (size_t v = 0; v < nv; ++v) box.add(Vec3d{vx_[v], vy_[v], vz_[v]});
   auto sphere = [&](Group& g, auto&& each_vertex) {
@@ -188,16 +188,6 @@ void OrientObjective::build_position_blocks() {
     });
     vsupers_.push_back(g);
   }
-  // Vertex -> faces (CSR), for the faces around the few vertices at the bed.
-  const auto& F = mesh_->faces;
-  vface_start_.assign(nv + 1, 0);
-  for (const Face& t : F)
-    for (uint32_t v : t) ++vface_start_[v + 1];
-  for (size_t v = 0; v < nv; ++v) vface_start_[v + 1] += vface_start_[v];
-  vface_.resize(vface_start_[nv]);
-  std::vector<uint32_t> fill(vface_start_.begin(), vface_start_.end() - 1);
-  for (uint32_t f = 0; f < nf; ++f)
-    for (uint32_t v : F[f]) vface_[fill[v]++] = f;
 }
 
 double OrientObjective::lowest(const Vec3d& d) const {
@@ -249,8 +239,8 @@ void OrientObjective::faces_at_low_vertices(const Vec3d& d, double zmin, const G
   for (uint32_t i = g.begin; i < g.end; ++i) {
     if (d.x * svx_[i] + d.y * svy_[i] + d.z * svz_[i] - zmin > kOnBedTolMm) continue;
     const uint32_t v = svid_[i];
-    for (uint32_t j = vface_start_[v]; j < vface_start_[v + 1]; ++j) {
-      const uint32_t f = vface_[j];
+    for (const uint32_t corner : topo_.vertex_corners(v)) {
+      const uint32_t f = corner / 3;
       if (v != std::min({F[f][0], F[f][1], F[f][2]})) continue;  // each face once, from its first vertex
       double top = -std::numeric_limits<double>::infinity();
       for (uint32_t u : F[f]) top = std::max(top, d.x * vx_[u] + d.y * vy_[u] + d.z * vz_[u]);

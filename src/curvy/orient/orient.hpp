@@ -13,6 +13,7 @@
 
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/topology.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy {
@@ -91,6 +92,7 @@ class OrientObjective {
   void faces_at_low_vertices(const Vec3d& d, double zmin, const Group& block, std::vector<uint32_t>& pos) const;
 
   const TriangleMesh* mesh_;
+  MeshTopology topo_;  ///< vertex -> corners, for the faces around the lowest vertices
   // Positions relative to the bounding-box centre (translation does not
   // change the cost), per original vertex.
   std::vector<double> vx_, vy_, vz_;
@@ -100,11 +102,10 @@ class OrientObjective {
   std::vector<Group> cones_;
   std::vector<double> snx_, sny_, snz_, sw_;
   std::vector<uint32_t> cone_pos_;  // original face -> position in cone order
-  // Position blocks over Morton-ordered vertex copies (svid_: original index);
-  // vertex -> face lists (CSR) for the faces around the lowest vertices.
+  // Position blocks over Morton-ordered vertex copies (svid_: original index).
   std::vector<Group> vblocks_, vsupers_;  // super-blocks: ranges of blocks
   std::vector<double> svx_, svy_, svz_;
-  std::vector<uint32_t> svid_, vface_start_, vface_;
+  std::vector<uint32_t> svid_;
 };
 
 /// What the optimiser found.

@@ -32,7 +32,7 @@ void check_size(const std::vector<float>& v, size_t n, const char* what) {
 }  // namespace
 
 QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::vector<float> baseline)
-    : mesh_(std::move(mesh)), q_(std::move(values)), baseline_(std::move(baseline)) {
+    : mesh_(std::move(mesh)), q_(std::move(values)), baseline_(std::move(baseline)), topo_(mesh_) {
   const size_t n = mesh_.vertices.size();
   check_size(q_, n, "the quality field");
   check_size(baseline_, n, "the baseline quality");
@@ -40,6 +40,8 @@ QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::ve
   for (float& x : q_) x = clamp01(std::isfinite(x) ? x : 0.0);
   if (baseline_.empty()) baseline_ = q_;
   mesh_.quality.clear();
+  unit_normal_.resize(mesh_.faces.size());
+  for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
 }
 
 std::vector<float> QualityField::face_values() const {
@@ -55,53 +57,6 @@ TriangleMesh QualityField::mesh_with_quality() const {
   TriangleMesh m = mesh_;
   m.quality = q_;
   return m;
-}
-
-void QualityField::ensure_topology() const {
-  if (topo_ready_) return;
-  const size_t n = mesh_.vertices.size(), nf = mesh_.faces.size();
-  // Vertex 1-rings (with repeats; harmless for the smoothing mean).
-  vstart_.assign(n + 1, 0);
-  for (const Face& f : mesh_.faces)
-    for (uint32_t v : f) vstart_[v + 1] += 2;
-  for (size_t v = 0; v < n; ++v) vstart_[v + 1] += vstart_[v];
-  vnbr_.resize(vstart_[n]);
-  std::vector<uint32_t> fill(vstart_.begin(), vstart_.end() - 1);
-  for (const Face& f : mesh_.faces)
-    for (size_t c = 0; c < 3; ++c) {
-      vnbr_[fill[f[c]]++] = f[(c + 1) % 3];
-      vnbr_[fill[f[c]]++] = f[(c + 2) % 3];
-    }
-  // Faces across each edge: sort (min, max, face) triples, neighbours are runs.
-  struct EdgeRef {
-    uint32_t a, b, face;
-  };
-  std::vector<EdgeRef> edges;
-  edges.reserve(nf * 3);
-  for (size_t f = 0; f < nf; ++f)
-    for (size_t c = 0; c < 3; ++c) {
-      const uint32_t u = mesh_.faces[f][c], w = mesh_.faces[f][(c + 1) % 3];
-      edges.push_back({std::min(u, w), std::max(u, w), uint32_t(f)});
-    }
-  std::sort(edges.begin(), edges.end(),
-            [](const EdgeRef& x, const EdgeRef& y) { return x.a != y.a ? x.a < y.a : (x.b != y.b ? x.b < y.b : x.face < y.face); });
-  std::vector<std::vector<uint32_t>> nb(nf);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
-    for (size_t x = i; x < j; ++x)
-      for (size_t y = i; y < j; ++y)
-        if (x != y) nb[edges[x].face].push_back(edges[y].face);
-    i = j;
-  }
-  fstart_.assign(nf + 1, 0);
-  for (size_t f = 0; f < nf; ++f) fstart_[f + 1] = fstart_[f] + uint32_t(nb[f].size());
-  fnbr_.clear();
-  fnbr_.reserve(fstart_[nf]);
-  for (const auto& v : nb) fnbr_.insert(fnbr_.end(), v.begin(), v.end());
-  unit_normal_.resize(nf);
-  for (size_t f = 0; f < nf; ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
-  topo_ready_ = true;
 }
 
 void QualityField::check_face(size_t f) const {
@@ -204,7 +159,6 @@ size_t QualityField::history_bytes() const {
 size_t QualityField::brush(const BrushStroke& s) {
   if (!(s.radius > 0) || !is_finite(s.center)) return 0;
   const double r2 = s.radius * s.radius, strength = std::clamp(s.strength, 0.0, 1.0);
-  if (s.mode == BrushMode::Smooth) ensure_topology();
   std::vector<uint32_t> idx;
   std::vector<float> vals;
   for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
@@ -214,10 +168,12 @@ size_t QualityField::brush(const BrushStroke& s) {
     const double w = strength * falloff_weight(s.falloff, std::sqrt(d2) / s.radius);
     double target = s.mode == BrushMode::Paint ? double(s.value) : 0.0;
     if (s.mode == BrushMode::Smooth) {
-      if (vstart_[v] == vstart_[v + 1]) continue;
+      // The 1-ring mean, each neighbour once per shared face (topology.hpp).
+      const size_t ring = 2 * topo_.vertex_corners(uint32_t(v)).size();
+      if (ring == 0) continue;
       double sum = 0;
-      for (uint32_t k = vstart_[v]; k < vstart_[v + 1]; ++k) sum += q_[vnbr_[k]];
-      target = sum / double(vstart_[v + 1] - vstart_[v]);
+      topo_.for_each_ring_vertex(uint32_t(v), [&](uint32_t u) { sum += q_[u]; });
+      target = sum / double(ring);
     }
     idx.push_back(uint32_t(v));
     vals.push_back(clamp01(q_[v] + w * (target - q_[v])));
@@ -228,7 +184,6 @@ size_t QualityField::brush(const BrushStroke& s) {
 
 std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, double plane_tol) const {
   check_face(seed);
-  ensure_topology();
   const Vec3d n0 = unit_normal_[seed];
   const double cos_max = std::cos(deg_to_rad(std::clamp(max_angle_deg, 0.0, 180.0)));
   const Vec3d p0 = mesh_.vertices[mesh_.faces[seed][0]];
@@ -244,16 +199,15 @@ std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, dou
   while (!stack.empty()) {
     const uint32_t f = stack.back();
     stack.pop_back();
-    for (uint32_t k = fstart_[f]; k < fstart_[f + 1]; ++k) {
-      const uint32_t g = fnbr_[k];
-      if (seen[g]) continue;
+    topo_.for_each_adjacent_face(f, [&](uint32_t g) {
+      if (seen[g]) return;
       seen[g] = 1;
       // "Differs by less than the threshold", compared with the seed (not the
       // neighbour), so a slowly curving surface does not leak everywhere.
-      if (dot(unit_normal_[g], n0) < cos_max || !in_plane(g)) continue;
+      if (dot(unit_normal_[g], n0) < cos_max || !in_plane(g)) return;
       out.push_back(g);
       stack.push_back(g);
-    }
+    });
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/topology.hpp"
 
 namespace curvy {
 
@@ -37,7 +38,9 @@ struct BrushStroke {
   BrushMode mode = BrushMode::Paint;
 };
 
-/// Q on the vertices of a mesh, with editing operations and undo/redo.
+/// Q on the vertices of a mesh, with editing operations and undo/redo. Const
+/// methods only read (no lazy caches), so one thread may query the field while
+/// another does too; edits need the caller's exclusive access, as usual.
 class QualityField {
  public:
   /// `values` empty means all 0. `baseline` is what reset_to_baseline()
@@ -96,7 +99,6 @@ class QualityField {
   /// Writes new values for `idx`, recording the change; returns how many changed.
   size_t commit(const std::string& name, const std::vector<uint32_t>& idx, const std::vector<float>& vals);
   void push(Edit e);
-  void ensure_topology() const;
   std::vector<uint32_t> flood(size_t seed_face, double max_angle_deg, double plane_tol) const;
   void check_face(size_t f) const;
 
@@ -108,10 +110,10 @@ class QualityField {
   bool grouping_ = false;
   Edit group_;
   std::unordered_map<uint32_t, size_t> group_slot_;
-  // Lazily built topology: vertex 1-rings and face neighbours across edges.
-  mutable bool topo_ready_ = false;
-  mutable std::vector<uint32_t> vstart_, vnbr_, fstart_, fnbr_;
-  mutable std::vector<Vec3d> unit_normal_;
+  // Derived from the mesh, which never changes after construction: built
+  // there, then only read, so const methods are safe from several threads.
+  MeshTopology topo_;               ///< 1-rings (smoothing), faces across edges (fills)
+  std::vector<Vec3d> unit_normal_;  ///< per face (fills)
 };
 
 }  // namespace curvy

@@ -21,6 +21,7 @@
 #include <tbb/parallel_for.h>
 
 #include "curvy/geometry/point_grid.hpp"
+#include "curvy/mesh/topology.hpp"
 
 namespace curvy {
 
@@ -52,28 +53,6 @@ class GaussTable {
   double scale_;
   std::array<float, kN + 2> v_{};
 };
-
-/// Vertex 1-ring as CSR arrays (for the local maxima of each level).
-struct Adjacency {
-  std::vector<uint32_t> start, nbr;
-};
-
-Adjacency vertex_adjacency(const TriangleMesh& mesh) {
-  Adjacency a;
-  const size_t n = mesh.vertices.size();
-  a.start.assign(n + 1, 0);
-  for (const Face& f : mesh.faces)
-    for (int c = 0; c < 3; ++c) a.start[f[size_t(c)] + 1] += 2;
-  for (size_t v = 0; v < n; ++v) a.start[v + 1] += a.start[v];
-  a.nbr.resize(a.start[n]);
-  std::vector<uint32_t> fill(a.start.begin(), a.start.end() - 1);
-  for (const Face& f : mesh.faces)
-    for (size_t c = 0; c < 3; ++c) {
-      a.nbr[fill[f[c]]++] = f[(c + 1) % 3];
-      a.nbr[fill[f[c]]++] = f[(c + 2) % 3];
-    }
-  return a;
-}
 
 /// The neighbours of one vertex within the widest window, bucketed by the
 /// narrowest window that still holds them (a counting sort): the neighbours of
@@ -141,7 +120,7 @@ void gather_neighbours(const geo::PointGrid& g, const Vec3d& pv, int reach, cons
 /// Lee et al.'s non-linear suppression: normalise the level to [0, 1], then
 /// weight by (M - mbar)^2 with M = 1 its maximum and mbar the mean of the other
 /// local maxima, so a level with one strong peak counts more than one with many.
-void suppress_level(std::vector<double>& s, const Adjacency& adj) {
+void suppress_level(std::vector<double>& s, const MeshTopology& topo) {
   const auto top = std::max_element(s.begin(), s.end());
   if (top == s.end() || *top <= 0) {
     std::fill(s.begin(), s.end(), 0.0);
@@ -153,9 +132,9 @@ void suppress_level(std::vector<double>& s, const Adjacency& adj) {
   double sum = 0;
   size_t count = 0;
   for (size_t v = 0; v < s.size(); ++v) {
-    if (v == global || s[v] <= 0 || adj.start[v] == adj.start[v + 1]) continue;
-    bool is_max = true;
-    for (uint32_t k = adj.start[v]; k < adj.start[v + 1] && is_max; ++k) is_max = s[v] >= s[adj.nbr[k]];
+    if (v == global || s[v] <= 0 || topo.vertex_corners(uint32_t(v)).empty()) continue;
+    bool is_max = true;  // not below any 1-ring neighbour
+    topo.for_each_ring_vertex(uint32_t(v), [&](uint32_t u) { is_max = is_max && s[v] >= s[u]; });
     if (is_max) sum += s[v], ++count;
   }
   const double mbar = count ? sum / double(count) : 0.0;
@@ -250,13 +229,13 @@ std::vector<float> mesh_saliency(const TriangleMesh& mesh, const SaliencyOptions
     }
   });
   progress("saliency", 0.8);
-  const Adjacency adj = vertex_adjacency(mesh);
+  const MeshTopology topo(mesh);
   std::vector<double> total(n, 0.0), level(n);
   auto slot = [&](double s) { return size_t(std::lower_bound(sig.begin(), sig.end(), s) - sig.begin()); };
   for (double k : opt.scales) {
     const size_t a = slot(k), b = slot(2 * k);
     for (size_t v = 0; v < n; ++v) level[v] = std::abs(smoothed[a * n + v] - smoothed[b * n + v]);
-    suppress_level(level, adj);
+    suppress_level(level, topo);
     for (size_t v = 0; v < n; ++v) total[v] += level[v];
   }
   const double top = *std::max_element(total.begin(), total.end());

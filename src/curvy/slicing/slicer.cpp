@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "curvy/core/error.hpp"
+#include "curvy/mesh/topology.hpp"
 
 namespace curvy {
 
@@ -16,36 +17,6 @@ namespace {
 // Chain ends closer than this are the same point (micrometres); only used
 // when joining open chains, never for the topological chaining itself.
 constexpr double kSameEndUm = 1.0;
-
-/// Global edge ids: face f's local edge k (from vertex k to k+1) -> edge id.
-struct EdgeIndex {
-  std::vector<uint32_t> face_edge;  // 3 per face
-  uint32_t count = 0;
-};
-
-EdgeIndex build_edge_index(const TriangleMesh& mesh) {
-  struct Item {
-    uint64_t key;
-    uint32_t slot;
-  };
-  std::vector<Item> items;
-  items.reserve(mesh.faces.size() * 3);
-  for (uint32_t f = 0; f < mesh.faces.size(); ++f)
-    for (uint32_t k = 0; k < 3; ++k) {
-      uint64_t a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      items.push_back({(a << 32) | b, f * 3 + k});
-    }
-  std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.key < y.key; });
-  EdgeIndex idx;
-  idx.face_edge.resize(items.size());
-  for (size_t i = 0; i < items.size(); ++i) {
-    if (i > 0 && items[i].key != items[i - 1].key) ++idx.count;
-    idx.face_edge[items[i].slot] = idx.count;
-  }
-  if (!items.empty()) ++idx.count;
-  return idx;
-}
 
 /// A segment of one triangle's cut: from the crossing of edge `from` to that of edge `to`.
 struct Segment {
@@ -60,7 +31,7 @@ Vec2d edge_point(const Vec3d& below, const Vec3d& above, double z) {
 
 /// The cut of face f at height z, oriented so the material is on the left
 /// (outer contours counter-clockwise). A vertex at exactly z counts as above.
-bool cut_face(const TriangleMesh& mesh, const EdgeIndex& ei, uint32_t f, double z, Segment& s) {
+bool cut_face(const TriangleMesh& mesh, const MeshTopology& topo, uint32_t f, double z, Segment& s) {
   const Face& t = mesh.faces[f];
   const Vec3d* v[3] = {&mesh.vertices[t[0]], &mesh.vertices[t[1]], &mesh.vertices[t[2]]};
   const bool above[3] = {v[0]->z >= z, v[1]->z >= z, v[2]->z >= z};
@@ -71,7 +42,7 @@ bool cut_face(const TriangleMesh& mesh, const EdgeIndex& ei, uint32_t f, double 
   for (int k = 0; k < 3; ++k)
     if ((n_above == 1) == above[k]) a = k;
   const int b = (a + 1) % 3, c = (a + 2) % 3;
-  const uint32_t e_ab = ei.face_edge[f * 3 + uint32_t(a)], e_ca = ei.face_edge[f * 3 + uint32_t(c)];
+  const uint32_t e_ab = topo.side_edge(f * 3 + uint32_t(a)), e_ca = topo.side_edge(f * 3 + uint32_t(c));
   // Points computed from (below, above) endpoints so both faces of an edge agree bitwise.
   auto pt = [&](int i, int j) { return above[i] ? edge_point(*v[j], *v[i], z) : edge_point(*v[i], *v[j], z); };
   const Vec2d p_ab = pt(a, b), p_ca = pt(c, a);
@@ -205,7 +176,7 @@ SliceResult slice_mesh(const TriangleMesh& mesh, const SliceOptions& opt, const 
   if (mesh.faces.empty() || box.empty()) throw Error(ErrorKind::BadInput, "cannot slice an empty mesh");
   res.layers = layer_schedule(box.max.z - std::min(0.0, box.min.z), opt);
   const size_t n_layers = res.layers.size();
-  const EdgeIndex ei = build_edge_index(mesh);
+  const MeshTopology topo(mesh);  // segments are chained through the mesh edges they cross
 
   // Bucket faces by the layers whose cutting plane they span.
   std::vector<std::vector<uint32_t>> buckets(n_layers);
@@ -227,7 +198,7 @@ SliceResult slice_mesh(const TriangleMesh& mesh, const SliceOptions& opt, const 
   std::atomic<size_t> closed_chains{0}, dropped_chains{0};
   progress("slicing", 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n_layers), [&](const tbb::blocked_range<size_t>& r) {
-    std::vector<int32_t> slot(ei.count, -1);
+    std::vector<int32_t> slot(topo.edge_count(), -1);
     std::vector<Segment> segs;
     for (size_t i = r.begin(); i != r.end(); ++i) {
       if (progress.cancel && progress.cancel->cancelled()) return;
@@ -235,7 +206,7 @@ SliceResult slice_mesh(const TriangleMesh& mesh, const SliceOptions& opt, const 
       segs.clear();
       Segment s{};
       for (uint32_t f : buckets[i])
-        if (cut_face(mesh, ei, f, layer.slice_z, s)) segs.push_back(s);
+        if (cut_face(mesh, topo, f, layer.slice_z, s)) segs.push_back(s);
       Chains ch = chain_segments(segs, slot);
       SliceReport rep;
       if (!ch.open.empty()) close_open_chains(ch, opt.close_gap_mm, rep);
