@@ -1,4 +1,4 @@
-// Building the mesh topology: two counting sorts, no comparison sort, so the
+// Building the mesh topology: three counting sorts, no comparison sort, so the
 // cost is O(V + F) whatever the vertex valences (a CAD fan of 1000 faces
 // around one vertex costs no more than anything else).
 #include "curvy/mesh/topology.hpp"

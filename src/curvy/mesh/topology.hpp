@@ -38,7 +38,7 @@ namespace curvy {
 enum class EdgeKind { Boundary, Manifold, NonManifold };
 
 /// Compressed (CSR) adjacency of a face list: vertex -> corners, side -> edge,
-/// edge -> sides. O(V + F) to build (two counting sorts), 4 arrays of 3F ints.
+/// edge -> sides. O(V + F) to build (counting sorts only), 4 arrays of 3F ints.
 class MeshTopology {
  public:
   MeshTopology() = default;

@@ -1,5 +1,5 @@
 // Mesh validation and repair. See validate.hpp for the rules. Everything is
-// O(V + F): the edges come from the mesh topology (two counting sorts).
+// O(V + F): the edges come from the mesh topology (counting sorts).
 #include "curvy/mesh/validate.hpp"
 
 #include <algorithm>
