@@ -15,7 +15,7 @@ struct ConfigArgs {
 int run_config(const ConfigArgs& a) {
   OutputSet io;  // writes only to stdout; the inputs are still checked
   add_settings_inputs(io, a.settings);
-  const Settings s = build_settings(a.settings);
+  const Settings s = load_settings(a.settings);
   if (a.json) std::cout << settings_to_json(s) << "\n";
   else if (a.dump) std::cout << describe_settings(s);
   else std::cout << "use --dump (every key with its value, unit, range and meaning) or --json\n";

@@ -30,7 +30,7 @@ int run_orient(const OrientArgs& a) {
   add_settings_inputs(io, a.settings);
   if (!a.report.empty()) io.add_output(a.report, "--report");
   if (!a.out.empty()) io.add_output(a.out, "-o");
-  const Settings s = build_settings(a.settings);
+  const Settings s = load_settings(a.settings);
   const std::string ext = lower_extension(a.out);
   if (!a.out.empty() && ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");

@@ -21,7 +21,7 @@ int run_place(const PlaceArgs& a) {
   io.add_input(a.model, "the model");
   add_settings_inputs(io, a.settings);
   io.add_output(a.out, "-o");
-  const Settings s = build_settings(a.settings);
+  const Settings s = load_settings(a.settings);
   const std::string ext = lower_extension(a.out);
   if (ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");

@@ -29,7 +29,7 @@ int run_render(const RenderArgs& a) {
   io.add_input(a.quality, "the --quality file");
   add_settings_inputs(io, a.settings);
   io.add_output(a.out, "-o");
-  const Settings s = build_settings(a.settings);
+  const Settings s = load_settings(a.settings);
   const std::string ext = lower_extension(a.out);
   if (ext != ".png") throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .png file name");
   RenderOptions ro;

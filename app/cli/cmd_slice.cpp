@@ -25,7 +25,7 @@ int run_slice(const SliceArgs& a) {
   add_settings_inputs(io, a.settings);
   io.add_output(a.out, "-o");
   if (!a.stats.empty()) io.add_output(a.stats, "--stats");
-  Settings s = build_settings(a.settings);
+  Settings s = load_settings(a.settings);
   if (a.supports && s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
   SliceJobOptions job;
   job.debug_layers = a.debug_layers;

@@ -6,11 +6,6 @@
 #include <cstdlib>
 
 #include "curvy/core/error.hpp"
-#include "curvy/settings/schema.hpp"
-
-#ifndef CURVY_SOURCE_DATA_DIR
-#define CURVY_SOURCE_DATA_DIR ""
-#endif
 
 namespace fs = std::filesystem;
 
@@ -22,29 +17,6 @@ void add_settings_args(CLI::App* cmd, SettingsArgs& a) {
   cmd->add_option("--config", a.configs, "JSON settings file; later files override earlier ones");
   cmd->add_option("--set", a.overrides, "override one key: section.key=value (repeatable)");
 }
-
-fs::path profiles_dir() {
-  if (const char* env = std::getenv("CURVY_DATA_DIR")) return fs::path(env) / "profiles";
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& cand :
-         {exe.parent_path() / "../share/curvy/profiles", exe.parent_path() / "../../data/profiles"})
-      if (fs::is_directory(cand, ec)) return cand;
-  }
-  return fs::path(CURVY_SOURCE_DATA_DIR) / "profiles";
-}
-
-namespace {
-// The file a --profile argument names: a JSON file, else a bundled profile; empty if neither exists.
-fs::path profile_file(const std::string& p) {
-  std::error_code ec;
-  if (fs::exists(p, ec)) return p;
-  const fs::path bundled = profiles_dir() / (p + ".json");
-  if (fs::exists(bundled, ec)) return bundled;
-  return {};
-}
-}  // namespace
 
 const CLI::Validator NonEmptyFileName(
     [](std::string& s) { return s.empty() ? std::string("the file name is empty") : std::string(); }, "");
@@ -61,25 +33,6 @@ const CLI::Validator FiniteNumber(
 void add_settings_inputs(OutputSet& io, const SettingsArgs& a) {
   for (const auto& p : a.profiles) io.add_input(profile_file(p), "the profile");
   for (const auto& c : a.configs) io.add_input(c, "the --config file");
-}
-
-Settings build_settings(const SettingsArgs& a) {
-  Settings s;
-  for (const auto& p : a.profiles) {
-    const fs::path file = profile_file(p);
-    if (file.empty()) {
-      std::string names;
-      std::error_code ec;
-      for (const auto& e : fs::directory_iterator(profiles_dir(), ec))
-        if (e.path().extension() == ".json") names += " " + e.path().stem().string();
-      throw Error(ErrorKind::BadSettings, "unknown profile '" + p + "'; bundled profiles:" + names);
-    }
-    apply_json_file(s, file);
-  }
-  for (const auto& c : a.configs) apply_json_file(s, c);
-  for (const auto& o : a.overrides) apply_override(s, o);
-  validate_settings(s);
-  return s;
 }
 
 std::string lower_extension(const std::string& path) {

@@ -10,28 +10,21 @@
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/progress.hpp"
+#include "curvy/settings/profiles.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy::cli {
 
-/// --profile / --config / --set, in the order they apply.
-struct SettingsArgs {
-  std::vector<std::string> profiles;
-  std::vector<std::string> configs;
-  std::vector<std::string> overrides;
-};
+/// --profile / --config / --set, in the order they apply; load_settings (settings/profiles.hpp) applies them.
+using SettingsArgs = SettingsSources;
 
 void add_settings_args(CLI::App* cmd, SettingsArgs& a);
-/// Defaults, then profiles, then --config files, then --set; validated. Throws curvy::Error.
-Settings build_settings(const SettingsArgs& a);
 /// The settings files a run reads (--profile files, --config files), as inputs of `io`.
 void add_settings_inputs(OutputSet& io, const SettingsArgs& a);
 /// For output file options: "" is an error at parse time, before any work.
 extern const CLI::Validator NonEmptyFileName;
 /// For float options: NaN and infinity are errors.
 extern const CLI::Validator FiniteNumber;
-/// data/profiles next to the executable (build tree or install), or $CURVY_DATA_DIR/profiles.
-std::filesystem::path profiles_dir();
 /// Stage lines on stderr unless quiet.
 Progress make_progress(bool quiet);
 std::string fmt_time(double seconds);

@@ -2,10 +2,13 @@
 // and errors that name the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
 #include "curvy/core/error.hpp"
+#include "curvy/settings/profiles.hpp"
 #include "curvy/settings/schema.hpp"
 #include "test_support.hpp"
 
@@ -108,6 +111,44 @@ TEST(Settings, BundledProfilesLoad) {
     EXPECT_NO_THROW(validate_settings(s)) << name;
     EXPECT_FALSE(s.printer.name.empty());
   }
+}
+
+TEST(Settings, LoadSettingsAppliesProfilesThenFilesThenOverrides) {
+  const auto names = bundled_profiles();
+  for (const char* name : {"generic_marlin_220", "prusa_mk3s", "creality_ender3"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+    EXPECT_TRUE(std::filesystem::exists(profile_file(name))) << name;
+  }
+  EXPECT_TRUE(profile_file("no_such_printer").empty());
+  const auto dir = curvy::test::temp_dir("load_settings");
+  const auto cfg = dir / "travel.json";
+  std::ofstream(cfg) << R"({"print": {"travel_speed": 111, "layer_height": 0.15}})";
+  SettingsSources src;
+  src.profiles = {"prusa_mk3s"};
+  src.configs = {cfg.string()};
+  src.overrides = {"print.layer_height=0.1"};
+  const Settings s = load_settings(src);
+  Settings mk3s;
+  apply_json_file(mk3s, profile_file("prusa_mk3s"));
+  EXPECT_EQ(s.printer.name, mk3s.printer.name);  // from the profile
+  EXPECT_DOUBLE_EQ(s.print.travel_speed, 111);   // the file over the profile's 180
+  EXPECT_DOUBLE_EQ(s.print.layer_height, 0.1);   // the override over the file
+  // A profile given as a path works as well as a bundled name.
+  src = {};
+  src.profiles = {profile_file("creality_ender3").string()};
+  Settings ender;
+  apply_json_file(ender, profile_file("creality_ender3"));
+  EXPECT_EQ(load_settings(src).printer.name, ender.printer.name);
+  EXPECT_NE(ender.printer.name, Settings{}.printer.name);
+  // An unknown profile names itself and the bundled ones; a bad override names its key.
+  src = {};
+  src.profiles = {"no_such_printer"};
+  const std::string unknown = error_of([&] { load_settings(src); });
+  EXPECT_NE(unknown.find("no_such_printer"), std::string::npos);
+  EXPECT_NE(unknown.find("prusa_mk3s"), std::string::npos);
+  src = {};
+  src.overrides = {"print.layer_height=5"};
+  EXPECT_NE(error_of([&] { load_settings(src); }).find("print.layer_height"), std::string::npos);
 }
 
 TEST(Settings, DescribeListsEveryKey) {
