@@ -11,52 +11,60 @@
 #include "curvy/orient/orient.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/session.hpp"
 #include "curvy/print/object_print.hpp"
 #include "curvy/settings/schema.hpp"
 
 namespace curvy {
 
 namespace {
-/// Whether a step of the job reads Q: orientation (paper Sec. 3.3) for now.
-// Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4).
-bool job_uses_quality(const Settings& s) {
-  return s.orient.mode == "auto" || s.support.mode == SupportMode::Curvy;
-}
-
 bool quality_file_used(const Settings& s) { return s.quality.source == "auto" || s.quality.source == "file"; }
+
+// Appends a step's stage timings to the job's.
+void add_timings(StageTimings& to, const StageTimings& from) {
+  to.stages.insert(to.stages.end(), from.stages.begin(), from.stages.end());
+}
 }  // namespace
 
-TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings, SliceJobResult& r) {
+SessionModel load_model(const SliceJobInput& in, const Settings& settings, SliceJobResult& r) {
   r.model = in.model;
-  TriangleMesh mesh;
+  SessionModel m;
   {
     ScopedStage t(r.timings, "load");
-    mesh = load_mesh(in.model);
-    r.input_faces = mesh.faces.size();
+    m.mesh = load_mesh(in.model);
+    r.input_faces = m.mesh.faces.size();
   }
   {
     ScopedStage t(r.timings, "validate");
-    r.validation = validate_and_repair(mesh, in.model.string());
-    for (auto& m : r.validation.messages()) r.messages.push_back(std::move(m));
+    r.validation = validate_and_repair(m.mesh, in.model.string());
+    for (auto& msg : r.validation.messages()) r.messages.push_back(std::move(msg));
   }
   if (!in.quality.empty()) {
     if (quality_file_used(settings)) {
       ScopedStage t(r.timings, "quality_file");
       // In the model file's coordinates, so before placement; repair kept every vertex.
-      mesh.quality = load_quality_for(mesh, in.quality);
+      m.mesh.quality = load_quality_for(m.mesh, in.quality);
+      m.quality_file = in.quality.string();
     } else {
       r.messages.push_back("quality: " + in.quality.string() + " not used because quality.source=" +
                            settings.quality.source);
     }
   }
-  {
-    ScopedStage t(r.timings, "place");
-    PlacementOptions place = placement_options(settings);
-    // With orientation to come, the size is checked after it (the optimiser
-    // takes the best orientation that fits): here only scale, turn and drop.
-    if (settings.orient.mode == "auto") place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
-    r.placement = place_on_bed(mesh, place);
-  }
+  return m;
+}
+
+PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings) {
+  PlacementOptions place = placement_options(settings);
+  // With orientation to come, the size is checked after it (the optimiser
+  // takes the best orientation that fits): here only scale, turn and drop.
+  if (settings.orient.mode == "auto") place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
+  return place_on_bed(mesh, place);
+}
+
+TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings, SliceJobResult& r) {
+  TriangleMesh mesh = load_model(in, settings, r).mesh;
+  ScopedStage t(r.timings, "place");
+  r.placement = place_for_settings(mesh, settings);
   return mesh;
 }
 
@@ -70,27 +78,31 @@ QualitySource placed_quality(const TriangleMesh& placed, const SliceJobInput& in
   return q;
 }
 
+namespace {
+// The job's record of the steps up to orientation.
+void report_prepared(const Session& session, SliceJobResult& r) {
+  const auto placed = session.placed();
+  const auto oriented = session.oriented();
+  add_timings(r.timings, placed->timings);
+  add_timings(r.timings, oriented->timings);
+  r.placement = placed->placement;
+  r.quality_source = placed->quality_source;
+  if (oriented->optimised) {
+    r.messages.push_back(oriented->message);
+    r.placement.size_mm = oriented->mesh.bbox().size();  // the summary reports the oriented size
+  }
+}
+}  // namespace
+
 PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, SliceJobResult& r,
                             const Progress& progress) {
+  Session session(load_model(in, settings, r), settings);
+  session.ensure(Step::Orient, progress);
+  report_prepared(session, r);
   PreparedModel p;
-  p.mesh = load_placed_mesh(in, settings, r);
-  const bool cheap = settings.quality.source == "uniform" ||
-                     (quality_file_used(settings) && p.mesh.quality.size() == p.mesh.vertices.size() &&
-                      !p.mesh.quality.empty());
-  if (job_uses_quality(settings) || cheap) {
-    ScopedStage t(r.timings, "quality");
-    QualitySource q = placed_quality(p.mesh, in, settings);
-    p.quality = std::move(q.values);
-    p.quality_source = std::move(q.source);
-    r.quality_source = p.quality_source;
-  }
-  if (settings.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
-    ScopedStage t(r.timings, "orient");
-    // Rotates and re-places the vertices in place: p.quality stays aligned with them.
-    r.messages.push_back(orient_message(orient_placed_mesh(p.mesh, p.quality, settings, progress)) +
-                         ", quality from " + p.quality_source);
-    r.placement.size_mm = p.mesh.bbox().size();  // the summary reports the oriented size
-  }
+  p.mesh = session.oriented()->mesh;
+  p.quality = session.placed()->quality;
+  p.quality_source = session.placed()->quality_source;
   return p;
 }
 
@@ -107,58 +119,34 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
   check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
   progress("load", 0);
-  PreparedModel prepared = prepare_model(in, settings, r, progress);
-  const TriangleMesh& mesh = prepared.mesh;
-  // Q per vertex of `mesh`, the mesh that is sliced (same indexing), for the steps below.
-  const std::vector<float> quality = std::move(prepared.quality);
-  SliceResult sliced;
+  // The same steps as the Studio's: one session, every step once.
+  Session session(load_model(in, settings, r), settings);
+  session.set_debug_layers(job.debug_layers);
+  session.ensure(Step::GCode, progress);
+  report_prepared(session, r);
+  const auto sliced = session.sliced();
+  add_timings(r.timings, sliced->timings);
+  r.slicing = sliced->slices.report;
+  for (const auto& m : sliced->messages) r.messages.push_back(m);
+  add_timings(r.timings, session.object_toolpaths()->timings);
+  add_timings(r.timings, session.support_regions()->timings);
+  const auto support = session.support_paths();
+  add_timings(r.timings, support->timings);
+  if (support->mode == SupportMode::Curvy) {
+    r.curvy = support->curvy;
+    r.curvy_debug = support->debug;
+    r.has_curvy = true;
+  }
+  const auto gcode = session.gcode();
+  StageTimings g = gcode->timings;
   {
-    ScopedStage t(r.timings, "slice");
-    sliced = slice_mesh(mesh, slice_options(settings), progress);
-    r.slicing = sliced.report;
-    bool any = false;
-    for (const auto& l : sliced.layers) any = any || !l.regions.empty();
-    if (!any) {
-      char h[160];
-      std::snprintf(h, sizeof h, "the model is thinner than one layer (height %.4g mm, first layer %.3g mm)",
-                    mesh.bbox().size().z, settings.print.first_layer_height);
-      throw Error(ErrorKind::BadInput, std::string(h) + ": nothing to print; check model.scale and the file's units "
-                                                        "(and model.up for +Y-up files)");
-    }
-    if (sliced.report.open_chains_closed > 0)
-      r.messages.push_back("slicing: closed " + std::to_string(sliced.report.open_chains_closed) +
-                           " open contours (holes in the mesh)");
+    ScopedStage t(g, "write");
+    write_file_atomically(out_gcode, [&](std::ostream& out) { out << gcode->text; });
   }
-  std::vector<LayerToolpaths> toolpaths;
-  {
-    ScopedStage t(r.timings, "toolpaths");
-    toolpaths = generate_object_toolpaths(sliced.layers, print_options(settings), progress);
-  }
-  if (settings.support.mode != SupportMode::None) {
-    SupportResult support;
-    {
-      ScopedStage t(r.timings, "support_regions");
-      support = generate_support_regions(sliced.layers, support_options(settings), progress);
-    }
-    ScopedStage t(r.timings, "support_pattern");
-    if (settings.support.mode == SupportMode::Zigzag) {
-      add_zigzag_support(toolpaths, support, zigzag_options(settings), progress);
-    } else {
-      CurvyOptions copt = curvy_options(settings);
-      copt.debug_layers = job.debug_layers;
-      r.curvy = add_curvy_support(toolpaths, support, mesh, quality, copt, progress,
-                                  job.debug_layers.empty() ? nullptr : &r.curvy_debug);
-      r.has_curvy = true;
-    }
-  }
-  {
-    ScopedStage t(r.timings, "gcode");
-    progress("gcode", 0);
-    const auto dump = settings_values(settings);
-    const GcodeOptions gopt = gcode_options(settings);
-    write_file_atomically(out_gcode, [&](std::ostream& out) { r.gcode = write_gcode(out, toolpaths, gopt, dump); });
-    progress("gcode", 1);
-  }
+  // One "gcode" stage, as before the session: making the text and writing it.
+  if (g.stages.size() == 2 && g.stages[0].first == "gcode") g.stages = {{"gcode", g.total()}};
+  add_timings(r.timings, g);
+  r.gcode = gcode->stats;
   return r;
 }
 

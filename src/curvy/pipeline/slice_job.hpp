@@ -1,7 +1,8 @@
 #pragma once
-// The named steps from a mesh file to a G-code file: load, validate, place,
-// slice, toolpaths, G-code. Each step is timed; progress and cancellation go
-// through `Progress`. The GUI and the CLI both call this.
+// A slice job: a mesh file to a G-code file. Load and repair here, then every
+// step of a pipeline session (session.hpp: place, orient, slice, toolpaths,
+// support, G-code) once. Each stage is timed; progress and cancellation go
+// through `Progress`.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "curvy/gcode/writer.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
+#include "curvy/pipeline/session.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/settings/settings.hpp"
 #include "curvy/slicing/slicer.hpp"
@@ -57,6 +59,14 @@ struct PreparedModel {
   std::vector<float> quality;
   std::string quality_source;  ///< "file Q.ply", "file" (the model's own), "saliency", "uniform"; "" when empty
 };
+
+/// Loads and repairs the model and matches a quality file to it (kept in
+/// mesh.quality, model file's coordinates): the model a Session starts from.
+/// Times "load", "validate", "quality_file" into result.timings. Throws curvy::Error.
+SessionModel load_model(const SliceJobInput& in, const Settings& settings, SliceJobResult& result);
+/// Scales, turns, drops and centres `mesh` per `settings` (model.*, the bed);
+/// with orient.mode=auto the size is checked only after orientation.
+PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings);
 
 /// Loads, repairs and places the model per `settings` (build coordinates, mm). A quality
 /// file is matched on the loaded, repaired mesh, before placement, and kept in

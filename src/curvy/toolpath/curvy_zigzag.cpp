@@ -105,47 +105,350 @@ std::vector<Vec2d> boundary_seeds(const geo::ExPolygons& E, double pitch) {
   return out;
 }
 
-struct Prep {
+// The Q-independent part of one support layer's fields (paper Sec. 3.4.1):
+// where line centres go, B^i, the seeds. Kept between runs by the cache.
+struct LayerFields {
   size_t i = 0;
   geo::ExPolygons inner;      // S^i shrunk by w/2: where line centres go
   geo::ExPolygons C_inner;    // C^i ∩ inner: where lines from above are carried
   detail::Grid2 g;
   std::vector<uint8_t> dom, in_e;
-  std::vector<float> D;
   BidirectionalField B;
   std::vector<Vec2d> seeds;
   double e_area = 0;
 };
 
+// One layer's fields with its D^i, in flight from the field stage to the streamlines.
+struct Prep {
+  std::shared_ptr<const LayerFields> f;
+  std::vector<float> D;
+  bool run = true;  // false: the layer keeps its cached result (incremental runs)
+};
+
+// One layer's result, as kept in the cache.
+struct LayerState {
+  std::shared_ptr<const Lines> lines;  // trimmed to S^i: what the layer below carries
+  std::shared_ptr<const std::vector<PathGroup>> groups;
+  CurvyLayerReport rep;
+  std::shared_ptr<const CurvyLayerDebug> debug;
+};
+
+// In flight from the streamlines to the joining.
 struct Placed {
-  std::unique_ptr<Prep> prep;
+  std::shared_ptr<const Prep> prep;
+  size_t i = 0;
   Lines lines;                         // trimmed to S^i
   std::vector<Streamline> streamlines; // before trimming (debug)
   CurvyLayerReport rep;
+  bool join = false;                   // false: keep the cached paths
+  std::shared_ptr<const LayerState> cached;
 };
+
+// Everything one layer's stages read, set up once per run.
+struct Setup {
+  const SupportResult& support;
+  const CurvyOptions& opt;
+  double w = 0, d_max = 0, d_min = 0;
+  int gap = 0;
+  FieldOptions fopt;
+  StreamlineOptions sopt;
+  ConnectOptions copt;
+  size_t t_layer(size_t i) const { return i + 1 + size_t(gap); }
+};
+
+// Whether the Q-independent fields of every layer are kept in the cache (memory for time:
+// an incremental run then recomputes only D^i, the streamlines and the joining).
+constexpr bool kKeepFields = true;
+
+Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
+  Setup su{support, opt, 0, 0, 0, 0, {}, {}, {}};
+  su.w = opt.print.width_mm;
+  su.d_max = opt.print.d_max_mm;
+  su.d_min = std::clamp(opt.d_min_ratio, 0.01, 1.0) * su.d_max;
+  su.gap = support.top_gap_layers;
+  su.fopt.transition_width_mm = opt.transition_width_mm;
+  su.fopt.representation = opt.representation;
+  su.sopt.d_max_mm = su.d_max;
+  su.sopt.d_min_mm = su.d_min;
+  su.sopt.d_test_ratio = opt.d_test_ratio;
+  su.sopt.step_mm = std::min(opt.step_mm, 0.25 * su.d_min);
+  su.sopt.min_length_mm = opt.min_length_mm;
+  su.sopt.gap_fill = opt.gap_fill;
+  su.copt.method = opt.join;
+  su.copt.straight_max_mm = 1.5 * su.d_max;
+  su.copt.boundary_max_mm = 3.0 * su.d_max;
+  return su;
+}
+
+std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines) {
+  auto p = std::make_shared<LayerFields>();
+  const SupportLayer& L = su.support.layers[i];
+  const CurvyOptions& opt = su.opt;
+  p->i = i;
+  p->inner = geo::offset_ex(L.S, -su.w / 2);
+  if (p->inner.empty()) return p;
+  p->C_inner = geo::intersection_ex(p->inner, L.C);
+  p->g = detail::Grid2::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
+  p->dom = detail::rasterize(p->g, p->inner);
+  p->in_e = detail::rasterize(p->g, L.E);
+  for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
+  size_t ne = 0;
+  for (uint8_t v : p->in_e) ne += v;
+  p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid
+  const double turn = (su.t_layer(i) % 2) ? 90.0 : 0.0;
+  const InfillDirections f = infill_directions(L.E, fill_lines, deg_to_rad(opt.infill_angle_deg + turn),
+                                               deg_to_rad(opt.infill_angle_deg));
+  p->B = BidirectionalField(p->g, L.S, L.E, f, su.fopt);
+  p->seeds = boundary_seeds(L.E, 0.5 * su.d_max);
+  return p;
+}
+
+// Gaps under the object, measured on the lines as printed.
+void measure_gaps(const LayerFields& p, const Lines& trimmed, double d_max, double cell_mm, CurvyLayerReport& rep) {
+  std::vector<Streamline> as_printed(trimmed.size());
+  for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
+  const auto dist = distance_to_lines(p.g, as_printed, d_max + 2 * cell_mm);
+  const double cell2 = p.g.cell * p.g.cell;
+  rep.e_area_mm2 = p.e_area;
+  for (size_t c = 0; c < dist.size(); ++c) {
+    if (!p.in_e[c]) continue;
+    const double d = std::min(double(dist[c]), d_max + 2 * cell_mm);
+    rep.max_gap_mm = std::max(rep.max_gap_mm, 2 * d);
+    if (d > 0.5 * d_max) rep.uncovered_mm2 += cell2;
+  }
+}
+
+// Steps 3 of the file comment for one layer: the carried lines (`carry`, the
+// lines of S^{i+1}; null when layer i+1 has no support), elongated, new lines,
+// gap filling; trimmed to S^i.
+void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out) {
+  const LayerFields& p = *pr.f;
+  const CurvyOptions& opt = su.opt;
+  out.rep.index = p.i;
+  if (p.inner.empty()) return;
+  // Carry-over: the lines of S^{i+1} trimmed to C^i.
+  std::vector<Streamline> carried;
+  if (carry && !carry->empty() && !p.C_inner.empty()) {
+    for (auto& l : to_lines(geo::intersection_polylines(to_paths(*carry), p.C_inner))) {
+      if (l.size() < 2) continue;
+      Streamline s;
+      s.pts = std::move(l);
+      s.seed = SeedKind::Carried;
+      carried.push_back(std::move(s));
+    }
+  }
+  SpacingField sp{&p.g, &pr.D, su.d_min, su.d_max};
+  StreamlineStats st;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(carried), p.seeds, su.sopt, &st);
+  Lines raw;
+  for (const auto& s : sl) raw.push_back(s.pts);
+  Lines trimmed;
+  // Pieces of carried lines stay whatever their length: they
+  // carry the piece above them (the stack must hold).
+  for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p.inner))) {
+    const double len = polyline_length(l);
+    int cx = 0, cy = 0;
+    const bool carried_piece = !l.empty() && !p.C_inner.empty() && p.g.locate(l[l.size() / 2], cx, cy) &&
+                               p.dom[p.g.index(cx, cy)] && !p.in_e[p.g.index(cx, cy)];
+    if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm)) {
+      out.rep.dropped_short++;
+      out.rep.dropped_length_mm += len;
+      continue;
+    }
+    out.rep.line_length_mm += len;
+    trimmed.push_back(std::move(l));
+  }
+  // Islands where no streamline long enough fits (small column tops):
+  // straight lines at d_max along d on the bed-origin grid (the baseline
+  // zigzag's lines), so no island the zigzag would carry goes without
+  // support; they are carried and joined like streamlines.
+  for (const geo::ExPolygon& island : p.inner) {
+    const geo::BBox2 bb = geo::bbox(island);
+    bool any = false;
+    for (const auto& l : trimmed) {
+      const geo::Point a = geo::to_point(l[l.size() / 2]);
+      if (a.X >= bb.min_x && a.X <= bb.max_x && a.Y >= bb.min_y && a.Y <= bb.max_y && geo::contains(island, a)) {
+        any = true;
+        break;
+      }
+    }
+    if (any) continue;
+    const auto zl = rectilinear_lines(geo::ExPolygons{island}, opt.print.angle_deg, su.d_max);
+    if (zl.empty()) continue;
+    out.rep.zigzag_islands++;
+    for (const auto& z : zl) trimmed.push_back({geo::to_vec(z.a), geo::to_vec(z.b)});
+  }
+  out.rep.lines = trimmed.size();
+  out.rep.carried = st.carried;
+  out.rep.gap_fill_lines = st.gap_fill_lines;
+  out.rep.dropped_short += st.dropped_short;
+  out.rep.dropped_length_mm += st.dropped_length_mm;
+  out.rep.healed = st.healed;
+  for (int k = 0; k < kStopReasons; ++k) out.rep.stops[k] = st.stops[k];
+  out.lines = std::move(trimmed);
+  if (want_debug) out.streamlines = std::move(sl);
+}
+
+// Step 4 for one layer: the lines minus the interface, joined, one group per
+// island in nearest-neighbour order, interface and thin parts appended.
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug) {
+  const CurvyOptions& opt = su.opt;
+  const size_t i = r.i;
+  const SupportLayer& L = su.support.layers[i];
+  const LayerFields& p = *r.prep->f;
+  const auto [base, top] = support_styles(L, opt.print);
+  auto state = std::make_shared<LayerState>();
+  state->lines = std::make_shared<const Lines>(r.lines);
+  if (!p.inner.empty()) measure_gaps(p, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
+  Lines lines = std::move(r.lines);
+  geo::ExPolygons dense;
+  if (!L.interface.empty() && !p.inner.empty()) {
+    dense = geo::intersection_ex(p.inner, L.interface);
+    if (!dense.empty()) lines = to_lines(geo::difference_polylines(to_paths(lines), dense));
+  }
+  ConnectResult cr = connect_streamlines(lines, p.inner, su.copt);
+  r.rep.paths = cr.paths.size();
+  r.rep.connectors_straight = cr.straight;
+  r.rep.connectors_boundary = cr.along_boundary;
+  geo::Point pos{0, 0};
+  std::vector<uint8_t> used(cr.paths.size(), 0);
+  std::vector<geo::Path> paths;
+  for (const auto& pl : cr.paths) {
+    geo::Path gp;
+    for (const auto& v : pl) {
+      const geo::Point q = geo::to_point(v);
+      if (gp.empty() || gp.back() != q) gp.push_back(q);
+    }
+    paths.push_back(std::move(gp));
+  }
+  auto groups = std::make_shared<std::vector<PathGroup>>();
+  for (const geo::ExPolygon& island : L.S) {
+    PathGroup g;
+    g.travel_area = {island};
+    const geo::BBox2 bb = geo::bbox(island);
+    std::vector<size_t> mine;
+    geo::ExPolygons grown;  // the island grown by 0.05 mm, for ends on its rim (made once, when needed)
+    for (size_t k = 0; k < paths.size(); ++k) {
+      if (used[k] || paths[k].size() < 2) continue;
+      const geo::Point& a = paths[k].front();
+      if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
+      if (!geo::contains(island, a)) {
+        if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
+        if (!geo::contains(grown, a)) continue;
+      }
+      used[k] = 1;
+      mine.push_back(k);
+    }
+    std::vector<uint8_t> taken(mine.size(), 0);
+    for (size_t c = 0; c < mine.size(); ++c) {
+      size_t best = 0;
+      bool rev = false;
+      double bd = 1e300;
+      for (size_t m = 0; m < mine.size(); ++m) {
+        if (taken[m]) continue;
+        const auto& pp = paths[mine[m]];
+        const double d0 = std::hypot(double(pp.front().X - pos.X), double(pp.front().Y - pos.Y));
+        const double d1 = std::hypot(double(pp.back().X - pos.X), double(pp.back().Y - pos.Y));
+        if (d0 < bd) { bd = d0; best = m; rev = false; }
+        if (d1 < bd) { bd = d1; best = m; rev = true; }
+      }
+      taken[best] = 1;
+      ExtrusionPath e = base;
+      e.points = paths[mine[best]];
+      if (rev) std::reverse(e.points.begin(), e.points.end());
+      pos = e.points.back();
+      g.paths.push_back(std::move(e));
+    }
+    const geo::ExPolygons island_inner = geo::offset_ex(geo::ExPolygons{island}, -su.w / 2);
+    if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
+    append_thin_support(island, island_inner, L, su.w, base, top, g.paths);
+    if (!g.paths.empty()) groups->push_back(std::move(g));
+  }
+  if (want_debug && p.g.size() != 0) {
+    auto d = std::make_shared<CurvyLayerDebug>();
+    d->index = i;
+    d->grid = p.g;
+    d->D = r.prep->D;
+    d->angle.resize(p.g.size());
+    for (size_t c = 0; c < p.g.size(); ++c) d->angle[c] = float(p.B.cell_angle(c));
+    d->S = L.S; d->T = L.T_above; d->C = L.C; d->E = L.E;
+    d->O = geo::offset_ex(L.E, -opt.transition_width_mm);
+    d->lines = std::move(r.streamlines);
+    d->printed_lines = std::move(lines);
+    d->connectors = std::move(cr.connectors);
+    state->debug = std::move(d);
+  }
+  state->groups = std::move(groups);
+  state->rep = r.rep;
+  return state;
+}
 
 }  // namespace
 
-CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
-                              const TriangleMesh& mesh, const std::vector<float>& quality, const CurvyOptions& opt,
-                              const Progress& progress, std::vector<CurvyLayerDebug>* debug) {
-  CurvyReport report;
+struct CurvyCache::State {
+  std::vector<float> q;              // the Q the layers were made with (zero-filled like the run's)
+  std::vector<size_t> order;         // the support layers, bottom up
+  size_t vertices = 0, faces = 0;
+  std::vector<size_t> debug_layers;
+  std::vector<std::shared_ptr<const LayerState>> layers;    // per layer index
+  std::vector<std::shared_ptr<const LayerFields>> fields;   // per layer index
+};
+
+namespace {
+
+// The layers (by index) a change from `old_q` to `new_q` reaches directly: those
+// whose slab holds a face with a changed vertex; every layer when Q was or
+// becomes uniform (D ≡ Q then, with or without faces in the slab).
+std::vector<uint8_t> layers_touched(const TriangleMesh& mesh, const std::vector<float>& old_q,
+                                    const std::vector<float>& new_q, const QualitySlabs& slabs,
+                                    const std::vector<size_t>& order, size_t n, bool old_uniform) {
+  std::vector<uint8_t> out(n, 0);
+  std::vector<uint8_t> vchanged(new_q.size(), 0);
+  bool any = false;
+  for (size_t v = 0; v < new_q.size(); ++v)
+    if (old_q[v] != new_q[v]) vchanged[v] = 1, any = true;
+  if (!any) return out;
+  if (old_uniform || slabs.uniform()) {
+    for (size_t i : order) out[i] = 1;
+    return out;
+  }
+  std::vector<uint8_t> fmarked(mesh.faces.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& fc = mesh.faces[f];
+    fmarked[f] = vchanged[fc[0]] || vchanged[fc[1]] || vchanged[fc[2]];
+  }
+  const std::vector<uint8_t> ks = slabs.slabs_with_faces(fmarked);
+  for (size_t k = 0; k < order.size(); ++k) out[order[k]] = ks[k];
+  return out;
+}
+
+bool is_uniform(const std::vector<float>& q) {
+  return std::all_of(q.begin(), q.end(), [&](float v) { return v == q.front(); });
+}
+
+}  // namespace
+
+CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, const SupportResult& support,
+                                    const TriangleMesh& mesh, const std::vector<float>& quality,
+                                    const CurvyOptions& opt, const Progress& progress, CurvyCache* cache) {
+  CurvySupport result;
   const size_t n = std::min(layers.size(), support.layers.size());
+  result.groups.resize(n);
   std::vector<size_t> order;  // bottom up
   for (size_t i = 0; i < n; ++i)
     if (!support.layers[i].S.empty()) order.push_back(i);
-  if (order.empty()) return report;
-  const double w = opt.print.width_mm;
-  const double d_max = opt.print.d_max_mm, d_min = std::clamp(opt.d_min_ratio, 0.01, 1.0) * d_max;
-  const int gap = support.top_gap_layers;
-  auto t_layer = [&](size_t i) { return i + 1 + size_t(gap); };
+  if (order.empty()) {
+    if (cache) cache->clear();
+    return result;
+  }
+  const Setup su = make_setup(support, opt);
 
   // Q^i: one slab per support layer (ascending z), faces bucketed once.
   std::vector<std::pair<double, double>> slabs;
   for (size_t i : order) {
     const double z_lo = support.layers[i].print_z;
-    const double z_hi = t_layer(i) < layers.size() ? layers[t_layer(i)].print_z
-                                                   : z_lo + (1 + gap) * support.layers[i].height_mm;
+    const double z_hi = su.t_layer(i) < layers.size() ? layers[su.t_layer(i)].print_z
+                                                      : z_lo + (1 + su.gap) * support.layers[i].height_mm;
     slabs.push_back({z_lo, z_hi});
   }
   std::vector<float> qv = quality;
@@ -153,274 +456,164 @@ CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const Support
   const QualitySlabs qslabs(mesh, qv, slabs);
   std::vector<size_t> slab_of(n, 0);
   for (size_t k = 0; k < order.size(); ++k) slab_of[order[k]] = k;
-  // f: the object's own lines on the layer each support layer carries (read before any support is added).
-  std::vector<std::vector<geo::Path>> fill_lines(n);
-  tbb::parallel_for(size_t(0), order.size(), [&](size_t k) {
-    const size_t t = t_layer(order[k]);
-    if (t < layers.size()) fill_lines[order[k]] = object_fill_lines(layers[t]);
-  });
-
-  std::atomic<int64_t> t_fields{0}, t_lines{0}, t_connect{0};
-  FieldOptions fopt;
-  fopt.transition_width_mm = opt.transition_width_mm;
-  fopt.representation = opt.representation;
-  StreamlineOptions sopt;
-  sopt.d_max_mm = d_max;
-  sopt.d_min_mm = d_min;
-  sopt.d_test_ratio = opt.d_test_ratio;
-  sopt.step_mm = std::min(opt.step_mm, 0.25 * d_min);
-  sopt.min_length_mm = opt.min_length_mm;
-  sopt.gap_fill = opt.gap_fill;
-  ConnectOptions copt;
-  copt.method = opt.join;
-  copt.straight_max_mm = 1.5 * d_max;
-  copt.boundary_max_mm = 3.0 * d_max;
-
-  std::vector<std::vector<PathGroup>> out_groups(n);
-  std::vector<CurvyLayerReport> reps(n);
   std::vector<uint8_t> want_debug(n, 0);
   for (size_t i : opt.debug_layers)
     if (i < n) want_debug[i] = 1;
-  std::vector<CurvyLayerDebug> dbg(n);
 
-  // Serial state of the carry-over.
-  Lines carry;
-  size_t carry_index = SIZE_MAX;
-  size_t next = order.size();  // input: top down
-  size_t done = 0;
-  const auto caller = std::this_thread::get_id();
-  const size_t tokens = 2 * std::max<size_t>(1, std::thread::hardware_concurrency()) + 2;
-
-  tbb::parallel_pipeline(
-      tokens,
-      tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
-                                     [&](tbb::flow_control& fc) -> size_t {
-                                       if (next == 0) { fc.stop(); return 0; }
-                                       return order[--next];
-                                     }) &
-          tbb::make_filter<size_t, std::shared_ptr<Prep>>(
-              tbb::filter_mode::parallel,
-              [&](size_t i) {
-                progress.check();
-                Timer tm(t_fields);
-                auto p = std::make_shared<Prep>();
-                const SupportLayer& L = support.layers[i];
-                p->i = i;
-                p->inner = geo::offset_ex(L.S, -w / 2);
-                if (p->inner.empty()) return p;
-                p->C_inner = geo::intersection_ex(p->inner, L.C);
-                p->g = detail::Grid2::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
-                p->dom = detail::rasterize(p->g, p->inner);
-                p->in_e = detail::rasterize(p->g, L.E);
-                for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
-                {
-                  size_t ne = 0;
-                  for (uint8_t v : p->in_e) ne += v;
-                  p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid
-                }
-                p->D = qslabs.density(slab_of[i], p->g);
-                const double turn = (t_layer(i) % 2) ? 90.0 : 0.0;
-                const InfillDirections f = infill_directions(L.E, fill_lines[i], deg_to_rad(opt.infill_angle_deg + turn),
-                                                             deg_to_rad(opt.infill_angle_deg));
-                p->B = BidirectionalField(p->g, L.S, L.E, f, fopt);
-                p->seeds = boundary_seeds(L.E, 0.5 * d_max);
-                return p;
-              }) &
-          tbb::make_filter<std::shared_ptr<Prep>, std::shared_ptr<Placed>>(
-              tbb::filter_mode::serial_in_order,
-              [&](std::shared_ptr<Prep> p) {
-                progress.check();
-                Timer tm(t_lines);
-                auto out = std::make_shared<Placed>();
-                const size_t i = p->i;
-                out->rep.index = i;
-                if (p->inner.empty()) {
-                  carry.clear();
-                  carry_index = i;
-                  out->prep.reset(new Prep(std::move(*p)));
-                  return out;
-                }
-                // Carry-over: the lines of S^{i+1} trimmed to C^i.
-                std::vector<Streamline> carried;
-                if (carry_index == i + 1 && !carry.empty() && !p->C_inner.empty()) {
-                  for (auto& l : to_lines(geo::intersection_polylines(to_paths(carry), p->C_inner))) {
-                    if (l.size() < 2) continue;
-                    Streamline s;
-                    s.pts = std::move(l);
-                    s.seed = SeedKind::Carried;
-                    carried.push_back(std::move(s));
-                  }
-                }
-                SpacingField sp{&p->g, &p->D, d_min, d_max};
-                StreamlineStats st;
-                std::vector<Streamline> sl = place_streamlines_seeded(p->B, sp, p->dom, std::move(carried), p->seeds, sopt, &st);
-                Lines raw;
-                for (const auto& s : sl) raw.push_back(s.pts);
-                Lines trimmed;
-                // Pieces of carried lines stay whatever their length: they
-                // carry the piece above them (the stack must hold).
-                for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p->inner))) {
-                  const double len = polyline_length(l);
-                  int cx = 0, cy = 0;
-                  const bool carried_piece = !l.empty() && !p->C_inner.empty() && p->g.locate(l[l.size() / 2], cx, cy) &&
-                                             p->dom[p->g.index(cx, cy)] && !p->in_e[p->g.index(cx, cy)];
-                  if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm)) {
-                    out->rep.dropped_short++;
-                    out->rep.dropped_length_mm += len;
-                    continue;
-                  }
-                  out->rep.line_length_mm += len;
-                  trimmed.push_back(std::move(l));
-                }
-                // Islands where no streamline long enough fits (small column
-                // tops): straight lines at d_max along d on the bed-origin grid
-                // (the baseline zigzag's lines), so no island the zigzag would
-                // carry goes without support; they are carried and joined like
-                // streamlines.
-                for (const geo::ExPolygon& island : p->inner) {
-                  const geo::BBox2 bb = geo::bbox(island);
-                  bool any = false;
-                  for (const auto& l : trimmed) {
-                    const geo::Point a = geo::to_point(l[l.size() / 2]);
-                    if (a.X >= bb.min_x && a.X <= bb.max_x && a.Y >= bb.min_y && a.Y <= bb.max_y &&
-                        geo::contains(island, a)) { any = true; break; }
-                  }
-                  if (any) continue;
-                  const auto zl = rectilinear_lines(geo::ExPolygons{island}, opt.print.angle_deg, d_max);
-                  if (zl.empty()) continue;
-                  out->rep.zigzag_islands++;
-                  for (const auto& z : zl) trimmed.push_back({geo::to_vec(z.a), geo::to_vec(z.b)});
-                }
-                out->rep.lines = trimmed.size();
-                out->rep.carried = st.carried;
-                out->rep.gap_fill_lines = st.gap_fill_lines;
-                out->rep.dropped_short += st.dropped_short;
-                out->rep.dropped_length_mm += st.dropped_length_mm;
-                out->rep.healed = st.healed;
-                for (int k = 0; k < kStopReasons; ++k) out->rep.stops[k] = st.stops[k];
-                // Gaps under the object, measured on the lines as printed.
-                {
-                  std::vector<Streamline> as_printed(trimmed.size());
-                  for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
-                  const auto dist = distance_to_lines(p->g, as_printed, d_max + 2 * opt.cell_mm);
-                  const double cell2 = p->g.cell * p->g.cell;
-                  out->rep.e_area_mm2 = p->e_area;
-                  for (size_t c = 0; c < dist.size(); ++c) {
-                    if (!p->in_e[c]) continue;
-                    const double d = std::min(double(dist[c]), d_max + 2 * opt.cell_mm);
-                    out->rep.max_gap_mm = std::max(out->rep.max_gap_mm, 2 * d);
-                    if (d > 0.5 * d_max) out->rep.uncovered_mm2 += cell2;
-                  }
-                }
-                carry = trimmed;
-                carry_index = i;
-                out->lines = std::move(trimmed);
-                if (want_debug[i]) out->streamlines = std::move(sl);
-                out->prep.reset(new Prep(std::move(*p)));
-                ++done;
-                if (std::this_thread::get_id() == caller) progress("support", 0.2 + 0.7 * double(done) / double(order.size()));
-                return out;
-              }) &
-          tbb::make_filter<std::shared_ptr<Placed>, void>(
-              tbb::filter_mode::parallel, [&](std::shared_ptr<Placed> r) {
-                progress.check();
-                Timer tm(t_connect);
-                const size_t i = r->rep.index;
-                const SupportLayer& L = support.layers[i];
-                const Prep& p = *r->prep;
-                const auto [base, top] = support_styles(L, opt.print);
-                Lines lines = std::move(r->lines);
-                geo::ExPolygons dense;
-                if (!L.interface.empty() && !p.inner.empty()) {
-                  dense = geo::intersection_ex(p.inner, L.interface);
-                  if (!dense.empty()) lines = to_lines(geo::difference_polylines(to_paths(lines), dense));
-                }
-                ConnectResult cr = connect_streamlines(lines, p.inner, copt);
-                if (want_debug[i]) dbg[i].printed_lines = lines;
-                r->rep.paths = cr.paths.size();
-                r->rep.connectors_straight = cr.straight;
-                r->rep.connectors_boundary = cr.along_boundary;
-                // One group per island; paths in nearest-neighbour order.
-                geo::Point pos{0, 0};
-                std::vector<uint8_t> used(cr.paths.size(), 0);
-                std::vector<geo::Path> paths;
-                for (const auto& pl : cr.paths) {
-                  geo::Path gp;
-                  for (const auto& v : pl) {
-                    const geo::Point q = geo::to_point(v);
-                    if (gp.empty() || gp.back() != q) gp.push_back(q);
-                  }
-                  paths.push_back(std::move(gp));
-                }
-                for (const geo::ExPolygon& island : L.S) {
-                  PathGroup g;
-                  g.travel_area = {island};
-                  const geo::BBox2 bb = geo::bbox(island);
-                  std::vector<size_t> mine;
-                  geo::ExPolygons grown;  // the island grown by 0.05 mm, for ends on its rim (made once, when needed)
-                  for (size_t k = 0; k < paths.size(); ++k) {
-                    if (used[k] || paths[k].size() < 2) continue;
-                    const geo::Point& a = paths[k].front();
-                    if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
-                    if (!geo::contains(island, a)) {
-                      if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
-                      if (!geo::contains(grown, a)) continue;
-                    }
-                    used[k] = 1;
-                    mine.push_back(k);
-                  }
-                  std::vector<uint8_t> taken(mine.size(), 0);
-                  for (size_t c = 0; c < mine.size(); ++c) {
-                    size_t best = 0;
-                    bool rev = false;
-                    double bd = 1e300;
-                    for (size_t m = 0; m < mine.size(); ++m) {
-                      if (taken[m]) continue;
-                      const auto& pp = paths[mine[m]];
-                      const double d0 = std::hypot(double(pp.front().X - pos.X), double(pp.front().Y - pos.Y));
-                      const double d1 = std::hypot(double(pp.back().X - pos.X), double(pp.back().Y - pos.Y));
-                      if (d0 < bd) { bd = d0; best = m; rev = false; }
-                      if (d1 < bd) { bd = d1; best = m; rev = true; }
-                    }
-                    taken[best] = 1;
-                    ExtrusionPath e = base;
-                    e.points = paths[mine[best]];
-                    if (rev) std::reverse(e.points.begin(), e.points.end());
-                    pos = e.points.back();
-                    g.paths.push_back(std::move(e));
-                  }
-                  const geo::ExPolygons island_inner = geo::offset_ex(geo::ExPolygons{island}, -w / 2);
-                  if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
-                  append_thin_support(island, island_inner, L, w, base, top, g.paths);
-                  if (!g.paths.empty()) out_groups[i].push_back(std::move(g));
-                }
-                if (want_debug[i]) {
-                  CurvyLayerDebug& d = dbg[i];
-                  d.index = i;
-                  d.grid = p.g;
-                  d.D = p.D;
-                  d.angle.resize(p.g.size());
-                  for (size_t c = 0; c < p.g.size(); ++c) d.angle[c] = float(p.B.cell_angle(c));
-                  d.S = L.S; d.T = L.T_above; d.C = L.C; d.E = L.E;
-                  d.O = geo::offset_ex(L.E, -opt.transition_width_mm);
-                  d.lines = std::move(r->streamlines);
-                  d.connectors = std::move(cr.connectors);
-                }
-                reps[i] = r->rep;
-              }));
-
-  for (size_t i : order) {
-    insert_support_groups(layers[i], std::move(out_groups[i]));
-    report.layers.push_back(reps[i]);
+  // What an earlier run left, and which layers a change of Q reaches directly.
+  const CurvyCache::State* old = cache && cache->state ? cache->state.get() : nullptr;
+  if (old && (old->order != order || old->vertices != mesh.vertices.size() || old->faces != mesh.faces.size() ||
+              old->debug_layers != opt.debug_layers || old->q.size() != qv.size() || old->layers.size() != n))
+    old = nullptr;  // not the same inputs: from scratch
+  std::vector<uint8_t> touched(n, 0);
+  if (old) touched = layers_touched(mesh, old->q, qv, qslabs, order, n, is_uniform(old->q));
+  else
+    for (size_t i : order) touched[i] = 1;
+  size_t top = order.size(), lowest = order.size();  // positions in `order` of the topmost and lowest touched layer
+  for (size_t k = order.size(); k-- > 0;)
+    if (touched[order[k]]) {
+      if (top == order.size()) top = k;
+      lowest = k;
+    }
+  auto state = std::make_shared<CurvyCache::State>();
+  state->q = qv;
+  state->order = order;
+  state->vertices = mesh.vertices.size();
+  state->faces = mesh.faces.size();
+  state->debug_layers = opt.debug_layers;
+  state->layers.resize(n);
+  state->fields.resize(n);
+  if (old) {
+    state->layers = old->layers;
+    state->fields = old->fields;
   }
-  if (debug)
-    for (size_t i = 0; i < n; ++i)
-      if (want_debug[i] && dbg[i].grid.size() != 0) debug->push_back(std::move(dbg[i]));
-  report.fields_s = double(t_fields.load()) * 1e-9;
-  report.streamlines_s = double(t_lines.load()) * 1e-9;
-  report.connect_s = double(t_connect.load()) * 1e-9;
+
+  std::atomic<int64_t> t_fields{0}, t_lines{0}, t_connect{0};
+  std::atomic<size_t> placed{0}, joined{0};
+  if (top < order.size()) {
+    // Serial state of the carry-over: the lines each layer leaves for the one below, as of this run.
+    std::vector<std::shared_ptr<const Lines>> lines_now(n);
+    for (size_t i : order)
+      if (state->layers[i]) lines_now[i] = state->layers[i]->lines;
+    std::vector<std::shared_ptr<const LayerState>> made(n);     // written once per layer, by one stage
+    std::vector<std::shared_ptr<const LayerFields>> fields(n);  // written by the streamline stage
+    bool carry_changed = false;  // the lines of the layer above came out different from the cache's
+    std::atomic<bool> stopping{false};  // nothing further down changes
+    size_t next = top + 1;       // input: top down
+    size_t done = 0;
+    const size_t to_run = top + 1 - (old ? lowest : 0);
+    const auto caller = std::this_thread::get_id();
+    const size_t tokens = 2 * std::max<size_t>(1, std::thread::hardware_concurrency()) + 2;
+    tbb::parallel_pipeline(
+        tokens,
+        tbb::make_filter<void, size_t>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& fc) -> size_t {
+                                         if (next == 0 || stopping.load()) { fc.stop(); return 0; }
+                                         return order[--next];
+                                       }) &
+            tbb::make_filter<size_t, std::shared_ptr<const Prep>>(
+                tbb::filter_mode::parallel,
+                [&](size_t i) {
+                  auto pr = std::make_shared<Prep>();
+                  if (stopping.load()) {
+                    pr->run = false;
+                    return std::shared_ptr<const Prep>(pr);
+                  }
+                  progress.check();
+                  Timer tm(t_fields);
+                  pr->f = state->fields[i];
+                  if (!pr->f) {
+                    const size_t t = su.t_layer(i);
+                    // f: the object's own lines on the layer this one carries.
+                    pr->f = layer_fields(su, i, t < layers.size() ? object_fill_lines(layers[t]) : std::vector<geo::Path>{});
+                  }
+                  if (!pr->f->inner.empty()) pr->D = qslabs.density(slab_of[i], pr->f->g);
+                  return std::shared_ptr<const Prep>(pr);
+                }) &
+            tbb::make_filter<std::shared_ptr<const Prep>, std::shared_ptr<Placed>>(
+                tbb::filter_mode::serial_in_order,
+                [&](std::shared_ptr<const Prep> p) -> std::shared_ptr<Placed> {
+                  if (!p->run || stopping.load()) return nullptr;
+                  progress.check();
+                  Timer tm(t_lines);
+                  const size_t i = p->f->i;
+                  const std::shared_ptr<const LayerState> cached = state->layers[i];
+                  const bool above = i + 1 < n && !support.layers[i + 1].S.empty();
+                  if (cached && !touched[i] && !(carry_changed && above)) {
+                    // Nothing this layer reads changed: it keeps its result, and so does
+                    // everything below unless a lower layer's D changed.
+                    carry_changed = false;
+                    if (i < order[lowest]) stopping.store(true);
+                    return nullptr;
+                  }
+                  auto out = std::make_shared<Placed>();
+                  out->i = i;
+                  out->prep = p;
+                  out->cached = cached;
+                  place_layer(su, *p, above ? lines_now[i + 1].get() : nullptr, want_debug[i] != 0, *out);
+                  ++placed;
+                  fields[i] = p->f;
+                  carry_changed = !cached || !cached->lines || *cached->lines != out->lines;
+                  out->join = carry_changed || want_debug[i];
+                  if (carry_changed) {
+                    lines_now[i] = std::make_shared<const Lines>(out->lines);
+                  } else if (!out->join) {
+                    // The same lines make the same paths: keep them, with this run's figures of the lines.
+                    auto st = std::make_shared<LayerState>(*cached);
+                    const CurvyLayerReport was = st->rep;
+                    st->rep = out->rep;
+                    st->rep.paths = was.paths;
+                    st->rep.connectors_straight = was.connectors_straight;
+                    st->rep.connectors_boundary = was.connectors_boundary;
+                    st->rep.e_area_mm2 = was.e_area_mm2;
+                    st->rep.uncovered_mm2 = was.uncovered_mm2;
+                    st->rep.max_gap_mm = was.max_gap_mm;
+                    made[i] = std::move(st);
+                  }
+                  ++done;
+                  if (std::this_thread::get_id() == caller)
+                    progress("support", 0.2 + 0.7 * double(done) / double(std::max<size_t>(1, to_run)));
+                  return out;
+                }) &
+            tbb::make_filter<std::shared_ptr<Placed>, void>(
+                tbb::filter_mode::parallel, [&](std::shared_ptr<Placed> r) {
+                  if (!r || !r->join) return;
+                  progress.check();
+                  Timer tm(t_connect);
+                  made[r->i] = join_layer(su, *r, want_debug[r->i] != 0);
+                  ++joined;
+                }));
+    // The run completed: its layers replace the cached ones.
+    for (size_t i : order) {
+      if (made[i]) state->layers[i] = made[i];
+      if (fields[i]) state->fields[i] = kKeepFields ? fields[i] : nullptr;
+    }
+  }
+  for (size_t i : order) {
+    const auto& ls = state->layers[i];
+    result.groups[i] = ls->groups;
+    result.report.layers.push_back(ls->rep);
+    if (ls->debug) result.debug.push_back(*ls->debug);
+  }
+  result.layers_placed = placed.load();
+  result.layers_joined = joined.load();
+  result.report.fields_s = double(t_fields.load()) * 1e-9;
+  result.report.streamlines_s = double(t_lines.load()) * 1e-9;
+  result.report.connect_s = double(t_connect.load()) * 1e-9;
+  if (cache) cache->state = std::move(state);
   progress("support", 1.0);
-  return report;
+  return result;
+}
+
+CurvyReport add_curvy_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
+                              const TriangleMesh& mesh, const std::vector<float>& quality, const CurvyOptions& opt,
+                              const Progress& progress, std::vector<CurvyLayerDebug>* debug) {
+  CurvySupport s = generate_curvy_support(layers, support, mesh, quality, opt, progress);
+  for (size_t i = 0; i < s.groups.size(); ++i)
+    if (s.groups[i]) insert_support_groups(layers[i], *s.groups[i]);
+  if (debug)
+    for (auto& d : s.debug) debug->push_back(std::move(d));
+  return s.report;
 }
 
 }  // namespace curvy

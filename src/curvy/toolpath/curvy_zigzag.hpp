@@ -12,6 +12,15 @@
 //   4. trimmed to S^i and joined end to end (connect_streamlines.hpp).
 // Fields are built in parallel and ahead; the streamlines run top-down in
 // order (carry-over); joining and toolpaths run in parallel again.
+//
+// Incremental runs (generate_curvy_support with a CurvyCache): after a change
+// of Q alone, D^i changes only on the layers whose slab holds a face with a
+// changed vertex. A layer is recomputed when its D^i changed or the lines
+// carried into it from layer i+1 changed; the run starts at the topmost
+// affected layer and stops as soon as a recomputed layer's lines equal the
+// cached ones and no layer further down is affected. The carry-over is the
+// only link between layers, so the result equals a run from scratch.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -72,6 +81,38 @@ struct CurvyLayerDebug {
   std::vector<std::vector<Vec2d>> printed_lines;  ///< the lines as joined: trimmed, short ones dropped
   std::vector<std::vector<Vec2d>> connectors;
 };
+
+/// The support of every layer from one run of the curvy pattern.
+struct CurvySupport {
+  /// Per layer index (support.layers): the support's path groups; null where there is no support.
+  std::vector<std::shared_ptr<const std::vector<PathGroup>>> groups;
+  CurvyReport report;
+  std::vector<CurvyLayerDebug> debug;  ///< the layers of opt.debug_layers that have support, ascending
+  size_t layers_placed = 0;  ///< layers whose streamlines were placed by this run
+  size_t layers_joined = 0;  ///< layers joined into paths by this run
+};
+
+/// What one run of the curvy pattern keeps for the next: per layer the lines,
+/// paths and figures, the Q it used, and the Q-independent fields (grid,
+/// domain, B^i, seeds). Valid only for the same object layers, support, mesh
+/// geometry and options: whoever holds it clears it when any of those changes
+/// (the pipeline session does). Copies share the immutable state.
+struct CurvyCache {
+  struct State;
+  std::shared_ptr<const State> state;  ///< null: nothing cached
+  void clear() { state.reset(); }
+};
+
+/// The curvy zigzag of every support layer of `support`, with f from the
+/// object's lines in `object` (the same schedule, without support). With a
+/// non-empty `cache` from an earlier run on the same inputs except Q, only the
+/// layers a change of Q reaches are recomputed (see the top of this file); the
+/// cache is replaced by this run's state when the run completes (a cancelled
+/// run leaves it as it was).
+CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& object, const SupportResult& support,
+                                    const TriangleMesh& mesh, const std::vector<float>& quality,
+                                    const CurvyOptions& opt, const Progress& progress = {},
+                                    CurvyCache* cache = nullptr);
 
 /// Fills every support layer with curvy zigzags and adds them to the layer of
 /// the same index (after a skirt, before the object). `mesh` is the placed mesh

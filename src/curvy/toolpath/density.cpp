@@ -98,6 +98,14 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
   }
 }
 
+std::vector<uint8_t> QualitySlabs::slabs_with_faces(const std::vector<uint8_t>& face_marked) const {
+  std::vector<uint8_t> out(faces_.size(), 0);
+  for (size_t k = 0; k < faces_.size(); ++k)
+    for (uint32_t f : faces_[k])
+      if (f < face_marked.size() && face_marked[f]) { out[k] = 1; break; }
+  return out;
+}
+
 std::vector<float> QualitySlabs::density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled) const {
   if (uniform_ && !sampled) return std::vector<float>(g.size(), uniform_value_);  // D ≡ Q: nothing to interpolate
   std::vector<float> d(g.size(), 0.0f);

@@ -40,6 +40,11 @@ class QualitySlabs {
   /// `sampled` (optional) receives 1 for the cells covered by the slab's surface.
   std::vector<float> density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled = nullptr) const;
   size_t faces_in(size_t k) const { return faces_[k].size(); }
+  /// Every vertex has the same Q (D is that value in every slab, with or without faces).
+  bool uniform() const { return uniform_; }
+  /// Per slab, 1 when one of its faces has `face_marked[f]` set: the slabs whose D a
+  /// change of Q on those faces can change (for incremental regeneration).
+  std::vector<uint8_t> slabs_with_faces(const std::vector<uint8_t>& face_marked) const;
 
  private:
   const TriangleMesh& mesh_;

@@ -142,14 +142,22 @@ std::vector<PathGroup> zigzag_support_layer(const SupportLayer& layer, const Zig
   return groups;
 }
 
-void add_zigzag_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
-                        const ZigzagOptions& opt, const Progress& progress) {
-  const size_t n = std::min(layers.size(), support.layers.size());
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+std::vector<std::vector<PathGroup>> zigzag_support(const SupportResult& support, const ZigzagOptions& opt,
+                                                   const Progress& progress) {
+  std::vector<std::vector<PathGroup>> out(support.layers.size());
+  tbb::parallel_for(size_t(0), out.size(), [&](size_t i) {
     progress.check();
-    insert_support_groups(layers[i], zigzag_support_layer(support.layers[i], opt));
+    out[i] = zigzag_support_layer(support.layers[i], opt);
   });
   progress("support", 1.0);
+  return out;
+}
+
+void add_zigzag_support(std::vector<LayerToolpaths>& layers, const SupportResult& support,
+                        const ZigzagOptions& opt, const Progress& progress) {
+  std::vector<std::vector<PathGroup>> groups = zigzag_support(support, opt, progress);
+  const size_t n = std::min(layers.size(), groups.size());
+  for (size_t i = 0; i < n; ++i) insert_support_groups(layers[i], std::move(groups[i]));
 }
 
 }  // namespace curvy

@@ -57,6 +57,11 @@ void append_thin_support(const geo::ExPolygon& island, const geo::ExPolygons& in
 /// Puts support groups into a layer after its skirt (which opens the layer), before the object.
 void insert_support_groups(LayerToolpaths& layer, std::vector<PathGroup> groups);
 
+/// The zigzag of every support layer (per layer index; empty where there is no
+/// support), parallel over layers.
+std::vector<std::vector<PathGroup>> zigzag_support(const SupportResult& support, const ZigzagOptions& opt,
+                                                   const Progress& progress = {});
+
 /// Adds the zigzag of every support layer to the layer of the same index,
 /// before the object's paths (after a skirt, which opens the layer). `layers`
 /// and `support.layers` are the same schedule. Parallel over layers.

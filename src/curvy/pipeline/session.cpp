@@ -1,0 +1,382 @@
+#include "curvy/pipeline/session.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "curvy/core/error.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/print/object_print.hpp"
+#include "curvy/quality/quality_io.hpp"
+#include "curvy/settings/schema.hpp"
+#include "curvy/toolpath/zigzag.hpp"
+
+namespace curvy {
+
+namespace {
+
+constexpr unsigned bit(Step s) { return 1u << unsigned(s); }
+
+// What each step reads of the others' results (the DAG in session.hpp).
+constexpr unsigned kDeps[kSteps] = {
+    0,                                                    // Place: the model
+    bit(Step::Place),                                     // Orient
+    bit(Step::Orient),                                    // Slice
+    bit(Step::Slice),                                     // ObjectToolpaths
+    bit(Step::Slice),                                     // SupportRegions
+    bit(Step::ObjectToolpaths) | bit(Step::SupportRegions) | bit(Step::Slice),  // SupportPattern (f, mesh)
+    bit(Step::ObjectToolpaths) | bit(Step::SupportPattern),                     // GCode
+};
+
+// `s` and every step that reads it, directly or not.
+unsigned with_dependents(Step s) {
+  unsigned m = bit(s);
+  for (size_t t = 0; t < kSteps; ++t)  // steps are in topological order
+    if (kDeps[t] & m) m |= 1u << t;
+  return m;
+}
+
+// `s` and every step it reads, directly or not.
+unsigned with_dependencies(Step s) {
+  unsigned m = bit(s);
+  for (size_t t = kSteps; t-- > 0;)
+    if (m & (1u << t)) m |= kDeps[t];
+  return m;
+}
+
+// The invalidation table: which steps read a setting key. The longest
+// matching prefix wins ("print.travel_speed" over "print."). Every key also
+// reaches the G-code, whose footer lists all settings. Keep it next to
+// options.cpp, the one mapping from keys to each stage's options: a key read
+// there by a stage's options belongs to that stage here.
+struct KeyRule {
+  const char* prefix;
+  unsigned steps;
+};
+constexpr unsigned kOrientIfAuto = 1u << 31;  // Orient, when orient.mode is auto before or after
+const KeyRule kKeyRules[] = {
+    {"model.", bit(Step::Place)},                  // placement_options
+    {"printer.bed_x", bit(Step::Place)},           // placement (centre, fit) and orientation's fit
+    {"printer.bed_y", bit(Step::Place)},
+    {"printer.max_z", bit(Step::Place)},
+    {"printer.", 0},                               // gcode_options only
+    {"filament.", 0},                              // gcode_options only
+    {"quality.", bit(Step::Place)},                // Q per quality.source, resolved after placement
+    {"orient.mode", bit(Step::Place)},             // placement checks the size only without orientation
+    {"orient.", kOrientIfAuto},                    // orient_options
+    {"print.layer_height", bit(Step::Slice)},      // slice_options
+    {"print.first_layer_height", bit(Step::Slice)},
+    {"print.", bit(Step::ObjectToolpaths)},        // print_options (infill_angle_deg, first_layer_speed: also
+                                                   // the support pattern's, which follows the object paths)
+    {"print.perimeters", bit(Step::ObjectToolpaths) | bit(Step::SupportRegions)},  // support_options too
+    {"print.external_perimeter_width", bit(Step::ObjectToolpaths) | bit(Step::SupportRegions)},
+    {"print.travel_speed", 0},                     // gcode_options only
+    {"print.retract_length", 0},
+    {"print.retract_speed", 0},
+    {"print.retract_before_travel", 0},
+    {"print.z_hop", 0},
+    {"print.avoid_crossing_perimeters", 0},
+    {"print.relative_e", 0},
+    {"support.", bit(Step::SupportPattern)},       // zigzag_options, curvy_options
+    {"support.overhang_angle_deg", bit(Step::SupportRegions) | kOrientIfAuto},  // support_ and orient_options
+    {"support.z_gap", bit(Step::SupportRegions)},  // support_options
+    {"support.bottom_z_gap", bit(Step::SupportRegions)},
+    {"support.xy_gap", bit(Step::SupportRegions)},
+    {"support.xy_gap_overhang", bit(Step::SupportRegions)},
+    {"support.contact_expansion", bit(Step::SupportRegions)},
+    {"support.build_plate_only", bit(Step::SupportRegions)},
+    {"support.min_area", bit(Step::SupportRegions)},
+    {"support.interface_layers", bit(Step::SupportRegions)},
+};
+
+// Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4).
+bool uses_quality(const Settings& s) { return s.orient.mode == "auto" || s.support.mode == SupportMode::Curvy; }
+bool quality_file_used(const Settings& s) { return s.quality.source == "auto" || s.quality.source == "file"; }
+
+}  // namespace
+
+const char* step_name(Step s) {
+  static const char* names[kSteps] = {"place", "orient", "slice", "object_toolpaths", "support_regions",
+                                      "support_pattern", "gcode"};
+  return names[size_t(s)];
+}
+
+unsigned steps_reading_key(const std::string& key, const Settings& before, const Settings& after) {
+  const KeyRule* best = nullptr;
+  size_t best_len = 0;
+  for (const KeyRule& r : kKeyRules) {
+    const std::string p = r.prefix;
+    const bool match = p.back() == '.' ? key.compare(0, p.size(), p) == 0 : key == p;
+    if (match && p.size() > best_len) {
+      best = &r;
+      best_len = p.size();
+    }
+  }
+  unsigned steps = bit(Step::GCode) | (best ? best->steps : 0u);
+  if (steps & kOrientIfAuto) {
+    steps &= ~kOrientIfAuto;
+    if (before.orient.mode == "auto" || after.orient.mode == "auto") steps |= bit(Step::Orient);
+  }
+  if (key == "support.mode") {
+    // Regions are the same for every pattern; they exist only when there is support.
+    const bool was = before.support.mode != SupportMode::None, is = after.support.mode != SupportMode::None;
+    steps |= was != is ? bit(Step::SupportRegions) : bit(Step::SupportPattern);
+  }
+  return steps;
+}
+
+Session::Session(SessionModel model, const Settings& settings) : model_(std::move(model)), settings_(settings) {
+  validate_settings(settings_);
+}
+
+void Session::set_settings(const Settings& s) {
+  validate_settings(s);
+  const auto before = settings_values(settings_), after = settings_values(s);
+  unsigned stale = 0;
+  for (size_t k = 0; k < after.size(); ++k)
+    if (k >= before.size() || before[k] != after[k]) stale |= steps_reading_key(after[k].first, settings_, s);
+  settings_ = s;
+  for (size_t t = 0; t < kSteps; ++t)
+    if (stale & (1u << t)) invalidate(Step(t));
+}
+
+void Session::set_quality(std::vector<float> quality, bool reorient) {
+  if (!quality.empty() && quality.size() != model_.mesh.vertices.size())
+    throw Error(ErrorKind::BadInput, "quality: " + std::to_string(quality.size()) + " values for a model of " +
+                                         std::to_string(model_.mesh.vertices.size()) +
+                                         " vertices; give one Q per vertex of the model");
+  if (quality.empty()) painted_.reset();
+  else painted_ = std::make_shared<const std::vector<float>>(std::move(quality));
+  if (reorient && settings_.orient.mode == "auto") invalidate(Step::Orient);
+  // Only the curvy pattern reads Q; its cache makes the next run incremental.
+  if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern, true);
+}
+
+void Session::set_rotation(const std::array<double, 3>& rotate_deg) {
+  if (rotate_deg == rotation_) return;
+  rotation_ = rotate_deg;
+  invalidate(Step::Slice);
+}
+
+void Session::set_debug_layers(std::vector<size_t> layers) {
+  if (layers == debug_layers_) return;
+  debug_layers_ = std::move(layers);
+  if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern);
+}
+
+void Session::invalidate(Step step, bool keep_curvy_cache) {
+  const unsigned m = with_dependents(step);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t t = 0; t < kSteps; ++t)
+      if (m & (1u << t)) results_[t].reset();
+  }
+  if (!(keep_curvy_cache && step == Step::SupportPattern)) curvy_cache_.clear();
+  if (m & bit(Step::Place)) resolved_.reset();
+}
+
+bool Session::valid(Step step) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return results_[size_t(step)] != nullptr;
+}
+
+size_t Session::runs(Step step) const { return runs_[size_t(step)]; }
+
+void Session::ensure(Step step, const Progress& progress) {
+  const unsigned need = with_dependencies(step);
+  for (size_t t = 0; t < kSteps; ++t) {
+    if (!(need & (1u << t)) || valid(Step(t))) continue;
+    run_step(Step(t), progress);
+    ++runs_[t];
+  }
+}
+
+void Session::run_step(Step step, const Progress& progress) {
+  switch (step) {
+    case Step::Place: return run_place(progress);
+    case Step::Orient: return run_orient(progress);
+    case Step::Slice: return run_slice(progress);
+    case Step::ObjectToolpaths: return run_object_toolpaths(progress);
+    case Step::SupportRegions: return run_support_regions(progress);
+    case Step::SupportPattern: return run_support_pattern(progress);
+    case Step::GCode: return run_gcode(progress);
+  }
+}
+
+template <class T>
+std::shared_ptr<const T> Session::get(Step s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::static_pointer_cast<const T>(results_[size_t(s)]);
+}
+
+void Session::put(Step s, std::shared_ptr<const void> result) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  results_[size_t(s)] = std::move(result);
+}
+
+std::shared_ptr<const PlacedModel> Session::placed() const { return get<PlacedModel>(Step::Place); }
+std::shared_ptr<const OrientedModel> Session::oriented() const { return get<OrientedModel>(Step::Orient); }
+std::shared_ptr<const SlicedModel> Session::sliced() const { return get<SlicedModel>(Step::Slice); }
+std::shared_ptr<const ObjectPaths> Session::object_toolpaths() const { return get<ObjectPaths>(Step::ObjectToolpaths); }
+std::shared_ptr<const SupportRegions> Session::support_regions() const {
+  return get<SupportRegions>(Step::SupportRegions);
+}
+std::shared_ptr<const SupportPaths> Session::support_paths() const { return get<SupportPaths>(Step::SupportPattern); }
+std::shared_ptr<const GcodeOutput> Session::gcode() const { return get<GcodeOutput>(Step::GCode); }
+std::shared_ptr<const std::vector<float>> Session::pattern_quality() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pattern_q_;
+}
+
+std::shared_ptr<const std::vector<float>> Session::quality_for_steps(StageTimings& timings) {
+  if (painted_) return painted_;
+  const auto placed = get<PlacedModel>(Step::Place);
+  if (!placed->quality_source.empty()) return std::shared_ptr<const std::vector<float>>(placed, &placed->quality);
+  if (!resolved_) {
+    ScopedStage t(timings, "quality");
+    resolved_ = std::make_shared<const std::vector<float>>(resolve_quality(placed->mesh, settings_.quality).values);
+  }
+  return resolved_;
+}
+
+void Session::run_place(const Progress&) {
+  auto r = std::make_shared<PlacedModel>();
+  r->mesh = model_.mesh;
+  {
+    ScopedStage t(r->timings, "place");
+    r->placement = place_for_settings(r->mesh, settings_);
+  }
+  // Q when a step reads it, or whenever it is cheap; saliency is not computed for nothing.
+  const bool cheap = settings_.quality.source == "uniform" ||
+                     (quality_file_used(settings_) && !r->mesh.quality.empty() &&
+                      r->mesh.quality.size() == r->mesh.vertices.size());
+  if (uses_quality(settings_) || cheap) {
+    ScopedStage t(r->timings, "quality");
+    QualitySource q = resolve_quality(r->mesh, settings_.quality);
+    if (q.source == "file" && !model_.quality_file.empty()) q.source = "file " + model_.quality_file;
+    r->quality = std::move(q.values);
+    r->quality_source = std::move(q.source);
+  }
+  put(Step::Place, std::move(r));
+}
+
+void Session::run_orient(const Progress& progress) {
+  const auto placed = get<PlacedModel>(Step::Place);
+  auto r = std::make_shared<OrientedModel>();
+  r->mesh = placed->mesh;
+  if (settings_.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
+    const auto q = quality_for_steps(r->timings);
+    ScopedStage t(r->timings, "orient");
+    // Rotates and re-places the vertices in place: Q stays aligned with them.
+    r->orient = orient_placed_mesh(r->mesh, *q, settings_, progress);
+    r->optimised = true;
+    r->message = orient_message(r->orient) + ", quality from " +
+                 (painted_ ? std::string("painting") : placed->quality_source.empty() ? settings_.quality.source
+                                                                                      : placed->quality_source);
+  }
+  put(Step::Orient, std::move(r));
+}
+
+void Session::run_slice(const Progress& progress) {
+  const auto oriented = get<OrientedModel>(Step::Orient);
+  auto r = std::make_shared<SlicedModel>();
+  r->mesh = oriented->mesh;
+  if (rotation_ != std::array<double, 3>{0, 0, 0}) {
+    ScopedStage t(r->timings, "rotate");
+    PlacementOptions p = placement_options(settings_);
+    p.scale = 1;
+    p.up = UpAxis::Z;
+    p.rotate_deg = rotation_;
+    place_on_bed(r->mesh, p);
+  }
+  {
+    ScopedStage t(r->timings, "slice");
+    r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
+    bool any = false;
+    for (const auto& l : r->slices.layers) any = any || !l.regions.empty();
+    if (!any) {
+      char h[160];
+      std::snprintf(h, sizeof h, "the model is thinner than one layer (height %.4g mm, first layer %.3g mm)",
+                    r->mesh.bbox().size().z, settings_.print.first_layer_height);
+      throw Error(ErrorKind::BadInput, std::string(h) + ": nothing to print; check model.scale and the file's units "
+                                                        "(and model.up for +Y-up files)");
+    }
+    if (r->slices.report.open_chains_closed > 0)
+      r->messages.push_back("slicing: closed " + std::to_string(r->slices.report.open_chains_closed) +
+                            " open contours (holes in the mesh)");
+  }
+  put(Step::Slice, std::move(r));
+}
+
+void Session::run_object_toolpaths(const Progress& progress) {
+  const auto sliced = get<SlicedModel>(Step::Slice);
+  auto r = std::make_shared<ObjectPaths>();
+  {
+    ScopedStage t(r->timings, "toolpaths");
+    r->layers = generate_object_toolpaths(sliced->slices.layers, print_options(settings_), progress);
+  }
+  put(Step::ObjectToolpaths, std::move(r));
+}
+
+void Session::run_support_regions(const Progress& progress) {
+  const auto sliced = get<SlicedModel>(Step::Slice);
+  auto r = std::make_shared<SupportRegions>();
+  if (settings_.support.mode != SupportMode::None) {
+    ScopedStage t(r->timings, "support_regions");
+    r->support = generate_support_regions(sliced->slices.layers, support_options(settings_), progress);
+  }
+  put(Step::SupportRegions, std::move(r));
+}
+
+void Session::run_support_pattern(const Progress& progress) {
+  const auto sliced = get<SlicedModel>(Step::Slice);
+  const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
+  const auto regions = get<SupportRegions>(Step::SupportRegions);
+  auto r = std::make_shared<SupportPaths>();
+  r->mode = settings_.support.mode;
+  r->groups.resize(object->layers.size());
+  std::shared_ptr<const std::vector<float>> q;
+  if (r->mode == SupportMode::Curvy) q = quality_for_steps(r->timings);
+  if (r->mode == SupportMode::Zigzag) {
+    ScopedStage t(r->timings, "support_pattern");
+    auto groups = zigzag_support(regions->support, zigzag_options(settings_), progress);
+    for (size_t i = 0; i < groups.size() && i < r->groups.size(); ++i)
+      if (!groups[i].empty()) r->groups[i] = std::make_shared<const std::vector<PathGroup>>(std::move(groups[i]));
+  } else if (r->mode == SupportMode::Curvy) {
+    ScopedStage t(r->timings, "support_pattern");
+    CurvyOptions copt = curvy_options(settings_);
+    copt.debug_layers = debug_layers_;
+    CurvySupport c = generate_curvy_support(object->layers, regions->support, sliced->mesh, *q, copt, progress,
+                                            &curvy_cache_);
+    for (size_t i = 0; i < c.groups.size() && i < r->groups.size(); ++i) r->groups[i] = std::move(c.groups[i]);
+    r->curvy = std::move(c.report);
+    r->debug = std::move(c.debug);
+    r->layers_placed = c.layers_placed;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pattern_q_ = q;
+  }
+  put(Step::SupportPattern, std::move(r));
+}
+
+void Session::run_gcode(const Progress& progress) {
+  const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
+  const auto paths = get<SupportPaths>(Step::SupportPattern);
+  auto r = std::make_shared<GcodeOutput>();
+  {
+    ScopedStage t(r->timings, "gcode");
+    progress("gcode", 0);
+    // Support first on each layer (after a skirt, which opens it), then the object.
+    std::vector<LayerToolpaths> layers = object->layers;
+    for (size_t i = 0; i < layers.size() && i < paths->groups.size(); ++i)
+      if (paths->groups[i]) insert_support_groups(layers[i], *paths->groups[i]);
+    std::ostringstream out;
+    r->stats = write_gcode(out, layers, gcode_options(settings_), settings_values(settings_));
+    r->text = std::move(out).str();
+    progress("gcode", 1);
+  }
+  put(Step::GCode, std::move(r));
+}
+
+}  // namespace curvy

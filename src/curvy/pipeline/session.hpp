@@ -1,0 +1,192 @@
+#pragma once
+// A pipeline session: the named steps from a loaded model to G-code, each
+// caching its result, invalidated by setting key (PrusaSlicer's print steps,
+// Print.hpp posSlice ... posSupportMaterial and PrintApply.cpp; STYLE.md
+// habit 4). The CLI runs every step once through it (run_slice_job); the
+// Studio keeps one and re-runs only what a change made stale.
+//
+//   Place -> Orient -> Slice -> ObjectToolpaths ---------------> GCode
+//                            \-> SupportRegions -> SupportPattern -^
+//                                  (ObjectToolpaths -^ : f, Sec. 3.4.1)
+//
+// - set_settings compares old and new key by key; each changed key stales the
+//   steps that read it (the table in session.cpp) and everything after them.
+// - set_quality (a paint stroke) stales only the support pattern, which then
+//   recomputes only the layers the change reaches (curvy_zigzag.hpp).
+// - set_rotation (the manual rotation, applied after orientation) stales from
+//   slicing on.
+// - ensure(step) computes the stale steps up to `step`. A cancelled or failed
+//   step stays stale; the results before it stay.
+//
+// Threads: one thread at a time calls the non-const members (ensure and the
+// set_* calls; in the Studio the worker runs ensure and the UI calls set_*
+// only when no ensure is running). The result accessors return immutable
+// snapshots (shared_ptr<const ...>) and may be called from any thread at any
+// time, also while ensure runs: a snapshot is the last completed result of
+// the step (null while stale) and stays valid however long it is held.
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "curvy/core/progress.hpp"
+#include "curvy/core/timer.hpp"
+#include "curvy/gcode/writer.hpp"
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/placement.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/path/toolpaths.hpp"
+#include "curvy/settings/settings.hpp"
+#include "curvy/slicing/slicer.hpp"
+#include "curvy/support/support_regions.hpp"
+#include "curvy/toolpath/curvy_zigzag.hpp"
+
+namespace curvy {
+
+/// The named steps, in the order they run.
+enum class Step { Place, Orient, Slice, ObjectToolpaths, SupportRegions, SupportPattern, GCode };
+inline constexpr size_t kSteps = 7;
+/// "place", "orient", ... for messages and benchmarks.
+const char* step_name(Step s);
+
+/// The model a session works on.
+struct SessionModel {
+  /// Loaded and repaired, in the file's own coordinates. mesh.quality: a quality
+  /// file's or the file's own Q per vertex (empty when there is none).
+  TriangleMesh mesh;
+  std::string quality_file;  ///< the quality file's path, for reports ("" when none)
+};
+
+/// Place: scaled, turned and dropped on the bed; Q resolved per quality.source
+/// when a step uses it or it is cheap (as prepare_model).
+struct PlacedModel {
+  TriangleMesh mesh;                 ///< build coordinates, mm
+  PlacementResult placement;
+  std::vector<float> quality;        ///< per vertex of `mesh`; empty when not resolved
+  std::string quality_source;        ///< "" when not resolved
+  StageTimings timings;              ///< "place", "quality"
+};
+
+/// Orient: with orient.mode=auto, the placed mesh rotated to the optimum (Sec. 3.3).
+struct OrientedModel {
+  TriangleMesh mesh;
+  bool optimised = false;            ///< orient.mode=auto ran
+  OrientResult orient;
+  std::string message;               ///< "orient: rotated ...", "" when not optimised
+  StageTimings timings;
+};
+
+/// Slice: the mesh as sliced (after the manual rotation) and its layers.
+struct SlicedModel {
+  TriangleMesh mesh;                 ///< the build mesh; Q is per vertex of it (same indexing)
+  SliceResult slices;
+  std::vector<std::string> messages;
+  StageTimings timings;
+};
+
+/// ObjectToolpaths: the object's own paths per layer, without support.
+struct ObjectPaths {
+  std::vector<LayerToolpaths> layers;
+  StageTimings timings;
+};
+
+/// SupportRegions: S, T, C, E per layer (empty when support.mode=none).
+struct SupportRegions {
+  SupportResult support;
+  StageTimings timings;
+};
+
+/// SupportPattern: the support's paths per layer (zigzag or curvy).
+struct SupportPaths {
+  SupportMode mode = SupportMode::None;
+  /// Per layer index: the support's path groups; null where there is none.
+  std::vector<std::shared_ptr<const std::vector<PathGroup>>> groups;
+  CurvyReport curvy;                 ///< mode = curvy
+  std::vector<CurvyLayerDebug> debug;  ///< the debug layers asked for (set_debug_layers)
+  size_t layers_placed = 0;          ///< curvy: layers whose streamlines this run placed
+  StageTimings timings;
+};
+
+/// GCode: the text and its figures.
+struct GcodeOutput {
+  std::string text;
+  GcodeStats stats;
+  StageTimings timings;
+};
+
+class Session {
+ public:
+  /// Throws Error(BadSettings) when `settings` are invalid.
+  Session(SessionModel model, const Settings& settings);
+
+  const Settings& settings() const { return settings_; }
+  /// New settings: stales the steps that read a changed key. Throws
+  /// Error(BadSettings) (and changes nothing) when they are invalid.
+  void set_settings(const Settings& settings);
+  /// Q per vertex of the model (a paint stroke); empty: back to quality.source.
+  /// Stales the support pattern only (curvy reads Q), or with `reorient` and
+  /// orient.mode=auto the orientation too. Throws Error(BadInput) on a size mismatch.
+  void set_quality(std::vector<float> quality, bool reorient = false);
+  /// The manual rotation (degrees about X, then Y, then Z) applied after orientation,
+  /// then dropped and centred on the bed again. Stales from slicing on.
+  void set_rotation(const std::array<double, 3>& rotate_deg);
+  const std::array<double, 3>& rotation() const { return rotation_; }
+  /// Layers whose curvy fields and lines are kept for pictures. Stales the pattern.
+  void set_debug_layers(std::vector<size_t> layers);
+
+  /// Computes the stale steps up to and including `step`. Throws curvy::Error
+  /// or Cancelled; the step that threw and those after it stay stale.
+  void ensure(Step step, const Progress& progress = {});
+  /// Whether `step` has a current result.
+  bool valid(Step step) const;
+  /// How many times `step` has run to completion (for tests and benchmarks).
+  size_t runs(Step step) const;
+
+  // Snapshots of the last completed results (null while stale).
+  std::shared_ptr<const PlacedModel> placed() const;
+  std::shared_ptr<const OrientedModel> oriented() const;
+  std::shared_ptr<const SlicedModel> sliced() const;
+  std::shared_ptr<const ObjectPaths> object_toolpaths() const;
+  std::shared_ptr<const SupportRegions> support_regions() const;
+  std::shared_ptr<const SupportPaths> support_paths() const;
+  std::shared_ptr<const GcodeOutput> gcode() const;
+  /// Q the support pattern used last (per vertex of the sliced mesh); null before.
+  std::shared_ptr<const std::vector<float>> pattern_quality() const;
+
+ private:
+  void invalidate(Step step, bool keep_curvy_cache = false);
+  void run_step(Step step, const Progress& progress);
+  void run_place(const Progress& progress);
+  void run_orient(const Progress& progress);
+  void run_slice(const Progress& progress);
+  void run_object_toolpaths(const Progress& progress);
+  void run_support_regions(const Progress& progress);
+  void run_support_pattern(const Progress& progress);
+  void run_gcode(const Progress& progress);
+  /// Q for the steps that read it: the painted one, else the placed model's
+  /// (resolved here on first need when placement did not).
+  std::shared_ptr<const std::vector<float>> quality_for_steps(StageTimings& timings);
+  template <class T>
+  std::shared_ptr<const T> get(Step s) const;
+  void put(Step s, std::shared_ptr<const void> result);
+
+  SessionModel model_;
+  Settings settings_;
+  std::array<double, 3> rotation_{0, 0, 0};
+  std::vector<size_t> debug_layers_;
+  std::shared_ptr<const std::vector<float>> painted_;   ///< set_quality's Q; null: quality.source
+  std::shared_ptr<const std::vector<float>> resolved_;  ///< Q resolved after placement on demand
+  std::shared_ptr<const std::vector<float>> pattern_q_;
+  CurvyCache curvy_cache_;
+  std::array<size_t, kSteps> runs_{};
+  mutable std::mutex mutex_;                            ///< guards results_ and pattern_q_
+  std::array<std::shared_ptr<const void>, kSteps> results_;
+};
+
+/// Which steps a change of `key` stales directly (a bit per Step), given the
+/// old and new settings; the steps after them follow by dependency. Exposed for tests.
+unsigned steps_reading_key(const std::string& key, const Settings& before, const Settings& after);
+
+}  // namespace curvy

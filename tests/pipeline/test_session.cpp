@@ -1,0 +1,324 @@
+// The pipeline session: a changed key re-runs the steps that read it and no
+// other (counted by the session's run counters); a quality stroke re-runs the
+// support pattern only and comes out as a run from scratch; a rotation re-runs
+// from slicing on; a cancelled run leaves the earlier results and a cache that
+// still gives the from-scratch answer.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "curvy/core/error.hpp"
+#include "curvy/gcode/reader.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/validate.hpp"
+#include "curvy/pipeline/session.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/settings/schema.hpp"
+#include "test_support.hpp"
+
+using namespace curvy;
+
+namespace {
+
+// PrusaSlicer's low-poly bunny at 0.4 (about 20 mm tall): overhangs under the
+// chin and the tail, curvy supports, 0.3 mm layers and d_max 3 mm to keep the test quick.
+SessionModel bunny_model() {
+  SessionModel m;
+  const auto file = test::shared_models_dir() / "bunny_lowpoly.stl";
+  m.mesh = load_mesh(file);
+  validate_and_repair(m.mesh, file.string());
+  return m;
+}
+
+Settings bunny_settings() {
+  Settings s;
+  s.model.scale = 0.4;
+  s.support.d_max = 3;
+  s.print.layer_height = 0.3;
+  s.print.first_layer_height = 0.3;
+  s.support.mode = SupportMode::Curvy;
+  s.quality.source = "uniform";
+  return s;
+}
+
+std::array<size_t, kSteps> counts(const Session& s) {
+  std::array<size_t, kSteps> c{};
+  for (size_t t = 0; t < kSteps; ++t) c[t] = s.runs(Step(t));
+  return c;
+}
+
+// Which steps ran between two counts, as a bit mask per Step.
+unsigned ran(const std::array<size_t, kSteps>& before, const Session& s) {
+  unsigned m = 0;
+  for (size_t t = 0; t < kSteps; ++t)
+    if (s.runs(Step(t)) != before[t]) m |= 1u << t;
+  return m;
+}
+constexpr unsigned from(Step s) {  // s and every step after it in the chain
+  unsigned m = 0;
+  for (size_t t = size_t(s); t < kSteps; ++t) m |= 1u << t;
+  return m;
+}
+constexpr unsigned bit(Step s) { return 1u << unsigned(s); }
+
+std::string fresh_gcode(const SessionModel& model, const Settings& s, const std::vector<float>& q = {},
+                        std::array<double, 3> rot = {0, 0, 0}) {
+  Session fresh(model, s);
+  fresh.set_rotation(rot);
+  if (!q.empty()) fresh.set_quality(q);
+  fresh.ensure(Step::GCode);
+  return fresh.gcode()->text;
+}
+
+// Raises Q to 1 within `radius` of model vertex `centre` (positions in build
+// coordinates of `mesh`, which has the model's vertex indexing).
+void stroke(std::vector<float>& q, const TriangleMesh& mesh, size_t centre, double radius) {
+  const Vec3d c = mesh.vertices[centre];
+  for (size_t v = 0; v < mesh.vertices.size(); ++v)
+    if (norm(mesh.vertices[v] - c) <= radius) q[v] = 1.0f;
+}
+
+// Vertices of faces that face down (need support), highest first.
+std::vector<size_t> overhang_vertices(const TriangleMesh& mesh) {
+  std::vector<size_t> out;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Vec3d n = mesh.face_normal(f);
+    if (n.z < -0.8 * norm(n) && mesh.vertices[mesh.faces[f][0]].z > 1.5) out.push_back(mesh.faces[f][0]);
+  }
+  std::sort(out.begin(), out.end(), [&](size_t a, size_t b) { return mesh.vertices[a].z > mesh.vertices[b].z; });
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+size_t support_extrusions(const std::string& gcode) {
+  size_t n = 0;
+  for (const auto& m : parse_gcode_text(gcode).moves) n += m.extrudes() && m.type.rfind("Support", 0) == 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
+  const SessionModel model = bunny_model();
+  Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  for (size_t t = 0; t < kSteps; ++t) EXPECT_EQ(session.runs(Step(t)), 1u) << step_name(Step(t));
+  ASSERT_GT(support_extrusions(session.gcode()->text), 0u);
+
+  struct Case {
+    const char* assignment;
+    unsigned expect;
+  };
+  const Case cases[] = {
+      {"support.d_min_ratio=0.5", bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"support.z_gap=0.3", bit(Step::SupportRegions) | bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"support.mode=zigzag", bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"support.mode=curvy", bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"print.travel_speed=120", bit(Step::GCode)},
+      {"filament.temperature=205", bit(Step::GCode)},
+      {"print.infill_density=0.3", bit(Step::ObjectToolpaths) | bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"print.layer_height=0.25", from(Step::Slice)},
+      {"orient.omega=0.5", bit(Step::GCode)},  // orient.mode=none: nothing reads it but the footer
+      {"model.rotate_deg=[0,0,10]", from(Step::Place)},
+  };
+  for (const Case& c : cases) {
+    const auto before = counts(session);
+    apply_override(s, c.assignment);
+    session.set_settings(s);
+    session.ensure(Step::GCode);
+    EXPECT_EQ(ran(before, session), c.expect) << c.assignment;
+  }
+  // The same settings again: nothing is stale.
+  const auto before = counts(session);
+  session.set_settings(s);
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), 0u);
+  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s));
+}
+
+// Every key of the schema, changed on a session that has run: the steps it
+// re-runs give the G-code of a session that starts from the new settings, so
+// the invalidation table misses no reader of the key.
+TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
+  SessionModel model;
+  model.mesh = test::make_t_shape();
+  Settings base;
+  base.model.scale = 0.5;
+  base.print.layer_height = 0.3;
+  base.print.first_layer_height = 0.3;
+  base.support.mode = SupportMode::Curvy;
+  base.quality.source = "uniform";
+  base.quality.uniform_value = 0.5;
+  Session session(model, base);
+  session.ensure(Step::GCode);
+  size_t tried = 0;
+  for (const SettingInfo& info : settings_schema()) {
+    Settings s = base;
+    const std::string v = info.get(base);
+    std::string nv;
+    switch (info.type) {
+      case SettingType::Boolean: nv = v == "true" ? "false" : "true"; break;
+      case SettingType::Choice:
+        for (const auto& c : info.choices)
+          if (c != v && nv.empty()) nv = c;
+        break;
+      case SettingType::String: nv = v + " ; changed"; break;
+      case SettingType::Vec3: nv = "[0,0,15]"; break;
+      case SettingType::Number:
+      case SettingType::Integer: {
+        const double x = std::stod(v);
+        double y = x == 0 ? 1 : x * 1.2;
+        if (info.min <= info.max) y = std::clamp(y, info.min, info.max);
+        if (y == x) y = info.min;
+        nv = info.type == SettingType::Integer ? std::to_string(long(std::lround(y))) : std::to_string(y);
+        break;
+      }
+    }
+    if (nv.empty() || nv == v) continue;
+    try {
+      apply_setting(s, info.key, nv);
+      validate_settings(s);
+    } catch (const Error&) {
+      continue;  // a value that breaks a relation between keys: not this test's business
+    }
+    std::string expect;
+    try {
+      expect = fresh_gcode(model, s);
+    } catch (const Error&) {
+      continue;  // e.g. a bed too small for the model
+    }
+    session.set_settings(s);
+    session.ensure(Step::GCode);
+    EXPECT_EQ(session.gcode()->text, expect) << info.key << " = " << nv;
+    session.set_settings(base);
+    ++tried;
+  }
+  EXPECT_GT(tried, 60u);
+}
+
+TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
+  const SessionModel model = bunny_model();
+  Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  const TriangleMesh& built = session.sliced()->mesh;
+  const std::vector<size_t> candidates = overhang_vertices(built);
+  ASSERT_GE(candidates.size(), 3u);
+  std::vector<float> q(model.mesh.vertices.size(), 0.0f);
+  const size_t support_layers = session.support_paths()->curvy.layers.size();
+  ASSERT_GT(support_layers, 5u);
+  size_t fewer = 0;
+  for (size_t k = 0; k < 3; ++k) {
+    stroke(q, built, candidates[k * candidates.size() / 3], 2.0);
+    const auto before = counts(session);
+    session.set_quality(q);
+    EXPECT_FALSE(session.valid(Step::SupportPattern));
+    EXPECT_TRUE(session.valid(Step::ObjectToolpaths));
+    session.ensure(Step::GCode);
+    EXPECT_EQ(ran(before, session), bit(Step::SupportPattern) | bit(Step::GCode));
+    // The first stroke leaves uniform Q (every layer's D changes); later ones touch a few layers.
+    if (k > 0 && session.support_paths()->layers_placed < support_layers) ++fewer;
+    const std::string expect = fresh_gcode(model, s, q);
+    EXPECT_EQ(session.gcode()->text, expect) << "stroke " << k;
+  }
+  EXPECT_GE(fewer, 1u) << "no stroke ran fewer layers than a run from scratch";
+  // Q reaches the pattern only in curvy mode: the zigzag ignores strokes.
+  apply_override(s, "support.mode=zigzag");
+  session.set_settings(s);
+  session.ensure(Step::GCode);
+  const auto before = counts(session);
+  stroke(q, built, candidates.back(), 3.0);
+  session.set_quality(q);
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), 0u);
+}
+
+TEST(Session, RotationRerunsFromSlicing) {
+  const SessionModel model = bunny_model();
+  const Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  const Vec3d size0 = session.sliced()->mesh.bbox().size();
+  const auto before = counts(session);
+  session.set_rotation({90, 0, 0});
+  EXPECT_TRUE(session.valid(Step::Orient));
+  EXPECT_FALSE(session.valid(Step::Slice));
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), from(Step::Slice));
+  const Vec3d size1 = session.sliced()->mesh.bbox().size();
+  EXPECT_NEAR(size1.z, size0.y, 1e-6);  // about X: Y becomes Z
+  EXPECT_NEAR(session.sliced()->mesh.bbox().min.z, 0, 1e-9);  // dropped on the bed again
+  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s, {}, {90, 0, 0}));
+}
+
+TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
+  const SessionModel model = bunny_model();
+  const Settings s = bunny_settings();
+  Session session(model, s);
+  CancelToken cancel;
+  Progress p;
+  p.cancel = &cancel;
+  p.report = [&](std::string_view stage, double) {  // in the pattern (the regions report "support" too)
+    if (stage == "support" && session.valid(Step::SupportRegions)) cancel.cancel();
+  };
+  EXPECT_THROW(session.ensure(Step::GCode, p), Cancelled);
+  EXPECT_TRUE(session.valid(Step::Slice));
+  EXPECT_TRUE(session.valid(Step::ObjectToolpaths));
+  EXPECT_TRUE(session.valid(Step::SupportRegions));
+  EXPECT_FALSE(session.valid(Step::SupportPattern));
+  EXPECT_FALSE(session.valid(Step::GCode));
+  EXPECT_EQ(session.gcode(), nullptr);
+  const auto sliced = session.sliced();
+  ASSERT_NE(sliced, nullptr);
+  session.ensure(Step::GCode);  // resumes at the pattern
+  EXPECT_EQ(session.runs(Step::Slice), 1u);
+  EXPECT_EQ(session.sliced(), sliced);
+  const std::string first = session.gcode()->text;
+  EXPECT_EQ(first, fresh_gcode(model, s));
+
+  // A stroke whose incremental run is cancelled half-way; the next run still equals a fresh one.
+  std::vector<float> q(model.mesh.vertices.size(), 0.0f);
+  const auto cands = overhang_vertices(sliced->mesh);
+  ASSERT_FALSE(cands.empty());
+  stroke(q, sliced->mesh, cands.front(), 2.0);
+  session.set_quality(q);
+  session.ensure(Step::GCode);
+  stroke(q, sliced->mesh, cands[cands.size() / 2], 2.0);
+  session.set_quality(q);
+  CancelToken cancel2;
+  int reports = 0;
+  p.cancel = &cancel2;
+  p.report = [&](std::string_view stage, double) {
+    if (stage == "support" && ++reports == 2) cancel2.cancel();  // the regions are valid: the pattern's
+  };
+  try {
+    session.ensure(Step::GCode, p);
+  } catch (const Cancelled&) {
+  }
+  const auto snapshot = session.gcode();  // null when the cancel came in time, else the finished run
+  session.ensure(Step::GCode);
+  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s, q));
+  if (snapshot) {
+    EXPECT_EQ(snapshot->text, session.gcode()->text);
+  }
+}
+
+TEST(Session, SnapshotsOutliveInvalidation) {
+  const SessionModel model = bunny_model();
+  Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  const auto paths = session.support_paths();
+  const auto gcode = session.gcode();
+  apply_override(s, "support.d_max=3");
+  session.set_settings(s);
+  EXPECT_EQ(session.support_paths(), nullptr);
+  ASSERT_NE(paths, nullptr);
+  size_t groups = 0;
+  for (const auto& g : paths->groups) groups += g ? g->size() : 0;
+  EXPECT_GT(groups, 0u);
+  EXPECT_GT(support_extrusions(gcode->text), 0u);
+  EXPECT_THROW(session.set_quality(std::vector<float>(3, 0.f)), Error);
+}
