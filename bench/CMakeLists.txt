@@ -6,3 +6,7 @@ target_link_libraries(bench_stages PRIVATE curvy_pipeline curvy_flags)
 target_compile_definitions(bench_stages PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
 # Saliency and build-orientation timings on the bunny, armadillo and umbrella.
 add_subdirectory(orient_saliency)
+# Regenerating after a paint stroke: a pipeline session on the bunny (issue 8).
+add_executable(bench_session bench_session.cpp)
+target_link_libraries(bench_session PRIVATE curvy_pipeline curvy_flags)
+target_compile_definitions(bench_session PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")

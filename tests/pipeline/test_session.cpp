@@ -21,7 +21,7 @@ using namespace curvy;
 
 namespace {
 
-// PrusaSlicer's low-poly bunny at 0.4 (about 20 mm tall): overhangs under the
+// PrusaSlicer's low-poly bunny at 0.15 (about 16 mm tall): overhangs under the
 // chin and the tail, curvy supports, 0.3 mm layers and d_max 3 mm to keep the test quick.
 SessionModel bunny_model() {
   SessionModel m;
@@ -33,7 +33,7 @@ SessionModel bunny_model() {
 
 Settings bunny_settings() {
   Settings s;
-  s.model.scale = 0.4;
+  s.model.scale = 0.15;
   s.support.d_max = 3;
   s.print.layer_height = 0.3;
   s.print.first_layer_height = 0.3;
@@ -91,6 +91,18 @@ std::vector<size_t> overhang_vertices(const TriangleMesh& mesh) {
   return out;
 }
 
+// "" when equal, else the first line that differs in each (G-code is long: no whole-text failure output).
+std::string first_difference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  size_t line = 1, i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i]) line += a[i++] == '\n';
+  auto line_at = [&](const std::string& t) {
+    const size_t s0 = t.rfind('\n', i == 0 ? 0 : i - 1), e = t.find('\n', i);
+    return t.substr(s0 == std::string::npos ? 0 : s0 + 1, e == std::string::npos ? std::string::npos : e - s0 - 1);
+  };
+  return "line " + std::to_string(line) + ": '" + line_at(a) + "' vs '" + line_at(b) + "'";
+}
+
 size_t support_extrusions(const std::string& gcode) {
   size_t n = 0;
   for (const auto& m : parse_gcode_text(gcode).moves) n += m.extrudes() && m.type.rfind("Support", 0) == 0;
@@ -135,17 +147,20 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
   session.set_settings(s);
   session.ensure(Step::GCode);
   EXPECT_EQ(ran(before, session), 0u);
-  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s));
+  EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s)), "");
 }
 
 // Every key of the schema, changed on a session that has run: the steps it
 // re-runs give the G-code of a session that starts from the new settings, so
 // the invalidation table misses no reader of the key.
 TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
+  // PrusaSlicer's U overhang at 0.6 (6 mm): support under the arm, beside the wall and on the object.
   SessionModel model;
-  model.mesh = test::make_t_shape();
+  const auto file = test::shared_models_dir() / "u_overhang.obj";
+  model.mesh = load_mesh(file);
+  validate_and_repair(model.mesh, file.string());
   Settings base;
-  base.model.scale = 0.5;
+  base.model.scale = 0.6;
   base.print.layer_height = 0.3;
   base.print.first_layer_height = 0.3;
   base.support.mode = SupportMode::Curvy;
@@ -153,6 +168,8 @@ TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
   base.quality.uniform_value = 0.5;
   Session session(model, base);
   session.ensure(Step::GCode);
+  const std::string base_gcode = session.gcode()->text;
+  ASSERT_GT(support_extrusions(base_gcode), 20u);
   size_t tried = 0;
   for (const SettingInfo& info : settings_schema()) {
     Settings s = base;
@@ -191,8 +208,11 @@ TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
     }
     session.set_settings(s);
     session.ensure(Step::GCode);
-    EXPECT_EQ(session.gcode()->text, expect) << info.key << " = " << nv;
+    EXPECT_EQ(first_difference(session.gcode()->text, expect), "") << info.key << " = " << nv;
+    // Back, and run, so that the next key starts from a session with nothing stale.
     session.set_settings(base);
+    session.ensure(Step::GCode);
+    EXPECT_EQ(first_difference(session.gcode()->text, base_gcode), "") << info.key << " back";
     ++tried;
   }
   EXPECT_GT(tried, 60u);
@@ -221,7 +241,7 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
     // The first stroke leaves uniform Q (every layer's D changes); later ones touch a few layers.
     if (k > 0 && session.support_paths()->layers_placed < support_layers) ++fewer;
     const std::string expect = fresh_gcode(model, s, q);
-    EXPECT_EQ(session.gcode()->text, expect) << "stroke " << k;
+    EXPECT_EQ(first_difference(session.gcode()->text, expect), "") << "stroke " << k;
   }
   EXPECT_GE(fewer, 1u) << "no stroke ran fewer layers than a run from scratch";
   // Q reaches the pattern only in curvy mode: the zigzag ignores strokes.
@@ -250,7 +270,7 @@ TEST(Session, RotationRerunsFromSlicing) {
   const Vec3d size1 = session.sliced()->mesh.bbox().size();
   EXPECT_NEAR(size1.z, size0.y, 1e-6);  // about X: Y becomes Z
   EXPECT_NEAR(session.sliced()->mesh.bbox().min.z, 0, 1e-9);  // dropped on the bed again
-  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s, {}, {90, 0, 0}));
+  EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, {}, {90, 0, 0})), "");
 }
 
 TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
@@ -276,7 +296,7 @@ TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
   EXPECT_EQ(session.runs(Step::Slice), 1u);
   EXPECT_EQ(session.sliced(), sliced);
   const std::string first = session.gcode()->text;
-  EXPECT_EQ(first, fresh_gcode(model, s));
+  EXPECT_EQ(first_difference(first, fresh_gcode(model, s)), "");
 
   // A stroke whose incremental run is cancelled half-way; the next run still equals a fresh one.
   std::vector<float> q(model.mesh.vertices.size(), 0.0f);
@@ -299,9 +319,9 @@ TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
   }
   const auto snapshot = session.gcode();  // null when the cancel came in time, else the finished run
   session.ensure(Step::GCode);
-  EXPECT_EQ(session.gcode()->text, fresh_gcode(model, s, q));
+  EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, q)), "");
   if (snapshot) {
-    EXPECT_EQ(snapshot->text, session.gcode()->text);
+    EXPECT_EQ(first_difference(snapshot->text, session.gcode()->text), "");
   }
 }
 
@@ -312,7 +332,7 @@ TEST(Session, SnapshotsOutliveInvalidation) {
   session.ensure(Step::GCode);
   const auto paths = session.support_paths();
   const auto gcode = session.gcode();
-  apply_override(s, "support.d_max=3");
+  apply_override(s, "support.d_max=2.5");
   session.set_settings(s);
   EXPECT_EQ(session.support_paths(), nullptr);
   ASSERT_NE(paths, nullptr);
