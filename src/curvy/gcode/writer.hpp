@@ -4,6 +4,7 @@
 // and Cura's viewers read (;LAYER_CHANGE ;Z: ;HEIGHT: ;WIDTH: ;TYPE: ;LAYER:n).
 // Extrusion per mm follows the bead cross-section ((w - h) h + pi (h/2)^2)
 // divided by the filament cross-section.
+#include <functional>
 #include <map>
 #include <ostream>
 #include <string>
@@ -58,6 +59,14 @@ struct GcodeStats {
 /// `settings_dump` lines are appended as `; key = value` comments at the end.
 GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& layers,
                        const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
+
+/// The layers one at a time, by index: the reference stays valid until the next
+/// call, so a caller can assemble each layer when it is written instead of
+/// holding a merged copy of all of them (the pipeline session does).
+using LayerSource = std::function<const LayerToolpaths&(size_t index)>;
+/// The same for `layer_count` layers from `layer` (each is asked for twice).
+GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
 
 /// Filament mm per XY mm for a bead of width w and height h (both mm).

@@ -1,5 +1,6 @@
 #include "curvy/pipeline/session.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 
@@ -156,6 +157,11 @@ void Session::set_rotation(const std::array<double, 3>& rotate_deg) {
   if (rotate_deg == rotation_) return;
   rotation_ = rotate_deg;
   invalidate(Step::Slice);
+}
+
+void Session::keep_incremental_state(bool keep) {
+  incremental_ = keep;
+  if (!keep) curvy_cache_.clear();
 }
 
 void Session::set_debug_layers(std::vector<size_t> layers) {
@@ -347,7 +353,7 @@ void Session::run_support_pattern(const Progress& progress) {
     CurvyOptions copt = curvy_options(settings_);
     copt.debug_layers = debug_layers_;
     CurvySupport c = generate_curvy_support(object->layers, regions->support, sliced->mesh, *q, copt, progress,
-                                            &curvy_cache_);
+                                            incremental_ ? &curvy_cache_ : nullptr);
     for (size_t i = 0; i < c.groups.size() && i < r->groups.size(); ++i) r->groups[i] = std::move(c.groups[i]);
     r->curvy = std::move(c.report);
     r->debug = std::move(c.debug);
@@ -367,12 +373,22 @@ void Session::run_gcode(const Progress& progress) {
   {
     ScopedStage t(r->timings, "gcode");
     progress("gcode", 0);
-    // Support first on each layer (after a skirt, which opens it), then the object.
-    std::vector<LayerToolpaths> layers = object->layers;
-    for (size_t i = 0; i < layers.size() && i < paths->groups.size(); ++i)
-      if (paths->groups[i]) insert_support_groups(layers[i], *paths->groups[i]);
+    // Support first on each layer (after a skirt, which opens it), then the object; each
+    // layer merged when the writer asks for it, not a copy of all of them.
+    LayerToolpaths merged;
+    size_t merged_index = SIZE_MAX;
+    auto layer = [&](size_t i) -> const LayerToolpaths& {
+      const LayerToolpaths& o = object->layers[i];
+      if (i >= paths->groups.size() || !paths->groups[i]) return o;
+      if (merged_index != i) {
+        merged = o;
+        insert_support_groups(merged, *paths->groups[i]);
+        merged_index = i;
+      }
+      return merged;
+    };
     std::ostringstream out;
-    r->stats = write_gcode(out, layers, gcode_options(settings_), settings_values(settings_));
+    r->stats = write_gcode(out, object->layers.size(), layer, gcode_options(settings_), settings_values(settings_));
     r->text = std::move(out).str();
     progress("gcode", 1);
   }

@@ -133,6 +133,10 @@ class Session {
   /// then dropped and centred on the bed again. Stales from slicing on.
   void set_rotation(const std::array<double, 3>& rotate_deg);
   const std::array<double, 3>& rotation() const { return rotation_; }
+  /// Whether the curvy pattern keeps its per-layer state (fields, lines) for
+  /// incremental runs after a stroke (default yes; a one-shot run such as
+  /// run_slice_job says no and saves the memory of every layer's fields).
+  void keep_incremental_state(bool keep);
   /// Layers whose curvy fields and lines are kept for pictures. Stales the pattern.
   void set_debug_layers(std::vector<size_t> layers);
 
@@ -180,6 +184,7 @@ class Session {
   std::shared_ptr<const std::vector<float>> resolved_;  ///< Q resolved after placement on demand
   std::shared_ptr<const std::vector<float>> pattern_q_;
   CurvyCache curvy_cache_;
+  bool incremental_ = true;
   std::array<size_t, kSteps> runs_{};
   mutable std::mutex mutex_;                            ///< guards results_ and pattern_q_
   std::array<std::shared_ptr<const void>, kSteps> results_;

@@ -121,6 +121,7 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
   progress("load", 0);
   // The same steps as the Studio's: one session, every step once.
   Session session(load_model(in, settings, r), settings);
+  session.keep_incremental_state(false);  // one run: no memory for strokes to come
   session.set_debug_layers(job.debug_layers);
   session.ensure(Step::GCode, progress);
   report_prepared(session, r);

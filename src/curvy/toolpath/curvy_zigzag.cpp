@@ -137,7 +137,8 @@ struct LayerState {
 struct Placed {
   std::shared_ptr<const Prep> prep;
   size_t i = 0;
-  Lines lines;                         // trimmed to S^i
+  Lines lines;                         // trimmed to S^i (place_layer's output)
+  std::shared_ptr<const Lines> shared; // the same, shared with the carry-over and the cache
   std::vector<Streamline> streamlines; // before trimming (debug)
   CurvyLayerReport rep;
   bool join = false;                   // false: keep the cached paths
@@ -298,14 +299,19 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   const LayerFields& p = *r.prep->f;
   const auto [base, top] = support_styles(L, opt.print);
   auto state = std::make_shared<LayerState>();
-  state->lines = std::make_shared<const Lines>(r.lines);
+  state->lines = r.shared;
   if (!p.inner.empty()) measure_gaps(p, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
-  Lines lines = std::move(r.lines);
+  const Lines* joined = r.shared.get();
+  Lines outside_interface;
   geo::ExPolygons dense;
   if (!L.interface.empty() && !p.inner.empty()) {
     dense = geo::intersection_ex(p.inner, L.interface);
-    if (!dense.empty()) lines = to_lines(geo::difference_polylines(to_paths(lines), dense));
+    if (!dense.empty()) {
+      outside_interface = to_lines(geo::difference_polylines(to_paths(*joined), dense));
+      joined = &outside_interface;
+    }
   }
+  const Lines& lines = *joined;
   ConnectResult cr = connect_streamlines(lines, p.inner, su.copt);
   r.rep.paths = cr.paths.size();
   r.rep.connectors_straight = cr.straight;
@@ -374,7 +380,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
     d->S = L.S; d->T = L.T_above; d->C = L.C; d->E = L.E;
     d->O = geo::offset_ex(L.E, -opt.transition_width_mm);
     d->lines = std::move(r.streamlines);
-    d->printed_lines = std::move(lines);
+    d->printed_lines = lines;
     d->connectors = std::move(cr.connectors);
     state->debug = std::move(d);
   }
@@ -552,11 +558,12 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                   out->cached = cached;
                   place_layer(su, *p, above ? lines_now[i + 1].get() : nullptr, want_debug[i] != 0, *out);
                   ++placed;
-                  fields[i] = p->f;
-                  carry_changed = !cached || !cached->lines || *cached->lines != out->lines;
+                  if (cache && kKeepFields) fields[i] = p->f;  // else freed once the layer is joined
+                  out->shared = std::make_shared<const Lines>(std::move(out->lines));
+                  carry_changed = !cached || !cached->lines || *cached->lines != *out->shared;
                   out->join = carry_changed || want_debug[i];
                   if (carry_changed) {
-                    lines_now[i] = std::make_shared<const Lines>(out->lines);
+                    lines_now[i] = out->shared;
                   } else if (!out->join) {
                     // The same lines make the same paths: keep them, with this run's figures of the lines.
                     auto st = std::make_shared<LayerState>(*cached);
