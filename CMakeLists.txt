@@ -4,6 +4,7 @@ project(curvy VERSION 0.1.0 LANGUAGES CXX)
 # Curvy: a support-structure design tool and FFF slicer (see README.md).
 option(CURVY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CURVY_BUILD_BENCH "Build benchmarks" ON)
+option(CURVY_BUILD_STUDIO "Build curvy-studio, the interactive app (ImGui, GLFW, OpenGL 3.3)" ON)
 option(CURVY_WERROR "Treat warnings as errors (CI)" OFF)
 set(CURVY_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
@@ -61,6 +62,9 @@ add_subdirectory(src/curvy/pipeline)
 add_subdirectory(src/curvy/analysis)
 add_subdirectory(src/curvy/render)
 add_subdirectory(app/cli)
+if(CURVY_BUILD_STUDIO)
+  add_subdirectory(app/studio)
+endif()
 
 if(CURVY_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,429 @@
+#include "app.hpp"
+
+#include <epoxy/gl.h>
+// GLFW after the GL loader's header.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "curvy/core/error.hpp"
+#include "curvy/core/png_file.hpp"
+#include "script.hpp"
+
+namespace fs = std::filesystem;
+
+namespace curvy::studio {
+
+void drop_callback(GLFWwindow* w, int count, const char** paths) {
+  auto* app = static_cast<App*>(glfwGetWindowUserPointer(w));
+  for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
+}
+
+namespace {
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+void glfw_error(int code, const char* what) { std::fprintf(stderr, "curvy-studio: GLFW error %d: %s\n", code, what); }
+}  // namespace
+
+App::App() = default;
+App::~App() = default;
+
+void App::guarded(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    show_error(e.what());
+  }
+}
+
+void App::show_error(const std::string& message) {
+  std::fprintf(stderr, "curvy-studio: %s\n", message.c_str());
+  error_ = message;
+  error_popup_ = true;
+}
+
+int App::run(const StudioOptions& opt) {
+  glfwSetErrorCallback(glfw_error);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "curvy-studio: cannot open a window (no display?); set DISPLAY or run under xvfb-run\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  window_ = glfwCreateWindow(opt.width, opt.height, "Curvy Studio", nullptr, nullptr);
+  if (!window_) {
+    std::fprintf(stderr, "curvy-studio: cannot create an OpenGL 3.3 core window\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(1);
+  glfwSetWindowUserPointer(window_, this);
+  glfwSetDropCallback(window_, drop_callback);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window_, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  renderer_ = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+
+  int code = 0;
+  try {
+    viewer_.init();
+    viewer_.set_bed(doc_.settings().printer.bed_x, doc_.settings().printer.bed_y, doc_.settings().printer.max_z);
+    cam_.fit(BBox3d{{0, 0, 0}, {doc_.settings().printer.bed_x, doc_.settings().printer.bed_y, 40}});
+    for (const auto& o : opt.overrides) {
+      const auto eq = o.find('=');
+      if (eq == std::string::npos)
+        throw Error(ErrorKind::BadSettings, "--set " + o + ": expected section.key=value");
+      set_setting(o.substr(0, eq), o.substr(eq + 1));
+    }
+    if (!opt.script.empty()) script_ = std::make_unique<ScriptRunner>(opt.script);
+    if (!opt.model.empty()) open(opt.model);
+  } catch (const std::exception& e) {
+    if (!opt.script.empty()) {
+      std::fprintf(stderr, "curvy-studio: %s\n", e.what());
+      code = 2;
+      quit_ = true;
+    } else {
+      show_error(e.what());
+    }
+  }
+  last_frame_time_ = glfwGetTime();
+  while (!quit_ && !glfwWindowShouldClose(window_)) {
+    frame();
+    if (script_ && script_->finished()) {
+      code = script_->exit_code();
+      quit_ = true;
+    }
+  }
+  if (doc_.busy()) doc_.cancel();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  viewer_.release();  // GL objects go while the context lives
+  glfwDestroyWindow(window_);
+  glfwTerminate();
+  return code;
+}
+
+void App::frame() {
+  glfwPollEvents();
+  const double t = glfwGetTime();
+  const double dt = t - last_frame_time_;
+  last_frame_time_ = t;
+  if (dt > 0) smoothed_fps_ = smoothed_fps_ == 0 ? 1 / dt : 0.95 * smoothed_fps_ + 0.05 / dt;
+
+  if (!dropped_.empty()) {
+    const std::string p = dropped_.front();
+    dropped_.clear();
+    guarded([&] { open(p); });
+  }
+  const std::string err = doc_.poll();
+  if (!err.empty()) {
+    job_error_ = err;
+    if (!script_) show_error(err);
+  }
+  guarded([&] { sync_viewer(); });
+
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  guarded([&] {
+    draw_menu();
+    draw_tools_panel();
+    draw_legend();
+    draw_job_window();
+    handle_shortcuts();
+    handle_input();
+  });
+  if (script_) script_->step(*this);
+  fps_frame(dt);
+  draw_dialogs();
+  ImGui::Render();
+
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  DrawOptions d;
+  d.show_model = show_model_;
+  d.show_paths = show_paths_;
+  d.max_layer = layer_;
+  const SupportPreview* p = doc_.preview();
+  if (p && clip_to_layer_ && layer_ >= 0 && layer_ + 1 < int(p->layers.size())) d.clip_z = p->layers[size_t(layer_)].z_mm;
+  d.brush_visible = cursor_hit_ && tool_ != Tool::Orbit;
+  d.brush_center = cursor_;
+  d.brush_radius = radius_mm_;
+  const SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
+                     d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
+                     d.clip_z, w, h, d.max_layer, colors_serial_, shown_geometry_, paths_serial_,
+                     d.show_model, d.show_paths, d.brush_visible};
+  if (!(key == rendered_)) {
+    viewer_.render(cam_, w, h, scene_radius_, d);
+    rendered_ = key;
+  }
+  viewer_.present(w, h);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (!screenshot_path_.empty() && --screenshot_wait_ <= 0) capture_screenshot();
+  glfwSwapBuffers(window_);
+}
+
+void App::sync_viewer() {
+  if (doc_.geometry_version() != shown_geometry_) {
+    viewer_.set_mesh(doc_.placed_mesh(), doc_.placed_normals());
+    shown_geometry_ = doc_.geometry_version();
+    colors_dirty_ = true;
+    const Settings& s = doc_.settings();
+    viewer_.set_bed(s.printer.bed_x, s.printer.bed_y, s.printer.max_z);
+    const BBox3d b = doc_.placed_mesh().bbox();
+    scene_radius_ = std::max({b.empty() ? 0.0 : b.diagonal(), s.printer.bed_x, s.printer.bed_y, s.printer.max_z});
+    if (fit_pending_ && doc_.has_model()) {
+      fit_view();
+      fit_pending_ = false;
+    }
+  }
+  if (doc_.quality_version() != shown_quality_) {
+    shown_quality_ = doc_.quality_version();
+    if (view_ == ViewMode::Quality) colors_dirty_ = true;
+  }
+  if (colors_dirty_) update_colors();
+  if (doc_.preview() != shown_preview_ || shown_object_paths_ != show_object_paths_) {
+    shown_preview_ = doc_.preview();
+    shown_object_paths_ = show_object_paths_;
+    ++paths_serial_;
+    if (shown_preview_) {
+      viewer_.set_paths(shown_preview_->layers, show_object_paths_);
+      if (layer_ >= int(shown_preview_->layers.size())) layer_ = -1;
+    } else {
+      viewer_.clear_paths();
+    }
+  }
+}
+
+void App::update_colors() {
+  colors_dirty_ = false;
+  const size_t n = doc_.placed_mesh().vertices.size();
+  if (n == 0) return;
+  std::vector<Rgb> c(n, Rgb{200, 200, 205});
+  if (view_ == ViewMode::Quality && doc_.quality().size() == n) {
+    for (size_t i = 0; i < n; ++i) c[i] = ramp(doc_.quality()[i]);
+  } else if (view_ == ViewMode::Saliency && doc_.saliency().size() == n) {
+    const std::vector<float> s = display_saliency(doc_.saliency(), sal_scale_, gamma_);
+    for (size_t i = 0; i < n; ++i) c[i] = ramp(s[i]);
+  } else if (view_ == ViewMode::NeedsSupport) {
+    // Faces that need support in this orientation, green as in the paper's Fig. 3.
+    const std::vector<char> need = doc_.faces_needing_support();
+    const auto& faces = doc_.placed_mesh().faces;
+    for (size_t f = 0; f < faces.size(); ++f)
+      if (need[f])
+        for (uint32_t v : faces[f]) c[v] = Rgb{60, 200, 80};
+  }
+  viewer_.set_colors(c);
+  ++colors_serial_;
+}
+
+void App::fit_view() {
+  const BBox3d b = doc_.placed_mesh().bbox();
+  if (!b.empty()) cam_.fit(b);
+}
+
+void App::set_saliency_scale(SaliencyScale s, float gamma) {
+  sal_scale_ = s;
+  gamma_ = gamma;
+  colors_dirty_ = true;
+}
+
+// ---------------------------------------------------------------- input
+
+void App::handle_input() {
+  ImGuiIO& io = ImGui::GetIO();
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  const double mx = io.MousePos.x, my = io.MousePos.y;
+  const bool over_ui = io.WantCaptureMouse;
+
+  cursor_hit_ = false;
+  if (script_) return;  // a scripted run has no user at the mouse
+  if (doc_.has_model() && !over_ui && w > 0 && h > 0 && mx >= 0 && my >= 0) {
+    Vec3d o, d;
+    cam_.ray(mx, my, w, h, o, d);
+    if (const auto hit = doc_.pick(o, d)) {
+      cursor_hit_ = true;
+      cursor_ = hit->point;
+      cursor_file_ = doc_.file_point(*hit);
+    }
+  }
+  if (!over_ui && io.MouseWheel != 0) {
+    if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
+    else cam_.zoom(io.MouseWheel);
+  }
+  const bool painting_tool = tool_ != Tool::Orbit;
+  if (drag_ == Drag::None && !over_ui) {
+    if (ImGui::IsMouseClicked(0)) {
+      if (io.KeyShift) drag_ = Drag::Pan;
+      else if (painting_tool && cursor_hit_) {
+        drag_ = Drag::Paint;
+        doc_.begin_stroke();
+        last_dab_.reset();
+      } else drag_ = Drag::Orbit;
+    } else if (ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2)) {
+      drag_ = ImGui::IsMouseClicked(2) && !io.KeyShift ? Drag::Orbit : Drag::Pan;
+    }
+    last_x_ = mx;
+    last_y_ = my;
+  }
+  const double dx = mx - last_x_, dy = my - last_y_;
+  last_x_ = mx;
+  last_y_ = my;
+  switch (drag_) {
+    case Drag::Orbit: cam_.orbit(dx, dy); break;
+    case Drag::Pan: cam_.pan(dx, dy, h); break;
+    case Drag::Paint:
+      // Dabs along the drag, a fraction of the radius apart, so a fast stroke has no gaps.
+      if (cursor_hit_ && (!last_dab_ || norm(cursor_ - *last_dab_) > 0.25 * radius_mm_)) {
+        const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
+                               : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
+        doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
+        last_dab_ = cursor_;
+      }
+      break;
+    case Drag::None: break;
+  }
+  if (drag_ != Drag::None && !ImGui::IsMouseDown(0) && !ImGui::IsMouseDown(1) && !ImGui::IsMouseDown(2)) {
+    if (drag_ == Drag::Paint) doc_.end_stroke();
+    drag_ = Drag::None;
+  }
+}
+
+// ---------------------------------------------------------------- actions
+
+void App::open(const fs::path& path) {
+  doc_.start_open(path);
+  fit_pending_ = true;
+  std::erase(recent_, path);
+  recent_.insert(recent_.begin(), path);
+  if (recent_.size() > 8) recent_.resize(8);
+}
+
+void App::set_setting(const std::string& key, const std::string& value) { doc_.set_setting(key, value); }
+
+void App::paint(const std::vector<Vec3d>& points, double radius_mm, float value, double strength, BrushMode mode) {
+  if (!doc_.has_model()) throw Error(ErrorKind::BadInput, "no model is open");
+  if (!(radius_mm > 0)) throw Error(ErrorKind::BadInput, "the brush radius must be > 0 mm");
+  doc_.begin_stroke();
+  for (const Vec3d& p : points) doc_.dab(p, radius_mm, value, strength, mode);
+  doc_.end_stroke();
+}
+
+void App::undo() {
+  if (!doc_.undo()) throw Error(ErrorKind::BadInput, "nothing to undo");
+}
+void App::redo() {
+  if (!doc_.redo()) throw Error(ErrorKind::BadInput, "nothing to redo");
+}
+void App::reset_to_saliency() { doc_.reset_to_saliency(); }
+void App::save_quality(const fs::path& p) { doc_.save_quality(p); }
+void App::save_project(const fs::path& p) { doc_.save_project(p); }
+void App::export_gcode(const fs::path& p) { doc_.export_gcode(p); }
+void App::optimize_orientation() { doc_.start_orient(); }
+void App::generate() { doc_.start_generate(); }
+
+void App::set_layer(int layer) {
+  const SupportPreview* p = doc_.preview();
+  if (!p) throw Error(ErrorKind::BadInput, "no layers yet; generate first");
+  if (layer < 0 || layer >= int(p->layers.size()))
+    throw Error(ErrorKind::BadInput, "layer " + std::to_string(layer) + " out of range 0.." +
+                                         std::to_string(p->layers.size() - 1));
+  layer_ = layer;
+}
+
+std::string App::take_job_error() { return std::exchange(job_error_, std::string()); }
+
+void App::request_screenshot(const fs::path& p) {
+  if (p.empty()) throw Error(ErrorKind::BadInput, "screenshot: the file name is empty");
+  screenshot_path_ = p;
+  screenshot_wait_ = 2;  // let the panels settle (ImGui sizes windows on their first frame)
+}
+
+void App::capture_screenshot() {
+  const fs::path p = std::exchange(screenshot_path_, fs::path());
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(window_, &w, &h);
+  std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3), flipped(rgb.size());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  const size_t row = size_t(w) * 3;
+  for (int y = 0; y < h; ++y)
+    std::copy_n(rgb.begin() + long(size_t(h - 1 - y) * row), row, flipped.begin() + long(size_t(y) * row));
+  try {
+    write_png_rgb(p, w, h, flipped);
+  } catch (const std::exception& e) {
+    job_error_ = std::string("screenshot: ") + e.what();
+    if (!script_) show_error(job_error_);
+  }
+}
+
+void App::start_fps(double seconds, bool painting) {
+  if (!(seconds > 0)) throw Error(ErrorKind::BadInput, "measure_fps: seconds must be > 0");
+  if (painting && !doc_.has_model()) throw Error(ErrorKind::BadInput, "measure_fps: painting needs a model");
+  fps_start_ = glfwGetTime();
+  fps_until_ = fps_start_ + seconds;
+  fps_frames_ = 0;
+  fps_max_frame_ = 0;
+  fps_cpu_start_ = cpu_seconds();
+  fps_painting_ = painting;
+  fps_done_.reset();
+  if (painting) doc_.begin_stroke();
+}
+
+void App::fps_frame(double frame_s) {
+  if (fps_until_ < 0) return;
+  const double t = glfwGetTime();
+  if (fps_frames_ > 0) fps_max_frame_ = std::max(fps_max_frame_, frame_s);
+  ++fps_frames_;
+  if (fps_painting_) {
+    // A real drag: a ray through a point circling the view centre, a dab where it hits.
+    int w = 0, h = 0;
+    glfwGetWindowSize(window_, &w, &h);
+    const double a = (t - fps_start_) * 3.0, r = 0.12 * std::min(w, h);
+    const double x = 0.5 * w + r * std::cos(a), y = 0.5 * h + r * std::sin(a);
+    Vec3d o, d;
+    cam_.ray(x, y, w, h, o, d);
+    if (const auto hit = doc_.pick(o, d)) {
+      cursor_hit_ = true;
+      cursor_ = hit->point;
+      doc_.dab(doc_.file_point(*hit), radius_mm_, value_, strength_, BrushMode::Paint);
+    }
+  }
+  if (t >= fps_until_) {
+    FpsReport r;
+    r.frames = fps_frames_ - 1;  // intervals between the counted frames
+    r.seconds = t - fps_start_;
+    r.fps = r.seconds > 0 ? double(r.frames) / r.seconds : 0;
+    r.frame_ms_max = fps_max_frame_ * 1e3;
+    r.cpu_ms_per_frame = r.frames > 0 ? (cpu_seconds() - fps_cpu_start_) * 1e3 / double(r.frames) : 0;
+    fps_done_ = r;
+    fps_until_ = -1;
+    if (fps_painting_) {
+      doc_.end_stroke();
+      doc_.undo();  // the measurement's stroke is not the user's work
+    }
+  }
+}
+
+std::optional<FpsReport> App::take_fps() { return std::exchange(fps_done_, std::nullopt); }
+
+}  // namespace curvy::studio

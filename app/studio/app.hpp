@@ -1,0 +1,165 @@
+#pragma once
+// Curvy Studio's window: the GLFW + OpenGL 3.3 loop, the ImGui panels, mouse
+// and keyboard input, and the actions that both the menus and scripts
+// (--script) perform. Everything the library does goes through Document.
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera.hpp"
+#include "colormap.hpp"
+#include "document.hpp"
+#include "file_dialog.hpp"
+#include "viewer.hpp"
+
+struct GLFWwindow;
+
+namespace curvy::studio {
+
+class ScriptRunner;
+
+/// Command-line start-up options.
+struct StudioOptions {
+  std::filesystem::path model;              ///< model or project to open (may be empty)
+  std::filesystem::path script;             ///< --script: run these actions, then exit
+  std::vector<std::string> overrides;       ///< --set key=value
+  int width = 1280, height = 800;
+};
+
+enum class ViewMode { Quality, Saliency, NeedsSupport, Plain };
+enum class Tool { Orbit, Paint, Erase, Smooth };
+
+/// A finished fps measurement.
+struct FpsReport {
+  double fps = 0, seconds = 0, frame_ms_max = 0;
+  double cpu_ms_per_frame = 0;  ///< process CPU time (all threads, llvmpipe's too) per frame
+  long frames = 0;
+};
+
+class App {
+ public:
+  App();
+  ~App();
+  /// Opens the window and runs until it is closed; returns the exit code
+  /// (with a script: 0 when every action succeeded).
+  int run(const StudioOptions& opt);
+
+  // --- actions, shared by the menus and scripts; each throws curvy::Error on failure ---
+  void open(const std::filesystem::path& path);
+  void set_setting(const std::string& key, const std::string& value);
+  /// One stroke through `points` (the model file's coordinates), radius in mm.
+  void paint(const std::vector<Vec3d>& points, double radius_mm, float value, double strength, BrushMode mode);
+  void undo();
+  void redo();
+  void reset_to_saliency();
+  void save_quality(const std::filesystem::path& p);
+  void save_project(const std::filesystem::path& p);
+  void export_gcode(const std::filesystem::path& p);
+  void optimize_orientation();
+  void generate();
+  void cancel_job() { doc_.cancel(); }
+  /// Layer index for the slider (clamped errors throw).
+  void set_layer(int layer);
+  void set_view(ViewMode mode) { view_ = mode; colors_dirty_ = true; }
+  void set_saliency_scale(SaliencyScale s, float gamma);
+  Camera& camera() { return cam_; }
+  void fit_view();
+  /// Asks for a PNG of the next complete frame.
+  void request_screenshot(const std::filesystem::path& p);
+  bool screenshot_pending() const { return !screenshot_path_.empty(); }
+  /// Starts counting frames for `seconds`; with `painting` a stroke is drawn over the model meanwhile.
+  void start_fps(double seconds, bool painting);
+  /// The finished measurement, once.
+  std::optional<FpsReport> take_fps();
+  bool job_running() const { return doc_.busy(); }
+  /// The error of the last finished job ("" if it succeeded), cleared by the call.
+  std::string take_job_error();
+  const Document& document() const { return doc_; }
+  std::string renderer() const { return renderer_; }
+  void quit() { quit_ = true; }
+
+ private:
+  void frame();
+  void sync_viewer();
+  void update_colors();
+  void handle_input();
+  void handle_shortcuts();
+  void draw_menu();
+  void draw_tools_panel();
+  void draw_settings_section(const char* prefix);
+  void draw_layers_and_stats();
+  void draw_legend();
+  void draw_job_window();
+  void draw_dialogs();
+  void show_error(const std::string& message);
+  /// Runs `f`; an exception becomes the error dialog (never a crash).
+  void guarded(const std::function<void()>& f);
+  void fps_frame(double frame_s);
+  void capture_screenshot();
+
+  GLFWwindow* window_ = nullptr;
+  Document doc_;
+  Viewer viewer_;
+  Camera cam_;
+  FileDialog dialog_;
+  std::unique_ptr<ScriptRunner> script_;
+  std::string renderer_;
+  bool quit_ = false;
+
+  // what the viewer holds
+  uint64_t shown_geometry_ = ~uint64_t(0), shown_quality_ = ~uint64_t(0);
+  const SupportPreview* shown_preview_ = nullptr;
+  bool shown_object_paths_ = false;
+  bool colors_dirty_ = true, fit_pending_ = false;
+  double scene_radius_ = 200;
+  /// Everything the cached 3D image depends on; a change re-renders it.
+  struct SceneKey {
+    double tx = 0, ty = 0, tz = 0, yaw = 0, pitch = 0, distance = 0, bx = 0, by = 0, bz = 0, br = 0, clip = 0;
+    int w = 0, h = 0, layer = 0;
+    uint64_t colors = 0, geometry = 0, paths = 0;
+    bool model = false, paths_on = false, brush = false;
+    bool operator==(const SceneKey&) const = default;
+  };
+  SceneKey rendered_;
+  uint64_t colors_serial_ = 0, paths_serial_ = 0;
+
+  // display
+  ViewMode view_ = ViewMode::Quality;
+  SaliencyScale sal_scale_ = SaliencyScale::Percentile;
+  float gamma_ = 0.5f;
+  bool show_model_ = true, show_paths_ = true, show_object_paths_ = false, clip_to_layer_ = true;
+  int layer_ = -1;  ///< -1: the top layer
+
+  // brush
+  Tool tool_ = Tool::Paint;
+  float radius_mm_ = 3.0f, value_ = 1.0f, strength_ = 0.6f;
+  bool cursor_hit_ = false;
+  Vec3d cursor_;          ///< build coordinates
+  Vec3d cursor_file_;     ///< the model file's coordinates
+  enum class Drag { None, Paint, Orbit, Pan } drag_ = Drag::None;
+  double last_x_ = 0, last_y_ = 0;
+  std::optional<Vec3d> last_dab_;  ///< build coordinates
+
+  // dialogs and errors
+  std::string error_;
+  bool error_popup_ = false;
+  std::string job_error_;
+  std::vector<std::string> dropped_;
+  std::vector<std::filesystem::path> recent_;
+
+  // screenshot and fps
+  std::filesystem::path screenshot_path_;
+  int screenshot_wait_ = 0;
+  double fps_until_ = -1, fps_start_ = 0, fps_max_frame_ = 0, fps_cpu_start_ = 0;
+  long fps_frames_ = 0;
+  bool fps_painting_ = false;
+  std::optional<FpsReport> fps_done_;
+  double last_frame_time_ = 0, smoothed_fps_ = 0;
+
+  friend void drop_callback(GLFWwindow*, int, const char**);
+};
+
+}  // namespace curvy::studio

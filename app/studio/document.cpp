@@ -1,0 +1,400 @@
+#include "document.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include "curvy/core/atomic_file.hpp"
+#include "curvy/core/error.hpp"
+#include "curvy/gcode/reader.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/overhang.hpp"
+#include "curvy/mesh/placement.hpp"
+#include "curvy/mesh/validate.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/slice_job.hpp"
+#include "curvy/quality/quality_io.hpp"
+#include "curvy/saliency/saliency.hpp"
+#include "curvy/settings/schema.hpp"
+#include "rotation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace curvy::studio {
+
+namespace {
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+/// What an orientation step found, folded into the settings' rotation.
+struct OrientOutcome {
+  std::array<double, 3> rotate_deg{};
+  double before = 0, after = 0;
+  std::string message;
+};
+
+OrientOutcome orient_step(TriangleMesh placed, const std::vector<float>& q, const Settings& s,
+                          const Progress& progress) {
+  const OrientResult r = orient_placed_mesh(placed, q, s, progress);
+  return {compose_orientation(s.model.rotate_deg, r.alpha, r.beta), r.cost_initial, r.cost, orient_message(r)};
+}
+
+const std::vector<float> kEmpty;
+}  // namespace
+
+const char* job_name(JobKind k) {
+  switch (k) {
+    case JobKind::Open: return "open";
+    case JobKind::Orient: return "optimise orientation";
+    case JobKind::Generate: return "generate supports";
+    case JobKind::None: break;
+  }
+  return "none";
+}
+
+Document::Document() {
+  // The Studio is for designing supports: supports are on (curvy), as `curvy slice --supports`.
+  settings_.support.mode = SupportMode::Curvy;
+  temp_dir_ = fs::temp_directory_path() / ("curvy-studio-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(temp_dir_, ec);
+}
+
+Document::~Document() {
+  if (cancel_) cancel_->cancel();
+  if (worker_.joinable()) worker_.join();
+  std::error_code ec;
+  fs::remove_all(temp_dir_, ec);
+}
+
+void Document::set_setting(const std::string& key, const std::string& value) {
+  apply_setting(settings_, key, value);  // throws Error(BadSettings) naming the key
+  if (key.rfind("model.", 0) == 0 || key.rfind("printer.bed_", 0) == 0 || key == "printer.max_z") replace();
+  preview_stale_ = preview_ != nullptr;
+}
+
+void Document::start_open(const fs::path& path) {
+  struct Loaded {
+    fs::path model;
+    TriangleMesh mesh;
+    std::vector<float> q, saliency;
+    Settings settings;
+    bool project = false;
+    std::vector<std::string> messages;
+  };
+  const Settings current = settings_;
+  run_job(JobKind::Open, [path, current](const Progress& progress) -> Apply {
+    auto l = std::make_shared<Loaded>();
+    l->model = path;
+    l->settings = current;
+    if (lower_ext(path) == ".json") {
+      Project p = load_project(path);
+      l->model = p.model;
+      l->q = std::move(p.quality);
+      l->settings = p.settings;
+      l->project = true;
+    }
+    progress("load", 0);
+    l->mesh = load_mesh(l->model);
+    progress("validate", 0);
+    const ValidationReport rep = validate_and_repair(l->mesh, l->model.string());
+    l->messages = rep.messages();
+    // Saliency is the baseline Q and the display of the saliency view (Sec. 3.2).
+    l->saliency = mesh_saliency(l->mesh, {}, progress);
+    const size_t n = l->mesh.vertices.size();
+    if (l->q.empty()) l->q = l->mesh.quality.size() == n ? l->mesh.quality : l->saliency;
+    if (l->q.size() != n)
+      throw Error(ErrorKind::BadInput, path.string() + ": the project's quality has " + std::to_string(l->q.size()) +
+                                           " values but the model has " + std::to_string(n) +
+                                           " vertices; was the model file changed?");
+    l->mesh.quality.clear();
+    return [l](Document& d) {
+      d.settings_ = l->settings;
+      d.model_path_ = l->model;
+      d.saliency_ = l->saliency;
+      d.field_ = std::make_unique<QualityField>(l->mesh, l->q, l->saliency);
+      d.file_ = std::move(l->mesh);
+      d.stroke_open_ = false;
+      d.preview_.reset();
+      d.preview_stale_ = false;
+      d.orient_before_ = d.orient_after_ = -1;
+      d.log_.push_back("opened " + l->model.string() + " (" + std::to_string(d.file_.faces.size()) + " faces)");
+      for (auto& m : l->messages) d.log_.push_back(m);
+      d.replace();
+      d.bump_quality();
+    };
+  });
+}
+
+void Document::replace() {
+  caster_.reset();
+  placed_ = file_;
+  placed_.quality.clear();
+  if (!placed_.vertices.empty()) {
+    PlacementOptions po = placement_options(settings_);
+    try {
+      place_on_bed(placed_, po);
+    } catch (const Error& e) {
+      // Show it anyway (generating reports the same error); centred on the bed by hand.
+      log_.push_back(std::string("placement: ") + e.what());
+      placed_ = file_;
+      po.bed_x_mm = po.bed_y_mm = po.max_z_mm = 1e12;
+      po.center = false;
+      place_on_bed(placed_, po);
+      const BBox3d b = placed_.bbox();
+      const Vec3d shift{settings_.printer.bed_x / 2 - (b.min.x + b.max.x) / 2,
+                        settings_.printer.bed_y / 2 - (b.min.y + b.max.y) / 2, 0};
+      for (Vec3d& v : placed_.vertices) v += shift;
+    }
+  }
+  normals_.assign(placed_.vertices.size(), Vec3d{});
+  for (size_t f = 0; f < placed_.faces.size(); ++f) {
+    const Vec3d n = placed_.face_normal(f);  // area weighted
+    for (uint32_t v : placed_.faces[f]) normals_[v] += n;
+  }
+  for (Vec3d& n : normals_) {
+    const double len = norm(n);
+    n = len > 0 ? n / len : Vec3d{0, 0, 1};
+  }
+  caster_ = std::make_unique<RayCaster>(placed_);
+  ++geometry_version_;
+}
+
+void Document::bump_quality() {
+  ++quality_version_;
+  preview_stale_ = preview_ != nullptr;
+}
+
+void Document::save_quality(const fs::path& ply) const {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  write_ply(field_->mesh_with_quality(), ply);
+}
+
+void Document::save_project(const fs::path& path) const {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  curvy::save_project(path, Project{model_path_, field_->values(), settings_});
+}
+
+void Document::export_gcode(const fs::path& path) const {
+  if (!preview_) throw Error(ErrorKind::BadInput, "nothing generated yet; press Generate first");
+  std::ifstream in(preview_->gcode, std::ios::binary);
+  if (!in) throw Error(ErrorKind::Io, "cannot read the generated G-code " + preview_->gcode.string());
+  write_file_atomically(path, [&](std::ostream& out) { out << in.rdbuf(); }, true);
+}
+
+std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir) const {
+  if (!caster_) return std::nullopt;
+  return caster_->cast(origin, dir);
+}
+
+Vec3d Document::file_point(const RayHit& hit) const {
+  const Face& f = file_.faces[hit.face];
+  return file_.vertices[f[0]] * (1 - hit.u - hit.v) + file_.vertices[f[1]] * hit.u + file_.vertices[f[2]] * hit.v;
+}
+
+std::vector<char> Document::faces_needing_support() const {
+  return curvy::faces_needing_support(placed_, settings_.support.overhang_angle_deg);
+}
+
+const std::vector<float>& Document::quality() const { return field_ ? field_->values() : kEmpty; }
+
+void Document::begin_stroke() {
+  if (!field_ || stroke_open_) return;
+  field_->begin_group("paint stroke");
+  stroke_open_ = true;
+}
+
+void Document::dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  BrushStroke s;
+  s.center = file_center;
+  s.radius = radius_mm / mm_per_unit();  // the field lives in the file's units
+  s.value = value;
+  s.strength = strength;
+  s.mode = mode;
+  if (field_->brush(s) > 0) bump_quality();
+}
+
+void Document::end_stroke() {
+  if (!field_ || !stroke_open_) return;
+  field_->end_group();
+  stroke_open_ = false;
+}
+
+bool Document::undo() {
+  end_stroke();
+  if (!field_ || !field_->undo()) return false;
+  bump_quality();
+  return true;
+}
+
+bool Document::redo() {
+  end_stroke();
+  if (!field_ || !field_->redo()) return false;
+  bump_quality();
+  return true;
+}
+
+void Document::reset_to_saliency() {
+  end_stroke();
+  if (field_ && field_->reset_to_baseline() > 0) bump_quality();
+}
+
+void Document::start_orient() {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  const Settings s = settings_;
+  auto placed = std::make_shared<TriangleMesh>(placed_);
+  auto q = std::make_shared<std::vector<float>>(field_->values());
+  run_job(JobKind::Orient, [s, placed, q](const Progress& progress) -> Apply {
+    const OrientOutcome o = orient_step(*placed, *q, s, progress);
+    return [o](Document& d) {
+      d.settings_.model.rotate_deg = o.rotate_deg;
+      d.orient_before_ = o.before;
+      d.orient_after_ = o.after;
+      d.log_.push_back(o.message);
+      d.replace();
+      d.preview_stale_ = d.preview_ != nullptr;
+    };
+  });
+}
+
+void Document::start_generate() {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  Settings s = settings_;
+  if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
+  s.quality.source = "file";  // the painted Q is the truth
+  validate_settings(s);       // a bad combination is reported before any work
+  auto mesh = std::make_shared<TriangleMesh>(field_->mesh_with_quality());
+  auto placed = std::make_shared<TriangleMesh>(placed_);
+  const fs::path model = model_path_;
+  const int gen = ++generation_;
+  const fs::path qply = temp_dir_ / ("quality-" + std::to_string(gen) + ".ply");
+  const fs::path gcode = temp_dir_ / ("supports-" + std::to_string(gen) + ".gcode");
+  const uint64_t qv = quality_version_;
+  run_job(JobKind::Generate, [=](const Progress& progress) mutable -> Apply {
+    const double t0 = now_s();
+    std::optional<OrientOutcome> o;
+    if (s.orient.mode == "auto") {  // orient here, so the view shows what is sliced
+      o = orient_step(*placed, mesh->quality, s, progress);
+      s.model.rotate_deg = o->rotate_deg;
+      s.orient.mode = "none";
+    }
+    write_ply(*mesh, qply);  // Q in the model file's coordinates, matched back by position
+    const SliceJobResult r = run_slice_job(SliceJobInput{model, qply}, s, gcode, progress);
+    progress("preview", 0);
+    const ParsedGcode g = parse_gcode_file(gcode);
+    auto p = std::make_shared<SupportPreview>();
+    p->layers = extract_layer_paths(g);
+    p->gcode = gcode;
+    p->filament_g = r.gcode.filament_g;
+    p->print_time_s = r.gcode.print_time_s;
+    for (const auto& [type, mm] : r.gcode.filament_mm_by_type)
+      (classify_feature(type) == PathRole::Support ? p->support_filament_mm : p->object_filament_mm) += mm;
+    p->messages = r.messages;
+    p->seconds = now_s() - t0;
+    return [p, o, qv](Document& d) {
+      if (o) {
+        d.settings_.model.rotate_deg = o->rotate_deg;
+        d.orient_before_ = o->before;
+        d.orient_after_ = o->after;
+        d.log_.push_back(o->message);
+        d.replace();
+      }
+      for (const auto& m : p->messages) d.log_.push_back(m);
+      char line[160];
+      std::snprintf(line, sizeof line, "generated %zu layers in %.1f s", p->layers.size(), p->seconds);
+      d.log_.push_back(line);
+      d.preview_ = std::make_unique<SupportPreview>(std::move(*p));
+      d.preview_stale_ = d.quality_version_ != qv;
+    };
+  });
+}
+
+void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work) {
+  if (busy()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
+                                                   "' is still running; wait for it or press Cancel");
+  if (worker_.joinable()) worker_.join();
+  cancel_ = std::make_unique<CancelToken>();
+  {
+    std::lock_guard lock(mutex_);
+    status_ = JobStatus{kind, "start", 0, 0};
+    finished_ = false;
+    apply_ = nullptr;
+    error_.clear();
+    started_ = now_s();
+  }
+  Progress progress;
+  progress.cancel = cancel_.get();
+  progress.report = [this](std::string_view stage, double fraction) {
+    std::lock_guard lock(mutex_);
+    status_.stage = std::string(stage);
+    status_.fraction = fraction;
+  };
+  worker_ = std::thread([this, work = std::move(work), progress] {
+    Apply apply;
+    std::string error;
+    try {
+      apply = work(progress);
+    } catch (const Cancelled&) {
+      error = "cancelled";
+    } catch (const std::exception& e) {
+      error = e.what();
+    } catch (...) {
+      error = "unknown error";
+    }
+    std::lock_guard lock(mutex_);
+    apply_ = std::move(apply);
+    error_ = std::move(error);
+    finished_ = true;
+  });
+}
+
+void Document::cancel() {
+  if (cancel_) cancel_->cancel();
+}
+
+bool Document::busy() const {
+  std::lock_guard lock(mutex_);
+  return status_.kind != JobKind::None;
+}
+
+JobStatus Document::status() const {
+  std::lock_guard lock(mutex_);
+  JobStatus s = status_;
+  if (s.kind != JobKind::None) s.seconds = now_s() - started_;
+  return s;
+}
+
+std::string Document::poll() {
+  Apply apply;
+  std::string error;
+  JobKind kind = JobKind::None;
+  {
+    std::lock_guard lock(mutex_);
+    if (status_.kind == JobKind::None || !finished_) return "";
+    apply = std::move(apply_);
+    error = std::move(error_);
+    kind = status_.kind;
+    status_ = JobStatus{};
+  }
+  worker_.join();
+  if (!error.empty()) return std::string(job_name(kind)) + ": " + error;
+  try {
+    if (apply) apply(*this);
+  } catch (const std::exception& e) {
+    return std::string(job_name(kind)) + ": " + e.what();
+  }
+  return "";
+}
+
+}  // namespace curvy::studio

@@ -1,0 +1,161 @@
+#pragma once
+// The Studio's one door to the library: the open model, its quality field Q,
+// the settings, and the long jobs (open, orient, generate) on a worker thread.
+// The UI never calls a pipeline function itself, so this class is the only
+// place to change when the pipeline grows a session with cached steps.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "curvy/analysis/layer_paths.hpp"
+#include "curvy/core/progress.hpp"
+#include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/raycast.hpp"
+#include "curvy/quality/quality_field.hpp"
+#include "curvy/settings/settings.hpp"
+
+namespace curvy::studio {
+
+/// The long operations; one runs at a time.
+enum class JobKind { None, Open, Orient, Generate };
+const char* job_name(JobKind k);
+
+/// What the UI shows about the running job.
+struct JobStatus {
+  JobKind kind = JobKind::None;
+  std::string stage;      ///< the library's stage name ("slice", "support_pattern", ...)
+  double fraction = 0;    ///< of the current stage
+  double seconds = 0;     ///< since the job started
+};
+
+/// The result of the last generation, for the 3D view, the layer slider and the stats panel.
+struct SupportPreview {
+  std::vector<LayerPaths> layers;   ///< the G-code's extrusions parsed back, per layer
+  std::filesystem::path gcode;      ///< the generated G-code (temporary; Export copies it)
+  double filament_g = 0, print_time_s = 0;
+  double support_filament_mm = 0, object_filament_mm = 0;
+  double seconds = 0;               ///< wall time of the job
+  std::vector<std::string> messages;
+};
+
+/// The model being designed: loaded once, placed per the settings, with Q on its vertices.
+class Document {
+ public:
+  Document();
+  ~Document();  ///< cancels and joins a running job
+  Document(const Document&) = delete;
+  Document& operator=(const Document&) = delete;
+
+  // --- settings (the CLI's keys) ---
+  const Settings& settings() const { return settings_; }
+  /// Sets one key (text form, as `--set`); throws Error(BadSettings) naming the key.
+  /// Model and bed keys re-place the model; every key makes the preview stale.
+  void set_setting(const std::string& key, const std::string& value);
+
+  // --- files ---
+  /// Starts loading a mesh (STL/OBJ/PLY/3MF) or a project (.json) on the worker.
+  void start_open(const std::filesystem::path& path);
+  bool has_model() const { return field_ != nullptr; }
+  const std::filesystem::path& model_path() const { return model_path_; }
+  /// The model in the file's coordinates with Q as a per-vertex `quality` (binary PLY, atomic).
+  void save_quality(const std::filesystem::path& ply) const;
+  /// JSON: model path, Q, settings (with the rotation found by Optimise).
+  void save_project(const std::filesystem::path& path) const;
+  /// Copies the last generated G-code to `path` (atomic). Throws when there is none.
+  void export_gcode(const std::filesystem::path& path) const;
+
+  // --- geometry (build coordinates, mm) ---
+  const TriangleMesh& placed_mesh() const { return placed_; }
+  /// Per-vertex unit normals of placed_mesh() (area weighted).
+  const std::vector<Vec3d>& placed_normals() const { return normals_; }
+  /// Changes whenever placed_mesh() does (open, model.* settings, orientation).
+  uint64_t geometry_version() const { return geometry_version_; }
+  std::optional<RayHit> pick(const Vec3d& origin, const Vec3d& dir) const;
+  /// The point of a hit on placed_mesh() in the model file's coordinates (same barycentrics).
+  Vec3d file_point(const RayHit& hit) const;
+  /// A point of the model file's coordinates in build coordinates (for the cursor of scripted strokes).
+  Vec3d placed_point(const Vec3d& file_point) const;
+  /// mm per file unit (model.scale).
+  double mm_per_unit() const { return settings_.model.scale; }
+  /// Faces that need support in the current placement (support.overhang_angle_deg), per face.
+  std::vector<char> faces_needing_support() const;
+
+  // --- quality field Q (paper Sec. 3.2) ---
+  const std::vector<float>& quality() const;
+  const std::vector<float>& saliency() const { return saliency_; }
+  /// Changes whenever Q does (strokes, undo, redo, reset, open).
+  uint64_t quality_version() const { return quality_version_; }
+  /// A stroke is one undo step; dabs are spheres centred in the file's coordinates.
+  void begin_stroke();
+  void dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode);
+  void end_stroke();
+  bool stroke_open() const { return stroke_open_; }
+  bool can_undo() const { return field_ && field_->can_undo(); }
+  bool can_redo() const { return field_ && field_->can_redo(); }
+  bool undo();
+  bool redo();
+  void reset_to_saliency();
+
+  // --- jobs ---
+  /// Optimises the build orientation (paper Sec. 3.3) with the current Q and
+  /// orient.* settings; the rotation goes into model.rotate_deg.
+  void start_orient();
+  /// Slices with supports (support.mode none becomes curvy) and parses the G-code back.
+  void start_generate();
+  void cancel();
+  bool busy() const;
+  JobStatus status() const;
+  /// Called once a frame by the UI thread: applies a finished job. Returns the
+  /// error of a failed job ("" for none; cancelled jobs report "cancelled").
+  std::string poll();
+  const SupportPreview* preview() const { return preview_.get(); }
+  /// Settings or Q changed since the preview was generated.
+  bool preview_stale() const { return preview_stale_; }
+  /// Costs of eq. 2 before and after the last optimisation (-1 when none).
+  double orient_cost_before() const { return orient_before_; }
+  double orient_cost_after() const { return orient_after_; }
+  /// Informational lines for the log panel (repairs, orientation, timings).
+  const std::vector<std::string>& log() const { return log_; }
+
+ private:
+  using Apply = std::function<void(Document&)>;
+  void run_job(JobKind kind, std::function<Apply(const Progress&)> work);
+  void replace();  // placement of file_ per settings_ into placed_
+  void bump_quality();
+
+  Settings settings_;
+  std::filesystem::path model_path_;
+  TriangleMesh file_;                    ///< as loaded and repaired, file coordinates
+  std::unique_ptr<QualityField> field_;  ///< Q on file_'s vertices
+  std::vector<float> saliency_;
+  TriangleMesh placed_;
+  std::vector<Vec3d> normals_;
+  std::unique_ptr<RayCaster> caster_;
+  uint64_t geometry_version_ = 0, quality_version_ = 0;
+  bool stroke_open_ = false;
+  std::unique_ptr<SupportPreview> preview_;
+  bool preview_stale_ = false;
+  double orient_before_ = -1, orient_after_ = -1;
+  std::vector<std::string> log_;
+  std::filesystem::path temp_dir_;
+  int generation_ = 0;
+
+  // Worker state: the thread works on copies and hands back an Apply to run on the UI thread.
+  mutable std::mutex mutex_;
+  std::thread worker_;
+  std::unique_ptr<CancelToken> cancel_;
+  JobStatus status_;
+  double started_ = 0;
+  bool finished_ = false;
+  Apply apply_;
+  std::string error_;
+};
+
+}  // namespace curvy::studio

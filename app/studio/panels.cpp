@@ -1,0 +1,338 @@
+// The Studio's menus and panels (ImGui 1.86: plain windows and a main menu bar).
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "app.hpp"
+#include "curvy/settings/schema.hpp"
+
+namespace fs = std::filesystem;
+
+namespace curvy::studio {
+
+namespace {
+enum Purpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode };
+
+const std::vector<std::string> kModelExt = {".stl", ".obj", ".ply", ".3mf", ".json"};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+void tooltip(const SettingInfo& i) {
+  if (!ImGui::IsItemHovered()) return;
+  std::string t = i.key + "\n" + i.doc;
+  if (!i.unit.empty()) t += "\nunit: " + i.unit;
+  if (i.min <= i.max) t += "\nrange: " + fmt("%g", i.min) + " .. " + fmt("%g", i.max);
+  ImGui::SetTooltip("%s", t.c_str());
+}
+
+std::string label_of(const SettingInfo& i) {
+  std::string name = i.key.substr(i.key.find('.') + 1);
+  if (!i.unit.empty()) name += " (" + i.unit + ")";
+  return name + "##" + i.key;
+}
+}  // namespace
+
+void App::handle_shortcuts() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || dialog_.visible()) return;
+  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+  if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
+    dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+  if (ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
+    dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E, false))
+    dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit();
+  if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)) doc_.undo();
+  if (ctrl && (ImGui::IsKeyPressed(GLFW_KEY_Y, true) || (shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)))) doc_.redo();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_F, false)) fit_view();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && !doc_.busy()) generate();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, true)) radius_mm_ = std::max(0.2f, radius_mm_ / 1.15f);
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET, true)) radius_mm_ = std::min(50.0f, radius_mm_ * 1.15f);
+  const SupportPreview* p = doc_.preview();
+  if (p && !p->layers.empty()) {
+    const int top = int(p->layers.size()) - 1;
+    int l = layer_ < 0 ? top : layer_;
+    if (ImGui::IsKeyPressed(GLFW_KEY_UP, true)) l = std::min(top, l + 1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_DOWN, true)) l = std::max(0, l - 1);
+    layer_ = l == top ? -1 : l;
+  }
+}
+
+void App::draw_menu() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  const bool model = doc_.has_model();
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+    if (ImGui::BeginMenu("Open recent", !recent_.empty())) {
+      for (const auto& r : recent_)
+        if (ImGui::MenuItem(r.string().c_str())) guarded([&] { open(r); });
+      ImGui::EndMenu();
+    }
+    ImGui::Separator();
+    if (ImGui::MenuItem("Save quality PLY...", "Ctrl+S", false, model))
+      dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+    if (ImGui::MenuItem("Save project...", "Ctrl+Shift+S", false, model))
+      dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+    if (ImGui::MenuItem("Export G-code...", "Ctrl+E", false, doc_.preview() != nullptr))
+      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    if (ImGui::MenuItem("Undo stroke", "Ctrl+Z", false, doc_.can_undo())) doc_.undo();
+    if (ImGui::MenuItem("Redo stroke", "Ctrl+Y", false, doc_.can_redo())) doc_.redo();
+    if (ImGui::MenuItem("Reset to saliency", nullptr, false, model)) reset_to_saliency();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    if (ImGui::MenuItem("Fit view", "F")) fit_view();
+    if (ImGui::MenuItem("Quality Q", nullptr, view_ == ViewMode::Quality)) set_view(ViewMode::Quality);
+    if (ImGui::MenuItem("Saliency", nullptr, view_ == ViewMode::Saliency)) set_view(ViewMode::Saliency);
+    if (ImGui::MenuItem("Needs support", nullptr, view_ == ViewMode::NeedsSupport)) set_view(ViewMode::NeedsSupport);
+    if (ImGui::MenuItem("Plain", nullptr, view_ == ViewMode::Plain)) set_view(ViewMode::Plain);
+    ImGui::EndMenu();
+  }
+  const std::string right = fmt("%.0f fps", smoothed_fps_);
+  ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(right.c_str()).x - 16);
+  ImGui::TextUnformatted(right.c_str());
+  ImGui::EndMainMenuBar();
+}
+
+void App::draw_settings_section(const char* prefix) {
+  Settings s = doc_.settings();
+  for (const SettingInfo& i : settings_schema()) {
+    if (i.key.rfind(prefix, 0) != 0) continue;
+    const std::string label = label_of(i), text = i.get(s);
+    std::string next;
+    bool changed = false;
+    ImGui::SetNextItemWidth(110);
+    switch (i.type) {
+      case SettingType::Number: {
+        double v = std::atof(text.c_str());
+        ImGui::InputDouble(label.c_str(), &v, 0, 0, "%.4g");
+        if (ImGui::IsItemDeactivatedAfterEdit()) next = fmt("%.10g", v), changed = true;
+        break;
+      }
+      case SettingType::Integer: {
+        int v = std::atoi(text.c_str());
+        ImGui::InputInt(label.c_str(), &v, 0);
+        if (ImGui::IsItemDeactivatedAfterEdit()) next = std::to_string(v), changed = true;
+        break;
+      }
+      case SettingType::Boolean: {
+        bool v = text == "true";
+        if (ImGui::Checkbox(label.c_str(), &v)) next = v ? "true" : "false", changed = true;
+        break;
+      }
+      case SettingType::Choice: {
+        if (ImGui::BeginCombo(label.c_str(), text.c_str())) {
+          for (const auto& c : i.choices)
+            if (ImGui::Selectable(c.c_str(), c == text)) next = c, changed = true;
+          ImGui::EndCombo();
+        }
+        break;
+      }
+      case SettingType::String: {
+        std::string v = text;
+        ImGui::InputText(label.c_str(), &v);
+        if (ImGui::IsItemDeactivatedAfterEdit()) next = v, changed = true;
+        break;
+      }
+      case SettingType::Vec3: {
+        double v[3] = {0, 0, 0};
+        std::sscanf(text.c_str(), "[%lf, %lf, %lf]", &v[0], &v[1], &v[2]);
+        ImGui::SetNextItemWidth(180);
+        ImGui::InputScalarN(label.c_str(), ImGuiDataType_Double, v, 3, nullptr, nullptr, "%.3g");
+        if (ImGui::IsItemDeactivatedAfterEdit())
+          next = "[" + fmt("%.10g", v[0]) + "," + fmt("%.10g", v[1]) + "," + fmt("%.10g", v[2]) + "]", changed = true;
+        break;
+      }
+    }
+    tooltip(i);
+    if (changed) guarded([&] { set_setting(i.key, next); });
+  }
+}
+
+void App::draw_tools_panel() {
+  const float top = ImGui::GetFrameHeight();
+  ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(340, ImGui::GetIO().DisplaySize.y - top), ImGuiCond_Always);
+  ImGui::Begin("Curvy Studio", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (!doc_.has_model()) {
+    ImGui::TextWrapped("Open a model (File > Open, Ctrl+O) or drop a file onto the window.");
+  } else {
+    ImGui::TextWrapped("%s", doc_.model_path().filename().string().c_str());
+    ImGui::Text("%zu faces, %zu vertices", doc_.placed_mesh().faces.size(), doc_.placed_mesh().vertices.size());
+  }
+  if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int v = int(view_);
+    const char* views[] = {"Quality Q", "Saliency", "Needs support", "Plain"};
+    if (ImGui::Combo("view", &v, views, 4)) set_view(ViewMode(v));
+    if (view_ == ViewMode::Saliency) {
+      int sc = int(sal_scale_);
+      const char* scales[] = {"linear", "gamma", "percentile"};
+      if (ImGui::Combo("scale", &sc, scales, 3)) set_saliency_scale(SaliencyScale(sc), gamma_);
+      if (sal_scale_ == SaliencyScale::Gamma && ImGui::SliderFloat("gamma", &gamma_, 0.1f, 2.0f, "%.2f"))
+        colors_dirty_ = true;
+    }
+    ImGui::Checkbox("model", &show_model_);
+    ImGui::SameLine();
+    ImGui::Checkbox("supports", &show_paths_);
+    ImGui::SameLine();
+    ImGui::Checkbox("object paths", &show_object_paths_);
+    ImGui::Checkbox("cut the model at the layer", &clip_to_layer_);
+  }
+  if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int t = int(tool_);
+    ImGui::RadioButton("orbit", &t, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("paint", &t, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("erase", &t, 2);
+    ImGui::SameLine();
+    ImGui::RadioButton("smooth", &t, 3);
+    tool_ = Tool(t);
+    ImGui::SliderFloat("radius (mm)", &radius_mm_, 0.2f, 50.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("value Q", &value_, 0.0f, 1.0f, "%.2f");
+    ImGui::SliderFloat("strength", &strength_, 0.05f, 1.0f, "%.2f");
+    if (ImGui::Button("Undo") ) doc_.undo();
+    ImGui::SameLine();
+    if (ImGui::Button("Redo")) doc_.redo();
+    ImGui::SameLine();
+    if (ImGui::Button("Reset to saliency")) reset_to_saliency();
+    ImGui::TextDisabled("left drag paints, Alt+wheel: radius");
+  }
+  if (ImGui::CollapsingHeader("Orientation")) {
+    draw_settings_section("orient.");
+    ImGui::BeginDisabled(!doc_.has_model() || doc_.busy());
+    if (ImGui::Button("Optimise orientation")) guarded([&] { optimize_orientation(); });
+    ImGui::EndDisabled();
+    if (doc_.orient_cost_before() >= 0)
+      ImGui::Text("cost %.4g -> %.4g", doc_.orient_cost_before(), doc_.orient_cost_after());
+  }
+  if (ImGui::CollapsingHeader("Model")) draw_settings_section("model.");
+  if (ImGui::CollapsingHeader("Supports", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::BeginDisabled(!doc_.has_model() || doc_.busy());
+    if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
+    ImGui::EndDisabled();
+    if (ImGui::TreeNode("support settings")) {
+      draw_settings_section("support.");
+      ImGui::TreePop();
+    }
+    if (ImGui::TreeNode("print settings")) {
+      draw_settings_section("print.layer_height");
+      draw_settings_section("print.first_layer_height");
+      ImGui::TreePop();
+    }
+  }
+  draw_layers_and_stats();
+  if (ImGui::CollapsingHeader("Log")) {
+    const auto& log = doc_.log();
+    for (size_t k = log.size() > 40 ? log.size() - 40 : 0; k < log.size(); ++k) ImGui::TextWrapped("%s", log[k].c_str());
+  }
+  ImGui::End();
+}
+
+void App::draw_layers_and_stats() {
+  const SupportPreview* p = doc_.preview();
+  if (!p || p->layers.empty()) return;
+  if (ImGui::CollapsingHeader("Layers and stats", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (doc_.preview_stale()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
+    const int top = int(p->layers.size()) - 1;
+    int l = layer_ < 0 ? top : layer_;
+    ImGui::SetNextItemWidth(-60);
+    if (ImGui::SliderInt("layer", &l, 0, top)) layer_ = l == top ? -1 : l;
+    ImGui::Text("z = %.2f mm (Up/Down keys)", p->layers[size_t(l)].z_mm);
+    const double total = p->support_filament_mm + p->object_filament_mm;
+    ImGui::Text("filament %.1f g, time %.0f min", p->filament_g, p->print_time_s / 60);
+    ImGui::Text("support %.0f mm of filament (%.0f%%)", p->support_filament_mm,
+                total > 0 ? 100 * p->support_filament_mm / total : 0.0);
+    ImGui::Text("generated in %.1f s", p->seconds);
+  }
+}
+
+void App::draw_legend() {
+  if (!doc_.has_model() || view_ == ViewMode::Plain) return;
+  const ImVec2 size(230, view_ == ViewMode::NeedsSupport ? 50 : 74);
+  const ImVec2 disp = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(disp.x - size.x - 10, disp.y - size.y - 10), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(size, ImGuiCond_Always);
+  ImGui::Begin("Legend", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoInputs);
+  if (view_ == ViewMode::NeedsSupport) {
+    ImGui::TextColored(ImVec4(0.24f, 0.78f, 0.31f, 1), "green: needs support");
+    ImGui::Text("overhang angle %.0f deg", doc_.settings().support.overhang_angle_deg);
+  } else {
+    const char* scale[] = {"linear", "gamma", "percentile"};
+    if (view_ == ViewMode::Quality) ImGui::TextUnformatted("quality Q");
+    else ImGui::Text("saliency (%s)", scale[int(sal_scale_)]);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    const float w = size.x - 16, h = 14;
+    for (int k = 0; k < 4; ++k) {
+      const Rgb a = ramp(float(k) / 4), b = ramp(float(k + 1) / 4);
+      const ImU32 ca = IM_COL32(a[0], a[1], a[2], 255), cb = IM_COL32(b[0], b[1], b[2], 255);
+      dl->AddRectFilledMultiColor(ImVec2(p0.x + w * float(k) / 4, p0.y), ImVec2(p0.x + w * float(k + 1) / 4, p0.y + h),
+                                  ca, cb, cb, ca);
+    }
+    ImGui::Dummy(ImVec2(w, h));
+    ImGui::TextUnformatted("0");
+    ImGui::SameLine(w / 2 - 4);
+    ImGui::TextUnformatted("0.5");
+    ImGui::SameLine(w - 4);
+    ImGui::TextUnformatted("1");
+  }
+  ImGui::End();
+}
+
+void App::draw_job_window() {
+  if (!doc_.busy()) return;
+  const JobStatus s = doc_.status();
+  const ImVec2 disp = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f + 170, disp.y - 90), ImGuiCond_Always, ImVec2(0.5f, 0));
+  ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_Always);
+  ImGui::Begin("Working", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Text("%s: %s (%.1f s)", job_name(s.kind), s.stage.c_str(), s.seconds);
+  ImGui::ProgressBar(float(s.fraction), ImVec2(-80, 0));
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) doc_.cancel();
+  ImGui::End();
+}
+
+void App::draw_dialogs() {
+  fs::path chosen;
+  if (dialog_.draw(chosen)) {
+    guarded([&] {
+      switch (dialog_.purpose) {
+        case kOpen: open(chosen); break;
+        case kSaveQuality: save_quality(chosen); break;
+        case kSaveProject: save_project(chosen); break;
+        case kExportGcode: export_gcode(chosen); break;
+        default: break;
+      }
+    });
+  }
+  if (error_popup_) {
+    ImGui::OpenPopup("Error");
+    error_popup_ = false;
+  }
+  ImGui::SetNextWindowSize(ImVec2(520, 0), ImGuiCond_Appearing);
+  if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(500);
+    ImGui::TextUnformatted(error_.c_str());
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER)) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
+}  // namespace curvy::studio

@@ -1,0 +1,196 @@
+#include "script.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "app.hpp"
+#include "curvy/core/atomic_file.hpp"
+#include "curvy/core/error.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace curvy::studio {
+
+namespace {
+const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",         "reset_to_saliency",
+                          "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
+                          "screenshot", "layer", "measure_fps", "view", "wait_frames"};
+
+fs::path path_arg(const json& a, const std::string& name) {
+  if (!a.is_string() || a.get<std::string>().empty())
+    throw Error(ErrorKind::BadInput, name + " takes a file path (a non-empty string)");
+  return a.get<std::string>();
+}
+
+Vec3d point_arg(const json& p) {
+  if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+    throw Error(ErrorKind::BadInput, "paint: each point is [x, y, z]");
+  return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+}
+
+/// A JSON value in the settings' text form (as after --set key=).
+std::string setting_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+}  // namespace
+
+ScriptRunner::ScriptRunner(const fs::path& script) : file_(script) {
+  std::ifstream in(script);
+  if (!in) throw Error(ErrorKind::Io, "cannot read the script " + script.string());
+  try {
+    actions_ = json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::BadInput, script.string() + ": not JSON: " + e.what());
+  }
+  if (!actions_.is_array()) throw Error(ErrorKind::BadInput, script.string() + ": expected a list of actions");
+  for (size_t k = 0; k < actions_.size(); ++k) {
+    const json& a = actions_[k];
+    if (!a.is_object() || a.size() != 1)
+      throw Error(ErrorKind::BadInput, script.string() + ": action " + std::to_string(k + 1) +
+                                           " must be an object with one key, e.g. {\"open\": \"/path/model.stl\"}");
+    bool known = false;
+    for (const char* n : kActions) known = known || a.begin().key() == n;
+    if (!known)
+      throw Error(ErrorKind::BadInput, script.string() + ": action " + std::to_string(k + 1) + " '" +
+                                           a.begin().key() + "' is unknown");
+  }
+}
+
+std::string ScriptRunner::current() const {
+  return "action " + std::to_string(next_) + " (" + actions_[next_ - 1].begin().key() + ")";
+}
+
+void ScriptRunner::fail(const std::string& message) {
+  std::fprintf(stderr, "curvy-studio: script %s: %s failed: %s\n", file_.string().c_str(), current().c_str(),
+               message.c_str());
+  finished_ = true;
+  code_ = 1;
+}
+
+void ScriptRunner::step(App& app) {
+  if (finished_) return;
+  switch (wait_) {
+    case Wait::Job:
+      if (app.job_running()) return;
+      if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
+      break;
+    case Wait::Screenshot:
+      if (app.screenshot_pending()) return;
+      if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
+      break;
+    case Wait::Fps: {
+      const auto r = app.take_fps();
+      if (!r) return;
+      const Document& d = app.document();
+      json j = {{"fps", r->fps},
+                {"frames", r->frames},
+                {"seconds", r->seconds},
+                {"frame_ms_max", r->frame_ms_max},
+                {"cpu_ms_per_frame", r->cpu_ms_per_frame},
+                {"painting", fps_painting_},
+                {"faces", d.placed_mesh().faces.size()},
+                {"vertices", d.placed_mesh().vertices.size()},
+                {"renderer", app.renderer()}};
+      try {
+        write_file_atomically(fps_out_, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+      } catch (const std::exception& e) {
+        return fail(e.what());
+      }
+      std::fprintf(stderr, "curvy-studio: %.1f fps over %.1f s%s (%.1f ms CPU per frame)\n", r->fps, r->seconds,
+                   fps_painting_ ? " while painting" : "", r->cpu_ms_per_frame);
+      break;
+    }
+    case Wait::Frames:
+      if (--frames_left_ > 0) return;
+      break;
+    case Wait::None: break;
+  }
+  wait_ = Wait::None;
+  if (next_ >= actions_.size()) {
+    finished_ = true;
+    return;
+  }
+  const json& a = actions_[next_++];
+  try {
+    start(app, a.begin().key(), a.begin().value());
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
+  if (name == "open") {
+    app.open(path_arg(arg, name));
+    wait_ = Wait::Job;
+  } else if (name == "set") {
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "set takes {\"section.key\": value, ...}");
+    for (const auto& [key, value] : arg.items()) app.set_setting(key, setting_text(value));
+  } else if (name == "paint") {
+    if (!arg.is_object() || !arg.contains("points") || !arg["points"].is_array())
+      throw Error(ErrorKind::BadInput, "paint takes {\"points\": [[x, y, z], ...], \"radius\": R, \"value\": V}");
+    std::vector<Vec3d> pts;
+    for (const json& p : arg["points"]) pts.push_back(point_arg(p));
+    const std::string mode = arg.value("mode", std::string("paint"));
+    const BrushMode m = mode == "erase" ? BrushMode::Erase : mode == "smooth" ? BrushMode::Smooth : BrushMode::Paint;
+    if (mode != "paint" && mode != "erase" && mode != "smooth")
+      throw Error(ErrorKind::BadInput, "paint: mode is paint, erase or smooth");
+    app.paint(pts, arg.value("radius", 3.0), arg.value("value", 1.0f), arg.value("strength", 1.0), m);
+  } else if (name == "undo") {
+    app.undo();
+  } else if (name == "redo") {
+    app.redo();
+  } else if (name == "reset_to_saliency") {
+    app.reset_to_saliency();
+  } else if (name == "save_quality") {
+    app.save_quality(path_arg(arg, name));
+  } else if (name == "save_project") {
+    app.save_project(path_arg(arg, name));
+  } else if (name == "optimize_orientation") {
+    app.optimize_orientation();
+    wait_ = Wait::Job;
+  } else if (name == "generate") {
+    app.generate();
+    wait_ = Wait::Job;
+  } else if (name == "export_gcode") {
+    app.export_gcode(path_arg(arg, name));
+  } else if (name == "screenshot") {
+    app.request_screenshot(path_arg(arg, name));
+    wait_ = Wait::Screenshot;
+  } else if (name == "layer") {
+    if (!arg.is_number_integer()) throw Error(ErrorKind::BadInput, "layer takes a layer index");
+    app.set_layer(arg.get<int>());
+  } else if (name == "measure_fps") {
+    if (!arg.is_object() || !arg.contains("out"))
+      throw Error(ErrorKind::BadInput, "measure_fps takes {\"seconds\": S, \"out\": PATH.json}");
+    fps_out_ = path_arg(arg["out"], "measure_fps.out");
+    fps_painting_ = arg.value("painting", false);
+    app.start_fps(arg.value("seconds", 3.0), fps_painting_);
+    wait_ = Wait::Fps;
+  } else if (name == "view") {
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "view takes {\"mode\": ..., \"yaw_deg\": ..., ...}");
+    if (arg.contains("mode")) {
+      const std::string m = arg["mode"].get<std::string>();
+      if (m == "quality") app.set_view(ViewMode::Quality);
+      else if (m == "saliency") app.set_view(ViewMode::Saliency);
+      else if (m == "needs_support") app.set_view(ViewMode::NeedsSupport);
+      else if (m == "plain") app.set_view(ViewMode::Plain);
+      else throw Error(ErrorKind::BadInput, "view: mode is quality, saliency, needs_support or plain");
+    }
+    if (arg.contains("scale")) {
+      const std::string s = arg["scale"].get<std::string>();
+      const SaliencyScale sc = s == "linear" ? SaliencyScale::Linear : s == "gamma" ? SaliencyScale::Gamma
+                                                                                    : SaliencyScale::Percentile;
+      app.set_saliency_scale(sc, arg.value("gamma", 0.5f));
+    }
+    if (arg.value("fit", false)) app.fit_view();
+    Camera& c = app.camera();
+    if (arg.contains("yaw_deg")) c.yaw = deg_to_rad(arg["yaw_deg"].get<double>());
+    if (arg.contains("pitch_deg")) c.pitch = deg_to_rad(arg["pitch_deg"].get<double>());
+    if (arg.contains("zoom")) c.zoom(arg["zoom"].get<double>());
+  } else if (name == "wait_frames") {
+    frames_left_ = arg.is_number_integer() ? arg.get<int>() : 1;
+    wait_ = Wait::Frames;
+  }
+}
+
+}  // namespace curvy::studio

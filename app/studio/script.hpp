@@ -1,0 +1,41 @@
+#pragma once
+// Scripted runs (`curvy-studio --script SCRIPT.json`): a JSON list of UI
+// actions performed one after another in the real window, waiting for jobs and
+// frames as a user would. Exit 0 when every action succeeded; otherwise the
+// first failing action is named on stderr and the exit code is 1.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace curvy::studio {
+
+class App;
+
+class ScriptRunner {
+ public:
+  /// Reads the script; throws Error(BadInput) naming the file and what is wrong.
+  explicit ScriptRunner(const std::filesystem::path& script);
+  /// Called once a frame: starts the next action or checks the running one.
+  void step(App& app);
+  bool finished() const { return finished_; }
+  int exit_code() const { return code_; }
+
+ private:
+  enum class Wait { None, Job, Screenshot, Fps, Frames };
+  void start(App& app, const std::string& name, const nlohmann::json& arg);
+  void fail(const std::string& message);
+  std::string current() const;
+
+  std::filesystem::path file_;
+  nlohmann::json actions_;
+  size_t next_ = 0;
+  Wait wait_ = Wait::None;
+  int frames_left_ = 0;
+  std::filesystem::path fps_out_;
+  bool fps_painting_ = false;
+  bool finished_ = false;
+  int code_ = 0;
+};
+
+}  // namespace curvy::studio
