@@ -137,6 +137,9 @@ void Document::start_open(const fs::path& path) {
 }
 
 void Document::replace() {
+  // Supports of another placement would float in the wrong place: they go with it.
+  preview_.reset();
+  preview_stale_ = false;
   caster_.reset();
   placed_ = file_;
   placed_.quality.clear();
@@ -263,7 +266,6 @@ void Document::start_orient() {
       d.orient_after_ = o.after;
       d.log_.push_back(o.message);
       d.replace();
-      d.preview_stale_ = d.preview_ != nullptr;
     };
   });
 }

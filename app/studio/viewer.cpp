@@ -61,9 +61,10 @@ const char* kLineVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec4 a_color;
 uniform mat4 u_mvp;
+uniform vec4 u_override;
 out vec4 v_color;
 void main() {
-  v_color = a_color;
+  v_color = u_override.a > 0.0 ? u_override : a_color;
   gl_Position = u_mvp * vec4(a_pos, 1.0);
 })";
 
@@ -303,6 +304,7 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
 
   glUseProgram(line_program_);
   glUniformMatrix4fv(glGetUniformLocation(line_program_, "u_mvp"), 1, GL_FALSE, mvp.data());
+  glUniform4f(glGetUniformLocation(line_program_, "u_override"), 0, 0, 0, 0);
   glBindVertexArray(bed_vao_);
   glDrawArrays(GL_LINES, 0, GLsizei(bed_vertices_));
   if (opt.show_paths && !layer_end_.empty()) {
@@ -329,6 +331,15 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
     if (!cut) glEnable(GL_CULL_FACE);
     glDrawElements(GL_TRIANGLES, GLsizei(index_count_), GL_UNSIGNED_INT, nullptr);
     glDisable(GL_CULL_FACE);
+  }
+  if (opt.show_paths && opt.max_layer >= 0 && size_t(opt.max_layer) < layer_end_.size()) {
+    // The current layer in white over everything, so scrubbing shows where it is.
+    const size_t l = size_t(opt.max_layer), first = l == 0 ? 0 : layer_end_[l - 1];
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(line_program_);
+    glUniform4f(glGetUniformLocation(line_program_, "u_override"), 1, 1, 1, 1);
+    glBindVertexArray(path_vao_);
+    glDrawArrays(GL_LINES, GLint(first), GLsizei(layer_end_[l] - first));
   }
   glBindVertexArray(0);
   glUseProgram(0);

@@ -1,0 +1,104 @@
+// The Studio's Document without a window: jobs on the worker thread, strokes
+// and undo, orientation folded into model.rotate_deg, generation parsed back.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "curvy/gcode/reader.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/placement.hpp"
+#include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "document.hpp"
+#include "rotation.hpp"
+#include "test_support.hpp"
+
+namespace curvy::studio {
+namespace {
+
+/// Waits for the running job like the UI loop does; returns its error ("" on success).
+std::string finish(Document& d) {
+  for (int k = 0; k < 6000 && d.busy(); ++k) {
+    const std::string e = d.poll();
+    if (!e.empty()) return e;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return d.poll();
+}
+
+TEST(StudioRotation, ComposedRotationPlacesAsTheOptimiserRotates) {
+  const TriangleMesh file = load_mesh(test::shared_models_dir() / "u_overhang.obj");
+  for (const auto& start : {std::array<double, 3>{0, 0, 0}, std::array<double, 3>{20, -35, 110}})
+    for (const auto& [alpha, beta] : {std::pair{0.3, 1.1}, std::pair{-2.5, 2.9}, std::pair{1.0, kPi / 2}}) {
+      PlacementOptions po;
+      po.rotate_deg = start;
+      TriangleMesh a = file;
+      place_on_bed(a, po);
+      orient_rotate_mesh(a, alpha, beta);  // what orient_placed_mesh does before re-placing
+      place_on_bed(a, PlacementOptions{});
+      po.rotate_deg = compose_orientation(start, alpha, beta);
+      TriangleMesh b = file;
+      place_on_bed(b, po);
+      for (size_t v = 0; v < a.vertices.size(); ++v)
+        ASSERT_LT(norm(a.vertices[v] - b.vertices[v]), 1e-6) << "vertex " << v << " alpha " << alpha;
+    }
+}
+
+TEST(StudioDocument, OpenPaintUndoGenerateExport) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  EXPECT_TRUE(d.busy());
+  ASSERT_EQ(finish(d), "");
+  ASSERT_TRUE(d.has_model());
+  const std::vector<float> q0 = d.quality();
+  ASSERT_EQ(q0.size(), d.placed_mesh().vertices.size());
+  EXPECT_NEAR(d.placed_mesh().bbox().min.z, 0.0, 1e-9) << "placed on the bed";
+
+  // A ray straight down onto the ledge top picks a point; a stroke there changes Q.
+  const BBox3d b = d.placed_mesh().bbox();
+  const auto hit = d.pick({b.center().x, b.center().y, b.max.z + 10}, {0, 0, -1});
+  ASSERT_TRUE(hit.has_value());
+  const uint64_t qv = d.quality_version();
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 30, 1.0f, 1.0, BrushMode::Paint);
+  d.end_stroke();
+  EXPECT_GT(d.quality_version(), qv);
+  EXPECT_NE(d.quality(), q0);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q0);
+  ASSERT_TRUE(d.redo());
+
+  EXPECT_THROW(d.set_setting("support.d_max", "-1"), Error);
+  d.set_setting("print.layer_height", "0.3");
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  ASSERT_NE(d.preview(), nullptr);
+  EXPECT_FALSE(d.preview_stale());
+  bool support = false;
+  for (const auto& l : d.preview()->layers)
+    support = support || l.has(PathRole::Support);
+  EXPECT_TRUE(support) << "the U's ledge is supported";
+  const auto out = test::temp_dir("studio_doc") / "u.gcode";
+  d.export_gcode(out);
+  const ParsedGcode g = parse_gcode_file(out);
+  EXPECT_EQ(g.layer_z.size(), d.preview()->layers.size());
+  d.set_setting("support.d_max", "3");
+  EXPECT_TRUE(d.preview_stale());
+}
+
+TEST(StudioDocument, BadFileAndCancelAreErrorsNotCrashes) {
+  Document d;
+  d.start_open("/nonexistent/model.stl");
+  const std::string e = finish(d);
+  EXPECT_NE(e.find("/nonexistent/model.stl"), std::string::npos) << e;
+  EXPECT_FALSE(d.has_model());
+  EXPECT_THROW(d.start_generate(), Error);
+  d.start_open(test::shared_models_dir() / "bunny.obj");
+  d.cancel();
+  const std::string c = finish(d);
+  EXPECT_TRUE(c.empty() || c.find("cancelled") != std::string::npos) << c;
+}
+
+}  // namespace
+}  // namespace curvy::studio

@@ -1,0 +1,208 @@
+// Curvy Studio under Xvfb with Mesa's software OpenGL: one scripted session
+// (open the bunny, paint a stroke, undo, redo, generate supports, scrub to a
+// layer, export, screenshots, fps), then checks of what it wrote, parsed back.
+#include <gtest/gtest.h>
+#include <stb/stb_image.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "curvy/gcode/reader.hpp"
+#include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/validate.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace curvy {
+namespace {
+
+bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+/// Runs the Studio with `script` under Xvfb; exit code and output (stderr merged).
+test::CliResult run_studio(const fs::path& script) {
+  const std::string cmd = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" \"" +
+                          std::string(CURVY_STUDIO_PATH) + "\" --script \"" + script.string() + "\" 2>&1";
+  test::CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path write_script(const fs::path& dir, const json& actions) {
+  const fs::path p = dir / "script.json";
+  std::ofstream(p) << actions.dump(2);
+  return p;
+}
+
+struct Png {
+  int w = 0, h = 0;
+  std::vector<uint8_t> rgb;
+};
+Png read_png(const fs::path& p) {
+  Png out;
+  int n = 0;
+  unsigned char* px = stbi_load(p.string().c_str(), &out.w, &out.h, &n, 3);
+  if (px) out.rgb.assign(px, px + size_t(out.w) * size_t(out.h) * 3);
+  stbi_image_free(px);
+  return out;
+}
+
+// The session every test below reads.
+constexpr double kScale = 25;      // bunny file units -> mm (39 mm tall)
+constexpr double kRadiusMm = 4;
+class StudioSession : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!have_xvfb()) return;
+    dir_ = test::temp_dir("studio_session");
+    TriangleMesh bunny = load_mesh(model());
+    validate_and_repair(bunny, "bunny");
+    // The stroke goes on the vertex at the front (largest file z: the face, seen by the default view).
+    center_ = bunny.vertices[0];
+    for (const Vec3d& v : bunny.vertices)
+      if (v.z > center_.z) center_ = v;
+    const json script = json::array({
+        json{{"set", {{"model.scale", kScale}, {"model.up", "y"}, {"print.layer_height", 0.3},
+                      {"print.first_layer_height", 0.3}}}},
+        json{{"open", model().string()}},
+        json{{"save_quality", (dir_ / "q0.ply").string()}},
+        json{{"view", {{"mode", "saliency"}, {"scale", "percentile"}}}},
+        json{{"screenshot", (dir_ / "saliency.png").string()}},
+        json{{"view", {{"mode", "quality"}}}},
+        json{{"paint", {{"points", {{center_.x, center_.y, center_.z}}}, {"radius", kRadiusMm}, {"value", 1.0}}}},
+        json{{"save_quality", (dir_ / "painted.ply").string()}},
+        json{{"screenshot", (dir_ / "painted.png").string()}},
+        json{{"undo", json::object()}},
+        json{{"save_quality", (dir_ / "undone.ply").string()}},
+        json{{"redo", json::object()}},
+        json{{"save_quality", (dir_ / "redone.ply").string()}},
+        json{{"generate", json::object()}},
+        json{{"layer", 40}},
+        json{{"screenshot", (dir_ / "layer.png").string()}},
+        json{{"export_gcode", (dir_ / "out.gcode").string()}},
+        json{{"save_project", (dir_ / "project.json").string()}},
+        json{{"measure_fps", {{"seconds", 1}, {"out", (dir_ / "fps.json").string()}}}},
+    });
+    result_ = run_studio(write_script(dir_, script));
+  }
+  void SetUp() override {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    ASSERT_EQ(result_.code, 0) << result_.out;
+  }
+  static fs::path model() { return test::shared_models_dir() / "bunny.obj"; }
+  static std::vector<float> quality(const std::string& name) { return load_mesh(dir_ / name).quality; }
+
+  static inline fs::path dir_;
+  static inline Vec3d center_;
+  static inline test::CliResult result_;
+};
+
+TEST_F(StudioSession, StrokeChangesQualityUnderTheBrushOnly) {
+  const TriangleMesh painted = load_mesh(dir_ / "painted.ply");
+  const std::vector<float> q0 = quality("q0.ply");
+  ASSERT_EQ(painted.quality.size(), q0.size());
+  ASSERT_EQ(painted.vertices.size(), q0.size());
+  const double r = kRadiusMm / kScale;  // the brush radius in file units
+  size_t changed = 0, inside = 0;
+  for (size_t v = 0; v < q0.size(); ++v) {
+    const double d = norm(painted.vertices[v] - center_);
+    if (d > r * (1 + 1e-6)) {
+      ASSERT_EQ(painted.quality[v], q0[v]) << "vertex " << v << " at " << d / r << " radii changed";
+      continue;
+    }
+    // One dab with strength 1 and the brush's smooth falloff (1 - 3t^2 + 2t^3, t = d/r).
+    const double t = d / r, w = 1 - 3 * t * t + 2 * t * t * t;
+    EXPECT_NEAR(painted.quality[v], q0[v] + w * (1 - q0[v]), 1e-5) << "vertex " << v << " at " << t << " radii";
+    if (t < 0.5) ++inside;
+    changed += painted.quality[v] != q0[v] ? 1 : 0;
+  }
+  EXPECT_GT(inside, 5u);
+  EXPECT_GE(changed, inside);
+}
+
+TEST_F(StudioSession, UndoRestoresAndRedoReapplies) {
+  EXPECT_EQ(quality("undone.ply"), quality("q0.ply"));
+  EXPECT_EQ(quality("redone.ply"), quality("painted.ply"));
+  EXPECT_NE(quality("painted.ply"), quality("q0.ply"));
+}
+
+TEST_F(StudioSession, ExportedGcodeHasSupportExtrusions) {
+  const ParsedGcode g = parse_gcode_file(dir_ / "out.gcode");
+  EXPECT_GT(g.layer_z.size(), 40u);
+  double support_mm = 0, object_mm = 0;
+  for (const auto& m : g.moves) {
+    if (!m.extrudes() || m.xy_length() <= 0) continue;
+    (m.type.rfind("Support", 0) == 0 ? support_mm : object_mm) += m.xy_length();
+  }
+  EXPECT_GT(support_mm, 100.0) << "the bunny's chin and tail need support";
+  EXPECT_GT(object_mm, support_mm);
+}
+
+TEST_F(StudioSession, ScreenshotsShowTheColouredModel) {
+  for (const char* name : {"saliency.png", "painted.png", "layer.png"}) {
+    const Png img = read_png(dir_ / name);
+    ASSERT_EQ(img.w, 1280) << name;
+    ASSERT_EQ(img.h, 800) << name;
+    // Coloured pixels (the Q / saliency ramp, the support paths) in the 3D view,
+    // right of the 340-px panel; the background and the bed are grey.
+    size_t coloured = 0, total = 0;
+    double sum = 0, sum2 = 0;
+    for (int y = 40; y < img.h; ++y)
+      for (int x = 350; x < img.w; ++x) {
+        const uint8_t* p = &img.rgb[(size_t(y) * size_t(img.w) + size_t(x)) * 3];
+        const int spread = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+        coloured += spread > 60 ? 1 : 0;
+        sum += p[0];
+        sum2 += double(p[0]) * p[0];
+        ++total;
+      }
+    const double mean = sum / double(total), var = sum2 / double(total) - mean * mean;
+    EXPECT_GT(var, 50.0) << name << " is blank";
+    EXPECT_GT(double(coloured) / double(total), 0.02) << name << " shows no coloured model";
+  }
+  // The stroke (Q = 1 is red) is visible after painting.
+  const Png img = read_png(dir_ / "painted.png");
+  size_t red = 0;
+  for (size_t k = 0; k + 2 < img.rgb.size(); k += 3) red += img.rgb[k] > 180 && img.rgb[k + 1] < 90 && img.rgb[k + 2] < 90;
+  EXPECT_GT(red, 200u) << "the painted spot is not on the screenshot";
+}
+
+TEST_F(StudioSession, ProjectAndFpsFilesAreWritten) {
+  std::ifstream in(dir_ / "project.json");
+  const json p = json::parse(in);
+  EXPECT_EQ(p.at("format"), "curvy-project");
+  EXPECT_EQ(p.at("quality").size(), quality("redone.ply").size());
+  std::ifstream f(dir_ / "fps.json");
+  const json fps = json::parse(f);
+  EXPECT_GT(fps.at("fps").get<double>(), 0.0);
+  EXPECT_GT(fps.at("frames").get<long>(), 0);
+}
+
+TEST(StudioScript, FailingActionIsNamedAndExitIsNonZero) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+  const fs::path dir = test::temp_dir("studio_fail");
+  std::ofstream(dir / "bad.stl") << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0\n";
+  const json script = json::array({json{{"open", (dir / "bad.stl").string()}}});
+  const test::CliResult r = run_studio(write_script(dir, script));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("action 1 (open)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.stl"), std::string::npos) << r.out;
+
+  const json bad_setting = json::array({json{{"set", {{"support.d_max", -3}}}}});
+  const test::CliResult s = run_studio(write_script(dir, bad_setting));
+  EXPECT_NE(s.code, 0);
+  EXPECT_NE(s.out.find("action 1 (set)"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("support.d_max"), std::string::npos) << s.out;
+}
+
+}  // namespace
+}  // namespace curvy
