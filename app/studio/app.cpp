@@ -158,6 +158,9 @@ void App::frame() {
   int w = 0, h = 0;
   glfwGetFramebufferSize(window_, &w, &h);
   DrawOptions d;
+  int win_w = 0, win_h = 0;
+  glfwGetWindowSize(window_, &win_w, &win_h);
+  d.viewport_x = int(std::lround(kPanelWidth * (win_w > 0 ? double(w) / win_w : 1.0)));
   d.show_model = show_model_;
   d.show_paths = show_paths_;
   d.max_layer = layer_;
@@ -168,7 +171,7 @@ void App::frame() {
   d.brush_radius = radius_mm_;
   const SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
-                     d.clip_z, w, h, d.max_layer, colors_serial_, shown_geometry_, paths_serial_,
+                     d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   if (!(key == rendered_)) {
     viewer_.render(cam_, w, h, scene_radius_, d);
@@ -258,7 +261,7 @@ void App::handle_input() {
   if (script_) return;  // a scripted run has no user at the mouse
   if (doc_.has_model() && !over_ui && w > 0 && h > 0 && mx >= 0 && my >= 0) {
     Vec3d o, d;
-    cam_.ray(mx, my, w, h, o, d);
+    cam_.ray(mx - kPanelWidth, my, w - kPanelWidth, h, o, d);
     if (const auto hit = doc_.pick(o, d)) {
       cursor_hit_ = true;
       cursor_ = hit->point;
@@ -399,9 +402,10 @@ void App::fps_frame(double frame_s) {
     int w = 0, h = 0;
     glfwGetWindowSize(window_, &w, &h);
     const double a = (t - fps_start_) * 3.0, r = 0.12 * std::min(w, h);
-    const double x = 0.5 * w + r * std::cos(a), y = 0.5 * h + r * std::sin(a);
+    const double vw = w - kPanelWidth;
+    const double x = 0.5 * vw + r * std::cos(a), y = 0.5 * h + r * std::sin(a);
     Vec3d o, d;
-    cam_.ray(x, y, w, h, o, d);
+    cam_.ray(x, y, vw, h, o, d);
     if (const auto hit = doc_.pick(o, d)) {
       cursor_hit_ = true;
       cursor_ = hit->point;

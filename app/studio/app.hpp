@@ -41,6 +41,8 @@ struct FpsReport {
 
 class App {
  public:
+  /// Width of the tools panel on the left; the 3D view is the rest of the window.
+  static constexpr double kPanelWidth = 340;
   App();
   ~App();
   /// Opens the window and runs until it is closed; returns the exit code
@@ -118,7 +120,7 @@ class App {
   /// Everything the cached 3D image depends on; a change re-renders it.
   struct SceneKey {
     double tx = 0, ty = 0, tz = 0, yaw = 0, pitch = 0, distance = 0, bx = 0, by = 0, bz = 0, br = 0, clip = 0;
-    int w = 0, h = 0, layer = 0;
+    int w = 0, h = 0, layer = 0, viewport_x = 0;
     uint64_t colors = 0, geometry = 0, paths = 0;
     bool model = false, paths_on = false, brush = false;
     bool operator==(const SceneKey&) const = default;

@@ -47,7 +47,7 @@ void Camera::fit(const BBox3d& box) {
   if (box.empty()) return;
   target = box.center();
   const double r = std::max(1.0, box.diagonal() / 2);
-  distance = r / std::sin(fov_y / 2) * 1.05;
+  distance = r / std::sin(fov_y / 2) * 0.9;  // the bounding sphere is loose; a little closer
 }
 
 void Camera::ray(double x, double y, double w, double h, Vec3d& origin, Vec3d& dir) const {

@@ -166,7 +166,7 @@ void App::draw_settings_section(const char* prefix) {
 void App::draw_tools_panel() {
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(340, ImGui::GetIO().DisplaySize.y - top), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y - top), ImGuiCond_Always);
   ImGui::Begin("Curvy Studio", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (!doc_.has_model()) {
     ImGui::TextWrapped("Open a model (File > Open, Ctrl+O) or drop a file onto the window.");
@@ -298,7 +298,7 @@ void App::draw_job_window() {
   if (!doc_.busy()) return;
   const JobStatus s = doc_.status();
   const ImVec2 disp = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f + 170, disp.y - 90), ImGuiCond_Always, ImVec2(0.5f, 0));
+  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f + float(kPanelWidth) / 2, disp.y - 90), ImGuiCond_Always, ImVec2(0.5f, 0));
   ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_Always);
   ImGui::Begin("Working", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::Text("%s: %s (%.1f s)", job_name(s.kind), s.stage.c_str(), s.seconds);

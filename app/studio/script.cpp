@@ -18,10 +18,12 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
                           "screenshot", "layer", "measure_fps", "view", "wait_frames"};
 
-fs::path path_arg(const json& a, const std::string& name) {
+/// Relative paths are taken from the script's folder, so a script can travel with its files.
+fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
   if (!a.is_string() || a.get<std::string>().empty())
     throw Error(ErrorKind::BadInput, name + " takes a file path (a non-empty string)");
-  return a.get<std::string>();
+  const fs::path p = a.get<std::string>();
+  return p.is_relative() ? base / p : p;
 }
 
 Vec3d point_arg(const json& p) {
@@ -119,8 +121,9 @@ void ScriptRunner::step(App& app) {
 }
 
 void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
+  const fs::path base = fs::absolute(file_).parent_path();
   if (name == "open") {
-    app.open(path_arg(arg, name));
+    app.open(path_arg(arg, name, base));
     wait_ = Wait::Job;
   } else if (name == "set") {
     if (!arg.is_object()) throw Error(ErrorKind::BadInput, "set takes {\"section.key\": value, ...}");
@@ -142,9 +145,9 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
   } else if (name == "reset_to_saliency") {
     app.reset_to_saliency();
   } else if (name == "save_quality") {
-    app.save_quality(path_arg(arg, name));
+    app.save_quality(path_arg(arg, name, base));
   } else if (name == "save_project") {
-    app.save_project(path_arg(arg, name));
+    app.save_project(path_arg(arg, name, base));
   } else if (name == "optimize_orientation") {
     app.optimize_orientation();
     wait_ = Wait::Job;
@@ -152,9 +155,9 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     app.generate();
     wait_ = Wait::Job;
   } else if (name == "export_gcode") {
-    app.export_gcode(path_arg(arg, name));
+    app.export_gcode(path_arg(arg, name, base));
   } else if (name == "screenshot") {
-    app.request_screenshot(path_arg(arg, name));
+    app.request_screenshot(path_arg(arg, name, base));
     wait_ = Wait::Screenshot;
   } else if (name == "layer") {
     if (!arg.is_number_integer()) throw Error(ErrorKind::BadInput, "layer takes a layer index");
@@ -162,7 +165,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
   } else if (name == "measure_fps") {
     if (!arg.is_object() || !arg.contains("out"))
       throw Error(ErrorKind::BadInput, "measure_fps takes {\"seconds\": S, \"out\": PATH.json}");
-    fps_out_ = path_arg(arg["out"], "measure_fps.out");
+    fps_out_ = path_arg(arg["out"], "measure_fps.out", base);
     fps_painting_ = arg.value("painting", false);
     app.start_fps(arg.value("seconds", 3.0), fps_painting_);
     wait_ = Wait::Fps;

@@ -1,7 +1,7 @@
 #pragma once
 // Scripted runs (`curvy-studio --script SCRIPT.json`): a JSON list of UI
 // actions performed one after another in the real window, waiting for jobs and
-// frames as a user would. Exit 0 when every action succeeded; otherwise the
+// frames as a user would. Relative paths are relative to the script's folder. Exit 0 when every action succeeded; otherwise the
 // first failing action is named on stderr and the exit code is 1.
 #include <filesystem>
 #include <string>

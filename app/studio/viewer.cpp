@@ -46,7 +46,9 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 l = normalize(u_eye - v_world);
   float d = abs(dot(n, l));
-  vec3 c = v_color * (0.28 + 0.72 * d) + vec3(0.12 * pow(d, 40.0));
+  float s = d * d;  // a highlight of d^32 without pow (cheaper in llvmpipe)
+  s *= s; s *= s; s *= s; s *= s;
+  vec3 c = v_color * (0.28 + 0.72 * d) + vec3(0.12 * s);
   if (!gl_FrontFacing) c *= 0.55;
   if (u_brush.w > 0.0) {
     float r = distance(v_world, u_brush.xyz);
@@ -62,9 +64,13 @@ layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec4 a_color;
 uniform mat4 u_mvp;
 uniform vec4 u_override;
+uniform vec3 u_eye;
+uniform vec2 u_fog;  // depth cue for the paths: darker from u_fog.x to u_fog.x + u_fog.y mm away
 out vec4 v_color;
 void main() {
   v_color = u_override.a > 0.0 ? u_override : a_color;
+  if (u_fog.y > 0.0)
+    v_color.rgb *= mix(1.0, 0.3, clamp((distance(u_eye, a_pos) - u_fog.x) / u_fog.y, 0.0, 1.0));
   gl_Position = u_mvp * vec4(a_pos, 1.0);
 })";
 
@@ -196,6 +202,8 @@ void Viewer::set_mesh(const TriangleMesh& mesh, const std::vector<Vec3d>& normal
                GL_STATIC_DRAW);
   glBindVertexArray(0);
   index_count_ = mesh.faces.size() * 3;
+  const BBox3d box = mesh.bbox();
+  model_radius_ = box.empty() ? 50.0 : std::max(1.0, box.diagonal() / 2);
   vertex_count_ = mesh.vertices.size();
 }
 
@@ -297,21 +305,30 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
   glViewport(0, 0, width, height);
   glClearColor(0.20f, 0.21f, 0.24f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (width <= 0 || height <= 0) return;
+  const int vw = width - std::clamp(opt.viewport_x, 0, width - 1);
+  if (vw <= 0 || height <= 0) return;
+  glViewport(width - vw, 0, vw, height);  // nothing is drawn under the panel
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
-  const Mat4 mvp = multiply(cam.projection(double(width) / height, scene_radius), cam.view());
+  const Mat4 mvp = multiply(cam.projection(double(vw) / height, scene_radius), cam.view());
 
   glUseProgram(line_program_);
   glUniformMatrix4fv(glGetUniformLocation(line_program_, "u_mvp"), 1, GL_FALSE, mvp.data());
   glUniform4f(glGetUniformLocation(line_program_, "u_override"), 0, 0, 0, 0);
+  glUniform2f(glGetUniformLocation(line_program_, "u_fog"), 0, 0);
   glBindVertexArray(bed_vao_);
   glDrawArrays(GL_LINES, 0, GLsizei(bed_vertices_));
   if (opt.show_paths && !layer_end_.empty()) {
     const size_t last = opt.max_layer < 0 ? layer_end_.size() - 1
                                           : std::min(layer_end_.size() - 1, size_t(opt.max_layer));
+    // Lines have no normals to light: a depth cue makes the support's shape readable.
+    const Vec3d e = cam.eye();
+    glUniform3f(glGetUniformLocation(line_program_, "u_eye"), float(e.x), float(e.y), float(e.z));
+    glUniform2f(glGetUniformLocation(line_program_, "u_fog"), float(cam.distance - 0.5 * model_radius_),
+                float(model_radius_));
     glBindVertexArray(path_vao_);
     glDrawArrays(GL_LINES, 0, GLsizei(layer_end_[last]));
+    glUniform2f(glGetUniformLocation(line_program_, "u_fog"), 0, 0);
   }
 
   if (opt.show_model && index_count_ > 0) {

@@ -16,6 +16,7 @@ namespace curvy::studio {
 
 /// What one frame draws beyond the buffers.
 struct DrawOptions {
+  int viewport_x = 0;          ///< the 3D view starts here (pixels; the panel covers the left)
   bool show_model = true;
   bool show_paths = true;
   int max_layer = -1;          ///< paths of layers <= max_layer (-1: all)
@@ -51,6 +52,7 @@ class Viewer {
   unsigned mesh_program_ = 0, clip_program_ = 0, line_program_ = 0;
   unsigned mesh_vao_ = 0, mesh_vbo_ = 0, color_vbo_ = 0, mesh_ebo_ = 0;
   size_t index_count_ = 0, vertex_count_ = 0;
+  double model_radius_ = 50;  ///< mm, for the paths' depth cue
   unsigned bed_vao_ = 0, bed_vbo_ = 0;
   size_t bed_vertices_ = 0;
   unsigned path_vao_ = 0, path_vbo_ = 0;
