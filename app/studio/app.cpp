@@ -135,9 +135,18 @@ void App::frame() {
   const std::string err = doc_.poll();
   if (!err.empty()) {
     job_error_ = err;
+    auto_generate_ = false;  // no retry loop on a failing design; the dialog says why
     if (!script_) show_error(err);
   }
   guarded([&] { sync_viewer(); });
+  // Debounced regeneration: one second after the last change, when nothing runs.
+  if (doc_.quality_version() != seen_quality_) {
+    seen_quality_ = doc_.quality_version();
+    last_change_ = t;
+  }
+  if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && !doc_.busy() &&
+      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 1.0)
+    guarded([&] { generate(); });
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
@@ -166,7 +175,7 @@ void App::frame() {
   d.max_layer = layer_;
   const SupportPreview* p = doc_.preview();
   if (p && clip_to_layer_ && layer_ >= 0 && layer_ + 1 < int(p->layers.size())) d.clip_z = p->layers[size_t(layer_)].z_mm;
-  d.brush_visible = cursor_hit_ && tool_ != Tool::Orbit;
+  d.brush_visible = cursor_hit_ && (tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth);
   d.brush_center = cursor_;
   d.brush_radius = radius_mm_;
   const SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
@@ -266,17 +275,22 @@ void App::handle_input() {
       cursor_hit_ = true;
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
+      cursor_face_ = hit->face;
     }
   }
   if (!over_ui && io.MouseWheel != 0) {
     if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
     else cam_.zoom(io.MouseWheel);
   }
-  const bool painting_tool = tool_ != Tool::Orbit;
+  const bool painting_tool = tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth;
   if (drag_ == Drag::None && !over_ui) {
     if (ImGui::IsMouseClicked(0)) {
       if (io.KeyShift) drag_ = Drag::Pan;
-      else if (painting_tool && cursor_hit_) {
+      else if ((tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_) {
+        if (tool_ == Tool::Fill) doc_.fill_by_angle(cursor_face_, fill_angle_deg_, value_);
+        else doc_.fill_planar(cursor_face_, value_);
+        drag_ = Drag::Orbit;  // a click fills; dragging on turns the view
+      } else if (painting_tool && cursor_hit_) {
         drag_ = Drag::Paint;
         doc_.begin_stroke();
         last_dab_.reset();

@@ -30,7 +30,7 @@ struct StudioOptions {
 };
 
 enum class ViewMode { Quality, Saliency, NeedsSupport, Plain };
-enum class Tool { Orbit, Paint, Erase, Smooth };
+enum class Tool { Orbit, Paint, Erase, Smooth, Fill, Planar };
 
 /// A finished fps measurement.
 struct FpsReport {
@@ -137,7 +137,11 @@ class App {
 
   // brush
   Tool tool_ = Tool::Paint;
-  float radius_mm_ = 3.0f, value_ = 1.0f, strength_ = 0.6f;
+  float radius_mm_ = 3.0f, value_ = 1.0f, strength_ = 0.6f, fill_angle_deg_ = 30.0f;
+  uint32_t cursor_face_ = 0;
+  bool auto_generate_ = false;  ///< regenerate by itself once the design rests (debounced)
+  double last_change_ = 0;
+  uint64_t seen_quality_ = 0;
   bool cursor_hit_ = false;
   Vec3d cursor_;          ///< build coordinates
   Vec3d cursor_file_;     ///< the model file's coordinates

@@ -234,6 +234,17 @@ void Document::end_stroke() {
   stroke_open_ = false;
 }
 
+void Document::fill_by_angle(uint32_t face, double max_angle_deg, float value) {
+  end_stroke();
+  // Same faces as the file mesh (placement moves vertices only), and angles survive placement.
+  if (field_ && field_->fill_by_angle(face, max_angle_deg, value) > 0) bump_quality();
+}
+
+void Document::fill_planar(uint32_t face, float value) {
+  end_stroke();
+  if (field_ && field_->fill_planar_face(face, value) > 0) bump_quality();
+}
+
 bool Document::undo() {
   end_stroke();
   if (!field_ || !field_->undo()) return false;

@@ -97,6 +97,11 @@ class Document {
   void dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode);
   void end_stroke();
   bool stroke_open() const { return stroke_open_; }
+  /// Smart fill: the faces reachable from `face` across edges whose normal is within
+  /// max_angle_deg of its normal get Q = value (one undo step). `face` indexes placed_mesh().
+  void fill_by_angle(uint32_t face, double max_angle_deg, float value);
+  /// The planar face `face` belongs to (mechanical parts) gets Q = value.
+  void fill_planar(uint32_t face, float value);
   bool can_undo() const { return field_ && field_->can_undo(); }
   bool can_redo() const { return field_ && field_->can_redo(); }
   bool undo();

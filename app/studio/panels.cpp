@@ -201,7 +201,11 @@ void App::draw_tools_panel() {
     ImGui::RadioButton("erase", &t, 2);
     ImGui::SameLine();
     ImGui::RadioButton("smooth", &t, 3);
+    ImGui::RadioButton("fill by angle", &t, 4);
+    ImGui::SameLine();
+    ImGui::RadioButton("planar face", &t, 5);
     tool_ = Tool(t);
+    if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle (deg)", &fill_angle_deg_, 1.0f, 90.0f, "%.0f");
     ImGui::SliderFloat("radius (mm)", &radius_mm_, 0.2f, 50.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
     ImGui::SliderFloat("value Q", &value_, 0.0f, 1.0f, "%.2f");
     ImGui::SliderFloat("strength", &strength_, 0.05f, 1.0f, "%.2f");
@@ -210,7 +214,8 @@ void App::draw_tools_panel() {
     if (ImGui::Button("Redo")) doc_.redo();
     ImGui::SameLine();
     if (ImGui::Button("Reset to saliency")) reset_to_saliency();
-    ImGui::TextDisabled("left drag paints, Alt+wheel: radius");
+    ImGui::TextDisabled(tool_ == Tool::Fill || tool_ == Tool::Planar ? "click a face to fill it with the value"
+                                                                      : "left drag paints, Alt+wheel: radius");
   }
   if (ImGui::CollapsingHeader("Orientation")) {
     draw_settings_section("orient.");
@@ -225,6 +230,7 @@ void App::draw_tools_panel() {
     ImGui::BeginDisabled(!doc_.has_model() || doc_.busy());
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
     ImGui::EndDisabled();
+    ImGui::Checkbox("regenerate after each change", &auto_generate_);
     if (ImGui::TreeNode("support settings")) {
       draw_settings_section("support.");
       ImGui::TreePop();

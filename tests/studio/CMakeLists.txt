@@ -3,8 +3,12 @@ pkg_check_modules(STB_STUDIO_TEST REQUIRED IMPORTED_TARGET stb)
 curvy_add_test(studio_document_tests
   SOURCES test_document.cpp
   LIBS curvy_studio_core curvy_io)
-curvy_add_test(studio_tests
-  SOURCES test_studio.cpp
-  LIBS curvy_io curvy_gcode PkgConfig::STB_STUDIO_TEST nlohmann_json::nlohmann_json)
+# One ctest entry for the whole binary: its tests share one scripted session
+# (SetUpTestSuite), which per-test discovery would start once per test.
+add_executable(studio_tests test_studio.cpp)
+target_link_libraries(studio_tests PRIVATE curvy_test_support curvy_io curvy_gcode PkgConfig::STB_STUDIO_TEST
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(studio_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
 add_dependencies(studio_tests curvy-studio)
+add_test(NAME studio_tests COMMAND studio_tests)
+set_tests_properties(studio_tests PROPERTIES TIMEOUT 600)

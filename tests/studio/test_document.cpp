@@ -87,6 +87,27 @@ TEST(StudioDocument, OpenPaintUndoGenerateExport) {
   EXPECT_TRUE(d.preview_stale());
 }
 
+TEST(StudioDocument, FillByAngleCoversTheFlatTopOnly) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  const BBox3d b = d.placed_mesh().bbox();
+  const auto hit = d.pick({b.center().x, b.center().y, b.max.z + 10}, {0, 0, -1});
+  ASSERT_TRUE(hit.has_value());
+  const std::vector<float> q0 = d.quality();
+  d.fill_by_angle(hit->face, 30, 1.0f);
+  size_t changed = 0;
+  for (size_t v = 0; v < q0.size(); ++v) {
+    if (d.quality()[v] == q0[v]) continue;
+    ++changed;
+    EXPECT_NEAR(d.placed_mesh().vertices[v].z, b.max.z, 1e-6) << "vertex " << v << " is not on the top";
+    EXPECT_EQ(d.quality()[v], 1.0f);
+  }
+  EXPECT_GE(changed, 3u);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q0);
+}
+
 TEST(StudioDocument, BadFileAndCancelAreErrorsNotCrashes) {
   Document d;
   d.start_open("/nonexistent/model.stl");

@@ -90,6 +90,8 @@ class StudioSession : public ::testing::Test {
         json{{"screenshot", (dir_ / "layer.png").string()}},
         json{{"export_gcode", (dir_ / "out.gcode").string()}},
         json{{"save_project", (dir_ / "project.json").string()}},
+        json{{"open", (dir_ / "project.json").string()}},
+        json{{"save_quality", (dir_ / "reopened.ply").string()}},
         json{{"measure_fps", {{"seconds", 1}, {"out", (dir_ / "fps.json").string()}}}},
     });
     result_ = run_studio(write_script(dir_, script));
@@ -181,6 +183,7 @@ TEST_F(StudioSession, ProjectAndFpsFilesAreWritten) {
   const json p = json::parse(in);
   EXPECT_EQ(p.at("format"), "curvy-project");
   EXPECT_EQ(p.at("quality").size(), quality("redone.ply").size());
+  EXPECT_EQ(quality("reopened.ply"), quality("redone.ply")) << "the project reopens with its Q";
   std::ifstream f(dir_ / "fps.json");
   const json fps = json::parse(f);
   EXPECT_GT(fps.at("fps").get<double>(), 0.0);
