@@ -175,13 +175,18 @@ void App::frame() {
   d.max_layer = layer_;
   const SupportPreview* p = doc_.preview();
   if (p && clip_to_layer_ && layer_ >= 0 && layer_ + 1 < int(p->layers.size())) d.clip_z = p->layers[size_t(layer_)].z_mm;
+  if (cut_ > 0) {
+    d.plane_on = true;
+    clip_plane(d.plane_n, d.plane_d);
+  }
   d.brush_visible = cursor_hit_ && (tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth);
   d.brush_center = cursor_;
   d.brush_radius = radius_mm_;
-  const SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
+  SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
+  key.cut = cut_;
   if (!(key == rendered_)) {
     viewer_.render(cam_, w, h, scene_radius_, d);
     rendered_ = key;
@@ -246,6 +251,14 @@ void App::update_colors() {
   ++colors_serial_;
 }
 
+void App::clip_plane(Vec3d& n, double& d) const {
+  // PrusaSlicer's paint clipping plane: facing the camera, swept through the model by Ctrl+wheel.
+  const BBox3d b = doc_.placed_mesh().bbox();
+  const double r = b.empty() ? 0 : b.diagonal() / 2;
+  n = cam_.forward();
+  d = dot(n, b.center()) - r + 2 * r * cut_;
+}
+
 void App::fit_view() {
   const BBox3d b = doc_.placed_mesh().bbox();
   if (!b.empty()) cam_.fit(b);
@@ -267,11 +280,18 @@ void App::handle_input() {
   const bool over_ui = io.WantCaptureMouse;
 
   cursor_hit_ = false;
-  if (script_) return;  // a scripted run has no user at the mouse
+  if (script_ && !script_input_) return;  // a scripted run has no user at the mouse
   if (doc_.has_model() && !over_ui && w > 0 && h > 0 && mx >= 0 && my >= 0) {
     Vec3d o, d;
     cam_.ray(mx - kPanelWidth, my, w - kPanelWidth, h, o, d);
-    if (const auto hit = doc_.pick(o, d)) {
+    double t_min = 0;  // the brush reaches the surface behind the clipping plane only
+    if (cut_ > 0) {
+      Vec3d n;
+      double pd = 0;
+      clip_plane(n, pd);
+      if (dot(n, d) > 1e-9) t_min = std::max(0.0, (pd - dot(n, o)) / dot(n, d));
+    }
+    if (const auto hit = doc_.pick(o, d, t_min)) {
       cursor_hit_ = true;
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
@@ -280,6 +300,7 @@ void App::handle_input() {
   }
   if (!over_ui && io.MouseWheel != 0) {
     if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
+    else if (io.KeyCtrl) cut_ = std::clamp(cut_ + 0.025 * io.MouseWheel, 0.0, 0.95);
     else cam_.zoom(io.MouseWheel);
   }
   const bool painting_tool = tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth;

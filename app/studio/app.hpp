@@ -2,6 +2,7 @@
 // Curvy Studio's window: the GLFW + OpenGL 3.3 loop, the ImGui panels, mouse
 // and keyboard input, and the actions that both the menus and scripts
 // (--script) perform. Everything the library does goes through Document.
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -69,6 +70,8 @@ class App {
   void set_saliency_scale(SaliencyScale s, float gamma);
   Camera& camera() { return cam_; }
   void fit_view();
+  /// The clipping plane's position, 0 (off) .. 0.95 of the model's depth.
+  void set_cut(double c) { cut_ = std::clamp(c, 0.0, 0.95); }
   /// Asks for a PNG of the next complete frame.
   void request_screenshot(const std::filesystem::path& p);
   bool screenshot_pending() const { return !screenshot_path_.empty(); }
@@ -82,6 +85,8 @@ class App {
   const Document& document() const { return doc_; }
   std::string renderer() const { return renderer_; }
   void quit() { quit_ = true; }
+  /// Lets mouse and keyboard act during a script (off by default: a script has no user).
+  void allow_input(bool on) { script_input_ = on; }
 
  private:
   void frame();
@@ -110,6 +115,7 @@ class App {
   std::unique_ptr<ScriptRunner> script_;
   std::string renderer_;
   bool quit_ = false;
+  bool script_input_ = false;
 
   // what the viewer holds
   uint64_t shown_geometry_ = ~uint64_t(0), shown_quality_ = ~uint64_t(0);
@@ -123,6 +129,7 @@ class App {
     int w = 0, h = 0, layer = 0, viewport_x = 0;
     uint64_t colors = 0, geometry = 0, paths = 0;
     bool model = false, paths_on = false, brush = false;
+    double cut = 0;
     bool operator==(const SceneKey&) const = default;
   };
   SceneKey rendered_;
@@ -134,6 +141,8 @@ class App {
   float gamma_ = 0.5f;
   bool show_model_ = true, show_paths_ = true, show_object_paths_ = false, clip_to_layer_ = true;
   int layer_ = -1;  ///< -1: the top layer
+  double cut_ = 0;  ///< clipping plane facing the camera, as a fraction of the model's depth (0: off)
+  void clip_plane(Vec3d& n, double& d) const;
 
   // brush
   Tool tool_ = Tool::Paint;

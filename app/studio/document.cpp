@@ -195,9 +195,9 @@ void Document::export_gcode(const fs::path& path) const {
   write_file_atomically(path, [&](std::ostream& out) { out << in.rdbuf(); }, true);
 }
 
-std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir) const {
+std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir, double t_min) const {
   if (!caster_) return std::nullopt;
-  return caster_->cast(origin, dir);
+  return caster_->cast(origin, dir, 1e300, t_min);
 }
 
 Vec3d Document::file_point(const RayHit& hit) const {

@@ -77,7 +77,8 @@ class Document {
   const std::vector<Vec3d>& placed_normals() const { return normals_; }
   /// Changes whenever placed_mesh() does (open, model.* settings, orientation).
   uint64_t geometry_version() const { return geometry_version_; }
-  std::optional<RayHit> pick(const Vec3d& origin, const Vec3d& dir) const;
+  /// The first hit beyond t_min (the clipping plane) along origin + t·dir.
+  std::optional<RayHit> pick(const Vec3d& origin, const Vec3d& dir, double t_min = 0) const;
   /// The point of a hit on placed_mesh() in the model file's coordinates (same barycentrics).
   Vec3d file_point(const RayHit& hit) const;
   /// A point of the model file's coordinates in build coordinates (for the cursor of scripted strokes).

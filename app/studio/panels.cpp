@@ -191,6 +191,8 @@ void App::draw_tools_panel() {
     ImGui::SameLine();
     ImGui::Checkbox("object paths", &show_object_paths_);
     ImGui::Checkbox("cut the model at the layer", &clip_to_layer_);
+    float cut = float(cut_);
+    if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)")) cut_ = cut;
   }
   if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen)) {
     int t = int(tool_);

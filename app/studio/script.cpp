@@ -16,7 +16,7 @@ namespace curvy::studio {
 namespace {
 const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",         "reset_to_saliency",
                           "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
-                          "screenshot", "layer", "measure_fps", "view", "wait_frames"};
+                          "screenshot", "layer", "measure_fps", "view", "wait_frames", "input"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -190,6 +190,9 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     if (arg.contains("yaw_deg")) c.yaw = deg_to_rad(arg["yaw_deg"].get<double>());
     if (arg.contains("pitch_deg")) c.pitch = deg_to_rad(arg["pitch_deg"].get<double>());
     if (arg.contains("zoom")) c.zoom(arg["zoom"].get<double>());
+    if (arg.contains("cut")) app.set_cut(arg["cut"].get<double>());
+  } else if (name == "input") {
+    app.allow_input(arg.is_boolean() ? arg.get<bool>() : true);
   } else if (name == "wait_frames") {
     frames_left_ = arg.is_number_integer() ? arg.get<int>() : 1;
     wait_ = Wait::Frames;

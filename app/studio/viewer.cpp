@@ -37,11 +37,12 @@ in vec3 v_normal;
 in vec3 v_color;
 uniform vec3 u_eye;
 uniform float u_clip_z;
+uniform vec4 u_plane;
 uniform vec4 u_brush;
 out vec4 frag;
 void main() {
 #ifdef CLIP
-  if (v_world.z > u_clip_z) discard;
+  if (v_world.z > u_clip_z || dot(u_plane.xyz, v_world) < u_plane.w) discard;
 #endif
   vec3 n = normalize(v_normal);
   vec3 l = normalize(u_eye - v_world);
@@ -332,13 +333,16 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
   }
 
   if (opt.show_model && index_count_ > 0) {
-    const bool cut = opt.clip_z < 1e29;
+    const bool cut = opt.clip_z < 1e29 || opt.plane_on;
     const unsigned prog = cut ? clip_program_ : mesh_program_;
     glUseProgram(prog);
     glUniformMatrix4fv(glGetUniformLocation(prog, "u_mvp"), 1, GL_FALSE, mvp.data());
     const Vec3d e = cam.eye();
     glUniform3f(glGetUniformLocation(prog, "u_eye"), float(e.x), float(e.y), float(e.z));
     glUniform1f(glGetUniformLocation(prog, "u_clip_z"), float(std::min(opt.clip_z, 1e30)));
+    const Vec3d n = opt.plane_on ? opt.plane_n : Vec3d{0, 0, 1};
+    glUniform4f(glGetUniformLocation(prog, "u_plane"), float(n.x), float(n.y), float(n.z),
+                opt.plane_on ? float(opt.plane_d) : -1e30f);
     const Vec3d b = opt.brush_center;
     glUniform4f(glGetUniformLocation(prog, "u_brush"), float(b.x), float(b.y), float(b.z),
                 opt.brush_visible ? float(opt.brush_radius) : 0.0f);

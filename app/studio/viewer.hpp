@@ -21,6 +21,9 @@ struct DrawOptions {
   bool show_paths = true;
   int max_layer = -1;          ///< paths of layers <= max_layer (-1: all)
   double clip_z = 1e30;        ///< model fragments above are cut away (the layer view)
+  bool plane_on = false;       ///< the clipping plane (Ctrl+wheel): fragments with dot(n, p) < d go
+  Vec3d plane_n;
+  double plane_d = 0;
   bool brush_visible = false;
   Vec3d brush_center;          ///< build coordinates
   double brush_radius = 0;     ///< mm
