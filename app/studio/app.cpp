@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 #include "curvy/core/error.hpp"
@@ -102,6 +103,19 @@ int App::run(const StudioOptions& opt) {
       show_error(e.what());
     }
   }
+  // Autosave into the state folder; a file left there by a crash is offered back.
+  {
+    fs::path dir;
+    if (const char* e = std::getenv("CURVY_STUDIO_STATE_DIR")) dir = e;
+    else if (!script_ && std::getenv("XDG_STATE_HOME")) dir = fs::path(std::getenv("XDG_STATE_HOME")) / "curvy-studio";
+    else if (!script_ && std::getenv("HOME")) dir = fs::path(std::getenv("HOME")) / ".local/state/curvy-studio";
+    if (!dir.empty()) {
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      autosave_ = dir / "autosave.json";
+      offer_restore_ = fs::exists(autosave_, ec) && opt.model.empty();
+    }
+  }
   last_frame_time_ = glfwGetTime();
   while (!quit_ && !glfwWindowShouldClose(window_)) {
     frame();
@@ -111,6 +125,10 @@ int App::run(const StudioOptions& opt) {
     }
   }
   if (doc_.busy()) doc_.cancel();
+  if (!autosave_.empty() && !offer_restore_) {  // a clean exit leaves nothing to restore
+    std::error_code ec;
+    fs::remove(autosave_, ec);
+  }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
@@ -161,6 +179,7 @@ void App::frame() {
   });
   if (script_) script_->step(*this);
   fps_frame(dt);
+  autosave(t);
   draw_dialogs();
   ImGui::Render();
 
@@ -257,6 +276,21 @@ void App::clip_plane(Vec3d& n, double& d) const {
   const double r = b.empty() ? 0 : b.diagonal() / 2;
   n = cam_.forward();
   d = dot(n, b.center()) - r + 2 * r * cut_;
+}
+
+void App::autosave(double now) {
+  if (autosave_.empty() || offer_restore_ || !doc_.has_model() || doc_.stroke_open()) return;
+  if (doc_.quality_version() == autosaved_quality_ && doc_.geometry_version() == autosaved_geometry_) return;
+  if (autosave_due_ < 0) autosave_due_ = now + 2.0;  // debounced: two seconds after a change
+  if (now < autosave_due_) return;
+  autosave_due_ = -1;
+  autosaved_quality_ = doc_.quality_version();
+  autosaved_geometry_ = doc_.geometry_version();
+  try {
+    doc_.save_project(autosave_);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "curvy-studio: autosave to %s failed: %s\n", autosave_.string().c_str(), e.what());
+  }
 }
 
 void App::fit_view() {
@@ -433,6 +467,7 @@ void App::fps_frame(double frame_s) {
   if (fps_frames_ > 0) fps_max_frame_ = std::max(fps_max_frame_, frame_s);
   ++fps_frames_;
   if (fps_painting_) {
+    autosave_due_ = -1;  // the measurement's stroke is undone; nothing to keep
     // A real drag: a ray through a point circling the view centre, a dab where it hits.
     int w = 0, h = 0;
     glfwGetWindowSize(window_, &w, &h);

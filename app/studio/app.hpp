@@ -106,6 +106,8 @@ class App {
   void guarded(const std::function<void()>& f);
   void fps_frame(double frame_s);
   void capture_screenshot();
+  void autosave(double now);
+  void draw_restore_dialog();
 
   GLFWwindow* window_ = nullptr;
   Document doc_;
@@ -164,6 +166,12 @@ class App {
   std::string job_error_;
   std::vector<std::string> dropped_;
   std::vector<std::filesystem::path> recent_;
+
+  // autosave: painted work survives a crash or a forced quit
+  std::filesystem::path autosave_;   ///< empty: off (scripted runs, unless CURVY_STUDIO_STATE_DIR is set)
+  uint64_t autosaved_quality_ = 0, autosaved_geometry_ = 0;
+  double autosave_due_ = -1;
+  bool offer_restore_ = false;
 
   // screenshot and fps
   std::filesystem::path screenshot_path_;

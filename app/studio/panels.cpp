@@ -316,7 +316,30 @@ void App::draw_job_window() {
   ImGui::End();
 }
 
+void App::draw_restore_dialog() {
+  if (!offer_restore_) return;
+  ImGui::OpenPopup("Restore unsaved work?");
+  if (ImGui::BeginPopupModal("Restore unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("Curvy Studio did not close cleanly last time.");
+    ImGui::Text("Its autosave: %s", autosave_.string().c_str());
+    if (ImGui::Button("Restore", ImVec2(120, 0))) {
+      offer_restore_ = false;
+      ImGui::CloseCurrentPopup();
+      guarded([&] { open(autosave_); });
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard", ImVec2(120, 0))) {
+      offer_restore_ = false;
+      std::error_code ec;
+      fs::remove(autosave_, ec);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+}
+
 void App::draw_dialogs() {
+  draw_restore_dialog();
   fs::path chosen;
   if (dialog_.draw(chosen)) {
     guarded([&] {
