@@ -2,3 +2,6 @@
 add_executable(bench_orient_saliency bench_orient_saliency.cpp)
 target_link_libraries(bench_orient_saliency PRIVATE curvy_orient curvy_saliency curvy_io curvy_flags)
 target_compile_definitions(bench_orient_saliency PRIVATE CURVY_BENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
+# Saliency on dense icospheres (1M, 1.3M, 2M faces): the proxy's bounded work per vertex.
+add_executable(bench_saliency_dense bench_saliency_dense.cpp)
+target_link_libraries(bench_saliency_dense PRIVATE curvy_saliency curvy_flags)

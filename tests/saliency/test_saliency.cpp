@@ -6,6 +6,7 @@
 
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
+#include "curvy/mesh/validate.hpp"
 #include "curvy/saliency/saliency.hpp"
 #include "test_support.hpp"
 
@@ -111,4 +112,90 @@ TEST(Saliency, BunnyPeaksAreConcentrated) {
   std::sort(sorted.begin(), sorted.end());
   EXPECT_FLOAT_EQ(sorted.back(), 1.0f);
   EXPECT_LT(sorted[sorted.size() / 2], 0.5f);
+}
+
+namespace {
+
+/// Spearman's rank correlation (ties get their mean rank).
+double spearman(const std::vector<float>& a, const std::vector<float>& b) {
+  auto ranks = [](const std::vector<float>& x) {
+    std::vector<size_t> idx(x.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return x[i] < x[j]; });
+    std::vector<double> r(x.size());
+    for (size_t i = 0; i < idx.size();) {
+      size_t j = i;
+      while (j < idx.size() && x[idx[j]] == x[idx[i]]) ++j;
+      for (size_t k = i; k < j; ++k) r[idx[k]] = 0.5 * double(i + j - 1);
+      i = j;
+    }
+    return r;
+  };
+  const auto ra = ranks(a), rb = ranks(b);
+  const double n = double(ra.size()), mean = (n - 1) / 2;
+  double sab = 0, saa = 0, sbb = 0;
+  for (size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - mean) * (rb[i] - mean);
+    saa += (ra[i] - mean) * (ra[i] - mean);
+    sbb += (rb[i] - mean) * (rb[i] - mean);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : (saa == sbb ? 1.0 : 0.0);
+}
+
+class SaliencyProxy : public ::testing::TestWithParam<test::ModelCase> {};
+
+}  // namespace
+
+// The proxy (cell clusters per sigma, for dense meshes) ranks the vertices as
+// the exact sums do, on every shared model, with the proxy forced on even where
+// Auto would not pick it.
+TEST_P(SaliencyProxy, RanksVerticesAsTheExactSumsDo) {
+  TriangleMesh m = load_mesh(GetParam().path());
+  validate_and_repair(m, GetParam().file);
+  SaliencyOptions exact, proxy;
+  exact.method = SaliencyMethod::Exact;
+  proxy.method = SaliencyMethod::Proxy;
+  const auto a = mesh_saliency(m, exact), b = mesh_saliency(m, proxy);
+  ASSERT_EQ(a.size(), b.size());
+  for (float x : b) {
+    ASSERT_GE(x, 0.0f);
+    ASSERT_LE(x, 1.0f);
+  }
+  const double rho = spearman(a, b);
+  RecordProperty("spearman_rho", std::to_string(rho));
+  EXPECT_GE(rho, 0.95) << GetParam().file;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyProxy, ::testing::ValuesIn(test::shared_model_suite()),
+                         test::model_case_name);
+
+// Auto keeps the exact sums on the bunny and takes the proxy on a dense sphere;
+// the window's share of the vertices follows the density, not the scale.
+TEST(Saliency, AutoTakesTheProxyOnDenseMeshesOnly) {
+  const TriangleMesh bunny = load_mesh(test::shared_models_dir() / "bunny.obj");
+  EXPECT_FALSE(saliency_uses_proxy(bunny));
+  const TriangleMesh coarse = make_sphere(10, 60, 120), dense = make_sphere(10, 400, 800);
+  EXPECT_FALSE(saliency_uses_proxy(coarse));
+  EXPECT_TRUE(saliency_uses_proxy(dense));
+  // ~ n * pi R^2 / (4 pi r^2) with R = 2 * 12 * 0.003 * diagonal.
+  const double radius = 2 * 12 * 0.003 * dense.bbox().diagonal();
+  EXPECT_NEAR(saliency_exact_neighbours(dense), double(dense.vertices.size()) * radius * radius / (4 * 100.0),
+              0.05 * saliency_exact_neighbours(dense));
+  SaliencyOptions o;
+  o.method = SaliencyMethod::Exact;
+  EXPECT_FALSE(saliency_uses_proxy(dense, o));
+  o.method = SaliencyMethod::Proxy;
+  EXPECT_TRUE(saliency_uses_proxy(coarse, o));
+}
+
+// On a dense sphere the proxy still finds the bump.
+TEST(Saliency, ProxyFindsTheBumpOnADenseSphere) {
+  const Vec3d bump{1, 1, 0.3};
+  const TriangleMesh m = make_sphere(10, 200, 400, bump, 1.2, 0.8);
+  SaliencyOptions proxy;
+  proxy.method = SaliencyMethod::Proxy;
+  const auto a = mesh_saliency(m, proxy);
+  const auto top = size_t(std::max_element(a.begin(), a.end()) - a.begin());
+  EXPECT_FLOAT_EQ(a[top], 1.0f);
+  EXPECT_LT(norm(m.vertices[top] - normalized(bump) * 10.0), 3.0);
 }

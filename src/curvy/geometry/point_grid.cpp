@@ -5,6 +5,11 @@
 namespace curvy::geo {
 
 PointGrid build_point_grid(const std::vector<Vec3d>& points, const std::vector<double>& values, double cell) {
+  return build_point_grid(points, values, {}, cell);
+}
+
+PointGrid build_point_grid(const std::vector<Vec3d>& points, const std::vector<double>& values,
+                           const std::vector<double>& weights, double cell) {
   // Cap cells per axis so a tiny cell cannot make the grid explode; a
   // coarser grid is only slower, never wrong.
   constexpr int kMaxCellsPerAxis = 256;
@@ -30,12 +35,14 @@ PointGrid build_point_grid(const std::vector<Vec3d>& points, const std::vector<d
   std::vector<uint32_t> fill(g.start.begin(), g.start.end() - 1);
   const size_t n = points.size();
   g.x.resize(n), g.y.resize(n), g.z.resize(n), g.value.resize(n);
+  if (!weights.empty()) g.weight.resize(n);
   for (size_t v = 0; v < n; ++v) {
     const uint32_t s = fill[cell_of[v]]++;
     g.x[s] = float(points[v].x - g.origin.x);
     g.y[s] = float(points[v].y - g.origin.y);
     g.z[s] = float(points[v].z - g.origin.z);
     g.value[s] = float(values[v]);
+    if (!weights.empty()) g.weight[s] = float(weights[v]);
   }
   return g;
 }
