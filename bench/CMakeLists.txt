@@ -6,3 +6,4 @@ target_link_libraries(bench_stages PRIVATE curvy_pipeline curvy_flags)
 target_compile_definitions(bench_stages PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
 # Saliency and build-orientation timings on the bunny, armadillo and umbrella.
 add_subdirectory(orient_saliency)
+add_subdirectory(analyze)

@@ -18,6 +18,12 @@ constexpr double kCellMm = 1.0;
 constexpr double kMergeTolMm = 1e-6;
 /// Layers closer in Z than this (mm) are at the same height.
 constexpr double kZTolMm = 1e-6;
+/// Paths touch when they overlap by more than this (mm): centrelines closer than
+/// (w_a + w_b)/2 − kContactTolMm. Two paths exactly at the contact distance, as slicers
+/// often print them (side by side, or a path ending on another's edge), then do not touch
+/// whatever the round-off of their coordinates (a 1e-14 mm shift, a G91 copy of the file).
+/// Where they do touch, the contact is the full capsule interval.
+constexpr double kContactTolMm = 1e-6;
 
 /// A piece of an object path, in arc length, that touches support or the object below.
 struct Contact {
@@ -64,8 +70,9 @@ void collect_contacts(const LayerPaths& L, const LayerPath& path, const std::vec
     const double len = norm(s.b - s.a);
     other.grid->visit(s.a, s.b, (s.width_mm + other.max_width) / 2, [&](uint32_t id) {
       const PathSegment& t = O.segments[id];
-      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2);
-      if (!iv) return;
+      const double r = (s.width_mm + t.width_mm) / 2;
+      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, r);
+      if (!iv || geo::segment_distance(s.a, s.b, t.a, t.b) > r - kContactTolMm) return;
       out.push_back({offset[k] + iv->t0 * len, offset[k] + iv->t1 * len, support, sid, id});
     });
   }
@@ -81,15 +88,17 @@ std::vector<Piece> merge(std::vector<Contact>& cs) {
   std::sort(cs.begin(), cs.end(), [](const Contact& a, const Contact& b) { return a.s < b.s; });
   std::vector<Piece> out;
   for (const Contact& c : cs) {
+    // Ends within kMergeTolMm are one end: it rests on support if either contact does.
     if (out.empty() || c.s > out.back().e + kMergeTolMm) {
       out.push_back({c.s, c.e, c.support, c.support});
-    } else if (c.e > out.back().e) {
+    } else if (c.e > out.back().e + kMergeTolMm) {
       out.back().e = c.e;
       out.back().end_support = c.support;
-    } else if (c.e == out.back().e && c.support) {
-      out.back().end_support = true;
+    } else if (c.e >= out.back().e - kMergeTolMm) {
+      out.back().e = std::max(out.back().e, c.e);
+      out.back().end_support = out.back().end_support || c.support;
     }
-    if (c.s == out.back().s && c.support) out.back().start_support = true;
+    if (std::abs(c.s - out.back().s) <= kMergeTolMm && c.support) out.back().start_support = true;
   }
   return out;
 }
@@ -231,8 +240,9 @@ double nearest_across(const LayerPaths& L, const SegmentGrid& grid, uint32_t sel
     const double to = std::min(max_mm, from + kCellMm);
     grid.visit(o + dir * from, o + dir * to, 0, [&](uint32_t id) {
       if (path_neighbours(L, self, id)) return;
-      const auto t = geo::ray_hit(o, dir, L.segments[id].a, L.segments[id].b);
-      if (t && *t > 0 && *t < best) best = *t;
+      // A segment through the sample point itself (t ~ 0) is not across from it.
+      const auto t = geo::ray_hit(o, dir, L.segments[id].a, L.segments[id].b, kContactTolMm);
+      if (t && *t > kContactTolMm && *t < best) best = *t;
     });
   }
   return best <= max_mm ? best : -1;
@@ -245,11 +255,15 @@ void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOp
     const double len = norm(s.b - s.a);
     if (len <= 0) continue;
     const Vec2d u = (s.b - s.a) * (1 / len), n{-u.y, u.x};
-    const int count = std::max(1, static_cast<int>(std::ceil(len / opt.spacing_step_mm)));
+    // A length that is a whole number of steps gives that many samples, also when
+    // round-off makes it a hair longer.
+    const int count = std::max(1, static_cast<int>(std::ceil(len / opt.spacing_step_mm - 1e-9)));
     for (int k = 0; k < count; ++k) {
       const Vec2d p = s.a + (s.b - s.a) * ((k + 0.5) / count);
-      const double d1 = nearest_across(L, *sg.grid, i, p, n, opt.spacing_max_mm);
-      const double d2 = nearest_across(L, *sg.grid, i, p, n * -1, opt.spacing_max_mm);
+      // A neighbour at exactly spacing_max (PrusaSlicer's 10 mm outline offsets) counts.
+      const double reach = opt.spacing_max_mm + kContactTolMm;
+      const double d1 = nearest_across(L, *sg.grid, i, p, n, reach);
+      const double d2 = nearest_across(L, *sg.grid, i, p, n * -1, reach);
       const double d = d1 < 0 ? d2 : (d2 < 0 ? d1 : std::min(d1, d2));
       if (d >= 0) raw.spacing.push_back(d);
     }

@@ -1,5 +1,6 @@
 #include "curvy/geometry/segment_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace curvy::geo {
@@ -55,14 +56,33 @@ std::optional<ParamInterval> capsule_interval(Vec2d p0, Vec2d p1, Vec2d a, Vec2d
   return best;
 }
 
-std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b) {
+namespace {
+double point_segment_distance(Vec2d p, Vec2d a, Vec2d b) {
+  const Vec2d u = b - a;
+  const double L2 = dot(u, u);
+  const double t = L2 < kDegenerate2 ? 0.0 : std::clamp(dot(p - a, u) / L2, 0.0, 1.0);
+  return norm(p - (a + u * t));
+}
+}  // namespace
+
+double segment_distance(Vec2d p0, Vec2d p1, Vec2d a, Vec2d b) {
+  // Proper crossing: the ends of each lie strictly on both sides of the other.
+  const double d1 = cross(p1 - p0, a - p0), d2 = cross(p1 - p0, b - p0);
+  const double d3 = cross(b - a, p0 - a), d4 = cross(b - a, p1 - a);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0;
+  return std::min({point_segment_distance(p0, a, b), point_segment_distance(p1, a, b),
+                   point_segment_distance(a, p0, p1), point_segment_distance(b, p0, p1)});
+}
+
+std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b, double end_tol_mm) {
   const Vec2d u = b - a;
   const double den = cross(dir, u);
   if (std::abs(den) < 1e-12) return std::nullopt;  // parallel: touching along it is no crossing
   const Vec2d w = a - o;
   const double t = cross(w, u) / den;
   const double s = cross(w, dir) / den;
-  if (t < 0 || s < 0 || s > 1) return std::nullopt;
+  const double ds = end_tol_mm / norm(u);
+  if (t < 0 || s < -ds || s > 1 + ds) return std::nullopt;
   return t;
 }
 

@@ -22,8 +22,13 @@ struct ParamInterval {
 /// radius r around it): an interval, since the capsule is convex; nullopt if nowhere.
 std::optional<ParamInterval> capsule_interval(Vec2d p0, Vec2d p1, Vec2d a, Vec2d b, double r);
 
+/// Smallest distance between the segments p0–p1 and a–b (0 when they cross).
+double segment_distance(Vec2d p0, Vec2d p1, Vec2d a, Vec2d b);
+
 /// Distance t >= 0 along the ray o + t·dir (dir a unit vector) to the segment a–b, if hit.
-std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b);
+/// The segment counts as `end_tol_mm` longer at both ends, so a ray through an end is a
+/// hit whatever the round-off.
+std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b, double end_tol_mm = 0);
 
 /// Acute angle between two directions, degrees in [0, 90].
 double acute_angle_deg(Vec2d u, Vec2d v);

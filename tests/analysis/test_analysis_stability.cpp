@@ -1,0 +1,159 @@
+// The support figures are a property of the toolpaths, not of their round-off: the
+// same file with every coordinate moved by 1e-14 mm, or rewritten in relative
+// coordinates (G91, whose running sums round differently), gives the same figures.
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "curvy/analysis/support_analysis.hpp"
+#include "gcode_builder.hpp"
+#include "test_support.hpp"
+
+namespace curvy {
+namespace {
+
+std::string fmt17(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17f", v);  // fixed: the reader takes no exponents
+  return buf;
+}
+
+/// Runs f(letter, value, out) over the words of each G0/G1 line; other lines are copied.
+template <class F>
+std::string rewrite_moves(const std::string& text, F&& f, const std::string& after_g90 = "") {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const std::string code = line.substr(0, line.find(';'));
+    if (code.rfind("G90", 0) == 0 && !after_g90.empty()) {
+      out += after_g90 + "\n";
+      continue;
+    }
+    if (code.rfind("G28", 0) == 0) f('H', 0.0, out);  // homing: the converter resets its position
+    if (code.rfind("G1 ", 0) != 0 && code.rfind("G0 ", 0) != 0) {
+      out += line + "\n";
+      continue;
+    }
+    if (!after_g90.empty() && out.find(after_g90) == std::string::npos) out += after_g90 + "\n";  // no G90 seen
+    std::istringstream words(code);
+    std::string w;
+    words >> w;
+    out += w;
+    while (words >> w) {
+      double v = 0;
+      std::from_chars(w.data() + 1, w.data() + w.size(), v);
+      out += ' ';
+      f(w[0], v, out);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+/// Every X and Y moved by +eps or -eps, the sign pseudo-random per word (a
+/// different sequence for each `seed`), written with 17 decimals.
+std::string perturbed(const std::string& text, double eps, uint32_t seed) {
+  uint32_t k = seed * 7919u;
+  return rewrite_moves(text, [&](char c, double v, std::string& out) {
+    if (c == 'H') return;
+    const bool up = ((++k * 2654435761u) >> 15) & 1u;
+    if (c == 'X' || c == 'Y') out += std::string(1, c) + fmt17(v + (up ? eps : -eps));
+    else if (c == 'E' || c == 'Z' || c == 'F') out += std::string(1, c) + fmt17(v);
+  });
+}
+
+/// The same moves in relative XYZ (G91; M82 keeps E absolute, as the file had it).
+std::string relative(const std::string& text) {
+  double pos[3] = {0, 0, 0};
+  return rewrite_moves(
+      text,
+      [&](char c, double v, std::string& out) {
+        if (c == 'H') {
+          pos[0] = pos[1] = pos[2] = 0;
+          return;
+        }
+        const int axis = c == 'X' ? 0 : c == 'Y' ? 1 : c == 'Z' ? 2 : -1;
+        if (axis < 0) {
+          out += std::string(1, c) + fmt17(v);
+          return;
+        }
+        out += std::string(1, c) + fmt17(v - pos[axis]);
+        pos[axis] = v;
+      },
+      "G91\nM82");
+}
+
+void expect_same(const SupportLayerFigures& a, const SupportLayerFigures& b, const std::string& where) {
+  // Lengths may differ by round-off (1e-9 relative); counts must not differ at all.
+  auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(x)); };
+  EXPECT_TRUE(near(a.support_length_mm, b.support_length_mm)) << where;
+  EXPECT_TRUE(near(a.object_length_mm, b.object_length_mm)) << where;
+  EXPECT_TRUE(near(a.inside_object_mm, b.inside_object_mm)) << where;
+  EXPECT_EQ(a.spans.spans.count, b.spans.spans.count) << where;
+  EXPECT_TRUE(near(a.spans.spans.total, b.spans.spans.total)) << where << ": " << a.spans.spans.total << " vs "
+                                                             << b.spans.spans.total;
+  EXPECT_TRUE(near(a.spans.contact_length_mm, b.spans.contact_length_mm))
+      << where << ": contact " << a.spans.contact_length_mm << " vs " << b.spans.contact_length_mm;
+  EXPECT_EQ(a.spans.over_d_max, b.spans.over_d_max) << where;
+  EXPECT_TRUE(near(a.spans.perimeter.unsupported_mm, b.spans.perimeter.unsupported_mm)) << where;
+  EXPECT_TRUE(near(a.spans.infill.unsupported_mm, b.spans.infill.unsupported_mm)) << where;
+  EXPECT_EQ(a.angles.count, b.angles.count) << where;
+  EXPECT_TRUE(std::abs(a.angles.mean_deg - b.angles.mean_deg) < 1e-6) << where;
+  EXPECT_EQ(a.spacing.count, b.spacing.count) << where;
+  EXPECT_TRUE(near(a.spacing.total, b.spacing.total)) << where;
+}
+
+void expect_same(const SupportAnalysis& a, const SupportAnalysis& b) {
+  ASSERT_EQ(a.layers, b.layers);
+  ASSERT_EQ(a.support_layers, b.support_layers);
+  ASSERT_EQ(a.per_layer.size(), b.per_layer.size());
+  expect_same(a.total, b.total, "total");
+  for (size_t i = 0; i < a.per_layer.size(); ++i)
+    expect_same(a.per_layer[i], b.per_layer[i], "layer " + std::to_string(a.per_layer[i].layer));
+}
+
+/// Paths that touch exactly: an object line at exactly the contact distance
+/// (w_s + w_o) / 2 beside a support line, object lines ending exactly on a
+/// support line's contact boundary, and two contacts ending at one point.
+std::string touching_paths() {
+  test::GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  for (int i = 0; i < 5; ++i) b.path(1 + 2 * i, 0, 1 + 2 * i, 10);
+  b.layer(0.4).type("Internal infill").width(0.45);
+  b.path(1.425, 0, 1.425, 10);                        // tangent to the line at x = 1
+  for (int k = 0; k < 5; ++k) b.path(0, 1 + 2 * k, 2.575 + 2 * k, 1 + 2 * k);  // ends on the boundary of x = 3, 5, ...
+  b.type("External perimeter").path(4, 0.5, 9.425, 0.5);  // ends on the boundary of x = 9
+  return b.str();
+}
+
+class Stability : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Stability, FiguresDoNotMoveUnderRoundOff) {
+  const std::string text = std::string(GetParam()) == "touching"
+                               ? touching_paths()
+                               : test::read_file(std::filesystem::path(CURVY_ANALYSIS_TEST_DATA) / GetParam());
+  ASSERT_FALSE(text.empty());
+  const SupportAnalysis base = analyze_supports(parse_gcode_text(text));
+  ASSERT_GT(base.total.angles.count, 0u);
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE("coordinates moved by 1e-14 mm, seed " + std::to_string(seed));
+    expect_same(base, analyze_supports(parse_gcode_text(perturbed(text, 1e-14, seed))));
+  }
+  {
+    SCOPED_TRACE("relative (G91) copy");
+    const std::string rel = relative(text);
+    ASSERT_NE(rel.find("G91"), std::string::npos);
+    expect_same(base, analyze_supports(parse_gcode_text(rel)));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Peers, Stability, ::testing::Values("touching", "prusa_u.gcode", "cura_u.gcode"),
+                         [](const auto& i) { return std::string(i.param).substr(0, 5); });
+
+}  // namespace
+}  // namespace curvy
