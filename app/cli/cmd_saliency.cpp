@@ -17,6 +17,7 @@ namespace {
 struct SaliencyArgs {
   std::string model, out;
   bool quiet = false;
+  double max_triangles = 20e6;
 };
 
 int run_saliency(const SaliencyArgs& a) {
@@ -25,7 +26,9 @@ int run_saliency(const SaliencyArgs& a) {
   OutputSet io;
   io.add_input(a.model, "the model");
   io.add_output(a.out, "-o");
-  TriangleMesh mesh = load_mesh(a.model);
+  MeshReadOptions ro;
+  ro.max_triangles = static_cast<size_t>(a.max_triangles);
+  TriangleMesh mesh = load_mesh(a.model, ro);
   const ValidationReport v = validate_and_repair(mesh, a.model);
   const auto t0 = std::chrono::steady_clock::now();
   mesh.quality = mesh_saliency(mesh);
@@ -49,6 +52,8 @@ Command add_saliency_command(CLI::App& app) {
       ->required()
       ->check(NonEmptyFileName);
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
+  cmd->add_option("--max-triangles", a->max_triangles, "refuse mesh files with more triangles (default 20000000)")
+      ->check(CLI::Range(1.0, 4e9));
   return {cmd, [a] { return run_saliency(*a); }};
 }
 

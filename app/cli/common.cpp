@@ -21,6 +21,11 @@ void add_settings_args(CLI::App* cmd, SettingsArgs& a) {
                   "bundled printer profile name (see data/profiles) or a JSON file; applied first");
   cmd->add_option("--config", a.configs, "JSON settings file; later files override earlier ones");
   cmd->add_option("--set", a.overrides, "override one key: section.key=value (repeatable)");
+  cmd->add_option_function<std::string>(
+         "--max-triangles",
+         [&a](const std::string& n) { a.overrides.push_back("model.max_triangles=" + n); },
+         "refuse mesh files with more triangles (default 20000000); the same as --set model.max_triangles=N")
+      ->type_name("N");
 }
 
 fs::path profiles_dir() {

@@ -74,6 +74,25 @@ TEST(Cli, BadInputIsExitOneWithAClearMessageAndNoOutput) {
   for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().extension(), ".stl") << e.path();
 }
 
+// A 3MF that declares more model data than --max-triangles allows is refused unread:
+// exit 1, the limit and how to raise it named, no output.
+TEST(Cli, ThreeMfAboveTheTriangleLimitIsRefused) {
+  const auto dir = curvy::test::temp_dir("cli");
+  curvy::test::write_declared_size_zip(dir / "bomb.3mf", 4000000000u);
+  for (const std::string cmd : {"slice", "place"}) {
+    const std::string out = (dir / (cmd == "slice" ? "o.gcode" : "o.stl")).string();
+    const Result r = run(cmd + " " + (dir / "bomb.3mf").string() + " --max-triangles 1000000 -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("limit of 1000000 triangles"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--max-triangles"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const Result s = run("saliency " + (dir / "bomb.3mf").string() + " --max-triangles 1000000 -o " +
+                       (dir / "q.ply").string());
+  EXPECT_EQ(s.code, 1) << s.out;
+  EXPECT_NE(s.out.find("not unpacked"), std::string::npos) << s.out;
+}
+
 TEST(Cli, MissingOutputFolderFailsBeforeSlicing) {
   const Result r = run("slice " + model("gazebo.stl") + " -o /nonexistent-folder/o.gcode");
   EXPECT_EQ(r.code, 1);

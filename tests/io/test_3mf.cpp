@@ -125,5 +125,86 @@ TEST(ThreeMfReader, NotAZipIsBadInputNamingTheFile) {
   }
 }
 
+/// A 3MF whose one components object instantiates a 12-triangle cube `copies`
+/// times: a file of a few kB that expands to 12 * copies triangles.
+void write_instancing_3mf(const fs::path& path, int copies) {
+  PLib3MFModel* model = nullptr;
+  ASSERT_EQ(lib3mf_createmodel(&model), LIB3MF_OK);
+  PLib3MFModelMeshObject* mesh = nullptr;
+  ASSERT_EQ(lib3mf_model_addmeshobject(model, &mesh), LIB3MF_OK);
+  const TriangleMesh box = test::make_box(1, 1, 1);
+  std::vector<MODELMESHVERTEX> v;
+  for (const auto& p : box.vertices) v.push_back({{float(p.x), float(p.y), float(p.z)}});
+  std::vector<MODELMESHTRIANGLE> t;
+  for (const auto& f : box.faces) t.push_back({{f[0], f[1], f[2]}});
+  ASSERT_EQ(lib3mf_meshobject_setgeometry(mesh, v.data(), DWORD(v.size()), t.data(), DWORD(t.size())), LIB3MF_OK);
+  PLib3MFModelComponentsObject* comp = nullptr;
+  ASSERT_EQ(lib3mf_model_addcomponentsobject(model, &comp), LIB3MF_OK);
+  std::vector<PLib3MFBase*> handles;
+  for (int i = 0; i < copies; ++i) {
+    PLib3MFModelComponent* c = nullptr;
+    MODELTRANSFORM tc = test::translation(float(2 * (i % 100)), float(2 * (i / 100)), 0);
+    ASSERT_EQ(lib3mf_componentsobject_addcomponent(comp, mesh, &tc, &c), LIB3MF_OK);
+    handles.push_back(c);
+  }
+  PLib3MFModelBuildItem* item = nullptr;
+  ASSERT_EQ(lib3mf_model_addbuilditem(model, comp, nullptr, &item), LIB3MF_OK);
+  PLib3MFModelWriter* writer = nullptr;
+  ASSERT_EQ(lib3mf_model_querywriter(model, "3mf", &writer), LIB3MF_OK);
+  ASSERT_EQ(lib3mf_writer_writetofileutf8(writer, path.c_str()), LIB3MF_OK);
+  for (PLib3MFBase* h : handles) lib3mf_release(h);
+  for (PLib3MFBase* h : {writer, item, comp, mesh, model}) lib3mf_release(h);
+}
+
+// Components can expand a small file into a huge model: the limit is checked on
+// the expanded count, before the triangles are copied.
+TEST(ThreeMfReader, RefusesMoreTrianglesThanTheLimitAfterExpansion) {
+  const fs::path p = test::temp_dir("3mf") / "instances.3mf";
+  write_instancing_3mf(p, 500);  // 6000 triangles
+  EXPECT_LT(fs::file_size(p), 200000u);
+  MeshReadOptions opt;
+  EXPECT_EQ(load_mesh(p, opt).faces.size(), 6000u);  // the default limit is generous
+  opt.max_triangles = 5000;
+  try {
+    load_mesh(p, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(int(e.kind()), int(ErrorKind::BadInput));
+    EXPECT_NE(m.find(p.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("limit of 5000 triangles"), std::string::npos) << m;
+    EXPECT_NE(m.find("--max-triangles"), std::string::npos) << m;
+  }
+  opt.max_triangles = 6000;
+  EXPECT_EQ(load_mesh(p, opt).faces.size(), 6000u);
+}
+
+// A package that declares more model data than the limit allows is refused
+// from its central directory, before anything is inflated.
+TEST(ThreeMfReader, RefusesADeclaredModelSizeAboveTheLimitUnread) {
+  const fs::path p = test::temp_dir("3mf") / "bomb.3mf";
+  test::write_declared_size_zip(p, 4000000000u);  // 4 GB declared, ~200 bytes on disk
+  EXPECT_LT(fs::file_size(p), 1000u);
+  MeshReadOptions opt;
+  opt.max_triangles = 1000000;  // room for 400 MB of XML
+  try {
+    load_mesh(p, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("declares 4000 MB"), std::string::npos) << m;
+    EXPECT_NE(m.find("not unpacked"), std::string::npos) << m;
+    EXPECT_NE(m.find("--max-triangles"), std::string::npos) << m;
+  }
+  // Under the limit the size check passes and lib3mf's own error follows (the data lies).
+  test::write_declared_size_zip(p, 100);
+  try {
+    load_mesh(p, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find("not unpacked"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace curvy

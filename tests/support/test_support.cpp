@@ -136,4 +136,22 @@ TriangleMesh make_t_shape() {
   return merge({make_box(10, 10, 20, {15, 0, 0}), make_box(40, 10, 5, {0, 0, 20})});
 }
 
+void write_declared_size_zip(const std::filesystem::path& path, uint32_t declared) {
+  const std::string name = "3D/3dmodel.model", data = "<model/>";
+  std::string z;
+  auto u16 = [&z](uint32_t v) { z += char(v & 0xff), z += char((v >> 8) & 0xff); };
+  auto u32 = [&](uint32_t v) { u16(v & 0xffff), u16(v >> 16); };
+  // local file header (stored, no CRC check reached), the data, the central directory, its end
+  u32(0x04034b50), u16(20), u16(0), u16(0), u16(0), u16(0), u32(0), u32(uint32_t(data.size())), u32(declared);
+  u16(uint32_t(name.size())), u16(0);
+  z += name + data;
+  const uint32_t cd_off = uint32_t(z.size());
+  u32(0x02014b50), u16(20), u16(20), u16(0), u16(0), u16(0), u16(0), u32(0), u32(uint32_t(data.size())), u32(declared);
+  u16(uint32_t(name.size())), u16(0), u16(0), u16(0), u16(0), u32(0), u32(0);
+  z += name;
+  const uint32_t cd_size = uint32_t(z.size()) - cd_off;
+  u32(0x06054b50), u16(0), u16(0), u16(1), u16(1), u32(cd_size), u32(cd_off), u16(0);
+  std::ofstream(path, std::ios::binary).write(z.data(), std::streamsize(z.size()));
+}
+
 }  // namespace curvy::test

@@ -3,6 +3,7 @@
 // small constructed meshes with known answers.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -27,6 +28,9 @@ struct CliResult {
 CliResult run_cli(const std::string& args, bool merge_stderr = true);
 /// The whole content of a file (binary), "" when it cannot be read.
 std::string read_file(const std::filesystem::path& p);
+/// A zip of one stored entry "3D/3dmodel.model" (a few bytes of data) whose headers
+/// declare `declared` bytes uncompressed: what a 3MF zip bomb shows before it is inflated.
+void write_declared_size_zip(const std::filesystem::path& path, uint32_t declared);
 /// A fresh empty temporary folder, removed at process exit is not guaranteed.
 std::filesystem::path temp_dir(const std::string& tag);
 

@@ -42,7 +42,7 @@ void check_writable(const TriangleMesh& mesh, const std::filesystem::path& path)
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& path) {
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshReadOptions& opt) {
   const std::string ext = lower_extension(path);
   std::error_code dir_ec;
   if (std::filesystem::is_directory(path, dir_ec))  // every format, 3MF (lib3mf) included
@@ -50,7 +50,7 @@ TriangleMesh load_mesh(const std::filesystem::path& path) {
   if (ext == ".stl") return read_stl(path);
   if (ext == ".obj") return read_obj(path);
   if (ext == ".ply") return read_ply(path);
-  if (ext == ".3mf") return read_3mf(path);
+  if (ext == ".3mf") return read_3mf(path, opt);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it does not exist; check the path");

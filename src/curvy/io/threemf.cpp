@@ -1,7 +1,14 @@
 // 3MF reader through lib3mf 1.8's C interface. Every build item is
 // instantiated with its transform (components are expanded recursively with
 // their own transforms) and all resulting meshes are merged into one.
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <fstream>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <Model/COM/NMR_DLLInterfaces.h>
 
@@ -57,9 +64,82 @@ struct Affine {
   }
 };
 
+std::string too_many(size_t n, size_t limit) {
+  return "the model holds at least " + std::to_string(n) + " triangles (components expanded), more than the limit of " +
+         std::to_string(limit) + " triangles";
+}
+const char* kLimitHint = "raise the limit with --max-triangles N (or --set model.max_triangles=N) if the file is trusted";
+
+uint64_t le(const unsigned char* p, int bytes) {
+  uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+/// The uncompressed sizes the zip's central directory declares for its entries
+/// ending in ".model" (the 3MF mesh parts), summed; nullopt when there is no
+/// readable central directory (lib3mf then reports the damage). Reads only the
+/// directory, never the compressed data. ZIP64 sizes are read from their extra field.
+std::optional<uint64_t> declared_model_bytes(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return std::nullopt;
+  f.seekg(0, std::ios::end);
+  const auto size = static_cast<uint64_t>(f.tellg());
+  if (size < 22) return std::nullopt;
+  // The end-of-central-directory record: in the last 22 + 65535 bytes.
+  const uint64_t tail = std::min<uint64_t>(size, 22 + 65535);
+  std::vector<unsigned char> t(tail);
+  f.seekg(static_cast<std::streamoff>(size - tail));
+  f.read(reinterpret_cast<char*>(t.data()), static_cast<std::streamsize>(tail));
+  if (!f) return std::nullopt;
+  size_t eocd = std::string::npos;
+  for (size_t i = tail - 22 + 1; i-- > 0;)
+    if (le(&t[i], 4) == 0x06054b50) {
+      eocd = i;
+      break;
+    }
+  if (eocd == std::string::npos) return std::nullopt;
+  uint64_t entries = le(&t[eocd + 10], 2), cd_size = le(&t[eocd + 12], 4), cd_off = le(&t[eocd + 16], 4);
+  if ((entries == 0xFFFF || cd_size == 0xFFFFFFFF || cd_off == 0xFFFFFFFF) && eocd >= 20 &&
+      le(&t[eocd - 20], 4) == 0x07064b50) {
+    // ZIP64: the locator points at the ZIP64 end record.
+    const uint64_t z = le(&t[eocd - 20 + 8], 8);
+    unsigned char r[56];
+    f.seekg(static_cast<std::streamoff>(z));
+    if (!f.read(reinterpret_cast<char*>(r), sizeof r) || le(r, 4) != 0x06064b50) return std::nullopt;
+    entries = le(r + 32, 8), cd_size = le(r + 40, 8), cd_off = le(r + 48, 8);
+  }
+  if (cd_off > size || cd_size > size - cd_off || cd_size > (uint64_t(1) << 30)) return std::nullopt;
+  std::vector<unsigned char> cd(cd_size);
+  f.seekg(static_cast<std::streamoff>(cd_off));
+  if (!f.read(reinterpret_cast<char*>(cd.data()), static_cast<std::streamsize>(cd_size))) return std::nullopt;
+  uint64_t total = 0;
+  size_t p = 0;
+  for (uint64_t e = 0; e < entries && p + 46 <= cd.size(); ++e) {
+    if (le(&cd[p], 4) != 0x02014b50) return std::nullopt;
+    uint64_t usize = le(&cd[p + 24], 4);
+    const size_t name_len = le(&cd[p + 28], 2), extra_len = le(&cd[p + 30], 2), comment_len = le(&cd[p + 32], 2);
+    if (p + 46 + name_len + extra_len > cd.size()) return std::nullopt;
+    const std::string name(reinterpret_cast<const char*>(&cd[p + 46]), name_len);
+    if (usize == 0xFFFFFFFF) {  // the ZIP64 extra field (id 1) holds the size first
+      for (size_t x = p + 46 + name_len; x + 4 <= p + 46 + name_len + extra_len;) {
+        const uint64_t id = le(&cd[x], 2), len = le(&cd[x + 2], 2);
+        if (id == 1 && len >= 8 && x + 12 <= cd.size()) usize = le(&cd[x + 4], 8);
+        x += 4 + len;
+      }
+    }
+    std::string lower = name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.size() >= 6 && lower.compare(lower.size() - 6, 6, ".model") == 0) total += usize;
+    p += 46 + name_len + extra_len + comment_len;
+  }
+  return total;
+}
+
 struct Reader3mf {
   const std::filesystem::path& path;
   TriangleMesh mesh;
+  size_t max_triangles = 0;  ///< 0: no limit
 
   void check(LIB3MFRESULT r, PLib3MFBase* obj, const char* what) const {
     if (r == LIB3MF_OK) return;
@@ -74,6 +154,8 @@ struct Reader3mf {
     DWORD nv = 0, nt = 0;
     check(lib3mf_meshobject_getvertexcount(obj, &nv), obj, "reading the vertex count");
     check(lib3mf_meshobject_gettrianglecount(obj, &nt), obj, "reading the triangle count");
+    // Before allocating: components may instantiate one mesh many times.
+    if (max_triangles && mesh.faces.size() + nt > max_triangles) fail(path, "", too_many(mesh.faces.size() + nt, max_triangles), kLimitHint);
     std::vector<MODELMESHVERTEX> verts(nv);
     std::vector<MODELMESHTRIANGLE> tris(nt);
     DWORD got = 0;
@@ -149,14 +231,24 @@ struct Reader3mf {
 
 }  // namespace
 
-TriangleMesh read_3mf(const std::filesystem::path& path) {
+TriangleMesh read_3mf(const std::filesystem::path& path, const MeshReadOptions& opt) {
   {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
       throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it does not exist or is not a file");
     }
   }
-  Reader3mf r{path, {}};
+  if (opt.max_triangles) {
+    const auto bytes = declared_model_bytes(path);
+    const double allowed = kMaxModelBytesPerTriangle * double(opt.max_triangles);
+    if (bytes && double(*bytes) > allowed) {
+      fail(path, "",
+           "the package declares " + std::to_string(*bytes / 1000000) + " MB of model data, room for more than the " +
+               "limit of " + std::to_string(opt.max_triangles) + " triangles; not unpacked",
+           kLimitHint);
+    }
+  }
+  Reader3mf r{path, {}, opt.max_triangles};
   try {
     r.read();
   } catch (const Error&) {

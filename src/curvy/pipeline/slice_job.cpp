@@ -31,7 +31,9 @@ TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings,
   TriangleMesh mesh;
   {
     ScopedStage t(r.timings, "load");
-    mesh = load_mesh(in.model);
+    MeshReadOptions ro;
+    ro.max_triangles = static_cast<size_t>(settings.model.max_triangles);
+    mesh = load_mesh(in.model, ro);
     r.input_faces = mesh.faces.size();
   }
   {

@@ -262,6 +262,7 @@ std::vector<SettingInfo> build_schema() {
   // model
   v.push_back(number("model.scale", "", 1e-6, 1e6, "uniform scale applied to the file's coordinates (file units -> mm)", F(model.scale)));
   v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
+  v.push_back(number("model.max_triangles", "", 1, 4e9, "mesh files with more triangles are refused before they are unpacked (a 3MF whose declared model data could hold more, too); --max-triangles", F(model.max_triangles)));
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
   v.push_back(enum_choice<SupportMode>("support.mode", {{"none", SupportMode::None}, {"zigzag", SupportMode::Zigzag}, {"curvy", SupportMode::Curvy}}, "support pattern: none (no supports), curvy (field-aligned, density from the quality field; what --supports turns on) or zigzag (the paper's baseline)", F(support.mode)));

@@ -75,6 +75,8 @@ struct ModelSettings {
   double scale = 1.0;
   std::string up = "z";             ///< "z" or "y"
   std::array<double, 3> rotate_deg{0, 0, 0};
+  /// Files with more triangles are refused before they are unpacked (MeshReadOptions).
+  double max_triangles = 20e6;
 };
 
 /// The support pattern (support.mode). None: no supports (the default, as in
