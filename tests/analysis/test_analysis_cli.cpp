@@ -44,7 +44,7 @@ TEST(AnalysisCli, TableAndDmax) {
 
 TEST(AnalysisCli, BadGcodeExitsOneWithTheLine) {
   const fs::path bad = curvy::test::temp_dir("analysis_cli") / "bad.gcode";
-  std::ofstream(bad) << "G1 X0 Y0\nG1 X1 Y1 E0.1\nG2 X3 Y3 I1 J1\n";
+  std::ofstream(bad) << "G1 X0 Y0\nG1 X1 Y1 E0.1\nG2 X3 Y3 R0.1\n";  // R too small for the chord
   const Result r = run("analyze " + bad.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("bad.gcode:3"), std::string::npos) << r.out;

@@ -155,5 +155,49 @@ TEST_P(Stability, FiguresDoNotMoveUnderRoundOff) {
 INSTANTIATE_TEST_SUITE_P(Peers, Stability, ::testing::Values("touching", "prusa_u.gcode", "cura_u.gcode"),
                          [](const auto& i) { return std::string(i.param).substr(0, 5); });
 
+/// Support lines x = 1, 3, ..., 19 and, on the layer above, object arcs about (10, -5)
+/// of radii 8, 10, ..., 16 (each a semicircle from the right to the left), written as
+/// G3 arcs or, for the twin, as G1 chords within 1 um of them.
+std::string arcs_over_support(bool as_arcs) {
+  test::GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  for (int i = 0; i < 10; ++i) b.path(1 + 2 * i, 0, 1 + 2 * i, 12);
+  b.layer(0.4).type("Internal infill").width(0.45);
+  std::string s = b.str();
+  char buf[160];
+  for (int k = 0; k < 5; ++k) {
+    const double r = 8 + 2 * k, e = 0.05 * r;
+    std::snprintf(buf, sizeof buf, "G0 X%.6f Y%.6f\n", 10 + r, -5.0);
+    s += buf;
+    if (as_arcs) {
+      std::snprintf(buf, sizeof buf, "G3 X%.6f Y%.6f I%.6f J0 E%.6f\n", 10 - r, -5.0, -r, e);
+      s += buf;
+      continue;
+    }
+    const int n = int(std::ceil(kPi / (2 * std::acos(1 - 0.001 / r))));
+    for (int i = 1; i <= n; ++i) {
+      const double a = kPi * i / n;
+      std::snprintf(buf, sizeof buf, "G1 X%.6f Y%.6f E%.6f\n", 10 + r * std::cos(a), -5 + r * std::sin(a), e / n);
+      s += buf;
+    }
+  }
+  return s;
+}
+
+// `curvy analyze` on an arc-fitted file (G3) gives the figures of its linearised twin.
+TEST(Arcs, AnArcFittedFileMeasuresAsItsLinearisedTwin) {
+  const SupportAnalysis arcs = analyze_supports(parse_gcode_text(arcs_over_support(true)));
+  const SupportAnalysis lines = analyze_supports(parse_gcode_text(arcs_over_support(false)));
+  const SupportLayerFigures &a = arcs.total, &l = lines.total;
+  ASSERT_GT(l.angles.count, 20u);
+  EXPECT_EQ(a.angles.count, l.angles.count);
+  EXPECT_NEAR(a.angles.mean_deg, l.angles.mean_deg, 0.5);
+  EXPECT_EQ(a.spans.spans.count, l.spans.spans.count);
+  EXPECT_NEAR(a.spans.spans.total, l.spans.spans.total, 0.01 * l.spans.spans.total);
+  EXPECT_NEAR(a.spans.contact_length_mm, l.spans.contact_length_mm, 0.01 * l.spans.contact_length_mm);
+  EXPECT_NEAR(a.object_length_mm, l.object_length_mm, 1e-3 * l.object_length_mm);
+  EXPECT_NEAR(a.object_length_mm, kPi * (8 + 10 + 12 + 14 + 16), 0.01 * a.object_length_mm);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -73,9 +73,10 @@ TEST(GcodeReader, G90ResetsRelativeExtrusionAsMarlinDoes) {
   EXPECT_DOUBLE_EQ(g.moves[1].e, 2.0);
 }
 
-TEST(GcodeReader, ArcsAndMalformedNumbersAreRejectedWithTheLine) {
-  expect_bad_input("G1 X1\nG2 X10 Y10 I5 J0\n", "arc moves are not supported", 2);
-  expect_bad_input("G3 X1 Y1 R1\n", "arc moves are not supported", 1);
+TEST(GcodeReader, BadArcsAndMalformedNumbersAreRejectedWithTheLine) {
+  expect_bad_input("G1 X1\nG2 X10 Y10 E1\n", "arc without I/J or R", 2);
+  expect_bad_input("G3 X10 Y0 R1\n", "arc radius R is smaller", 1);
+  expect_bad_input("G1 X5\nG3 X5 Y0 R3\n", "end point different from its start", 2);
   expect_bad_input("G1 X1\nG1 X2\nG1 X1.2.3\n", "malformed number", 3);
   expect_bad_input("G1 Xabc\n", "X", 1);
   expect_bad_input("G1 Xinf\n", "X has no number", 1);  // letters start the next word
@@ -86,6 +87,131 @@ TEST(GcodeReader, ArcsAndMalformedNumbersAreRejectedWithTheLine) {
   expect_bad_input("G92 E\n", "no number", 1);
   expect_bad_input("M104 S2.0.0\n", "malformed", 1);
   EXPECT_THROW(parse_gcode_file(kData / "does_not_exist.gcode"), Error);
+}
+
+/// The moves' XY polyline from the first move's start.
+double xy_length(const ParsedGcode& g) {
+  double l = 0;
+  for (const GcodeMove& m : g.moves) l += m.xy_length();
+  return l;
+}
+
+/// Checks the moves of one arc: each chord's ends on the circle (c, r), each chord's
+/// midpoint within 0.01 mm of it, the turn always to one side (ccw: left).
+void expect_on_arc(const ParsedGcode& g, Vec2d c, double r, bool ccw) {
+  ASSERT_GT(g.moves.size(), 4u);
+  for (const GcodeMove& m : g.moves) {
+    const Vec2d a{m.from.x, m.from.y}, b{m.to.x, m.to.y}, mid = (a + b) * 0.5;
+    EXPECT_NEAR(norm(a - c), r, 1e-9);
+    EXPECT_NEAR(norm(b - c), r, 1e-9);
+    EXPECT_LE(r - norm(mid - c), 0.01 + 1e-12);
+    EXPECT_EQ(cross(a - c, b - c) > 0, ccw);
+  }
+}
+
+TEST(GcodeReader, ArcsWithIJAreChordsWithinAHundredthOfTheCircle) {
+  // CCW quarter circle of radius 10 about the origin, from (10, 0) to (0, 10).
+  const ParsedGcode g = parse_gcode_text("G90\nM83\nG1 X10 Y0\nG3 X0 Y10 I-10 J0 E1.5 F1200\n");
+  ParsedGcode arc = g;
+  arc.moves.erase(arc.moves.begin());
+  expect_on_arc(arc, {0, 0}, 10, true);
+  EXPECT_EQ(arc.moves.back().to, (Vec3d{0, 10, 0}));
+  EXPECT_NEAR(xy_length(arc), 10 * kPi / 2, 0.01);
+  double e = 0;
+  for (const GcodeMove& m : arc.moves) {
+    e += m.e;
+    EXPECT_EQ(m.line, 4u);
+  }
+  EXPECT_NEAR(e, 1.5, 1e-12);
+  EXPECT_NEAR(arc.moves[0].feed_mm_s, 20, 1e-12);
+  // The same clockwise from (0, 10) to (10, 0): stays in the first quadrant.
+  const ParsedGcode cw = parse_gcode_text("G1 X0 Y10\nG2 X10 Y0 I0 J-10 E1\n");
+  ParsedGcode cw_arc = cw;
+  cw_arc.moves.erase(cw_arc.moves.begin());
+  expect_on_arc(cw_arc, {0, 0}, 10, false);
+  for (const GcodeMove& m : cw_arc.moves) EXPECT_GE(std::min(m.to.x, m.to.y), -1e-9);
+  // End = start with I/J: a full circle; relative I/J also under G91; Z rises along a helix.
+  const ParsedGcode full = parse_gcode_text("G1 X10 Y0 Z1\nG91\nG2 X0 Y0 Z2 I-10 J0 E3\n");
+  // Chords of sagitta 0.01 mm on r = 10 (angle t = 0.089) are shorter by ~t^2 / 24 = 0.03%.
+  EXPECT_NEAR(xy_length(full) - 10, 2 * kPi * 10, 2 * kPi * 10 * 5e-4);
+  EXPECT_EQ(full.moves.back().to, (Vec3d{10, 0, 3}));
+  EXPECT_NEAR(full.moves[full.moves.size() / 2].to.z, 2, 0.05);
+}
+
+TEST(GcodeReader, ArcsWithRTakeTheShortOrTheLongWay) {
+  // From (0, 10) to (10, 0), clockwise: R 10 is the quarter about (0, 0), R -10 the three
+  // quarters about (10, 10).
+  ParsedGcode minor = parse_gcode_text("G1 X0 Y10\nG2 X10 Y0 R10 E1\n");
+  minor.moves.erase(minor.moves.begin());
+  expect_on_arc(minor, {0, 0}, 10, false);
+  EXPECT_NEAR(xy_length(minor), 10 * kPi / 2, 0.01);
+  ParsedGcode major = parse_gcode_text("G1 X0 Y10\nG2 X10 Y0 R-10 E1\n");
+  major.moves.erase(major.moves.begin());
+  expect_on_arc(major, {10, 10}, 10, false);
+  EXPECT_NEAR(xy_length(major), 10 * 3 * kPi / 2, 0.02);
+  // Counter-clockwise R 10: the quarter about (10, 10).
+  ParsedGcode ccw = parse_gcode_text("G1 X0 Y10\nG3 X10 Y0 R10 E1\n");
+  ccw.moves.erase(ccw.moves.begin());
+  expect_on_arc(ccw, {10, 10}, 10, true);
+}
+
+TEST(GcodeReader, InchesAbsoluteRelativeAndResetsMidFile) {
+  const ParsedGcode g = parse_gcode_text(
+      "G21\nG90\nM82\nG1 X10 Y0 E1\n"  // absolute E: 1
+      "G20\nG1 X1 E1.1 F60\n"            // inches: X 25.4 mm, E to 27.94: +26.94
+      "G21\nG92 E0\nM83\nG1 X30 E0.5\n" // relative E after the reset: 0.5
+      "G91\nG1 X-5 Y5 E0.25\n"           // relative XYZ (and E)
+      "G92 X0 Y0\nG90\nG1 X1 Y1 E2\n"); // G92 XY: (25, 5) is now (0, 0); G90 makes E absolute from 0.75
+  ASSERT_EQ(g.moves.size(), 5u);
+  EXPECT_DOUBLE_EQ(g.moves[0].e, 1);
+  EXPECT_DOUBLE_EQ(g.moves[1].to.x, 25.4);
+  EXPECT_NEAR(g.moves[1].e, 1.1 * 25.4 - 1, 1e-12);
+  EXPECT_NEAR(g.moves[1].feed_mm_s, 25.4, 1e-12);  // 60 inch/min
+  EXPECT_DOUBLE_EQ(g.moves[2].e, 0.5);
+  EXPECT_DOUBLE_EQ(g.moves[2].to.x, 30);
+  EXPECT_EQ(g.moves[3].to, (Vec3d{25, 5, 0}));
+  EXPECT_DOUBLE_EQ(g.moves[3].e, 0.25);
+  EXPECT_EQ(g.moves[4].from, (Vec3d{0, 0, 0}));
+  EXPECT_EQ(g.moves[4].to, (Vec3d{1, 1, 0}));
+  EXPECT_DOUBLE_EQ(g.moves[4].e, 2 - 0.75);
+}
+
+TEST(GcodeReader, OrcaAndBambuTagsGiveLayersAndFeatures) {
+  // OrcaSlicer writes PrusaSlicer's layer comments and its own; one layer each.
+  const ParsedGcode g = parse_gcode_text(
+      "; generated by OrcaSlicer 2.1.1\nG90\nM83\n"
+      ";LAYER_CHANGE\n;Z:0.2\n;HEIGHT:0.2\n; CHANGE_LAYER\n; Z_HEIGHT: 0.2\n; LAYER_HEIGHT: 0.2\n"
+      "; FEATURE: Outer wall\n; LINE_WIDTH: 0.42\nG1 X10 Y0 Z0.2 E0.5\n"
+      "; FEATURE: Sparse infill\nG1 X10 Y10 E0.5\n"
+      "; CHANGE_LAYER\n; Z_HEIGHT: 0.4\n; LAYER_HEIGHT: 0.2\nG1 Z0.4\n"
+      "; FEATURE: Support\nG2 X0 Y10 R5 E0.5\n"
+      "; FEATURE: Support interface\nG1 X0 Y0 E0.5\n");
+  ASSERT_EQ(g.layer_z.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.layer_z[0], 0.2);
+  EXPECT_DOUBLE_EQ(g.layer_z[1], 0.4);
+  EXPECT_EQ(g.moves.front().type, "External perimeter");
+  EXPECT_DOUBLE_EQ(g.moves.front().width_mm, 0.42);
+  EXPECT_EQ(g.moves[1].type, "Internal infill");
+  EXPECT_EQ(g.moves.back().type, "Support material interface");
+  EXPECT_EQ(g.moves.back().layer, 1);
+  EXPECT_EQ(g.moves[g.moves.size() - 2].type, "Support material");
+}
+
+TEST(GcodeReader, Simplify3DTagsGiveLayersAndFeatures) {
+  const ParsedGcode g = parse_gcode_text(
+      "; G-Code generated by Simplify3D(R) Version 4.1.2\n; layerHeight,0.2\nG90\nM83\n"
+      "; layer 1, Z = 0.200\n; feature outer perimeter\nG1 Z0.2\nG1 X10 E0.5\n"
+      "; feature solid layer\nG1 Y10 E0.5\n"
+      "; layer 2, Z = 0.400\n; feature dense support\nG1 Z0.4\nG1 X0 E0.5\n"
+      "; feature support\nG1 Y0 E0.5\n");
+  ASSERT_EQ(g.layer_z.size(), 2u);
+  EXPECT_DOUBLE_EQ(g.layer_z[1], 0.4);
+  const std::vector<std::string> types = {"External perimeter", "Solid infill", "Support material interface",
+                                          "Support material"};
+  std::vector<std::string> got;
+  for (const GcodeMove& m : g.moves)
+    if (m.extrudes()) got.push_back(m.type);
+  EXPECT_EQ(got, types);
 }
 
 TEST(GcodeReader, RecordsTemperatureAndFanCommands) {

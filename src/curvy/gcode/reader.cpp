@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -19,6 +20,11 @@ namespace {
 constexpr double kLayerZTolMm = 1e-6;
 /// At most this many words are read from one command line.
 constexpr int kMaxWords = 16;
+/// G2/G3 arcs become chords that stay within this (mm) of the arc.
+constexpr double kArcTolMm = 0.01;
+/// No arc is cut into more chords than this (only absurd radii reach it).
+constexpr int kMaxArcChords = 20000;
+constexpr double kInchMm = 25.4;
 
 /// One parameter of a command: a letter and, usually, a number.
 struct Word {
@@ -60,10 +66,13 @@ class Parser {
   void command(std::string_view code, std::string_view raw);
   int words(std::string_view params, Word* out, bool values_optional, std::string_view raw) const;
   void move(const Word* w, int n);
+  void arc(const Word* w, int n, bool ccw, std::string_view raw);
+  void emit(const Vec3d& to, double e);
   void set_position(const Word* w, int n);
   void home(const Word* w, int n);
   void record_command(const char* code, const Word* w, int n, bool wait);
   void start_layer();
+  void marker_layer(bool prusa);
 
   std::string source_;
   GcodeParseState st_;
@@ -74,13 +83,15 @@ class Parser {
   bool markers_ = false;        ///< any layer marker seen
   int layer_ = -1;
   double width_ = 0, height_ = 0;
+  double unit_ = 1;                ///< mm per file unit: 25.4 after G20, 1 after G21
+  size_t moves_at_marker_ = SIZE_MAX;  ///< moves when the last layer marker was read
   std::vector<double> marker_z_;  ///< machine Z when each marked layer started
 };
 
 void Parser::fail(const std::string& what, std::string_view text) const {
   std::string shown(text.substr(0, 80));
   throw Error(ErrorKind::BadInput, source_ + ":" + std::to_string(line_no_) + ": " + what + " in '" + shown +
-                                       "'; fix or regenerate the G-code (only G0/G1 linear moves are read)");
+                                       "'; fix or regenerate the G-code");
 }
 
 void Parser::line(std::string_view text, size_t line_no) {
@@ -109,6 +120,43 @@ void Parser::start_layer() {
   layer_ = static_cast<int>(out_.layer_z.size()) - 1;
 }
 
+/// A layer marker of any slicer. Several markers with no move between them
+/// (OrcaSlicer writes ;LAYER_CHANGE and ; CHANGE_LAYER) are one layer.
+void Parser::marker_layer(bool prusa) {
+  if (prusa) prusa_layers_ = true;
+  if (moves_at_marker_ == out_.moves.size() && !out_.layer_z.empty()) return;
+  moves_at_marker_ = out_.moves.size();
+  start_layer();
+}
+
+/// Simplify3D's "; feature NAME" and OrcaSlicer / Bambu Studio's "; FEATURE: NAME"
+/// (also Orca's ";TYPE:" names) as PrusaSlicer's feature names.
+std::string other_slicer_feature(std::string_view name) {
+  std::string t(name);
+  for (char& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  struct Alias {
+    const char* from;
+    const char* prusa;
+  };
+  static const Alias kAliases[] = {
+      // OrcaSlicer / Bambu Studio
+      {"outer wall", "External perimeter"}, {"inner wall", "Perimeter"}, {"overhang wall", "Overhang perimeter"},
+      {"sparse infill", "Internal infill"}, {"internal solid infill", "Solid infill"},
+      {"top surface", "Top solid infill"}, {"bottom surface", "Solid infill"}, {"bridge", "Bridge infill"},
+      {"internal bridge", "Bridge infill"}, {"gap infill", "Gap fill"}, {"support", "Support material"},
+      {"support interface", "Support material interface"}, {"support transition", "Support material"},
+      {"skirt", "Skirt/Brim"}, {"brim", "Skirt/Brim"}, {"prime tower", "Wipe tower"}, {"ironing", "Ironing"},
+      {"custom", "Custom"},
+      // Simplify3D
+      {"outer perimeter", "External perimeter"}, {"inner perimeter", "Perimeter"}, {"infill", "Internal infill"},
+      {"solid layer", "Solid infill"}, {"dense support", "Support material interface"}, {"gap fill", "Gap fill"},
+      {"skirt/brim", "Skirt/Brim"}, {"prime pillar", "Wipe tower"}, {"ooze shield", "Custom"},
+  };
+  for (const Alias& a : kAliases)
+    if (t == a.from) return a.prusa;
+  return std::string(name);
+}
+
 void Parser::comment(std::string_view c, bool whole_line, std::string_view raw) {
   if (whole_line && !seen_code_) out_.header_comments.emplace_back(raw);
   if (whole_line && !c.empty() && c.front() == ' ') {
@@ -119,18 +167,28 @@ void Parser::comment(std::string_view c, bool whole_line, std::string_view raw) 
   const std::string_view t = trim(c);
   double v = 0;
   if (t.starts_with("TYPE:")) {
-    st_.type = normalise_feature_type(std::string(trim(t.substr(5))));
-  } else if (t == "LAYER_CHANGE") {
-    prusa_layers_ = true;
-    start_layer();
+    st_.type = normalise_feature_type(other_slicer_feature(trim(t.substr(5))));
+  } else if (t.starts_with("FEATURE:")) {  // OrcaSlicer, Bambu Studio
+    st_.type = normalise_feature_type(other_slicer_feature(trim(t.substr(8))));
+  } else if (t.starts_with("feature ")) {  // Simplify3D
+    st_.type = other_slicer_feature(trim(t.substr(8)));
+  } else if (t == "LAYER_CHANGE" || t == "CHANGE_LAYER") {  // PrusaSlicer; OrcaSlicer, Bambu Studio
+    marker_layer(true);
+  } else if (t.starts_with("layer ") && t.size() > 6 && std::isdigit(static_cast<unsigned char>(t[6]))) {
+    // Simplify3D: "; layer 3, Z = 0.600"
+    marker_layer(true);
+    const size_t z = t.find("Z = ");
+    if (z != std::string_view::npos && comment_number(t.substr(z + 4), v)) out_.layer_z.back() = v;
   } else if (t.starts_with("LAYER:")) {
     if (!prusa_layers_) start_layer();
-  } else if (t.starts_with("Z:")) {
-    if (prusa_layers_ && !out_.layer_z.empty() && comment_number(t.substr(2), v)) out_.layer_z.back() = v;
+  } else if (t.starts_with("Z:") || t.starts_with("Z_HEIGHT:")) {
+    if (prusa_layers_ && !out_.layer_z.empty() && comment_number(t.substr(t.find(':') + 1), v)) out_.layer_z.back() = v;
+  } else if (t.starts_with("LAYER_HEIGHT:")) {
+    if (comment_number(t.substr(13), v)) height_ = v;
   } else if (t.starts_with("HEIGHT:")) {
     if (comment_number(t.substr(7), v)) height_ = v;
-  } else if (t.starts_with("WIDTH:")) {
-    if (comment_number(t.substr(6), v)) width_ = v;
+  } else if (t.starts_with("WIDTH:") || t.starts_with("LINE_WIDTH:")) {  // LINE_WIDTH: Orca, Bambu
+    if (comment_number(t.substr(t.find(':') + 1), v)) width_ = v;
   }
 }
 
@@ -189,8 +247,9 @@ void Parser::command(std::string_view code, std::string_view raw) {
       case 0:
       case 1: move(w, words(params, w, false, raw)); break;
       case 2:
-      case 3: fail("arc moves are not supported (G2/G3); disable arc fitting in the slicer", raw);
-      case 20: fail("inch units (G20) are not supported", raw);
+      case 3: arc(w, words(params, w, false, raw), number == 3, raw); break;
+      case 20: unit_ = kInchMm; break;
+      case 21: unit_ = 1; break;
       case 28: home(w, words(params, w, true, raw)); break;
       case 90: st_.absolute_xyz = st_.absolute_e = true; break;  // Marlin: G90 also sets E absolute
       case 91: st_.absolute_xyz = st_.absolute_e = false; break;
@@ -232,7 +291,7 @@ void Parser::move(const Word* w, int n) {
   double e = 0;
   bool axis = false;
   for (int i = 0; i < n; ++i) {
-    const double v = w[i].value;
+    const double v = w[i].value * unit_;
     switch (w[i].letter) {
       case 'X': to.x = st_.absolute_xyz ? v : to.x + v; axis = true; break;
       case 'Y': to.y = st_.absolute_xyz ? v : to.y + v; axis = true; break;
@@ -248,6 +307,10 @@ void Parser::move(const Word* w, int n) {
   }
   if (!axis) return;
   if (to == st_.pos && e == 0) return;
+  emit(to, e);
+}
+
+void Parser::emit(const Vec3d& to, double e) {
   GcodeMove m;
   m.from = st_.pos;
   m.to = to;
@@ -264,6 +327,79 @@ void Parser::move(const Word* w, int n) {
   st_.pos = to;
 }
 
+/// G2 (clockwise) / G3 (counter-clockwise) in the XY plane, centre by I/J (offsets from
+/// the start) or radius R (R < 0: the arc of more than 180 degrees); Z and E change
+/// linearly along it (a helix). Cut into chords within kArcTolMm of the arc; a start and
+/// end at different distances from the centre (round-off in the file) blend linearly.
+/// End equal to start with I/J is a full circle.
+void Parser::arc(const Word* w, int n, bool ccw, std::string_view raw) {
+  Vec3d to = st_.pos;
+  double e_word = 0, i_off = 0, j_off = 0, r = 0;
+  bool has_e = false, has_ij = false, has_r = false;
+  for (int k = 0; k < n; ++k) {
+    const double v = w[k].value * unit_;
+    switch (w[k].letter) {
+      case 'X': to.x = st_.absolute_xyz ? v : to.x + v; break;
+      case 'Y': to.y = st_.absolute_xyz ? v : to.y + v; break;
+      case 'Z': to.z = st_.absolute_xyz ? v : to.z + v; break;
+      case 'E': e_word = v, has_e = true; break;
+      case 'I': i_off = v, has_ij = true; break;
+      case 'J': j_off = v, has_ij = true; break;
+      case 'R': r = v, has_r = true; break;
+      case 'F': st_.feed_mm_s = v / 60.0; break;
+      default: break;
+    }
+  }
+  const Vec3d from = st_.pos;
+  double e = 0;
+  if (has_e) {
+    e = st_.absolute_e ? e_word - st_.e : e_word;
+    st_.e = st_.absolute_e ? e_word : st_.e + e_word;
+  }
+  const double dx = to.x - from.x, dy = to.y - from.y, chord = std::hypot(dx, dy);
+  Vec2d c;
+  if (has_ij) {
+    c = {from.x + i_off, from.y + j_off};
+  } else if (has_r) {
+    if (chord == 0) fail("arc with R needs an end point different from its start", raw);
+    const double ar = std::abs(r);
+    if (chord > 2 * ar * (1 + 1e-6) + 1e-6) fail("arc radius R is smaller than half the distance to its end", raw);
+    const double h = std::sqrt(std::max(0.0, ar * ar - chord * chord / 4));
+    // The centre lies left of start->end for a CCW arc under 180 degrees (and for CW over 180).
+    const double side = (ccw == (r > 0)) ? 1.0 : -1.0;
+    c = {from.x + dx / 2 - side * h * dy / chord, from.y + dy / 2 + side * h * dx / chord};
+  } else {
+    fail("arc without I/J or R", raw);
+  }
+  const double r0 = std::hypot(from.x - c.x, from.y - c.y), r1 = std::hypot(to.x - c.x, to.y - c.y);
+  if (!(r0 > 0) || !(r1 > 0)) {  // degenerate: a straight move
+    if (!(to == from && e == 0)) emit(to, e);
+    return;
+  }
+  const double a0 = std::atan2(from.y - c.y, from.x - c.x), a1 = std::atan2(to.y - c.y, to.x - c.x);
+  double sweep = a1 - a0;  // signed, CCW positive
+  if (ccw && sweep <= 0) sweep += 2 * kPi;
+  if (!ccw && sweep >= 0) sweep -= 2 * kPi;
+  const double rmax = std::max(r0, r1);
+  // Sagitta r (1 - cos(step / 2)) <= tol.
+  const double step = rmax > kArcTolMm ? 2 * std::acos(1 - kArcTolMm / rmax) : kPi / 2;
+  const int chords = std::clamp(static_cast<int>(std::ceil(std::abs(sweep) / step)), 1, kMaxArcChords);
+  double e_done = 0;
+  for (int k = 1; k <= chords; ++k) {
+    const double f = double(k) / chords;
+    Vec3d p;
+    if (k == chords) {
+      p = to;
+    } else {
+      const double a = a0 + sweep * f, rr = r0 + (r1 - r0) * f;
+      p = {c.x + rr * std::cos(a), c.y + rr * std::sin(a), from.z + (to.z - from.z) * f};
+    }
+    const double ek = e * f - e_done;
+    e_done += ek;
+    emit(p, ek);
+  }
+}
+
 void Parser::set_position(const Word* w, int n) {
   if (n == 0) {
     st_.pos = {};
@@ -272,10 +408,10 @@ void Parser::set_position(const Word* w, int n) {
   }
   for (int i = 0; i < n; ++i) {
     switch (w[i].letter) {
-      case 'X': st_.pos.x = w[i].value; break;
-      case 'Y': st_.pos.y = w[i].value; break;
-      case 'Z': st_.pos.z = w[i].value; break;
-      case 'E': st_.e = w[i].value; break;
+      case 'X': st_.pos.x = w[i].value * unit_; break;
+      case 'Y': st_.pos.y = w[i].value * unit_; break;
+      case 'Z': st_.pos.z = w[i].value * unit_; break;
+      case 'E': st_.e = w[i].value * unit_; break;
       default: break;
     }
   }

@@ -1,8 +1,11 @@
 #pragma once
-// Parses G-code (ours, PrusaSlicer's, CuraEngine's) into moves with feature
-// types and layers, for tests, `curvy analyze` and statistics. Handles G0/G1
-// (G2/G3 are rejected with a clear error), G90/G91, M82/M83, G92, and the
-// ;TYPE: / ;LAYER_CHANGE / ;Z: / ;HEIGHT: / ;WIDTH: / ;LAYER: comments.
+// Parses G-code (ours, PrusaSlicer's, CuraEngine's, OrcaSlicer's / Bambu Studio's,
+// Simplify3D's) into moves with feature types and layers, for tests, `curvy analyze`
+// and statistics. Handles G0/G1, G2/G3 arcs (I/J or R, cut into chords within
+// 0.01 mm), G20/G21 (inches / mm), G90/G91, M82/M83 (also mid-file), G92, and the
+// comments ;TYPE: / ;LAYER_CHANGE / ;Z: / ;HEIGHT: / ;WIDTH: (PrusaSlicer), ;LAYER:
+// (CuraEngine), ; FEATURE: / ; CHANGE_LAYER / ; Z_HEIGHT: / ; LAYER_HEIGHT: (Orca,
+// Bambu) and ; feature ... / ; layer N, Z = ... (Simplify3D).
 #include <filesystem>
 #include <istream>
 #include <string>
@@ -14,7 +17,7 @@
 
 namespace curvy {
 
-/// One linear move.
+/// One linear move (an arc gives several, one per chord, with the arc's line).
 struct GcodeMove {
   Vec3d from, to;
   double e = 0;           ///< filament pushed during the move (mm, relative)
