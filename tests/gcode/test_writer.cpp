@@ -320,3 +320,90 @@ TEST(GcodeWriter, SkipsDegeneratePathsAndRejectsBadOnes) {
 
 }  // namespace
 }  // namespace curvy
+
+namespace curvy {
+namespace {
+
+/// The (P, R) of every M73 line, in order, and the text before each.
+struct Progress73 {
+  long p = 0, r = 0;
+  size_t offset = 0;
+};
+std::vector<Progress73> m73_lines(const std::string& text) {
+  std::vector<Progress73> out;
+  for (size_t at = text.find("M73 P"); at != std::string::npos; at = text.find("M73 P", at + 1)) {
+    Progress73 m;
+    m.offset = at;
+    std::sscanf(text.c_str() + at, "M73 P%ld R%ld", &m.p, &m.r);
+    out.push_back(m);
+  }
+  return out;
+}
+
+// M73 as PrusaSlicer writes it: P0 with the whole time at the start, one per layer,
+// P100 R0 at the end; at each layer P is the share of the estimated time before it
+// (re-estimated by reading the text before the line back).
+TEST(GcodeWriter, M73ProgressFollowsTheTimeEstimate) {
+  std::ostringstream out;
+  GcodeOptions opt;
+  const GcodeStats stats = write_gcode(out, test::sample_layers(12, true), opt);
+  const std::string text = out.str();
+  const auto m = m73_lines(text);
+  ASSERT_EQ(m.size(), 12u + 2);
+  EXPECT_EQ(m.front().p, 0);
+  EXPECT_NEAR(double(m.front().r), stats.print_time_s / 60, 1.0);
+  EXPECT_EQ(m.back().p, 100);
+  EXPECT_EQ(m.back().r, 0);
+  for (size_t i = 1; i < m.size(); ++i) {
+    EXPECT_GE(m[i].p, m[i - 1].p);
+    EXPECT_LE(m[i].r, m[i - 1].r);
+  }
+  for (size_t i = 1; i + 1 < m.size(); ++i) {
+    const ParsedGcode before = parse_gcode_text(text.substr(0, m[i].offset));
+    const double done = stats_from_parsed(before, opt.filament_diameter_mm, opt.filament_density_g_cm3,
+                                          {opt.max_accel_mm_s2, opt.max_jerk_mm_s})
+                            .print_time_s;
+    EXPECT_NEAR(double(m[i].p), 100 * done / stats.print_time_s, 1.5) << "layer " << i - 1;
+    EXPECT_NEAR(double(m[i].r), (stats.print_time_s - done) / 60, 1.0) << "layer " << i - 1;
+  }
+  // Progress lines change nothing the reader measures.
+  const GcodeStats back = stats_from_parsed(parse_gcode_text(text), opt.filament_diameter_mm,
+                                            opt.filament_density_g_cm3, {opt.max_accel_mm_s2, opt.max_jerk_mm_s});
+  EXPECT_NEAR(back.print_time_s, stats.print_time_s, 1e-6 * stats.print_time_s);
+}
+
+// The machine limits from the printer settings, before the start template, only when asked.
+TEST(GcodeWriter, MachineLimitsFromThePrinterSettings) {
+  GcodeOptions opt;
+  opt.start_template = "G28 ; start\n";
+  std::ostringstream off;
+  write_gcode(off, test::sample_layers(2, false), opt);
+  for (const char* code : {"M201", "M203", "M204", "M205"}) EXPECT_EQ(off.str().find(code), std::string::npos);
+  opt.emit_limits = true;
+  opt.max_accel_mm_s2 = 1500;
+  opt.max_feedrate_mm_s = 250;
+  opt.max_jerk_mm_s = 9;
+  opt.z_speed_mm_s = 12;
+  std::ostringstream on;
+  write_gcode(on, test::sample_layers(2, false), opt);
+  const std::string t = on.str();
+  auto value = [&](const std::string& code, char letter) {
+    const size_t at = t.find("\n" + code + " ");
+    EXPECT_NE(at, std::string::npos) << code;
+    if (at == std::string::npos) return -1.0;
+    const std::string l = t.substr(at + 1, t.find('\n', at + 1) - at - 1);
+    const size_t w = l.find(std::string(" ") + letter);
+    return w == std::string::npos ? -1.0 : std::atof(l.c_str() + w + 2);
+  };
+  EXPECT_EQ(value("M201", 'X'), 1500);
+  EXPECT_EQ(value("M201", 'Y'), 1500);
+  EXPECT_EQ(value("M203", 'X'), 250);
+  EXPECT_EQ(value("M203", 'Z'), 12);
+  EXPECT_EQ(value("M204", 'P'), 1500);
+  EXPECT_EQ(value("M204", 'T'), 1500);
+  EXPECT_EQ(value("M205", 'X'), 9);
+  EXPECT_LT(t.find("\nM201 "), t.find("G28 ; start"));
+}
+
+}  // namespace
+}  // namespace curvy

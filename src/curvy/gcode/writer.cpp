@@ -164,6 +164,7 @@ void check_options(const GcodeOptions& o) {
   positive(o.retract_speed_mm_s, "retract_speed_mm_s");
   positive(o.z_speed_mm_s, "z_speed_mm_s");
   positive(o.max_accel_mm_s2, "max_accel_mm_s2");
+  positive(o.max_feedrate_mm_s, "max_feedrate_mm_s");
   non_negative(o.max_jerk_mm_s, "max_jerk_mm_s");
   non_negative(o.retract_length_mm, "retract_length_mm");
   non_negative(o.retract_min_travel_mm, "retract_min_travel_mm");
@@ -193,6 +194,8 @@ class Writer {
 
   std::string body;
   std::vector<CompactMove> moves;
+  /// Where each layer starts: (index into moves, offset into body).
+  std::vector<std::pair<size_t, size_t>> layer_marks;
   std::vector<std::string> type_names{std::string()};  ///< moves' type table; 0 = none yet
 
  private:
@@ -427,6 +430,7 @@ void Writer::path(const ExtrusionPath& p, size_t layer_index, size_t group, size
 
 void Writer::layer(const LayerToolpaths& l, size_t n) {
   layer_n_ = n;
+  layer_marks.push_back({moves.size(), body.size()});
   line(";LAYER_CHANGE");
   line(";Z:" + shortest(round_to(l.print_z, kXyzScale)));
   line(";HEIGHT:" + shortest(l.height_mm));
@@ -462,6 +466,34 @@ void Writer::finish(const Placeholders& values) {
     retracted_ = true;
   }
   run_template(expand_template(o_.end_template, "end_template", values), "end_template");
+}
+
+/// Estimated seconds of moves[a, b) (the estimator's rules; the sum over the
+/// pieces between layer changes, where the head stops for the Z move, is the total).
+double time_of(const std::vector<CompactMove>& moves, size_t a, size_t b, const KinematicLimits& lim) {
+  std::vector<TimedMove> t;
+  t.reserve(b - a);
+  for (size_t i = a; i < b; ++i) t.push_back({moves[i].to - moves[i].from, moves[i].e, moves[i].feed_mm_s});
+  return estimate_time_s(t, lim);
+}
+
+std::string m73(double done_s, double total_s) {
+  const double frac = total_s > 0 ? std::clamp(done_s / total_s, 0.0, 1.0) : 1.0;
+  const long p = static_cast<long>(std::floor(100 * frac + 1e-9));
+  const long r = std::lround(std::max(0.0, total_s - done_s) / 60);
+  return "M73 P" + std::to_string(p) + " R" + std::to_string(r) + "\n";
+}
+
+/// The limits the estimate assumes, as PrusaSlicer writes them.
+std::string limits_block(const GcodeOptions& o) {
+  const std::string a = shortest(std::round(o.max_accel_mm_s2)), v = shortest(o.max_feedrate_mm_s),
+                    j = shortest(o.max_jerk_mm_s);
+  std::string t;
+  t += "M201 X" + a + " Y" + a + " ; sets maximum accelerations, mm/sec^2\n";
+  t += "M203 X" + v + " Y" + v + " Z" + shortest(o.z_speed_mm_s) + " ; sets maximum feedrates, mm/sec\n";
+  t += "M204 P" + a + " T" + a + " ; sets acceleration (P, T), mm/sec^2\n";
+  t += "M205 X" + j + " Y" + j + " ; sets the jerk limits, mm/sec\n";
+  return t;
 }
 
 std::string totals_block(const GcodeStats& s) {
@@ -524,7 +556,29 @@ GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& lay
   head += ";LAYER_COUNT:" + std::to_string(printed.size()) + '\n';
   head += totals_block(stats);
   head += '\n';
-  out << head << w.body << '\n' << totals_block(stats);
+  // M73 progress from the time of the moves before each layer change.
+  const KinematicLimits lim{opt.max_accel_mm_s2, opt.max_jerk_mm_s};
+  std::vector<double> done_s;
+  double total_s = 0;
+  size_t prev = 0;
+  for (const auto& [move, offset] : w.layer_marks) {
+    total_s += time_of(w.moves, prev, move, lim);
+    done_s.push_back(total_s);
+    prev = move;
+  }
+  total_s += time_of(w.moves, prev, w.moves.size(), lim);
+  out << head;
+  if (opt.emit_limits) out << limits_block(opt);
+  out << m73(0, total_s);
+  size_t pos = 0;
+  for (size_t k = 0; k < w.layer_marks.size(); ++k) {
+    const size_t at = w.layer_marks[k].second;
+    out.write(w.body.data() + pos, static_cast<std::streamsize>(at - pos));
+    out << m73(done_s[k], total_s);
+    pos = at;
+  }
+  out.write(w.body.data() + pos, static_cast<std::streamsize>(w.body.size() - pos));
+  out << m73(total_s, total_s) << '\n' << totals_block(stats);
   for (const auto& [key, value] : settings_dump) out << "; " << comment_safe(key) << " = " << comment_safe(value) << '\n';
   if (!out)
     throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");

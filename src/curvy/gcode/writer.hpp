@@ -3,7 +3,9 @@
 // relative (M83) or absolute (M82) extrusion, with the comments PrusaSlicer's
 // and Cura's viewers read (;LAYER_CHANGE ;Z: ;HEIGHT: ;WIDTH: ;TYPE: ;LAYER:n).
 // Extrusion per mm follows the bead cross-section ((w - h) h + pi (h/2)^2)
-// divided by the filament cross-section.
+// divided by the filament cross-section. M73 P (percent done) R (minutes left)
+// at the start, at every layer change and at the end, from the time estimate, so
+// the printer's display shows the time left (as PrusaSlicer writes them).
 #include <map>
 #include <ostream>
 #include <string>
@@ -33,6 +35,10 @@ struct GcodeOptions {
   bool avoid_crossing_perimeters = true; ///< travel inside the island without retracting
   double max_accel_mm_s2 = 1000;         ///< for the time estimate (Marlin M201/M204)
   double max_jerk_mm_s = 8;              ///< classic jerk: speed change allowed without slowing
+  /// Write the machine limits the estimate assumes (M201 / M203 / M204 / M205, as
+  /// PrusaSlicer does) before the start template, so the printer runs as estimated.
+  bool emit_limits = false;
+  double max_feedrate_mm_s = 200;        ///< M203 X Y (Z: z_speed_mm_s)
   double z_speed_mm_s = 10;
   double bed_x_mm = 220, bed_y_mm = 220;
   std::string start_template;  ///< placeholders: {bed_temp} {nozzle_temp} {first_layer_bed_temp} ...

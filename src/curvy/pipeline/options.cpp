@@ -73,6 +73,8 @@ GcodeOptions gcode_options(const Settings& s) {
   o.avoid_crossing_perimeters = s.print.avoid_crossing_perimeters;
   o.max_accel_mm_s2 = s.printer.max_accel;
   o.max_jerk_mm_s = s.printer.max_jerk;
+  o.emit_limits = s.printer.emit_limits;
+  o.max_feedrate_mm_s = s.printer.max_feedrate;
   o.z_speed_mm_s = s.printer.z_speed;
   o.bed_x_mm = s.printer.bed_x;
   o.bed_y_mm = s.printer.bed_y;
