@@ -88,6 +88,25 @@ TEST(CliFiles, OutputNamingAnInputIsRefused) {
   expect_refused(f, "preview " + f / "p.svg" + " --layer 0 -o " + f / "p.svg", refuse);
 }
 
+// -o naming a symlink to an unrelated file replaces the link, never the file it
+// points to (which may belong to anything); a dangling link is replaced too.
+TEST(CliFiles, OutputThroughASymlinkReplacesTheLinkNotItsTarget) {
+  const Folder f;
+  std::ofstream(f.dir / "unrelated.txt") << "keep me";
+  fs::create_symlink(f.dir / "unrelated.txt", f.dir / "o.gcode");
+  fs::create_symlink(f.dir / "missing.txt", f.dir / "dangling.stl");
+  const auto r = curvy::test::run_cli("slice " + f.box + " -o " + f / "o.gcode");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(curvy::test::read_file(f.dir / "unrelated.txt"), "keep me");
+  EXPECT_FALSE(fs::is_symlink(fs::symlink_status(f.dir / "o.gcode")));
+  EXPECT_NE(curvy::test::read_file(f.dir / "o.gcode").find(";LAYER_CHANGE"), std::string::npos);
+  const auto p = curvy::test::run_cli("place " + f.box + " -o " + f / "dangling.stl");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_FALSE(fs::is_symlink(fs::symlink_status(f.dir / "dangling.stl")));
+  EXPECT_FALSE(fs::exists(f.dir / "missing.txt"));
+  EXPECT_GT(fs::file_size(f.dir / "dangling.stl"), 84u);
+}
+
 TEST(CliFiles, AFailedRunLeavesEveryExistingOutputUntouched) {
   const Folder f;
   std::ofstream(f.dir / "o.gcode") << "previous";

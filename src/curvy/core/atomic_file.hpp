@@ -28,6 +28,11 @@ void check_output_path(const std::filesystem::path& path, const std::string& wha
 /// While an OutputSet is active, the rename waits for OutputSet::commit().
 /// The temporary has a short name (".curvy-PID-N.tmp"), so any valid `path`
 /// works, and is removed by the handlers of install_signal_cleanup().
+/// A `path` that is a symbolic link to an unrelated regular file: the link is
+/// replaced by the new file, and the file it pointed to is left as it was (as
+/// `mv` and PrusaSlicer's export do; writing through the link would change a
+/// file the user did not name). A link to an input is refused (OutputSet), a
+/// link to a device or folder too (check_output_path).
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write,
                            bool binary = false);
