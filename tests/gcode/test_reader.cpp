@@ -138,6 +138,13 @@ TEST(GcodeReader, ArcsWithIJAreChordsWithinAHundredthOfTheCircle) {
   EXPECT_NEAR(full.moves[full.moves.size() / 2].to.z, 2, 0.05);
 }
 
+// One line cannot become a million moves: a full circle of 100 m radius is 1000 chords.
+TEST(GcodeReader, AHugeArcHasABoundedNumberOfChords) {
+  const ParsedGcode g = parse_gcode_text("G1 X100000 Y0\nG2 X100000 Y0 I-100000 J0 E1\n");
+  EXPECT_EQ(g.moves.size(), 1u + 1000u);
+  EXPECT_EQ(g.moves.back().to, (Vec3d{100000, 0, 0}));
+}
+
 TEST(GcodeReader, ArcsWithRTakeTheShortOrTheLongWay) {
   // From (0, 10) to (10, 0), clockwise: R 10 is the quarter about (0, 0), R -10 the three
   // quarters about (10, 10).

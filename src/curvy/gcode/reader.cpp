@@ -22,8 +22,9 @@ constexpr double kLayerZTolMm = 1e-6;
 constexpr int kMaxWords = 16;
 /// G2/G3 arcs become chords that stay within this (mm) of the arc.
 constexpr double kArcTolMm = 0.01;
-/// No arc is cut into more chords than this (only absurd radii reach it).
-constexpr int kMaxArcChords = 20000;
+/// No arc is cut into more chords than this, so one line cannot make a million moves:
+/// a full circle needs it from a radius of about 2 m on (beyond any bed).
+constexpr int kMaxArcChords = 1000;
 constexpr double kInchMm = 25.4;
 
 /// One parameter of a command: a letter and, usually, a number.
