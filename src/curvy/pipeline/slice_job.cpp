@@ -31,7 +31,9 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
   SessionModel m;
   {
     ScopedStage t(r.timings, "load");
-    m.mesh = load_mesh(in.model);
+    MeshReadOptions ro;
+    ro.max_triangles = static_cast<size_t>(settings.model.max_triangles);
+    m.mesh = load_mesh(in.model, ro);
     r.input_faces = m.mesh.faces.size();
   }
   {

@@ -214,6 +214,8 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("printer.filament_diameter", "mm", 1.0, 3.5, "filament diameter", F(printer.filament_diameter)));
   v.push_back(number("printer.max_accel", "mm/s^2", 10, 100000, "acceleration used by the print-time estimate", F(printer.max_accel)));
   v.push_back(number("printer.max_jerk", "mm/s", 0, 100, "jerk (instant speed change) used by the print-time estimate", F(printer.max_jerk)));
+  v.push_back(boolean("printer.emit_limits", "write the machine limits (M201 accel, M203 feedrate, M204, M205 jerk) from max_accel, max_feedrate, max_jerk, as PrusaSlicer does", F(printer.emit_limits)));
+  v.push_back(number("printer.max_feedrate", "mm/s", 1, 2000, "maximum XY feedrate written as M203 with emit_limits", F(printer.max_feedrate)));
   v.push_back(number("printer.z_speed", "mm/s", 0.5, 100, "speed of Z moves at layer changes", F(printer.z_speed)));
   v.push_back(text("printer.start_gcode", "start G-code; placeholders {nozzle_temp} {first_layer_nozzle_temp} {bed_temp} {first_layer_bed_temp} {bed_x} {bed_y} {filament_diameter} {layer_count} {printer_name}", F(printer.start_gcode), true));
   v.push_back(text("printer.end_gcode", "end G-code; same placeholders as start_gcode", F(printer.end_gcode), true));
@@ -262,6 +264,7 @@ std::vector<SettingInfo> build_schema() {
   // model
   v.push_back(number("model.scale", "", 1e-6, 1e6, "uniform scale applied to the file's coordinates (file units -> mm)", F(model.scale)));
   v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
+  v.push_back(number("model.max_triangles", "", 1, 4e9, "mesh files with more triangles are refused before they are unpacked (a 3MF whose declared model data could hold more, too); --max-triangles", F(model.max_triangles)));
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
   v.push_back(enum_choice<SupportMode>("support.mode", {{"none", SupportMode::None}, {"zigzag", SupportMode::Zigzag}, {"curvy", SupportMode::Curvy}}, "support pattern: none (no supports), curvy (field-aligned, density from the quality field; what --supports turns on) or zigzag (the paper's baseline)", F(support.mode)));
