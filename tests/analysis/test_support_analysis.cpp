@@ -111,11 +111,11 @@ TEST(SupportAnalysis, CrossingAnglesByPart) {
   EXPECT_NEAR(a.total.angles_infill.at_least_30_fraction, 1, kTol);
 }
 
-// contact_overlap_mm: beads side by side (centrelines (w1 + w2)/2 apart) touch, and
-// count as contact only with the default 0; with 0.1 they carry nothing.
+// contact_overlap_mm: beads that overlap by 0.05 mm in XY (centrelines (w1 + w2)/2 − 0.05
+// apart) are in contact by default; asking for 0.1 mm of overlap, they carry nothing.
 TEST(SupportAnalysis, ContactOverlapLeavesOutBeadsSideBySide) {
   GcodeBuilder b;
-  b.layer(0.2).type("Support material").width(0.4).path(0, 0.4, 20, 0.4);
+  b.layer(0.2).type("Support material").width(0.4).path(0, 0.35, 20, 0.35);
   b.layer(0.4).type("External perimeter").width(0.4).path(0, 0, 20, 0);
   EXPECT_NEAR(analyze(b).total.spans.contact_length_mm, 20, kTol);
   SupportAnalysisOptions strict;
