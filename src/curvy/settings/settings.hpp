@@ -100,7 +100,12 @@ struct SupportSettings {
   double interface_density = 0.7;   ///< 0..1, line density of interface layers
   double d_max = 2.0;               ///< mm, largest line pitch (the zigzag's pitch)
   double d_min_ratio = 0.3;         ///< d_min = ratio * d_max, the curvy pitch where Q = 1 (paper: 0.3)
-  double transition_width = 2.0;    ///< mm, curvy: band from the object's outline to the region where lines run ⊥ infill
+  /// mm, curvy: band from the object's outline to the region where lines run ⊥ infill. 3 mm:
+  /// the object's perimeter band (3 loops, 1.35 mm) plus d_test (1.4 mm at d_max 2), so the
+  /// lines that cross the outline reach past the innermost loop before they stop at the
+  /// first line along d (with 2 mm the T bar's third loop lay between the two, 16% of its
+  /// perimeter unsupported; 3 mm: 0.3%).
+  double transition_width = 3.0;
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
   std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
   std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)

@@ -38,7 +38,7 @@ namespace curvy {
 struct CurvyOptions {
   ZigzagOptions print;               ///< d_max, width, speeds, interface (shared with the zigzag)
   double d_min_ratio = 0.3;          ///< d_min = ratio · d_max (paper: 0.3)
-  double transition_width_mm = 2.0;  ///< ∂E^i to O^i
+  double transition_width_mm = 3.0;  ///< ∂E^i to O^i (support.transition_width)
   double min_length_mm = 1.0;        ///< shorter streamlines are dropped
   double step_mm = 0.2;              ///< Euler step h
   double cell_mm = 0.2;              ///< grid of the fields
