@@ -157,13 +157,15 @@ void App::frame() {
     if (!script_) show_error(err);
   }
   guarded([&] { sync_viewer(); });
-  // Debounced regeneration: one second after the last change, when nothing runs.
+  // Debounced regeneration: half a second after the last change, when nothing runs
+  // and no stroke is open; on the worker (start_generate), and after a stroke the
+  // Session re-runs only the support pattern, so it is cheap.
   if (doc_.quality_version() != seen_quality_) {
     seen_quality_ = doc_.quality_version();
     last_change_ = t;
   }
   if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && !doc_.busy() &&
-      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 1.0)
+      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 0.5)
     guarded([&] { generate(); });
 
   ImGui_ImplOpenGL3_NewFrame();

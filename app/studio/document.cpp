@@ -1,10 +1,8 @@
 #include "document.hpp"
 
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
@@ -65,16 +63,11 @@ const char* job_name(JobKind k) {
 Document::Document() {
   // The Studio is for designing supports: supports are on (curvy), as `curvy slice --supports`.
   settings_.support.mode = SupportMode::Curvy;
-  temp_dir_ = fs::temp_directory_path() / ("curvy-studio-" + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::create_directories(temp_dir_, ec);
 }
 
 Document::~Document() {
   if (cancel_) cancel_->cancel();
   if (worker_.joinable()) worker_.join();
-  std::error_code ec;
-  fs::remove_all(temp_dir_, ec);
 }
 
 void Document::set_setting(const std::string& key, const std::string& value) {
@@ -124,6 +117,7 @@ void Document::start_open(const fs::path& path) {
       d.saliency_ = l->saliency;
       d.field_ = std::make_unique<QualityField>(l->mesh, l->q, l->saliency);
       d.file_ = std::move(l->mesh);
+      d.engine_ = std::make_shared<Engine>();  // a new model: a new session
       d.stroke_open_ = false;
       d.preview_.reset();
       d.preview_stale_ = false;
@@ -190,9 +184,8 @@ void Document::save_project(const fs::path& path) const {
 
 void Document::export_gcode(const fs::path& path) const {
   if (!preview_) throw Error(ErrorKind::BadInput, "nothing generated yet; press Generate first");
-  std::ifstream in(preview_->gcode, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, "cannot read the generated G-code " + preview_->gcode.string());
-  write_file_atomically(path, [&](std::ostream& out) { out << in.rdbuf(); }, true);
+  const auto g = preview_->gcode;  // an immutable snapshot: a running generation does not touch it
+  write_file_atomically(path, [&](std::ostream& out) { out << g->text; }, true);
 }
 
 std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir, double t_min) const {
@@ -283,37 +276,57 @@ void Document::start_orient() {
 
 void Document::start_generate() {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  if (busy()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
+                                                   "' is still running; wait for it or press Cancel");
   Settings s = settings_;
   if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
   s.quality.source = "file";  // the painted Q is the truth
   validate_settings(s);       // a bad combination is reported before any work
-  auto mesh = std::make_shared<TriangleMesh>(field_->mesh_with_quality());
+  // Q per vertex of the model file's mesh, which is the session's model (same indexing).
+  auto q = std::make_shared<std::vector<float>>(field_->values());
   auto placed = std::make_shared<TriangleMesh>(placed_);
-  const fs::path model = model_path_;
-  const int gen = ++generation_;
-  const fs::path qply = temp_dir_ / ("quality-" + std::to_string(gen) + ".ply");
-  const fs::path gcode = temp_dir_ / ("supports-" + std::to_string(gen) + ".gcode");
+  std::shared_ptr<TriangleMesh> model;  // for a new session only
+  if (!engine_->session) {
+    model = std::make_shared<TriangleMesh>(file_);
+    model->quality = *q;
+  }
+  const std::shared_ptr<Engine> engine = engine_;
   const uint64_t qv = quality_version_;
   run_job(JobKind::Generate, [=](const Progress& progress) mutable -> Apply {
     const double t0 = now_s();
     std::optional<OrientOutcome> o;
     if (s.orient.mode == "auto") {  // orient here, so the view shows what is sliced
-      o = orient_step(*placed, mesh->quality, s, progress);
+      o = orient_step(*placed, *q, s, progress);
       s.model.rotate_deg = o->rotate_deg;
-      s.orient.mode = "none";
     }
-    write_ply(*mesh, qply);  // Q in the model file's coordinates, matched back by position
-    const SliceJobResult r = run_slice_job(SliceJobInput{model, qply}, s, gcode, progress);
+    s.orient.mode = "none";  // the rotation is in model.rotate_deg
+    if (!engine->session) {
+      engine->session = std::make_unique<Session>(SessionModel{std::move(*model), ""}, s);
+      engine->quality_version = qv;
+    } else {
+      engine->session->set_settings(s);  // stales only the steps reading a changed key
+    }
+    Session& session = *engine->session;
+    if (engine->quality_version != qv) {
+      session.set_quality(*q);  // a stroke: the support pattern only
+      engine->quality_version = qv;
+    }
+    session.ensure(Step::GCode, progress);
     progress("preview", 0);
-    const ParsedGcode g = parse_gcode_file(gcode);
     auto p = std::make_shared<SupportPreview>();
-    p->layers = extract_layer_paths(g);
-    p->gcode = gcode;
-    p->filament_g = r.gcode.filament_g;
-    p->print_time_s = r.gcode.print_time_s;
-    for (const auto& [type, mm] : r.gcode.filament_mm_by_type)
+    p->gcode = session.gcode();
+    p->layers = extract_layer_paths(parse_gcode_text(p->gcode->text, "generated G-code"));
+    const GcodeStats& st = p->gcode->stats;
+    p->filament_g = st.filament_g;
+    p->print_time_s = st.print_time_s;
+    for (const auto& [type, mm] : st.filament_mm_by_type)
       (classify_feature(type) == PathRole::Support ? p->support_filament_mm : p->object_filament_mm) += mm;
-    p->messages = r.messages;
+    p->messages = session.sliced()->messages;
+    for (size_t k = 0; k < kSteps; ++k) p->step_runs[k] = session.runs(Step(k));
+    const auto pattern = session.support_paths();
+    char line[160];
+    std::snprintf(line, sizeof line, "support pattern: %zu layers placed", pattern->layers_placed);
+    p->messages.push_back(line);
     p->seconds = now_s() - t0;
     return [p, o, qv](Document& d) {
       if (o) {
@@ -324,9 +337,9 @@ void Document::start_generate() {
         d.replace();
       }
       for (const auto& m : p->messages) d.log_.push_back(m);
-      char line[160];
-      std::snprintf(line, sizeof line, "generated %zu layers in %.1f s", p->layers.size(), p->seconds);
-      d.log_.push_back(line);
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "generated %zu layers in %.2f s", p->layers.size(), p->seconds);
+      d.log_.push_back(msg);
       d.preview_ = std::make_unique<SupportPreview>(std::move(*p));
       d.preview_stale_ = d.quality_version_ != qv;
     };

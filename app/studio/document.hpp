@@ -1,8 +1,12 @@
 #pragma once
 // The Studio's one door to the library: the open model, its quality field Q,
 // the settings, and the long jobs (open, orient, generate) on a worker thread.
-// The UI never calls a pipeline function itself, so this class is the only
-// place to change when the pipeline grows a session with cached steps.
+// The UI never calls a pipeline function itself. Generation goes through one
+// pipeline Session per open model (curvy/pipeline/session.hpp), kept between
+// generations: after a paint stroke only the support pattern is recomputed,
+// and of it only the layers the change reaches. The Session is touched only
+// by the worker thread (jobs run one at a time), as its thread rule asks.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +22,7 @@
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
 #include "curvy/mesh/raycast.hpp"
+#include "curvy/pipeline/session.hpp"
 #include "curvy/quality/quality_field.hpp"
 #include "curvy/settings/settings.hpp"
 
@@ -38,11 +43,13 @@ struct JobStatus {
 /// The result of the last generation, for the 3D view, the layer slider and the stats panel.
 struct SupportPreview {
   std::vector<LayerPaths> layers;   ///< the G-code's extrusions parsed back, per layer
-  std::filesystem::path gcode;      ///< the generated G-code (temporary; Export copies it)
+  std::shared_ptr<const GcodeOutput> gcode;  ///< the Session's G-code (Export writes it)
   double filament_g = 0, print_time_s = 0;
   double support_filament_mm = 0, object_filament_mm = 0;
   double seconds = 0;               ///< wall time of the job
   std::vector<std::string> messages;
+  /// The Session's run counters (Session::runs) after this generation: which steps it re-ran.
+  std::array<size_t, kSteps> step_runs{};
 };
 
 /// The model being designed: loaded once, placed per the settings, with Q on its vertices.
@@ -68,7 +75,7 @@ class Document {
   void save_quality(const std::filesystem::path& ply) const;
   /// JSON: model path, Q, settings (with the rotation found by Optimise).
   void save_project(const std::filesystem::path& path) const;
-  /// Copies the last generated G-code to `path` (atomic). Throws when there is none.
+  /// Writes the last generated G-code to `path` (atomic). Throws when there is none.
   void export_gcode(const std::filesystem::path& path) const;
 
   // --- geometry (build coordinates, mm) ---
@@ -114,6 +121,8 @@ class Document {
   /// orient.* settings; the rotation goes into model.rotate_deg.
   void start_orient();
   /// Slices with supports (support.mode none becomes curvy) and parses the G-code back.
+  /// Only the steps a change made stale since the last generation run (a stroke: the
+  /// support pattern alone).
   void start_generate();
   void cancel();
   bool busy() const;
@@ -150,8 +159,13 @@ class Document {
   bool preview_stale_ = false;
   double orient_before_ = -1, orient_after_ = -1;
   std::vector<std::string> log_;
-  std::filesystem::path temp_dir_;
-  int generation_ = 0;
+  /// The pipeline session of the open model; created by the first generation,
+  /// dropped on open. Only the worker touches it (and the UI only while no job runs).
+  struct Engine {
+    std::unique_ptr<Session> session;
+    uint64_t quality_version = 0;  ///< the Q the session has (set_quality)
+  };
+  std::shared_ptr<Engine> engine_ = std::make_shared<Engine>();
 
   // Worker state: the thread works on copies and hands back an Apply to run on the UI thread.
   mutable std::mutex mutex_;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "curvy/gcode/reader.hpp"
@@ -85,6 +87,66 @@ TEST(StudioDocument, OpenPaintUndoGenerateExport) {
   EXPECT_EQ(g.layer_z.size(), d.preview()->layers.size());
   d.set_setting("support.d_max", "3");
   EXPECT_TRUE(d.preview_stale());
+}
+
+/// One stroke of `value` straight down onto the middle of the model's top.
+void paint_top(Document& d, float value) {
+  const BBox3d b = d.placed_mesh().bbox();
+  const auto hit = d.pick({b.center().x, b.center().y, b.max.z + 10}, {0, 0, -1});
+  ASSERT_TRUE(hit.has_value());
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 30, value, 1.0, BrushMode::Paint);
+  d.end_stroke();
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  ASSERT_NE(d.preview(), nullptr);
+  const auto first = d.preview()->step_runs;
+  for (size_t k = 0; k < kSteps; ++k) EXPECT_EQ(first[k], 1u) << step_name(Step(k));
+
+  paint_top(d, 1.0f);
+  EXPECT_TRUE(d.preview_stale());
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_FALSE(d.preview_stale());
+  const auto second = d.preview()->step_runs;
+  for (size_t k = 0; k < kSteps; ++k) {
+    const bool rerun = Step(k) == Step::SupportPattern || Step(k) == Step::GCode;
+    EXPECT_EQ(second[k], first[k] + (rerun ? 1u : 0u)) << step_name(Step(k));
+  }
+  // Nothing changed: nothing runs again.
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_EQ(d.preview()->step_runs, second);
+
+  const auto dir = test::temp_dir("studio_doc_incremental");
+  d.export_gcode(dir / "incremental.gcode");
+  const ParsedGcode g = parse_gcode_file(dir / "incremental.gcode");
+  bool support = false;
+  for (const auto& l : extract_layer_paths(g)) support = support || l.has(PathRole::Support);
+  EXPECT_TRUE(support) << "the U's ledge is still supported";
+
+  // A fresh document (a fresh session, every step once) with the same Q writes the same G-code.
+  Document fresh;
+  fresh.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(fresh), "");
+  paint_top(fresh, 1.0f);
+  ASSERT_EQ(fresh.quality(), d.quality());
+  fresh.start_generate();
+  ASSERT_EQ(finish(fresh), "");
+  fresh.export_gcode(dir / "full.gcode");
+  EXPECT_TRUE(read_text(dir / "incremental.gcode") == read_text(dir / "full.gcode"))
+      << "the incremental G-code differs from a full run's";
 }
 
 TEST(StudioDocument, FillByAngleCoversTheFlatTopOnly) {
