@@ -312,6 +312,7 @@ void Document::start_generate() {
       engine->quality_version = qv;
     }
     session.ensure(Step::GCode, progress);
+    const double t_pipeline = now_s();
     progress("preview", 0);
     auto p = std::make_shared<SupportPreview>();
     p->gcode = session.gcode();
@@ -325,7 +326,8 @@ void Document::start_generate() {
     for (size_t k = 0; k < kSteps; ++k) p->step_runs[k] = session.runs(Step(k));
     const auto pattern = session.support_paths();
     char line[160];
-    std::snprintf(line, sizeof line, "support pattern: %zu layers placed", pattern->layers_placed);
+    std::snprintf(line, sizeof line, "support pattern: %zu layers placed; pipeline %.2f s, preview %.2f s",
+                  pattern->layers_placed, t_pipeline - t0, now_s() - t_pipeline);
     p->messages.push_back(line);
     p->seconds = now_s() - t0;
     return [p, o, qv](Document& d) {
