@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "curvy/analysis/preview.hpp"
 #include "curvy/core/error.hpp"
 
 namespace curvy::studio {
@@ -129,22 +130,8 @@ void add_line(std::vector<LineVertex>& out, Vec3d a, Vec3d b, Rgb c, uint8_t alp
 }  // namespace
 
 Rgb feature_color(const std::string& type) {
-  // PrusaSlicer's preview colours per extrusion role.
-  struct Entry {
-    const char* name;
-    Rgb c;
-  };
-  static const Entry table[] = {
-      {"Perimeter", {255, 230, 77}},        {"External perimeter", {255, 125, 56}},
-      {"Overhang perimeter", {31, 31, 255}}, {"Internal infill", {176, 48, 41}},
-      {"Solid infill", {150, 84, 204}},      {"Top solid infill", {240, 64, 64}},
-      {"Bridge infill", {77, 128, 186}},     {"Gap fill", {255, 255, 255}},
-      {"Skirt", {0, 135, 110}},              {"Skirt/Brim", {0, 135, 110}},
-      {"Support material", {0, 255, 0}},     {"Support material interface", {0, 128, 0}},
-  };
-  for (const auto& e : table)
-    if (type == e.name) return e.c;
-  return {94, 209, 148};  // custom and unknown
+  const curvy::Rgb c = feature_colour(type);  // the CLI preview's table (analysis/preview.hpp)
+  return {c.r, c.g, c.b};
 }
 
 void Viewer::release() {

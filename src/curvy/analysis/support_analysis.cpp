@@ -187,11 +187,9 @@ void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, con
     const size_t angles_before = raw.angles.size();
     crossings_of(sup, L, raw);
     const ObjectPart part = classify_object_part(p.type);
-    if (part != ObjectPart::Other) {
-      auto& to = part == ObjectPart::Perimeter ? raw.angles_perimeter : raw.angles_infill;
-      to.insert(to.end(), raw.angles.begin() + long(angles_before), raw.angles.end());
-    }
     if (part == ObjectPart::Other) continue;
+    auto& angles = part == ObjectPart::Perimeter ? raw.angles_perimeter : raw.angles_infill;
+    angles.insert(angles.end(), raw.angles.begin() + long(angles_before), raw.angles.end());
     UnsupportedLength& acc = part == ObjectPart::Perimeter ? raw.perimeter : raw.infill;
     acc.over_support_mm += raw.contact_mm - contact_before;
     for (size_t i = spans_before; i < raw.spans.size(); ++i) acc.over_support_mm += raw.spans[i];
@@ -419,11 +417,12 @@ SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOpti
     a.total.interface_length_mm += f.interface_length_mm;
     a.total.support_paths += f.support_paths;
     a.total.inside_object_mm += f.inside_object_mm;
-    all_spans.insert(all_spans.end(), raw[l].spans.begin(), raw[l].spans.end());
-    all_spacing.insert(all_spacing.end(), raw[l].spacing.begin(), raw[l].spacing.end());
-    all_angles.insert(all_angles.end(), raw[l].angles.begin(), raw[l].angles.end());
-    all_angles_perimeter.insert(all_angles_perimeter.end(), raw[l].angles_perimeter.begin(), raw[l].angles_perimeter.end());
-    all_angles_infill.insert(all_angles_infill.end(), raw[l].angles_infill.begin(), raw[l].angles_infill.end());
+    auto pool = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
+    pool(all_spans, raw[l].spans);
+    pool(all_spacing, raw[l].spacing);
+    pool(all_angles, raw[l].angles);
+    pool(all_angles_perimeter, raw[l].angles_perimeter);
+    pool(all_angles_infill, raw[l].angles_infill);
     all_contact += raw[l].contact_mm;
     add_to(all_perimeter, raw[l].perimeter);
     add_to(all_infill, raw[l].infill);

@@ -128,7 +128,6 @@ std::vector<Vec2d> arc_points(const Ring& r, double s1, double s2) {
   return out;
 }
 
-
 }  // namespace
 
 ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
