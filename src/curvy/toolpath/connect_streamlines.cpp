@@ -42,6 +42,7 @@ class SegIndex {
       for (int x = bx(p.x - r); x <= bx(p.x + r); ++x)
         for (uint32_t s : b_[size_t(y) * size_t(nx_) + size_t(x)]) f(s);
   }
+  const Seg& seg(uint32_t id) const { return segs_[id]; }
   bool crosses(const Vec2d& a, const Vec2d& b) const {
     bool hit = false;
     for_cells(a, b, [&](size_t c) {
@@ -181,6 +182,26 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (d <= best) { best = d; on[e] = {int(r), R.cum[k] + t * (R.cum[k + 1] - R.cum[k])}; }
     });
   }
+  // The rim of the region the domain was shrunk from, for the clearance of the arcs.
+  SegIndex rim_segs(x0, y0, x1, y1, cell);
+  if (opt.rim)
+    for (const auto& e : *opt.rim) {
+      auto add = [&](const geo::Path& path) {
+        for (size_t k = 0; k < path.size(); ++k) rim_segs.add(geo::to_vec(path[k]), geo::to_vec(path[(k + 1) % path.size()]));
+      };
+      add(e.contour);
+      for (const auto& h : e.holes) add(h);
+    }
+  auto too_near_rim = [&](const Vec2d& p) {
+    bool near = false;
+    rim_segs.visit_near(p, opt.rim_clearance_mm, [&](uint32_t sid) {
+      const Vec2d a = rim_segs.seg(sid).a, b = rim_segs.seg(sid).b, ab = b - a;
+      const double l2 = dot(ab, ab);
+      const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+      if (norm(p - (a + ab * t)) < opt.rim_clearance_mm) near = true;
+    });
+    return near;
+  };
   std::vector<Candidate> cands;
   // Boundary-following candidates: consecutive ends along each ring.
   std::vector<std::vector<size_t>> per_ring(rings.size());
@@ -202,6 +223,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (len > opt.boundary_max_mm) continue;
       Candidate c{len, a, b, forward ? arc_points(rings[r], on[a].s, on[b].s) : arc_points(rings[r], on[b].s, on[a].s), true};
       if (!forward) std::reverse(c.pts.begin(), c.pts.end());
+      if (opt.rim && std::any_of(c.pts.begin() + 1, c.pts.end() - 1, too_near_rim)) continue;
       // The arc runs from exactly one line end to the other (the projection
       // onto the ring is within on_boundary_mm of them).
       c.pts.front() = end_pt(a);

@@ -47,6 +47,11 @@ struct ConnectOptions {
   double keep_clear_radius_mm = 0.45;
   double keep_clear_contact_mm = 0.25;
   double keep_clear_min_angle_deg = 30;
+  /// The region the domain was shrunk from (S^i), or null. A boundary-following
+  /// connector with a point closer than rim_clearance_mm to its rim is no candidate:
+  /// Clipper's shrunk rings keep the tip of a needle of S^i as a spike out to its rim.
+  const geo::ExPolygons* rim = nullptr;
+  double rim_clearance_mm = 0.19;
 };
 
 struct ConnectResult {

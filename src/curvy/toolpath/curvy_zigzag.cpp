@@ -65,6 +65,10 @@ using Clock = std::chrono::steady_clock;
 // Carried pieces shorter than this are dropped after all (below a line width
 // they are dots, not lines).
 constexpr double kMinCarriedMm = 0.4;
+// Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
+// shortest piece under the object kept after trimming: longer than a bead is
+// wide, so it prints as a stroke, and joined into a path it costs no travel.
+constexpr double kMinFillMm = 0.5;
 
 struct Timer {
   std::atomic<int64_t>& acc;
@@ -178,6 +182,14 @@ struct Setup {
 // an incremental run then recomputes only D^i, the streamlines and the joining).
 constexpr bool kKeepFields = true;
 
+// Whether a cell of the domain raster lies within r cells of a cell outside it.
+bool near_rim(const detail::Grid2& g, const std::vector<uint8_t>& dom, int cx, int cy, int r) {
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x)
+      if (x < 0 || y < 0 || x >= g.nx || y >= g.ny || !dom[g.index(x, y)]) return true;
+  return false;
+}
+
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   Setup su{support, opt, 0, 0, 0, 0, {}, {}, {}};
   su.w = opt.print.width_mm;
@@ -191,6 +203,7 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   su.sopt.d_test_ratio = opt.d_test_ratio;
   su.sopt.step_mm = std::min(opt.step_mm, 0.25 * su.d_min);
   su.sopt.min_length_mm = opt.min_length_mm;
+  su.sopt.min_fill_length_mm = kMinFillMm;
   su.sopt.gap_fill = opt.gap_fill;
   su.copt.method = opt.join;
   su.copt.straight_max_mm = 1.5 * su.d_max;
@@ -257,10 +270,18 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   }
   SpacingField sp{&p.g, &pr.D, su.d_min, su.d_max};
   StreamlineStats st;
-  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(carried), p.seeds, su.sopt, &st);
+  // Under the object, short gap-filling lines are kept (unless they run along the rim):
+  // where a thin band of the object overhangs the support's rim, they carry its perimeter.
+  StreamlineOptions sopt = su.sopt;
+  sopt.short_fill_cells = &p.in_e;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(carried), p.seeds, sopt, &st);
   Lines raw;
   for (const auto& s : sl) raw.push_back(s.pts);
   Lines trimmed;
+  auto on_rim = [&](const Vec2d& q) {
+    int x, y;
+    return !p.g.locate(q, x, y) || near_rim(p.g, p.dom, x, y, 2);
+  };
   // Pieces of carried lines stay whatever their length: they
   // carry the piece above them (the stack must hold).
   for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p.inner))) {
@@ -268,7 +289,11 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
     int cx = 0, cy = 0;
     const bool carried_piece = !l.empty() && !p.C_inner.empty() && p.g.locate(l[l.size() / 2], cx, cy) &&
                                p.dom[p.g.index(cx, cy)] && !p.in_e[p.g.index(cx, cy)];
-    if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm)) {
+    // A short piece under the object, away from the rim of the domain (a short line
+    // along the rim would run along the perimeter above, not across it).
+    const bool under_object = !l.empty() && p.g.locate(l[l.size() / 2], cx, cy) && p.in_e[p.g.index(cx, cy)] &&
+                              !(on_rim(l.front()) && on_rim(l.back()));
+    if (len < opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm) && !(under_object && len >= kMinFillMm)) {
       out.rep.dropped_short++;
       out.rep.dropped_length_mm += len;
       continue;
@@ -341,6 +366,8 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
     }
     copt.keep_clear_radius_mm = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   }
+  copt.rim = &L.S;
+  copt.rim_clearance_mm = su.w / 2 - 0.01;
   ConnectResult cr = connect_streamlines(lines, p.inner, copt);
   r.rep.paths = cr.paths.size();
   r.rep.connectors_straight = cr.straight;

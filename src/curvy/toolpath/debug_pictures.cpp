@@ -101,6 +101,26 @@ Picture build(const CurvyLayerDebug& d) {
     for (const auto& p : l.pts) s.pts.push_back(p + Cp);
     pic.strokes.push_back(std::move(s));
   }
+  // Why each line stopped (as VTK's vtkEvenlySpacedStreamlines2D records it): a small ring
+  // at each end that did not stop at the boundary; blue too close to another line (d_test),
+  // magenta a turn sharper than pi/3, orange a near-singular field, black the length cap.
+  for (const auto& l : d.lines) {
+    if (l.pts.size() < 2) continue;
+    for (const auto& [p, why] : {std::pair{l.pts.front(), l.stop_front}, std::pair{l.pts.back(), l.stop_back}}) {
+      Col c{0, 0, 0};
+      switch (why) {
+        case StopReason::Boundary: continue;
+        case StopReason::TooClose: c = {40, 90, 255}; break;
+        case StopReason::SharpTurn: c = {220, 0, 220}; break;
+        case StopReason::Singular: c = {255, 140, 0}; break;
+        case StopReason::MaxLength: break;
+      }
+      Stroke ring{{}, c, 0.06, true};
+      for (int k = 0; k < 8; ++k)
+        ring.pts.push_back(p + Cp + Vec2d{0.12 * std::cos(k * kPi / 4), 0.12 * std::sin(k * kPi / 4)});
+      pic.strokes.push_back(std::move(ring));
+    }
+  }
   // (d) lines and connectors
   rings(d.S, {0, 150, 0}, 0.1, Dp, pic.strokes);
   rings(T, {90, 90, 90}, 0.2, Dp, pic.strokes);

@@ -170,13 +170,30 @@ class Placer {
     s.seed = kind;
     s.test_ratio = float(test_ratio);
     const double len = s.length_mm();
-    if (len < opt_.min_length_mm) {
+    if (len < opt_.min_length_mm &&
+        !(kind == SeedKind::GapFill && len >= opt_.min_fill_length_mm && short_ok(seed) &&
+          !(near_rim(s.pts.front()) && near_rim(s.pts.back())))) {
       st_.dropped_short++;
       st_.dropped_length_mm += len;
       return false;
     }
     commit(std::move(s));
     return true;
+  }
+
+  // Within two cells of the domain's rim (a short line with both ends there runs along it).
+  bool near_rim(const Vec2d& p) const {
+    int cx, cy;
+    if (!g_.locate(p, cx, cy)) return true;
+    for (int y = cy - 2; y <= cy + 2; ++y)
+      for (int x = cx - 2; x <= cx + 2; ++x)
+        if (!g_.inside(x, y) || !dom_[g_.index(x, y)]) return true;
+    return false;
+  }
+
+  bool short_ok(const Vec2d& p) const {
+    int ix, iy;
+    return opt_.short_fill_cells && g_.locate(p, ix, iy) && (*opt_.short_fill_cells)[g_.index(ix, iy)];
   }
 
   bool seed_ok(const Vec2d& p) const {

@@ -58,6 +58,14 @@ struct StreamlineOptions {
   double max_turn_rad = kPi / 3;
   double singular_strength = 0.15;      ///< doubled-angle |v| below this is singular
   double min_length_mm = 1.0;
+  /// Gap-filling lines may be shorter than min_length_mm, down to this: where a
+  /// thin band of the object overhangs the rim of the support (the canopy's rim
+  /// over a column), no line of min_length_mm fits between the lines already
+  /// there, and the perimeter above would span the gap unsupported.
+  double min_fill_length_mm = 1.0;
+  /// Cells (of the field's grid) where a gap-filling line may be as short as
+  /// min_fill_length_mm: under the object, away from the domain's rim. Null: nowhere.
+  const std::vector<uint8_t>* short_fill_cells = nullptr;
   double max_length_mm = 2000.0;
   bool gap_fill = true;
   /// Laplacian smoothing at the junction of a carried line and its elongation:
