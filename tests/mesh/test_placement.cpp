@@ -22,6 +22,29 @@ std::string error_of(TriangleMesh m, const PlacementOptions& o) {
   return "";
 }
 
+TEST(Placement, FittedAffineMapIsThePlacementAndInverts) {
+  const TriangleMesh file = test::make_box(10, 20, 30);
+  PlacementOptions po;
+  po.scale = 2.5;
+  po.up = UpAxis::Y;
+  po.rotate_deg = {10, 20, 30};
+  TriangleMesh placed = file;
+  place_on_bed(placed, po);
+  const auto map = fit_affine_map(file.vertices, placed.vertices);
+  ASSERT_TRUE(map.has_value());
+  const Vec3d p{3, -4, 5};  // any point follows, not only the vertices
+  const auto inv = map->inverse();
+  ASSERT_TRUE(inv.has_value());
+  EXPECT_LT(norm(inv->apply(map->apply(p)) - p), 1e-9);
+  EXPECT_NEAR(norm(map->apply_linear({1, 0, 0})), 2.5, 1e-9) << "the scale";
+  // A flat point set, or one no affine map explains, has none.
+  const std::vector<Vec3d> flat{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  EXPECT_FALSE(fit_affine_map(flat, flat).has_value());
+  std::vector<Vec3d> bent = placed.vertices;
+  bent[5].x += 1;
+  EXPECT_FALSE(fit_affine_map(file.vertices, bent).has_value());
+}
+
 TEST(Placement, YUpModelEndsZUpDroppedAndCentred) {
   // Tall along Y (like the graphics models): 10 x 40 x 20 at an odd offset.
   TriangleMesh m = test::make_box(10, 40, 20, {5, -7, 3});

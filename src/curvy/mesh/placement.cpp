@@ -2,6 +2,7 @@
 // z = 0, centre on the bed, then check the build volume.
 #include "curvy/mesh/placement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -116,6 +117,84 @@ PlacementResult place_on_bed(TriangleMesh& mesh, const PlacementOptions& opt) {
   for (Vec3d& v : placed) v += offset;
   mesh.vertices = std::move(placed);
   return {size, offset};
+}
+
+Vec3d AffineMap::apply_linear(const Vec3d& d) const {
+  const auto& m = linear;
+  return {m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z, m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z,
+          m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z};
+}
+
+namespace {
+using M3 = std::array<std::array<double, 3>, 3>;
+std::optional<M3> invert3(const M3& m) {
+  M3 c;  // cofactors, transposed
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+      c[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
+    }
+  const double det = m[0][0] * c[0][0] + m[0][1] * c[1][0] + m[0][2] * c[2][0];
+  double scale = 0;
+  for (const auto& r : m)
+    for (double x : r) scale = std::max(scale, std::fabs(x));
+  if (!(std::fabs(det) > 1e-14 * scale * scale * scale)) return std::nullopt;
+  for (auto& r : c)
+    for (double& x : r) x /= det;
+  return c;
+}
+}  // namespace
+
+std::optional<AffineMap> AffineMap::inverse() const {
+  const auto inv = invert3(linear);
+  if (!inv) return std::nullopt;
+  AffineMap r;
+  r.linear = *inv;
+  r.offset = r.apply_linear(offset) * -1.0;
+  return r;
+}
+
+std::optional<AffineMap> fit_affine_map(std::span<const Vec3d> from, std::span<const Vec3d> to) {
+  if (from.size() != to.size() || from.size() < 4) return std::nullopt;
+  // Four spread points: the first, the farthest from it, the farthest from
+  // their line, the farthest from their plane.
+  const Vec3d p0 = from[0];
+  size_t i1 = 0, i2 = 0, i3 = 0;
+  double best = 0;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (const double d = norm(from[i] - p0); d > best) best = d, i1 = i;
+  const double size = best;
+  if (!(size > 0)) return std::nullopt;
+  const Vec3d u = normalized(from[i1] - p0);
+  best = 0;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (const double d = norm(cross(from[i] - p0, u)); d > best) best = d, i2 = i;
+  if (!(best > 1e-6 * size)) return std::nullopt;
+  const Vec3d n = normalized(cross(from[i1] - p0, from[i2] - p0));
+  best = 0;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (const double d = std::fabs(dot(from[i] - p0, n)); d > best) best = d, i3 = i;
+  if (!(best > 1e-6 * size)) return std::nullopt;
+  // A F = T with F, T the columns of differences from point 0.
+  const size_t idx[3] = {i1, i2, i3};
+  M3 F{}, T{};
+  for (int c = 0; c < 3; ++c) {
+    const Vec3d f = from[idx[c]] - p0, t = to[idx[c]] - to[0];
+    for (int r = 0; r < 3; ++r) F[r][c] = f[r], T[r][c] = t[r];
+  }
+  const auto Fi = invert3(F);
+  if (!Fi) return std::nullopt;
+  AffineMap a;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.linear[r][c] = T[r][0] * (*Fi)[0][c] + T[r][1] * (*Fi)[1][c] + T[r][2] * (*Fi)[2][c];
+  a.offset = to[0] - a.apply_linear(p0);
+  BBox3d box;
+  for (const Vec3d& t : to) box.add(t);
+  const double tol = 1e-7 * std::max({box.diagonal(), std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
+                                      std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
+  for (size_t i = 0; i < from.size(); ++i)
+    if (norm(a.apply(from[i]) - to[i]) > tol) return std::nullopt;
+  return a;
 }
 
 }  // namespace curvy
