@@ -9,6 +9,8 @@
 
 #include "curvy/core/error.hpp"
 #include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/topology.hpp"
+#include "curvy/mesh/validate.hpp"
 #include "curvy/quality/quality_field.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "test_support.hpp"
@@ -366,4 +368,205 @@ TEST(QualitySource, FollowsTheSetting) {
   EXPECT_EQ(resolve_quality(m, s).source, "file");
   m.quality.clear();
   EXPECT_EQ(resolve_quality(m, s).source, "saliency");
+}
+
+// ---------------------------------------------------------------- refinement under the brush
+
+namespace {
+
+TriangleMesh load_clean(const std::string& name) {
+  TriangleMesh m = load_mesh(test::shared_models_dir() / name);
+  validate_and_repair(m, name);
+  return m;
+}
+
+/// The centre of the largest face: a flat CAD face with no vertex near it.
+Vec3d largest_face_center(const TriangleMesh& m) {
+  size_t best = 0;
+  for (size_t f = 1; f < m.faces.size(); ++f)
+    if (m.face_area(f) > m.face_area(best)) best = f;
+  const Face& t = m.faces[best];
+  return (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0;
+}
+
+/// A field linear in x, so "unchanged" can be checked at new vertices too (a midpoint keeps it).
+float linear_q(const BBox3d& b, const Vec3d& p) { return float(0.1 + 0.6 * (p.x - b.min.x) / b.size().x); }
+
+}  // namespace
+
+class RefiningBrush : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RefiningBrush, StrokeChangesQualityThereOnlyWithASharpEdgeAndUndoRemovesTheFaces) {
+  const TriangleMesh mesh = load_clean(GetParam());
+  const BBox3d box = mesh.bbox();
+  std::vector<float> q0;
+  for (const Vec3d& v : mesh.vertices) q0.push_back(linear_q(box, v));
+  QualityField q(mesh, q0);
+  const Vec3d c = largest_face_center(mesh);
+  const double r = 0.04 * box.diagonal(), h = r / 3;
+  BrushStroke s;
+  s.center = c;
+  s.radius = r;
+  s.value = 1.0f;
+  s.falloff = BrushFalloff::Constant;
+  // Without refinement the stroke finds no vertex: the problem being solved.
+  EXPECT_EQ(q.brush(s), 0u);
+  EXPECT_FALSE(q.can_undo());
+
+  s.refine_edge = h;
+  q.begin_group("stroke");
+  const Vec3d along = normalized(mesh.vertices[mesh.faces[0][0]] - c) * (0.5 * r);
+  s.center = c;
+  EXPECT_GT(q.brush(s), 0u);
+  const size_t added_first = q.last_refinement().faces_added;
+  EXPECT_GT(added_first, 0u);
+  EXPECT_TRUE(q.last_refinement().limit_message.empty());
+  // A second dab along the stroke (it may leave the face: then it paints what it reaches).
+  s.center = c + along * 0.5;
+  q.brush(s);
+  q.end_group();
+  ASSERT_TRUE(q.mesh_refined());
+  const TriangleMesh& m = q.mesh();
+  ASSERT_EQ(q.values().size(), m.vertices.size());
+  ASSERT_EQ(q.baseline().size(), m.vertices.size());
+
+  // Still one closed manifold enclosing the same volume.
+  const MeshTopology topo(m);
+  EXPECT_EQ(topo.boundary_edge_count(), 0u);
+  EXPECT_EQ(topo.non_manifold_edge_count(), 0u);
+  EXPECT_NEAR(m.volume(), mesh.volume(), 1e-9 * std::abs(mesh.volume()));
+
+  // Q = 1 inside the dabs, the old linear field outside (at old and new vertices alike).
+  const Vec3d c2 = c + along * 0.5;
+  auto painted = [&](const Vec3d& p) { return norm(p - c) <= r || norm(p - c2) <= r; };
+  size_t inside = 0;
+  for (size_t v = 0; v < m.vertices.size(); ++v) {
+    if (painted(m.vertices[v])) {
+      ASSERT_EQ(q.value(v), 1.0f) << "vertex " << v;
+      ++inside;
+    } else {
+      ASSERT_NEAR(q.value(v), linear_q(box, m.vertices[v]), 2e-6) << "vertex " << v << " outside changed";
+    }
+  }
+  EXPECT_GT(inside, 10u);
+  // A sharp edge: every face between painted and unpainted vertices is at the brush's resolution.
+  size_t rim = 0;
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    const Face& t = m.faces[f];
+    const int in = int(painted(m.vertices[t[0]])) + int(painted(m.vertices[t[1]])) + int(painted(m.vertices[t[2]]));
+    if (in == 0 || in == 3) continue;
+    ++rim;
+    for (int k = 0; k < 3; ++k)
+      ASSERT_LE(norm(m.vertices[t[k]] - m.vertices[t[(k + 1) % 3]]), h * (1 + 1e-9)) << "rim face " << f;
+  }
+  EXPECT_GT(rim, 10u);
+
+  // Undo takes the refinement with the values; redo brings both back.
+  const TriangleMesh refined = m;
+  const std::vector<float> q_refined = q.values();
+  const uint64_t version = q.mesh_version();
+  ASSERT_TRUE(q.undo());
+  EXPECT_NE(q.mesh_version(), version);
+  EXPECT_FALSE(q.mesh_refined());
+  EXPECT_EQ(q.mesh().vertices, mesh.vertices);
+  EXPECT_EQ(q.mesh().faces, mesh.faces);
+  EXPECT_EQ(q.values(), q0);
+  EXPECT_EQ(q.baseline().size(), mesh.vertices.size());
+  ASSERT_TRUE(q.redo());
+  EXPECT_EQ(q.mesh().vertices, refined.vertices);
+  EXPECT_EQ(q.mesh().faces, refined.faces);
+  EXPECT_EQ(q.values(), q_refined);
+  // Fills and smoothing work on the refined mesh (its topology was rebuilt).
+  EXPECT_GT(q.fill_planar_face(q.mesh().faces.size() - 1, 0.5f), 0u);
+  ASSERT_TRUE(q.undo());
+  EXPECT_EQ(q.values(), q_refined);
+}
+
+INSTANTIATE_TEST_SUITE_P(CoarseCad, RefiningBrush, ::testing::Values("castle.stl", "u_overhang.obj"));
+
+TEST(RefiningBrush, LimitsStopTheRefinementWithAMessage) {
+  QualityField q(load_clean("castle.stl"));
+  RefineLimits lim;
+  lim.max_new_faces_per_stroke = 100;
+  q.set_refine_limits(lim);
+  BrushStroke s;
+  s.center = largest_face_center(q.mesh());
+  s.radius = 0.05 * q.mesh().bbox().diagonal();
+  s.refine_edge = s.radius / 30;
+  q.begin_group("stroke");
+  q.brush(s);
+  EXPECT_LE(q.last_refinement().faces_added, 100u);
+  EXPECT_NE(q.last_refinement().limit_message.find("per stroke"), std::string::npos)
+      << q.last_refinement().limit_message;
+  q.brush(s);  // the stroke's budget is spent
+  EXPECT_EQ(q.last_refinement().faces_added, 0u);
+  q.end_group();
+  const MeshTopology topo(q.mesh());
+  EXPECT_EQ(topo.boundary_edge_count(), 0u);
+  lim.max_faces = q.mesh().faces.size();
+  q.set_refine_limits(lim);
+  q.begin_group("stroke 2");
+  q.brush(s);
+  q.end_group();
+  EXPECT_EQ(q.last_refinement().faces_added, 0u);
+  EXPECT_NE(q.last_refinement().limit_message.find("reached"), std::string::npos);
+}
+
+TEST(RefiningBrush, CircleIgnoresFacesTurnedAwayAndOverhangsOnlyPaintsOverhangs) {
+  // A 10 x 10 x 1 plate seen from above: the circle reaches through it, but paints the top only.
+  const TriangleMesh plate = test::make_box(10, 10, 1);
+  BrushStroke s;
+  s.center = {5, 5, 1};
+  s.radius = 2;
+  s.refine_edge = 0.7;
+  s.falloff = BrushFalloff::Constant;
+  auto painted_at = [](const QualityField& q, double z) {
+    size_t n = 0;
+    for (size_t v = 0; v < q.mesh().vertices.size(); ++v) n += q.mesh().vertices[v].z == z && q.value(v) > 0.5f;
+    return n;
+  };
+  QualityField sphere(plate);
+  sphere.brush(s);
+  EXPECT_GT(painted_at(sphere, 1), 0u);
+  EXPECT_GT(painted_at(sphere, 0), 0u) << "the sphere reaches the bottom, 1 mm below";
+  QualityField circle(plate);
+  s.shape = BrushShape::Circle;
+  s.view_dir = {0, 0, -1};
+  circle.brush(s);
+  EXPECT_GT(painted_at(circle, 1), 0u);
+  EXPECT_EQ(painted_at(circle, 0), 0u) << "the bottom faces away from the camera";
+
+  // Overhangs only: from below, with the plate above the bed, only the bottom needs support.
+  QualityField over(plate);
+  s.shape = BrushShape::Sphere;
+  s.center = {5, 5, 0};
+  s.overhangs_only = OverhangFilter{{0, 0, 1}, deg_to_rad(45), -100, 0.01};
+  over.brush(s);
+  EXPECT_GT(painted_at(over, 0), 0u);
+  EXPECT_EQ(painted_at(over, 1), 0u) << "the top needs no support";
+  // Resting on the bed, the bottom needs none either.
+  QualityField on_bed(plate);
+  s.overhangs_only->bed_level = 0;
+  on_bed.brush(s);
+  EXPECT_EQ(painted_at(on_bed, 0), 0u);
+}
+
+TEST(QualityIo, ProjectKeepsARefinedMesh) {
+  const auto dir = test::temp_dir("project-refined");
+  Project p;
+  p.model = dir / "part.stl";
+  TriangleMesh m = test::make_box(1, 2, 3);
+  m.vertices.push_back({0.1 / 3, 1.0 / 7, 1e-17});  // doubles that need all their digits
+  m.faces.push_back({0, 1, 8});
+  p.mesh = m;
+  p.quality.assign(m.vertices.size(), 0.25f);
+  save_project(dir / "p.json", p);
+  const Project back = load_project(dir / "p.json");
+  ASSERT_TRUE(back.mesh.has_value());
+  EXPECT_EQ(back.mesh->vertices, m.vertices);
+  EXPECT_EQ(back.mesh->faces, m.faces);
+  EXPECT_EQ(back.quality, p.quality);
+  p.quality.pop_back();
+  save_project(dir / "short.json", p);
+  EXPECT_THROW(load_project(dir / "short.json"), Error);
 }

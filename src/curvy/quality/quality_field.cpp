@@ -3,9 +3,11 @@
 #include "curvy/quality/quality_field.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "curvy/core/error.hpp"
+#include "curvy/mesh/refine.hpp"
 
 namespace curvy {
 
@@ -42,6 +44,21 @@ QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::ve
   mesh_.quality.clear();
   unit_normal_.resize(mesh_.faces.size());
   for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
+  opposite_ = opposite_sides(topo_);
+  faces_at_start_ = mesh_.faces.size();
+}
+
+void QualityField::mesh_changed() {
+  topo_ = MeshTopology(mesh_);
+  unit_normal_.resize(mesh_.faces.size());
+  for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
+  if (opposite_.size() != 3 * mesh_.faces.size()) opposite_ = opposite_sides(topo_);
+  ++mesh_version_;
+}
+
+size_t QualityField::MeshChange::bytes() const {
+  return face_index.size() * (sizeof(uint32_t) + 2 * sizeof(Face)) + new_vertices.size() * sizeof(Vec3d) +
+         (new_q.size() + new_baseline.size()) * sizeof(float) + new_faces.size() * sizeof(Face);
 }
 
 std::vector<float> QualityField::face_values() const {
@@ -77,7 +94,8 @@ size_t QualityField::commit(const std::string& name, const std::vector<uint32_t>
     q_[v] = vals[i];
   }
   const size_t changed = e.index.size();
-  if (changed > 0) push(std::move(e));
+  if (!grouping_) e.mesh = take_mesh_change();  // a refining dab outside a group
+  if (changed > 0 || e.mesh) push(std::move(e));
   return changed;
 }
 
@@ -110,6 +128,7 @@ void QualityField::begin_group(const std::string& name) {
   group_ = Edit{};
   group_.name = name;
   group_slot_.clear();
+  stroke_faces_added_ = 0;
 }
 
 void QualityField::end_group() {
@@ -126,7 +145,8 @@ void QualityField::end_group() {
       kept.before.push_back(e.before[i]);
       kept.after.push_back(e.after[i]);
     }
-  if (!kept.index.empty()) push(std::move(kept));
+  kept.mesh = take_mesh_change();
+  if (!kept.index.empty() || kept.mesh) push(std::move(kept));
 }
 
 bool QualityField::undo() {
@@ -135,6 +155,16 @@ bool QualityField::undo() {
   Edit e = std::move(undo_.back());
   undo_.pop_back();
   for (size_t i = 0; i < e.index.size(); ++i) q_[e.index[i]] = e.before[i];
+  if (e.mesh) {  // then the refinement goes, with the new vertices' values
+    const MeshChange& c = *e.mesh;
+    for (size_t i = 0; i < c.face_index.size(); ++i) mesh_.faces[c.face_index[i]] = c.face_before[i];
+    mesh_.faces.resize(c.faces_before);
+    mesh_.vertices.resize(c.vertices_before);
+    q_.resize(c.vertices_before);
+    baseline_.resize(c.vertices_before);
+    opposite_.clear();
+    mesh_changed();
+  }
   redo_.push_back(std::move(e));
   return true;
 }
@@ -144,6 +174,16 @@ bool QualityField::redo() {
   if (redo_.empty()) return false;
   Edit e = std::move(redo_.back());
   redo_.pop_back();
+  if (e.mesh) {  // the refinement first, so the values have their vertices
+    const MeshChange& c = *e.mesh;
+    for (size_t i = 0; i < c.face_index.size(); ++i) mesh_.faces[c.face_index[i]] = c.face_after[i];
+    mesh_.faces.insert(mesh_.faces.end(), c.new_faces.begin(), c.new_faces.end());
+    mesh_.vertices.insert(mesh_.vertices.end(), c.new_vertices.begin(), c.new_vertices.end());
+    q_.insert(q_.end(), c.new_q.begin(), c.new_q.end());
+    baseline_.insert(baseline_.end(), c.new_baseline.begin(), c.new_baseline.end());
+    opposite_.clear();
+    mesh_changed();
+  }
   for (size_t i = 0; i < e.index.size(); ++i) q_[e.index[i]] = e.after[i];
   undo_.push_back(std::move(e));
   return true;
@@ -156,15 +196,144 @@ size_t QualityField::history_bytes() const {
   return b;
 }
 
+namespace {
+/// The brush's reach (BrushStroke): squared distance to the centre (sphere) or
+/// to the view ray through it (circle), and which faces it may paint.
+struct BrushRegion {
+  const BrushStroke& s;
+  bool circle;
+  Vec3d view;
+  double r2;
+  explicit BrushRegion(const BrushStroke& st)
+      : s(st), circle(st.shape == BrushShape::Circle && norm(st.view_dir) > 0), view(normalized(st.view_dir)),
+        r2(st.radius * st.radius) {}
+  double dist2(const Vec3d& p) const {
+    const Vec3d d = p - s.center;
+    double d2 = dot(d, d);
+    if (circle) d2 = std::max(0.0, d2 - dot(d, view) * dot(d, view));
+    return d2;
+  }
+  bool inside(const Vec3d& p) const { return dist2(p) <= r2; }
+  /// Faces turned away (circle) and, on overhangs only, faces needing no support are left alone.
+  bool face_allowed(const TriangleMesh& m, const Face& t, const Vec3d& unit_normal) const {
+    if (circle && !(dot(unit_normal, view) < 0)) return false;
+    if (const auto& o = s.overhangs_only) {
+      if (!(-dot(unit_normal, o->up) > std::sin(o->phi_t_rad))) return false;
+      bool on_bed = true;
+      for (const uint32_t v : t) on_bed = on_bed && dot(m.vertices[v], o->up) - o->bed_level <= o->bed_tol;
+      if (on_bed) return false;
+    }
+    return true;
+  }
+  bool filters() const { return circle || s.overhangs_only.has_value(); }
+  /// The face meets the region (sphere, or the cylinder around the view ray).
+  bool touches(const Vec3d& a, const Vec3d& b, const Vec3d& c) const {
+    auto flat = [&](const Vec3d& p) { return circle ? p - view * dot(p - s.center, view) : p; };
+    const Vec3d q = closest_point_on_triangle(s.center, flat(a), flat(b), flat(c));
+    return dot(q - s.center, q - s.center) <= r2;
+  }
+};
+}  // namespace
+
+void QualityField::refine_under(const BrushStroke& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const BrushRegion region(s);
+  const size_t used = grouping_ ? stroke_faces_added_ : 0;
+  const size_t stroke_left = limits_.max_new_faces_per_stroke > used ? limits_.max_new_faces_per_stroke - used : 0;
+  const size_t total_left = limits_.max_faces > mesh_.faces.size() ? limits_.max_faces - mesh_.faces.size() : 0;
+  RefineOptions opt;
+  opt.max_edge = s.refine_edge;
+  opt.max_new_faces = std::min(stroke_left, total_left);
+  // The faces the brush's rim crosses: inside the region with at least one vertex outside.
+  auto select = [&](uint32_t f) {
+    const Face& t = mesh_.faces[f];
+    const Vec3d &a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
+    if (region.inside(a) && region.inside(b) && region.inside(c)) return false;
+    if (!region.touches(a, b, c)) return false;
+    return region.face_allowed(mesh_, t, normalized(cross(b - a, c - a)));
+  };
+  const uint32_t v0 = uint32_t(mesh_.vertices.size()), f0 = uint32_t(mesh_.faces.size());
+  RefineResult r = refine_faces(mesh_, opposite_, select, opt);
+  if (r.faces_added > 0) {
+    if (!mesh_acc_.open) {
+      mesh_acc_ = MeshAccum{};
+      mesh_acc_.open = true;
+      mesh_acc_.vertices_before = v0;
+      mesh_acc_.faces_before = f0;
+    }
+    for (size_t i = 0; i < r.changed_faces.size(); ++i) {
+      const uint32_t f = r.changed_faces[i];
+      if (f >= mesh_acc_.faces_before || mesh_acc_.slot.count(f)) continue;  // new in this step, or recorded
+      mesh_acc_.slot.emplace(f, mesh_acc_.face_index.size());
+      mesh_acc_.face_index.push_back(f);
+      mesh_acc_.face_before.push_back(r.changed_faces_before[i]);
+    }
+    // Q and the baseline at a midpoint: the mean of the edge's ends, so the
+    // piecewise-linear field on the surface is what it was.
+    for (const auto& [a, b] : r.parents) {
+      q_.push_back(0.5f * (q_[a] + q_[b]));
+      baseline_.push_back(0.5f * (baseline_[a] + baseline_[b]));
+      mesh_acc_.new_q.push_back(q_.back());
+      mesh_acc_.new_baseline.push_back(baseline_.back());
+    }
+    mesh_changed();
+  }
+  if (grouping_) stroke_faces_added_ += r.faces_added;
+  refine_report_.faces_added = r.faces_added;
+  refine_report_.vertices_added = r.parents.size();
+  refine_report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.capped)
+    refine_report_.limit_message =
+        total_left <= stroke_left
+            ? "the mesh reached " + std::to_string(mesh_.faces.size()) + " faces (limit " +
+                  std::to_string(limits_.max_faces) + "): the brush paints the rest without refining; " +
+                  "undo some strokes or paint with a larger brush"
+            : "this stroke refined " + std::to_string(used + r.faces_added) + " faces (limit " +
+                  std::to_string(limits_.max_new_faces_per_stroke) +
+                  " per stroke): the rest is painted without refining; paint in shorter strokes or with a larger brush";
+}
+
+std::shared_ptr<const QualityField::MeshChange> QualityField::take_mesh_change() {
+  if (!mesh_acc_.open) return nullptr;
+  auto c = std::make_shared<MeshChange>();
+  c->vertices_before = mesh_acc_.vertices_before;
+  c->faces_before = mesh_acc_.faces_before;
+  c->face_index = std::move(mesh_acc_.face_index);
+  c->face_before = std::move(mesh_acc_.face_before);
+  for (const uint32_t f : c->face_index) c->face_after.push_back(mesh_.faces[f]);
+  c->new_vertices.assign(mesh_.vertices.begin() + c->vertices_before, mesh_.vertices.end());
+  c->new_faces.assign(mesh_.faces.begin() + c->faces_before, mesh_.faces.end());
+  c->new_q = std::move(mesh_acc_.new_q);
+  c->new_baseline = std::move(mesh_acc_.new_baseline);
+  mesh_acc_ = MeshAccum{};
+  return c;
+}
+
 size_t QualityField::brush(const BrushStroke& s) {
+  refine_report_ = RefineReport{};
   if (!(s.radius > 0) || !is_finite(s.center)) return 0;
-  const double r2 = s.radius * s.radius, strength = std::clamp(s.strength, 0.0, 1.0);
+  if (s.refine_edge > 0) refine_under(s);
+  const BrushRegion region(s);
+  const double strength = std::clamp(s.strength, 0.0, 1.0);
+  // With a shape or filter that excludes faces, a vertex is painted when one of its faces may be.
+  std::vector<char> allowed;
+  if (region.filters()) {
+    allowed.assign(mesh_.vertices.size(), 0);
+    for (size_t f = 0; f < mesh_.faces.size(); ++f) {
+      const Face& t = mesh_.faces[f];
+      if (!region.inside(mesh_.vertices[t[0]]) && !region.inside(mesh_.vertices[t[1]]) &&
+          !region.inside(mesh_.vertices[t[2]]))
+        continue;
+      if (region.face_allowed(mesh_, t, unit_normal_[f]))
+        for (const uint32_t v : t) allowed[v] = 1;
+    }
+  }
   std::vector<uint32_t> idx;
   std::vector<float> vals;
   for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
-    const Vec3d d = mesh_.vertices[v] - s.center;
-    const double d2 = dot(d, d);
-    if (d2 > r2) continue;
+    if (!allowed.empty() && !allowed[v]) continue;
+    const double d2 = region.dist2(mesh_.vertices[v]);
+    if (d2 > region.r2) continue;
     const double w = strength * falloff_weight(s.falloff, std::sqrt(d2) / s.radius);
     double target = s.mode == BrushMode::Paint ? double(s.value) : 0.0;
     if (s.mode == BrushMode::Smooth) {

@@ -177,6 +177,15 @@ void save_project(const fs::path& path, const Project& p) {
   }
   j["model"] = model.generic_string();
   j["quality"] = p.quality;
+  if (p.mesh) {
+    std::vector<double> xyz;
+    xyz.reserve(3 * p.mesh->vertices.size());
+    for (const Vec3d& v : p.mesh->vertices) xyz.insert(xyz.end(), {v.x, v.y, v.z});
+    std::vector<uint32_t> idx;
+    idx.reserve(3 * p.mesh->faces.size());
+    for (const Face& f : p.mesh->faces) idx.insert(idx.end(), f.begin(), f.end());
+    j["mesh"] = {{"vertices", xyz}, {"faces", idx}};
+  }
   j["settings"] = nlohmann::json::parse(settings_to_json(p.settings));
   const std::string text = j.dump(1);
   write_file_atomically(path, [&](std::ostream& out) { out << text << '\n'; });
@@ -213,6 +222,35 @@ Project load_project(const fs::path& path) {
         throw bad("quality[" + std::to_string(i) + "] must be a number in [0, 1]");
       p.quality.push_back(v.get<float>());
     }
+  }
+  if (j.contains("mesh")) {
+    const auto& m = j["mesh"];
+    if (!m.is_object() || !m.contains("vertices") || !m["vertices"].is_array() || !m.contains("faces") ||
+        !m["faces"].is_array() || m["vertices"].size() % 3 != 0 || m["faces"].size() % 3 != 0)
+      throw bad("\"mesh\" must be {\"vertices\": [x, y, z, ...], \"faces\": [a, b, c, ...]}");
+    TriangleMesh mesh;
+    const auto& xyz = m["vertices"];
+    for (size_t i = 0; i < xyz.size(); i += 3) {
+      for (size_t k = 0; k < 3; ++k)
+        if (!xyz[i + k].is_number() || !std::isfinite(xyz[i + k].get<double>()))
+          throw bad("mesh.vertices[" + std::to_string(i + k) + "] must be a finite number");
+      mesh.vertices.push_back({xyz[i].get<double>(), xyz[i + 1].get<double>(), xyz[i + 2].get<double>()});
+    }
+    const auto& fi = m["faces"];
+    for (size_t i = 0; i < fi.size(); i += 3) {
+      Face f{};
+      for (size_t k = 0; k < 3; ++k) {
+        if (!fi[i + k].is_number_unsigned() || fi[i + k].get<uint64_t>() >= mesh.vertices.size())
+          throw bad("mesh.faces[" + std::to_string(i + k) + "] must be a vertex index below " +
+                    std::to_string(mesh.vertices.size()));
+        f[k] = fi[i + k].get<uint32_t>();
+      }
+      mesh.faces.push_back(f);
+    }
+    if (p.quality.size() != mesh.vertices.size())
+      throw bad("\"quality\" has " + std::to_string(p.quality.size()) + " values but \"mesh\" has " +
+                std::to_string(mesh.vertices.size()) + " vertices");
+    p.mesh = std::move(mesh);
   }
   if (j.contains("settings")) apply_json_text(p.settings, j["settings"].dump(), path.string() + " (settings)");
   return p;

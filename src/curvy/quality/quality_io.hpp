@@ -3,6 +3,7 @@
 // with a per-vertex `quality`, or a project file (JSON: model reference,
 // quality values, settings) the GUI saves and reopens.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,14 +43,20 @@ QualitySource resolve_quality(const TriangleMesh& mesh, const QualitySettings& s
 /// A saved editing session.
 struct Project {
   std::filesystem::path model;   ///< the mesh file (stored relative to the project file when possible)
-  std::vector<float> quality;    ///< per vertex of the loaded (validated, unplaced) model
+  std::vector<float> quality;    ///< per vertex of the loaded (validated, unplaced) model, or of `mesh`
   Settings settings;
+  /// The model refined under the brush (file coordinates, same surface as `model`):
+  /// stored in the project because no file holds it; `quality` is per vertex of it.
+  std::optional<TriangleMesh> mesh;
 };
 
 /// Writes JSON {"format": "curvy-project", "version": 1, "model", "quality",
-/// "settings"} atomically; settings as settings_to_json.
+/// "settings"} atomically; settings as settings_to_json. A refined mesh goes in
+/// "mesh": {"vertices": [x, y, z, ...], "faces": [a, b, c, ...]} (doubles written
+/// to round-trip exactly).
 void save_project(const std::filesystem::path& path, const Project& p);
 /// Reads a project; a relative model path is resolved against the project's folder.
+/// A "mesh" is checked (indices in range, finite coordinates, Q per vertex).
 /// Throws Error(BadInput) naming the file and the field at fault.
 Project load_project(const std::filesystem::path& path);
 
