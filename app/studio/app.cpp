@@ -332,6 +332,7 @@ void App::handle_input() {
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
       cursor_face_ = hit->face;
+      cursor_ray_ = d;
     }
   }
   if (!over_ui && io.MouseWheel != 0) {
@@ -369,6 +370,7 @@ void App::handle_input() {
       if (cursor_hit_ && (!last_dab_ || norm(cursor_ - *last_dab_) > 0.25 * radius_mm_)) {
         const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
                                : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
+        doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
         doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
         last_dab_ = cursor_;
       }
@@ -397,6 +399,7 @@ void App::paint(const std::vector<Vec3d>& points, double radius_mm, float value,
   if (!doc_.has_model()) throw Error(ErrorKind::BadInput, "no model is open");
   if (!(radius_mm > 0)) throw Error(ErrorKind::BadInput, "the brush radius must be > 0 mm");
   doc_.begin_stroke();
+  if (!script_view_dir_) doc_.brush_options().view_dir = cam_.forward();  // as seen in the window
   for (const Vec3d& p : points) doc_.dab(p, radius_mm, value, strength, mode);
   doc_.end_stroke();
 }

@@ -58,6 +58,10 @@ class App {
   void undo();
   void redo();
   void reset_to_saliency();
+  /// The brush's shape and filters (the tools panel; scripts set them per stroke).
+  BrushOptions& brush_options() { return doc_.brush_options(); }
+  /// paint() keeps the view direction a script gave (else the camera's).
+  void keep_view_dir(bool keep) { script_view_dir_ = keep; }
   void save_quality(const std::filesystem::path& p);
   void save_project(const std::filesystem::path& p);
   void export_gcode(const std::filesystem::path& p);
@@ -156,6 +160,8 @@ class App {
   bool cursor_hit_ = false;
   Vec3d cursor_;          ///< build coordinates
   Vec3d cursor_file_;     ///< the model file's coordinates
+  Vec3d cursor_ray_{0, 0, -1};  ///< direction of the pick ray (build coordinates)
+  bool script_view_dir_ = false;  ///< paint(): the brush's view_dir was set by the script
   enum class Drag { None, Paint, Orbit, Pan } drag_ = Drag::None;
   double last_x_ = 0, last_y_ = 0;
   std::optional<Vec3d> last_dab_;  ///< build coordinates

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
@@ -83,6 +84,7 @@ void Document::start_open(const fs::path& path) {
     std::vector<float> q, saliency;
     Settings settings;
     bool project = false;
+    std::optional<TriangleMesh> refined;  ///< a project's refined mesh
     std::vector<std::string> messages;
   };
   const Settings current = settings_;
@@ -96,9 +98,10 @@ void Document::start_open(const fs::path& path) {
       l->q = std::move(p.quality);
       l->settings = p.settings;
       l->project = true;
+      l->refined = std::move(p.mesh);
     }
     progress("load", 0);
-    l->mesh = load_mesh(l->model);
+    l->mesh = l->refined ? std::move(*l->refined) : load_mesh(l->model);
     progress("validate", 0);
     const ValidationReport rep = validate_and_repair(l->mesh, l->model.string());
     l->messages = rep.messages();
@@ -114,8 +117,8 @@ void Document::start_open(const fs::path& path) {
     return [l](Document& d) {
       d.settings_ = l->settings;
       d.model_path_ = l->model;
-      d.saliency_ = l->saliency;
       d.field_ = std::make_unique<QualityField>(l->mesh, l->q, l->saliency);
+      d.mesh_version_ = d.field_->mesh_version();
       d.file_ = std::move(l->mesh);
       d.engine_ = std::make_shared<Engine>();  // a new model: a new session
       d.stroke_open_ = false;
@@ -130,10 +133,13 @@ void Document::start_open(const fs::path& path) {
   });
 }
 
-void Document::replace() {
-  // Supports of another placement would float in the wrong place: they go with it.
-  preview_.reset();
-  preview_stale_ = false;
+void Document::replace(bool keep_preview) {
+  // Supports of another placement would float in the wrong place: they go with it
+  // (not after a refinement, which keeps the surface and so the placement).
+  if (!keep_preview) {
+    preview_.reset();
+    preview_stale_ = false;
+  }
   caster_.reset();
   placed_ = file_;
   placed_.quality.clear();
@@ -164,8 +170,19 @@ void Document::replace() {
     n = len > 0 ? n / len : Vec3d{0, 0, 1};
   }
   caster_ = std::make_unique<RayCaster>(placed_);
+  const auto to_placed = fit_affine_map(file_.vertices, placed_.vertices);
+  to_file_ = to_placed ? to_placed->inverse() : std::nullopt;
   ++geometry_version_;
 }
+
+void Document::sync_mesh() {
+  if (!field_ || field_->mesh_version() == mesh_version_) return;
+  file_ = field_->mesh();
+  mesh_version_ = field_->mesh_version();
+  replace(true);
+}
+
+const std::vector<float>& Document::saliency() const { return field_ ? field_->baseline() : kEmpty; }
 
 void Document::bump_quality() {
   ++quality_version_;
@@ -179,7 +196,9 @@ void Document::save_quality(const fs::path& ply) const {
 
 void Document::save_project(const fs::path& path) const {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  curvy::save_project(path, Project{model_path_, field_->values(), settings_});
+  Project p{model_path_, field_->values(), settings_, std::nullopt};
+  if (field_->mesh_refined()) p.mesh = field_->mesh();  // no file holds the refined mesh
+  curvy::save_project(path, p);
 }
 
 void Document::export_gcode(const fs::path& path) const {
@@ -208,6 +227,9 @@ void Document::begin_stroke() {
   if (!field_ || stroke_open_) return;
   field_->begin_group("paint stroke");
   stroke_open_ = true;
+  stroke_faces_added_ = 0;
+  stroke_refine_s_ = 0;
+  stroke_limit_logged_ = false;
 }
 
 void Document::dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode) {
@@ -218,13 +240,47 @@ void Document::dab(const Vec3d& file_center, double radius_mm, float value, doub
   s.value = value;
   s.strength = strength;
   s.mode = mode;
-  if (field_->brush(s) > 0) bump_quality();
+  s.falloff = brush_.falloff;
+  // Directions of the build (view, +Z) in the file's coordinates, where the field lives.
+  if (brush_.shape == BrushShape::Circle && to_file_) {
+    s.shape = BrushShape::Circle;
+    s.view_dir = normalized(to_file_->apply_linear(brush_.view_dir));
+  }
+  if (brush_.overhangs_only) {
+    OverhangFilter o;
+    o.up = to_file_ ? normalized(to_file_->apply_linear({0, 0, 1})) : Vec3d{0, 0, 1};
+    o.phi_t_rad = deg_to_rad(settings_.support.overhang_angle_deg);
+    o.bed_level = std::numeric_limits<double>::infinity();
+    for (const Vec3d& v : file_.vertices) o.bed_level = std::min(o.bed_level, dot(v, o.up));
+    o.bed_tol = kOnBedTolMm / mm_per_unit();
+    s.overhangs_only = o;
+  }
+  // Coarse faces under the rim are split to radius / 3 first (refine.hpp), so the
+  // stroke changes Q where it is and nowhere else.
+  if (brush_.refine) s.refine_edge = s.radius * brush_.refine_per_radius;
+  const size_t changed = field_->brush(s);
+  const RefineReport& r = field_->last_refinement();
+  stroke_faces_added_ += r.faces_added;
+  stroke_refine_s_ += r.seconds;
+  if (!r.limit_message.empty() && !stroke_limit_logged_) {
+    log_.push_back("refinement: " + r.limit_message);
+    stroke_limit_logged_ = true;
+  }
+  const bool refined = field_->mesh_version() != mesh_version_;
+  sync_mesh();
+  if (changed > 0 || refined) bump_quality();
 }
 
 void Document::end_stroke() {
   if (!field_ || !stroke_open_) return;
   field_->end_group();
   stroke_open_ = false;
+  if (stroke_faces_added_ > 0) {
+    char line[200];
+    std::snprintf(line, sizeof line, "refined %zu faces under the stroke in %.1f ms (the mesh has %zu faces)",
+                  stroke_faces_added_, 1e3 * stroke_refine_s_, file_.faces.size());
+    log_.push_back(line);
+  }
 }
 
 void Document::fill_by_angle(uint32_t face, double max_angle_deg, float value) {
@@ -241,6 +297,7 @@ void Document::fill_planar(uint32_t face, float value) {
 bool Document::undo() {
   end_stroke();
   if (!field_ || !field_->undo()) return false;
+  sync_mesh();  // the stroke's refinement goes with it
   bump_quality();
   return true;
 }
@@ -248,6 +305,7 @@ bool Document::undo() {
 bool Document::redo() {
   end_stroke();
   if (!field_ || !field_->redo()) return false;
+  sync_mesh();
   bump_quality();
   return true;
 }
@@ -285,8 +343,10 @@ void Document::start_generate() {
   // Q per vertex of the model file's mesh, which is the session's model (same indexing).
   auto q = std::make_shared<std::vector<float>>(field_->values());
   auto placed = std::make_shared<TriangleMesh>(placed_);
-  std::shared_ptr<TriangleMesh> model;  // for a new session only
-  if (!engine_->session) {
+  std::shared_ptr<TriangleMesh> model;  // for a new session, or the refined mesh for the kept one
+  const uint64_t mv = field_->mesh_version();
+  const bool new_mesh = engine_->session && engine_->mesh_version != mv;
+  if (!engine_->session || new_mesh) {
     model = std::make_shared<TriangleMesh>(file_);
     model->quality = *q;
   }
@@ -303,11 +363,16 @@ void Document::start_generate() {
     if (!engine->session) {
       engine->session = std::make_unique<Session>(SessionModel{std::move(*model), ""}, s);
       engine->quality_version = qv;
+      engine->mesh_version = mv;
     } else {
       engine->session->set_settings(s);  // stales only the steps reading a changed key
     }
     Session& session = *engine->session;
-    if (engine->quality_version != qv) {
+    if (new_mesh) {  // refined (or undone): the slices stay, the pattern re-runs
+      session.set_model_mesh(std::move(*model), *q);
+      engine->mesh_version = mv;
+      engine->quality_version = qv;
+    } else if (engine->quality_version != qv) {
       session.set_quality(*q);  // a stroke: the support pattern only
       engine->quality_version = qv;
     }

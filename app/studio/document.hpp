@@ -21,6 +21,7 @@
 #include "curvy/analysis/layer_paths.hpp"
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/raycast.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/quality/quality_field.hpp"
@@ -52,7 +53,19 @@ struct SupportPreview {
   std::array<size_t, kSteps> step_runs{};
 };
 
+/// How a dab reaches the surface, besides radius, value and strength (the tools panel).
+struct BrushOptions {
+  BrushShape shape = BrushShape::Sphere;
+  bool overhangs_only = false;      ///< only faces needing support in the current placement
+  bool refine = true;               ///< split coarse faces under the brush's rim (refine.hpp)
+  double refine_per_radius = 1.0 / 3;  ///< the edge length refined to, as a fraction of the radius
+  BrushFalloff falloff = BrushFalloff::Smooth;
+  Vec3d view_dir{0, 0, -1};         ///< build coordinates; the circle brush looks along it
+};
+
 /// The model being designed: loaded once, placed per the settings, with Q on its vertices.
+/// A stroke on a coarse mesh refines it (QualityField::brush); the refined mesh is then the
+/// model everywhere: the view, the saved quality PLY, the project and the Session.
 class Document {
  public:
   Document();
@@ -97,7 +110,15 @@ class Document {
 
   // --- quality field Q (paper Sec. 3.2) ---
   const std::vector<float>& quality() const;
-  const std::vector<float>& saliency() const { return saliency_; }
+  /// Per vertex of the current (maybe refined) mesh.
+  const std::vector<float>& saliency() const;
+  BrushOptions& brush_options() { return brush_; }
+  const BrushOptions& brush_options() const { return brush_; }
+  /// Whether strokes have refined the model (what the project then stores).
+  bool mesh_refined() const { return field_ && field_->mesh_refined(); }
+  /// Faces and seconds the refinement of the last stroke took (all its dabs).
+  size_t stroke_faces_added() const { return stroke_faces_added_; }
+  double stroke_refine_seconds() const { return stroke_refine_s_; }
   /// Changes whenever Q does (strokes, undo, redo, reset, open).
   uint64_t quality_version() const { return quality_version_; }
   /// A stroke is one undo step; dabs are spheres centred in the file's coordinates.
@@ -142,15 +163,22 @@ class Document {
  private:
   using Apply = std::function<void(Document&)>;
   void run_job(JobKind kind, std::function<Apply(const Progress&)> work);
-  void replace();  // placement of file_ per settings_ into placed_
+  void replace(bool keep_preview = false);  // placement of file_ per settings_ into placed_
+  /// After the field's mesh changed (a refining dab, undo, redo): file_, placed_ and the picking follow.
+  void sync_mesh();
   void bump_quality();
 
   Settings settings_;
   std::filesystem::path model_path_;
   TriangleMesh file_;                    ///< as loaded and repaired, file coordinates
   std::unique_ptr<QualityField> field_;  ///< Q on file_'s vertices
-  std::vector<float> saliency_;
   TriangleMesh placed_;
+  std::optional<AffineMap> to_file_;     ///< build -> file coordinates (for brush directions)
+  BrushOptions brush_;
+  uint64_t mesh_version_ = 0;            ///< field_->mesh_version() that file_ has
+  size_t stroke_faces_added_ = 0;
+  double stroke_refine_s_ = 0;
+  bool stroke_limit_logged_ = false;
   std::vector<Vec3d> normals_;
   std::unique_ptr<RayCaster> caster_;
   uint64_t geometry_version_ = 0, quality_version_ = 0;
@@ -164,6 +192,7 @@ class Document {
   struct Engine {
     std::unique_ptr<Session> session;
     uint64_t quality_version = 0;  ///< the Q the session has (set_quality)
+    uint64_t mesh_version = 0;     ///< the field's mesh the session has (set_model_mesh)
   };
   std::shared_ptr<Engine> engine_ = std::make_shared<Engine>();
 

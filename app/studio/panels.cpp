@@ -211,6 +211,18 @@ void App::draw_tools_panel() {
     ImGui::SliderFloat("radius (mm)", &radius_mm_, 0.2f, 50.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
     ImGui::SliderFloat("value Q", &value_, 0.0f, 1.0f, "%.2f");
     ImGui::SliderFloat("strength", &strength_, 0.05f, 1.0f, "%.2f");
+    BrushOptions& b = doc_.brush_options();
+    int shape = int(b.shape);
+    ImGui::RadioButton("sphere", &shape, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("circle (facing faces)", &shape, 1);
+    b.shape = BrushShape(shape);
+    ImGui::Checkbox("on overhangs only", &b.overhangs_only);
+    ImGui::SameLine();
+    ImGui::Checkbox("refine coarse faces", &b.refine);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("split long triangles under the brush's rim to radius/3, so a stroke on a CAD face\n"
+                        "changes Q there only (the mesh stays closed; undo removes the new faces)");
     if (ImGui::Button("Undo") ) doc_.undo();
     ImGui::SameLine();
     if (ImGui::Button("Redo")) doc_.redo();

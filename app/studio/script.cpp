@@ -137,7 +137,30 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     const BrushMode m = mode == "erase" ? BrushMode::Erase : mode == "smooth" ? BrushMode::Smooth : BrushMode::Paint;
     if (mode != "paint" && mode != "erase" && mode != "smooth")
       throw Error(ErrorKind::BadInput, "paint: mode is paint, erase or smooth");
-    app.paint(pts, arg.value("radius", 3.0), arg.value("value", 1.0f), arg.value("strength", 1.0), m);
+    // Brush options for this stroke only: shape, overhangs_only, refine, falloff, view_dir (build coordinates).
+    BrushOptions& b = app.brush_options();
+    const BrushOptions saved = b;
+    const std::string shape = arg.value("shape", std::string("sphere"));
+    if (shape != "sphere" && shape != "circle") throw Error(ErrorKind::BadInput, "paint: shape is sphere or circle");
+    b.shape = shape == "circle" ? BrushShape::Circle : BrushShape::Sphere;
+    b.overhangs_only = arg.value("overhangs_only", saved.overhangs_only);
+    b.refine = arg.value("refine", saved.refine);
+    const std::string falloff = arg.value("falloff", std::string("smooth"));
+    if (falloff != "smooth" && falloff != "linear" && falloff != "constant")
+      throw Error(ErrorKind::BadInput, "paint: falloff is smooth, linear or constant");
+    b.falloff = falloff == "constant" ? BrushFalloff::Constant
+                : falloff == "linear" ? BrushFalloff::Linear : BrushFalloff::Smooth;
+    if (arg.contains("view_dir")) b.view_dir = normalized(point_arg(arg["view_dir"]));
+    app.keep_view_dir(arg.contains("view_dir"));
+    try {
+      app.paint(pts, arg.value("radius", 3.0), arg.value("value", 1.0f), arg.value("strength", 1.0), m);
+    } catch (...) {
+      b = saved;
+      app.keep_view_dir(false);
+      throw;
+    }
+    b = saved;
+    app.keep_view_dir(false);
   } else if (name == "undo") {
     app.undo();
   } else if (name == "redo") {

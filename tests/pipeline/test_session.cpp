@@ -11,6 +11,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/gcode/reader.hpp"
 #include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/refine.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/slice_job.hpp"
@@ -253,6 +254,52 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
   session.set_quality(q);
   session.ensure(Step::GCode);
   EXPECT_EQ(ran(before, session), 0u);
+}
+
+// The Studio's refinement under the brush gives the session a new mesh of the
+// same surface: the placed, oriented and sliced meshes follow without slicing
+// again, as a fresh session on the refined mesh would place them.
+TEST(Session, RefinedMeshKeepsTheSlicesAndFollowsThePlacement) {
+  const SessionModel model = bunny_model();
+  Settings s = bunny_settings();
+  Session session(model, s);
+  session.set_rotation({30, 0, 15});
+  session.ensure(Step::GCode);
+  // Split the faces near the top of the file mesh.
+  SessionModel refined = model;
+  std::vector<uint32_t> opp;
+  const BBox3d b = model.mesh.bbox();
+  RefineOptions ro;
+  ro.max_edge = 0.02 * b.diagonal();
+  const RefineResult rr = refine_faces(refined.mesh, opp, [&](uint32_t f) {
+    return refined.mesh.vertices[refined.mesh.faces[f][0]].z > b.max.z - 0.2 * b.size().z;
+  }, ro);
+  ASSERT_GT(rr.faces_added, 10u);
+  const std::vector<float> q(refined.mesh.vertices.size(), 0.5f);
+  const auto before = counts(session);
+  session.set_model_mesh(refined.mesh, q);
+  EXPECT_TRUE(session.valid(Step::Slice));
+  EXPECT_TRUE(session.valid(Step::SupportRegions));
+  EXPECT_FALSE(session.valid(Step::SupportPattern));
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), bit(Step::SupportPattern) | bit(Step::GCode));
+  EXPECT_GT(support_extrusions(session.gcode()->text), 0u);
+  Session fresh(refined, s);
+  fresh.set_rotation({30, 0, 15});
+  fresh.ensure(Step::Slice);
+  const TriangleMesh &kept = session.sliced()->mesh, &expect = fresh.sliced()->mesh;
+  ASSERT_EQ(kept.vertices.size(), expect.vertices.size());
+  EXPECT_EQ(kept.faces, expect.faces);
+  for (size_t v = 0; v < kept.vertices.size(); ++v)
+    ASSERT_LT(norm(kept.vertices[v] - expect.vertices[v]), 1e-9) << "vertex " << v;
+  // Another surface is no refinement: everything from placement runs again.
+  SessionModel other = model;
+  for (Vec3d& v : other.mesh.vertices) v.z *= 1.5;
+  const auto before2 = counts(session);
+  session.set_model_mesh(other.mesh, std::vector<float>(other.mesh.vertices.size(), 0.5f));
+  EXPECT_FALSE(session.valid(Step::Place));
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before2, session), from(Step::Place));
 }
 
 TEST(Session, RotationRerunsFromSlicing) {

@@ -9,6 +9,6 @@ add_executable(studio_tests test_studio.cpp)
 target_link_libraries(studio_tests PRIVATE curvy_test_support curvy_io curvy_gcode PkgConfig::STB_STUDIO_TEST
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(studio_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
-add_dependencies(studio_tests curvy-studio)
+add_dependencies(studio_tests curvy-studio curvy)
 add_test(NAME studio_tests COMMAND studio_tests)
 set_tests_properties(studio_tests PROPERTIES TIMEOUT 600)

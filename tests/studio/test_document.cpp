@@ -104,6 +104,70 @@ std::string read_text(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// A coarse CAD model (castle.stl: towers of 50 mm tall sliver triangles): a stroke
+// refines the mesh under the brush; the next generation keeps the slices (the
+// surface is the same) and re-runs the support pattern; undo takes the faces back.
+TEST(StudioDocument, RefiningStrokeKeepsTheSlicesAndUndoRemovesTheFaces) {
+  Document d;
+  d.set_setting("print.layer_height", "0.3");
+  d.set_setting("print.first_layer_height", "0.3");
+  d.start_open(test::shared_models_dir() / "castle.stl");
+  ASSERT_EQ(finish(d), "");
+  const size_t faces0 = d.placed_mesh().faces.size();
+  const std::vector<float> q0 = d.quality();
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const auto first = d.preview()->step_runs;
+
+  // A ray from the front (-Y) onto a tower wall at mid height.
+  const BBox3d b = d.placed_mesh().bbox();
+  const auto hit = d.pick({b.center().x, b.min.y - 20, 25}, {0, 1, 0});
+  ASSERT_TRUE(hit.has_value());
+  const uint64_t gv = d.geometry_version();
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 3, 1.0f, 1.0, BrushMode::Paint);
+  d.end_stroke();
+  EXPECT_TRUE(d.mesh_refined());
+  EXPECT_GT(d.stroke_faces_added(), 0u);
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0 + d.stroke_faces_added());
+  EXPECT_GT(d.geometry_version(), gv) << "the view gets the refined mesh";
+  EXPECT_EQ(d.quality().size(), d.placed_mesh().vertices.size());
+  EXPECT_EQ(d.saliency().size(), d.placed_mesh().vertices.size());
+  EXPECT_EQ(d.placed_normals().size(), d.placed_mesh().vertices.size());
+  EXPECT_NE(d.preview(), nullptr) << "a refinement keeps the placement and so the preview (stale)";
+  EXPECT_TRUE(d.preview_stale());
+
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const auto second = d.preview()->step_runs;
+  for (size_t k = 0; k < kSteps; ++k) {
+    const bool rerun = Step(k) == Step::SupportPattern || Step(k) == Step::GCode;
+    EXPECT_EQ(second[k], first[k] + (rerun ? 1u : 0u)) << step_name(Step(k));
+  }
+  bool support = false;
+  for (const auto& l : d.preview()->layers) support = support || l.has(PathRole::Support);
+  EXPECT_TRUE(support) << "the castle's ledges are supported";
+
+  // The project keeps the refined mesh, and reopens with it.
+  const auto dir = test::temp_dir("studio_doc_refined");
+  d.save_project(dir / "castle.json");
+  Document again;
+  again.start_open(dir / "castle.json");
+  ASSERT_EQ(finish(again), "");
+  EXPECT_EQ(again.placed_mesh().faces.size(), d.placed_mesh().faces.size());
+  EXPECT_EQ(again.quality(), d.quality());
+
+  ASSERT_TRUE(d.undo());
+  EXPECT_FALSE(d.mesh_refined());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0);
+  EXPECT_EQ(d.quality(), q0);
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_EQ(d.preview()->step_runs[size_t(Step::Slice)], first[size_t(Step::Slice)]) << "undo keeps the slices too";
+  ASSERT_TRUE(d.redo());
+  EXPECT_TRUE(d.mesh_refined());
+}
+
 TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
   Document d;
   d.start_open(test::shared_models_dir() / "u_overhang.obj");

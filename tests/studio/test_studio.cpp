@@ -190,6 +190,157 @@ TEST_F(StudioSession, ProjectAndFpsFilesAreWritten) {
   EXPECT_GT(fps.at("frames").get<long>(), 0);
 }
 
+// A coarse CAD model: castle.stl's towers are 50 mm tall sliver triangles, so a
+// stroke has no vertex to paint until the Studio refines the mesh under the brush.
+constexpr double kCastleRadius = 3;  // mm (castle.stl is in mm)
+class CoarseStudioSession : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!have_xvfb()) return;
+    dir_ = test::temp_dir("studio_coarse");
+    TriangleMesh castle = load_mesh(model());
+    validate_and_repair(castle, "castle");
+    // The largest wall face turned to -Y (towards the camera set below), and its centre.
+    size_t wall = 0;
+    double best = 0;
+    for (size_t f = 0; f < castle.faces.size(); ++f) {
+      const Vec3d n = normalized(castle.face_normal(f));
+      if (n.y < -0.8 && castle.face_area(f) > best) best = castle.face_area(f), wall = f;
+    }
+    const Face& t = castle.faces[wall];
+    const Vec3d c = (castle.vertices[t[0]] + castle.vertices[t[1]] + castle.vertices[t[2]]) / 3.0;
+    stroke_ = {c + Vec3d{0, 0, -3}, c, c + Vec3d{0, 0, 3}};  // along the (vertical) face
+    // The underside of a ledge: a face turned down above the bed.
+    for (size_t f = 0; f < castle.faces.size(); ++f) {
+      const Face& u = castle.faces[f];
+      const Vec3d m = (castle.vertices[u[0]] + castle.vertices[u[1]] + castle.vertices[u[2]]) / 3.0;
+      if (normalized(castle.face_normal(f)).z < -0.99 && m.z > 5) {
+        ledge_ = m;
+        break;
+      }
+    }
+    json points = json::array();
+    for (const Vec3d& p : stroke_) points.push_back({p.x, p.y, p.z});
+    const json script = json::array({
+        json{{"set", {{"print.layer_height", 0.3}, {"print.first_layer_height", 0.3}}}},
+        json{{"open", model().string()}},
+        json{{"save_quality", (dir_ / "q0.ply").string()}},
+        json{{"view", {{"mode", "quality"}, {"yaw_deg", -90}, {"pitch_deg", 15}}}},
+        json{{"paint", {{"points", points}, {"radius", kCastleRadius}, {"value", 1.0}, {"falloff", "constant"}}}},
+        json{{"save_quality", (dir_ / "painted.ply").string()}},
+        json{{"screenshot", (dir_ / "coarse_painted.png").string()}},
+        json{{"undo", json::object()}},
+        json{{"save_quality", (dir_ / "undone.ply").string()}},
+        json{{"redo", json::object()}},
+        json{{"save_quality", (dir_ / "redone.ply").string()}},
+        // From below, a circle on overhangs only: the ledge's underside, not the walls around it.
+        json{{"paint", {{"points", {{ledge_.x, ledge_.y, ledge_.z}}}, {"radius", 4}, {"value", 1.0},
+                        {"shape", "circle"}, {"overhangs_only", true}, {"view_dir", {0, 0, 1}}}}},
+        json{{"save_quality", (dir_ / "ledge.ply").string()}},
+        json{{"save_project", (dir_ / "castle.json").string()}},
+        json{{"generate", json::object()}},
+        json{{"export_gcode", (dir_ / "castle.gcode").string()}},
+        json{{"open", (dir_ / "castle.json").string()}},
+        json{{"save_quality", (dir_ / "reopened.ply").string()}},
+    });
+    result_ = run_studio(write_script(dir_, script));
+  }
+  void SetUp() override {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    ASSERT_EQ(result_.code, 0) << result_.out;
+  }
+  static fs::path model() { return test::shared_models_dir() / "castle.stl"; }
+  static double stroke_distance(const Vec3d& p) {
+    double d = 1e300;
+    for (const Vec3d& s : stroke_) d = std::min(d, norm(p - s));
+    return d;
+  }
+
+  static inline fs::path dir_;
+  static inline std::vector<Vec3d> stroke_;
+  static inline Vec3d ledge_;
+  static inline test::CliResult result_;
+};
+
+TEST_F(CoarseStudioSession, StrokeRefinesTheMeshAndChangesQualityThereOnly) {
+  const TriangleMesh q0 = load_mesh(dir_ / "q0.ply"), painted = load_mesh(dir_ / "painted.ply");
+  ASSERT_EQ(q0.quality.size(), q0.vertices.size());
+  ASSERT_EQ(painted.quality.size(), painted.vertices.size());
+  // Before: no vertex under the brush, so there is nothing to paint without refinement.
+  size_t before_inside = 0;
+  for (const Vec3d& v : q0.vertices) before_inside += stroke_distance(v) <= kCastleRadius ? 1 : 0;
+  EXPECT_LT(before_inside, 3u);
+  EXPECT_GT(painted.vertices.size(), q0.vertices.size()) << "the stroke refined the mesh";
+  size_t inside = 0;
+  for (size_t v = 0; v < painted.vertices.size(); ++v) {
+    const double d = stroke_distance(painted.vertices[v]);
+    if (d <= kCastleRadius * (1 - 1e-6)) {
+      ASSERT_EQ(painted.quality[v], 1.0f) << "vertex " << v << " under the stroke";
+      ++inside;
+    } else if (v < q0.vertices.size()) {
+      ASSERT_EQ(painted.vertices[v], q0.vertices[v]) << "old vertices keep their index";
+      if (d > kCastleRadius * (1 + 1e-6)) {
+        ASSERT_EQ(painted.quality[v], q0.quality[v]) << "vertex " << v;
+      }
+    }
+  }
+  EXPECT_GT(inside, 20u);
+  // The saved mesh is closed and manifold: it slices as it is.
+  TriangleMesh m = painted;
+  EXPECT_TRUE(validate_and_repair(m, "painted.ply").closed());
+  EXPECT_EQ(m.faces.size(), painted.faces.size());
+}
+
+TEST_F(CoarseStudioSession, UndoRemovesTheRefinementAndRedoBringsItBack) {
+  const TriangleMesh q0 = load_mesh(dir_ / "q0.ply"), undone = load_mesh(dir_ / "undone.ply");
+  const TriangleMesh painted = load_mesh(dir_ / "painted.ply"), redone = load_mesh(dir_ / "redone.ply");
+  EXPECT_EQ(undone.vertices.size(), q0.vertices.size());
+  EXPECT_EQ(undone.faces.size(), q0.faces.size());
+  EXPECT_EQ(undone.quality, q0.quality);
+  EXPECT_EQ(redone.vertices.size(), painted.vertices.size());
+  EXPECT_EQ(redone.quality, painted.quality);
+}
+
+TEST_F(CoarseStudioSession, CircleOnOverhangsOnlyPaintsTheLedgeUnderside) {
+  const TriangleMesh before = load_mesh(dir_ / "redone.ply"), after = load_mesh(dir_ / "ledge.ply");
+  ASSERT_GE(after.vertices.size(), before.vertices.size());
+  // Vertices of faces that need support (45 degrees, not on the bed).
+  std::vector<char> on_overhang(after.vertices.size(), 0);
+  for (size_t f = 0; f < after.faces.size(); ++f) {
+    const Face& t = after.faces[f];
+    const bool bed = after.vertices[t[0]].z < 0.01 && after.vertices[t[1]].z < 0.01 && after.vertices[t[2]].z < 0.01;
+    if (!bed && -normalized(after.face_normal(f)).z > std::sin(deg_to_rad(45)))
+      for (uint32_t v : t) on_overhang[v] = 1;
+  }
+  size_t changed = 0;
+  for (size_t v = 0; v < before.vertices.size(); ++v) {
+    if (after.quality[v] == before.quality[v]) continue;
+    ++changed;
+    EXPECT_TRUE(on_overhang[v]) << "vertex " << v << " at z " << after.vertices[v].z << " is on no overhang";
+  }
+  for (size_t v = before.vertices.size(); v < after.vertices.size(); ++v)
+    if (after.quality[v] == 1.0f) ++changed;
+  EXPECT_GT(changed, 3u);
+}
+
+TEST_F(CoarseStudioSession, SavedQualityPlySlicesWithSupportsAndTheProjectKeepsTheMesh) {
+  // `curvy slice` takes the refined quality PLY as it is (Q from the file).
+  const fs::path out = dir_ / "from_ply.gcode";
+  const test::CliResult r = test::run_cli("slice \"" + (dir_ / "ledge.ply").string() + "\" -o \"" + out.string() +
+                                          "\" --supports --set print.layer_height=0.3 --set print.first_layer_height=0.3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const fs::path& g : {out, dir_ / "castle.gcode"}) {
+    const ParsedGcode p = parse_gcode_file(g);
+    double support_mm = 0;
+    for (const auto& m : p.moves)
+      if (m.extrudes() && m.type.rfind("Support", 0) == 0) support_mm += m.xy_length();
+    EXPECT_GT(support_mm, 50.0) << g << ": the castle's ledges need support";
+  }
+  const TriangleMesh reopened = load_mesh(dir_ / "reopened.ply"), ledge = load_mesh(dir_ / "ledge.ply");
+  EXPECT_EQ(reopened.vertices.size(), ledge.vertices.size()) << "the project reopens with the refined mesh";
+  EXPECT_EQ(reopened.quality, ledge.quality);
+}
+
 TEST(StudioScript, FailingActionIsNamedAndExitIsNonZero) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
   const fs::path dir = test::temp_dir("studio_fail");

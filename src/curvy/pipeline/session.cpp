@@ -1,7 +1,9 @@
 #include "curvy/pipeline/session.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "curvy/core/error.hpp"
@@ -151,6 +153,60 @@ void Session::set_quality(std::vector<float> quality, bool reorient) {
   if (reorient && settings_.orient.mode == "auto") invalidate(Step::Orient);
   // Only the curvy pattern reads Q; its cache makes the next run incremental.
   if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern, true);
+}
+
+void Session::set_model_mesh(TriangleMesh mesh, std::vector<float> quality) {
+  if (quality.size() != mesh.vertices.size())
+    throw Error(ErrorKind::BadInput, "quality: " + std::to_string(quality.size()) + " values for a model of " +
+                                         std::to_string(mesh.vertices.size()) +
+                                         " vertices; give one Q per vertex of the new mesh");
+  const std::vector<Vec3d>& old = model_.mesh.vertices;
+  const size_t common = std::min(old.size(), mesh.vertices.size());
+  bool same = common > 0;
+  for (size_t v = 0; v < common && same; ++v) same = old[v] == mesh.vertices[v];
+  // A step's mesh with the new faces: its own old vertices, the new ones mapped as it mapped the model.
+  auto follow = [&](const TriangleMesh& step_mesh) -> std::optional<TriangleMesh> {
+    if (!same || step_mesh.vertices.size() != old.size()) return std::nullopt;
+    const auto map = fit_affine_map(old, step_mesh.vertices);
+    if (!map) return std::nullopt;
+    TriangleMesh m;
+    m.faces = mesh.faces;
+    m.vertices.assign(step_mesh.vertices.begin(), step_mesh.vertices.begin() + ptrdiff_t(common));
+    for (size_t v = common; v < mesh.vertices.size(); ++v) m.vertices.push_back(map->apply(mesh.vertices[v]));
+    return m;
+  };
+  const auto placed = get<PlacedModel>(Step::Place);
+  const auto oriented = get<OrientedModel>(Step::Orient);
+  const auto sliced = get<SlicedModel>(Step::Slice);
+  std::shared_ptr<PlacedModel> p;
+  std::shared_ptr<OrientedModel> o;
+  std::shared_ptr<SlicedModel> s;
+  bool ok = placed && oriented && sliced;
+  if (ok) {
+    auto pm = follow(placed->mesh), om = follow(oriented->mesh), sm = follow(sliced->mesh);
+    ok = pm && om && sm;
+    if (ok) {
+      p = std::make_shared<PlacedModel>(*placed);
+      p->mesh = std::move(*pm);
+      if (!p->quality.empty()) p->quality = quality;
+      o = std::make_shared<OrientedModel>(*oriented);
+      o->mesh = std::move(*om);
+      s = std::make_shared<SlicedModel>(*sliced);
+      s->mesh = std::move(*sm);  // the same surface: the slices stand
+    }
+  }
+  mesh.quality.clear();
+  model_.mesh = std::move(mesh);
+  painted_ = std::make_shared<const std::vector<float>>(std::move(quality));
+  if (!ok) {
+    invalidate(Step::Place);
+    return;
+  }
+  invalidate(Step::SupportPattern);  // reads the mesh and Q; its cache knows the old mesh
+  resolved_.reset();
+  put(Step::Place, std::move(p));
+  put(Step::Orient, std::move(o));
+  put(Step::Slice, std::move(s));
 }
 
 void Session::set_rotation(const std::array<double, 3>& rotate_deg) {

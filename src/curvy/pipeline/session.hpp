@@ -129,6 +129,15 @@ class Session {
   /// Stales the support pattern only (curvy reads Q), or with `reorient` and
   /// orient.mode=auto the orientation too. Throws Error(BadInput) on a size mismatch.
   void set_quality(std::vector<float> quality, bool reorient = false);
+  /// A new model mesh with the same surface: the Studio's refinement under the
+  /// brush (curvy/mesh/refine.hpp) or its undo. The vertices both meshes have
+  /// keep their index and position and the new ones lie on the old surface, so
+  /// the placed, oriented and sliced meshes follow by the map each step applied
+  /// (fitted on the old vertices, placement.hpp), and the slices, the object's
+  /// paths and the support regions stay; the support pattern, which reads the
+  /// mesh, is stale. `quality` is Q per vertex of the new mesh (as set_quality).
+  /// When a map does not fit (another surface), everything from Place is stale.
+  void set_model_mesh(TriangleMesh mesh, std::vector<float> quality);
   /// The manual rotation (degrees about X, then Y, then Z) applied after orientation,
   /// then dropped and centred on the bed again. Stales from slicing on.
   void set_rotation(const std::array<double, 3>& rotate_deg);
