@@ -11,3 +11,7 @@ add_executable(bench_session bench_session.cpp)
 target_link_libraries(bench_session PRIVATE curvy_pipeline curvy_flags)
 target_compile_definitions(bench_session PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
 add_subdirectory(analyze)
+# Refinement under the brush on a coarse CAD model (issue 8 "Painting").
+add_executable(bench_refine bench_refine.cpp)
+target_link_libraries(bench_refine PRIVATE curvy_quality curvy_io curvy_flags)
+target_compile_definitions(bench_refine PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")

@@ -160,6 +160,14 @@ void Document::replace(bool keep_preview) {
       for (Vec3d& v : placed_.vertices) v += shift;
     }
   }
+  compute_normals();
+  rebuild_caster();
+  to_placed_ = fit_affine_map(file_.vertices, placed_.vertices);
+  to_file_ = to_placed_ ? to_placed_->inverse() : std::nullopt;
+  ++geometry_version_;
+}
+
+void Document::compute_normals() {
   normals_.assign(placed_.vertices.size(), Vec3d{});
   for (size_t f = 0; f < placed_.faces.size(); ++f) {
     const Vec3d n = placed_.face_normal(f);  // area weighted
@@ -169,17 +177,31 @@ void Document::replace(bool keep_preview) {
     const double len = norm(n);
     n = len > 0 ? n / len : Vec3d{0, 0, 1};
   }
-  caster_ = std::make_unique<RayCaster>(placed_);
-  const auto to_placed = fit_affine_map(file_.vertices, placed_.vertices);
-  to_file_ = to_placed ? to_placed->inverse() : std::nullopt;
-  ++geometry_version_;
+}
+
+void Document::rebuild_caster() {
+  pick_mesh_ = placed_;
+  caster_ = std::make_unique<RayCaster>(pick_mesh_);
+  caster_stale_ = false;
 }
 
 void Document::sync_mesh() {
   if (!field_ || field_->mesh_version() == mesh_version_) return;
   file_ = field_->mesh();
   mesh_version_ = field_->mesh_version();
-  replace(true);
+  if (!to_placed_) return replace(true);
+  // A refinement, its undo or redo: the old vertices stay where they are, new ones follow
+  // the placement's map (same surface, so the same placement).
+  const size_t n = std::min(placed_.vertices.size(), file_.vertices.size());
+  placed_.vertices.resize(n);
+  for (size_t v = n; v < file_.vertices.size(); ++v) placed_.vertices.push_back(to_placed_->apply(file_.vertices[v]));
+  placed_.faces = file_.faces;
+  compute_normals();
+  // Picking during a stroke stays on the mesh it was built for (the same surface); the
+  // ray caster is rebuilt once the stroke ends, not after every dab.
+  if (stroke_open_) caster_stale_ = true;
+  else rebuild_caster();
+  ++geometry_version_;
 }
 
 const std::vector<float>& Document::saliency() const { return field_ ? field_->baseline() : kEmpty; }
@@ -213,6 +235,7 @@ std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir, doub
 }
 
 Vec3d Document::file_point(const RayHit& hit) const {
+  if (caster_stale_ && to_file_) return to_file_->apply(hit.point);  // hit.face is of pick_mesh_
   const Face& f = file_.faces[hit.face];
   return file_.vertices[f[0]] * (1 - hit.u - hit.v) + file_.vertices[f[1]] * hit.u + file_.vertices[f[2]] * hit.v;
 }
@@ -275,6 +298,7 @@ void Document::end_stroke() {
   if (!field_ || !stroke_open_) return;
   field_->end_group();
   stroke_open_ = false;
+  if (caster_stale_) rebuild_caster();
   if (stroke_faces_added_ > 0) {
     char line[200];
     std::snprintf(line, sizeof line, "refined %zu faces under the stroke in %.1f ms (the mesh has %zu faces)",

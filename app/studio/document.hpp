@@ -166,6 +166,8 @@ class Document {
   void replace(bool keep_preview = false);  // placement of file_ per settings_ into placed_
   /// After the field's mesh changed (a refining dab, undo, redo): file_, placed_ and the picking follow.
   void sync_mesh();
+  void compute_normals();
+  void rebuild_caster();
   void bump_quality();
 
   Settings settings_;
@@ -174,6 +176,9 @@ class Document {
   std::unique_ptr<QualityField> field_;  ///< Q on file_'s vertices
   TriangleMesh placed_;
   std::optional<AffineMap> to_file_;     ///< build -> file coordinates (for brush directions)
+  std::optional<AffineMap> to_placed_;   ///< file -> build coordinates
+  TriangleMesh pick_mesh_;               ///< the placed mesh caster_ was built on
+  bool caster_stale_ = false;            ///< placed_ was refined during the open stroke
   BrushOptions brush_;
   uint64_t mesh_version_ = 0;            ///< field_->mesh_version() that file_ has
   size_t stroke_faces_added_ = 0;

@@ -48,12 +48,23 @@ QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::ve
   faces_at_start_ = mesh_.faces.size();
 }
 
-void QualityField::mesh_changed() {
-  topo_ = MeshTopology(mesh_);
+void QualityField::mesh_changed(bool refined) {
   unit_normal_.resize(mesh_.faces.size());
   for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
-  if (opposite_.size() != 3 * mesh_.faces.size()) opposite_ = opposite_sides(topo_);
+  if (refined) {
+    topo_stale_ = true;  // the refinement kept opposite_; the topology follows when read
+  } else {
+    topo_ = MeshTopology(mesh_);
+    topo_stale_ = false;
+    opposite_ = opposite_sides(topo_);
+  }
   ++mesh_version_;
+}
+
+void QualityField::sync_topology() {
+  if (!topo_stale_) return;
+  topo_ = MeshTopology(mesh_);
+  topo_stale_ = false;
 }
 
 size_t QualityField::MeshChange::bytes() const {
@@ -94,7 +105,10 @@ size_t QualityField::commit(const std::string& name, const std::vector<uint32_t>
     q_[v] = vals[i];
   }
   const size_t changed = e.index.size();
-  if (!grouping_) e.mesh = take_mesh_change();  // a refining dab outside a group
+  if (!grouping_) {
+    e.mesh = take_mesh_change();  // a refining dab outside a group
+    sync_topology();
+  }
   if (changed > 0 || e.mesh) push(std::move(e));
   return changed;
 }
@@ -146,6 +160,7 @@ void QualityField::end_group() {
       kept.after.push_back(e.after[i]);
     }
   kept.mesh = take_mesh_change();
+  sync_topology();
   if (!kept.index.empty() || kept.mesh) push(std::move(kept));
 }
 
@@ -276,7 +291,7 @@ void QualityField::refine_under(const BrushStroke& s) {
       mesh_acc_.new_q.push_back(q_.back());
       mesh_acc_.new_baseline.push_back(baseline_.back());
     }
-    mesh_changed();
+    mesh_changed(true);
   }
   if (grouping_) stroke_faces_added_ += r.faces_added;
   refine_report_.faces_added = r.faces_added;
@@ -313,6 +328,7 @@ size_t QualityField::brush(const BrushStroke& s) {
   refine_report_ = RefineReport{};
   if (!(s.radius > 0) || !is_finite(s.center)) return 0;
   if (s.refine_edge > 0) refine_under(s);
+  if (s.mode == BrushMode::Smooth) sync_topology();
   const BrushRegion region(s);
   const double strength = std::clamp(s.strength, 0.0, 1.0);
   // With a shape or filter that excludes faces, a vertex is painted when one of its faces may be.
@@ -405,11 +421,13 @@ std::vector<uint32_t> vertices_of(const TriangleMesh& m, const std::vector<uint3
 }  // namespace
 
 size_t QualityField::fill_by_angle(size_t seed, double max_angle_deg, float value) {
+  sync_topology();
   const auto idx = vertices_of(mesh_, faces_by_angle(seed, max_angle_deg));
   return commit("fill", idx, std::vector<float>(idx.size(), clamp01(value)));
 }
 
 size_t QualityField::fill_planar_face(size_t seed, float value) {
+  sync_topology();
   const auto idx = vertices_of(mesh_, planar_face(seed));
   return commit("planar face", idx, std::vector<float>(idx.size(), clamp01(value)));
 }

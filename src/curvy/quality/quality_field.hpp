@@ -124,7 +124,8 @@ class QualityField {
   /// Replaces every value (e.g. after loading); sizes must match.
   size_t set_values(const std::vector<float>& values, const std::string& name = "set");
 
-  // --- selection queries (no edit), for the GUI's highlight.
+  // --- selection queries (no edit), for the GUI's highlight; outside a stroke
+  // (within an open group a refined mesh's topology is brought up to date at its end).
   std::vector<uint32_t> faces_by_angle(size_t seed_face, double max_angle_deg) const;
   std::vector<uint32_t> planar_face(size_t seed_face) const;
 
@@ -167,8 +168,10 @@ class QualityField {
   void refine_under(const BrushStroke& s);
   /// Closes mesh_acc_ into a MeshChange (null when nothing changed).
   std::shared_ptr<const MeshChange> take_mesh_change();
-  /// Rebuilds what is derived from the mesh after it changed.
-  void mesh_changed();
+  /// Rebuilds what is derived from the mesh after it changed; after a refinement
+  /// the topology only at the next reader (sync_topology), not after every dab.
+  void mesh_changed(bool refined = false);
+  void sync_topology();
   /// Writes new values for `idx`, recording the change; returns how many changed.
   size_t commit(const std::string& name, const std::vector<uint32_t>& idx, const std::vector<float>& vals);
   void push(Edit e);
@@ -185,7 +188,11 @@ class QualityField {
   std::unordered_map<uint32_t, size_t> group_slot_;
   // Derived from the mesh, rebuilt by every edit that changes it (mesh_changed)
   // and otherwise only read, so const methods are safe from several threads.
+  // Within an open group the topology of a refined mesh is rebuilt only when an
+  // edit reads it (smoothing, fills) and at end_group(): the selection queries
+  // (faces_by_angle, planar_face) are for use outside a stroke.
   MeshTopology topo_;               ///< 1-rings (smoothing), faces across edges (fills)
+  bool topo_stale_ = false;
   std::vector<Vec3d> unit_normal_;  ///< per face (fills, brush shape and filters)
   std::vector<uint32_t> opposite_;  ///< per side (refine.hpp), kept by the refinement
   uint64_t mesh_version_ = 0;
