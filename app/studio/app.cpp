@@ -203,11 +203,14 @@ void App::frame() {
   d.brush_visible = cursor_hit_ && (tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth);
   d.brush_center = cursor_;
   d.brush_radius = radius_mm_;
+  d.brush_circle = doc_.brush_options().shape == BrushShape::Circle;
+  d.brush_axis = cursor_ray_;
   SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
+  key.circle = d.brush_circle;
   if (!(key == rendered_)) {
     viewer_.render(cam_, w, h, scene_radius_, d);
     rendered_ = key;

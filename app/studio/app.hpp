@@ -136,6 +136,7 @@ class App {
     uint64_t colors = 0, geometry = 0, paths = 0;
     bool model = false, paths_on = false, brush = false;
     double cut = 0;
+    bool circle = false;
     bool operator==(const SceneKey&) const = default;
   };
   SceneKey rendered_;

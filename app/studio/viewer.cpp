@@ -29,7 +29,8 @@ void main() {
 })";
 
 // Headlight (light at the eye), two-sided; back faces (seen through the layer
-// clip) darker. The brush is a ring where the surface meets its sphere.
+// clip) darker. The brush is a ring where the surface meets its sphere, or
+// (circle brush) the cylinder around the view ray through its centre.
 // CLIP is defined in the variant used with the layer cut: `discard` turns off
 // early depth testing in llvmpipe, so the uncut model is drawn without it.
 const char* kMeshFs = R"(
@@ -40,6 +41,7 @@ uniform vec3 u_eye;
 uniform float u_clip_z;
 uniform vec4 u_plane;
 uniform vec4 u_brush;
+uniform vec4 u_brush_axis;  // w = 1: circle brush, xyz its axis (unit)
 out vec4 frag;
 void main() {
 #ifdef CLIP
@@ -53,7 +55,9 @@ void main() {
   vec3 c = v_color * (0.28 + 0.72 * d) + vec3(0.12 * s);
   if (!gl_FrontFacing) c *= 0.55;
   if (u_brush.w > 0.0) {
-    float r = distance(v_world, u_brush.xyz);
+    vec3 dv = v_world - u_brush.xyz;
+    if (u_brush_axis.w > 0.5) dv -= u_brush_axis.xyz * dot(dv, u_brush_axis.xyz);
+    float r = length(dv);
     float w = 1.5 * fwidth(r);
     if (abs(r - u_brush.w) < w) c = vec3(1.0);
     else if (r < u_brush.w) c = mix(c, vec3(1.0), 0.18);
@@ -333,6 +337,9 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
     const Vec3d b = opt.brush_center;
     glUniform4f(glGetUniformLocation(prog, "u_brush"), float(b.x), float(b.y), float(b.z),
                 opt.brush_visible ? float(opt.brush_radius) : 0.0f);
+    const Vec3d ax = normalized(opt.brush_axis);
+    glUniform4f(glGetUniformLocation(prog, "u_brush_axis"), float(ax.x), float(ax.y), float(ax.z),
+                opt.brush_circle ? 1.0f : 0.0f);
     glBindVertexArray(mesh_vao_);
     // The model is closed: back faces show only through the layer cut, so they are
     // culled (half the triangles for the rasteriser) unless the cut is on.

@@ -27,6 +27,8 @@ struct DrawOptions {
   bool brush_visible = false;
   Vec3d brush_center;          ///< build coordinates
   double brush_radius = 0;     ///< mm
+  bool brush_circle = false;   ///< the circle brush: a cylinder around brush_axis
+  Vec3d brush_axis{0, 0, -1};  ///< the view ray's direction
 };
 
 class Viewer {
