@@ -238,7 +238,29 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
 void measure_gaps(const LayerFields& p, const Lines& trimmed, double d_max, double cell_mm, CurvyLayerReport& rep) {
   std::vector<Streamline> as_printed(trimmed.size());
   for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
-  const auto dist = distance_to_lines(p.g, as_printed, d_max + 2 * cell_mm);
+  // Distances out to d_max/2 first (a quarter of the work of the full radius); then,
+  // only around the cells under the object left farther than that, out to the full
+  // radius, from the points that can reach them.
+  const double near_r = 0.5 * d_max + 2 * cell_mm, full_r = d_max + 2 * cell_mm;
+  auto dist = distance_to_lines(p.g, as_printed, near_r);
+  double fx0 = 1e300, fy0 = 1e300, fx1 = -1e300, fy1 = -1e300;
+  for (size_t c = 0; c < dist.size(); ++c) {
+    if (!p.in_e[c] || double(dist[c]) < near_r) continue;
+    const Vec2d q = p.g.center(c);
+    fx0 = std::min(fx0, q.x); fy0 = std::min(fy0, q.y); fx1 = std::max(fx1, q.x); fy1 = std::max(fy1, q.y);
+  }
+  if (fx0 <= fx1) {
+    fx0 -= full_r; fy0 -= full_r; fx1 += full_r; fy1 += full_r;
+    std::vector<Streamline> reach(1);
+    for (const auto& l : trimmed) {
+      for (const Vec2d& q : l)
+        if (q.x >= fx0 && q.x <= fx1 && q.y >= fy0 && q.y <= fy1) reach.back().pts.push_back(q);
+      reach.emplace_back();
+    }
+    const auto far = distance_to_lines(p.g, reach, full_r);
+    for (size_t c = 0; c < dist.size(); ++c)
+      if (double(dist[c]) >= near_r) dist[c] = far[c];
+  }
   const double cell2 = p.g.cell * p.g.cell;
   rep.e_area_mm2 = p.e_area;
   for (size_t c = 0; c < dist.size(); ++c) {
