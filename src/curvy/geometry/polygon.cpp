@@ -247,6 +247,18 @@ Paths simplify_rings(const Paths& rings, double tolerance_mm) {
   return out;
 }
 
+Path simplify_polyline(const Path& line, double tolerance_mm) {
+  if (line.size() < 3) return line;
+  const double tol = tolerance_mm * kUnitsPerMm;
+  std::vector<char> keep(line.size(), 0);
+  keep.front() = keep.back() = 1;
+  dp(line, 0, line.size() - 1, tol * tol, keep);
+  Path s;
+  for (size_t i = 0; i < line.size(); ++i)
+    if (keep[i]) s.push_back(line[i]);
+  return s;
+}
+
 ExPolygons simplify(const ExPolygons& es, double tolerance_mm) {
   // Simplify every ring, then union again so self-touching results are cleaned.
   return union_ex(simplify_rings(to_paths(es), tolerance_mm), pftEvenOdd);

@@ -99,5 +99,7 @@ bool contains(const ExPolygons& es, const Point& p);
 /// Douglas-Peucker style simplification of closed rings to a tolerance (mm).
 Paths simplify_rings(const Paths& rings, double tolerance_mm);
 ExPolygons simplify(const ExPolygons& es, double tolerance_mm);
+/// Douglas-Peucker simplification of an open polyline to a tolerance (mm); keeps both ends.
+Path simplify_polyline(const Path& line, double tolerance_mm);
 
 }  // namespace curvy::geo

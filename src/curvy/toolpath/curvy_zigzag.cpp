@@ -65,6 +65,8 @@ using Clock = std::chrono::steady_clock;
 // Carried pieces shorter than this are dropped after all (below a line width
 // they are dots, not lines).
 constexpr double kMinCarriedMm = 0.4;
+// Tolerance of the printed support paths to the lines and connectors they follow.
+constexpr double kPrintToleranceMm = 0.01;
 // Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
 // shortest piece under the object kept after trimming: longer than a bead is
 // wide, so it prints as a stroke, and joined into a path it costs no travel.
@@ -404,7 +406,10 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
       const geo::Point q = geo::to_point(v);
       if (gp.empty() || gp.back() != q) gp.push_back(q);
     }
-    paths.push_back(std::move(gp));
+    // The lines are traced in steps of h (0.2 mm): as printed, within 0.01 mm of them
+    // with as few moves as that allows (a printer's planner stalls on runs of tiny
+    // segments; PrusaSlicer's resolution is 0.0125 mm).
+    paths.push_back(geo::simplify_polyline(gp, kPrintToleranceMm));
   }
   auto groups = std::make_shared<std::vector<PathGroup>>();
   for (const geo::ExPolygon& island : L.S) {
