@@ -167,7 +167,17 @@ void Session::keep_incremental_state(bool keep) {
 void Session::set_debug_layers(std::vector<size_t> layers) {
   if (layers == debug_layers_) return;
   debug_layers_ = std::move(layers);
-  if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern);
+  if (settings_.support.mode != SupportMode::Curvy) return;
+  // Pictures change no path: the pattern runs again for the layers newly asked for
+  // only (curvy_zigzag.hpp keeps the rest), and the G-code stays.
+  std::shared_ptr<const void> gcode;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gcode = results_[size_t(Step::GCode)];
+  }
+  invalidate(Step::SupportPattern, /*keep_curvy_cache=*/true);
+  std::lock_guard<std::mutex> lock(mutex_);
+  results_[size_t(Step::GCode)] = std::move(gcode);
 }
 
 void Session::invalidate(Step step, bool keep_curvy_cache) {
@@ -366,6 +376,25 @@ void Session::run_support_pattern(const Progress& progress) {
   put(Step::SupportPattern, std::move(r));
 }
 
+GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings) {
+  // Support first on each layer (after a skirt, which opens it), then the object; each
+  // layer merged when the writer asks for it, not a copy of all of them.
+  LayerToolpaths merged;
+  size_t merged_index = SIZE_MAX;
+  auto layer = [&](size_t i) -> const LayerToolpaths& {
+    const LayerToolpaths& o = object.layers[i];
+    if (i >= paths.groups.size() || !paths.groups[i]) return o;
+    if (merged_index != i) {
+      merged = o;
+      insert_support_groups(merged, *paths.groups[i]);
+      merged_index = i;
+    }
+    return merged;
+  };
+  return write_gcode(out, object.layers.size(), layer, gcode_options(settings), settings_values(settings));
+}
+
 void Session::run_gcode(const Progress& progress) {
   const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
   const auto paths = get<SupportPaths>(Step::SupportPattern);
@@ -373,22 +402,8 @@ void Session::run_gcode(const Progress& progress) {
   {
     ScopedStage t(r->timings, "gcode");
     progress("gcode", 0);
-    // Support first on each layer (after a skirt, which opens it), then the object; each
-    // layer merged when the writer asks for it, not a copy of all of them.
-    LayerToolpaths merged;
-    size_t merged_index = SIZE_MAX;
-    auto layer = [&](size_t i) -> const LayerToolpaths& {
-      const LayerToolpaths& o = object->layers[i];
-      if (i >= paths->groups.size() || !paths->groups[i]) return o;
-      if (merged_index != i) {
-        merged = o;
-        insert_support_groups(merged, *paths->groups[i]);
-        merged_index = i;
-      }
-      return merged;
-    };
     std::ostringstream out;
-    r->stats = write_gcode(out, object->layers.size(), layer, gcode_options(settings_), settings_values(settings_));
+    r->stats = write_session_gcode(out, *object, *paths, settings_);
     r->text = std::move(out).str();
     progress("gcode", 1);
   }

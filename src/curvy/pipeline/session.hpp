@@ -28,6 +28,7 @@
 #include <cstddef>
 #include <memory>
 #include <mutex>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -137,7 +138,9 @@ class Session {
   /// incremental runs after a stroke (default yes; a one-shot run such as
   /// run_slice_job says no and saves the memory of every layer's fields).
   void keep_incremental_state(bool keep);
-  /// Layers whose curvy fields and lines are kept for pictures. Stales the pattern.
+  /// Layers whose curvy fields and lines are kept for pictures. Stales the pattern,
+  /// which then re-runs only the layers newly asked for (the rest come from its
+  /// cache); the G-code stays, since pictures change no path.
   void set_debug_layers(std::vector<size_t> layers);
 
   /// Computes the stale steps up to and including `step`. Throws curvy::Error
@@ -189,6 +192,11 @@ class Session {
   mutable std::mutex mutex_;                            ///< guards results_ and pattern_q_
   std::array<std::shared_ptr<const void>, kSteps> results_;
 };
+
+/// The G-code step's writing: `paths` merged into `object` layer by layer
+/// (support after a skirt, before the object), written per `settings`.
+GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings);
 
 /// Which steps a change of `key` stales directly (a bit per Step), given the
 /// old and new settings; the steps after them follow by dependency. Exposed for tests.

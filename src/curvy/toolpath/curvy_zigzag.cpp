@@ -501,12 +501,18 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
   // What an earlier run left, and which layers a change of Q reaches directly.
   const CurvyCache::State* old = cache && cache->state ? cache->state.get() : nullptr;
   if (old && (old->order != order || old->vertices != mesh.vertices.size() || old->faces != mesh.faces.size() ||
-              old->debug_layers != opt.debug_layers || old->q.size() != qv.size() || old->layers.size() != n))
+              old->q.size() != qv.size() || old->layers.size() != n))
     old = nullptr;  // not the same inputs: from scratch
   std::vector<uint8_t> touched(n, 0);
-  if (old) touched = layers_touched(mesh, old->q, qv, qslabs, order, n, is_uniform(old->q));
-  else
+  if (old) {
+    touched = layers_touched(mesh, old->q, qv, qslabs, order, n, is_uniform(old->q));
+    // A layer newly asked for in pictures runs again to keep its fields and lines (the
+    // carry-over from the cached layer above makes it the same as in a full run).
+    for (size_t i : order)
+      if (want_debug[i] && (!old->layers[i] || !old->layers[i]->debug)) touched[i] = 1;
+  } else {
     for (size_t i : order) touched[i] = 1;
+  }
   size_t top = order.size(), lowest = order.size();  // positions in `order` of the topmost and lowest touched layer
   for (size_t k = order.size(); k-- > 0;)
     if (touched[order[k]]) {
@@ -524,6 +530,12 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
   if (old) {
     state->layers = old->layers;
     state->fields = old->fields;
+    for (size_t i : order)  // pictures no longer asked for are not kept
+      if (state->layers[i] && state->layers[i]->debug && !want_debug[i]) {
+        auto st = std::make_shared<LayerState>(*state->layers[i]);
+        st->debug.reset();
+        state->layers[i] = std::move(st);
+      }
   }
 
   std::atomic<int64_t> t_fields{0}, t_lines{0}, t_connect{0};
@@ -633,7 +645,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
     const auto& ls = state->layers[i];
     result.groups[i] = ls->groups;
     result.report.layers.push_back(ls->rep);
-    if (ls->debug) result.debug.push_back(*ls->debug);
+    if (ls->debug && want_debug[i]) result.debug.push_back(*ls->debug);
   }
   result.layers_placed = placed.load();
   result.layers_joined = joined.load();
