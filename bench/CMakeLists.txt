@@ -8,6 +8,6 @@ target_compile_definitions(bench_stages PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE
 add_subdirectory(orient_saliency)
 # Regenerating after a paint stroke: a pipeline session on the bunny (issue 8).
 add_executable(bench_session bench_session.cpp)
-target_link_libraries(bench_session PRIVATE curvy_pipeline curvy_flags)
+target_link_libraries(bench_session PRIVATE curvy_pipeline curvy_analysis curvy_flags)
 target_compile_definitions(bench_session PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
 add_subdirectory(analyze)

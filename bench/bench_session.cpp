@@ -3,6 +3,9 @@
 // then strokes that raise Q to 1 within a 5 mm sphere around a vertex on an
 // overhang; each stroke is timed for the support pattern (what the Studio
 // shows) and for the G-code after it. Wall seconds, median of the strokes.
+// The Studio's view after a stroke: before, it waited for the G-code and read it
+// back (pattern + G-code + parse); now it builds the paths from the pattern's
+// snapshot (pattern + conversion) and writes the G-code afterwards. Both are timed.
 //   build/bin/bench_session [STROKES] [MODEL:SCALE:UP]
 #include <algorithm>
 #include <chrono>
@@ -13,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "curvy/analysis/layer_paths.hpp"
+#include "curvy/gcode/reader.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 
@@ -80,10 +85,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::vector<float> q = *session.pattern_quality();
-    std::vector<double> t_pattern, t_gcode, c_pattern, c_gcode;
+    std::vector<double> t_pattern, t_gcode, c_pattern, c_gcode, t_convert, t_parse, t_old, t_new;
     std::printf("| stroke | centre z (mm) | vertices painted | layers recomputed | pattern wall / CPU (s) | "
-                "G-code after it wall / CPU (s) |\n");
-    std::printf("|---|---|---|---|---|---|\n");
+                "G-code after it wall / CPU (s) | view paths from snapshot / from G-code read back (s) | "
+                "view shown after, new / old (s) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < strokes; ++k) {
       const size_t c = cands[(size_t(k) * 2 + 1) * cands.size() / (2 * size_t(strokes))];
       size_t painted = 0;
@@ -95,18 +101,37 @@ int main(int argc, char** argv) {
       session.ensure(Step::SupportPattern);
       t_pattern.push_back(seconds_since(t0));
       c_pattern.push_back(cpu_now() - c0);
+      // The Studio's view: the support's paths per layer from the pattern's snapshot
+      // (the object's are converted once per object toolpaths and kept).
+      t0 = std::chrono::steady_clock::now();
+      {
+        const auto pattern = session.support_paths();
+        std::vector<LayerPaths> view(pattern->groups.size());
+        for (size_t i = 0; i < view.size(); ++i)
+          if (pattern->groups[i]) append_layer_paths(view[i], *pattern->groups[i]);
+      }
+      t_convert.push_back(seconds_since(t0));
       t0 = std::chrono::steady_clock::now();
       c0 = cpu_now();
       session.ensure(Step::GCode);
       t_gcode.push_back(seconds_since(t0));
       c_gcode.push_back(cpu_now() - c0);
-      std::printf("| %d | %.1f | %zu | %zu of %zu | %.3f / %.3f | %.3f / %.3f |\n", k + 1, mesh.vertices[c].z,
-                  painted, session.support_paths()->layers_placed, first->curvy.layers.size(), t_pattern.back(),
-                  c_pattern.back(), t_gcode.back(), c_gcode.back());
+      t0 = std::chrono::steady_clock::now();
+      const std::vector<LayerPaths> parsed = extract_layer_paths(parse_gcode_text(session.gcode()->text));
+      t_parse.push_back(seconds_since(t0));
+      t_new.push_back(t_pattern.back() + t_convert.back());
+      t_old.push_back(t_pattern.back() + t_gcode.back() + t_parse.back());
+      std::printf("| %d | %.1f | %zu | %zu of %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n", k + 1,
+                  mesh.vertices[c].z, painted, session.support_paths()->layers_placed, first->curvy.layers.size(),
+                  t_pattern.back(), c_pattern.back(), t_gcode.back(), c_gcode.back(), t_convert.back(),
+                  t_parse.back(), t_new.back(), t_old.back());
     }
     std::printf("median over %d strokes, wall / CPU seconds: support pattern %.3f / %.3f, G-code after it "
                 "%.3f / %.3f\n",
                 strokes, median(t_pattern), median(c_pattern), median(t_gcode), median(c_gcode));
+    std::printf("median view shown after a stroke (wall s): %.3f from the snapshot (paths %.3f), %.3f through the "
+                "G-code (read back %.3f)\n",
+                median(t_new), median(t_convert), median(t_old), median(t_parse));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", file.c_str(), e.what());
     return 1;

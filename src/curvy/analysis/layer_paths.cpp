@@ -3,6 +3,8 @@
 #include <cctype>
 #include <cmath>
 
+#include "curvy/gcode/writer.hpp"
+
 namespace curvy {
 
 namespace {
@@ -110,6 +112,32 @@ std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPat
       p.closed = p.segment_count > 2 && norm(s - e) < kJoinTolMm;
     }
   return layers;
+}
+
+void append_layer_paths(LayerPaths& layer, const std::vector<PathGroup>& groups, double filament_diameter_mm) {
+  for (const PathGroup& g : groups)
+    for (const ExtrusionPath& path : g.paths) {
+      const size_t n = path.points.size();
+      if (n < 2) continue;
+      LayerPath p;
+      p.type = std::string(role_name(path.role));
+      p.role = classify_feature(p.type);
+      p.first_segment = static_cast<uint32_t>(layer.segments.size());
+      p.closed = path.closed && n > 2;
+      const auto path_index = static_cast<uint32_t>(layer.paths.size());
+      const size_t segments = p.closed ? n : n - 1;
+      for (size_t k = 0; k < segments; ++k) {
+        const Vec2d a = geo::to_vec(path.points[k]), b = geo::to_vec(path.points[(k + 1) % n]);
+        const double len = norm(b - a);
+        if (len <= kMinSegmentMm) continue;
+        layer.segments.push_back({a, b, path.width_mm, path_index});
+        ++p.segment_count;
+        p.length_mm += len;
+      }
+      if (p.segment_count == 0) continue;
+      p.filament_mm = p.length_mm * filament_per_mm(path.width_mm, path.height_mm, filament_diameter_mm);
+      layer.paths.push_back(std::move(p));
+    }
 }
 
 std::string detect_slicer(const ParsedGcode& g) {

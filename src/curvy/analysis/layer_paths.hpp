@@ -7,6 +7,7 @@
 
 #include "curvy/core/vec.hpp"
 #include "curvy/gcode/reader.hpp"
+#include "curvy/path/toolpaths.hpp"
 
 namespace curvy {
 
@@ -65,6 +66,14 @@ struct LayerPathsOptions {
 /// (a rectangular cross-section, as CuraEngine computes flow); height: ;HEIGHT:, else the
 /// difference of consecutive layer Z.
 std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPathsOptions& opt = {});
+
+/// One layer's extrusions straight from the toolpaths the G-code is written
+/// from, without writing G-code and reading it back (the Studio's preview):
+/// the paths of `groups` appended to `layer` in order, each path one LayerPath
+/// of its role's feature type (role_name), a closed path with its closing
+/// segment, width from the path, filament from filament_per_mm (the writer's
+/// flow, extrusion multiplier 1) with the path's height.
+void append_layer_paths(LayerPaths& layer, const std::vector<PathGroup>& groups, double filament_diameter_mm = 1.75);
 
 /// `given` if > 0, else the file's `; filament_diameter =` (PrusaSlicer, ours), else 1.75 mm.
 double filament_diameter_of(const ParsedGcode& g, double given = 0);
