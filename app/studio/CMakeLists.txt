@@ -35,6 +35,7 @@ add_executable(curvy-studio
   panels.cpp
   camera.cpp
   viewer.cpp
+  layer_view.cpp
   file_dialog.cpp
   script.cpp
 )

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <ctime>
 
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 #include "curvy/core/png_file.hpp"
 #include "script.hpp"
@@ -164,9 +165,15 @@ void App::frame() {
     seen_quality_ = doc_.quality_version();
     last_change_ = t;
   }
-  if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && !doc_.busy() &&
+  if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && doc_.can_start() &&
       (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 0.5)
     guarded([&] { generate(); });
+  // The ω preview once the slider has rested 0.3 s; the layer view's fields once the layer slider has.
+  if (omega_changed_ >= 0 && t - omega_changed_ > 0.3 && doc_.has_model() && doc_.can_start()) {
+    omega_changed_ = -1;
+    guarded([&] { preview_omega(omega_ui_); });
+  }
+  if (layer_view_ && t - layer_changed_ > 0.25) guarded([&] { request_layer_view(); });
 
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
@@ -175,6 +182,7 @@ void App::frame() {
     draw_menu();
     draw_tools_panel();
     draw_legend();
+    draw_layer_view();
     draw_job_window();
     handle_shortcuts();
     handle_input();
@@ -242,7 +250,8 @@ void App::sync_viewer() {
     shown_object_paths_ = show_object_paths_;
     ++paths_serial_;
     if (shown_preview_) {
-      viewer_.set_paths(shown_preview_->layers, show_object_paths_);
+      viewer_.set_paths(shown_preview_->layers,
+                        show_object_paths_ && shown_preview_->object_layers ? shown_preview_->object_layers.get() : nullptr);
       if (layer_ >= int(shown_preview_->layers.size())) layer_ = -1;
     } else {
       viewer_.clear_paths();
@@ -343,7 +352,13 @@ void App::handle_input() {
   if (drag_ == Drag::None && !over_ui) {
     if (ImGui::IsMouseClicked(0)) {
       if (io.KeyShift) drag_ = Drag::Pan;
-      else if ((tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_) {
+      else if (tool_ == Tool::LayFlat && cursor_hit_) {
+        const uint32_t face = cursor_face_;
+        tool_ = Tool::Orbit;
+        guarded([&] { doc_.lay_flat(face); });
+        fit_pending_ = true;
+        drag_ = Drag::Orbit;
+      } else if ((tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_) {
         if (tool_ == Tool::Fill) doc_.fill_by_angle(cursor_face_, fill_angle_deg_, value_);
         else doc_.fill_planar(cursor_face_, value_);
         drag_ = Drag::Orbit;  // a click fills; dragging on turns the view
@@ -414,6 +429,47 @@ void App::export_gcode(const fs::path& p) { doc_.export_gcode(p); }
 void App::optimize_orientation() { doc_.start_orient(); }
 void App::generate() { doc_.start_generate(); }
 
+void App::lay_flat_at(const Vec3d& file_point) {
+  if (!doc_.has_model()) throw Error(ErrorKind::BadInput, "no model is open");
+  const auto face = doc_.face_near(file_point, 1.0);
+  if (!face)
+    throw Error(ErrorKind::BadInput, "lay_flat: no face of the model within 1 mm of the point (the model file's "
+                                     "coordinates, on its surface)");
+  doc_.lay_flat(*face);
+}
+
+void App::preview_omega(double omega) {
+  omega_ui_ = float(omega);
+  omega_changed_ = -1;
+  doc_.start_orient_preview(omega);
+}
+
+void App::write_stats(const fs::path& path) const {
+  const SupportPreview* p = doc_.preview();
+  if (!p || !p->stats.ready) throw Error(ErrorKind::BadInput, "stats: nothing generated yet; generate first");
+  auto figures = [](const PatternStats& s) {
+    return nlohmann::json{{"support_filament_mm", s.print.support_filament_mm},
+                          {"support_filament_g", s.print.support_filament_g},
+                          {"total_filament_mm", s.print.total_filament_mm},
+                          {"total_filament_g", s.print.total_filament_g},
+                          {"print_time_s", s.print.print_time_s},
+                          {"support_length_mm", s.contact.support_length_mm},
+                          {"contact_length_mm", s.contact.contact_length_mm},
+                          {"contact_area_mm2", s.contact.contact_area_mm2},
+                          {"contact_high_q_mm2", s.contact.high_q_area_mm2},
+                          {"contact_layers", s.contact.contact_layers}};
+  };
+  const std::string mode = p->mode == SupportMode::Zigzag ? "zigzag" : "curvy";
+  nlohmann::json j = {{"mode", mode},
+                      {"layers", p->layers.size()},
+                      {"q_threshold", SupportContactOptions{}.q_threshold},
+                      {mode, figures(p->stats)},
+                      {"zigzag", figures(p->baseline)},
+                      {"view_seconds", p->view_seconds},
+                      {"seconds", p->seconds}};
+  write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+}
+
 void App::set_layer(int layer) {
   const SupportPreview* p = doc_.preview();
   if (!p) throw Error(ErrorKind::BadInput, "no layers yet; generate first");
@@ -421,6 +477,7 @@ void App::set_layer(int layer) {
     throw Error(ErrorKind::BadInput, "layer " + std::to_string(layer) + " out of range 0.." +
                                          std::to_string(p->layers.size() - 1));
   layer_ = layer;
+  layer_changed_ = 0;  // a scripted layer asks for its fields at once
 }
 
 std::string App::take_job_error() { return std::exchange(job_error_, std::string()); }

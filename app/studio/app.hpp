@@ -3,6 +3,7 @@
 // and keyboard input, and the actions that both the menus and scripts
 // (--script) perform. Everything the library does goes through Document.
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -31,7 +32,17 @@ struct StudioOptions {
 };
 
 enum class ViewMode { Quality, Saliency, NeedsSupport, Plain };
-enum class Tool { Orbit, Paint, Erase, Smooth, Fill, Planar };
+enum class Tool { Orbit, Paint, Erase, Smooth, Fill, Planar, LayFlat };
+
+/// What the 2D layer view overlays (the paper's Fig. 5, 8, 9: regions, fields, streamlines).
+struct LayerOverlays {
+  bool S = true, T = true, C = false, E = true, O = false;  ///< support regions (support_regions.hpp)
+  bool D = true;           ///< the density field D^i (white 0 -> red 1)
+  bool B = false;          ///< the bidirectional field B^i as line glyphs
+  bool lines = true;       ///< the streamlines as placed (blue first -> yellow last)
+  bool connectors = true;  ///< the connectors joining them (red)
+  bool paths = true;       ///< the support's toolpaths (green) and the object's (grey)
+};
 
 /// A finished fps measurement.
 struct FpsReport {
@@ -62,6 +73,20 @@ class App {
   void save_project(const std::filesystem::path& p);
   void export_gcode(const std::filesystem::path& p);
   void optimize_orientation();
+  /// model.rotate_deg by hand (degrees about X, then Y, then Z); one undo step.
+  void rotate(const std::array<double, 3>& deg) { doc_.set_rotation(deg); }
+  /// The face at `file_point` (the model file's coordinates, on the surface) points down; one undo step.
+  void lay_flat_at(const Vec3d& file_point);
+  /// The live preview of the optimum for ω (on the worker).
+  void preview_omega(double omega);
+  void apply_orient_preview() { doc_.apply_orient_preview(); }
+  /// The stats panel's figures as JSON (this pattern and the baseline zigzag); throws before they exist.
+  void write_stats(const std::filesystem::path& p) const;
+  /// Opens or closes the 2D layer view; open, it asks for the current layer's fields.
+  void show_layer_view(bool on, const LayerOverlays& overlays);
+  bool layer_view_open() const { return layer_view_; }
+  /// The layer view waits for the current layer's fields (asked for or being computed).
+  bool layer_view_pending() const;
   void generate();
   void cancel_job() { doc_.cancel(); }
   /// Layer index for the slider (clamped errors throw).
@@ -98,6 +123,10 @@ class App {
   void draw_tools_panel();
   void draw_settings_section(const char* prefix);
   void draw_layers_and_stats();
+  void draw_stats_table(const SupportPreview& p);
+  void draw_orientation_section();
+  void draw_layer_view();
+  void request_layer_view();
   void draw_legend();
   void draw_job_window();
   void draw_dialogs();
@@ -143,6 +172,17 @@ class App {
   float gamma_ = 0.5f;
   bool show_model_ = true, show_paths_ = true, show_object_paths_ = false, clip_to_layer_ = true;
   int layer_ = -1;  ///< -1: the top layer
+  // 2D layer view
+  bool layer_view_ = false;
+  LayerOverlays overlays_;
+  uint64_t layer_view_preview_ = 0;  ///< the generation and layer whose fields were asked for
+  int layer_view_layer_ = -1;
+  double layer_changed_ = 0;
+  // orientation: manual rotation and the ω live preview
+  std::array<float, 3> rot_edit_{};  ///< the rotation sliders while one is dragged
+  bool rot_editing_ = false;
+  float omega_ui_ = 1.0f;
+  double omega_changed_ = -1;  ///< when the ω slider last moved (-1: preview asked for)
   double cut_ = 0;  ///< clipping plane facing the camera, as a fraction of the model's depth (0: off)
   void clip_plane(Vec3d& n, double& d) const;
 

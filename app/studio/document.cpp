@@ -1,18 +1,19 @@
 #include "document.hpp"
 
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
-#include "curvy/gcode/reader.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/support_figures.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/saliency/saliency.hpp"
@@ -55,10 +56,14 @@ const char* job_name(JobKind k) {
     case JobKind::Open: return "open";
     case JobKind::Orient: return "optimise orientation";
     case JobKind::Generate: return "generate supports";
+    case JobKind::LayerView: return "layer view";
+    case JobKind::OrientPreview: return "orientation preview";
     case JobKind::None: break;
   }
   return "none";
 }
+
+bool preemptible(JobKind k) { return k == JobKind::LayerView || k == JobKind::OrientPreview; }
 
 Document::Document() {
   // The Studio is for designing supports: supports are on (curvy), as `curvy slice --supports`.
@@ -134,6 +139,7 @@ void Document::replace() {
   // Supports of another placement would float in the wrong place: they go with it.
   preview_.reset();
   preview_stale_ = false;
+  layer_debug_.reset();
   caster_.reset();
   placed_ = file_;
   placed_.quality.clear();
@@ -169,6 +175,7 @@ void Document::replace() {
 
 void Document::bump_quality() {
   ++quality_version_;
+  if (!in_history_) rot_redo_.clear();
   preview_stale_ = preview_ != nullptr;
 }
 
@@ -185,6 +192,9 @@ void Document::save_project(const fs::path& path) const {
 void Document::export_gcode(const fs::path& path) const {
   if (!preview_) throw Error(ErrorKind::BadInput, "nothing generated yet; press Generate first");
   const auto g = preview_->gcode;  // an immutable snapshot: a running generation does not touch it
+  if (!g)
+    throw Error(ErrorKind::BadInput, "the G-code is not written yet (generation still running, or cancelled); "
+                                     "wait for it or press Generate");
   write_file_atomically(path, [&](std::ostream& out) { out << g->text; }, true);
 }
 
@@ -196,6 +206,37 @@ std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir, doub
 Vec3d Document::file_point(const RayHit& hit) const {
   const Face& f = file_.faces[hit.face];
   return file_.vertices[f[0]] * (1 - hit.u - hit.v) + file_.vertices[f[1]] * hit.u + file_.vertices[f[2]] * hit.v;
+}
+
+std::optional<uint32_t> Document::face_near(const Vec3d& p, double max_mm) const {
+  // Distance from p to each triangle: to its plane where p projects inside it, else to its nearest edge.
+  auto segment = [](const Vec3d& x, const Vec3d& a, const Vec3d& b) {
+    const Vec3d ab = b - a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(x - a, ab) / l2, 0.0, 1.0) : 0.0;
+    return norm(x - (a + ab * t));
+  };
+  std::optional<uint32_t> best;
+  double best_d = max_mm / mm_per_unit();
+  for (size_t f = 0; f < file_.faces.size(); ++f) {
+    const Vec3d& a = file_.vertices[file_.faces[f][0]];
+    const Vec3d& b = file_.vertices[file_.faces[f][1]];
+    const Vec3d& c = file_.vertices[file_.faces[f][2]];
+    const Vec3d n = cross(b - a, c - a);
+    const double n2 = dot(n, n);
+    if (!(n2 > 0)) continue;
+    const double plane = dot(p - a, n) / std::sqrt(n2);
+    if (std::fabs(plane) >= best_d) continue;
+    const Vec3d q = p - n * (dot(p - a, n) / n2);
+    const bool inside = dot(cross(b - a, q - a), n) >= 0 && dot(cross(c - b, q - b), n) >= 0 &&
+                        dot(cross(a - c, q - c), n) >= 0;
+    const double d = inside ? std::fabs(plane) : std::min({segment(p, a, b), segment(p, b, c), segment(p, c, a)});
+    if (d < best_d) {
+      best_d = d;
+      best = uint32_t(f);
+    }
+  }
+  return best;
 }
 
 std::vector<char> Document::faces_needing_support() const {
@@ -240,16 +281,33 @@ void Document::fill_planar(uint32_t face, float value) {
 
 bool Document::undo() {
   end_stroke();
-  if (!field_ || !field_->undo()) return false;
-  bump_quality();
-  return true;
+  if (field_ && !rot_undo_.empty() && rot_undo_.back().q_depth == field_->undo_depth()) {
+    // The rotation came after every stroke still on the stack: it goes first.
+    rot_redo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
+    apply_rotation(rot_undo_.back().rotate_deg);
+    rot_undo_.pop_back();
+    return true;
+  }
+  in_history_ = true;
+  const bool done = field_ && field_->undo();
+  if (done) bump_quality();
+  in_history_ = false;
+  return done;
 }
 
 bool Document::redo() {
   end_stroke();
-  if (!field_ || !field_->redo()) return false;
-  bump_quality();
-  return true;
+  if (field_ && !rot_redo_.empty() && rot_redo_.back().q_depth == field_->undo_depth()) {
+    rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
+    apply_rotation(rot_redo_.back().rotate_deg);
+    rot_redo_.pop_back();
+    return true;
+  }
+  in_history_ = true;
+  const bool done = field_ && field_->redo();
+  if (done) bump_quality();
+  in_history_ = false;
+  return done;
 }
 
 void Document::reset_to_saliency() {
@@ -265,6 +323,7 @@ void Document::start_orient() {
   run_job(JobKind::Orient, [s, placed, q](const Progress& progress) -> Apply {
     const OrientOutcome o = orient_step(*placed, *q, s, progress);
     return [o](Document& d) {
+      d.push_rotation_undo();
       d.settings_.model.rotate_deg = o.rotate_deg;
       d.orient_before_ = o.before;
       d.orient_after_ = o.after;
@@ -274,9 +333,88 @@ void Document::start_orient() {
   });
 }
 
+void Document::push_rotation_undo() {
+  if (!field_) return;
+  rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
+  rot_redo_.clear();
+}
+
+void Document::apply_rotation(const std::array<double, 3>& rotate_deg) {
+  settings_.model.rotate_deg = rotate_deg;
+  orient_before_ = orient_after_ = -1;
+  orient_preview_.reset();
+  replace();
+}
+
+void Document::set_rotation(const std::array<double, 3>& rotate_deg) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  for (double a : rotate_deg)
+    if (!std::isfinite(a)) throw Error(ErrorKind::BadInput, "rotation: the angles must be finite numbers of degrees");
+  if (rotate_deg == settings_.model.rotate_deg) return;
+  end_stroke();
+  push_rotation_undo();
+  apply_rotation(rotate_deg);
+}
+
+void Document::lay_flat(uint32_t face) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  if (face >= placed_.faces.size())
+    throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " is not on the model");
+  const Vec3d n = placed_.face_normal(face);
+  if (!(norm(n) > 0)) throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " has no area");
+  // The up direction of the optimiser's rotation (Sec. 3.3) opposite the face's normal:
+  // the face then points down and placement drops the model onto it.
+  double alpha = 0, beta = 0;
+  orient_angles_from_up(n * -1.0, alpha, beta);
+  set_rotation(compose_orientation(settings_.model.rotate_deg, alpha, beta));
+}
+
+void Document::start_orient_preview(double omega) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  if (!(omega >= 0 && omega <= 1)) throw Error(ErrorKind::BadInput, "orientation preview: omega is in [0, 1]");
+  Settings s = settings_;
+  s.orient.omega = omega;
+  auto placed = std::make_shared<TriangleMesh>(placed_);
+  auto q = std::make_shared<std::vector<float>>(field_->values());
+  const uint64_t gv = geometry_version_;
+  run_job(JobKind::OrientPreview, [s, placed, q, omega, gv](const Progress& progress) -> Apply {
+    const OrientOutcome o = orient_step(*placed, *q, s, progress);
+    return [o, omega, gv](Document& d) {
+      if (d.geometry_version_ != gv) return;  // turned meanwhile: this optimum is of another placement
+      d.orient_preview_ = OrientPreview{omega, o.rotate_deg, o.before, o.after};
+    };
+  });
+}
+
+void Document::apply_orient_preview() {
+  if (!orient_preview_) throw Error(ErrorKind::BadInput, "no orientation preview to apply");
+  const OrientPreview p = *orient_preview_;
+  settings_.orient.omega = p.omega;
+  set_rotation(p.rotate_deg);
+  orient_before_ = p.before;
+  orient_after_ = p.after;
+}
+
+void Document::start_layer_view(size_t layer) {
+  if (!preview_ || preview_->mode != SupportMode::Curvy || !engine_->session) return;
+  const std::shared_ptr<Engine> engine = engine_;
+  const uint64_t id = preview_->id;
+  run_job(JobKind::LayerView, [engine, layer, id](const Progress& progress) -> Apply {
+    // Only the layer newly asked for runs again (Session::set_debug_layers).
+    engine->session->set_debug_layers({layer});
+    engine->session->ensure(Step::SupportPattern, progress);
+    std::shared_ptr<const CurvyLayerDebug> debug;
+    for (const CurvyLayerDebug& l : engine->session->support_paths()->debug)
+      if (l.index == layer) debug = std::make_shared<const CurvyLayerDebug>(l);
+    return [debug, id](Document& d) {
+      if (d.preview_ && d.preview_->id == id) d.layer_debug_ = debug;
+    };
+  });
+}
+
 void Document::start_generate() {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  if (busy()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
+  if (!can_start()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
                                                    "' is still running; wait for it or press Cancel");
   Settings s = settings_;
   if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
@@ -292,7 +430,8 @@ void Document::start_generate() {
   }
   const std::shared_ptr<Engine> engine = engine_;
   const uint64_t qv = quality_version_;
-  run_job(JobKind::Generate, [=](const Progress& progress) mutable -> Apply {
+  const uint64_t id = ++preview_serial_;
+  run_job(JobKind::Generate, [=, this](const Progress& progress) mutable -> Apply {
     const double t0 = now_s();
     std::optional<OrientOutcome> o;
     if (s.orient.mode == "auto") {  // orient here, so the view shows what is sliced
@@ -311,26 +450,44 @@ void Document::start_generate() {
       session.set_quality(*q);  // a stroke: the support pattern only
       engine->quality_version = qv;
     }
-    session.ensure(Step::GCode, progress);
-    const double t_pipeline = now_s();
+    // 1. The paths, shown as soon as the pattern is done: straight from the Session's
+    //    snapshots, without writing the G-code and reading it back.
+    session.ensure(Step::SupportPattern, progress);
+    const double t_pattern = now_s();
     progress("preview", 0);
-    auto p = std::make_shared<SupportPreview>();
-    p->gcode = session.gcode();
-    p->layers = extract_layer_paths(parse_gcode_text(p->gcode->text, "generated G-code"));
-    const GcodeStats& st = p->gcode->stats;
-    p->filament_g = st.filament_g;
-    p->print_time_s = st.print_time_s;
-    for (const auto& [type, mm] : st.filament_mm_by_type)
-      (classify_feature(type) == PathRole::Support ? p->support_filament_mm : p->object_filament_mm) += mm;
-    p->messages = session.sliced()->messages;
-    for (size_t k = 0; k < kSteps; ++k) p->step_runs[k] = session.runs(Step(k));
+    const GcodeOptions go = gcode_options(s);
+    const auto object = session.object_toolpaths();
     const auto pattern = session.support_paths();
-    char line[160];
-    std::snprintf(line, sizeof line, "support pattern: %zu layers placed; pipeline %.2f s, preview %.2f s",
-                  pattern->layers_placed, t_pipeline - t0, now_s() - t_pipeline);
-    p->messages.push_back(line);
-    p->seconds = now_s() - t0;
-    return [p, o, qv](Document& d) {
+    const auto regions = session.support_regions();
+    if (engine->view_object != object) {  // the object's paths change with geometry and print settings only
+      auto layers = std::make_shared<std::vector<LayerPaths>>(object->layers.size());
+      for (size_t i = 0; i < object->layers.size(); ++i) {
+        LayerPaths& l = (*layers)[i];
+        l.layer = int(i);
+        l.z_mm = object->layers[i].print_z;
+        l.height_mm = object->layers[i].height_mm;
+        append_layer_paths(l, object->layers[i].groups, go.filament_diameter_mm);
+      }
+      engine->object_layers = std::move(layers);
+      engine->view_object = object;
+    }
+    auto p = std::make_shared<SupportPreview>();
+    p->id = id;
+    p->mode = s.support.mode;
+    p->object_layers = engine->object_layers;
+    p->regions = regions;
+    p->layers.resize(object->layers.size());
+    for (size_t i = 0; i < object->layers.size(); ++i) {
+      LayerPaths& l = p->layers[i];
+      l.layer = int(i);
+      l.z_mm = object->layers[i].print_z;
+      l.height_mm = object->layers[i].height_mm;
+      if (i < pattern->groups.size() && pattern->groups[i]) append_layer_paths(l, *pattern->groups[i], go.filament_diameter_mm);
+    }
+    p->messages = session.sliced()->messages;
+    p->view_seconds = now_s() - t0;
+    const double t_view = now_s();
+    post([p, o, qv](Document& d) {
       if (o) {
         d.settings_.model.rotate_deg = o->rotate_deg;
         d.orient_before_ = o->before;
@@ -338,17 +495,77 @@ void Document::start_generate() {
         d.log_.push_back(o->message);
         d.replace();
       }
-      for (const auto& m : p->messages) d.log_.push_back(m);
-      char msg[160];
-      std::snprintf(msg, sizeof msg, "generated %zu layers in %.2f s", p->layers.size(), p->seconds);
-      d.log_.push_back(msg);
-      d.preview_ = std::make_unique<SupportPreview>(std::move(*p));
+      d.preview_ = std::make_unique<SupportPreview>(*p);
       d.preview_stale_ = d.quality_version_ != qv;
+      d.layer_debug_.reset();
+    });
+
+    // 2. The G-code (Export) and its figures.
+    session.ensure(Step::GCode, progress);
+    const double t_gcode = now_s();
+    const auto gcode = session.gcode();
+    const auto sliced = session.sliced();
+    const TriangleMesh& mesh = sliced->mesh;
+    PatternStats stats;
+    stats.print = print_figures(gcode->stats, go);
+    stats.contact = support_contact(regions->support, pattern->groups, mesh, *q);
+    stats.ready = true;
+
+    // 3. The baseline zigzag over the same regions (kept while they and the settings stay:
+    //    after a stroke only its contact on the new Q is measured again).
+    progress("baseline zigzag", 0);
+    PatternStats baseline = stats;
+    if (s.support.mode != SupportMode::Zigzag) {
+      const auto values = settings_values(s);
+      if (engine->baseline_regions != regions || engine->baseline_object != object ||
+          engine->baseline_settings != values) {
+        engine->baseline = zigzag_baseline(s, *object, *regions, progress);
+        engine->baseline_regions = regions;
+        engine->baseline_object = object;
+        engine->baseline_settings = values;
+      }
+      baseline.print = print_figures(engine->baseline.stats, go);
+      baseline.contact = support_contact(regions->support, engine->baseline.paths->groups, mesh, *q);
+    }
+    std::array<size_t, kSteps> runs{};
+    for (size_t k = 0; k < kSteps; ++k) runs[k] = session.runs(Step(k));
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "support pattern: %zu layers placed; paths shown after %.2f s (pipeline %.2f s), G-code %.2f s, "
+                  "figures and baseline %.2f s",
+                  pattern->layers_placed, p->view_seconds, t_pattern - t0, t_gcode - t_view, now_s() - t_gcode);
+    const std::string message = line;
+    const double seconds = now_s() - t0;
+    return [=](Document& d) {
+      d.log_.push_back(message);
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "generated %zu layers in %.2f s", p->layers.size(), seconds);
+      d.log_.push_back(msg);
+      if (!d.preview_ || d.preview_->id != id) return;  // replaced meanwhile (a new placement)
+      SupportPreview& v = *d.preview_;
+      v.gcode = gcode;
+      v.stats = stats;
+      v.baseline = baseline;
+      v.filament_g = gcode->stats.filament_g;
+      v.print_time_s = gcode->stats.print_time_s;
+      v.support_filament_mm = stats.print.support_filament_mm;
+      v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
+      v.step_runs = runs;
+      v.seconds = seconds;
+      for (const auto& m : p->messages) d.log_.push_back(m);
     };
   });
 }
 
 void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work) {
+  if (busy() && preemptible(status().kind)) {  // a preview gives way: cancelled, its result dropped
+    cancel_->cancel();
+    worker_.join();
+    std::lock_guard lock(mutex_);
+    status_ = JobStatus{};
+    apply_ = nullptr;
+    posted_.clear();
+  }
   if (busy()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
                                                    "' is still running; wait for it or press Cancel");
   if (worker_.joinable()) worker_.join();
@@ -387,6 +604,11 @@ void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work)
   });
 }
 
+void Document::post(Apply apply) {
+  std::lock_guard lock(mutex_);
+  posted_.push_back(std::move(apply));
+}
+
 void Document::cancel() {
   if (cancel_) cancel_->cancel();
 }
@@ -407,6 +629,18 @@ std::string Document::poll() {
   Apply apply;
   std::string error;
   JobKind kind = JobKind::None;
+  std::vector<Apply> posted;
+  {
+    std::lock_guard lock(mutex_);
+    posted.swap(posted_);
+  }
+  for (Apply& a : posted) {
+    try {
+      a(*this);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+  }
   {
     std::lock_guard lock(mutex_);
     if (status_.kind == JobKind::None || !finished_) return "";

@@ -23,13 +23,17 @@
 #include "curvy/mesh/mesh.hpp"
 #include "curvy/mesh/raycast.hpp"
 #include "curvy/pipeline/session.hpp"
+#include "curvy/pipeline/support_figures.hpp"
 #include "curvy/quality/quality_field.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy::studio {
 
 /// The long operations; one runs at a time.
-enum class JobKind { None, Open, Orient, Generate };
+enum class JobKind { None, Open, Orient, Generate, LayerView, OrientPreview };
+/// Jobs that only show something (the layer view's fields, the ω preview): another
+/// job cancels them instead of waiting for them.
+bool preemptible(JobKind k);
 const char* job_name(JobKind k);
 
 /// What the UI shows about the running job.
@@ -40,12 +44,31 @@ struct JobStatus {
   double seconds = 0;     ///< since the job started
 };
 
+/// Figures of one support pattern for the stats panel (curvy/pipeline/support_figures.hpp).
+struct PatternStats {
+  bool ready = false;     ///< false until the G-code (and for the baseline its zigzag) is written
+  PrintFigures print;     ///< support material, total material, the G-code's time estimate
+  SupportContact contact; ///< support contact area, and the part on Q > 0.5
+};
+
 /// The result of the last generation, for the 3D view, the layer slider and the stats panel.
+/// Shown as soon as the support pattern is done; the G-code and the figures follow
+/// on the same job (gcode is null until then).
 struct SupportPreview {
-  std::vector<LayerPaths> layers;   ///< the G-code's extrusions parsed back, per layer
-  std::shared_ptr<const GcodeOutput> gcode;  ///< the Session's G-code (Export writes it)
+  uint64_t id = 0;                  ///< which generation (the job fills in the rest by it)
+  SupportMode mode = SupportMode::Curvy;
+  /// The support's extrusions per layer (every layer, with its z), straight from the
+  /// Session's pattern snapshot (analysis/layer_paths.hpp append_layer_paths).
+  std::vector<LayerPaths> layers;
+  /// The object's, per layer; shared between generations while the object paths stay.
+  std::shared_ptr<const std::vector<LayerPaths>> object_layers;
+  std::shared_ptr<const SupportRegions> regions;   ///< S, T, C, E per layer (the layer view)
+  std::shared_ptr<const GcodeOutput> gcode;  ///< the Session's G-code (Export writes it); null while it is written
   double filament_g = 0, print_time_s = 0;
   double support_filament_mm = 0, object_filament_mm = 0;
+  PatternStats stats;     ///< this generation's pattern
+  PatternStats baseline;  ///< the plain zigzag over the same regions (the paper's baseline)
+  double view_seconds = 0;          ///< wall time until the paths could be shown
   double seconds = 0;               ///< wall time of the job
   std::vector<std::string> messages;
   /// The Session's run counters (Session::runs) after this generation: which steps it re-ran.
@@ -88,8 +111,9 @@ class Document {
   std::optional<RayHit> pick(const Vec3d& origin, const Vec3d& dir, double t_min = 0) const;
   /// The point of a hit on placed_mesh() in the model file's coordinates (same barycentrics).
   Vec3d file_point(const RayHit& hit) const;
-  /// A point of the model file's coordinates in build coordinates (for the cursor of scripted strokes).
-  Vec3d placed_point(const Vec3d& file_point) const;
+  /// The face nearest to a point given in the model file's coordinates (scripted picks),
+  /// if one is within max_mm of it.
+  std::optional<uint32_t> face_near(const Vec3d& file_point, double max_mm) const;
   /// mm per file unit (model.scale).
   double mm_per_unit() const { return settings_.model.scale; }
   /// Faces that need support in the current placement (support.overhang_angle_deg), per face.
@@ -110,11 +134,36 @@ class Document {
   void fill_by_angle(uint32_t face, double max_angle_deg, float value);
   /// The planar face `face` belongs to (mechanical parts) gets Q = value.
   void fill_planar(uint32_t face, float value);
-  bool can_undo() const { return field_ && field_->can_undo(); }
-  bool can_redo() const { return field_ && field_->can_redo(); }
+  bool can_undo() const { return field_ && (field_->can_undo() || !rot_undo_.empty()); }
+  bool can_redo() const { return field_ && (field_->can_redo() || !rot_redo_.empty()); }
   bool undo();
   bool redo();
   void reset_to_saliency();
+
+  // --- orientation (each change one undo step, in one timeline with the strokes) ---
+  /// model.rotate_deg (X, then Y, then Z, degrees) by hand; re-places the model.
+  void set_rotation(const std::array<double, 3>& rotate_deg);
+  /// Turns the model so that face `face` of placed_mesh() points straight down (onto the bed).
+  void lay_flat(uint32_t face);
+  /// The optimum for ω = omega (and the other orient.* settings), for the live preview:
+  /// computed on the worker, not applied. Replaces a preview still running.
+  void start_orient_preview(double omega);
+  struct OrientPreview {
+    double omega = 0;
+    std::array<double, 3> rotate_deg{};  ///< what Apply would set
+    double before = 0, after = 0;        ///< eq. 2 now and at the optimum
+  };
+  /// The last finished preview (none before the first).
+  const std::optional<OrientPreview>& orient_preview() const { return orient_preview_; }
+  /// Sets the previewed rotation (and its ω into orient.omega); one undo step.
+  void apply_orient_preview();
+
+  // --- layer view ---
+  /// Computes the curvy fields and lines of `layer` (D, B, streamlines, connectors) on
+  /// the worker, for the generation shown (support.mode curvy; a no-op otherwise).
+  void start_layer_view(size_t layer);
+  /// The last computed layer's, or null.
+  const CurvyLayerDebug* layer_debug() const { return layer_debug_.get(); }
 
   // --- jobs ---
   /// Optimises the build orientation (paper Sec. 3.3) with the current Q and
@@ -126,6 +175,8 @@ class Document {
   void start_generate();
   void cancel();
   bool busy() const;
+  /// No job runs, or only a preview that a new job cancels.
+  bool can_start() const { return !busy() || preemptible(status().kind); }
   JobStatus status() const;
   /// Called once a frame by the UI thread: applies a finished job. Returns the
   /// error of a failed job ("" for none; cancelled jobs report "cancelled").
@@ -142,6 +193,11 @@ class Document {
  private:
   using Apply = std::function<void(Document&)>;
   void run_job(JobKind kind, std::function<Apply(const Progress&)> work);
+  /// From the worker: `apply` runs on the UI thread at the next poll, while the job goes on.
+  void post(Apply apply);
+  /// Records the rotation before a change as an undo step.
+  void push_rotation_undo();
+  void apply_rotation(const std::array<double, 3>& rotate_deg);
   void replace();  // placement of file_ per settings_ into placed_
   void bump_quality();
 
@@ -158,12 +214,31 @@ class Document {
   std::unique_ptr<SupportPreview> preview_;
   bool preview_stale_ = false;
   double orient_before_ = -1, orient_after_ = -1;
+  std::optional<OrientPreview> orient_preview_;
+  std::shared_ptr<const CurvyLayerDebug> layer_debug_;
+  uint64_t preview_serial_ = 0;
+  /// Rotations in the undo timeline: the rotation before the change and the depth of
+  /// Q's undo stack then; undo reverts a rotation when no stroke came after it.
+  struct RotationStep {
+    std::array<double, 3> rotate_deg{};
+    size_t q_depth = 0;
+  };
+  std::vector<RotationStep> rot_undo_, rot_redo_;
+  bool in_history_ = false;  ///< undo/redo running: Q changes keep the rotation redo steps
   std::vector<std::string> log_;
   /// The pipeline session of the open model; created by the first generation,
   /// dropped on open. Only the worker touches it (and the UI only while no job runs).
   struct Engine {
     std::unique_ptr<Session> session;
     uint64_t quality_version = 0;  ///< the Q the session has (set_quality)
+    // The view's object paths, converted once per object toolpaths snapshot.
+    std::shared_ptr<const ObjectPaths> view_object;
+    std::shared_ptr<const std::vector<LayerPaths>> object_layers;
+    // The baseline zigzag, kept while the regions, object paths and settings stay.
+    std::shared_ptr<const SupportRegions> baseline_regions;
+    std::shared_ptr<const ObjectPaths> baseline_object;
+    std::vector<std::pair<std::string, std::string>> baseline_settings;
+    ZigzagBaseline baseline;
   };
   std::shared_ptr<Engine> engine_ = std::make_shared<Engine>();
 
@@ -175,6 +250,7 @@ class Document {
   double started_ = 0;
   bool finished_ = false;
   Apply apply_;
+  std::vector<Apply> posted_;
   std::string error_;
 };
 

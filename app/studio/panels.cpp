@@ -54,7 +54,9 @@ void App::handle_shortcuts() {
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)) doc_.undo();
   if (ctrl && (ImGui::IsKeyPressed(GLFW_KEY_Y, true) || (shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)))) doc_.redo();
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_F, false)) fit_view();
-  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && !doc_.busy()) generate();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && doc_.can_start()) generate();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_L, false)) show_layer_view(!layer_view_, overlays_);
+  if (tool_ == Tool::LayFlat && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) tool_ = Tool::Orbit;
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, true)) radius_mm_ = std::max(0.2f, radius_mm_ / 1.15f);
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET, true)) radius_mm_ = std::min(50.0f, radius_mm_ * 1.15f);
   const SupportPreview* p = doc_.preview();
@@ -96,6 +98,7 @@ void App::draw_menu() {
   }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Fit view", "F")) fit_view();
+    if (ImGui::MenuItem("2D layer view", "L", layer_view_)) show_layer_view(!layer_view_, overlays_);
     if (ImGui::MenuItem("Quality Q", nullptr, view_ == ViewMode::Quality)) set_view(ViewMode::Quality);
     if (ImGui::MenuItem("Saliency", nullptr, view_ == ViewMode::Saliency)) set_view(ViewMode::Saliency);
     if (ImGui::MenuItem("Needs support", nullptr, view_ == ViewMode::NeedsSupport)) set_view(ViewMode::NeedsSupport);
@@ -219,17 +222,10 @@ void App::draw_tools_panel() {
     ImGui::TextDisabled(tool_ == Tool::Fill || tool_ == Tool::Planar ? "click a face to fill it with the value"
                                                                       : "left drag paints, Alt+wheel: radius");
   }
-  if (ImGui::CollapsingHeader("Orientation")) {
-    draw_settings_section("orient.");
-    ImGui::BeginDisabled(!doc_.has_model() || doc_.busy());
-    if (ImGui::Button("Optimise orientation")) guarded([&] { optimize_orientation(); });
-    ImGui::EndDisabled();
-    if (doc_.orient_cost_before() >= 0)
-      ImGui::Text("cost %.4g -> %.4g", doc_.orient_cost_before(), doc_.orient_cost_after());
-  }
+  if (ImGui::CollapsingHeader("Orientation")) draw_orientation_section();
   if (ImGui::CollapsingHeader("Model")) draw_settings_section("model.");
   if (ImGui::CollapsingHeader("Supports", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::BeginDisabled(!doc_.has_model() || doc_.busy());
+    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
     ImGui::EndDisabled();
     ImGui::Checkbox("regenerate after each change", &auto_generate_);
@@ -251,6 +247,90 @@ void App::draw_tools_panel() {
   ImGui::End();
 }
 
+void App::draw_orientation_section() {
+  const bool model = doc_.has_model();
+  // Manual rotation: model.rotate_deg, applied when a slider is let go (one undo step).
+  const std::array<double, 3> now = doc_.settings().model.rotate_deg;
+  std::array<float, 3>& edit = rot_edit_;
+  if (!rot_editing_) edit = {float(now[0]), float(now[1]), float(now[2])};
+  ImGui::BeginDisabled(!model);
+  ImGui::TextUnformatted("rotation (deg, X then Y then Z)");
+  const char* names[3] = {"X##rot", "Y##rot", "Z##rot"};
+  bool released = false, active = false;
+  for (int a = 0; a < 3; ++a) {
+    ImGui::SetNextItemWidth(-30);
+    ImGui::SliderFloat(names[a], &edit[size_t(a)], -180.0f, 180.0f, "%.1f");
+    active = active || ImGui::IsItemActive();
+    released = released || ImGui::IsItemDeactivatedAfterEdit();
+  }
+  rot_editing_ = active;
+  if (released) guarded([&] { rotate({double(edit[0]), double(edit[1]), double(edit[2])}); });
+  if (ImGui::Button(tool_ == Tool::LayFlat ? "Click a face (Esc: cancel)" : "Lay flat on a face..."))
+    tool_ = tool_ == Tool::LayFlat ? Tool::Orbit : Tool::LayFlat;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("then click the face that should rest on the bed");
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) guarded([&] { rotate({0, 0, 0}); });
+  ImGui::EndDisabled();
+  ImGui::Separator();
+  draw_settings_section("orient.");
+  // ω live preview: the optimum for the slider's ω, computed on the worker once the slider rests.
+  ImGui::SetNextItemWidth(-60);
+  if (ImGui::SliderFloat("ω preview", &omega_ui_, 0.0f, 1.0f, "%.2f")) omega_changed_ = ImGui::GetTime();
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("0: least support area, 1: keep support off high-quality (red) surfaces.\n"
+                      "The optimum for this ω is computed as you move the slider.");
+  if (const auto& pv = doc_.orient_preview()) {
+    ImGui::Text("ω %.2f: cost %.4g -> %.4g", pv->omega, pv->before, pv->after);
+    ImGui::Text("rotation %.0f, %.0f, %.0f deg", pv->rotate_deg[0], pv->rotate_deg[1], pv->rotate_deg[2]);
+    ImGui::BeginDisabled(!model || !doc_.can_start());
+    if (ImGui::Button("Apply this orientation")) guarded([&] { doc_.apply_orient_preview(); });
+    ImGui::EndDisabled();
+  } else if (doc_.status().kind == JobKind::OrientPreview) {
+    ImGui::TextDisabled("finding the optimum for ω %.2f ...", omega_ui_);
+  }
+  ImGui::BeginDisabled(!model || !doc_.can_start());
+  if (ImGui::Button("Optimise orientation")) guarded([&] { optimize_orientation(); });
+  ImGui::EndDisabled();
+  if (doc_.orient_cost_before() >= 0)
+    ImGui::Text("cost %.4g -> %.4g", doc_.orient_cost_before(), doc_.orient_cost_after());
+}
+
+void App::draw_stats_table(const SupportPreview& p) {
+  const char* name = p.mode == SupportMode::Zigzag ? "zigzag" : "curvy";
+  if (!p.stats.ready) {
+    ImGui::TextDisabled("writing the G-code and the figures ...");
+    return;
+  }
+  if (!ImGui::BeginTable("stats", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) return;
+  ImGui::TableSetupColumn("");
+  ImGui::TableSetupColumn(name);
+  ImGui::TableSetupColumn("zigzag (baseline)");
+  ImGui::TableHeadersRow();
+  auto row = [&](const char* label, const char* tip, const char* f, double a, double b) {
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::TextUnformatted(label);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+    ImGui::TableSetColumnIndex(1);
+    ImGui::Text(f, a);
+    ImGui::TableSetColumnIndex(2);
+    ImGui::Text(f, b);
+  };
+  const PatternStats &c = p.stats, &z = p.baseline;
+  row("support (m)", "filament for the support and its interface, metres", "%.2f",
+      c.print.support_filament_mm / 1000, z.print.support_filament_mm / 1000);
+  row("support (g)", "the same in grams (filament diameter and density)", "%.1f", c.print.support_filament_g,
+      z.print.support_filament_g);
+  row("total (g)", "all filament of the print", "%.1f", c.print.total_filament_g, z.print.total_filament_g);
+  row("time (min)", "the G-code's own print time estimate", "%.0f", c.print.print_time_s / 60,
+      z.print.print_time_s / 60);
+  row("contact (mm²)", "support bead area the object rests on (support paths in E^i, times their width)", "%.0f",
+      c.contact.contact_area_mm2, z.contact.contact_area_mm2);
+  row("on Q>0.5 (mm²)", "the part of the contact under surfaces painted high quality (Q > 0.5)", "%.0f",
+      c.contact.high_q_area_mm2, z.contact.high_q_area_mm2);
+  ImGui::EndTable();
+}
+
 void App::draw_layers_and_stats() {
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) return;
@@ -259,13 +339,15 @@ void App::draw_layers_and_stats() {
     const int top = int(p->layers.size()) - 1;
     int l = layer_ < 0 ? top : layer_;
     ImGui::SetNextItemWidth(-60);
-    if (ImGui::SliderInt("layer", &l, 0, top)) layer_ = l == top ? -1 : l;
+    if (ImGui::SliderInt("layer", &l, 0, top)) {
+      layer_ = l == top ? -1 : l;
+      layer_changed_ = ImGui::GetTime();
+    }
     ImGui::Text("z = %.2f mm (Up/Down keys)", p->layers[size_t(l)].z_mm);
-    const double total = p->support_filament_mm + p->object_filament_mm;
-    ImGui::Text("filament %.1f g, time %.0f min", p->filament_g, p->print_time_s / 60);
-    ImGui::Text("support %.0f mm of filament (%.0f%%)", p->support_filament_mm,
-                total > 0 ? 100 * p->support_filament_mm / total : 0.0);
-    ImGui::Text("generated in %.1f s", p->seconds);
+    ImGui::SameLine();
+    if (ImGui::SmallButton(layer_view_ ? "hide 2D (L)" : "2D view (L)")) show_layer_view(!layer_view_, overlays_);
+    draw_stats_table(*p);
+    ImGui::Text("paths shown after %.2f s, all done in %.1f s", p->view_seconds, p->seconds);
   }
 }
 

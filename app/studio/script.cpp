@@ -1,5 +1,6 @@
 #include "script.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,7 +17,8 @@ namespace curvy::studio {
 namespace {
 const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",         "reset_to_saliency",
                           "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
-                          "screenshot", "layer", "measure_fps", "view", "wait_frames", "input"};
+                          "screenshot", "layer", "measure_fps", "view", "wait_frames", "input",
+                          "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -28,7 +30,7 @@ fs::path path_arg(const json& a, const std::string& name, const fs::path& base) 
 
 Vec3d point_arg(const json& p) {
   if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-    throw Error(ErrorKind::BadInput, "paint: each point is [x, y, z]");
+    throw Error(ErrorKind::BadInput, "each point is [x, y, z]");
   return {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
 }
 
@@ -105,6 +107,10 @@ void ScriptRunner::step(App& app) {
     case Wait::Frames:
       if (--frames_left_ > 0) return;
       break;
+    case Wait::LayerView:
+      if (app.layer_view_pending() || app.job_running()) return;
+      if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
+      break;
     case Wait::None: break;
   }
   wait_ = Wait::None;
@@ -162,6 +168,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
   } else if (name == "layer") {
     if (!arg.is_number_integer()) throw Error(ErrorKind::BadInput, "layer takes a layer index");
     app.set_layer(arg.get<int>());
+    if (app.layer_view_open()) wait_ = Wait::LayerView;
   } else if (name == "measure_fps") {
     if (!arg.is_object() || !arg.contains("out"))
       throw Error(ErrorKind::BadInput, "measure_fps takes {\"seconds\": S, \"out\": PATH.json}");
@@ -191,6 +198,47 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     if (arg.contains("pitch_deg")) c.pitch = deg_to_rad(arg["pitch_deg"].get<double>());
     if (arg.contains("zoom")) c.zoom(arg["zoom"].get<double>());
     if (arg.contains("cut")) app.set_cut(arg["cut"].get<double>());
+  } else if (name == "stats") {
+    if (!arg.is_object() || !arg.contains("out")) throw Error(ErrorKind::BadInput, "stats takes {\"out\": PATH.json}");
+    app.write_stats(path_arg(arg["out"], "stats.out", base));
+  } else if (name == "rotate") {
+    // [x, y, z] or {"x": .., "y": .., "z": ..}: model.rotate_deg, degrees about X, then Y, then Z.
+    std::array<double, 3> deg{0, 0, 0};
+    if (arg.is_array() && arg.size() == 3 && arg[0].is_number() && arg[1].is_number() && arg[2].is_number()) {
+      for (size_t k = 0; k < 3; ++k) deg[k] = arg[k].get<double>();
+    } else if (arg.is_object()) {
+      deg = {arg.value("x", 0.0), arg.value("y", 0.0), arg.value("z", 0.0)};
+    } else {
+      throw Error(ErrorKind::BadInput, "rotate takes [x, y, z] or {\"x\": deg, \"y\": deg, \"z\": deg}");
+    }
+    app.rotate(deg);
+  } else if (name == "lay_flat") {
+    if (!arg.is_object() || !arg.contains("point"))
+      throw Error(ErrorKind::BadInput, "lay_flat takes {\"point\": [x, y, z]} (a point on the face)");
+    app.lay_flat_at(point_arg(arg["point"]));
+  } else if (name == "orient_preview") {
+    if (!arg.is_object() || !arg.contains("omega") || !arg["omega"].is_number())
+      throw Error(ErrorKind::BadInput, "orient_preview takes {\"omega\": W}");
+    app.preview_omega(arg["omega"].get<double>());
+    wait_ = Wait::Job;
+  } else if (name == "apply_orient_preview") {
+    app.apply_orient_preview();
+  } else if (name == "layer_view") {
+    // {"open": true, "S": true, ..., "connectors": true}: the 2D layer view and its overlays.
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "layer_view takes {\"open\": true, \"D\": true, ...}");
+    LayerOverlays o;
+    o.S = arg.value("S", o.S);
+    o.T = arg.value("T", o.T);
+    o.C = arg.value("C", o.C);
+    o.E = arg.value("E", o.E);
+    o.O = arg.value("O", o.O);
+    o.D = arg.value("D", o.D);
+    o.B = arg.value("B", o.B);
+    o.lines = arg.value("lines", o.lines);
+    o.connectors = arg.value("connectors", o.connectors);
+    o.paths = arg.value("paths", o.paths);
+    app.show_layer_view(arg.value("open", true), o);
+    wait_ = Wait::LayerView;
   } else if (name == "input") {
     app.allow_input(arg.is_boolean() ? arg.get<bool>() : true);
   } else if (name == "wait_frames") {

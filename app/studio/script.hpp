@@ -22,7 +22,7 @@ class ScriptRunner {
   int exit_code() const { return code_; }
 
  private:
-  enum class Wait { None, Job, Screenshot, Fps, Frames };
+  enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView };
   void start(App& app, const std::string& name, const nlohmann::json& arg);
   void fail(const std::string& message);
   std::string current() const;

@@ -225,18 +225,22 @@ void Viewer::set_bed(double bx, double by, double bz) {
   bed_vertices_ = v.size();
 }
 
-void Viewer::set_paths(const std::vector<LayerPaths>& layers, bool with_object) {
+void Viewer::set_paths(const std::vector<LayerPaths>& support, const std::vector<LayerPaths>* object) {
   std::vector<LineVertex> v;
   layer_end_.clear();
-  for (const LayerPaths& l : layers) {
+  auto add = [&](const LayerPaths& l) {
     for (const LayerPath& p : l.paths) {
-      if (p.role == PathRole::Other || (p.role == PathRole::Object && !with_object)) continue;
+      if (p.role == PathRole::Other) continue;
       const Rgb c = feature_color(p.type);
       for (uint32_t k = p.first_segment; k < p.first_segment + p.segment_count; ++k) {
         const PathSegment& s = l.segments[k];
         add_line(v, {s.a.x, s.a.y, l.z_mm}, {s.b.x, s.b.y, l.z_mm}, c);
       }
     }
+  };
+  for (size_t i = 0; i < support.size(); ++i) {
+    add(support[i]);
+    if (object && i < object->size()) add((*object)[i]);
     layer_end_.push_back(v.size());
   }
   glBindVertexArray(path_vao_);

@@ -43,8 +43,8 @@ class Viewer {
   /// One colour per vertex of the mesh given to set_mesh.
   void set_colors(const std::vector<Rgb>& colors);
   void set_bed(double x_mm, double y_mm, double z_mm);
-  /// Support paths always; object paths when `with_object`.
-  void set_paths(const std::vector<LayerPaths>& layers, bool with_object);
+  /// Support paths of `support` per layer; the object's of `object` too when given (same layers).
+  void set_paths(const std::vector<LayerPaths>& support, const std::vector<LayerPaths>* object);
   void clear_paths();
   /// Renders the scene into the off-screen cache (call when something in it changed).
   void render(const Camera& cam, int width, int height, double scene_radius, const DrawOptions& opt);

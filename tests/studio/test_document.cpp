@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <thread>
@@ -84,7 +85,11 @@ TEST(StudioDocument, OpenPaintUndoGenerateExport) {
   const auto out = test::temp_dir("studio_doc") / "u.gcode";
   d.export_gcode(out);
   const ParsedGcode g = parse_gcode_file(out);
-  EXPECT_EQ(g.layer_z.size(), d.preview()->layers.size());
+  // Every layer of the G-code is a layer of the preview (which also has the empty ones).
+  size_t found = 0;
+  for (double z : g.layer_z)
+    for (const auto& l : d.preview()->layers) found += std::fabs(l.z_mm - z) < 1e-6 ? 1 : 0;
+  EXPECT_EQ(found, g.layer_z.size());
   d.set_setting("support.d_max", "3");
   EXPECT_TRUE(d.preview_stale());
 }
@@ -96,6 +101,18 @@ void paint_top(Document& d, float value) {
   ASSERT_TRUE(hit.has_value());
   d.begin_stroke();
   d.dab(d.file_point(*hit), 30, value, 1.0, BrushMode::Paint);
+  d.end_stroke();
+}
+
+/// One stroke of `value` on face `face` of the placed mesh (a ray onto its centre along its normal).
+void paint_face(Document& d, uint32_t face, float value) {
+  const TriangleMesh& m = d.placed_mesh();
+  const Vec3d c = (m.vertices[m.faces[face][0]] + m.vertices[m.faces[face][1]] + m.vertices[m.faces[face][2]]) * (1.0 / 3);
+  const Vec3d n = m.face_normal(face) * (1.0 / norm(m.face_normal(face)));
+  const auto hit = d.pick(c + n * 5.0, n * -1.0);
+  ASSERT_TRUE(hit.has_value());
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 5, value, 1.0, BrushMode::Paint);
   d.end_stroke();
 }
 
@@ -147,6 +164,100 @@ TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
   fresh.export_gcode(dir / "full.gcode");
   EXPECT_TRUE(read_text(dir / "incremental.gcode") == read_text(dir / "full.gcode"))
       << "the incremental G-code differs from a full run's";
+}
+
+TEST(StudioDocument, RotationAndLayFlatAreUndoStepsBetweenStrokes) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  const std::array<double, 3> r0 = d.settings().model.rotate_deg;
+  const std::vector<float> q0 = d.quality();
+  paint_top(d, 1.0f);  // stroke 1
+  const std::vector<float> q1 = d.quality();
+  d.set_rotation({90, 0, 0});
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  EXPECT_NEAR(d.placed_mesh().bbox().min.z, 0.0, 1e-9) << "dropped on the bed again";
+  // Lay flat on a side face (one whose normal is horizontal): it then points straight down.
+  uint32_t side = 0;
+  bool found = false;
+  for (uint32_t f = 0; f < d.placed_mesh().faces.size() && !found; ++f) {
+    const Vec3d n = d.placed_mesh().face_normal(f);
+    if (std::fabs(n.z) < 1e-6 * norm(n) && norm(n) > 0) side = f, found = true;
+  }
+  ASSERT_TRUE(found);
+  d.lay_flat(side);
+  const TriangleMesh& m = d.placed_mesh();
+  const Vec3d n = m.face_normal(side);
+  EXPECT_LT(n.z / norm(n), -1 + 1e-9) << "the face points down";
+  for (uint32_t v : m.faces[side]) EXPECT_NEAR(m.vertices[v].z, 0.0, 1e-6) << "and rests on the bed";
+  const std::array<double, 3> flat = d.settings().model.rotate_deg;
+  paint_face(d, side, 0.0f);  // stroke 2
+  // Undo walks back: stroke 2, lay flat, rotation, stroke 1; redo forward again.
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, flat);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  EXPECT_EQ(d.quality(), q1);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q0);
+  EXPECT_FALSE(d.undo());
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, flat);
+  ASSERT_TRUE(d.redo());
+  EXPECT_NE(d.quality(), q1);
+  EXPECT_FALSE(d.redo());
+  EXPECT_THROW(d.set_rotation({std::nan(""), 0, 0}), Error);
+}
+
+TEST(StudioDocument, GenerateShowsPathsThenFiguresWithTheBaseline) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const SupportPreview* p = d.preview();
+  ASSERT_NE(p, nullptr);
+  ASSERT_TRUE(p->stats.ready);
+  ASSERT_NE(p->gcode, nullptr);
+  ASSERT_NE(p->object_layers, nullptr);
+  EXPECT_EQ(p->object_layers->size(), p->layers.size());
+  EXPECT_LE(p->view_seconds, p->seconds);
+  EXPECT_GT(p->stats.print.support_filament_mm, 0.0);
+  EXPECT_GT(p->baseline.print.support_filament_mm, 0.0);
+  EXPECT_GT(p->stats.contact.contact_area_mm2, 0.0);
+  EXPECT_GT(p->baseline.contact.contact_area_mm2, 0.0);
+  // The G-code's support filament is what the preview's support paths carry (one flow rule).
+  double mm = 0;
+  for (const auto& l : p->layers)
+    for (const auto& path : l.paths) mm += path.role == PathRole::Support ? path.filament_mm : 0;
+  EXPECT_NEAR(mm, p->stats.print.support_filament_mm, 0.01 * mm);
+  // The layer view's fields for a layer with support.
+  size_t k = 0;
+  for (const auto& l : p->regions->support.layers)
+    if (!l.S.empty()) k = l.index;
+  d.start_layer_view(k);
+  ASSERT_EQ(finish(d), "");
+  ASSERT_NE(d.layer_debug(), nullptr);
+  EXPECT_EQ(d.layer_debug()->index, k);
+  EXPECT_FALSE(d.layer_debug()->D.empty());
+  EXPECT_EQ(d.preview()->step_runs[size_t(Step::GCode)], p->step_runs[size_t(Step::GCode)]);
+  // A preview job gives way to a real one.
+  d.start_orient_preview(0.5);
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_FALSE(d.orient_preview().has_value());
+  d.start_orient_preview(0.0);
+  ASSERT_EQ(finish(d), "");
+  ASSERT_TRUE(d.orient_preview().has_value());
+  EXPECT_LE(d.orient_preview()->after, d.orient_preview()->before + 1e-12);
 }
 
 TEST(StudioDocument, FillByAngleCoversTheFlatTopOnly) {

@@ -11,7 +11,10 @@
 
 #include "curvy/gcode/reader.hpp"
 #include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
+#include "curvy/pipeline/options.hpp"
+#include "curvy/quality/quality_io.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -70,6 +73,12 @@ class StudioSession : public ::testing::Test {
     center_ = bunny.vertices[0];
     for (const Vec3d& v : bunny.vertices)
       if (v.z > center_.z) center_ = v;
+    // Lay flat on the face whose centre has the largest file x (the back of the bunny).
+    for (size_t f = 0; f < bunny.faces.size(); ++f) {
+      const Vec3d c = (bunny.vertices[bunny.faces[f][0]] + bunny.vertices[bunny.faces[f][1]] +
+                       bunny.vertices[bunny.faces[f][2]]) * (1.0 / 3);
+      if (f == 0 || c.x > flat_point_.x) flat_point_ = c, flat_face_ = f;
+    }
     const json script = json::array({
         json{{"set", {{"model.scale", kScale}, {"model.up", "y"}, {"print.layer_height", 0.3},
                       {"print.first_layer_height", 0.3}}}},
@@ -86,13 +95,28 @@ class StudioSession : public ::testing::Test {
         json{{"redo", json::object()}},
         json{{"save_quality", (dir_ / "redone.ply").string()}},
         json{{"generate", json::object()}},
+        json{{"stats", {{"out", (dir_ / "stats.json").string()}}}},
         json{{"layer", 40}},
         json{{"screenshot", (dir_ / "layer.png").string()}},
+        json{{"layer_view", {{"open", true}, {"B", true}}}},
+        json{{"screenshot", (dir_ / "layer_view.png").string()}},
+        json{{"layer_view", {{"open", false}}}},
         json{{"export_gcode", (dir_ / "out.gcode").string()}},
         json{{"save_project", (dir_ / "project.json").string()}},
         json{{"open", (dir_ / "project.json").string()}},
         json{{"save_quality", (dir_ / "reopened.ply").string()}},
         json{{"measure_fps", {{"seconds", 1}, {"out", (dir_ / "fps.json").string()}}}},
+        // Q = 0 everywhere (one dab far larger than the model), then the same figures.
+        json{{"paint", {{"points", {{center_.x, center_.y, center_.z}}}, {"radius", 1e5}, {"value", 0.0}}}},
+        json{{"generate", json::object()}},
+        json{{"stats", {{"out", (dir_ / "stats_q0.json").string()}}}},
+        // Orientation: by hand, lay flat on a picked face, undo.
+        json{{"rotate", {{"x", 90}, {"y", 0}, {"z", 30}}}},
+        json{{"save_project", (dir_ / "rotated.json").string()}},
+        json{{"lay_flat", {{"point", {flat_point_.x, flat_point_.y, flat_point_.z}}}}},
+        json{{"save_project", (dir_ / "flat.json").string()}},
+        json{{"undo", json::object()}},
+        json{{"save_project", (dir_ / "flat_undone.json").string()}},
     });
     result_ = run_studio(write_script(dir_, script));
   }
@@ -104,7 +128,8 @@ class StudioSession : public ::testing::Test {
   static std::vector<float> quality(const std::string& name) { return load_mesh(dir_ / name).quality; }
 
   static inline fs::path dir_;
-  static inline Vec3d center_;
+  static inline Vec3d center_, flat_point_;
+  static inline size_t flat_face_ = 0;
   static inline test::CliResult result_;
 };
 
@@ -188,6 +213,71 @@ TEST_F(StudioSession, ProjectAndFpsFilesAreWritten) {
   const json fps = json::parse(f);
   EXPECT_GT(fps.at("fps").get<double>(), 0.0);
   EXPECT_GT(fps.at("frames").get<long>(), 0);
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+TEST_F(StudioSession, StatsCompareCurvyWithTheZigzagBaseline) {
+  const json painted = read_json(dir_ / "stats.json"), q0 = read_json(dir_ / "stats_q0.json");
+  for (const json* j : {&painted, &q0}) {
+    EXPECT_EQ(j->at("mode"), "curvy");
+    for (const char* pattern : {"curvy", "zigzag"}) {
+      const json& f = j->at(pattern);
+      for (const char* key : {"support_filament_mm", "support_filament_g", "total_filament_g", "print_time_s",
+                              "support_length_mm", "contact_area_mm2"})
+        EXPECT_GT(f.at(key).get<double>(), 0.0) << pattern << " " << key;
+      EXPECT_LT(f.at("support_filament_g").get<double>(), f.at("total_filament_g").get<double>()) << pattern;
+      EXPECT_LE(f.at("contact_high_q_mm2").get<double>(), f.at("contact_area_mm2").get<double>()) << pattern;
+      EXPECT_LT(f.at("contact_area_mm2").get<double>(),
+                f.at("support_length_mm").get<double>() * 0.5) << pattern << ": contact is the top of the support only";
+    }
+    EXPECT_LE(j->at("view_seconds").get<double>(), j->at("seconds").get<double>());
+  }
+  // The baseline reads no Q: the same zigzag for both.
+  EXPECT_DOUBLE_EQ(painted["zigzag"]["support_filament_mm"].get<double>(), q0["zigzag"]["support_filament_mm"].get<double>());
+  // At Q = 0 nothing is high quality, and curvy is at d_max everywhere: no denser than
+  // the painted design, whose face and salient parts (Q near 1) get support at d_min.
+  EXPECT_EQ(q0["curvy"]["contact_high_q_mm2"].get<double>(), 0.0);
+  EXPECT_EQ(q0["zigzag"]["contact_high_q_mm2"].get<double>(), 0.0);
+  EXPECT_LT(q0["curvy"]["support_filament_mm"].get<double>(), painted["curvy"]["support_filament_mm"].get<double>());
+  EXPECT_GT(painted["curvy"]["contact_high_q_mm2"].get<double>(), 0.0);
+  EXPECT_GT(painted["zigzag"]["contact_high_q_mm2"].get<double>(), 0.0);
+  // The zigzag's straight lines at d_max take less material than curvy's at Q = 0 (the
+  // curvy lines follow the outline and are joined by connectors).
+  EXPECT_LT(q0["zigzag"]["support_filament_mm"].get<double>(), q0["curvy"]["support_filament_mm"].get<double>());
+  EXPECT_LT(q0["zigzag"]["print_time_s"].get<double>(), q0["curvy"]["print_time_s"].get<double>());
+}
+
+TEST_F(StudioSession, RotationAndLayFlatFromAScript) {
+  const Project rotated = load_project(dir_ / "rotated.json");
+  EXPECT_EQ(rotated.settings.model.rotate_deg, (std::array<double, 3>{90, 0, 30}));
+  const Project flat = load_project(dir_ / "flat.json");
+  TriangleMesh m = load_mesh(model());
+  validate_and_repair(m, "bunny");
+  place_on_bed(m, placement_options(flat.settings));
+  const Vec3d n = m.face_normal(flat_face_);
+  EXPECT_LT(n.z / norm(n), -0.999999) << "the picked face points down";
+  EXPECT_EQ(load_project(dir_ / "flat_undone.json").settings.model.rotate_deg, rotated.settings.model.rotate_deg);
+}
+
+TEST_F(StudioSession, LayerViewScreenshotShowsTheFields) {
+  const Png img = read_png(dir_ / "layer_view.png");
+  ASSERT_EQ(img.w, 1280);
+  const Png plain = read_png(dir_ / "layer.png");
+  ASSERT_EQ(plain.w, img.w);
+  // The 2D view's window (top right) differs from the same frame without it, and shows D's reds.
+  size_t differ = 0, reddish = 0;
+  for (int y = 40; y < img.h; ++y)
+    for (int x = img.w - 560; x < img.w; ++x) {
+      const size_t k = (size_t(y) * size_t(img.w) + size_t(x)) * 3;
+      differ += std::abs(int(img.rgb[k]) - int(plain.rgb[k])) > 30;
+      reddish += img.rgb[k] > 150 && img.rgb[k + 1] < img.rgb[k] - 40 && img.rgb[k + 2] < img.rgb[k] - 40;
+    }
+  EXPECT_GT(differ, 20000u) << "no layer view window";
+  EXPECT_GT(reddish, 200u) << "no density field";
 }
 
 TEST(StudioScript, FailingActionIsNamedAndExitIsNonZero) {

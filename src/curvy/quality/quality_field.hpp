@@ -80,6 +80,8 @@ class QualityField {
   void end_group();
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }
+  /// Steps on the undo stack (for a caller keeping other steps in the same timeline).
+  size_t undo_depth() const { return undo_.size(); }
   /// Name of the step undo() would revert ("" when none).
   std::string undo_name() const { return undo_.empty() ? std::string() : undo_.back().name; }
   bool undo();
