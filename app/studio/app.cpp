@@ -425,7 +425,14 @@ void App::redo() {
 void App::reset_to_saliency() { doc_.reset_to_saliency(); }
 void App::save_quality(const fs::path& p) { doc_.save_quality(p); }
 void App::save_project(const fs::path& p) { doc_.save_project(p); }
-void App::export_gcode(const fs::path& p) { doc_.export_gcode(p); }
+void App::export_gcode(const fs::path& p) {
+  doc_.export_gcode(p);
+  const SupportPreview* v = doc_.preview();
+  char line[300];
+  std::snprintf(line, sizeof line, "exported %s: %zu layers, %.1f g, %.0f min", p.filename().string().c_str(),
+                v ? v->gcode->stats.layers : 0, v ? v->filament_g : 0.0, v ? v->print_time_s / 60 : 0.0);
+  exported_ = line;
+}
 void App::optimize_orientation() { doc_.start_orient(); }
 void App::generate() { doc_.start_generate(); }
 
@@ -473,6 +480,7 @@ void App::write_stats(const fs::path& path) const {
 void App::set_layer(int layer) {
   const SupportPreview* p = doc_.preview();
   if (!p) throw Error(ErrorKind::BadInput, "no layers yet; generate first");
+  if (layer == -1) layer = int(p->layers.size()) - 1;  // -1: the top layer
   if (layer < 0 || layer >= int(p->layers.size()))
     throw Error(ErrorKind::BadInput, "layer " + std::to_string(layer) + " out of range 0.." +
                                          std::to_string(p->layers.size() - 1));

@@ -85,6 +85,9 @@ class App {
   /// Opens or closes the 2D layer view; open, it asks for the current layer's fields.
   void show_layer_view(bool on, const LayerOverlays& overlays);
   bool layer_view_open() const { return layer_view_; }
+  /// Opens these sections of the tools panel ("Display", "Brush", "Orientation", "Model",
+  /// "Supports", "Layers and stats", "Log") and closes the others.
+  void open_panels(std::vector<std::string> names) { open_sections_ = std::move(names); }
   /// The layer view waits for the current layer's fields (asked for or being computed).
   bool layer_view_pending() const;
   void generate();
@@ -122,6 +125,7 @@ class App {
   void draw_menu();
   void draw_tools_panel();
   void draw_settings_section(const char* prefix);
+  bool header(const char* name, bool default_open = false);
   void draw_layers_and_stats();
   void draw_stats_table(const SupportPreview& p);
   void draw_orientation_section();
@@ -181,6 +185,8 @@ class App {
   // orientation: manual rotation and the ω live preview
   std::array<float, 3> rot_edit_{};  ///< the rotation sliders while one is dragged
   bool rot_editing_ = false;
+  std::vector<std::string> open_sections_;  ///< to open on the next frame (scripts)
+  std::string exported_;                     ///< "exported NAME ..." after Export
   float omega_ui_ = 1.0f;
   double omega_changed_ = -1;  ///< when the ω slider last moved (-1: preview asked for)
   double cut_ = 0;  ///< clipping plane facing the camera, as a fraction of the model's depth (0: off)

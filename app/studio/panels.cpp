@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -166,6 +167,13 @@ void App::draw_settings_section(const char* prefix) {
   }
 }
 
+bool App::header(const char* name, bool default_open) {
+  // A script's {"view": {"panel": [...]}} opens those sections and closes the others, once.
+  if (!open_sections_.empty())
+    ImGui::SetNextItemOpen(std::find(open_sections_.begin(), open_sections_.end(), name) != open_sections_.end());
+  return ImGui::CollapsingHeader(name, default_open ? ImGuiTreeNodeFlags_DefaultOpen : 0);
+}
+
 void App::draw_tools_panel() {
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);
@@ -177,7 +185,7 @@ void App::draw_tools_panel() {
     ImGui::TextWrapped("%s", doc_.model_path().filename().string().c_str());
     ImGui::Text("%zu faces, %zu vertices", doc_.placed_mesh().faces.size(), doc_.placed_mesh().vertices.size());
   }
-  if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Display", true)) {
     int v = int(view_);
     const char* views[] = {"Quality Q", "Saliency", "Needs support", "Plain"};
     if (ImGui::Combo("view", &v, views, 4)) set_view(ViewMode(v));
@@ -197,7 +205,7 @@ void App::draw_tools_panel() {
     float cut = float(cut_);
     if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)")) cut_ = cut;
   }
-  if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Brush", true)) {
     int t = int(tool_);
     ImGui::RadioButton("orbit", &t, 0);
     ImGui::SameLine();
@@ -222,13 +230,18 @@ void App::draw_tools_panel() {
     ImGui::TextDisabled(tool_ == Tool::Fill || tool_ == Tool::Planar ? "click a face to fill it with the value"
                                                                       : "left drag paints, Alt+wheel: radius");
   }
-  if (ImGui::CollapsingHeader("Orientation")) draw_orientation_section();
-  if (ImGui::CollapsingHeader("Model")) draw_settings_section("model.");
-  if (ImGui::CollapsingHeader("Supports", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Orientation")) draw_orientation_section();
+  if (header("Model")) draw_settings_section("model.");
+  if (header("Supports", true)) {
     ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
     ImGui::EndDisabled();
     ImGui::Checkbox("regenerate after each change", &auto_generate_);
+    if (!exported_.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.5f, 0.9f, 0.5f, 1));
+      ImGui::TextWrapped("%s", exported_.c_str());
+      ImGui::PopStyleColor();
+    }
     if (ImGui::TreeNode("support settings")) {
       draw_settings_section("support.");
       ImGui::TreePop();
@@ -240,10 +253,11 @@ void App::draw_tools_panel() {
     }
   }
   draw_layers_and_stats();
-  if (ImGui::CollapsingHeader("Log")) {
+  if (header("Log")) {
     const auto& log = doc_.log();
     for (size_t k = log.size() > 40 ? log.size() - 40 : 0; k < log.size(); ++k) ImGui::TextWrapped("%s", log[k].c_str());
   }
+  if (doc_.preview()) open_sections_.clear();  // "Layers and stats" shows only with a preview
   ImGui::End();
 }
 
@@ -275,18 +289,18 @@ void App::draw_orientation_section() {
   draw_settings_section("orient.");
   // ω live preview: the optimum for the slider's ω, computed on the worker once the slider rests.
   ImGui::SetNextItemWidth(-60);
-  if (ImGui::SliderFloat("ω preview", &omega_ui_, 0.0f, 1.0f, "%.2f")) omega_changed_ = ImGui::GetTime();
+  if (ImGui::SliderFloat("omega preview", &omega_ui_, 0.0f, 1.0f, "%.2f")) omega_changed_ = ImGui::GetTime();
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("0: least support area, 1: keep support off high-quality (red) surfaces.\n"
-                      "The optimum for this ω is computed as you move the slider.");
+                      "The optimum for this omega is computed as you move the slider.");
   if (const auto& pv = doc_.orient_preview()) {
-    ImGui::Text("ω %.2f: cost %.4g -> %.4g", pv->omega, pv->before, pv->after);
+    ImGui::Text("omega %.2f: cost %.4g -> %.4g", pv->omega, pv->before, pv->after);
     ImGui::Text("rotation %.0f, %.0f, %.0f deg", pv->rotate_deg[0], pv->rotate_deg[1], pv->rotate_deg[2]);
     ImGui::BeginDisabled(!model || !doc_.can_start());
     if (ImGui::Button("Apply this orientation")) guarded([&] { doc_.apply_orient_preview(); });
     ImGui::EndDisabled();
   } else if (doc_.status().kind == JobKind::OrientPreview) {
-    ImGui::TextDisabled("finding the optimum for ω %.2f ...", omega_ui_);
+    ImGui::TextDisabled("finding the optimum for omega %.2f ...", omega_ui_);
   }
   ImGui::BeginDisabled(!model || !doc_.can_start());
   if (ImGui::Button("Optimise orientation")) guarded([&] { optimize_orientation(); });
@@ -334,7 +348,7 @@ void App::draw_stats_table(const SupportPreview& p) {
 void App::draw_layers_and_stats() {
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) return;
-  if (ImGui::CollapsingHeader("Layers and stats", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (header("Layers and stats", true)) {
     if (doc_.preview_stale()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
     const int top = int(p->layers.size()) - 1;
     int l = layer_ < 0 ? top : layer_;

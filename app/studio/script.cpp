@@ -193,6 +193,11 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
       app.set_saliency_scale(sc, arg.value("gamma", 0.5f));
     }
     if (arg.value("fit", false)) app.fit_view();
+    if (arg.contains("panel")) {
+      std::vector<std::string> names;
+      for (const json& n : arg["panel"]) names.push_back(n.get<std::string>());
+      app.open_panels(std::move(names));
+    }
     Camera& c = app.camera();
     if (arg.contains("yaw_deg")) c.yaw = deg_to_rad(arg["yaw_deg"].get<double>());
     if (arg.contains("pitch_deg")) c.pitch = deg_to_rad(arg["pitch_deg"].get<double>());
