@@ -216,6 +216,8 @@ void App::frame() {
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
+  d.show_ghost = ghost_on_ && shown_ghost_ != nullptr;
+  key.ghost = d.show_ghost ? shown_ghost_ : nullptr;
   if (!(key == rendered_)) {
     viewer_.render(cam_, w, h, scene_radius_, d);
     rendered_ = key;
@@ -245,6 +247,13 @@ void App::sync_viewer() {
     if (view_ == ViewMode::Quality) colors_dirty_ = true;
   }
   if (colors_dirty_) update_colors();
+  const auto& pv = doc_.orient_preview();
+  const TriangleMesh* ghost = pv && pv->mesh ? pv->mesh.get() : nullptr;
+  if (ghost != shown_ghost_) {
+    if (ghost) viewer_.set_ghost(*ghost, pv->normals);
+    else viewer_.set_ghost(TriangleMesh{}, {});
+    shown_ghost_ = ghost;
+  }
   if (doc_.preview() != shown_preview_ || shown_object_paths_ != show_object_paths_) {
     shown_preview_ = doc_.preview();
     shown_object_paths_ = show_object_paths_;

@@ -165,6 +165,7 @@ class App {
     uint64_t colors = 0, geometry = 0, paths = 0;
     bool model = false, paths_on = false, brush = false;
     double cut = 0;
+    const void* ghost = nullptr;
     bool operator==(const SceneKey&) const = default;
   };
   SceneKey rendered_;
@@ -187,6 +188,8 @@ class App {
   bool rot_editing_ = false;
   std::vector<std::string> open_sections_;  ///< to open on the next frame (scripts)
   std::string exported_;                     ///< "exported NAME ..." after Export
+  const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds
+  bool ghost_on_ = true;
   float omega_ui_ = 1.0f;
   double omega_changed_ = -1;  ///< when the ω slider last moved (-1: preview asked for)
   double cut_ = 0;  ///< clipping plane facing the camera, as a fraction of the model's depth (0: off)

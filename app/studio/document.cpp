@@ -379,9 +379,27 @@ void Document::start_orient_preview(double omega) {
   const uint64_t gv = geometry_version_;
   run_job(JobKind::OrientPreview, [s, placed, q, omega, gv](const Progress& progress) -> Apply {
     const OrientOutcome o = orient_step(*placed, *q, s, progress);
-    return [o, omega, gv](Document& d) {
+    // The candidate placed as Apply would place it, for the view's ghost.
+    Settings placed_s = s;
+    placed_s.model.rotate_deg = o.rotate_deg;
+    return [o, omega, gv, placed_s](Document& d) {
       if (d.geometry_version_ != gv) return;  // turned meanwhile: this optimum is of another placement
-      d.orient_preview_ = OrientPreview{omega, o.rotate_deg, o.before, o.after};
+      auto mesh = std::make_shared<TriangleMesh>(d.file_);
+      mesh->quality.clear();
+      try {
+        place_on_bed(*mesh, placement_options(placed_s));
+      } catch (const Error&) {
+        mesh.reset();  // does not fit the bed: no ghost (Apply reports it)
+      }
+      OrientPreview p{omega, o.rotate_deg, o.before, o.after, nullptr, {}};
+      if (mesh) {
+        p.normals.assign(mesh->vertices.size(), Vec3d{});
+        for (size_t f = 0; f < mesh->faces.size(); ++f)
+          for (uint32_t v : mesh->faces[f]) p.normals[v] += mesh->face_normal(f);
+        for (Vec3d& n : p.normals) n = norm(n) > 0 ? n * (1.0 / norm(n)) : Vec3d{0, 0, 1};
+        p.mesh = std::move(mesh);
+      }
+      d.orient_preview_ = std::move(p);
     };
   });
 }

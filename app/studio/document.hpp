@@ -152,6 +152,8 @@ class Document {
     double omega = 0;
     std::array<double, 3> rotate_deg{};  ///< what Apply would set
     double before = 0, after = 0;        ///< eq. 2 now and at the optimum
+    std::shared_ptr<const TriangleMesh> mesh;  ///< the model placed so (build coordinates)
+    std::vector<Vec3d> normals;                ///< its per-vertex normals
   };
   /// The last finished preview (none before the first).
   const std::optional<OrientPreview>& orient_preview() const { return orient_preview_; }

@@ -288,14 +288,15 @@ void App::draw_orientation_section() {
   ImGui::Separator();
   draw_settings_section("orient.");
   // ω live preview: the optimum for the slider's ω, computed on the worker once the slider rests.
-  ImGui::SetNextItemWidth(-60);
-  if (ImGui::SliderFloat("omega preview", &omega_ui_, 0.0f, 1.0f, "%.2f")) omega_changed_ = ImGui::GetTime();
+  ImGui::SetNextItemWidth(-100);
+  if (ImGui::SliderFloat("omega (live)", &omega_ui_, 0.0f, 1.0f, "%.2f")) omega_changed_ = ImGui::GetTime();
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("0: least support area, 1: keep support off high-quality (red) surfaces.\n"
                       "The optimum for this omega is computed as you move the slider.");
   if (const auto& pv = doc_.orient_preview()) {
     ImGui::Text("omega %.2f: cost %.4g -> %.4g", pv->omega, pv->before, pv->after);
     ImGui::Text("rotation %.0f, %.0f, %.0f deg", pv->rotate_deg[0], pv->rotate_deg[1], pv->rotate_deg[2]);
+    ImGui::Checkbox("show it as a ghost (blue)", &ghost_on_);
     ImGui::BeginDisabled(!model || !doc_.can_start());
     if (ImGui::Button("Apply this orientation")) guarded([&] { doc_.apply_orient_preview(); });
     ImGui::EndDisabled();

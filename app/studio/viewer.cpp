@@ -136,10 +136,10 @@ Rgb feature_color(const std::string& type) {
 
 void Viewer::release() {
   if (!mesh_program_) return;
-  const GLuint buffers[] = {mesh_vbo_, color_vbo_, mesh_ebo_, bed_vbo_, path_vbo_};
-  glDeleteBuffers(5, buffers);
-  const GLuint arrays[] = {mesh_vao_, bed_vao_, path_vao_};
-  glDeleteVertexArrays(3, arrays);
+  const GLuint buffers[] = {mesh_vbo_, color_vbo_, mesh_ebo_, bed_vbo_, path_vbo_, ghost_vbo_, ghost_ebo_};
+  glDeleteBuffers(7, buffers);
+  const GLuint arrays[] = {mesh_vao_, bed_vao_, path_vao_, ghost_vao_};
+  glDeleteVertexArrays(4, arrays);
   glDeleteProgram(mesh_program_);
   glDeleteProgram(line_program_);
   glDeleteProgram(clip_program_);
@@ -164,6 +164,32 @@ void Viewer::init() {
   glGenBuffers(1, &mesh_ebo_);
   glGenBuffers(1, &bed_vbo_);
   glGenBuffers(1, &path_vbo_);
+  glGenVertexArrays(1, &ghost_vao_);
+  glGenBuffers(1, &ghost_vbo_);
+  glGenBuffers(1, &ghost_ebo_);
+}
+
+void Viewer::set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
+  std::vector<float> pn;
+  pn.reserve(mesh.vertices.size() * 6);
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3d& p = mesh.vertices[i];
+    const Vec3d n = i < normals.size() ? normals[i] : Vec3d{0, 0, 1};
+    for (double v : {p.x, p.y, p.z, n.x, n.y, n.z}) pn.push_back(float(v));
+  }
+  glBindVertexArray(ghost_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, ghost_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(pn.size() * sizeof(float)), pn.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glDisableVertexAttribArray(2);  // one colour for the whole ghost (glVertexAttrib4f when drawn)
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ghost_ebo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.faces.size() * sizeof(Face)), mesh.faces.data(),
+               GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  ghost_indices_ = mesh.faces.size() * 3;
 }
 
 void Viewer::set_mesh(const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
@@ -343,6 +369,25 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
     if (!cut) glEnable(GL_CULL_FACE);
     glDrawElements(GL_TRIANGLES, GLsizei(index_count_), GL_UNSIGNED_INT, nullptr);
     glDisable(GL_CULL_FACE);
+  }
+  if (opt.show_ghost && ghost_indices_ > 0) {
+    // The candidate orientation over the scene, a third opaque, without writing depth.
+    glUseProgram(mesh_program_);
+    glUniformMatrix4fv(glGetUniformLocation(mesh_program_, "u_mvp"), 1, GL_FALSE, mvp.data());
+    const Vec3d e = cam.eye();
+    glUniform3f(glGetUniformLocation(mesh_program_, "u_eye"), float(e.x), float(e.y), float(e.z));
+    glUniform4f(glGetUniformLocation(mesh_program_, "u_brush"), 0, 0, 0, 0);
+    glBindVertexArray(ghost_vao_);
+    glVertexAttrib4f(2, 0.55f, 0.75f, 1.0f, 1.0f);
+    glEnable(GL_BLEND);
+    glBlendColor(0, 0, 0, 0.35f);
+    glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
+    glDepthMask(GL_FALSE);
+    glEnable(GL_CULL_FACE);
+    glDrawElements(GL_TRIANGLES, GLsizei(ghost_indices_), GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_CULL_FACE);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
   if (opt.show_paths && opt.max_layer >= 0 && size_t(opt.max_layer) < layer_end_.size()) {
     // The current layer in white over everything, so scrubbing shows where it is.

@@ -27,6 +27,7 @@ struct DrawOptions {
   bool brush_visible = false;
   Vec3d brush_center;          ///< build coordinates
   double brush_radius = 0;     ///< mm
+  bool show_ghost = false;     ///< the candidate orientation (set_ghost), translucent
 };
 
 class Viewer {
@@ -46,6 +47,9 @@ class Viewer {
   /// Support paths of `support` per layer; the object's of `object` too when given (same layers).
   void set_paths(const std::vector<LayerPaths>& support, const std::vector<LayerPaths>* object);
   void clear_paths();
+  /// A second, translucent copy of the model in another orientation (the ω preview's
+  /// candidate); an empty mesh removes it.
+  void set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& normals);
   /// Renders the scene into the off-screen cache (call when something in it changed).
   void render(const Camera& cam, int width, int height, double scene_radius, const DrawOptions& opt);
   /// Copies the cache to the window's framebuffer: an unchanged scene costs a blit, not a redraw.
@@ -59,6 +63,8 @@ class Viewer {
   unsigned bed_vao_ = 0, bed_vbo_ = 0;
   size_t bed_vertices_ = 0;
   unsigned path_vao_ = 0, path_vbo_ = 0;
+  unsigned ghost_vao_ = 0, ghost_vbo_ = 0, ghost_ebo_ = 0;
+  size_t ghost_indices_ = 0;
   std::vector<size_t> layer_end_;  ///< path vertices of layers 0..i
   unsigned fbo_ = 0, fbo_color_ = 0, fbo_depth_ = 0;
   int fbo_w_ = 0, fbo_h_ = 0;

@@ -258,6 +258,20 @@ TEST(StudioDocument, GenerateShowsPathsThenFiguresWithTheBaseline) {
   ASSERT_EQ(finish(d), "");
   ASSERT_TRUE(d.orient_preview().has_value());
   EXPECT_LE(d.orient_preview()->after, d.orient_preview()->before + 1e-12);
+  // The ghost is the model as Apply would place it.
+  ASSERT_NE(d.orient_preview()->mesh, nullptr);
+  EXPECT_NEAR(d.orient_preview()->mesh->bbox().min.z, 0.0, 1e-9);
+  const auto candidate = *d.orient_preview();
+  const auto before = d.settings().model.rotate_deg;
+  d.apply_orient_preview();
+  EXPECT_EQ(d.settings().model.rotate_deg, candidate.rotate_deg);
+  EXPECT_DOUBLE_EQ(d.settings().orient.omega, 0.0);
+  EXPECT_DOUBLE_EQ(d.orient_cost_after(), candidate.after);
+  ASSERT_EQ(d.placed_mesh().vertices.size(), candidate.mesh->vertices.size());
+  for (size_t v = 0; v < candidate.mesh->vertices.size(); v += 97)
+    EXPECT_LT(norm(d.placed_mesh().vertices[v] - candidate.mesh->vertices[v]), 1e-9) << "the ghost was the placement";
+  EXPECT_TRUE(d.undo()) << "Apply is an undo step";
+  EXPECT_EQ(d.settings().model.rotate_deg, before);
 }
 
 TEST(StudioDocument, FillByAngleCoversTheFlatTopOnly) {
