@@ -183,6 +183,14 @@ class App {
   uint64_t layer_view_preview_ = 0;  ///< the generation and layer whose fields were asked for
   int layer_view_layer_ = -1;
   double layer_changed_ = 0;
+  /// D's blocks and B's glyphs of the shown layer in mm, rebuilt when the fields or the
+  /// block size change (testing cells against S every frame halved the frame rate).
+  struct LayerViewCache {
+    const void* debug = nullptr;
+    int d_step = 0, b_step = 0;
+    std::vector<std::pair<Vec2d, uint32_t>> cells;    ///< block centre, colour
+    std::vector<std::pair<Vec2d, Vec2d>> glyphs;      ///< line ends
+  } lv_cache_;
   // orientation: manual rotation and the ω live preview
   std::array<float, 3> rot_edit_{};  ///< the rotation sliders while one is dragged
   bool rot_editing_ = false;

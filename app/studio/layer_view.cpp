@@ -131,6 +131,9 @@ void App::draw_layer_view() {
   const ImVec2 c0 = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  // Thousands of segments a frame: without anti-aliasing ImGui emits a third of the vertices.
+  const ImDrawListFlags aa = dl->Flags;
+  dl->Flags &= ~(ImDrawListFlags_AntiAliasedLines | ImDrawListFlags_AntiAliasedLinesUseTex | ImDrawListFlags_AntiAliasedFill);
   dl->AddRectFilled(c0, ImVec2(c0.x + avail.x, c0.y + avail.y), rgba(28, 29, 33));
   if (!box.empty() && avail.x > 20 && avail.y > 20) {
     const double bw = std::max(1.0, box.max.x - box.min.x), bh = std::max(1.0, box.max.y - box.min.y);
@@ -140,19 +143,38 @@ void App::draw_layer_view() {
     f.y1 = box.max.y;
     f.origin = ImVec2(c0.x + float((avail.x - bw * f.scale) / 2), c0.y + float((avail.y - bh * f.scale) / 2));
     dl->PushClipRect(c0, ImVec2(c0.x + avail.x, c0.y + avail.y), true);
-    if (d && o.D && d->grid.nx > 0) {
-      // D^i in blocks of about 3 px, white (0) to red (1), where S^i is.
-      const int step = std::max(1, int(std::ceil(3.0 / (d->grid.cell * f.scale))));
-      const float half = float(0.5 * d->grid.cell * step * f.scale);
-      for (int iy = 0; iy < d->grid.ny; iy += step)
-        for (int ix = 0; ix < d->grid.nx; ix += step) {
+    // D^i in blocks of about 4 px, white (0) to red (1), and B^i as line glyphs about every
+    // 14 px, where S^i is; both in mm, cached while the fields and the block sizes stay.
+    const int d_step = d ? std::max(1, int(std::ceil(4.0 / (d->grid.cell * f.scale)))) : 0;
+    const int b_step = d ? std::max(1, int(std::ceil(14.0 / (d->grid.cell * f.scale)))) : 0;
+    LayerViewCache& cache = lv_cache_;
+    if (d && d->grid.nx > 0 && (cache.debug != d || cache.d_step != d_step || cache.b_step != b_step)) {
+      cache = LayerViewCache{d, d_step, b_step, {}, {}};
+      for (int iy = 0; iy < d->grid.ny; iy += d_step)
+        for (int ix = 0; ix < d->grid.nx; ix += d_step) {
           const Vec2d c = d->grid.center(ix, iy);
           if (!geo::contains(d->S, geo::to_point(c))) continue;
           const float v = std::clamp(d->D[d->grid.index(ix, iy)], 0.0f, 1.0f);
           const int gb = int(235 * (1 - v)) + 20;
-          const ImVec2 s = f(c);
-          dl->AddRectFilled(ImVec2(s.x - half, s.y - half), ImVec2(s.x + half, s.y + half), rgba(255, gb, gb));
+          cache.cells.push_back({c, rgba(255, gb, gb)});
         }
+      const double len = 0.4 * b_step * d->grid.cell;
+      for (int iy = b_step / 2; iy < d->grid.ny; iy += b_step)
+        for (int ix = b_step / 2; ix < d->grid.nx; ix += b_step) {
+          const Vec2d c = d->grid.center(ix, iy);
+          if (!geo::contains(d->S, geo::to_point(c))) continue;
+          const double a = d->angle[d->grid.index(ix, iy)];
+          const Vec2d u{std::cos(a) * len, std::sin(a) * len};
+          cache.glyphs.push_back({c - u, c + u});
+        }
+    }
+    const bool cached = d && cache.debug == d;
+    if (cached && o.D) {
+      const float half = float(0.5 * d->grid.cell * d_step * f.scale);
+      for (const auto& [c, col] : cache.cells) {
+        const ImVec2 s = f(c);
+        dl->AddRectFilled(ImVec2(s.x - half, s.y - half), ImVec2(s.x + half, s.y + half), col);
+      }
     }
     if (o.paths && p->object_layers && size_t(l) < p->object_layers->size())
       draw_paths(dl, f, (*p->object_layers)[size_t(l)], rgba(120, 120, 130, 160), 1.0f);
@@ -164,19 +186,8 @@ void App::draw_layer_view() {
       if (o.E) draw_rings(dl, f, regions->E, rgba(240, 90, 200), 1.5f);
     }
     if (d && o.O) draw_rings(dl, f, d->O, rgba(255, 150, 40), 1.5f);
-    if (d && o.B && d->grid.nx > 0) {
-      // B^i as short line glyphs (a direction field: no arrow heads), about every 14 px.
-      const int step = std::max(1, int(std::ceil(14.0 / (d->grid.cell * f.scale))));
-      const double len = 0.4 * step * d->grid.cell;
-      for (int iy = step / 2; iy < d->grid.ny; iy += step)
-        for (int ix = step / 2; ix < d->grid.nx; ix += step) {
-          const Vec2d c = d->grid.center(ix, iy);
-          if (!geo::contains(d->S, geo::to_point(c))) continue;
-          const double a = d->angle[d->grid.index(ix, iy)];
-          const Vec2d u{std::cos(a) * len, std::sin(a) * len};
-          dl->AddLine(f(c - u), f(c + u), rgba(40, 40, 40), 1.5f);
-        }
-    }
+    if (cached && o.B)
+      for (const auto& [a, b] : cache.glyphs) dl->AddLine(f(a), f(b), rgba(40, 40, 40), 1.5f);
     if (d && o.lines) {
       int last = 1;
       for (const Streamline& sl : d->lines) last = std::max(last, sl.order);
@@ -193,6 +204,7 @@ void App::draw_layer_view() {
     dl->AddText(ImVec2(b0.x, b0.y - 16), rgba(230, 230, 230), "10 mm");
     dl->PopClipRect();
   }
+  dl->Flags = aa;
   ImGui::Dummy(avail);
   ImGui::End();
 }
