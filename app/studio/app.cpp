@@ -216,7 +216,7 @@ void App::frame() {
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
-  d.show_ghost = ghost_on_ && shown_ghost_ != nullptr;
+  d.show_ghost = ghost_on_ && orientation_open_ && shown_ghost_ != nullptr;
   key.ghost = d.show_ghost ? shown_ghost_ : nullptr;
   if (!(key == rendered_)) {
     viewer_.render(cam_, w, h, scene_radius_, d);

@@ -198,6 +198,7 @@ class App {
   std::string exported_;                     ///< "exported NAME ..." after Export
   const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds
   bool ghost_on_ = true;
+  bool orientation_open_ = false;  ///< the Orientation section is open (last frame)
   float omega_ui_ = 1.0f;
   double omega_changed_ = -1;  ///< when the ω slider last moved (-1: preview asked for)
   double cut_ = 0;  ///< clipping plane facing the camera, as a fraction of the model's depth (0: off)

@@ -230,7 +230,8 @@ void App::draw_tools_panel() {
     ImGui::TextDisabled(tool_ == Tool::Fill || tool_ == Tool::Planar ? "click a face to fill it with the value"
                                                                       : "left drag paints, Alt+wheel: radius");
   }
-  if (header("Orientation")) draw_orientation_section();
+  orientation_open_ = header("Orientation");  // the ω preview's ghost shows while it is open
+  if (orientation_open_) draw_orientation_section();
   if (header("Model")) draw_settings_section("model.");
   if (header("Supports", true)) {
     ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
