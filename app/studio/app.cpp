@@ -211,11 +211,14 @@ void App::frame() {
   d.brush_visible = cursor_hit_ && (tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth);
   d.brush_center = cursor_;
   d.brush_radius = radius_mm_;
+  d.brush_circle = doc_.brush_options().shape == BrushShape::Circle;
+  d.brush_axis = cursor_ray_;
   SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
+  key.circle = d.brush_circle;
   d.show_ghost = ghost_on_ && orientation_open_ && shown_ghost_ != nullptr;
   key.ghost = d.show_ghost ? shown_ghost_ : nullptr;
   if (!(key == rendered_)) {
@@ -350,6 +353,7 @@ void App::handle_input() {
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
       cursor_face_ = hit->face;
+      cursor_ray_ = d;
     }
   }
   if (!over_ui && io.MouseWheel != 0) {
@@ -393,6 +397,7 @@ void App::handle_input() {
       if (cursor_hit_ && (!last_dab_ || norm(cursor_ - *last_dab_) > 0.25 * radius_mm_)) {
         const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
                                : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
+        doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
         doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
         last_dab_ = cursor_;
       }
@@ -421,6 +426,7 @@ void App::paint(const std::vector<Vec3d>& points, double radius_mm, float value,
   if (!doc_.has_model()) throw Error(ErrorKind::BadInput, "no model is open");
   if (!(radius_mm > 0)) throw Error(ErrorKind::BadInput, "the brush radius must be > 0 mm");
   doc_.begin_stroke();
+  if (!script_view_dir_) doc_.brush_options().view_dir = cam_.forward();  // as seen in the window
   for (const Vec3d& p : points) doc_.dab(p, radius_mm, value, strength, mode);
   doc_.end_stroke();
 }

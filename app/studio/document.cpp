@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
@@ -88,6 +89,7 @@ void Document::start_open(const fs::path& path) {
     std::vector<float> q, saliency;
     Settings settings;
     bool project = false;
+    std::optional<TriangleMesh> refined;  ///< a project's refined mesh
     std::vector<std::string> messages;
   };
   const Settings current = settings_;
@@ -101,9 +103,10 @@ void Document::start_open(const fs::path& path) {
       l->q = std::move(p.quality);
       l->settings = p.settings;
       l->project = true;
+      l->refined = std::move(p.mesh);
     }
     progress("load", 0);
-    l->mesh = load_mesh(l->model);
+    l->mesh = l->refined ? std::move(*l->refined) : load_mesh(l->model);
     progress("validate", 0);
     const ValidationReport rep = validate_and_repair(l->mesh, l->model.string());
     l->messages = rep.messages();
@@ -119,8 +122,8 @@ void Document::start_open(const fs::path& path) {
     return [l](Document& d) {
       d.settings_ = l->settings;
       d.model_path_ = l->model;
-      d.saliency_ = l->saliency;
       d.field_ = std::make_unique<QualityField>(l->mesh, l->q, l->saliency);
+      d.mesh_version_ = d.field_->mesh_version();
       d.file_ = std::move(l->mesh);
       d.engine_ = std::make_shared<Engine>();  // a new model: a new session
       d.stroke_open_ = false;
@@ -135,11 +138,14 @@ void Document::start_open(const fs::path& path) {
   });
 }
 
-void Document::replace() {
-  // Supports of another placement would float in the wrong place: they go with it.
-  preview_.reset();
-  preview_stale_ = false;
-  layer_debug_.reset();
+void Document::replace(bool keep_preview) {
+  // Supports of another placement would float in the wrong place: they go with it
+  // (not after a refinement, which keeps the surface and so the placement).
+  if (!keep_preview) {
+    preview_.reset();
+    preview_stale_ = false;
+    layer_debug_.reset();
+  }
   caster_.reset();
   placed_ = file_;
   placed_.quality.clear();
@@ -160,6 +166,14 @@ void Document::replace() {
       for (Vec3d& v : placed_.vertices) v += shift;
     }
   }
+  compute_normals();
+  rebuild_caster();
+  to_placed_ = fit_affine_map(file_.vertices, placed_.vertices);
+  to_file_ = to_placed_ ? to_placed_->inverse() : std::nullopt;
+  ++geometry_version_;
+}
+
+void Document::compute_normals() {
   normals_.assign(placed_.vertices.size(), Vec3d{});
   for (size_t f = 0; f < placed_.faces.size(); ++f) {
     const Vec3d n = placed_.face_normal(f);  // area weighted
@@ -169,9 +183,34 @@ void Document::replace() {
     const double len = norm(n);
     n = len > 0 ? n / len : Vec3d{0, 0, 1};
   }
-  caster_ = std::make_unique<RayCaster>(placed_);
+}
+
+void Document::rebuild_caster() {
+  pick_mesh_ = placed_;
+  caster_ = std::make_unique<RayCaster>(pick_mesh_);
+  caster_stale_ = false;
+}
+
+void Document::sync_mesh() {
+  if (!field_ || field_->mesh_version() == mesh_version_) return;
+  file_ = field_->mesh();
+  mesh_version_ = field_->mesh_version();
+  if (!to_placed_) return replace(true);
+  // A refinement, its undo or redo: the old vertices stay where they are, new ones follow
+  // the placement's map (same surface, so the same placement).
+  const size_t n = std::min(placed_.vertices.size(), file_.vertices.size());
+  placed_.vertices.resize(n);
+  for (size_t v = n; v < file_.vertices.size(); ++v) placed_.vertices.push_back(to_placed_->apply(file_.vertices[v]));
+  placed_.faces = file_.faces;
+  compute_normals();
+  // Picking during a stroke stays on the mesh it was built for (the same surface); the
+  // ray caster is rebuilt once the stroke ends, not after every dab.
+  if (stroke_open_) caster_stale_ = true;
+  else rebuild_caster();
   ++geometry_version_;
 }
+
+const std::vector<float>& Document::saliency() const { return field_ ? field_->baseline() : kEmpty; }
 
 void Document::bump_quality() {
   ++quality_version_;
@@ -186,7 +225,9 @@ void Document::save_quality(const fs::path& ply) const {
 
 void Document::save_project(const fs::path& path) const {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  curvy::save_project(path, Project{model_path_, field_->values(), settings_});
+  Project p{model_path_, field_->values(), settings_, std::nullopt};
+  if (field_->mesh_refined()) p.mesh = field_->mesh();  // no file holds the refined mesh
+  curvy::save_project(path, p);
 }
 
 void Document::export_gcode(const fs::path& path) const {
@@ -204,6 +245,7 @@ std::optional<RayHit> Document::pick(const Vec3d& origin, const Vec3d& dir, doub
 }
 
 Vec3d Document::file_point(const RayHit& hit) const {
+  if (caster_stale_ && to_file_) return to_file_->apply(hit.point);  // hit.face is of pick_mesh_
   const Face& f = file_.faces[hit.face];
   return file_.vertices[f[0]] * (1 - hit.u - hit.v) + file_.vertices[f[1]] * hit.u + file_.vertices[f[2]] * hit.v;
 }
@@ -249,6 +291,9 @@ void Document::begin_stroke() {
   if (!field_ || stroke_open_) return;
   field_->begin_group("paint stroke");
   stroke_open_ = true;
+  stroke_faces_added_ = 0;
+  stroke_refine_s_ = 0;
+  stroke_limit_logged_ = false;
 }
 
 void Document::dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode) {
@@ -259,13 +304,48 @@ void Document::dab(const Vec3d& file_center, double radius_mm, float value, doub
   s.value = value;
   s.strength = strength;
   s.mode = mode;
-  if (field_->brush(s) > 0) bump_quality();
+  s.falloff = brush_.falloff;
+  // Directions of the build (view, +Z) in the file's coordinates, where the field lives.
+  if (brush_.shape == BrushShape::Circle && to_file_) {
+    s.shape = BrushShape::Circle;
+    s.view_dir = normalized(to_file_->apply_linear(brush_.view_dir));
+  }
+  if (brush_.overhangs_only) {
+    OverhangFilter o;
+    o.up = to_file_ ? normalized(to_file_->apply_linear({0, 0, 1})) : Vec3d{0, 0, 1};
+    o.phi_t_rad = deg_to_rad(settings_.support.overhang_angle_deg);
+    o.bed_level = std::numeric_limits<double>::infinity();
+    for (const Vec3d& v : file_.vertices) o.bed_level = std::min(o.bed_level, dot(v, o.up));
+    o.bed_tol = kOnBedTolMm / mm_per_unit();
+    s.overhangs_only = o;
+  }
+  // Coarse faces under the rim are split to radius / 3 first (refine.hpp), so the
+  // stroke changes Q where it is and nowhere else.
+  if (brush_.refine) s.refine_edge = s.radius * brush_.refine_per_radius;
+  const size_t changed = field_->brush(s);
+  const RefineReport& r = field_->last_refinement();
+  stroke_faces_added_ += r.faces_added;
+  stroke_refine_s_ += r.seconds;
+  if (!r.limit_message.empty() && !stroke_limit_logged_) {
+    log_.push_back("refinement: " + r.limit_message);
+    stroke_limit_logged_ = true;
+  }
+  const bool refined = field_->mesh_version() != mesh_version_;
+  sync_mesh();
+  if (changed > 0 || refined) bump_quality();
 }
 
 void Document::end_stroke() {
   if (!field_ || !stroke_open_) return;
   field_->end_group();
   stroke_open_ = false;
+  if (caster_stale_) rebuild_caster();
+  if (stroke_faces_added_ > 0) {
+    char line[200];
+    std::snprintf(line, sizeof line, "refined %zu faces under the stroke in %.1f ms (the mesh has %zu faces)",
+                  stroke_faces_added_, 1e3 * stroke_refine_s_, file_.faces.size());
+    log_.push_back(line);
+  }
 }
 
 void Document::fill_by_angle(uint32_t face, double max_angle_deg, float value) {
@@ -281,31 +361,40 @@ void Document::fill_planar(uint32_t face, float value) {
 
 bool Document::undo() {
   end_stroke();
-  if (field_ && !rot_undo_.empty() && rot_undo_.back().q_depth == field_->undo_depth()) {
-    // The rotation came after every stroke still on the stack: it goes first.
+  if (!field_) return false;
+  // One timeline: a rotation recorded after every stroke still on Q's stack goes first
+  // (or when Q has nothing left, e.g. its oldest steps were dropped by the history limit).
+  if (!rot_undo_.empty() && (rot_undo_.back().q_depth >= field_->undo_depth() || !field_->can_undo())) {
     rot_redo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
     apply_rotation(rot_undo_.back().rotate_deg);
     rot_undo_.pop_back();
     return true;
   }
   in_history_ = true;
-  const bool done = field_ && field_->undo();
-  if (done) bump_quality();
+  const bool done = field_->undo();
+  if (done) {
+    sync_mesh();  // the stroke's refinement goes with it (placed under the current rotation)
+    bump_quality();
+  }
   in_history_ = false;
   return done;
 }
 
 bool Document::redo() {
   end_stroke();
-  if (field_ && !rot_redo_.empty() && rot_redo_.back().q_depth == field_->undo_depth()) {
+  if (!field_) return false;
+  if (!rot_redo_.empty() && (rot_redo_.back().q_depth <= field_->undo_depth() || !field_->can_redo())) {
     rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
     apply_rotation(rot_redo_.back().rotate_deg);
     rot_redo_.pop_back();
     return true;
   }
   in_history_ = true;
-  const bool done = field_ && field_->redo();
-  if (done) bump_quality();
+  const bool done = field_->redo();
+  if (done) {
+    sync_mesh();
+    bump_quality();
+  }
   in_history_ = false;
   return done;
 }
@@ -441,8 +530,10 @@ void Document::start_generate() {
   // Q per vertex of the model file's mesh, which is the session's model (same indexing).
   auto q = std::make_shared<std::vector<float>>(field_->values());
   auto placed = std::make_shared<TriangleMesh>(placed_);
-  std::shared_ptr<TriangleMesh> model;  // for a new session only
-  if (!engine_->session) {
+  std::shared_ptr<TriangleMesh> model;  // for a new session, or the refined mesh for the kept one
+  const uint64_t mv = field_->mesh_version();
+  const bool new_mesh = engine_->session && engine_->mesh_version != mv;
+  if (!engine_->session || new_mesh) {
     model = std::make_shared<TriangleMesh>(file_);
     model->quality = *q;
   }
@@ -460,11 +551,16 @@ void Document::start_generate() {
     if (!engine->session) {
       engine->session = std::make_unique<Session>(SessionModel{std::move(*model), ""}, s);
       engine->quality_version = qv;
+      engine->mesh_version = mv;
     } else {
       engine->session->set_settings(s);  // stales only the steps reading a changed key
     }
     Session& session = *engine->session;
-    if (engine->quality_version != qv) {
+    if (new_mesh) {  // refined (or undone): the slices stay, the pattern re-runs
+      session.set_model_mesh(std::move(*model), *q);
+      engine->mesh_version = mv;
+      engine->quality_version = qv;
+    } else if (engine->quality_version != qv) {
       session.set_quality(*q);  // a stroke: the support pattern only
       engine->quality_version = qv;
     }

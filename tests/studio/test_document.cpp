@@ -2,6 +2,7 @@
 // and undo, orientation folded into model.rotate_deg, generation parsed back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -119,6 +120,146 @@ void paint_face(Document& d, uint32_t face, float value) {
 std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A coarse CAD model (castle.stl: towers of 50 mm tall sliver triangles): a stroke
+// refines the mesh under the brush; the next generation keeps the slices (the
+// surface is the same) and re-runs the support pattern; undo takes the faces back.
+TEST(StudioDocument, RefiningStrokeKeepsTheSlicesAndUndoRemovesTheFaces) {
+  Document d;
+  d.set_setting("print.layer_height", "0.3");
+  d.set_setting("print.first_layer_height", "0.3");
+  d.start_open(test::shared_models_dir() / "castle.stl");
+  ASSERT_EQ(finish(d), "");
+  const size_t faces0 = d.placed_mesh().faces.size();
+  const std::vector<float> q0 = d.quality();
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const auto first = d.preview()->step_runs;
+
+  // A ray from the front (-Y) onto a tower wall at mid height.
+  const BBox3d b = d.placed_mesh().bbox();
+  const auto hit = d.pick({b.center().x, b.min.y - 20, 25}, {0, 1, 0});
+  ASSERT_TRUE(hit.has_value());
+  const uint64_t gv = d.geometry_version();
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 3, 1.0f, 1.0, BrushMode::Paint);
+  d.end_stroke();
+  EXPECT_TRUE(d.mesh_refined());
+  EXPECT_GT(d.stroke_faces_added(), 0u);
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0 + d.stroke_faces_added());
+  EXPECT_GT(d.geometry_version(), gv) << "the view gets the refined mesh";
+  EXPECT_EQ(d.quality().size(), d.placed_mesh().vertices.size());
+  EXPECT_EQ(d.saliency().size(), d.placed_mesh().vertices.size());
+  EXPECT_EQ(d.placed_normals().size(), d.placed_mesh().vertices.size());
+  EXPECT_NE(d.preview(), nullptr) << "a refinement keeps the placement and so the preview (stale)";
+  EXPECT_TRUE(d.preview_stale());
+
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const auto second = d.preview()->step_runs;
+  for (size_t k = 0; k < kSteps; ++k) {
+    const bool rerun = Step(k) == Step::SupportPattern || Step(k) == Step::GCode;
+    EXPECT_EQ(second[k], first[k] + (rerun ? 1u : 0u)) << step_name(Step(k));
+  }
+  bool support = false;
+  for (const auto& l : d.preview()->layers) support = support || l.has(PathRole::Support);
+  EXPECT_TRUE(support) << "the castle's ledges are supported";
+
+  // The project keeps the refined mesh, and reopens with it.
+  const auto dir = test::temp_dir("studio_doc_refined");
+  d.save_project(dir / "castle.json");
+  Document again;
+  again.start_open(dir / "castle.json");
+  ASSERT_EQ(finish(again), "");
+  EXPECT_EQ(again.placed_mesh().faces.size(), d.placed_mesh().faces.size());
+  EXPECT_EQ(again.quality(), d.quality());
+
+  ASSERT_TRUE(d.undo());
+  EXPECT_FALSE(d.mesh_refined());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0);
+  EXPECT_EQ(d.quality(), q0);
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_EQ(d.preview()->step_runs[size_t(Step::Slice)], first[size_t(Step::Slice)]) << "undo keeps the slices too";
+  ASSERT_TRUE(d.redo());
+  EXPECT_TRUE(d.mesh_refined());
+}
+
+// Refining strokes and rotations in one undo timeline (castle.stl): a rotation after a
+// refining stroke places the refined mesh; a stroke under the new rotation refines and
+// places its new vertices there; undo walks back stroke, rotation, stroke, each time
+// with placed_mesh() what a fresh placement of the mesh at that step gives.
+TEST(StudioDocument, RotationBetweenRefiningStrokesUndoesInOneTimeline) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "castle.stl");
+  ASSERT_EQ(finish(d), "");
+  const auto dir = test::temp_dir("studio_doc_refine_rotate");
+  // placed_mesh() against the saved mesh placed afresh by the current settings.
+  const auto expect_placed = [&](const char* what) {
+    d.save_quality(dir / "m.ply");
+    TriangleMesh m = load_mesh(dir / "m.ply");
+    place_on_bed(m, placement_options(d.settings()));
+    ASSERT_EQ(m.vertices.size(), d.placed_mesh().vertices.size()) << what;
+    ASSERT_EQ(m.faces, d.placed_mesh().faces) << what;
+    double worst = 0;
+    for (size_t v = 0; v < m.vertices.size(); ++v) worst = std::max(worst, norm(m.vertices[v] - d.placed_mesh().vertices[v]));
+    EXPECT_LT(worst, 1e-3) << what;  // mm; the PLY holds floats
+    EXPECT_EQ(d.quality().size(), m.vertices.size()) << what;
+    EXPECT_EQ(d.placed_normals().size(), m.vertices.size()) << what;
+  };
+  // A refining stroke where a ray from -Y meets the model at mid height.
+  const auto stroke = [&](float value) {
+    const BBox3d b = d.placed_mesh().bbox();
+    const auto hit = d.pick({b.center().x, b.min.y - 20, b.center().z}, {0, 1, 0});
+    ASSERT_TRUE(hit.has_value());
+    const size_t faces = d.placed_mesh().faces.size();
+    d.begin_stroke();
+    d.dab(d.file_point(*hit), 3, value, 1.0, BrushMode::Paint);
+    d.end_stroke();
+    EXPECT_GT(d.placed_mesh().faces.size(), faces) << "the stroke refined the mesh";
+  };
+  const std::array<double, 3> r0 = d.settings().model.rotate_deg;
+  const size_t faces0 = d.placed_mesh().faces.size();
+  const std::vector<float> q0 = d.quality();
+  stroke(1.0f);
+  const size_t faces1 = d.placed_mesh().faces.size();
+  const std::vector<float> q1 = d.quality();
+  d.set_rotation({90, 0, 0});
+  expect_placed("rotated after a refining stroke");
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  stroke(0.0f);
+  expect_placed("refined under the rotation");
+  const size_t faces2 = d.placed_mesh().faces.size();
+  const std::vector<float> q2 = d.quality();
+
+  ASSERT_TRUE(d.undo());  // stroke 2
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  expect_placed("stroke 2 undone");
+  ASSERT_TRUE(d.undo());  // the rotation: the refinement of stroke 1 stays
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  expect_placed("rotation undone");
+  ASSERT_TRUE(d.undo());  // stroke 1
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0);
+  EXPECT_EQ(d.quality(), q0);
+  EXPECT_FALSE(d.mesh_refined());
+  expect_placed("stroke 1 undone");
+  EXPECT_FALSE(d.undo());
+
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces2);
+  EXPECT_EQ(d.quality(), q2);
+  expect_placed("all redone");
+  EXPECT_FALSE(d.redo());
 }
 
 TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
