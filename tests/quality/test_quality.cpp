@@ -155,6 +155,22 @@ TEST(QualityField, GroupedStrokeIsOneUndoStep) {
   EXPECT_GT(q.value(5 * 11 + 2), 0.0f);
 }
 
+// undo_depth() is a position in the history (the Studio keeps rotations beside Q's
+// steps by it): dropping the oldest steps by the history limit does not move it.
+TEST(QualityField, UndoDepthCountsStepsDroppedByTheHistoryLimit) {
+  QualityField q(make_grid(11));
+  q.set_history_limit_bytes(1);  // only the newest step is kept
+  for (int i = 0; i < 4; ++i) {
+    q.clear(0.1f * float(i + 1));
+    EXPECT_EQ(q.undo_depth(), size_t(i + 1));
+  }
+  ASSERT_TRUE(q.undo());
+  EXPECT_EQ(q.undo_depth(), 3u);
+  EXPECT_FALSE(q.undo()) << "the older steps were dropped";
+  ASSERT_TRUE(q.redo());
+  EXPECT_EQ(q.undo_depth(), 4u);
+}
+
 TEST(QualityField, FillByAngleStopsAtCreases) {
   // On a 20-sided cylinder neighbouring sides differ by 18 degrees.
   const TriangleMesh cyl = test::make_cylinder(10, 10, 20);

@@ -2,7 +2,9 @@
 // and undo, orientation folded into model.rotate_deg, generation parsed back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <thread>
@@ -84,7 +86,11 @@ TEST(StudioDocument, OpenPaintUndoGenerateExport) {
   const auto out = test::temp_dir("studio_doc") / "u.gcode";
   d.export_gcode(out);
   const ParsedGcode g = parse_gcode_file(out);
-  EXPECT_EQ(g.layer_z.size(), d.preview()->layers.size());
+  // Every layer of the G-code is a layer of the preview (which also has the empty ones).
+  size_t found = 0;
+  for (double z : g.layer_z)
+    for (const auto& l : d.preview()->layers) found += std::fabs(l.z_mm - z) < 1e-6 ? 1 : 0;
+  EXPECT_EQ(found, g.layer_z.size());
   d.set_setting("support.d_max", "3");
   EXPECT_TRUE(d.preview_stale());
 }
@@ -96,6 +102,18 @@ void paint_top(Document& d, float value) {
   ASSERT_TRUE(hit.has_value());
   d.begin_stroke();
   d.dab(d.file_point(*hit), 30, value, 1.0, BrushMode::Paint);
+  d.end_stroke();
+}
+
+/// One stroke of `value` on face `face` of the placed mesh (a ray onto its centre along its normal).
+void paint_face(Document& d, uint32_t face, float value) {
+  const TriangleMesh& m = d.placed_mesh();
+  const Vec3d c = (m.vertices[m.faces[face][0]] + m.vertices[m.faces[face][1]] + m.vertices[m.faces[face][2]]) * (1.0 / 3);
+  const Vec3d n = m.face_normal(face) * (1.0 / norm(m.face_normal(face)));
+  const auto hit = d.pick(c + n * 5.0, n * -1.0);
+  ASSERT_TRUE(hit.has_value());
+  d.begin_stroke();
+  d.dab(d.file_point(*hit), 5, value, 1.0, BrushMode::Paint);
   d.end_stroke();
 }
 
@@ -168,6 +186,82 @@ TEST(StudioDocument, RefiningStrokeKeepsTheSlicesAndUndoRemovesTheFaces) {
   EXPECT_TRUE(d.mesh_refined());
 }
 
+// Refining strokes and rotations in one undo timeline (castle.stl): a rotation after a
+// refining stroke places the refined mesh; a stroke under the new rotation refines and
+// places its new vertices there; undo walks back stroke, rotation, stroke, each time
+// with placed_mesh() what a fresh placement of the mesh at that step gives.
+TEST(StudioDocument, RotationBetweenRefiningStrokesUndoesInOneTimeline) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "castle.stl");
+  ASSERT_EQ(finish(d), "");
+  const auto dir = test::temp_dir("studio_doc_refine_rotate");
+  // placed_mesh() against the saved mesh placed afresh by the current settings.
+  const auto expect_placed = [&](const char* what) {
+    d.save_quality(dir / "m.ply");
+    TriangleMesh m = load_mesh(dir / "m.ply");
+    place_on_bed(m, placement_options(d.settings()));
+    ASSERT_EQ(m.vertices.size(), d.placed_mesh().vertices.size()) << what;
+    ASSERT_EQ(m.faces, d.placed_mesh().faces) << what;
+    double worst = 0;
+    for (size_t v = 0; v < m.vertices.size(); ++v) worst = std::max(worst, norm(m.vertices[v] - d.placed_mesh().vertices[v]));
+    EXPECT_LT(worst, 1e-3) << what;  // mm; the PLY holds floats
+    EXPECT_EQ(d.quality().size(), m.vertices.size()) << what;
+    EXPECT_EQ(d.placed_normals().size(), m.vertices.size()) << what;
+  };
+  // A refining stroke where a ray from -Y meets the model at mid height.
+  const auto stroke = [&](float value) {
+    const BBox3d b = d.placed_mesh().bbox();
+    const auto hit = d.pick({b.center().x, b.min.y - 20, b.center().z}, {0, 1, 0});
+    ASSERT_TRUE(hit.has_value());
+    const size_t faces = d.placed_mesh().faces.size();
+    d.begin_stroke();
+    d.dab(d.file_point(*hit), 3, value, 1.0, BrushMode::Paint);
+    d.end_stroke();
+    EXPECT_GT(d.placed_mesh().faces.size(), faces) << "the stroke refined the mesh";
+  };
+  const std::array<double, 3> r0 = d.settings().model.rotate_deg;
+  const size_t faces0 = d.placed_mesh().faces.size();
+  const std::vector<float> q0 = d.quality();
+  stroke(1.0f);
+  const size_t faces1 = d.placed_mesh().faces.size();
+  const std::vector<float> q1 = d.quality();
+  d.set_rotation({90, 0, 0});
+  expect_placed("rotated after a refining stroke");
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  stroke(0.0f);
+  expect_placed("refined under the rotation");
+  const size_t faces2 = d.placed_mesh().faces.size();
+  const std::vector<float> q2 = d.quality();
+
+  ASSERT_TRUE(d.undo());  // stroke 2
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  expect_placed("stroke 2 undone");
+  ASSERT_TRUE(d.undo());  // the rotation: the refinement of stroke 1 stays
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  expect_placed("rotation undone");
+  ASSERT_TRUE(d.undo());  // stroke 1
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces0);
+  EXPECT_EQ(d.quality(), q0);
+  EXPECT_FALSE(d.mesh_refined());
+  expect_placed("stroke 1 undone");
+  EXPECT_FALSE(d.undo());
+
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces1);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.placed_mesh().faces.size(), faces2);
+  EXPECT_EQ(d.quality(), q2);
+  expect_placed("all redone");
+  EXPECT_FALSE(d.redo());
+}
+
 TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
   Document d;
   d.start_open(test::shared_models_dir() / "u_overhang.obj");
@@ -211,6 +305,114 @@ TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
   fresh.export_gcode(dir / "full.gcode");
   EXPECT_TRUE(read_text(dir / "incremental.gcode") == read_text(dir / "full.gcode"))
       << "the incremental G-code differs from a full run's";
+}
+
+TEST(StudioDocument, RotationAndLayFlatAreUndoStepsBetweenStrokes) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  const std::array<double, 3> r0 = d.settings().model.rotate_deg;
+  const std::vector<float> q0 = d.quality();
+  paint_top(d, 1.0f);  // stroke 1
+  const std::vector<float> q1 = d.quality();
+  d.set_rotation({90, 0, 0});
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  EXPECT_NEAR(d.placed_mesh().bbox().min.z, 0.0, 1e-9) << "dropped on the bed again";
+  // Lay flat on a side face (one whose normal is horizontal): it then points straight down.
+  uint32_t side = 0;
+  bool found = false;
+  for (uint32_t f = 0; f < d.placed_mesh().faces.size() && !found; ++f) {
+    const Vec3d n = d.placed_mesh().face_normal(f);
+    if (std::fabs(n.z) < 1e-6 * norm(n) && norm(n) > 0) side = f, found = true;
+  }
+  ASSERT_TRUE(found);
+  d.lay_flat(side);
+  const TriangleMesh& m = d.placed_mesh();
+  const Vec3d n = m.face_normal(side);
+  EXPECT_LT(n.z / norm(n), -1 + 1e-9) << "the face points down";
+  for (uint32_t v : m.faces[side]) EXPECT_NEAR(m.vertices[v].z, 0.0, 1e-6) << "and rests on the bed";
+  const std::array<double, 3> flat = d.settings().model.rotate_deg;
+  paint_face(d, side, 0.0f);  // stroke 2
+  // Undo walks back: stroke 2, lay flat, rotation, stroke 1; redo forward again.
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, flat);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  EXPECT_EQ(d.quality(), q1);
+  ASSERT_TRUE(d.undo());
+  EXPECT_EQ(d.quality(), q0);
+  EXPECT_FALSE(d.undo());
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.quality(), q1);
+  EXPECT_EQ(d.settings().model.rotate_deg, r0);
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, (std::array<double, 3>{90, 0, 0}));
+  ASSERT_TRUE(d.redo());
+  EXPECT_EQ(d.settings().model.rotate_deg, flat);
+  ASSERT_TRUE(d.redo());
+  EXPECT_NE(d.quality(), q1);
+  EXPECT_FALSE(d.redo());
+  EXPECT_THROW(d.set_rotation({std::nan(""), 0, 0}), Error);
+}
+
+TEST(StudioDocument, GenerateShowsPathsThenFiguresWithTheBaseline) {
+  Document d;
+  d.start_open(test::shared_models_dir() / "u_overhang.obj");
+  ASSERT_EQ(finish(d), "");
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  const SupportPreview* p = d.preview();
+  ASSERT_NE(p, nullptr);
+  ASSERT_TRUE(p->stats.ready);
+  ASSERT_NE(p->gcode, nullptr);
+  ASSERT_NE(p->object_layers, nullptr);
+  EXPECT_EQ(p->object_layers->size(), p->layers.size());
+  EXPECT_LE(p->view_seconds, p->seconds);
+  EXPECT_GT(p->stats.print.support_filament_mm, 0.0);
+  EXPECT_GT(p->baseline.print.support_filament_mm, 0.0);
+  EXPECT_GT(p->stats.contact.contact_area_mm2, 0.0);
+  EXPECT_GT(p->baseline.contact.contact_area_mm2, 0.0);
+  // The G-code's support filament is what the preview's support paths carry (one flow rule).
+  double mm = 0;
+  for (const auto& l : p->layers)
+    for (const auto& path : l.paths) mm += path.role == PathRole::Support ? path.filament_mm : 0;
+  EXPECT_NEAR(mm, p->stats.print.support_filament_mm, 0.01 * mm);
+  // The layer view's fields for a layer with support.
+  size_t k = 0;
+  for (const auto& l : p->regions->support.layers)
+    if (!l.S.empty()) k = l.index;
+  d.start_layer_view(k);
+  ASSERT_EQ(finish(d), "");
+  ASSERT_NE(d.layer_debug(), nullptr);
+  EXPECT_EQ(d.layer_debug()->index, k);
+  EXPECT_FALSE(d.layer_debug()->D.empty());
+  EXPECT_EQ(d.preview()->step_runs[size_t(Step::GCode)], p->step_runs[size_t(Step::GCode)]);
+  // A preview job gives way to a real one.
+  d.start_orient_preview(0.5);
+  d.start_generate();
+  ASSERT_EQ(finish(d), "");
+  EXPECT_FALSE(d.orient_preview().has_value());
+  d.start_orient_preview(0.0);
+  ASSERT_EQ(finish(d), "");
+  ASSERT_TRUE(d.orient_preview().has_value());
+  EXPECT_LE(d.orient_preview()->after, d.orient_preview()->before + 1e-12);
+  // The ghost is the model as Apply would place it.
+  ASSERT_NE(d.orient_preview()->mesh, nullptr);
+  EXPECT_NEAR(d.orient_preview()->mesh->bbox().min.z, 0.0, 1e-9);
+  const auto candidate = *d.orient_preview();
+  const auto before = d.settings().model.rotate_deg;
+  d.apply_orient_preview();
+  EXPECT_EQ(d.settings().model.rotate_deg, candidate.rotate_deg);
+  EXPECT_DOUBLE_EQ(d.settings().orient.omega, 0.0);
+  EXPECT_DOUBLE_EQ(d.orient_cost_after(), candidate.after);
+  ASSERT_EQ(d.placed_mesh().vertices.size(), candidate.mesh->vertices.size());
+  for (size_t v = 0; v < candidate.mesh->vertices.size(); v += 97)
+    EXPECT_LT(norm(d.placed_mesh().vertices[v] - candidate.mesh->vertices[v]), 1e-9) << "the ghost was the placement";
+  EXPECT_TRUE(d.undo()) << "Apply is an undo step";
+  EXPECT_EQ(d.settings().model.rotate_deg, before);
 }
 
 TEST(StudioDocument, FillByAngleCoversTheFlatTopOnly) {

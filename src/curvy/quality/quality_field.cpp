@@ -133,6 +133,7 @@ void QualityField::push(Edit e) {
   while (undo_.size() > 1 && total > history_limit_) {
     total -= undo_.front().bytes();
     undo_.erase(undo_.begin());
+    ++dropped_;
   }
 }
 

@@ -135,6 +135,10 @@ class QualityField {
   void end_group();
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }
+  /// Position in the history: steps done so far, counting those dropped by the history
+  /// limit (for a caller keeping other steps in the same timeline; dropping old steps
+  /// does not move it).
+  size_t undo_depth() const { return dropped_ + undo_.size(); }
   /// Name of the step undo() would revert ("" when none).
   std::string undo_name() const { return undo_.empty() ? std::string() : undo_.back().name; }
   bool undo();
@@ -182,6 +186,7 @@ class QualityField {
   std::vector<float> q_, baseline_;
   std::vector<Edit> undo_, redo_;
   size_t history_limit_ = size_t(256) << 20;
+  size_t dropped_ = 0;  ///< oldest steps dropped by the history limit
   // Open group: accumulated edit and vertex -> slot in it.
   bool grouping_ = false;
   Edit group_;
