@@ -1,7 +1,13 @@
 // curvy analyze OUT.gcode [--json]: printability figures of the supports in a G-code
 // (ours, PrusaSlicer's or CuraEngine's): amounts, support inside the object, bridging
 // spans, crossing angles, spacing.
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
 
 #include "commands.hpp"
 #include "curvy/analysis/support_analysis.hpp"
@@ -17,18 +23,59 @@ struct AnalyzeArgs {
   SupportAnalysisOptions opt;
 };
 
+/// A scratch file for the per-layer rows, removed when done.
+struct RowsFile {
+  std::filesystem::path path;
+  std::ofstream out;
+  RowsFile() {
+    std::error_code ec;
+    path = std::filesystem::temp_directory_path(ec) / ("curvy-analyze-rows." + std::to_string(::getpid()));
+    out.open(path, std::ios::binary | std::ios::trunc);
+    if (ec || !out) throw Error(ErrorKind::Io, "cannot create a temporary file for the per-layer rows; check TMPDIR");
+  }
+  ~RowsFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+};
+
 int run_analyze(const AnalyzeArgs& a) {
   OutputSet io;  // no outputs, but the same input checks as every command
   io.add_input(a.gcode, "the G-code file");
-  const ParsedGcode g = parse_gcode_file(a.gcode);
-  if (g.moves.empty())  // a mesh, an image, random bytes: not an empty print
+  // Streamed layer by layer: memory follows the largest layer, not the file. The rows
+  // per layer go to a scratch file as they come and are copied out at the end.
+  SupportAnalysisOptions opt = a.opt;
+  opt.keep_per_layer = false;
+  std::unique_ptr<RowsFile> rows;
+  if (a.json || a.layers) {
+    rows = std::make_unique<RowsFile>();
+    opt.on_layer = [&](const SupportLayerFigures& f) {
+      if (a.json) rows->out << support_layer_json(f, opt) << '\0';
+      else rows->out << support_layer_table_row(f);
+      if (!rows->out) throw Error(ErrorKind::Io, "cannot write the per-layer rows to a temporary file; check TMPDIR");
+    };
+  }
+  size_t moves = 0;
+  const SupportAnalysis r = analyze_gcode_file(a.gcode, opt, a.gcode, &moves);
+  if (moves == 0)  // a mesh, an image, random bytes: not an empty print
     throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
-  const SupportAnalysis r = analyze_supports(g, a.opt, a.gcode);
-  if (a.json) std::printf("%s\n", support_analysis_json(r).c_str());
-  else std::fputs(support_analysis_table(r, a.layers).c_str(), stdout);
+  if (rows) {
+    rows->out.close();
+    std::ifstream in(rows->path, std::ios::binary);
+    if (a.json) {
+      write_support_analysis_json(std::cout, r, in);
+    } else {
+      std::cout << support_analysis_table(r, false);
+      if (in.peek() != std::ifstream::traits_type::eof()) std::cout << "\n" << support_layer_table_header() << in.rdbuf();
+    }
+    std::cout.flush();
+  } else {
+    std::fputs(support_analysis_table(r, false).c_str(), stdout);
+  }
   if (!a.quiet && r.support_layers == 0) std::fprintf(stderr, "curvy: %s: no support extrusions found\n", a.gcode.c_str());
   return 0;
 }
+
 }  // namespace
 
 Command add_analyze_command(CLI::App& app) {

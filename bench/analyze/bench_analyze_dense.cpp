@@ -4,6 +4,9 @@
 // segment count. Plain timer, one run per size (wall seconds).
 // Usage: bench_analyze_dense [SEGMENTS_PER_LAYER ...] [--random]
 //   --random: straight lines at random angles across a 100 mm square instead.
+//        bench_analyze_dense --write-dense SEGMENTS FILE        the dense two-layer G-code, for `curvy analyze`
+//        bench_analyze_dense --write-tiny-layers LAYERS FILE    LAYERS layers of 0.2 mm, each a 2 mm support
+//          line under a 1 mm object square (4 + 1 moves): the many-layers case (bench/analyze/run)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -55,9 +58,44 @@ std::string dense_gcode(size_t segments, bool random) {
   return s;
 }
 
+/// `layers` tiny layers: even ones a support line, odd ones an object square on it.
+void write_tiny_layers(size_t layers, const char* path) {
+  std::FILE* f = std::fopen(path, "w");
+  if (!f) {
+    std::perror(path);
+    std::exit(1);
+  }
+  std::fputs("; tiny layers bench\nG21\nG90\nM83\n", f);
+  for (size_t l = 0; l < layers; ++l) {
+    const double z = 0.2 * double(l + 1);
+    std::fprintf(f, ";LAYER_CHANGE\n;Z:%.2f\n;HEIGHT:0.2\nG1 Z%.2f\n", z, z);
+    if (l % 2 == 0) {
+      std::fputs(";TYPE:Support material\n;WIDTH:0.4\nG0 X10 Y10.5\nG1 X12 Y10.5 E0.05\n", f);
+    } else {
+      std::fputs(";TYPE:External perimeter\n;WIDTH:0.45\nG0 X10.5 Y10\nG1 X11.5 Y10 E0.03\nG1 X11.5 Y11 E0.03\n"
+                 "G1 X10.5 Y11 E0.03\nG1 X10.5 Y10 E0.03\n", f);
+    }
+  }
+  std::fclose(f);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::strcmp(argv[1], "--write-tiny-layers") == 0) {
+    write_tiny_layers(size_t(std::atof(argv[2])), argv[3]);
+    return 0;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "--write-dense") == 0) {
+    const std::string text = dense_gcode(size_t(std::atof(argv[2])), false);
+    std::FILE* f = std::fopen(argv[3], "w");
+    if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
+      std::perror(argv[3]);
+      return 1;
+    }
+    std::fclose(f);
+    return 0;
+  }
   std::vector<size_t> sizes;
   bool random = false;
   for (int i = 1; i < argc; ++i) {

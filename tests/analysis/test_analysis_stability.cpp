@@ -3,6 +3,8 @@
 // coordinates (G91, whose running sums round differently), gives the same figures.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -197,6 +199,108 @@ TEST(Arcs, AnArcFittedFileMeasuresAsItsLinearisedTwin) {
   EXPECT_NEAR(a.spans.contact_length_mm, l.spans.contact_length_mm, 0.01 * l.spans.contact_length_mm);
   EXPECT_NEAR(a.object_length_mm, l.object_length_mm, 1e-3 * l.object_length_mm);
   EXPECT_NEAR(a.object_length_mm, kPi * (8 + 10 + 12 + 14 + 16), 0.01 * a.object_length_mm);
+}
+
+
+// --- Streaming (issue 9): the file layer by layer, on grids of straight runs ---
+
+/// The file without its layer comments: layers come from the Z of extrusion.
+std::string without_layer_comments(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind(";LAYER", 0) != 0) out += line + "\n";
+  return out;
+}
+
+class Streaming : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Streaming, StreamedFileGivesTheFiguresOfTheParsedFile) {
+  const std::filesystem::path path = std::filesystem::path(CURVY_ANALYSIS_TEST_DATA) / GetParam();
+  const SupportAnalysis whole = analyze_supports(parse_gcode_file(path));
+  size_t moves = 0;
+  const SupportAnalysis streamed = analyze_gcode_file(path, {}, "", &moves);
+  EXPECT_EQ(moves, parse_gcode_file(path).moves.size());
+  EXPECT_EQ(streamed.slicer, whole.slicer);
+  EXPECT_NEAR(streamed.support_volume_mm3, whole.support_volume_mm3, 1e-9);
+  ASSERT_GT(whole.total.angles.count, 0u);
+  expect_same(whole, streamed);
+  // Widths from E and layers without comments (inferred from Z) stream alike.
+  const std::string bare = without_layer_comments(test::read_file(path));
+  ASSERT_EQ(bare.find(";LAYER"), std::string::npos);
+  const SupportAnalysis bare_whole = analyze_supports(parse_gcode_text(bare));
+  EXPECT_GT(bare_whole.layers, 10u);
+  expect_same(bare_whole, analyze_gcode_text(bare));
+}
+
+/// Every number of `expected` (JSON) is in `got` within tol; names the first that is not.
+void expect_json_near(const nlohmann::json& expected, const nlohmann::json& got, const std::string& where) {
+  if (expected.is_object()) {
+    for (auto it = expected.begin(); it != expected.end(); ++it) {
+      if (it.key() == "source") continue;
+      ASSERT_TRUE(got.contains(it.key())) << where << "." << it.key();
+      expect_json_near(*it, got[it.key()], where + "." + it.key());
+    }
+  } else if (expected.is_array()) {
+    ASSERT_EQ(expected.size(), got.size()) << where;
+    for (size_t i = 0; i < expected.size(); ++i) expect_json_near(expected[i], got[i], where + "[" + std::to_string(i) + "]");
+  } else if (expected.is_number()) {
+    // The JSON rounds to 1e-4: allow one step of it, and round-off.
+    const double e = expected.get<double>(), g = got.get<double>();
+    ASSERT_LE(std::abs(e - g), 1.01e-4 + 1e-9 * std::abs(e)) << where << ": " << e << " then, " << g << " now";
+  } else {
+    ASSERT_EQ(expected, got) << where;
+  }
+}
+
+TEST_P(Streaming, SameFiguresAsTheWholeFileAnalysis) {
+  const std::filesystem::path dir(CURVY_ANALYSIS_TEST_DATA);
+  const std::string name = GetParam();
+  const auto expected =
+      nlohmann::json::parse(test::read_file(dir / (name.substr(0, name.find('.')) + ".analysis.json")));
+  const auto got = nlohmann::json::parse(support_analysis_json(analyze_gcode_file(dir / name)));
+  expect_json_near(expected, got, name);
+}
+
+INSTANTIATE_TEST_SUITE_P(Peers, Streaming, ::testing::Values("prusa_u.gcode", "cura_u.gcode"),
+                         [](const auto& i) { return std::string(i.param).substr(0, 5); });
+
+/// Support lines x = 1, 3, ..., 9 and, above, object lines across them (along x, and at
+/// 45 degrees), every extrusion cut into `pieces` collinear moves.
+std::string crossing_lines(int pieces) {
+  test::GcodeBuilder b;
+  auto line = [&](double x0, double y0, double x1, double y1) {
+    b.travel(x0, y0);
+    for (int k = 1; k <= pieces; ++k)
+      b.line(x0 + (x1 - x0) * k / pieces, y0 + (y1 - y0) * k / pieces, 0.1 / pieces);
+  };
+  b.layer(0.2).type("Support material").width(0.4);
+  for (int i = 0; i < 5; ++i) line(1 + 2 * i, 0, 1 + 2 * i, 10);
+  b.layer(0.4).type("Internal infill").width(0.45);
+  for (int k = 0; k < 4; ++k) line(0, 1.5 + 2 * k, 10, 1.5 + 2 * k);
+  b.type("External perimeter");
+  line(0, 0.2, 9.8, 10);
+  return b.str();
+}
+
+TEST(AnalysisStreaming, LinesCutIntoCrumbsKeepTheirFigures) {
+  // 10 mm lines in 400 pieces of 0.025 mm (4000 segments a layer): the grids see
+  // straight runs, and the figures are those of the uncut lines within 0.001 mm.
+  const SupportAnalysis whole = analyze_gcode_text(crossing_lines(1));
+  const SupportAnalysis crumbs = analyze_gcode_text(crossing_lines(400));
+  const SupportLayerFigures &a = whole.total, &b = crumbs.total;
+  ASSERT_EQ(a.angles.count, 25u);  // 4 lines and the diagonal over 5 support lines
+  EXPECT_EQ(b.angles.count, a.angles.count);
+  EXPECT_NEAR(b.angles.mean_deg, a.angles.mean_deg, 0.01);
+  EXPECT_EQ(b.spans.spans.count, a.spans.spans.count);
+  EXPECT_NEAR(b.spans.spans.total, a.spans.spans.total, 1e-3 * double(a.spans.spans.count));
+  EXPECT_NEAR(b.spans.contact_length_mm, a.spans.contact_length_mm, 1e-3 * double(a.angles.count));
+  EXPECT_NEAR(b.spans.infill.unsupported_mm, a.spans.infill.unsupported_mm, 1e-2);
+  EXPECT_NEAR(b.support_length_mm, a.support_length_mm, 1e-6);
+  // Spacing is sampled per segment: more samples, the same distances (2 mm apart).
+  EXPECT_GT(b.spacing.count, a.spacing.count);
+  EXPECT_NEAR(b.spacing.p50, a.spacing.p50, 1e-3);
+  EXPECT_NEAR(b.spacing.p50, 2.0, 1e-3);
 }
 
 }  // namespace

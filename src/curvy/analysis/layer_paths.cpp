@@ -15,12 +15,12 @@ constexpr double kDefaultFilamentMm = 1.75;
 
 }  // namespace
 
-double filament_diameter_of(const ParsedGcode& g, double given) {
+double filament_diameter_from(const std::string& file_value, double given) {
   if (given > 0) return given;
-  if (const std::string* v = find_comment_value(g, "filament_diameter")) {
+  if (!file_value.empty()) {
     // PrusaSlicer writes one value per extruder, comma separated: take the first.
     try {
-      const double d = std::stod(*v);
+      const double d = std::stod(file_value);
       if (d > 0.1 && d < 10) return d;
     } catch (const std::exception&) {
     }
@@ -28,14 +28,10 @@ double filament_diameter_of(const ParsedGcode& g, double given) {
   return kDefaultFilamentMm;
 }
 
-namespace {
-
-double layer_height(const ParsedGcode& g, size_t i) {
-  if (i >= g.layer_z.size()) return 0.2;
-  const double h = i == 0 ? g.layer_z[0] : g.layer_z[i] - g.layer_z[i - 1];
-  return h > 1e-3 ? h : 0.2;
+double filament_diameter_of(const ParsedGcode& g, double given) {
+  const std::string* v = find_comment_value(g, "filament_diameter");
+  return filament_diameter_from(v ? *v : std::string(), given);
 }
-}  // namespace
 
 PathRole classify_feature(const std::string& type) {
   if (type == "Support material" || type == "Support material interface") return PathRole::Support;
@@ -60,66 +56,98 @@ bool LayerPaths::has(PathRole r) const {
   return false;
 }
 
+LayerPathsBuilder::LayerPathsBuilder(const LayerPathsOptions& opt, double filament_diameter_mm)
+    : opt_(opt), fil_area_(kPi * filament_diameter_mm * filament_diameter_mm / 4) {}
+
+void LayerPathsBuilder::move(const GcodeMove& m) {
+  if (m.layer < 0) return;
+  const double len = m.xy_length();
+  if (!m.extrudes()) {
+    if (len > kMinSegmentMm) open_ = false;  // travel breaks the path
+    return;
+  }
+  if (len <= kMinSegmentMm) return;  // unretract, or a Z move that extrudes
+  LayerPaths& L = cur_;
+  const Vec2d a{m.from.x, m.from.y}, b{m.to.x, m.to.y};
+  const bool extend = open_ && !L.paths.empty() && L.paths.back().type == m.type && norm(a - last_end_) < kJoinTolMm;
+  if (!extend) {
+    LayerPath p;
+    p.type = m.type;
+    p.role = classify_feature(m.type);
+    p.first_segment = static_cast<uint32_t>(L.segments.size());
+    L.paths.push_back(std::move(p));
+  }
+  LayerPath& p = L.paths.back();
+  // A width from E needs the layer height, known when the layer ends.
+  if (m.width_mm <= 0) pending_.push_back({static_cast<uint32_t>(L.segments.size()), m.e, len, m.height_mm});
+  L.segments.push_back({a, b, m.width_mm, static_cast<uint32_t>(L.paths.size() - 1)});
+  ++p.segment_count;
+  p.length_mm += len;
+  p.filament_mm += m.e;
+  open_ = true;
+  last_end_ = b;
+}
+
+LayerPaths LayerPathsBuilder::end_layer(double z_mm) {
+  LayerPaths L = std::move(cur_);
+  cur_ = LayerPaths{};
+  cur_.layer = L.layer + 1;
+  L.z_mm = z_mm;
+  const double h = L.layer == 0 ? z_mm : z_mm - prev_z_;
+  L.height_mm = h > 1e-3 ? h : 0.2;
+  prev_z_ = z_mm;
+  for (const PendingWidth& w : pending_) {
+    const double hh = w.move_height > 0 ? w.move_height : L.height_mm;
+    L.segments[w.segment].width_mm = std::clamp(w.e * fil_area_ / (w.len * hh), opt_.min_width_mm, opt_.max_width_mm);
+  }
+  pending_.clear();
+  for (LayerPath& p : L.paths) {
+    const Vec2d s = L.segments[p.first_segment].a;
+    const Vec2d e = L.segments[p.first_segment + p.segment_count - 1].b;
+    p.closed = p.segment_count > 2 && norm(s - e) < kJoinTolMm;
+  }
+  open_ = false;  // a path never continues into the next layer
+  return L;
+}
+
 std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPathsOptions& opt) {
-  std::vector<LayerPaths> layers(g.layer_z.size());
-  for (size_t i = 0; i < layers.size(); ++i) {
-    layers[i].layer = static_cast<int>(i);
-    layers[i].z_mm = g.layer_z[i];
-    layers[i].height_mm = layer_height(g, i);
+  std::vector<LayerPaths> layers;
+  layers.reserve(g.layer_z.size());
+  LayerPathsBuilder b(opt, filament_diameter_of(g, opt.filament_diameter_mm));
+  // Parsed moves come layer by layer; hand-made ones may not: then by layer, stably.
+  std::vector<size_t> order(g.moves.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return g.moves[x].layer < g.moves[y].layer; });
+  size_t k = 0;
+  for (size_t l = 0; l < g.layer_z.size(); ++l) {
+    while (k < order.size() && g.moves[order[k]].layer < static_cast<int>(l)) ++k;  // layer -1
+    for (; k < order.size() && g.moves[order[k]].layer == static_cast<int>(l); ++k) b.move(g.moves[order[k]]);
+    layers.push_back(b.end_layer(g.layer_z[l]));
   }
-  const double d = filament_diameter_of(g, opt.filament_diameter_mm);
-  const double fil_area = kPi * d * d / 4;
-  bool open = false;  // the last path of the current layer can be extended
-  int open_layer = -1;
-  Vec2d last_end;
-  for (const GcodeMove& m : g.moves) {
-    if (m.layer < 0 || static_cast<size_t>(m.layer) >= layers.size()) continue;
-    const double len = m.xy_length();
-    if (!m.extrudes()) {
-      if (len > kMinSegmentMm) open = false;  // travel breaks the path
-      continue;
-    }
-    if (len <= kMinSegmentMm) continue;  // unretract, or a Z move that extrudes
-    LayerPaths& L = layers[static_cast<size_t>(m.layer)];
-    const Vec2d a{m.from.x, m.from.y}, b{m.to.x, m.to.y};
-    const bool extend = open && open_layer == m.layer && !L.paths.empty() && L.paths.back().type == m.type &&
-                        norm(a - last_end) < kJoinTolMm;
-    if (!extend) {
-      LayerPath p;
-      p.type = m.type;
-      p.role = classify_feature(m.type);
-      p.first_segment = static_cast<uint32_t>(L.segments.size());
-      L.paths.push_back(std::move(p));
-    }
-    LayerPath& p = L.paths.back();
-    const double h = m.height_mm > 0 ? m.height_mm : L.height_mm;
-    double w = m.width_mm;
-    if (w <= 0) w = std::clamp(m.e * fil_area / (len * h), opt.min_width_mm, opt.max_width_mm);
-    L.segments.push_back({a, b, w, static_cast<uint32_t>(L.paths.size() - 1)});
-    ++p.segment_count;
-    p.length_mm += len;
-    p.filament_mm += m.e;
-    open = true;
-    open_layer = m.layer;
-    last_end = b;
-  }
-  for (LayerPaths& L : layers)
-    for (LayerPath& p : L.paths) {
-      const Vec2d s = L.segments[p.first_segment].a;
-      const Vec2d e = L.segments[p.first_segment + p.segment_count - 1].b;
-      p.closed = p.segment_count > 2 && norm(s - e) < kJoinTolMm;
-    }
   return layers;
 }
 
+void SlicerDetector::header_comment(std::string_view c) {
+  if (!found_.empty()) return;
+  if (c.find("Curvy") != std::string_view::npos) found_ = "Curvy";
+  else if (c.find("PrusaSlicer") != std::string_view::npos) found_ = "PrusaSlicer";
+  else if (c.find("Cura") != std::string_view::npos) found_ = "CuraEngine";
+}
+
+void SlicerDetector::key(std::string_view key) {
+  if (key == "support_material_spacing") prusa_key_ = true;
+}
+
+std::string SlicerDetector::name() const {
+  if (!found_.empty()) return found_;
+  return prusa_key_ ? "PrusaSlicer" : "unknown";
+}
+
 std::string detect_slicer(const ParsedGcode& g) {
-  for (const std::string& c : g.header_comments) {
-    if (c.find("Curvy") != std::string::npos) return "Curvy";
-    if (c.find("PrusaSlicer") != std::string::npos) return "PrusaSlicer";
-    if (c.find("Cura") != std::string::npos) return "CuraEngine";
-  }
-  if (find_comment_value(g, "support_material_spacing")) return "PrusaSlicer";
-  return "unknown";
+  SlicerDetector d;
+  for (const std::string& c : g.header_comments) d.header_comment(c);
+  for (const auto& kv : g.key_values) d.key(kv.first);
+  return d.name();
 }
 
 }  // namespace curvy

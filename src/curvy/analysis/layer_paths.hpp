@@ -3,6 +3,7 @@
 // common input of the support analysis and the layer preview.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
@@ -60,6 +61,31 @@ struct LayerPathsOptions {
   double min_width_mm = 0.05, max_width_mm = 3.0;
 };
 
+/// Builds the LayerPaths of moves given in file order, one layer at a time, as a GcodeSink
+/// receives them: the streaming form of extract_layer_paths (same widths, paths and loops).
+class LayerPathsBuilder {
+ public:
+  /// `filament_diameter_mm`: for widths from E (filament_diameter_of).
+  LayerPathsBuilder(const LayerPathsOptions& opt, double filament_diameter_mm);
+  /// A move of the current layer (moves of layer < 0, before the first layer, are skipped).
+  void move(const GcodeMove& m);
+  /// The current layer is complete at print Z `z_mm`: returns it; the next layer starts empty.
+  LayerPaths end_layer(double z_mm);
+
+ private:
+  struct PendingWidth {
+    uint32_t segment;
+    double e, len, move_height;
+  };
+  LayerPathsOptions opt_;
+  double fil_area_;
+  LayerPaths cur_;
+  std::vector<PendingWidth> pending_;  ///< segments whose width comes from E and the layer height
+  double prev_z_ = 0;
+  bool open_ = false;  ///< the last path of the current layer can be extended
+  Vec2d last_end_;
+};
+
 /// Groups the extruding moves of `g` by layer (every layer of g.layer_z gets an entry,
 /// possibly empty). Width: the move's ;WIDTH: if given, else E·(filament area)/(length·height)
 /// (a rectangular cross-section, as CuraEngine computes flow); height: ;HEIGHT:, else the
@@ -69,7 +95,22 @@ std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPat
 /// `given` if > 0, else the file's `; filament_diameter =` (PrusaSlicer, ours), else 1.75 mm.
 double filament_diameter_of(const ParsedGcode& g, double given = 0);
 
+/// filament_diameter_of from the `; filament_diameter =` value (empty: none) instead of a ParsedGcode.
+double filament_diameter_from(const std::string& file_value, double given = 0);
+
 /// Which slicer wrote the file, from its header: "Curvy", "PrusaSlicer", "CuraEngine" or "unknown".
 std::string detect_slicer(const ParsedGcode& g);
+
+/// detect_slicer fed line by line (streaming): the header comments, then the `; key =` keys.
+class SlicerDetector {
+ public:
+  void header_comment(std::string_view line);
+  void key(std::string_view key);
+  std::string name() const;
+
+ private:
+  std::string found_;
+  bool prusa_key_ = false;
+};
 
 }  // namespace curvy

@@ -1,6 +1,8 @@
 // Text and JSON forms of the support analysis.
 #include <cstdio>
+#include <istream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "curvy/analysis/support_analysis.hpp"
 
@@ -56,9 +58,9 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
   j["spacing"] = summary_json(f.spacing);
   return j;
 }
-}  // namespace
 
-std::string support_analysis_json(const SupportAnalysis& a, int indent) {
+/// The document without its rows (per_layer empty).
+json document_json(const SupportAnalysis& a) {
   const SupportAnalysisOptions& o = a.options;
   json j;
   j["schema"] = "curvy.support_analysis/1";
@@ -76,10 +78,59 @@ std::string support_analysis_json(const SupportAnalysis& a, int indent) {
   j["object_filament_mm"] = r4(a.object_filament_mm);
   j["support_volume_mm3"] = r4(a.support_volume_mm3);
   j["total"] = figures_json(a.total, o.angle_bin_deg);
-  json rows = json::array();
-  for (const auto& f : a.per_layer) rows.push_back(figures_json(f, o.angle_bin_deg));
-  j["per_layer"] = std::move(rows);
+  j["per_layer"] = json::array();
+  return j;
+}
+
+const char* const kTableRowHeader = "%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s %6s %6s\n";
+}  // namespace
+
+std::string support_analysis_json(const SupportAnalysis& a, int indent) {
+  json j = document_json(a);
+  for (const auto& f : a.per_layer) j["per_layer"].push_back(figures_json(f, a.options.angle_bin_deg));
   return j.dump(indent);
+}
+
+std::string support_layer_json(const SupportLayerFigures& f, const SupportAnalysisOptions& o) {
+  std::string text = figures_json(f, o.angle_bin_deg).dump(2);
+  // As a row of the document's per_layer array: every line 4 further in.
+  std::string out = "    ";
+  for (char c : text) {
+    out += c;
+    if (c == '\n') out += "    ";
+  }
+  return out;
+}
+
+void write_support_analysis_json(std::ostream& out, const SupportAnalysis& a, std::istream& rows) {
+  const std::string doc = document_json(a).dump(2);
+  const std::string empty = "\"per_layer\": []";
+  const size_t at = doc.find(empty);
+  out << doc.substr(0, at) << "\"per_layer\": [";
+  std::string line;
+  bool first = true;
+  while (std::getline(rows, line, '\0')) {  // rows are separated by NUL
+    out << (first ? "\n" : ",\n") << line;
+    first = false;
+  }
+  out << (first ? "]" : "\n  ]") << doc.substr(at + empty.size()) << "\n";
+}
+
+std::string support_layer_table_row(const SupportLayerFigures& f) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f %5.0f%% %5.0f%%\n",
+                f.layer, f.z_mm, f.support_length_mm, f.support_paths, f.inside_object_mm,
+                f.carried_by.empty() ? -1 : f.carried_by.front(), f.spans.spans.count, f.spans.spans.max,
+                f.spans.spans.p95, 100 * f.spans.over_d_max_fraction, f.angles.mean_deg, f.spacing.mean,
+                100 * f.spans.perimeter.fraction, 100 * f.spans.infill.fraction);
+  return buf;
+}
+
+std::string support_layer_table_header() {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, kTableRowHeader, "layer", "z", "support", "paths", "inside", "below", "spans", "max",
+                "p95", ">dmax", "angle", "space", "perim", "infill");
+  return buf;
 }
 
 std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
@@ -113,13 +164,8 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("\nspacing          %10zu  mean %.2f  p5 %.2f  p50 %.2f  p95 %.2f mm\n", t.spacing.count, t.spacing.mean,
       t.spacing.p5, t.spacing.p50, t.spacing.p95);
   if (!per_layer || a.per_layer.empty()) return out;
-  add("\n%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s %6s %6s\n", "layer", "z", "support", "paths", "inside",
-      "below", "spans", "max", "p95", ">dmax", "angle", "space", "perim", "infill");
-  for (const auto& f : a.per_layer)
-    add("%6d %8.3f %9.1f %6zu %8.2f %6d %6zu %7.2f %7.2f %5.0f%% %6.1f %6.2f %5.0f%% %5.0f%%\n", f.layer, f.z_mm,
-        f.support_length_mm, f.support_paths, f.inside_object_mm, f.carried_by.empty() ? -1 : f.carried_by.front(),
-        f.spans.spans.count, f.spans.spans.max, f.spans.spans.p95, 100 * f.spans.over_d_max_fraction,
-        f.angles.mean_deg, f.spacing.mean, 100 * f.spans.perimeter.fraction, 100 * f.spans.infill.fraction);
+  out += "\n" + support_layer_table_header();
+  for (const auto& f : a.per_layer) out += support_layer_table_row(f);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 
@@ -24,31 +25,110 @@ constexpr double kZTolMm = 1e-6;
 /// whatever the round-off of their coordinates (a 1e-14 mm shift, a G91 copy of the file).
 /// Where they do touch, the contact is the full capsule interval.
 constexpr double kContactTolMm = 1e-6;
+/// Segments shorter than this (mm, a ninth of a bead) come only from G-code that cuts its
+/// lines into crumbs. Consecutive ones of a path that stay within kRunTolMm (half of the
+/// 0.001 mm resolution of 3-decimal G-code) of one line are one straight *run* for the
+/// grids: a line cut into a million pieces then costs about as much as one line, not the
+/// square of its pieces. Longer segments are never merged, so the figures of every
+/// slicer's normal output stay exactly as they were.
+constexpr double kShortSegmentMm = 0.05;
+constexpr double kRunTolMm = 5e-4;
+/// At most this many layers are kept below the newest (the carry window): memory stays
+/// bounded when thousands of layers lie within it (layers under 0.007 mm thick).
+constexpr size_t kMaxWindowLayers = 64;
+/// A contact with a run is taken piece by piece, as the file has it, when at most this
+/// many of its segments lie in reach: the crossing angle is then that of the segment
+/// touching longest, exactly as without runs. Beyond (a line cut into crumbs), the run.
+constexpr uint32_t kMaxPiecesPerContact = 16;
 
 /// A piece of an object path, in arc length, that touches support or the object below.
 struct Contact {
   double s = 0, e = 0;
   bool support = false;
-  uint32_t object_seg = 0;   ///< segment of the object path (layer index)
-  uint32_t support_seg = 0;  ///< support segment touching it (support contacts only)
-  const LayerPaths* support_layer = nullptr;  ///< the layer of support_seg
+  uint32_t object_seg = 0;  ///< segment of the object path (layer index)
+  Vec2d support_dir;        ///< direction of the support run touching it (support contacts only)
 };
 
-/// The segments of one layer with one role, on a grid, and their widest width.
+/// Consecutive segments first..last of one path that lie on one straight line a–b.
+struct Run {
+  Vec2d a, b;
+  double width_mm = 0;
+  uint32_t path = 0, first = 0, last = 0;
+};
+
+/// Directions from a run's start that keep every vertex so far within tol of the line:
+/// an interval of angles around the first segment's direction (the "sleeve" of
+/// polyline simplification), empty when lo > hi.
+struct Wedge {
+  double lo = -kPi, hi = kPi;
+  /// Narrows to the directions that pass within tol of p (offset d from the start).
+  void add(Vec2d d, Vec2d ref, double tol) {
+    const double dist = norm(d);
+    if (dist <= tol) return;
+    const double ang = std::atan2(ref.x * d.y - ref.y * d.x, ref.x * d.x + ref.y * d.y);
+    const double half = std::asin(tol / dist);
+    lo = std::max(lo, ang - half);
+    hi = std::min(hi, ang + half);
+  }
+  bool holds(Vec2d d, Vec2d ref) const {
+    const double ang = std::atan2(ref.x * d.y - ref.y * d.x, ref.x * d.x + ref.y * d.y);
+    return ang >= lo && ang <= hi;
+  }
+};
+
+/// The straight runs of the paths with one role in L (each segment in exactly one run).
+std::vector<Run> make_runs(const LayerPaths& L, PathRole role) {
+  std::vector<Run> runs;
+  for (uint32_t pi = 0; pi < L.paths.size(); ++pi) {
+    const LayerPath& p = L.paths[pi];
+    if (p.role != role) continue;
+    const uint32_t end = p.first_segment + p.segment_count;
+    for (uint32_t k = p.first_segment; k < end;) {
+      const PathSegment& s0 = L.segments[k];
+      Run r{s0.a, s0.b, s0.width_mm, pi, k, k};
+      const Vec2d ref = s0.b - s0.a;
+      const double ref_len = norm(ref);
+      Wedge w;
+      w.add(ref, ref, kRunTolMm);
+      double reach = ref_len;  // projection of the run's end on ref, from its start
+      uint32_t n = k + 1;
+      for (; ref_len < kShortSegmentMm && n < end; ++n) {
+        const PathSegment& t = L.segments[n];
+        const Vec2d d = t.b - r.a;
+        const double proj = dot(d, ref) / ref_len;
+        if (norm(t.b - t.a) >= kShortSegmentMm || t.width_mm != r.width_mm || norm(t.a - r.b) > kRunTolMm ||
+            proj <= reach || !w.holds(d, ref))
+          break;
+        w.add(d, ref, kRunTolMm);  // the new end's own sleeve
+        reach = proj;
+        r.b = t.b;
+        r.last = n;
+      }
+      runs.push_back(r);
+      k = n;
+    }
+  }
+  return runs;
+}
+
+/// The straight runs of one layer with one role, on a grid, and their widest width.
 struct RoleGrid {
+  std::vector<Run> runs;
   std::unique_ptr<SegmentGrid> grid;
   double max_width = 0;
+  const PathSegment* segs = nullptr;  ///< the layer's segments (runs index them)
 };
 
 RoleGrid make_grid(const LayerPaths& L, PathRole role) {
-  std::vector<uint32_t> ids;
   RoleGrid g;
-  for (uint32_t i = 0; i < L.segments.size(); ++i)
-    if (L.paths[L.segments[i].path].role == role) {
-      ids.push_back(i);
-      g.max_width = std::max(g.max_width, L.segments[i].width_mm);
-    }
-  g.grid = std::make_unique<SegmentGrid>(L.segments, std::move(ids), kCellMm);
+  g.segs = L.segments.data();
+  g.runs = make_runs(L, role);
+  std::vector<uint32_t> ids(g.runs.size());
+  for (uint32_t i = 0; i < ids.size(); ++i) {
+    ids[i] = i;
+    g.max_width = std::max(g.max_width, g.runs[i].width_mm);
+  }
+  g.grid = std::make_unique<SegmentGrid>(g.runs, std::move(ids), kCellMm);
   return g;
 }
 
@@ -61,22 +141,38 @@ struct LayerRaw {
   std::vector<int> carried_by;  ///< support layers whose contacts were measured
 };
 
-/// Pieces of `path` (segments of L) within contact distance of the segments in `other`.
+/// Pieces of `path` (segments of L) within contact distance of the runs in `other`.
 void collect_contacts(const LayerPaths& L, const LayerPath& path, const std::vector<double>& offset,
-                      const LayerPaths& O, const RoleGrid& other, bool support, double overlap,
-                      std::vector<Contact>& out) {
+                      const RoleGrid& other, bool support, double overlap, std::vector<Contact>& out) {
   if (other.grid->empty()) return;
   for (uint32_t k = 0; k < path.segment_count; ++k) {
     const uint32_t sid = path.first_segment + k;
     const PathSegment& s = L.segments[sid];
     const double len = norm(s.b - s.a);
+    auto touch = [&](Vec2d a, Vec2d b, double r) {
+      const auto iv = geo::capsule_interval(s.a, s.b, a, b, r);
+      if (!iv || geo::segment_distance(s.a, s.b, a, b) > r - kContactTolMm) return;
+      out.push_back({offset[k] + iv->t0 * len, offset[k] + iv->t1 * len, support, sid, b - a});
+    };
     other.grid->visit(s.a, s.b, (s.width_mm + other.max_width) / 2, [&](uint32_t id) {
-      const PathSegment& t = O.segments[id];
+      const Run& t = other.runs[id];
       const double r = (s.width_mm + t.width_mm) / 2 - overlap;
       if (r <= kContactTolMm) return;
-      const auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, r);
-      if (!iv || geo::segment_distance(s.a, s.b, t.a, t.b) > r - kContactTolMm) return;
-      out.push_back({offset[k] + iv->t0 * len, offset[k] + iv->t1 * len, support, sid, id});
+      if (t.first == t.last) return touch(t.a, t.b, r);
+      // The run's segments in reach of s: those overlapping s's shadow on the run, widened by r.
+      const Vec2d u = (t.b - t.a) * (1 / norm(t.b - t.a));
+      auto along = [&](Vec2d q) { return dot(q - t.a, u); };
+      const double x0 = std::min(along(s.a), along(s.b)) - r, x1 = std::max(along(s.a), along(s.b)) + r;
+      uint32_t lo = t.first, hi = t.last;
+      while (lo < hi) {
+        const uint32_t mid = lo + (hi - lo) / 2;
+        if (along(other.segs[mid].b) < x0) lo = mid + 1;
+        else hi = mid;
+      }
+      uint32_t end = lo;
+      while (end <= t.last && end - lo <= kMaxPiecesPerContact && along(other.segs[end].a) <= x1) ++end;
+      if (end - lo > kMaxPiecesPerContact) return touch(t.a, t.b, r);
+      for (uint32_t q = lo; q < end; ++q) touch(other.segs[q].a, other.segs[q].b, r);
     });
   }
 }
@@ -147,23 +243,16 @@ void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, LayerRaw& raw)
       }
     }
     const PathSegment& o = L.segments[sup[best].object_seg];
-    const PathSegment& t = sup[best].support_layer->segments[sup[best].support_seg];
-    raw.angles.push_back(geo::acute_angle_deg(o.b - o.a, t.b - t.a));
+    raw.angles.push_back(geo::acute_angle_deg(o.b - o.a, sup[best].support_dir));
     raw.contact_mm += end - sup[i].s;
     i = j;
   }
 }
 
-/// A support layer within the carry window below an object layer.
-struct Carrier {
-  const LayerPaths* layer;
-  const RoleGrid* grid;
-};
-
-/// Spans and crossings of object layer L over the support layers below it (B: the object
-/// layer below, or null).
-void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, const LayerPaths* B,
-                     const RoleGrid* bg, double d_max, double overlap, LayerRaw& raw) {
+/// Spans and crossings of object layer L over the support layers below it (the grids of
+/// their support runs; bg: the object runs of the object layer below, or null).
+void measure_carried(const LayerPaths& L, const std::vector<const RoleGrid*>& below, const RoleGrid* bg,
+                     double d_max, double overlap, LayerRaw& raw) {
   std::vector<double> offset;
   std::vector<Contact> all, sup;
   for (const LayerPath& p : L.paths) {
@@ -174,13 +263,9 @@ void measure_carried(const LayerPaths& L, const std::vector<Carrier>& below, con
       offset[k + 1] = offset[k] + norm(s.b - s.a);
     }
     sup.clear();
-    for (const Carrier& c : below) {
-      const size_t before = sup.size();
-      collect_contacts(L, p, offset, *c.layer, *c.grid, true, overlap, sup);
-      for (size_t i = before; i < sup.size(); ++i) sup[i].support_layer = c.layer;
-    }
+    for (const RoleGrid* c : below) collect_contacts(L, p, offset, *c, true, overlap, sup);
     all = sup;
-    if (B) collect_contacts(L, p, offset, *B, *bg, false, overlap, all);
+    if (bg) collect_contacts(L, p, offset, *bg, false, overlap, all);
     const size_t spans_before = raw.spans.size();
     const double contact_before = raw.contact_mm;
     const double unsupported = spans_of(merge(all), offset.back(), p.closed, d_max, raw.spans);
@@ -206,7 +291,7 @@ double inside_object(const LayerPaths& L, const RoleGrid& og, double tol) {
     if (L.paths[s.path].role != PathRole::Support) continue;
     ivs.clear();
     og.grid->visit(s.a, s.b, (s.width_mm + og.max_width) / 2 - tol, [&](uint32_t id) {
-      const PathSegment& t = L.segments[id];
+      const Run& t = og.runs[id];
       if (auto iv = geo::capsule_interval(s.a, s.b, t.a, t.b, (s.width_mm + t.width_mm) / 2 - tol))
         ivs.push_back(*iv);
     });
@@ -237,18 +322,47 @@ bool path_neighbours(const LayerPaths& L, uint32_t i, uint32_t j) {
   return p.closed && ((i == first && j == last) || (i == last && j == first));
 }
 
+/// Where the ray from o along dir (hitting run r of L's support at p) meets a segment of
+/// r other than `self` and its neighbours: the segment's own hit, as without runs; nullopt if none.
+std::optional<double> hit_on_run(const LayerPaths& L, const Run& r, uint32_t self, Vec2d o, Vec2d dir, Vec2d p) {
+  auto own = [&](uint32_t k) -> std::optional<double> {
+    if (path_neighbours(L, self, k)) return std::nullopt;
+    const auto t = geo::ray_hit(o, dir, L.segments[k].a, L.segments[k].b, kContactTolMm);
+    if (t && *t > kContactTolMm) return t;
+    return std::nullopt;
+  };
+  if (r.first == r.last) return own(r.first);
+  if (self >= r.first && self <= r.last) return std::nullopt;  // its own straight line
+  const Vec2d u = r.b - r.a;
+  const double lu = norm(u);
+  auto along = [&](Vec2d q) { return dot(q - r.a, u) / lu; };
+  const double x = along(p);
+  // The segment whose end projects first at or beyond x, and its neighbours on the run.
+  uint32_t lo = r.first, hi = r.last;
+  while (lo < hi) {
+    const uint32_t mid = lo + (hi - lo) / 2;
+    if (along(L.segments[mid].b) < x) lo = mid + 1;
+    else hi = mid;
+  }
+  std::optional<double> best;
+  for (uint32_t k = lo > r.first ? lo - 1 : lo; k <= std::min(r.last, lo + 1); ++k)
+    if (const auto t = own(k); t && (!best || *t < *best)) best = t;
+  return best;
+}
+
 /// Nearest crossing of the ray from `o` along `dir` with a support segment of L other than
 /// `self` and its neighbours, up to max_mm; walks the ray a cell at a time.
-double nearest_across(const LayerPaths& L, const SegmentGrid& grid, uint32_t self, Vec2d o, Vec2d dir,
-                      double max_mm) {
+double nearest_across(const LayerPaths& L, const RoleGrid& sg, uint32_t self, Vec2d o, Vec2d dir, double max_mm) {
   double best = std::numeric_limits<double>::infinity();
   for (double from = 0; from < max_mm && best > from; from += kCellMm) {
     const double to = std::min(max_mm, from + kCellMm);
-    grid.visit(o + dir * from, o + dir * to, 0, [&](uint32_t id) {
-      if (path_neighbours(L, self, id)) return;
+    sg.grid->visit(o + dir * from, o + dir * to, 0, [&](uint32_t id) {
+      const Run& r = sg.runs[id];
       // A segment through the sample point itself (t ~ 0) is not across from it.
-      const auto t = geo::ray_hit(o, dir, L.segments[id].a, L.segments[id].b, kContactTolMm);
-      if (t && *t > kContactTolMm && *t < best) best = *t;
+      const auto t = geo::ray_hit(o, dir, r.a, r.b, kContactTolMm);
+      if (!t || (r.first == r.last && *t <= kContactTolMm)) return;
+      const auto exact = hit_on_run(L, r, self, o, dir, o + dir * *t);
+      if (exact && *exact < best) best = *exact;
     });
   }
   return best <= max_mm ? best : -1;
@@ -268,8 +382,8 @@ void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOp
       const Vec2d p = s.a + (s.b - s.a) * ((k + 0.5) / count);
       // A neighbour at exactly spacing_max (PrusaSlicer's 10 mm outline offsets) counts.
       const double reach = opt.spacing_max_mm + kContactTolMm;
-      const double d1 = nearest_across(L, *sg.grid, i, p, n, reach);
-      const double d2 = nearest_across(L, *sg.grid, i, p, n * -1, reach);
+      const double d1 = nearest_across(L, sg, i, p, n, reach);
+      const double d2 = nearest_across(L, sg, i, p, n * -1, reach);
       const double d = d1 < 0 ? d2 : (d2 < 0 ? d1 : std::min(d1, d2));
       if (d >= 0) raw.spacing.push_back(d);
     }
@@ -318,15 +432,6 @@ SpanFigures span_figures(const std::vector<double>& spans, double contact_mm, do
   return f;
 }
 
-/// Highest layer below `l` (within the window) that has paths of `role`, or -1.
-int layer_below(const std::vector<LayerPaths>& layers, const std::vector<char>& has, size_t l, double window) {
-  for (size_t j = l; j-- > 0;) {
-    if (layers[l].z_mm - layers[j].z_mm > window + kZTolMm) return -1;
-    if (has[j] && layers[j].z_mm < layers[l].z_mm - kZTolMm) return static_cast<int>(j);
-  }
-  return -1;
-}
-
 void fill_amounts(const LayerPaths& L, SupportLayerFigures& f) {
   for (const LayerPath& p : L.paths) {
     if (p.role == PathRole::Object) f.object_length_mm += p.length_mm;
@@ -360,82 +465,177 @@ LengthSummary summarize(std::vector<double> v) {
   return s;
 }
 
-SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOptions& opt, const std::string& source) {
+/// A layer kept for the layers above it: its support and object runs on grids.
+struct KeptLayer {
+  double z = 0;
+  bool has_sup = false, has_obj = false;
+  std::vector<PathSegment> segments;  ///< the layer's (RoleGrid::segs points into it)
+  RoleGrid sup, obj;
+};
+
+struct SupportAnalyzer::Impl {
+  SupportAnalysisOptions opt;
   SupportAnalysis a;
-  a.source = source;
-  a.slicer = detect_slicer(g);
-  a.options = opt;
-  const std::vector<LayerPaths> layers = extract_layer_paths(g, opt.paths);
-  a.layers = layers.size();
-  std::vector<RoleGrid> sgrid, ogrid;
-  std::vector<char> has_sup(layers.size()), has_obj(layers.size());
-  for (size_t i = 0; i < layers.size(); ++i) {
-    sgrid.push_back(make_grid(layers[i], PathRole::Support));
-    ogrid.push_back(make_grid(layers[i], PathRole::Object));
-    has_sup[i] = !sgrid.back().grid->empty();
-    has_obj[i] = !ogrid.back().grid->empty();
-  }
-  std::vector<LayerRaw> raw(layers.size());
-  for (size_t l = 0; l < layers.size(); ++l) {
-    if (!has_obj[l]) continue;
-    std::vector<Carrier> below;
-    for (size_t j = l; j-- > 0;) {
-      if (layers[l].z_mm - layers[j].z_mm > opt.carry_window_mm + kZTolMm) break;
-      if (has_sup[j] && layers[j].z_mm < layers[l].z_mm - kZTolMm) {
-        below.push_back({&layers[j], &sgrid[j]});
-        raw[l].carried_by.push_back(static_cast<int>(j));
-      }
-    }
-    if (below.empty()) continue;
-    const int b = layer_below(layers, has_obj, l, opt.carry_window_mm);
-    measure_carried(layers[l], below, b < 0 ? nullptr : &layers[size_t(b)], b < 0 ? nullptr : &ogrid[size_t(b)],
-                    opt.d_max_mm, opt.contact_overlap_mm, raw[l]);
-  }
+  std::deque<KeptLayer> window;  ///< the latest layers, oldest first
   std::vector<double> all_spans, all_spacing, all_angles, all_angles_perimeter, all_angles_infill;
   double all_contact = 0;
   UnsupportedLength all_perimeter, all_infill;
-  for (size_t l = 0; l < layers.size(); ++l) {
-    if (has_sup[l]) spacing_of(layers[l], sgrid[l], opt, raw[l]);
-    SupportLayerFigures f;
-    f.layer = static_cast<int>(l);
-    f.z_mm = layers[l].z_mm;
-    fill_amounts(layers[l], f);
-    for (const LayerPath& p : layers[l].paths)
-      if (p.role == PathRole::Object) a.object_filament_mm += p.filament_mm;
-    a.total.object_length_mm += f.object_length_mm;
-    if (!has_sup[l] && raw[l].spans.empty() && raw[l].angles.empty()) continue;
-    if (has_sup[l]) ++a.support_layers;
-    f.inside_object_mm = has_sup[l] ? inside_object(layers[l], ogrid[l], opt.inside_tolerance_mm) : 0;
-    f.carried_by = raw[l].carried_by;
-    f.spans = span_figures(raw[l].spans, raw[l].contact_mm, opt.d_max_mm, raw[l].perimeter, raw[l].infill);
-    f.angles = angle_figures(raw[l].angles, opt.angle_bin_deg);
-    f.angles_perimeter = angle_figures(raw[l].angles_perimeter, opt.angle_bin_deg);
-    f.angles_infill = angle_figures(raw[l].angles_infill, opt.angle_bin_deg);
-    f.spacing = summarize(raw[l].spacing);
+  size_t next_layer = 0;
+
+  void add(LayerPaths&& L);
+};
+
+/// One layer, in file order (analyze_supports explains the figures). The layers below
+/// that matter are those in the window: searched downwards, up to the first one that
+/// lies farther below than carry_window_mm or above this layer (in files whose layer Z
+/// rises, as every slicer's does, that is every layer in the window).
+void SupportAnalyzer::Impl::add(LayerPaths&& L) {
+  const size_t l = next_layer++;
+  KeptLayer k;
+  k.z = L.z_mm;
+  k.sup = make_grid(L, PathRole::Support);
+  k.obj = make_grid(L, PathRole::Object);
+  k.has_sup = !k.sup.grid->empty();
+  k.has_obj = !k.obj.grid->empty();
+  // The window: the layers below within reach, newest first; drop the rest for good.
+  size_t reach = 0;  // window[size - reach .. size) are within reach
+  while (reach < window.size()) {
+    const KeptLayer& j = window[window.size() - 1 - reach];
+    if (L.z_mm - j.z > opt.carry_window_mm + kZTolMm || j.z > L.z_mm + kZTolMm) break;
+    ++reach;
+  }
+  window.erase(window.begin(), window.end() - static_cast<long>(reach));
+  LayerRaw raw;
+  if (k.has_obj) {
+    std::vector<const RoleGrid*> below;
+    const RoleGrid* bg = nullptr;
+    for (size_t i = window.size(); i-- > 0;) {
+      const KeptLayer& j = window[i];
+      if (j.z >= L.z_mm - kZTolMm) continue;
+      if (j.has_sup) {
+        below.push_back(&j.sup);
+        raw.carried_by.push_back(static_cast<int>(l - (window.size() - i)));
+      }
+      if (j.has_obj && !bg) bg = &j.obj;
+    }
+    if (!below.empty()) measure_carried(L, below, bg, opt.d_max_mm, opt.contact_overlap_mm, raw);
+  }
+  if (k.has_sup) spacing_of(L, k.sup, opt, raw);
+  SupportLayerFigures f;
+  f.layer = static_cast<int>(l);
+  f.z_mm = L.z_mm;
+  fill_amounts(L, f);
+  for (const LayerPath& p : L.paths)
+    if (p.role == PathRole::Object) a.object_filament_mm += p.filament_mm;
+  a.total.object_length_mm += f.object_length_mm;
+  const bool row = k.has_sup || !raw.spans.empty() || !raw.angles.empty();
+  if (row) {
+    if (k.has_sup) ++a.support_layers;
+    f.inside_object_mm = k.has_sup ? inside_object(L, k.obj, opt.inside_tolerance_mm) : 0;
     a.total.support_length_mm += f.support_length_mm;
     a.total.support_filament_mm += f.support_filament_mm;
     a.total.interface_length_mm += f.interface_length_mm;
     a.total.support_paths += f.support_paths;
     a.total.inside_object_mm += f.inside_object_mm;
+    if (opt.keep_per_layer || opt.on_layer) {
+      f.carried_by = raw.carried_by;
+      f.spans = span_figures(raw.spans, raw.contact_mm, opt.d_max_mm, raw.perimeter, raw.infill);
+      f.angles = angle_figures(raw.angles, opt.angle_bin_deg);
+      f.angles_perimeter = angle_figures(raw.angles_perimeter, opt.angle_bin_deg);
+      f.angles_infill = angle_figures(raw.angles_infill, opt.angle_bin_deg);
+      f.spacing = summarize(raw.spacing);
+      if (opt.on_layer) opt.on_layer(f);
+      if (opt.keep_per_layer) a.per_layer.push_back(std::move(f));
+    }
     auto pool = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
-    pool(all_spans, raw[l].spans);
-    pool(all_spacing, raw[l].spacing);
-    pool(all_angles, raw[l].angles);
-    pool(all_angles_perimeter, raw[l].angles_perimeter);
-    pool(all_angles_infill, raw[l].angles_infill);
-    all_contact += raw[l].contact_mm;
-    add_to(all_perimeter, raw[l].perimeter);
-    add_to(all_infill, raw[l].infill);
-    a.per_layer.push_back(std::move(f));
+    pool(all_spans, raw.spans);
+    pool(all_spacing, raw.spacing);
+    pool(all_angles, raw.angles);
+    pool(all_angles_perimeter, raw.angles_perimeter);
+    pool(all_angles_infill, raw.angles_infill);
+    all_contact += raw.contact_mm;
+    add_to(all_perimeter, raw.perimeter);
+    add_to(all_infill, raw.infill);
   }
-  a.total.spans = span_figures(all_spans, all_contact, opt.d_max_mm, all_perimeter, all_infill);
-  a.total.angles = angle_figures(all_angles, opt.angle_bin_deg);
-  a.total.angles_perimeter = angle_figures(all_angles_perimeter, opt.angle_bin_deg);
-  a.total.angles_infill = angle_figures(all_angles_infill, opt.angle_bin_deg);
-  a.total.spacing = summarize(std::move(all_spacing));
-  const double d = filament_diameter_of(g, opt.paths.filament_diameter_mm);
+  // Keep the layer for those above (its segments: the grids point into their buffer).
+  if (k.has_sup || k.has_obj) k.segments = std::move(L.segments);
+  if (window.size() == kMaxWindowLayers) window.pop_front();
+  window.push_back(std::move(k));
+}
+
+SupportAnalyzer::SupportAnalyzer(const SupportAnalysisOptions& opt, const std::string& source)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->opt = opt;
+  impl_->a.source = source;
+  impl_->a.options = opt;
+}
+
+SupportAnalyzer::~SupportAnalyzer() = default;
+
+void SupportAnalyzer::add_layer(LayerPaths layer) { impl_->add(std::move(layer)); }
+
+SupportAnalysis SupportAnalyzer::finish(const std::string& slicer, double filament_diameter_mm) {
+  Impl& m = *impl_;
+  SupportAnalysis a = std::move(m.a);
+  const SupportAnalysisOptions& opt = m.opt;
+  a.slicer = slicer;
+  a.layers = m.next_layer;
+  a.total.spans = span_figures(m.all_spans, m.all_contact, opt.d_max_mm, m.all_perimeter, m.all_infill);
+  a.total.angles = angle_figures(m.all_angles, opt.angle_bin_deg);
+  a.total.angles_perimeter = angle_figures(m.all_angles_perimeter, opt.angle_bin_deg);
+  a.total.angles_infill = angle_figures(m.all_angles_infill, opt.angle_bin_deg);
+  a.total.spacing = summarize(std::move(m.all_spacing));
+  const double d = filament_diameter_mm;
   a.support_volume_mm3 = a.total.support_filament_mm * kPi * d * d / 4;
+  impl_ = std::make_unique<Impl>();
   return a;
+}
+
+SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOptions& opt, const std::string& source) {
+  SupportAnalyzer an(opt, source);
+  for (LayerPaths& L : extract_layer_paths(g, opt.paths)) an.add_layer(std::move(L));
+  return an.finish(detect_slicer(g), filament_diameter_of(g, opt.paths.filament_diameter_mm));
+}
+
+namespace {
+/// Streams a file into the analysis: moves -> layer paths -> figures, a layer at a time.
+struct AnalysisSink : GcodeSink {
+  const SupportAnalysisOptions& opt;
+  SupportAnalyzer analyzer;
+  std::unique_ptr<LayerPathsBuilder> paths;
+  SlicerDetector slicer;
+  double filament_diameter = 0;
+  size_t moves = 0;
+
+  AnalysisSink(const SupportAnalysisOptions& o, const std::string& source) : opt(o), analyzer(o, source) {}
+  void start(const GcodeFacts& facts) override {
+    filament_diameter = filament_diameter_from(facts.filament_diameter, opt.paths.filament_diameter_mm);
+    paths = std::make_unique<LayerPathsBuilder>(opt.paths, filament_diameter);
+  }
+  void move(const GcodeMove& m) override {
+    ++moves;
+    paths->move(m);
+  }
+  void layer_end(size_t, double z_mm) override { analyzer.add_layer(paths->end_layer(z_mm)); }
+  void header_comment(std::string_view line) override { slicer.header_comment(line); }
+  void key_value(std::string_view k, std::string_view) override { slicer.key(k); }
+};
+}  // namespace
+
+SupportAnalysis analyze_gcode_file(const std::filesystem::path& path, const SupportAnalysisOptions& opt,
+                                   const std::string& source, size_t* moves) {
+  AnalysisSink sink(opt, source);
+  stream_gcode_file(path, sink);
+  if (moves) *moves = sink.moves;
+  return sink.analyzer.finish(sink.slicer.name(), sink.filament_diameter);
+}
+
+SupportAnalysis analyze_gcode_text(std::string_view text, const SupportAnalysisOptions& opt,
+                                   const std::string& source, size_t* moves) {
+  AnalysisSink sink(opt, source);
+  stream_gcode_text(text, sink, source);
+  if (moves) *moves = sink.moves;
+  return sink.analyzer.finish(sink.slicer.name(), sink.filament_diameter);
 }
 
 }  // namespace curvy

@@ -7,13 +7,20 @@
 // ("perpendicular to both perimeter and infill toolpaths").
 #include <array>
 #include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "curvy/analysis/layer_paths.hpp"
 #include "curvy/gcode/reader.hpp"
 
 namespace curvy {
+
+struct SupportLayerFigures;
 
 /// Parameters of analyze_supports. Defaults match the paper's d_max and 0.2 mm layers.
 struct SupportAnalysisOptions {
@@ -29,6 +36,13 @@ struct SupportAnalysisOptions {
   double spacing_step_mm = 0.5;          ///< sample pitch along support paths for the spacing
   double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
   double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
+  /// Keep one SupportLayerFigures row per layer (SupportAnalysis::per_layer). Off, the
+  /// memory of a streamed analysis no longer grows with the layer count (only the pooled
+  /// samples of the totals do, a few numbers per layer).
+  bool keep_per_layer = true;
+  /// Called with every per-layer row as it is made (kept or not): a caller can write the
+  /// rows out as they come (`curvy analyze --json` on a million layers).
+  std::function<void(const SupportLayerFigures&)> on_layer;
   LayerPathsOptions paths;
 };
 
@@ -122,11 +136,47 @@ struct SupportAnalysis {
 SupportAnalysis analyze_supports(const ParsedGcode& g, const SupportAnalysisOptions& opt = {},
                                  const std::string& source = "");
 
+/// analyze_supports streamed: reads the file layer by layer (two passes, see
+/// stream_gcode_file), so memory is bounded by the largest layer and the layers within
+/// the carry window, not by the file. The same figures as analyze_supports(parse_gcode_file).
+/// `moves` (optional) receives the number of moves read (0: not G-code).
+SupportAnalysis analyze_gcode_file(const std::filesystem::path& path, const SupportAnalysisOptions& opt = {},
+                                   const std::string& source = "", size_t* moves = nullptr);
+/// The same over text in memory.
+SupportAnalysis analyze_gcode_text(std::string_view text, const SupportAnalysisOptions& opt = {},
+                                   const std::string& source = "", size_t* moves = nullptr);
+
+/// The analysis fed one layer at a time, in file order (what analyze_gcode_file does
+/// with a LayerPathsBuilder): keeps only the layers within the carry window (at most 64).
+class SupportAnalyzer {
+ public:
+  explicit SupportAnalyzer(const SupportAnalysisOptions& opt = {}, const std::string& source = "");
+  ~SupportAnalyzer();
+  SupportAnalyzer(const SupportAnalyzer&) = delete;
+  SupportAnalyzer& operator=(const SupportAnalyzer&) = delete;
+  void add_layer(LayerPaths layer);
+  /// The report; `slicer` as detect_slicer, the diameter for the support volume.
+  SupportAnalysis finish(const std::string& slicer, double filament_diameter_mm);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The report as JSON (schema "curvy.support_analysis/1": options, totals, per-layer rows),
 /// made to be compared across slicers by a benchmark.
 std::string support_analysis_json(const SupportAnalysis& a, int indent = 2);
 
 /// The report as a human-readable table: totals, then one row per support layer.
 std::string support_analysis_table(const SupportAnalysis& a, bool per_layer = true);
+
+/// Streamed output: one row of the JSON's per_layer array, and the document with its rows
+/// read from `rows` (the rows support_layer_json made, each followed by a '\0') instead
+/// of a.per_layer; the same JSON as support_analysis_json.
+std::string support_layer_json(const SupportLayerFigures& f, const SupportAnalysisOptions& o);
+void write_support_analysis_json(std::ostream& out, const SupportAnalysis& a, std::istream& rows);
+/// One row of the table's per-layer part, and its header line.
+std::string support_layer_table_row(const SupportLayerFigures& f);
+std::string support_layer_table_header();
 
 }  // namespace curvy

@@ -51,15 +51,83 @@ bool comment_number(std::string_view s, double& out) {
   return r.ec == std::errc() && std::isfinite(out);
 }
 
+/// A line cut into its code (checksum and blanks removed) and its comment (after the first ';').
+struct SplitLine {
+  std::string_view code, comment;
+  bool has_comment = false;
+};
+
+SplitLine split_line(std::string_view text) {
+  if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+  SplitLine l;
+  l.code = text;
+  const size_t semi = text.find(';');
+  if (semi != std::string_view::npos) {
+    l.code = text.substr(0, semi);
+    l.comment = text.substr(semi + 1);
+    l.has_comment = true;
+  }
+  const size_t star = l.code.find('*');  // checksum
+  if (star != std::string_view::npos) l.code = l.code.substr(0, star);
+  l.code = trim(l.code);
+  return l;
+}
+
+/// The kind of a layer comment (trimmed comment text), or None.
+enum class Marker { None, Prusa, Simplify3D, Cura };
+Marker layer_marker(std::string_view t) {
+  if (t == "LAYER_CHANGE" || t == "CHANGE_LAYER") return Marker::Prusa;  // PrusaSlicer; OrcaSlicer, Bambu Studio
+  if (t.starts_with("layer ") && t.size() > 6 && std::isdigit(static_cast<unsigned char>(t[6])))
+    return Marker::Simplify3D;  // "; layer 3, Z = 0.600"
+  if (t.starts_with("LAYER:")) return Marker::Cura;
+  return Marker::None;
+}
+
+/// A whole-line comment `; key = value`: true and the trimmed parts, else false.
+bool key_value(std::string_view c, std::string_view& key, std::string_view& value) {
+  if (c.empty() || c.front() != ' ') return false;
+  const size_t eq = c.find(" = ");
+  if (eq == std::string_view::npos) return false;
+  key = trim(c.substr(0, eq));
+  value = trim(c.substr(eq + 3));
+  return true;
+}
+
+/// The first pass: layer comments anywhere, and the last filament diameter.
+struct Prescan {
+  GcodeFacts facts;
+  void line(std::string_view text) {
+    const SplitLine l = split_line(text);
+    if (!l.has_comment) return;
+    if (layer_marker(trim(l.comment)) != Marker::None) facts.layer_markers = true;
+    std::string_view k, v;
+    if (l.code.empty() && key_value(l.comment, k, v) && k == "filament_diameter") facts.filament_diameter = v;
+  }
+};
+
+/// Builds a ParsedGcode from the stream (the in-memory API).
+struct CollectSink : GcodeSink {
+  ParsedGcode out;
+  void move(const GcodeMove& m) override { out.moves.push_back(m); }
+  void layer_end(size_t layer, double z_mm) override {
+    out.layer_z.resize(std::max(out.layer_z.size(), layer + 1));
+    out.layer_z[layer] = z_mm;
+  }
+  void header_comment(std::string_view line) override { out.header_comments.emplace_back(line); }
+  void key_value(std::string_view k, std::string_view v) override { out.key_values.emplace_back(k, v); }
+  void command(const GcodeCommand& c) override { out.commands.push_back(c); }
+};
+
 class Parser {
  public:
-  Parser(std::string source, const GcodeParseState& start) : source_(std::move(source)), st_(start) {}
-
-  /// Room for `n` moves up front: relocating a growing vector dominated the parse time.
-  void reserve(size_t n) { out_.moves.reserve(n); }
+  Parser(std::string source, const GcodeParseState& start, const GcodeFacts& facts, GcodeSink& sink)
+      : source_(std::move(source)), st_(start), markers_(facts.layer_markers), sink_(sink) {
+    sink_.start(facts);
+  }
 
   void line(std::string_view text, size_t line_no);
-  ParsedGcode finish();
+  /// Ends the last layer; returns the state after the last line.
+  GcodeParseState finish();
 
  private:
   [[noreturn]] void fail(const std::string& what, std::string_view text) const;
@@ -74,19 +142,26 @@ class Parser {
   void record_command(const char* code, const Word* w, int n, bool wait);
   void start_layer();
   void marker_layer(bool prusa);
+  void end_layer();
 
   std::string source_;
   GcodeParseState st_;
-  ParsedGcode out_;
   size_t line_no_ = 0;
   bool seen_code_ = false;
   bool prusa_layers_ = false;   ///< ;LAYER_CHANGE seen: ;LAYER:n are then ignored
-  bool markers_ = false;        ///< any layer marker seen
+  /// The file has layer comments (from the first pass): layers start at them; else a
+  /// layer starts wherever the Z of extrusion changes.
+  const bool markers_;
   int layer_ = -1;
   double width_ = 0, height_ = 0;
   double unit_ = 1;                ///< mm per file unit: 25.4 after G20, 1 after G21
+  size_t moves_ = 0;               ///< moves given to the sink
   size_t moves_at_marker_ = SIZE_MAX;  ///< moves when the last layer marker was read
-  std::vector<double> marker_z_;  ///< machine Z when each marked layer started
+  /// Print Z of the current layer (NaN until known: ;Z:, or its first extrusion) and
+  /// the machine Z when its marker was read (the fallback).
+  double layer_z_ = std::numeric_limits<double>::quiet_NaN(), marker_z_ = 0;
+  GcodeMove move_;  ///< reused for every move (its type string keeps its buffer)
+  GcodeSink& sink_;
 };
 
 void Parser::fail(const std::string& what, std::string_view text) const {
@@ -98,35 +173,30 @@ void Parser::fail(const std::string& what, std::string_view text) const {
 void Parser::line(std::string_view text, size_t line_no) {
   line_no_ = line_no;
   if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-  std::string_view code = text;
-  std::string_view comment_text;
-  const size_t semi = text.find(';');
-  if (semi != std::string_view::npos) {
-    code = text.substr(0, semi);
-    comment_text = text.substr(semi + 1);
-  }
-  const size_t star = code.find('*');  // checksum
-  if (star != std::string_view::npos) code = code.substr(0, star);
-  code = trim(code);
-  if (semi != std::string_view::npos) comment(comment_text, code.empty(), text);
-  if (code.empty()) return;
+  const SplitLine l = split_line(text);
+  if (l.has_comment) comment(l.comment, l.code.empty(), text);
+  if (l.code.empty()) return;
   seen_code_ = true;
-  command(code, text);
+  command(l.code, text);
+}
+
+void Parser::end_layer() {
+  if (layer_ >= 0) sink_.layer_end(static_cast<size_t>(layer_), std::isnan(layer_z_) ? marker_z_ : layer_z_);
 }
 
 void Parser::start_layer() {
-  markers_ = true;
-  out_.layer_z.push_back(std::numeric_limits<double>::quiet_NaN());
-  marker_z_.push_back(st_.pos.z);
-  layer_ = static_cast<int>(out_.layer_z.size()) - 1;
+  end_layer();
+  layer_z_ = std::numeric_limits<double>::quiet_NaN();
+  marker_z_ = st_.pos.z;
+  ++layer_;
 }
 
 /// A layer marker of any slicer. Several markers with no move between them
 /// (OrcaSlicer writes ;LAYER_CHANGE and ; CHANGE_LAYER) are one layer.
 void Parser::marker_layer(bool prusa) {
   if (prusa) prusa_layers_ = true;
-  if (moves_at_marker_ == out_.moves.size() && !out_.layer_z.empty()) return;
-  moves_at_marker_ = out_.moves.size();
+  if (moves_at_marker_ == moves_ && layer_ >= 0) return;
+  moves_at_marker_ = moves_;
   start_layer();
 }
 
@@ -159,31 +229,28 @@ std::string other_slicer_feature(std::string_view name) {
 }
 
 void Parser::comment(std::string_view c, bool whole_line, std::string_view raw) {
-  if (whole_line && !seen_code_) out_.header_comments.emplace_back(raw);
-  if (whole_line && !c.empty() && c.front() == ' ') {
-    const size_t eq = c.find(" = ");
-    if (eq != std::string_view::npos)
-      out_.key_values.emplace_back(std::string(trim(c.substr(0, eq))), std::string(trim(c.substr(eq + 3))));
-  }
+  if (whole_line && !seen_code_) sink_.header_comment(raw);
+  std::string_view key, value;
+  if (whole_line && key_value(c, key, value)) sink_.key_value(key, value);
   const std::string_view t = trim(c);
   double v = 0;
+  const Marker marker = layer_marker(t);
   if (t.starts_with("TYPE:")) {
     st_.type = normalise_feature_type(other_slicer_feature(trim(t.substr(5))));
   } else if (t.starts_with("FEATURE:")) {  // OrcaSlicer, Bambu Studio
     st_.type = normalise_feature_type(other_slicer_feature(trim(t.substr(8))));
   } else if (t.starts_with("feature ")) {  // Simplify3D
     st_.type = other_slicer_feature(trim(t.substr(8)));
-  } else if (t == "LAYER_CHANGE" || t == "CHANGE_LAYER") {  // PrusaSlicer; OrcaSlicer, Bambu Studio
+  } else if (marker == Marker::Prusa) {
     marker_layer(true);
-  } else if (t.starts_with("layer ") && t.size() > 6 && std::isdigit(static_cast<unsigned char>(t[6]))) {
-    // Simplify3D: "; layer 3, Z = 0.600"
+  } else if (marker == Marker::Simplify3D) {
     marker_layer(true);
     const size_t z = t.find("Z = ");
-    if (z != std::string_view::npos && comment_number(t.substr(z + 4), v)) out_.layer_z.back() = v;
-  } else if (t.starts_with("LAYER:")) {
+    if (z != std::string_view::npos && comment_number(t.substr(z + 4), v)) layer_z_ = v;
+  } else if (marker == Marker::Cura) {
     if (!prusa_layers_) start_layer();
   } else if (t.starts_with("Z:") || t.starts_with("Z_HEIGHT:")) {
-    if (prusa_layers_ && !out_.layer_z.empty() && comment_number(t.substr(t.find(':') + 1), v)) out_.layer_z.back() = v;
+    if (prusa_layers_ && layer_ >= 0 && comment_number(t.substr(t.find(':') + 1), v)) layer_z_ = v;
   } else if (t.starts_with("LAYER_HEIGHT:")) {
     if (comment_number(t.substr(13), v)) height_ = v;
   } else if (t.starts_with("HEIGHT:")) {
@@ -282,9 +349,9 @@ void Parser::record_command(const char* code, const Word* w, int n, bool wait) {
     if (w[i].letter == 'S') { c.value = w[i].value; has_s = true; }
     if (w[i].letter == 'R' && wait && !has_s) c.value = w[i].value;  // M109 R: wait, also when cooling
   }
-  c.before_move = out_.moves.size();
+  c.before_move = moves_;
   c.line = line_no_;
-  out_.commands.push_back(std::move(c));
+  sink_.command(c);
 }
 
 void Parser::move(const Word* w, int n) {
@@ -312,19 +379,27 @@ void Parser::move(const Word* w, int n) {
 }
 
 void Parser::emit(const Vec3d& to, double e) {
-  GcodeMove m;
+  GcodeMove& m = move_;
   m.from = st_.pos;
   m.to = to;
   m.e = e;
   m.feed_mm_s = st_.feed_mm_s;
-  m.layer = layer_;
   m.type = st_.type;
   m.width_mm = width_;
   m.height_mm = height_;
   m.line = line_no_;
-  if (m.extrudes() && markers_ && !out_.layer_z.empty() && std::isnan(out_.layer_z.back()))
-    out_.layer_z.back() = to.z;
-  out_.moves.push_back(std::move(m));
+  if (m.extrudes()) {
+    if (markers_) {
+      if (layer_ >= 0 && std::isnan(layer_z_)) layer_z_ = to.z;
+    } else if (layer_ < 0 || std::abs(to.z - layer_z_) > kLayerZTolMm) {
+      // No layer comments: a layer starts wherever the Z of extrusion changes.
+      start_layer();
+      layer_z_ = to.z;
+    }
+  }
+  m.layer = layer_;
+  sink_.move(m);
+  ++moves_;
   st_.pos = to;
 }
 
@@ -431,23 +506,72 @@ void Parser::home(const Word* w, int n) {
   if (!any) st_.pos = {};
 }
 
-ParsedGcode Parser::finish() {
-  if (markers_) {
-    for (size_t i = 0; i < out_.layer_z.size(); ++i)
-      if (std::isnan(out_.layer_z[i])) out_.layer_z[i] = marker_z_[i];
-  } else {
-    // No layer comments: a layer starts wherever the Z of extrusion changes.
-    int layer = -1;
-    for (GcodeMove& m : out_.moves) {
-      if (m.extrudes() && (out_.layer_z.empty() || std::abs(m.to.z - out_.layer_z.back()) > kLayerZTolMm)) {
-        out_.layer_z.push_back(m.to.z);
-        layer = static_cast<int>(out_.layer_z.size()) - 1;
-      }
-      m.layer = layer;
-    }
+GcodeParseState Parser::finish() {
+  end_layer();
+  return st_;
+}
+
+/// Calls f(line) for every line of the text.
+template <class F>
+void for_each_line(std::string_view text, F&& f) {
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
+    const size_t end = nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
+    f(text.substr(pos, end - pos));
+    pos = end + 1;
   }
-  out_.end_state = st_;
-  return std::move(out_);
+}
+
+/// Longest line a file may have (a G-code line is under 100 bytes; a settings dump line
+/// a few kB): beyond it the file is not G-code, and memory stays bounded.
+constexpr size_t kMaxLineBytes = size_t(16) << 20;
+
+std::ifstream open_gcode(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorKind::BadInput, "G-code file '" + path.string() + "' is a directory, not a file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f)
+    throw Error(ErrorKind::Io, "cannot open G-code file '" + path.string() + "'; check the path and permissions");
+  return f;
+}
+
+/// Calls f(line) for every line of the file, reading it in blocks (memory: one block
+/// and the longest line).
+template <class F>
+void for_each_file_line(const std::filesystem::path& path, F&& f) {
+  std::ifstream in = open_gcode(path);
+  std::vector<char> buf(size_t(1) << 20);
+  std::string carry;  // the unfinished line at the end of the last block
+  size_t lines = 0;
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const size_t n = static_cast<size_t>(in.gcount());
+    if (n == 0) break;
+    std::string_view block(buf.data(), n);
+    size_t pos = 0;
+    while (pos < block.size()) {
+      const void* nl = std::memchr(block.data() + pos, '\n', block.size() - pos);
+      if (!nl) break;
+      const size_t end = static_cast<size_t>(static_cast<const char*>(nl) - block.data());
+      ++lines;
+      if (carry.empty()) {
+        f(block.substr(pos, end - pos));
+      } else {
+        carry.append(block.data() + pos, end - pos);
+        f(std::string_view(carry));
+        carry.clear();
+      }
+      pos = end + 1;
+    }
+    carry.append(block.data() + pos, block.size() - pos);
+    if (carry.size() > kMaxLineBytes)
+      throw Error(ErrorKind::BadInput, path.string() + ":" + std::to_string(lines + 1) +
+                                           ": a line longer than 16 MiB; this is not G-code");
+  }
+  if (in.bad()) throw Error(ErrorKind::Io, "read error on '" + path.string() + "'; check the file");
+  if (!carry.empty()) f(std::string_view(carry));
 }
 
 }  // namespace
@@ -479,18 +603,31 @@ const std::string* find_comment_value(const ParsedGcode& g, std::string_view key
   return nullptr;
 }
 
-ParsedGcode parse_gcode_text(std::string_view text, const std::string& source, const GcodeParseState& start) {
-  Parser parser(source, start);
-  parser.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+GcodeParseState stream_gcode_text(std::string_view text, GcodeSink& sink, const std::string& source,
+                                  const GcodeParseState& start) {
+  Prescan pre;
+  for_each_line(text, [&](std::string_view l) { pre.line(l); });
+  Parser parser(source, start, pre.facts, sink);
   size_t line_no = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
-    const size_t end = nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
-    parser.line(text.substr(pos, end - pos), ++line_no);
-    pos = end + 1;
-  }
+  for_each_line(text, [&](std::string_view l) { parser.line(l, ++line_no); });
   return parser.finish();
+}
+
+GcodeParseState stream_gcode_file(const std::filesystem::path& path, GcodeSink& sink) {
+  Prescan pre;
+  for_each_file_line(path, [&](std::string_view l) { pre.line(l); });
+  Parser parser(path.string(), {}, pre.facts, sink);
+  size_t line_no = 0;
+  for_each_file_line(path, [&](std::string_view l) { parser.line(l, ++line_no); });
+  return parser.finish();
+}
+
+ParsedGcode parse_gcode_text(std::string_view text, const std::string& source, const GcodeParseState& start) {
+  CollectSink sink;
+  // Room for every line's move up front: relocating a growing vector dominated the parse time.
+  sink.out.moves.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  sink.out.end_state = stream_gcode_text(text, sink, source, start);
+  return std::move(sink.out);
 }
 
 ParsedGcode parse_gcode(std::istream& in, const std::string& source) {
@@ -505,12 +642,7 @@ ParsedGcode parse_gcode(std::istream& in, const std::string& source) {
 }
 
 ParsedGcode parse_gcode_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorKind::BadInput, "G-code file '" + path.string() + "' is a directory, not a file");
-  std::ifstream f(path, std::ios::binary);
-  if (!f)
-    throw Error(ErrorKind::Io, "cannot open G-code file '" + path.string() + "'; check the path and permissions");
+  std::ifstream f = open_gcode(path);
   std::string text;
   f.seekg(0, std::ios::end);
   const auto size = f.tellg();

@@ -66,6 +66,40 @@ const std::string* find_comment_value(const ParsedGcode& g, std::string_view key
 /// Maps CuraEngine and other names (WALL-OUTER, FILL, SUPPORT, ...) to PrusaSlicer's.
 std::string normalise_feature_type(const std::string& type);
 
+/// What the reader's first, quick pass over a file finds before any move is given out.
+struct GcodeFacts {
+  /// The file has layer comments (then layers start at them; else wherever the Z of
+  /// extrusion changes).
+  bool layer_markers = false;
+  /// The last `; filament_diameter = ` value (PrusaSlicer writes its settings at the end), or empty.
+  std::string filament_diameter;
+};
+
+/// Receives a G-code's content in file order (stream_gcode_*), so that a caller can
+/// consume a file of any length layer by layer. Moves come with their layer index;
+/// layers are numbered 0, 1, ... and layer_end(k, z) comes after the last move of layer k
+/// and before the first move of layer k + 1 (also for layers without moves).
+class GcodeSink {
+ public:
+  virtual ~GcodeSink() = default;
+  virtual void start(const GcodeFacts& /*facts*/) {}
+  /// The move is only valid during the call.
+  virtual void move(const GcodeMove& m) = 0;
+  /// Layer `layer` is complete; `z_mm` is its print Z (as ParsedGcode::layer_z).
+  virtual void layer_end(size_t /*layer*/, double /*z_mm*/) {}
+  virtual void header_comment(std::string_view /*line*/) {}  ///< a leading ';' line
+  virtual void key_value(std::string_view /*key*/, std::string_view /*value*/) {}  ///< `; key = value`
+  virtual void command(const GcodeCommand& /*c*/) {}
+};
+
+/// Streams the file to `sink` in two passes over it (the first gives GcodeFacts), holding
+/// one block and one line in memory; returns the state after the last line. Errors as
+/// parse_gcode; a line over 16 MiB is BadInput ("not G-code").
+GcodeParseState stream_gcode_file(const std::filesystem::path& path, GcodeSink& sink);
+/// The same over text in memory, starting from `start`.
+GcodeParseState stream_gcode_text(std::string_view text, GcodeSink& sink, const std::string& source = "<text>",
+                                  const GcodeParseState& start = {});
+
 /// Throws Error(BadInput) naming `source` and the line on malformed input.
 ParsedGcode parse_gcode(std::istream& in, const std::string& source = "<stream>");
 ParsedGcode parse_gcode_file(const std::filesystem::path& path);
