@@ -1,6 +1,6 @@
 # libFuzzer targets, one per reader (clang only; configure with
 # -DCURVY_FUZZ=ON -DCURVY_SANITIZE=address,undefined,fuzzer-no-link, as bench/fuzz does).
-# Seeds: fuzz/corpus/<target>/ (small files written by hand; bench/fuzz adds a 3MF).
+# Seeds: fuzz/corpus/<target>/ (tiny valid files written by hand, so executions are fast).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "CURVY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -16,3 +16,6 @@ target_link_options(fuzz_settings PRIVATE -fsanitize=fuzzer)
 add_executable(fuzz_gcode fuzz_gcode.cpp)
 target_link_libraries(fuzz_gcode PRIVATE curvy_analysis curvy_gcode curvy_flags)
 target_link_options(fuzz_gcode PRIVATE -fsanitize=fuzzer)
+add_executable(fuzz_quality fuzz_quality.cpp)
+target_link_libraries(fuzz_quality PRIVATE curvy_quality curvy_flags)
+target_link_options(fuzz_quality PRIVATE -fsanitize=fuzzer)

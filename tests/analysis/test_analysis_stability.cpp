@@ -303,5 +303,27 @@ TEST(AnalysisStreaming, LinesCutIntoCrumbsKeepTheirFigures) {
   EXPECT_NEAR(b.spacing.p50, 2.0, 1e-3);
 }
 
+
+// Found by fuzz_gcode (issue 9): a coordinate of 3e89 mm made the grid's cell count
+// overflow an int (undefined behaviour, caught by UBSan). Such a file now analyses to
+// defined figures, streamed and in memory alike.
+TEST(AnalysisHostile, HugeCoordinatesGiveDefinedFigures) {
+  const std::string huge(90, '3');
+  for (const std::string& y : {huge, huge + "." + huge, "-" + huge}) {
+    test::GcodeBuilder b;
+    b.layer(0.2).type("Support material").width(0.4).path(0, 5, 10, 5);
+    std::string text = b.str() + "G1 X1 Y" + y + " E0.1\n";
+    test::GcodeBuilder c;
+    c.layer(0.4).type("External perimeter").width(0.45).path(5, 0, 5, 10);
+    text += c.str().substr(c.str().find(";LAYER_CHANGE"));
+    const SupportAnalysis whole = analyze_supports(parse_gcode_text(text));
+    const SupportAnalysis streamed = analyze_gcode_text(text);
+    EXPECT_EQ(whole.layers, 2u);
+    EXPECT_EQ(streamed.layers, 2u);
+    EXPECT_EQ(whole.total.angles.count, streamed.total.angles.count);
+    EXPECT_GE(whole.total.angles.count, 1u);  // the perimeter still crosses the support line
+  }
+}
+
 }  // namespace
 }  // namespace curvy

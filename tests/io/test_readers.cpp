@@ -148,6 +148,22 @@ TEST(PlyReader, HugeVertexCountIsRejectedBeforeAllocating) {
   expect_error([&] { load_mesh(p); }, ErrorKind::BadInput, {p.string(), "4000000000000 vertex elements"});
 }
 
+// Found by fuzz_quality (issue 9): an extra element with no properties and a count of
+// 4.8e12 made the ASCII reader loop over the count for hours. It takes no bytes: the
+// file loads as if the element were not there, in every encoding.
+TEST(PlyReader, ElementWithoutPropertiesAndAHugeCountTakesNoTime) {
+  for (const char* enc : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+    SCOPED_TRACE(enc);
+    const fs::path p = test::temp_dir("ply") / "empty_element.ply";
+    std::string s = cube_ply(enc);
+    s.insert(s.find("element vertex"), "element vErtex 4777777777777\n");
+    write_bytes(p, s);
+    const TriangleMesh m = load_mesh(p);
+    EXPECT_EQ(m.vertices.size(), 8u);
+    EXPECT_EQ(m.faces.size(), 12u);
+  }
+}
+
 TEST(PlyReader, BadFaceIndexNamesFaceAndByte) {
   const fs::path p = test::temp_dir("ply") / "badface.ply";
   std::string s = cube_ply("binary_little_endian");

@@ -49,7 +49,7 @@ class SegmentGrid {
     if (ids_.empty()) return;
     ++stamp_;
     const double len = norm(q - p);
-    const int pieces = std::max(1, static_cast<int>(std::ceil(len / cell_)));
+    const int pieces = pieces_of(len);
     for (int k = 0; k < pieces; ++k) {
       const Vec2d s = p + (q - p) * (double(k) / pieces), e = p + (q - p) * (double(k + 1) / pieces);
       const int x0 = cx(std::min(s.x, e.x) - r), x1 = cx(std::max(s.x, e.x) + r);
@@ -68,13 +68,22 @@ class SegmentGrid {
   }
 
  private:
-  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1); }
+  // Clamped as doubles, then cast: coordinates far outside the grid (or 1e300 ones) stay defined.
+  static int clamp_index(double c, int n) { return c > 0 ? (c < n - 1 ? static_cast<int>(c) : n - 1) : 0; }
+  int cx(double x) const { return clamp_index(std::floor((x - x0_) / cell_), nx_); }
+  int cy(double y) const { return clamp_index(std::floor((y - y0_) / cell_), ny_); }
+  /// Pieces no longer than a cell, at most twice the cells along an axis.
+  int pieces_of(double len) const {
+    const double n = std::ceil(len / cell_);
+    return n > 1 ? (n < 2 * kMaxAxisCells ? static_cast<int>(n) : static_cast<int>(2 * kMaxAxisCells)) : 1;
+  }
   template <class F>
   void cells_of(Vec2d a, Vec2d b, F&& f) const;
 
   /// The grid never has more cells than this; the cell grows instead.
   static constexpr double kMaxCells = 4e6;
+  /// Nor more than this along one axis (a segment 1e49 mm long and 1 um wide).
+  static constexpr double kMaxAxisCells = 1 << 16;
 
   std::vector<uint32_t> ids_;
   double cell_ = 1, x0_ = 0, y0_ = 0;
@@ -97,11 +106,12 @@ SegmentGrid::SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t>
     ymax = std::max({ymax, s.a.y, s.b.y});
   }
   const double w = xmax - xmin + 1e-6, h = ymax - ymin + 1e-6;
-  if (w * h / (cell_ * cell_) > kMaxCells) cell_ = std::sqrt(w * h / kMaxCells);
+  cell_ = std::max({cell_, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxAxisCells, h / kMaxAxisCells});
+  if (!std::isfinite(cell_)) cell_ = std::numeric_limits<double>::max();  // extents of 1e308 mm
   x0_ = xmin;
   y0_ = ymin;
-  nx_ = static_cast<int>(std::floor(w / cell_)) + 1;
-  ny_ = static_cast<int>(std::floor(h / cell_)) + 1;
+  nx_ = clamp_index(std::floor(w / cell_), int(kMaxAxisCells)) + 1;
+  ny_ = clamp_index(std::floor(h / cell_), int(kMaxAxisCells)) + 1;
   const size_t cells = size_t(nx_) * size_t(ny_);
   start_.assign(cells + 1, 0);
   for (uint32_t id : ids_) cells_of(segs[id].a, segs[id].b, [&](size_t c) { ++start_[c + 1]; });
@@ -116,7 +126,7 @@ template <class F>
 void SegmentGrid::cells_of(Vec2d a, Vec2d b, F&& f) const {
   // Each piece adds its cells; a cell touched by two consecutive pieces is listed once.
   const double len = norm(b - a);
-  const int pieces = std::max(1, static_cast<int>(std::ceil(len / cell_)));
+  const int pieces = pieces_of(len);
   int px0 = -1, px1 = -2, py0 = -1, py1 = -2;  // the previous piece's cell range
   for (int k = 0; k < pieces; ++k) {
     const Vec2d p = a + (b - a) * (double(k) / pieces), q = a + (b - a) * (double(k + 1) / pieces);

@@ -232,6 +232,9 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
       if (L.quality >= 0) m.quality.reserve(size_t(e.count));
     }
     if (is_face) m.faces.reserve(size_t(e.count));
+    // An element without properties takes no bytes: no loop over its count, which a
+    // 300-byte header can make 10^13 (found by fuzz_quality).
+    if (e.props.empty()) continue;
     vals.assign(e.props.size(), 0.0);
     for (uint64_t i = 0; i < e.count; ++i) {
       for (size_t pi = 0; pi < e.props.size(); ++pi) {
