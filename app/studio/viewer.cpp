@@ -173,7 +173,11 @@ void Viewer::init() {
   glGenBuffers(1, &ghost_ebo_);
 }
 
-void Viewer::set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
+namespace {
+
+// Binds `vao` and fills `vbo` with the mesh's points and normals as attributes 0 and 1
+// (interleaved; a vertex without a normal gets +z). The vao stays bound.
+void upload_points_normals(GLuint vao, GLuint vbo, const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
   std::vector<float> pn;
   pn.reserve(mesh.vertices.size() * 6);
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
@@ -181,13 +185,19 @@ void Viewer::set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& norma
     const Vec3d n = i < normals.size() ? normals[i] : Vec3d{0, 0, 1};
     for (double v : {p.x, p.y, p.z, n.x, n.y, n.z}) pn.push_back(float(v));
   }
-  glBindVertexArray(ghost_vao_);
-  glBindBuffer(GL_ARRAY_BUFFER, ghost_vbo_);
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(pn.size() * sizeof(float)), pn.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+}
+
+}  // namespace
+
+void Viewer::set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
+  upload_points_normals(ghost_vao_, ghost_vbo_, mesh, normals);
   glDisableVertexAttribArray(2);  // one colour for the whole ghost (glVertexAttrib4f when drawn)
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ghost_ebo_);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.faces.size() * sizeof(Face)), mesh.faces.data(),
@@ -197,20 +207,7 @@ void Viewer::set_ghost(const TriangleMesh& mesh, const std::vector<Vec3d>& norma
 }
 
 void Viewer::set_mesh(const TriangleMesh& mesh, const std::vector<Vec3d>& normals) {
-  std::vector<float> pn;
-  pn.reserve(mesh.vertices.size() * 6);
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Vec3d& p = mesh.vertices[i];
-    const Vec3d n = i < normals.size() ? normals[i] : Vec3d{0, 0, 1};
-    for (double v : {p.x, p.y, p.z, n.x, n.y, n.z}) pn.push_back(float(v));
-  }
-  glBindVertexArray(mesh_vao_);
-  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(pn.size() * sizeof(float)), pn.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  upload_points_normals(mesh_vao_, mesh_vbo_, mesh, normals);
   glBindBuffer(GL_ARRAY_BUFFER, color_vbo_);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * 4), nullptr, GL_DYNAMIC_DRAW);
   glEnableVertexAttribArray(2);

@@ -16,22 +16,14 @@
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/settings/schema.hpp"
+#include "session_models.hpp"
 #include "test_support.hpp"
 
 using namespace curvy;
 
 namespace {
 
-// PrusaSlicer's low-poly bunny at 0.15 (about 16 mm tall): overhangs under the
-// chin and the tail, curvy supports, 0.3 mm layers and d_max 3 mm to keep the test quick.
-SessionModel bunny_model() {
-  SessionModel m;
-  const auto file = test::shared_models_dir() / "bunny_lowpoly.stl";
-  m.mesh = load_mesh(file);
-  validate_and_repair(m.mesh, file.string());
-  return m;
-}
-
+// The low-poly bunny with curvy supports, 0.3 mm layers and d_max 3 mm to keep the test quick.
 Settings bunny_settings() {
   Settings s;
   s.model.scale = 0.15;
@@ -113,7 +105,7 @@ size_t support_extrusions(const std::string& gcode) {
 }  // namespace
 
 TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
@@ -220,7 +212,7 @@ TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
 }
 
 TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
@@ -260,7 +252,7 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
 // same surface: the placed, oriented and sliced meshes follow without slicing
 // again, as a fresh session on the refined mesh would place them.
 TEST(Session, RefinedMeshKeepsTheSlicesAndFollowsThePlacement) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Settings s = bunny_settings();
   Session session(model, s);
   session.set_rotation({30, 0, 15});
@@ -303,7 +295,7 @@ TEST(Session, RefinedMeshKeepsTheSlicesAndFollowsThePlacement) {
 }
 
 TEST(Session, RotationRerunsFromSlicing) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   const Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
@@ -321,7 +313,7 @@ TEST(Session, RotationRerunsFromSlicing) {
 }
 
 TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   const Settings s = bunny_settings();
   Session session(model, s);
   CancelToken cancel;
@@ -373,7 +365,7 @@ TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
 }
 
 TEST(Session, SnapshotsOutliveInvalidation) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);

@@ -16,20 +16,12 @@
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/support_figures.hpp"
+#include "session_models.hpp"
 #include "test_support.hpp"
 
 using namespace curvy;
 
 namespace {
-
-// The low-poly bunny (16 mm tall): overhangs under the chin and the tail.
-SessionModel bunny_model() {
-  SessionModel m;
-  const auto file = test::shared_models_dir() / "bunny_lowpoly.stl";
-  m.mesh = load_mesh(file);
-  validate_and_repair(m.mesh, file.string());
-  return m;
-}
 
 Settings bunny_settings(SupportMode mode) {
   Settings s;
@@ -43,7 +35,7 @@ Settings bunny_settings(SupportMode mode) {
 }
 
 TEST(SupportFigures, BaselineZigzagEqualsAZigzagSession) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Session curvy(model, bunny_settings(SupportMode::Curvy));
   curvy.ensure(Step::GCode);
   const ZigzagBaseline b = zigzag_baseline(curvy.settings(), *curvy.object_toolpaths(), *curvy.support_regions());
@@ -64,7 +56,7 @@ TEST(SupportFigures, BaselineZigzagEqualsAZigzagSession) {
 }
 
 TEST(SupportFigures, HighQualityContactFollowsQ) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Session s(model, bunny_settings(SupportMode::Zigzag));
   s.ensure(Step::SupportPattern);
   const auto regions = s.support_regions();
@@ -91,7 +83,7 @@ TEST(SupportFigures, HighQualityContactFollowsQ) {
 }
 
 TEST(SupportFigures, DebugLayerAskedLaterRerunsOneLayerAndEqualsAskingFirst) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   const Settings st = bunny_settings(SupportMode::Curvy);
   Session s(model, st);
   s.ensure(Step::GCode);
@@ -133,7 +125,7 @@ TEST(SupportFigures, DebugLayerAskedLaterRerunsOneLayerAndEqualsAskingFirst) {
 }
 
 TEST(SupportFigures, LayerPathsFromToolpathsEqualTheGcodeReadBack) {
-  const SessionModel model = bunny_model();
+  const SessionModel model = test::bunny_lowpoly_model();
   Session s(model, bunny_settings(SupportMode::Curvy));
   s.ensure(Step::GCode);
   const auto object = s.object_toolpaths();
