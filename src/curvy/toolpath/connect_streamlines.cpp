@@ -1,11 +1,11 @@
 #include "curvy/toolpath/connect_streamlines.hpp"
 
-#include "curvy/geometry/segment_grid.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy {
 
@@ -195,10 +195,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   auto too_near_rim = [&](const Vec2d& p) {
     bool near = false;
     rim_segs.visit_near(p, opt.rim_clearance_mm, [&](uint32_t sid) {
-      const Vec2d a = rim_segs.seg(sid).a, b = rim_segs.seg(sid).b, ab = b - a;
-      const double l2 = dot(ab, ab);
-      const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-      if (norm(p - (a + ab * t)) < opt.rim_clearance_mm) near = true;
+      if (geo::segment_distance(p, p, rim_segs.seg(sid).a, rim_segs.seg(sid).b) < opt.rim_clearance_mm) near = true;
     });
     return near;
   };

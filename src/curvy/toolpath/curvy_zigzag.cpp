@@ -184,14 +184,6 @@ struct Setup {
 // an incremental run then recomputes only D^i, the streamlines and the joining).
 constexpr bool kKeepFields = true;
 
-// Whether a cell of the domain raster lies within r cells of a cell outside it.
-bool near_rim(const detail::Grid2& g, const std::vector<uint8_t>& dom, int cx, int cy, int r) {
-  for (int y = cy - r; y <= cy + r; ++y)
-    for (int x = cx - r; x <= cx + r; ++x)
-      if (x < 0 || y < 0 || x >= g.nx || y >= g.ny || !dom[g.index(x, y)]) return true;
-  return false;
-}
-
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   Setup su{support, opt, 0, 0, 0, 0, {}, {}, {}};
   su.w = opt.print.width_mm;
@@ -302,10 +294,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   Lines raw;
   for (const auto& s : sl) raw.push_back(s.pts);
   Lines trimmed;
-  auto on_rim = [&](const Vec2d& q) {
-    int x, y;
-    return !p.g.locate(q, x, y) || near_rim(p.g, p.dom, x, y, 2);
-  };
+  auto on_rim = [&](const Vec2d& q) { return detail::near_outside(p.g, p.dom, q, 2); };
   // Pieces of carried lines stay whatever their length: they
   // carry the piece above them (the stack must hold).
   for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p.inner))) {

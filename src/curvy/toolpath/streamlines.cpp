@@ -182,14 +182,7 @@ class Placer {
   }
 
   // Within two cells of the domain's rim (a short line with both ends there runs along it).
-  bool near_rim(const Vec2d& p) const {
-    int cx, cy;
-    if (!g_.locate(p, cx, cy)) return true;
-    for (int y = cy - 2; y <= cy + 2; ++y)
-      for (int x = cx - 2; x <= cx + 2; ++x)
-        if (!g_.inside(x, y) || !dom_[g_.index(x, y)]) return true;
-    return false;
-  }
+  bool near_rim(const Vec2d& p) const { return detail::near_outside(g_, dom_, p, 2); }
 
   bool short_ok(const Vec2d& p) const {
     int ix, iy;

@@ -103,6 +103,15 @@ float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& 
   return float((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
 }
 
+bool near_outside(const Grid2& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r) {
+  int cx, cy;
+  if (!g.locate(p, cx, cy)) return true;
+  for (int y = cy - r; y <= cy + r; ++y)
+    for (int x = cx - r; x <= cx + r; ++x)
+      if (!g.inside(x, y) || !mask[g.index(x, y)]) return true;
+  return false;
+}
+
 bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector<uint8_t>& known) {
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> dist(g.size(), inf);

@@ -34,6 +34,10 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region);
 /// centre (non-zero winding per polygon), or -1. One pass over each polygon's rows.
 std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region);
 
+/// Whether a cell within r cells (Chebyshev) of the one holding p is off the grid or 0 in
+/// `mask` (p near the rim of the masked region); true when p is off the grid.
+bool near_outside(const Grid2& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r);
+
 /// Bilinear interpolation of a float field at p (clamped to the grid).
 float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p);
 
