@@ -148,10 +148,7 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
 // the invalidation table misses no reader of the key.
 TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
   // PrusaSlicer's U overhang at 0.6 (6 mm): support under the arm, beside the wall and on the object.
-  SessionModel model;
-  const auto file = test::shared_models_dir() / "u_overhang.obj";
-  model.mesh = load_mesh(file);
-  validate_and_repair(model.mesh, file.string());
+  const SessionModel model = test::shared_session_model("u_overhang.obj");
   Settings base;
   base.model.scale = 0.6;
   base.print.layer_height = 0.3;
