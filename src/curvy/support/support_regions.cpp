@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <atomic>
@@ -155,7 +156,8 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
   // layers of the bed needs none: the bed is that close.
   std::vector<geo::ExPolygons> contact(n);
   const auto shadow = opt.build_plate_only ? shadows_from_below(P) : std::vector<geo::ExPolygons>{};
-  for (size_t k = 0; k + 1 + g < n; ++k) {
+  // Per layer, independent: each reads only the overhang and the slice above it.
+  parallel_for_layers(n > g + 1 ? n - g - 1 : 0, progress, "support", 0.4, 0.1, [&](size_t k) {
     contact[k] = r.layers[k + 1 + g].overhang;
     // Grown before projecting down: the keep-outs of the trim below take the
     // object back out (the parts over the object's own slices go with them).
@@ -168,22 +170,33 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
       if (opt.contact_bridge_mm > 0) contact[k] = bridge_contacts(contact[k], P[k + 1 + g], opt);
     }
     if (opt.build_plate_only && !contact[k].empty()) contact[k] = geo::difference_ex(contact[k], shadow[k]);
-  }
+  });
 
   // Top-down, the one sequential part: alive[k] is the union of the support
   // columns reaching down to layer k; a column ends where it meets the object.
   // above[k] is the outline of the object layers the support of layer k may carry.
+  // The two chains are independent of each other: run side by side (each is serial).
   std::vector<geo::ExPolygons> alive(n), above(n);
-  geo::ExPolygons acc, outline;
-  for (size_t k = n; k-- > 0;) {
-    if ((n - k) % 16 == 0) progress("support", 0.5 + 0.25 * double(n - k) / double(n));
-    if (k + 1 + g < n) outline = union_near(outline, P[k + 1 + g]);
-    if (!contact[k].empty()) acc = union_near(acc, contact[k]);
-    if (acc.empty()) continue;
-    acc = difference_near(acc, P[k]);
-    alive[k] = acc;
-    above[k] = outline;
-  }
+  progress.check();
+  tbb::parallel_invoke(
+      [&] {
+        geo::ExPolygons acc;
+        for (size_t k = n; k-- > 0;) {
+          if (!contact[k].empty()) acc = union_near(acc, contact[k]);
+          if (acc.empty()) continue;
+          acc = difference_near(acc, P[k]);
+          alive[k] = acc;
+        }
+      },
+      [&] {
+        // For every layer (read only where a column is alive; a copy is cheap next to the union).
+        geo::ExPolygons outline;
+        for (size_t k = n; k-- > 0;) {
+          if (k + 1 + g < n) outline = union_near(outline, P[k + 1 + g]);
+          above[k] = outline;
+        }
+      });
+  progress("support", 0.75);
   // Per layer, independent again: trim to the gaps and name the parts.
   const size_t gb = size_t(r.bottom_gap_layers);
   parallel_for_layers(n, progress, "support", 0.75, 0.25, [&](size_t k) {
