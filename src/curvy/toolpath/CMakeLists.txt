@@ -11,3 +11,7 @@ add_library(curvy_toolpath STATIC
   detail/raster.cpp
 )
 target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb)
+# The pattern's inner loops (distance stamping, field sampling) take square roots by the
+# million: without errno (never read here) GCC inlines and vectorises them. Results are
+# unchanged (IEEE square root either way).
+target_compile_options(curvy_toolpath PRIVATE -fno-math-errno)

@@ -186,12 +186,45 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
     c_field[1] = std::move(cb);
   }
     }
+  // The doubled-angle vectors are the same for every cell of an island (d) and for every
+  // cell nearest one segment (its normal): made once here, not per cell.
+  const bool doubled = rep_ == FieldRepresentation::DoubledAngle;
+  std::vector<Vec2d> d_vec, e_vec, s_vec;
+  if (doubled) {
+    const auto dv = [](double rad) { return Vec2d{std::cos(2 * rad), std::sin(2 * rad)}; };
+    for (size_t k = 0; k < E.size(); ++k)
+      d_vec.push_back(dv((k < f.per_island_rad.size() ? f.per_island_rad[k] : f.fallback_rad) + kPi / 2));
+    d_vec.push_back(dv(f.c_rad + kPi / 2));  // C^i
+    for (const Seg& sg : e_segs) e_vec.push_back(dv(normal_of(sg)));
+    for (const Seg& sg : s_segs) s_vec.push_back(dv(normal_of(sg)));
+  }
+  const auto lerp_vec = [](double& a, double& b, const Vec2d& v, double t) {
+    a = (1 - t) * v.x + t * a;
+    b = (1 - t) * v.y + t * b;
+  };
   for (size_t i = 0; i < g.size(); ++i) {
     const int isl = island_[i];
     if ((isl >= 0) != e_pass) continue;
+    const Vec2d c = g.center(i);
+    if (doubled) {
+      // The same as below with the vectors made above.
+      const Vec2d& d0 = d_vec[isl >= 0 ? std::min(size_t(isl), E.size()) : E.size()];
+      double a = d0.x, b = d0.y, dist = 0;
+      if (isl >= 0) {
+        const int se = eb.nearest(c, dist);
+        if (se >= 0) lerp_vec(a, b, e_vec[size_t(se)], std::clamp(dist / tw, 0.0, 1.0));
+      } else if (!c_field[0].empty()) {
+        a = detail::sample_bilinear(cg, c_field[0], c);
+        b = detail::sample_bilinear(cg, c_field[1], c);
+        const int ss = sb.nearest(c, dist);
+        if (ss >= 0) lerp_vec(a, b, s_vec[size_t(ss)], std::clamp(dist / tw_s, 0.0, 1.0));
+      }
+      a_[i] = float(a);
+      b_[i] = float(b);
+      continue;
+    }
     const double f_rad = isl >= 0 ? (size_t(isl) < f.per_island_rad.size() ? f.per_island_rad[size_t(isl)] : f.fallback_rad) : f.c_rad;
     const double d_rad = f_rad + kPi / 2;  // d ⊥ f
-    const Vec2d c = g.center(i);
     // Start from d (O^i, and the inside of C^i), then blend in the normals:
     // of ∂E^i over the transition band, and in C^i of ∂S^i over a narrow band.
     double a, b;

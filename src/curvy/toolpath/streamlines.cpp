@@ -87,8 +87,10 @@ void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<V
       float* row = &dist[g.index(0, y)];
       for (int x = x0; x <= x1; ++x) {
         const double dx = g.x0 + (x + 0.5) * g.cell - p.x;
-        const double d2 = dx * dx + dy2;
-        if (d2 < double(row[x]) * double(row[x])) row[x] = float(std::sqrt(d2));
+        // min(row, float(sqrt(d2))) equals "if d2 < row² take float(sqrt(d2))" (row² is
+        // exact in double, the square root and the rounding to float are monotone), and
+        // without the branch the loop vectorises.
+        row[x] = std::min(row[x], float(std::sqrt(dx * dx + dy2)));
       }
     }
   }
