@@ -401,7 +401,25 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
     paths.push_back(geo::simplify_polyline(gp, kPrintToleranceMm));
   }
   auto groups = std::make_shared<std::vector<PathGroup>>();
-  for (const geo::ExPolygon& island : L.S) {
+  // Each island's part of `inner` (S^i shrunk by w/2): shrinking the islands one by one
+  // gives the same polygons, as shrunk islands never meet.
+  std::vector<geo::ExPolygons> inner_of(L.S.size());
+  {
+    std::vector<geo::BBox2> boxes;
+    for (const auto& island : L.S) boxes.push_back(geo::bbox(island));
+    for (const auto& e : p.inner) {
+      if (e.contour.empty()) continue;
+      const geo::Point& a = e.contour.front();
+      for (size_t k = 0; k < L.S.size(); ++k)
+        if (a.X >= boxes[k].min_x && a.X <= boxes[k].max_x && a.Y >= boxes[k].min_y && a.Y <= boxes[k].max_y &&
+            geo::contains(L.S[k], a)) {
+          inner_of[k].push_back(e);
+          break;
+        }
+    }
+  }
+  for (size_t isl = 0; isl < L.S.size(); ++isl) {
+    const geo::ExPolygon& island = L.S[isl];
     PathGroup g;
     g.travel_area = {island};
     const geo::BBox2 bb = geo::bbox(island);
@@ -438,7 +456,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
       pos = e.points.back();
       g.paths.push_back(std::move(e));
     }
-    const geo::ExPolygons island_inner = geo::offset_ex(geo::ExPolygons{island}, -su.w / 2);
+    const geo::ExPolygons& island_inner = inner_of[isl];
     if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
     append_thin_support(island, island_inner, L, su.w, base, top, g.paths);
     if (!g.paths.empty()) groups->push_back(std::move(g));
