@@ -139,7 +139,30 @@ struct LayerFields {
   BidirectionalField B;
   std::vector<Vec2d> seeds;
   double e_area = 0;
+  // Per island of S^i: its part of `inner`, and the one-line paths of its parts too thin
+  // for a line (append_thin_support), which read nothing that depends on Q.
+  std::vector<geo::ExPolygons> inner_of;
+  std::vector<std::vector<ExtrusionPath>> thin_of;
 };
+
+// Each island's part of `inner` (S shrunk by w/2): shrinking the islands one by one
+// gives the same polygons, as shrunk islands never meet.
+std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo::ExPolygons& inner) {
+  std::vector<geo::ExPolygons> out(S.size());
+  std::vector<geo::BBox2> boxes;
+  for (const auto& island : S) boxes.push_back(geo::bbox(island));
+  for (const auto& e : inner) {
+    if (e.contour.empty()) continue;
+    const geo::Point& a = e.contour.front();
+    for (size_t k = 0; k < S.size(); ++k)
+      if (a.X >= boxes[k].min_x && a.X <= boxes[k].max_x && a.Y >= boxes[k].min_y && a.Y <= boxes[k].max_y &&
+          geo::contains(S[k], a)) {
+        out[k].push_back(e);
+        break;
+      }
+  }
+  return out;
+}
 
 // One layer's fields with its D^i, in flight from the field stage to the streamlines.
 struct Prep {
@@ -211,6 +234,12 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   const CurvyOptions& opt = su.opt;
   p->i = i;
   p->inner = geo::offset_ex(L.S, -su.w / 2);
+  p->inner_of = split_by_island(L.S, p->inner);
+  {
+    const auto [base, top] = support_styles(L, opt.print);
+    for (size_t k = 0; k < L.S.size(); ++k)
+      append_thin_support(L.S[k], p->inner_of[k], L, su.w, base, top, p->thin_of.emplace_back());
+  }
   if (p->inner.empty()) return p;
   p->C_inner = geo::intersection_ex(p->inner, L.C);
   p->g = detail::Grid2::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
@@ -401,23 +430,6 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
     paths.push_back(geo::simplify_polyline(gp, kPrintToleranceMm));
   }
   auto groups = std::make_shared<std::vector<PathGroup>>();
-  // Each island's part of `inner` (S^i shrunk by w/2): shrinking the islands one by one
-  // gives the same polygons, as shrunk islands never meet.
-  std::vector<geo::ExPolygons> inner_of(L.S.size());
-  {
-    std::vector<geo::BBox2> boxes;
-    for (const auto& island : L.S) boxes.push_back(geo::bbox(island));
-    for (const auto& e : p.inner) {
-      if (e.contour.empty()) continue;
-      const geo::Point& a = e.contour.front();
-      for (size_t k = 0; k < L.S.size(); ++k)
-        if (a.X >= boxes[k].min_x && a.X <= boxes[k].max_x && a.Y >= boxes[k].min_y && a.Y <= boxes[k].max_y &&
-            geo::contains(L.S[k], a)) {
-          inner_of[k].push_back(e);
-          break;
-        }
-    }
-  }
   for (size_t isl = 0; isl < L.S.size(); ++isl) {
     const geo::ExPolygon& island = L.S[isl];
     PathGroup g;
@@ -456,9 +468,8 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
       pos = e.points.back();
       g.paths.push_back(std::move(e));
     }
-    const geo::ExPolygons& island_inner = inner_of[isl];
-    if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, island_inner), opt.print, top, pos, g.paths);
-    append_thin_support(island, island_inner, L, su.w, base, top, g.paths);
+    if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, p.inner_of[isl]), opt.print, top, pos, g.paths);
+    g.paths.insert(g.paths.end(), p.thin_of[isl].begin(), p.thin_of[isl].end());
     if (!g.paths.empty()) groups->push_back(std::move(g));
   }
   if (want_debug && p.g.size() != 0) {
