@@ -151,25 +151,7 @@ ExPolygons intersection_ex(const ExPolygons& subject, const ExPolygons& clip) {
   return run(c, ctIntersection);
 }
 
-static Paths clip_polylines(const Paths& lines, const ExPolygons& clip, ClipType op) {
-  Clipper c;
-  for (const auto& l : lines)
-    if (l.size() >= 2) c.AddPath(l, ptSubject, false);
-  add_expolygons(c, clip, ptClip);
-  PolyTree tree;
-  c.Execute(op, tree, pftNonZero, pftNonZero);
-  Paths out;
-  OpenPathsFromPolyTree(tree, out);
-  return out;
-}
-Paths intersection_polylines(const Paths& lines, const ExPolygons& clip) {
-  if (clip.empty()) return {};
-  return clip_polylines(lines, clip, ctIntersection);
-}
-Paths difference_polylines(const Paths& lines, const ExPolygons& clip) {
-  if (clip.empty()) return lines;
-  return clip_polylines(lines, clip, ctDifference);
-}
+// intersection_polylines / difference_polylines: polyline_clip.cpp.
 
 ExPolygons offset_ex(const ExPolygons& es, double delta_mm, JoinType join, double miter_limit) {
   if (es.empty()) return {};

@@ -305,7 +305,17 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   // Carry-over: the lines of S^{i+1} trimmed to C^i.
   std::vector<Streamline> carried;
   if (carry && !carry->empty() && !p.C_inner.empty()) {
-    for (auto& l : to_lines(geo::intersection_polylines(to_paths(*carry), p.C_inner))) {
+    // Longest first: the Placer elongates carried lines in this order, so where two
+    // ends reach for the same room, the line that carries more of the layer above
+    // gets it. (The order used to be whatever Clipper's sweep gave; on the six test
+    // models this order is as good or better, and it does not hang on a library's internals.)
+    geo::Paths pieces = geo::intersection_polylines(to_paths(*carry), p.C_inner);
+    std::vector<std::pair<double, size_t>> by_length;
+    for (size_t k = 0; k < pieces.size(); ++k) by_length.push_back({-geo::length_mm(pieces[k], false), k});
+    std::stable_sort(by_length.begin(), by_length.end());
+    geo::Paths sorted;
+    for (const auto& bl : by_length) sorted.push_back(std::move(pieces[bl.second]));
+    for (auto& l : to_lines(sorted)) {
       if (l.size() < 2) continue;
       Streamline s;
       s.pts = std::move(l);
