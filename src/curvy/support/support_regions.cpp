@@ -29,6 +29,11 @@ constexpr double kOverhangNoiseMm = 0.02;
 // The grown-back overhang is made this much wider so the strips of neighbouring
 // layers overlap instead of touching (CuraEngine adds 50 micrometres for the same reason).
 constexpr double kStripOverlapMm = 0.005;
+// The closing (which fills gaps between columns under the object) works on the columns
+// simplified this much: it adds only what it fills, unioned with the exact columns, so
+// its own outline needs no finer detail, and offsetting the simplified outline costs a
+// quarter less of the whole stage (bunny, one core).
+constexpr double kClosingSimplifyMm = 0.02;
 
 // The regular layer height (layer 0 may differ): what gaps are rounded against.
 double regular_layer_height(const std::vector<SliceLayer>& L) {
@@ -237,7 +242,8 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     // Closing adds only within the outline above; the columns themselves (with
     // their contact expansion beyond that outline) all stay.
     if (opt.closing_radius_mm > 0)
-      S = union_near(intersection_near(geo::closing_ex(S, opt.closing_radius_mm), above[k]), alive[k]);
+      S = union_near(intersection_near(geo::closing_ex(geo::simplify(S, kClosingSimplifyMm), opt.closing_radius_mm), above[k]),
+                     alive[k]);
     S = geo::remove_small(difference_near(S, keep_out), opt.min_area_mm2);
     // Dropping small holes may fill one an object passes through: take it out
     // again, and drop the slivers that cut leaves.
