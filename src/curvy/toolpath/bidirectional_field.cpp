@@ -101,6 +101,22 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
       a = (1 - t) * line_rad + t * a;  // θ from Γ; b keeps Γ
     }
   };
+  // The cells within kNearCells of S^i: the only ones a streamline's step (inside S^i
+  // shrunk by w/2, a step of at most a cell or two beyond it) samples bilinearly.
+  constexpr int kNearCells = 4;
+  std::vector<uint8_t> near_s = detail::rasterize(g, S);
+  for (int pass = 0; pass < 2; ++pass) {  // dilation by kNearCells, rows then columns
+    std::vector<uint8_t> out(near_s.size(), 0);
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        if (!near_s[g.index(x, y)]) continue;
+        for (int d = -kNearCells; d <= kNearCells; ++d) {
+          const int xx = pass == 0 ? x + d : x, yy = pass == 0 ? y : y + d;
+          if (g.inside(xx, yy)) out[g.index(xx, yy)] = 1;
+        }
+      }
+    near_s = std::move(out);
+  }
   detail::Grid2 cg;
   std::vector<float> c_field[2];
   for (const bool e_pass : {true, false}) {
@@ -205,6 +221,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
   for (size_t i = 0; i < g.size(); ++i) {
     const int isl = island_[i];
     if ((isl >= 0) != e_pass) continue;
+    if (isl < 0 && !near_s[i]) continue;  // far outside S^i: read by nothing (a_, b_ stay 0)
     const Vec2d c = g.center(i);
     if (doubled) {
       // The same as below with the vectors made above.

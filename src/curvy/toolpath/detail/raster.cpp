@@ -46,8 +46,11 @@ void scan(const Grid2& g, const geo::ExPolygons& region, Fill fill) {
       if (a.y == b.y) continue;
       const int dir = b.y > a.y ? 1 : -1;
       const double ylo = std::min(a.y, b.y), yhi = std::max(a.y, b.y);
-      const int r0 = std::max(rlo, int(std::ceil((ylo - g.y0) / g.cell - 0.5)));
-      const int r1 = std::min(rhi, int(std::ceil((yhi - g.y0) / g.cell - 0.5)));
+      // One row more on each side: which rows an edge crosses is decided by the test
+      // below alone, on the same row y for every edge. (Decided by this rounding too, a
+      // row through a vertex could lose both of its edges, and with them the whole row.)
+      const int r0 = std::max(rlo, int(std::ceil((ylo - g.y0) / g.cell - 0.5)) - 1);
+      const int r1 = std::min(rhi, int(std::ceil((yhi - g.y0) / g.cell - 0.5)) + 1);
       for (int r = r0; r <= r1; ++r) {
         const double y = g.y0 + (r + 0.5) * g.cell;
         if (y < ylo || y >= yhi) continue;
