@@ -142,9 +142,25 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     for (const auto& p : l) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
   const double cell = std::max(1.0, opt.straight_max_mm);
   x0 -= cell; y0 -= cell; x1 += cell; y1 += cell;
-  SegIndex line_segs(x0, y0, x1, y1, cell), ring_segs(x0, y0, x1, y1, cell);
+  SegIndex ring_segs(x0, y0, x1, y1, cell);
+  // The lines' segments (0.2 mm steps) for the crossing tests of straight candidates, on a
+  // grid finer than the candidates' reach: a test then looks at the few segments along
+  // the candidate, not at every segment in the 3 mm buckets around it.
+  constexpr double kCrossCellMm = 0.5;
+  std::vector<Seg> line_seg_list;
   for (const auto& l : lines)
-    for (size_t k = 1; k < l.size(); ++k) line_segs.add(l[k - 1], l[k]);
+    for (size_t k = 1; k < l.size(); ++k) line_seg_list.push_back({l[k - 1], l[k]});
+  std::vector<uint32_t> line_ids(line_seg_list.size());
+  std::iota(line_ids.begin(), line_ids.end(), 0u);
+  const geo::SegmentGrid line_grid(line_seg_list, std::move(line_ids), kCrossCellMm);
+  std::vector<Seg> ring_seg_list;
+  auto crosses_any = [](const geo::SegmentGrid& grid, const std::vector<Seg>& segs, const Vec2d& p, const Vec2d& q) {
+    bool hit = false;
+    grid.visit(p, q, 1e-6, [&](uint32_t id) {
+      if (!hit && segments_cross(p, q, segs[id].a, segs[id].b)) hit = true;
+    });
+    return hit;
+  };
   // Domain rings, for the boundary projection and the inside test.
   std::vector<Ring> rings;
   std::vector<std::pair<size_t, size_t>> seg_ring;  // ring segment id -> (ring, edge)
@@ -157,6 +173,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       for (size_t k = 0; k < r.pts.size(); ++k) r.cum.push_back(r.cum.back() + norm(r.pts[(k + 1) % r.pts.size()] - r.pts[k]));
       for (size_t k = 0; k < r.pts.size(); ++k) {
         ring_segs.add(r.pts[k], r.pts[(k + 1) % r.pts.size()]);
+        ring_seg_list.push_back({r.pts[k], r.pts[(k + 1) % r.pts.size()]});
         seg_ring.push_back({rings.size(), k});
       }
       rings.push_back(std::move(r));
@@ -164,6 +181,9 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     add(e.contour);
     for (const auto& h : e.holes) add(h);
   }
+  std::vector<uint32_t> ring_ids(ring_seg_list.size());
+  std::iota(ring_ids.begin(), ring_ids.end(), 0u);
+  const geo::SegmentGrid ring_grid(ring_seg_list, std::move(ring_ids), kCrossCellMm);
   auto end_pt = [&](size_t e) { return e % 2 == 0 ? lines[e / 2].front() : lines[e / 2].back(); };
   // Which ends lie on the boundary: the nearest ring segment within
   // on_boundary_mm, found through the ring segments' buckets.
@@ -253,7 +273,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
             const Vec2d q = end_pt(f);
             const double len = norm(q - p);
             if (len > r || len < 1e-6) continue;
-            if (line_segs.crosses(p, q) || ring_segs.crosses(p, q)) continue;
+            if (crosses_any(line_grid, line_seg_list, p, q) || crosses_any(ring_grid, ring_seg_list, p, q)) continue;
             const Vec2d mid = (p + q) * 0.5;
             if (!geo::contains(domain, geo::to_point(mid))) continue;
             cands.push_back({len, e, f, {p, q}, false});
