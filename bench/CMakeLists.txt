@@ -15,3 +15,7 @@ add_subdirectory(analyze)
 add_executable(bench_refine bench_refine.cpp)
 target_link_libraries(bench_refine PRIVATE curvy_quality curvy_io curvy_flags)
 target_compile_definitions(bench_refine PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
+
+add_executable(bench_brush bench_brush.cpp)
+target_link_libraries(bench_brush PRIVATE curvy_quality curvy_io curvy_flags)
+target_compile_definitions(bench_brush PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")

@@ -567,6 +567,79 @@ TEST(RefiningBrush, CircleIgnoresFacesTurnedAwayAndOverhangsOnlyPaintsOverhangs)
   EXPECT_EQ(painted_at(on_bed, 0), 0u);
 }
 
+TEST(RefiningBrush, CircleDoesNotPaintFacesHiddenBehindOthers) {
+  // Two plates seen from above, 2 mm apart: the lower plate's top faces the camera too,
+  // but the upper plate hides it, so the circle (as PrusaSlicer's) paints the upper only.
+  TriangleMesh two = test::make_box(10, 10, 1);
+  const TriangleMesh upper = test::make_box(10, 10, 1, {0, 0, 3});
+  const uint32_t base = uint32_t(two.vertices.size());
+  two.vertices.insert(two.vertices.end(), upper.vertices.begin(), upper.vertices.end());
+  for (Face f : upper.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  BrushStroke s;
+  s.center = {5, 5, 4};
+  s.radius = 2;
+  s.refine_edge = 0.7;
+  s.falloff = BrushFalloff::Constant;
+  s.shape = BrushShape::Circle;
+  s.view_dir = {0, 0, -1};
+  auto painted_at = [](const QualityField& q, double z) {
+    size_t n = 0;
+    for (size_t v = 0; v < q.mesh().vertices.size(); ++v) n += q.mesh().vertices[v].z == z && q.value(v) > 0.5f;
+    return n;
+  };
+  QualityField through(two);
+  s.visible_only = false;
+  through.brush(s);
+  EXPECT_GT(painted_at(through, 4), 0u);
+  EXPECT_GT(painted_at(through, 1), 0u) << "without the occlusion test the circle reaches the hidden plate";
+  QualityField visible(two);
+  s.visible_only = true;
+  visible.brush(s);
+  EXPECT_EQ(painted_at(visible, 4), painted_at(through, 4)) << "the visible top is painted the same";
+  EXPECT_EQ(painted_at(visible, 1), 0u) << "the lower plate's top is hidden behind the upper plate";
+  // Off the upper plate's edge (view ray beside it) the lower plate is visible again.
+  TriangleMesh offset = two;
+  for (size_t v = base; v < offset.vertices.size(); ++v) offset.vertices[v].x += 8;  // upper plate over x in [8, 18]
+  QualityField beside(offset);
+  s.center = {3, 5, 1};
+  beside.brush(s);
+  EXPECT_GT(painted_at(beside, 1), 0u);
+}
+
+TEST(QualityField, DabsThroughTheSpatialIndexPaintExactlyTheVerticesInTheSphere) {
+  // The BVH only narrows the search: a constant dab changes exactly the vertices within
+  // the radius, on a curved model (the bunny), also after refinement appended faces.
+  TriangleMesh bunny = load_mesh(test::shared_models_dir() / "bunny.obj");
+  validate_and_repair(bunny, "bunny.obj");
+  QualityField q(bunny);
+  const TriangleMesh& m = q.mesh();
+  const BBox3d box = m.bbox();
+  for (int k = 0; k < 6; ++k) {
+    BrushStroke s;
+    s.center = m.vertices[(size_t(k) * 7919) % m.vertices.size()];
+    s.radius = 0.02 * box.diagonal() * (1 + k % 3);
+    s.falloff = BrushFalloff::Constant;
+    s.value = float(k + 1) / 8;
+    s.refine_edge = k >= 3 ? s.radius / 10 : 0;  // the last three refine first
+    const std::vector<float> before = q.values();
+    q.brush(s);
+    const auto& after = q.values();
+    size_t inside = 0;
+    for (size_t v = 0; v < m.vertices.size(); ++v) {
+      const bool in = norm(m.vertices[v] - s.center) <= s.radius;
+      const float was = v < before.size() ? before[v] : after[v];  // a new vertex: unchanged is its own value
+      if (in) {
+        ++inside;
+        EXPECT_FLOAT_EQ(after[v], s.value) << "dab " << k << " vertex " << v;
+      } else if (v < before.size()) {
+        EXPECT_FLOAT_EQ(after[v], was) << "dab " << k << " changed vertex " << v << " outside the sphere";
+      }
+    }
+    EXPECT_GT(inside, 3u);
+  }
+  EXPECT_GT(m.faces.size(), bunny.faces.size()) << "the refining dabs appended faces";
+}
+
 TEST(QualityIo, ProjectKeepsARefinedMesh) {
   const auto dir = test::temp_dir("project-refined");
   Project p;

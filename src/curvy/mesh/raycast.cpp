@@ -113,4 +113,22 @@ std::optional<RayHit> RayCaster::cast(const Vec3d& o, const Vec3d& dir, double t
   return best;
 }
 
+void RayCaster::faces_in(const std::function<bool(const Vec3d&, const Vec3d&)>& box_test,
+                         std::vector<uint32_t>& out) const {
+  if (nodes_.empty()) return;
+  std::vector<uint32_t> stack{0};
+  while (!stack.empty()) {
+    const uint32_t id = stack.back();
+    stack.pop_back();
+    const Node& nd = nodes_[id];
+    if (!box_test(nd.lo, nd.hi)) continue;
+    if (nd.count > 0) {
+      out.insert(out.end(), order_.begin() + nd.first, order_.begin() + nd.first + nd.count);
+    } else {
+      stack.push_back(nd.right);
+      stack.push_back(id + 1);
+    }
+  }
+}
+
 }  // namespace curvy

@@ -1,10 +1,11 @@
 #pragma once
 // Ray casting against a triangle mesh through a bounding volume hierarchy, for
 // picking on the model (the Studio's brush and lay-flat need the face under the
-// cursor). Binned-free median split on the longest axis of the centroids' box,
+// cursor; the brush's dab asks it which faces lie near the brush). Binned-free median split on the longest axis of the centroids' box,
 // leaves of up to 4 triangles; Möller–Trumbore for the triangle test. The mesh
 // must outlive the caster and not change (rebuild after an edit).
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -27,6 +28,11 @@ class RayCaster {
   std::optional<RayHit> cast(const Vec3d& origin, const Vec3d& dir, double t_max = 1e300,
                              double t_min = 0) const;
   size_t node_count() const { return nodes_.size(); }
+  /// Appends to `out` the faces of every leaf whose box passes `box_test(lo, hi)` (a
+  /// conservative overlap test of the caller's region): a superset of the faces meeting
+  /// the region, in no particular order. For range queries (the brush's dab).
+  void faces_in(const std::function<bool(const Vec3d& lo, const Vec3d& hi)>& box_test,
+                std::vector<uint32_t>& out) const;
 
  private:
   struct Node {

@@ -181,8 +181,13 @@ class Refiner {
       return (f >= blocked.size() || !blocked[f]) && longest_length2(f) > limit2 && select(f);
     };
     std::vector<uint32_t> work;
-    for (uint32_t f = 0; f < m_.faces.size(); ++f)
-      if (wanted(f)) work.push_back(f);
+    if (opt_.candidates) {
+      for (const uint32_t f : *opt_.candidates)
+        if (f < m_.faces.size() && wanted(f)) work.push_back(f);
+    } else {
+      for (uint32_t f = 0; f < m_.faces.size(); ++f)
+        if (wanted(f)) work.push_back(f);
+    }
     while (!work.empty() && !result_.capped) {
       const uint32_t f = work.back();
       work.pop_back();

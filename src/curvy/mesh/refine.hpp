@@ -44,6 +44,10 @@ std::vector<uint32_t> opposite_sides(const MeshTopology& topo);
 struct RefineOptions {
   double max_edge = 1.0;          ///< selected faces are split until their longest edge is <= this (mesh units)
   size_t max_new_faces = 200000;  ///< at most this many faces are added by one call
+  /// Non-null: only these faces are asked first (besides the faces splits make or
+  /// rewrite), instead of every face; a superset of the selected faces from a spatial
+  /// query keeps a call's cost to the faces near the brush.
+  const std::vector<uint32_t>* candidates = nullptr;
 };
 
 struct RefineResult {

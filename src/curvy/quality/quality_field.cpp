@@ -49,11 +49,14 @@ QualityField::QualityField(TriangleMesh mesh, std::vector<float> values, std::ve
 }
 
 void QualityField::mesh_changed(bool refined) {
-  unit_normal_.resize(mesh_.faces.size());
-  for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
   if (refined) {
-    topo_stale_ = true;  // the refinement kept opposite_; the topology follows when read
+    // The refinement updated unit_normal_ for the faces it touched and kept opposite_;
+    // the topology follows when read, and the BVH stays valid (same surface).
+    topo_stale_ = true;
   } else {
+    unit_normal_.resize(mesh_.faces.size());
+    for (size_t f = 0; f < unit_normal_.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
+    bvh_.reset();
     topo_ = MeshTopology(mesh_);
     topo_stale_ = false;
     opposite_ = opposite_sides(topo_);
@@ -260,6 +263,8 @@ void QualityField::refine_under(const BrushStroke& s) {
   RefineOptions opt;
   opt.max_edge = s.refine_edge;
   opt.max_new_faces = std::min(stroke_left, total_left);
+  const std::vector<uint32_t> near = faces_near(s);
+  opt.candidates = &near;
   // The faces the brush's rim crosses: inside the region with at least one vertex outside.
   auto select = [&](uint32_t f) {
     const Face& t = mesh_.faces[f];
@@ -292,6 +297,9 @@ void QualityField::refine_under(const BrushStroke& s) {
       mesh_acc_.new_q.push_back(q_.back());
       mesh_acc_.new_baseline.push_back(baseline_.back());
     }
+    unit_normal_.resize(mesh_.faces.size());
+    for (const uint32_t f : r.changed_faces) unit_normal_[f] = normalized(mesh_.face_normal(f));
+    for (size_t f = f0; f < mesh_.faces.size(); ++f) unit_normal_[f] = normalized(mesh_.face_normal(f));
     mesh_changed(true);
   }
   if (grouping_) stroke_faces_added_ += r.faces_added;
@@ -325,6 +333,65 @@ std::shared_ptr<const QualityField::MeshChange> QualityField::take_mesh_change()
   return c;
 }
 
+void QualityField::ensure_bvh() {
+  const size_t n = mesh_.faces.size();
+  // Rebuilt when faces appended since (checked one by one) outgrow an eighth of it.
+  if (bvh_ && n - bvh_->faces <= std::max<size_t>(2048, bvh_->faces / 8)) return;
+  auto b = std::make_shared<Bvh>();
+  b->mesh.vertices = mesh_.vertices;
+  b->mesh.faces = mesh_.faces;
+  b->caster = std::make_unique<RayCaster>(b->mesh);
+  b->faces = uint32_t(n);
+  const BBox3d box = b->mesh.bbox();
+  b->eps = 1e-6 * (box.empty() ? 1.0 : std::max(box.diagonal(), 1e-9));
+  bvh_ = std::move(b);
+}
+
+std::vector<uint32_t> QualityField::faces_near(const BrushStroke& s) {
+  ensure_bvh();
+  const BrushRegion region(s);
+  const double r = s.radius;
+  std::vector<uint32_t> out;
+  auto half_diag = [](const Vec3d& lo, const Vec3d& hi) { return 0.5 * norm(hi - lo); };
+  if (region.circle) {  // the cylinder around the view ray: the box's centre within r + its half diagonal
+    bvh_->caster->faces_in(
+        [&](const Vec3d& lo, const Vec3d& hi) {
+          const double reach = r + half_diag(lo, hi);
+          return region.dist2((lo + hi) * 0.5) <= reach * reach;
+        },
+        out);
+  } else {  // the sphere: the box's nearest point within r
+    bvh_->caster->faces_in(
+        [&](const Vec3d& lo, const Vec3d& hi) {
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const double e = std::max({lo[a] - s.center[a], 0.0, s.center[a] - hi[a]});
+            d2 += e * e;
+          }
+          return d2 <= r * r;
+        },
+        out);
+  }
+  // Faces the refinement appended since the BVH was built.
+  for (size_t f = bvh_->faces; f < mesh_.faces.size(); ++f) out.push_back(uint32_t(f));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool QualityField::face_visible(uint32_t f, const Vec3d& view) {
+  // Four points of the face (its centroid and three points a tenth of the way from the
+  // corners to it, clear of the edges): visible when one ray towards the camera from
+  // just above the face meets nothing. The BVH holds the same surface (see Bvh).
+  const Face& t = mesh_.faces[f];
+  const Vec3d &a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
+  const Vec3d g = (a + b + c) / 3.0;
+  const Vec3d up = view * -1.0;
+  const double eps = bvh_->eps;
+  for (const Vec3d& p : {g, a * 0.9 + g * 0.1, b * 0.9 + g * 0.1, c * 0.9 + g * 0.1})
+    if (!bvh_->caster->cast(p + up * eps, up, 1e300, eps)) return true;
+  return false;
+}
+
 size_t QualityField::brush(const BrushStroke& s) {
   refine_report_ = RefineReport{};
   if (!(s.radius > 0) || !is_finite(s.center)) return 0;
@@ -332,36 +399,41 @@ size_t QualityField::brush(const BrushStroke& s) {
   if (s.mode == BrushMode::Smooth) sync_topology();
   const BrushRegion region(s);
   const double strength = std::clamp(s.strength, 0.0, 1.0);
+  // Only the faces near the dab (BVH), and their vertices: a dab costs what it touches.
+  const std::vector<uint32_t> near = faces_near(s);
+  const bool occlusion = region.circle && s.visible_only;
   // With a shape or filter that excludes faces, a vertex is painted when one of its faces may be.
-  std::vector<char> allowed;
-  if (region.filters()) {
-    allowed.assign(mesh_.vertices.size(), 0);
-    for (size_t f = 0; f < mesh_.faces.size(); ++f) {
-      const Face& t = mesh_.faces[f];
+  std::vector<uint32_t> verts;
+  verts.reserve(3 * near.size());
+  for (const uint32_t f : near) {
+    const Face& t = mesh_.faces[f];
+    if (region.filters()) {
       if (!region.inside(mesh_.vertices[t[0]]) && !region.inside(mesh_.vertices[t[1]]) &&
           !region.inside(mesh_.vertices[t[2]]))
         continue;
-      if (region.face_allowed(mesh_, t, unit_normal_[f]))
-        for (const uint32_t v : t) allowed[v] = 1;
+      if (!region.face_allowed(mesh_, t, unit_normal_[f])) continue;
+      if (occlusion && !face_visible(f, region.view)) continue;
     }
+    verts.insert(verts.end(), t.begin(), t.end());
   }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
   std::vector<uint32_t> idx;
   std::vector<float> vals;
-  for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
-    if (!allowed.empty() && !allowed[v]) continue;
+  for (const uint32_t v : verts) {
     const double d2 = region.dist2(mesh_.vertices[v]);
     if (d2 > region.r2) continue;
     const double w = strength * falloff_weight(s.falloff, std::sqrt(d2) / s.radius);
     double target = s.mode == BrushMode::Paint ? double(s.value) : 0.0;
     if (s.mode == BrushMode::Smooth) {
       // The 1-ring mean, each neighbour once per shared face (topology.hpp).
-      const size_t ring = 2 * topo_.vertex_corners(uint32_t(v)).size();
+      const size_t ring = 2 * topo_.vertex_corners(v).size();
       if (ring == 0) continue;
       double sum = 0;
-      topo_.for_each_ring_vertex(uint32_t(v), [&](uint32_t u) { sum += q_[u]; });
+      topo_.for_each_ring_vertex(v, [&](uint32_t u) { sum += q_[u]; });
       target = sum / double(ring);
     }
-    idx.push_back(uint32_t(v));
+    idx.push_back(v);
     vals.push_back(clamp01(q_[v] + w * (target - q_[v])));
   }
   // Values are computed from the old field first (Jacobi), then written.

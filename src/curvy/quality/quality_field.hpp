@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/raycast.hpp"
 #include "curvy/mesh/topology.hpp"
 
 namespace curvy {
@@ -63,6 +64,10 @@ struct BrushStroke {
   BrushMode mode = BrushMode::Paint;
   BrushShape shape = BrushShape::Sphere;
   Vec3d view_dir{0, 0, -1};                  ///< Circle: the direction the camera looks (unit)
+  /// Circle: only faces seen from the camera, as PrusaSlicer's gizmo: a face is painted
+  /// when a ray from a point of it towards the camera (along -view_dir) leaves the mesh
+  /// without a hit, so a stroke does not reach through the model to the faces behind.
+  bool visible_only = true;
   std::optional<OverhangFilter> overhangs_only;
   /// > 0: first split the faces the brush's rim crosses until their edges are at most this
   /// long (mesh units; the Studio uses radius / 3), so the stroke's edge is resolved there.
@@ -181,6 +186,14 @@ class QualityField {
   void push(Edit e);
   std::vector<uint32_t> flood(size_t seed_face, double max_angle_deg, double plane_tol) const;
   void check_face(size_t f) const;
+  /// The faces that may meet the stroke's sphere (or the circle's cylinder), ascending: a
+  /// superset from the BVH plus every face made since it was built, so a dab costs what
+  /// it touches and not the whole mesh.
+  std::vector<uint32_t> faces_near(const BrushStroke& s);
+  /// Builds the BVH when missing, stale (undo/redo moved faces) or far behind the refinement.
+  void ensure_bvh();
+  /// Circle with visible_only: whether a point of face f sees the camera along -view.
+  bool face_visible(uint32_t f, const Vec3d& view);
 
   TriangleMesh mesh_;
   std::vector<float> q_, baseline_;
@@ -202,6 +215,18 @@ class QualityField {
   std::vector<uint32_t> opposite_;  ///< per side (refine.hpp), kept by the refinement
   uint64_t mesh_version_ = 0;
   size_t faces_at_start_ = 0;
+  // The dab's spatial index and the circle's occlusion test: a BVH over a copy of the mesh
+  // as it was when built. A refinement keeps the surface (faces are rewritten into parts
+  // of themselves, new ones appended), so its boxes stay conservative for the faces it
+  // knows and its rays see the same surface; faces appended since are checked one by one.
+  // Undo and redo of a refinement mark it stale. Shared and never changed once built.
+  struct Bvh {
+    TriangleMesh mesh;
+    std::unique_ptr<RayCaster> caster;
+    uint32_t faces = 0;  ///< faces [0, faces) are in it
+    double eps = 0;      ///< offset of the occlusion rays (a millionth of the model's size)
+  };
+  std::shared_ptr<const Bvh> bvh_;
   // The open mesh change (from the first refining dab of a step to its end).
   struct MeshAccum {
     bool open = false;
