@@ -22,6 +22,7 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 # colours) in a library, so tests can link them.
 add_library(curvy_studio_core STATIC
   document.cpp
+  autosave.cpp
   rotation.cpp
   colormap.cpp
 )

@@ -115,6 +115,7 @@ int App::run(const StudioOptions& opt) {
       fs::create_directories(dir, ec);
       autosave_ = dir / "autosave.json";
       offer_restore_ = fs::exists(autosave_, ec) && opt.model.empty();
+      autosaver_ = std::make_unique<AutosaveWriter>(autosave_);
     }
   }
   last_frame_time_ = glfwGetTime();
@@ -126,10 +127,9 @@ int App::run(const StudioOptions& opt) {
     }
   }
   if (doc_.busy()) doc_.cancel();
-  if (!autosave_.empty() && !offer_restore_) {  // a clean exit leaves nothing to restore
-    std::error_code ec;
-    fs::remove(autosave_, ec);
-  }
+  if (autosaver_ && !offer_restore_) autosaver_->remove();  // a clean exit leaves nothing to restore
+  autosaver_.reset();
+  release_layer_image();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
@@ -302,18 +302,35 @@ void App::clip_plane(Vec3d& n, double& d) const {
 }
 
 void App::autosave(double now) {
-  if (autosave_.empty() || offer_restore_ || !doc_.has_model() || doc_.stroke_open()) return;
+  if (!autosaver_ || offer_restore_ || !doc_.has_model() || doc_.stroke_open()) return;
   if (doc_.quality_version() == autosaved_quality_ && doc_.geometry_version() == autosaved_geometry_) return;
   if (autosave_due_ < 0) autosave_due_ = now + 2.0;  // debounced: two seconds after a change
   if (now < autosave_due_) return;
   autosave_due_ = -1;
   autosaved_quality_ = doc_.quality_version();
   autosaved_geometry_ = doc_.geometry_version();
+  // A copy now (the document changes on), written by the worker: the frame never waits for the disk.
   try {
-    doc_.save_project(autosave_);
+    autosaver_->submit(doc_.project_snapshot());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "curvy-studio: autosave to %s failed: %s\n", autosave_.string().c_str(), e.what());
+    std::fprintf(stderr, "curvy-studio: autosave of %s failed: %s\n", autosave_.string().c_str(), e.what());
   }
+}
+
+void App::answer_restore(bool restore) {
+  if (!offer_restore_) throw Error(ErrorKind::BadInput, "restore: no autosave is offered (the last run closed cleanly)");
+  offer_restore_ = false;
+  if (restore) {
+    open(autosave_);
+  } else if (autosaver_) {
+    autosaver_->remove();
+  }
+}
+
+size_t App::flush_autosave() {
+  if (!autosaver_) return 0;
+  autosaver_->flush();
+  return autosaver_->writes();
 }
 
 void App::fit_view() {
@@ -539,6 +556,7 @@ void App::start_fps(double seconds, bool painting) {
   fps_max_frame_ = 0;
   fps_cpu_start_ = cpu_seconds();
   fps_painting_ = painting;
+  fps_lv_renders_ = lv_renders_;
   fps_done_.reset();
   if (painting) doc_.begin_stroke();
 }
@@ -570,6 +588,8 @@ void App::fps_frame(double frame_s) {
     r.seconds = t - fps_start_;
     r.fps = r.seconds > 0 ? double(r.frames) / r.seconds : 0;
     r.frame_ms_max = fps_max_frame_ * 1e3;
+    r.layer_view = layer_view_;
+    r.layer_view_draws = lv_renders_ - fps_lv_renders_;
     r.cpu_ms_per_frame = r.frames > 0 ? (cpu_seconds() - fps_cpu_start_) * 1e3 / double(r.frames) : 0;
     fps_done_ = r;
     fps_until_ = -1;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "autosave.hpp"
 #include "camera.hpp"
 #include "colormap.hpp"
 #include "document.hpp"
@@ -18,6 +19,8 @@
 #include "viewer.hpp"
 
 struct GLFWwindow;
+struct ImDrawList;
+struct ImVec2;
 
 namespace curvy::studio {
 
@@ -42,6 +45,7 @@ struct LayerOverlays {
   bool lines = true;       ///< the streamlines as placed (blue first -> yellow last)
   bool connectors = true;  ///< the connectors joining them (red)
   bool paths = true;       ///< the support's toolpaths (green) and the object's (grey)
+  bool operator==(const LayerOverlays&) const = default;
 };
 
 /// A finished fps measurement.
@@ -49,6 +53,8 @@ struct FpsReport {
   double fps = 0, seconds = 0, frame_ms_max = 0;
   double cpu_ms_per_frame = 0;  ///< process CPU time (all threads, llvmpipe's too) per frame
   long frames = 0;
+  bool layer_view = false;    ///< the 2D layer view was open
+  long layer_view_draws = 0;  ///< times its picture was drawn into its texture meanwhile
 };
 
 class App {
@@ -112,11 +118,27 @@ class App {
   /// The finished measurement, once.
   std::optional<FpsReport> take_fps();
   bool job_running() const { return doc_.busy(); }
+  /// The restore offer after a crash (scripts answer it): restore opens the autosave, else it is discarded.
+  void answer_restore(bool restore);
+  bool restore_offered() const { return offer_restore_; }
+  /// Waits for the autosave worker; the number of autosaves written (0 when off).
+  size_t flush_autosave();
+  bool autosave_on() const { return autosaver_ != nullptr; }
+  /// The open model's current state has been handed to the autosave worker.
+  bool autosave_current() const {
+    return autosaver_ && !offer_restore_ && doc_.has_model() && !doc_.busy() &&
+           autosaved_quality_ == doc_.quality_version() && autosaved_geometry_ == doc_.geometry_version();
+  }
   /// The error of the last finished job ("" if it succeeded), cleared by the call.
   std::string take_job_error();
   const Document& document() const { return doc_; }
   std::string renderer() const { return renderer_; }
   void quit() { quit_ = true; }
+  /// The error dialog, as a failed menu action opens it (scripts check what a user sees).
+  void show_error_dialog(const std::string& message) { show_error(message); }
+  bool error_dialog_open() const { return error_popup_ || error_shown_; }
+  /// Closes it as its OK button does.
+  void dismiss_error_dialog() { dismiss_error_ = true; }
   /// Lets mouse and keyboard act during a script (off by default: a script has no user).
   void allow_input(bool on) { script_input_ = on; }
 
@@ -134,6 +156,10 @@ class App {
   void draw_stats_table(const SupportPreview& p);
   void draw_orientation_section();
   void draw_layer_view();
+  /// Draws the 2D layer view's picture into its texture (lv_tex_), `size` in ImGui pixels.
+  void render_layer_image(const SupportPreview& p, int layer, const CurvyLayerDebug* d, const SupportLayer* regions,
+                          ImVec2 size, ImVec2 fb_scale);
+  void release_layer_image();
   void request_layer_view();
   void draw_legend();
   void draw_job_window();
@@ -196,6 +222,24 @@ class App {
     std::vector<std::pair<Vec2d, uint32_t>> cells;    ///< block centre, colour
     std::vector<std::pair<Vec2d, Vec2d>> glyphs;      ///< line ends
   } lv_cache_;
+  /// The 2D layer view's picture: drawn into lv_tex_ (an FBO) when this key changes.
+  struct LayerImageKey {
+    const void* preview = nullptr;
+    uint64_t id = 0;
+    int layer = -1;
+    LayerOverlays overlays;
+    const void* debug = nullptr;
+    const void* regions = nullptr;
+    int w = 0, h = 0, tex_w = 0, tex_h = 0;
+    double zoom = 1, pan_x = 0, pan_y = 0;
+    bool operator==(const LayerImageKey&) const = default;
+  } lv_key_;
+  unsigned lv_fbo_ = 0, lv_tex_ = 0;
+  int lv_tex_w_ = 0, lv_tex_h_ = 0;
+  std::unique_ptr<ImDrawList> lv_list_;
+  double lv_zoom_ = 1;     ///< the layer view's zoom (1: the layer fitted)
+  Vec2d lv_pan_{0, 0};     ///< and pan, in pixels
+  long lv_renders_ = 0;    ///< times the picture was drawn (fps figures)
   // orientation: manual rotation and the ω live preview
   std::array<float, 3> rot_edit_{};  ///< the rotation sliders while one is dragged
   bool rot_editing_ = false;
@@ -228,6 +272,8 @@ class App {
   // dialogs and errors
   std::string error_;
   bool error_popup_ = false;
+  bool error_shown_ = false;   ///< the error dialog is on screen
+  bool dismiss_error_ = false; ///< close it on the next frame (scripts)
   std::string job_error_;
   std::vector<std::string> dropped_;
   std::vector<std::filesystem::path> recent_;
@@ -237,12 +283,13 @@ class App {
   uint64_t autosaved_quality_ = 0, autosaved_geometry_ = 0;
   double autosave_due_ = -1;
   bool offer_restore_ = false;
+  std::unique_ptr<AutosaveWriter> autosaver_;  ///< writes autosave_ on its own thread
 
   // screenshot and fps
   std::filesystem::path screenshot_path_;
   int screenshot_wait_ = 0;
   double fps_until_ = -1, fps_start_ = 0, fps_max_frame_ = 0, fps_cpu_start_ = 0;
-  long fps_frames_ = 0;
+  long fps_frames_ = 0, fps_lv_renders_ = 0;
   bool fps_painting_ = false;
   std::optional<FpsReport> fps_done_;
   double last_frame_time_ = 0, smoothed_fps_ = 0;

@@ -223,12 +223,14 @@ void Document::save_quality(const fs::path& ply) const {
   write_ply(field_->mesh_with_quality(), ply);
 }
 
-void Document::save_project(const fs::path& path) const {
+Project Document::project_snapshot() const {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
   Project p{model_path_, field_->values(), settings_, std::nullopt};
   if (field_->mesh_refined()) p.mesh = field_->mesh();  // no file holds the refined mesh
-  curvy::save_project(path, p);
+  return p;
 }
+
+void Document::save_project(const fs::path& path) const { curvy::save_project(path, project_snapshot()); }
 
 void Document::export_gcode(const fs::path& path) const {
   if (!preview_) throw Error(ErrorKind::BadInput, "nothing generated yet; press Generate first");
@@ -309,6 +311,7 @@ void Document::dab(const Vec3d& file_center, double radius_mm, float value, doub
   if (brush_.shape == BrushShape::Circle && to_file_) {
     s.shape = BrushShape::Circle;
     s.view_dir = normalized(to_file_->apply_linear(brush_.view_dir));
+    s.visible_only = brush_.visible_only;
   }
   if (brush_.overhangs_only) {
     OverhangFilter o;

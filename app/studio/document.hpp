@@ -26,6 +26,7 @@
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/support_figures.hpp"
 #include "curvy/quality/quality_field.hpp"
+#include "curvy/quality/quality_io.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy::studio {
@@ -80,6 +81,7 @@ struct SupportPreview {
 struct BrushOptions {
   BrushShape shape = BrushShape::Sphere;
   bool overhangs_only = false;      ///< only faces needing support in the current placement
+  bool visible_only = true;         ///< circle: only faces seen from the camera (BrushStroke::visible_only)
   bool refine = true;               ///< split coarse faces under the brush's rim (refine.hpp)
   double refine_per_radius = 1.0 / 3;  ///< the edge length refined to, as a fraction of the radius
   BrushFalloff falloff = BrushFalloff::Smooth;
@@ -111,6 +113,8 @@ class Document {
   void save_quality(const std::filesystem::path& ply) const;
   /// JSON: model path, Q, settings (with the rotation found by Optimise).
   void save_project(const std::filesystem::path& path) const;
+  /// What save_project writes, as a copy (for the autosave worker, AutosaveWriter).
+  Project project_snapshot() const;
   /// Writes the last generated G-code to `path` (atomic). Throws when there is none.
   void export_gcode(const std::filesystem::path& path) const;
 

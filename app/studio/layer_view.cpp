@@ -4,13 +4,18 @@
 // the regions S, T, C, E, O, the density field D, the bidirectional field B as
 // glyphs, the streamlines and the connectors. Regions and paths come with every
 // generation; the fields and lines of the layer shown are computed on the worker
-// (Document::start_layer_view) once the layer slider rests.
+// (Document::start_layer_view) once the layer slider rests. The picture is drawn
+// into an off-screen texture (FBO) once per change (layer, overlays, zoom/pan, a
+// new result, the window's size) and shown as one textured quad per frame.
+#include <epoxy/gl.h>
 #include <imgui.h>
+#include <imgui_impl_opengl3.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "app.hpp"
+#include "curvy/core/error.hpp"
 
 namespace curvy::studio {
 
@@ -70,7 +75,7 @@ void App::draw_layer_view() {
   ImGui::SetNextWindowPos(ImVec2(disp.x - w - 10, ImGui::GetFrameHeight() + 8), ImGuiCond_Appearing);
   ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Appearing);
   bool open = true;
-  if (!ImGui::Begin("2D layer view", &open)) {
+  if (!ImGui::Begin("2D layer view", &open, ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoScrollbar)) {
     ImGui::End();
     layer_view_ = open;
     return;
@@ -85,24 +90,26 @@ void App::draw_layer_view() {
   const int top = int(p->layers.size()) - 1;
   const int l = std::clamp(layer_ < 0 ? top : layer_, 0, top);
   LayerOverlays& o = overlays_;
-  ImGui::Checkbox("S", &o.S);
-  ImGui::SameLine();
-  ImGui::Checkbox("T", &o.T);
-  ImGui::SameLine();
-  ImGui::Checkbox("C", &o.C);
-  ImGui::SameLine();
-  ImGui::Checkbox("E", &o.E);
-  ImGui::SameLine();
-  ImGui::Checkbox("O", &o.O);
-  ImGui::SameLine();
-  ImGui::Checkbox("D", &o.D);
-  ImGui::SameLine();
-  ImGui::Checkbox("B", &o.B);
-  ImGui::Checkbox("streamlines", &o.lines);
-  ImGui::SameLine();
-  ImGui::Checkbox("connectors", &o.connectors);
-  ImGui::SameLine();
-  ImGui::Checkbox("toolpaths", &o.paths);
+  auto check = [](const char* label, bool* v, const char* tip, bool same_line = true) {
+    ImGui::Checkbox(label, v);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+    if (same_line) ImGui::SameLine();
+  };
+  check("S", &o.S, "S: the support polygons of this layer (green)");
+  check("T", &o.T, "T: the object layer above that the support carries (blue)");
+  check("C", &o.C, "C = S \\ T: support not under the object above (yellow)");
+  check("E", &o.E, "E = T within S: where the support touches the object above (magenta)");
+  check("O", &o.O, "O: the curvy pattern's outer region (orange)");
+  check("D", &o.D, "D: the density field, white 0 .. red 1");
+  check("B", &o.B, "B: the bidirectional field, as line glyphs", false);
+  check("streamlines", &o.lines, "the streamlines as placed, blue first .. yellow last");
+  check("connectors", &o.connectors, "the connectors joining the streamlines (red)");
+  check("toolpaths", &o.paths, "the support's toolpaths (green) and the object's (grey)");
+  if (ImGui::SmallButton("fit")) {
+    lv_zoom_ = 1;
+    lv_pan_ = {0, 0};
+  }
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Fit the layer to the view (or double-click it).\nWheel: zoom, drag: pan.");
   const CurvyLayerDebug* d = doc_.layer_debug();
   if (d && int(d->index) != l) d = nullptr;
   const SupportLayer* regions =
@@ -114,6 +121,61 @@ void App::draw_layer_view() {
     ImGui::TextDisabled("fields: rest the slider");
   else if (!regions || regions->S.empty())
     ImGui::TextDisabled("no support on this layer");
+
+  const ImVec2 c0 = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  if (avail.x < 20 || avail.y < 20) {
+    ImGui::End();
+    return;
+  }
+  // Zoom about the mouse with the wheel, pan by dragging, double-click fits.
+  ImGui::InvisibleButton("##layer image", avail,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const ImGuiIO& io = ImGui::GetIO();
+  if (ImGui::IsItemHovered()) {
+    if (io.MouseWheel != 0) {
+      const double z = std::clamp(lv_zoom_ * std::pow(1.2, double(io.MouseWheel)), 1.0, 64.0);
+      const Vec2d c{avail.x / 2.0, avail.y / 2.0}, m{io.MousePos.x - c0.x, io.MousePos.y - c0.y};
+      const Vec2d a = c + (m - c - lv_pan_) * (1.0 / lv_zoom_);  // the point under the mouse, fitted
+      lv_pan_ = m - c - (a - c) * z;
+      lv_zoom_ = z;
+      if (z == 1.0) lv_pan_ = {0, 0};
+    }
+    if (ImGui::IsMouseDoubleClicked(0)) {
+      lv_zoom_ = 1;
+      lv_pan_ = {0, 0};
+    }
+  }
+  if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+    lv_pan_ = lv_pan_ + Vec2d{io.MouseDelta.x, io.MouseDelta.y};
+  // The picture is drawn into a texture only when something in it changes; a frame costs one quad.
+  const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
+  const LayerImageKey key{p, p->id, l, o, d, regions, int(avail.x), int(avail.y), int(avail.x * sx),
+                          int(avail.y * sy), lv_zoom_, lv_pan_.x, lv_pan_.y};
+  if (!(key == lv_key_)) {
+    render_layer_image(*p, l, d, regions, avail, ImVec2(sx, sy));
+    lv_key_ = key;
+    ++lv_renders_;
+  }
+  ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(intptr_t(lv_tex_)), c0,
+                                       ImVec2(c0.x + avail.x, c0.y + avail.y), ImVec2(0, 1), ImVec2(1, 0));
+  ImGui::End();
+}
+
+void App::render_layer_image(const SupportPreview& pv, int l, const CurvyLayerDebug* d, const SupportLayer* regions,
+                             ImVec2 size, ImVec2 fb_scale) {
+  const SupportPreview* p = &pv;
+  const LayerOverlays& o = overlays_;
+  if (!lv_list_) lv_list_ = std::make_unique<ImDrawList>(ImGui::GetDrawListSharedData());
+  ImDrawList* dl = lv_list_.get();
+  dl->_ResetForNewFrame();
+  // Drawn once per change, so with anti-aliasing; a vertex offset lifts the 64k-vertex limit.
+  dl->Flags = ImDrawListFlags_AntiAliasedLines | ImDrawListFlags_AntiAliasedLinesUseTex |
+              ImDrawListFlags_AntiAliasedFill | ImDrawListFlags_AllowVtxOffset;
+  dl->PushTextureID(ImGui::GetIO().Fonts->TexID);
+  const ImVec2 c0(0, 0), avail = size;
+  dl->PushClipRect(c0, avail);
 
   // The extent: the object's and the support's paths of this layer, and S.
   Box box;
@@ -128,21 +190,18 @@ void App::draw_layer_view() {
   if (regions)
     for (const geo::ExPolygon& e : regions->S)
       for (const geo::Point& q : e.contour) box.add(geo::to_vec(q));
-  const ImVec2 c0 = ImGui::GetCursorScreenPos();
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  // Thousands of segments a frame: without anti-aliasing ImGui emits a third of the vertices.
-  const ImDrawListFlags aa = dl->Flags;
-  dl->Flags &= ~(ImDrawListFlags_AntiAliasedLines | ImDrawListFlags_AntiAliasedLinesUseTex | ImDrawListFlags_AntiAliasedFill);
-  dl->AddRectFilled(c0, ImVec2(c0.x + avail.x, c0.y + avail.y), rgba(28, 29, 33));
-  if (!box.empty() && avail.x > 20 && avail.y > 20) {
+  dl->AddRectFilled(c0, avail, rgba(28, 29, 33));
+  if (!box.empty()) {
     const double bw = std::max(1.0, box.max.x - box.min.x), bh = std::max(1.0, box.max.y - box.min.y);
+    // Fitted, then zoomed about the centre and panned (pixels).
     Frame f;
-    f.scale = std::min((avail.x - 16) / bw, (avail.y - 16) / bh);
+    const double fit = std::min((avail.x - 16) / bw, (avail.y - 16) / bh);
+    f.scale = fit * lv_zoom_;
     f.x0 = box.min.x;
     f.y1 = box.max.y;
-    f.origin = ImVec2(c0.x + float((avail.x - bw * f.scale) / 2), c0.y + float((avail.y - bh * f.scale) / 2));
-    dl->PushClipRect(c0, ImVec2(c0.x + avail.x, c0.y + avail.y), true);
+    const double ox = (avail.x - bw * fit) / 2, oy = (avail.y - bh * fit) / 2;
+    const double cx = avail.x / 2.0, cy = avail.y / 2.0;
+    f.origin = ImVec2(float(cx + (ox - cx) * lv_zoom_ + lv_pan_.x), float(cy + (oy - cy) * lv_zoom_ + lv_pan_.y));
     // D^i in blocks of about 4 px, white (0) to red (1), and B^i as line glyphs about every
     // 14 px, where S^i is; both in mm, cached while the fields and the block sizes stay.
     const int d_step = d ? std::max(1, int(std::ceil(4.0 / (d->grid.cell * f.scale)))) : 0;
@@ -202,11 +261,65 @@ void App::draw_layer_view() {
     const ImVec2 b0(c0.x + 12, c0.y + avail.y - 14);
     dl->AddLine(b0, ImVec2(b0.x + float(10 * f.scale), b0.y), rgba(230, 230, 230), 2.0f);
     dl->AddText(ImVec2(b0.x, b0.y - 16), rgba(230, 230, 230), "10 mm");
-    dl->PopClipRect();
   }
-  dl->Flags = aa;
-  ImGui::Dummy(avail);
-  ImGui::End();
+  dl->PopClipRect();
+
+  // Into the texture: ImGui's own OpenGL renderer on this one draw list, into an FBO.
+  const int tw = std::max(1, int(size.x * fb_scale.x)), th = std::max(1, int(size.y * fb_scale.y));
+  if (!lv_fbo_) {
+    glGenFramebuffers(1, &lv_fbo_);
+    glGenTextures(1, &lv_tex_);
+  }
+  GLint prev_fbo = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &prev_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, lv_fbo_);
+  if (tw != lv_tex_w_ || th != lv_tex_h_) {
+    GLint prev_tex = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
+    glBindTexture(GL_TEXTURE_2D, lv_tex_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, lv_tex_, 0);
+    glBindTexture(GL_TEXTURE_2D, GLuint(prev_tex));
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
+      throw Error(ErrorKind::Internal, "studio: the 2D layer view's framebuffer is incomplete");
+    }
+    lv_tex_w_ = tw;
+    lv_tex_h_ = th;
+  }
+  GLint vp[4];
+  glGetIntegerv(GL_VIEWPORT, vp);
+  glViewport(0, 0, tw, th);
+  glClearColor(28 / 255.0f, 29 / 255.0f, 33 / 255.0f, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImDrawList* lists[] = {dl};
+  ImDrawData data;
+  data.Valid = true;
+  data.CmdLists = lists;
+  data.CmdListsCount = 1;
+  data.TotalVtxCount = dl->VtxBuffer.Size;
+  data.TotalIdxCount = dl->IdxBuffer.Size;
+  data.DisplayPos = ImVec2(0, 0);
+  data.DisplaySize = size;
+  data.FramebufferScale = fb_scale;
+  ImGui_ImplOpenGL3_RenderDrawData(&data);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
+  glViewport(vp[0], vp[1], vp[2], vp[3]);
+}
+
+void App::release_layer_image() {
+  if (lv_fbo_) {
+    glDeleteFramebuffers(1, &lv_fbo_);
+    glDeleteTextures(1, &lv_tex_);
+  }
+  lv_fbo_ = lv_tex_ = 0;
+  lv_tex_w_ = lv_tex_h_ = 0;
+  lv_list_.reset();
+  lv_key_ = LayerImageKey{};
 }
 
 void App::request_layer_view() {

@@ -225,8 +225,12 @@ void App::draw_tools_panel() {
     BrushOptions& b = doc_.brush_options();
     int shape = int(b.shape);
     ImGui::RadioButton("sphere", &shape, 0);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("paints every face within the radius of the cursor, hidden or not");
     ImGui::SameLine();
-    ImGui::RadioButton("circle (facing faces)", &shape, 1);
+    ImGui::RadioButton("circle (visible faces)", &shape, 1);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("paints the faces within the radius of the view ray that face the camera and are\n"
+                        "not hidden behind other parts of the model (as PrusaSlicer's circle brush)");
     b.shape = BrushShape(shape);
     ImGui::Checkbox("on overhangs only", &b.overhangs_only);
     ImGui::SameLine();
@@ -433,16 +437,13 @@ void App::draw_restore_dialog() {
     ImGui::TextUnformatted("Curvy Studio did not close cleanly last time.");
     ImGui::Text("Its autosave: %s", autosave_.string().c_str());
     if (ImGui::Button("Restore", ImVec2(120, 0))) {
-      offer_restore_ = false;
       ImGui::CloseCurrentPopup();
-      guarded([&] { open(autosave_); });
+      guarded([&] { answer_restore(true); });
     }
     ImGui::SameLine();
     if (ImGui::Button("Discard", ImVec2(120, 0))) {
-      offer_restore_ = false;
-      std::error_code ec;
-      fs::remove(autosave_, ec);
       ImGui::CloseCurrentPopup();
+      guarded([&] { answer_restore(false); });
     }
     ImGui::EndPopup();
   }
@@ -471,8 +472,15 @@ void App::draw_dialogs() {
     ImGui::PushTextWrapPos(500);
     ImGui::TextUnformatted(error_.c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER)) ImGui::CloseCurrentPopup();
+    error_shown_ = true;
+    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER) || dismiss_error_) {
+      ImGui::CloseCurrentPopup();
+      error_shown_ = false;
+    }
+    dismiss_error_ = false;
     ImGui::EndPopup();
+  } else {
+    error_shown_ = false;
   }
 }
 

@@ -1,6 +1,8 @@
 #include "script.hpp"
 
 #include <array>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,7 +20,9 @@ namespace {
 const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",         "reset_to_saliency",
                           "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
                           "screenshot", "layer", "measure_fps", "view", "wait_frames", "input",
-                          "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view"};
+                          "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
+                          "restore", "wait_autosave", "crash", "expect_error",
+                          "dismiss_error"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -78,6 +82,14 @@ void ScriptRunner::step(App& app) {
       if (app.job_running()) return;
       if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
       break;
+    case Wait::Autosave:
+      if (!app.autosave_current()) {
+        if (std::chrono::steady_clock::now() - wait_started_ > std::chrono::seconds(30))
+          return fail("the autosave did not catch up within 30 s");
+        return;
+      }
+      app.flush_autosave();
+      break;
     case Wait::Screenshot:
       if (app.screenshot_pending()) return;
       if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
@@ -92,6 +104,8 @@ void ScriptRunner::step(App& app) {
                 {"frame_ms_max", r->frame_ms_max},
                 {"cpu_ms_per_frame", r->cpu_ms_per_frame},
                 {"painting", fps_painting_},
+                {"layer_view", r->layer_view},
+                {"layer_view_draws", r->layer_view_draws},
                 {"faces", d.placed_mesh().faces.size()},
                 {"vertices", d.placed_mesh().vertices.size()},
                 {"renderer", app.renderer()}};
@@ -107,6 +121,15 @@ void ScriptRunner::step(App& app) {
     case Wait::Frames:
       if (--frames_left_ > 0) return;
       break;
+    case Wait::ExpectError: {
+      if (app.job_running()) return;
+      const std::string e = app.take_job_error();
+      if (e.empty()) return fail("expected an error dialog, but the action succeeded");
+      app.show_error_dialog(e);  // what the window shows a user
+      if (e.find(expect_text_) == std::string::npos)
+        return fail("the error dialog says \"" + e + "\", not \"" + expect_text_ + "\"");
+      break;
+    }
     case Wait::LayerView:
       if (app.layer_view_pending() || app.job_running()) return;
       if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
@@ -143,13 +166,14 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     const BrushMode m = mode == "erase" ? BrushMode::Erase : mode == "smooth" ? BrushMode::Smooth : BrushMode::Paint;
     if (mode != "paint" && mode != "erase" && mode != "smooth")
       throw Error(ErrorKind::BadInput, "paint: mode is paint, erase or smooth");
-    // Brush options for this stroke only: shape, overhangs_only, refine, falloff, view_dir (build coordinates).
+    // Brush options for this stroke only: shape, overhangs_only, visible_only, refine, falloff, view_dir (build coordinates).
     BrushOptions& b = app.brush_options();
     const BrushOptions saved = b;
     const std::string shape = arg.value("shape", std::string("sphere"));
     if (shape != "sphere" && shape != "circle") throw Error(ErrorKind::BadInput, "paint: shape is sphere or circle");
     b.shape = shape == "circle" ? BrushShape::Circle : BrushShape::Sphere;
     b.overhangs_only = arg.value("overhangs_only", saved.overhangs_only);
+    b.visible_only = arg.value("visible_only", saved.visible_only);
     b.refine = arg.value("refine", saved.refine);
     const std::string falloff = arg.value("falloff", std::string("smooth"));
     if (falloff != "smooth" && falloff != "linear" && falloff != "constant")
@@ -269,6 +293,51 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     wait_ = Wait::LayerView;
   } else if (name == "input") {
     app.allow_input(arg.is_boolean() ? arg.get<bool>() : true);
+  } else if (name == "restore") {
+    // The crash-recovery offer: true restores the autosave, false discards it.
+    app.answer_restore(arg.is_boolean() ? arg.get<bool>() : true);
+    wait_ = Wait::Job;
+  } else if (name == "wait_autosave") {
+    if (!app.autosave_on())
+      throw Error(ErrorKind::BadInput, "wait_autosave: autosave is off in scripted runs unless CURVY_STUDIO_STATE_DIR is set");
+    wait_started_ = std::chrono::steady_clock::now();
+    wait_ = Wait::Autosave;
+  } else if (name == "crash") {
+    // Dies as a crash does (SIGABRT, no clean-up): for tests of the crash recovery.
+    std::fprintf(stderr, "curvy-studio: script %s: crashing on purpose\n", file_.string().c_str());
+    std::fflush(stderr);
+    std::abort();
+  } else if (name == "expect_error") {
+    // {"action": {NAME: ARG}, "contains": TEXT}: the action fails the way the window reports it
+    // (an error dialog saying TEXT), and the script goes on: the window survives a bad file or setting.
+    if (!arg.is_object() || !arg.contains("action") || !arg["action"].is_object() || arg["action"].size() != 1)
+      throw Error(ErrorKind::BadInput, "expect_error takes {\"action\": {\"open\": PATH}, \"contains\": TEXT}");
+    const std::string inner = arg["action"].begin().key();
+    bool known = false;
+    for (const char* n : kActions) known = known || (inner == n && inner != "expect_error" && inner != "crash");
+    if (!known) throw Error(ErrorKind::BadInput, "expect_error: '" + inner + "' is not an action it can check");
+    expect_text_ = arg.value("contains", std::string());
+    std::string error;
+    try {
+      start(app, inner, arg["action"].begin().value());
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (!error.empty()) {
+      wait_ = Wait::None;
+      app.show_error_dialog(error);
+      if (error.find(expect_text_) == std::string::npos)
+        throw Error(ErrorKind::BadInput, "the error dialog says \"" + error + "\", not \"" + expect_text_ + "\"");
+    } else if (wait_ == Wait::Job) {
+      wait_ = Wait::ExpectError;  // the job's error, once it ends
+    } else {
+      throw Error(ErrorKind::BadInput, "expected an error dialog, but '" + inner + "' succeeded");
+    }
+  } else if (name == "dismiss_error") {
+    if (!app.error_dialog_open()) throw Error(ErrorKind::BadInput, "dismiss_error: no error dialog is open");
+    app.dismiss_error_dialog();
+    frames_left_ = 2;
+    wait_ = Wait::Frames;
   } else if (name == "wait_frames") {
     frames_left_ = arg.is_number_integer() ? arg.get<int>() : 1;
     wait_ = Wait::Frames;

@@ -3,6 +3,7 @@
 // actions performed one after another in the real window, waiting for jobs and
 // frames as a user would. Relative paths are relative to the script's folder. Exit 0 when every action succeeded; otherwise the
 // first failing action is named on stderr and the exit code is 1.
+#include <chrono>
 #include <filesystem>
 #include <string>
 
@@ -22,7 +23,7 @@ class ScriptRunner {
   int exit_code() const { return code_; }
 
  private:
-  enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView };
+  enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView, Autosave, ExpectError };
   void start(App& app, const std::string& name, const nlohmann::json& arg);
   void fail(const std::string& message);
   std::string current() const;
@@ -32,6 +33,8 @@ class ScriptRunner {
   size_t next_ = 0;
   Wait wait_ = Wait::None;
   int frames_left_ = 0;
+  std::string expect_text_;  ///< expect_error: what the dialog must say
+  std::chrono::steady_clock::time_point wait_started_;
   std::filesystem::path fps_out_;
   bool fps_painting_ = false;
   bool finished_ = false;

@@ -12,9 +12,11 @@
 #include "curvy/gcode/reader.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
+#include "curvy/mesh/raycast.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/quality/quality_io.hpp"
+#include "curvy/settings/schema.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -26,8 +28,8 @@ namespace {
 bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
 /// Runs the Studio with `script` under Xvfb; exit code and output (stderr merged).
-test::CliResult run_studio(const fs::path& script) {
-  const std::string cmd = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" \"" +
+test::CliResult run_studio(const fs::path& script, const std::string& env = "") {
+  const std::string cmd = "ulimit -c 0; " + env + " LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" \"" +
                           std::string(CURVY_STUDIO_PATH) + "\" --script \"" + script.string() + "\" 2>&1";
   test::CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -429,6 +431,177 @@ TEST_F(CoarseStudioSession, SavedQualityPlySlicesWithSupportsAndTheProjectKeepsT
   const TriangleMesh reopened = load_mesh(dir_ / "reopened.ply"), ledge = load_mesh(dir_ / "ledge.ply");
   EXPECT_EQ(reopened.vertices.size(), ledge.vertices.size()) << "the project reopens with the refined mesh";
   EXPECT_EQ(reopened.quality, ledge.quality);
+}
+
+// A new user's mistakes and a crash: a bad file and a bad setting show an error dialog
+// and the window goes on; the circle brush paints what the camera sees, not the faces
+// hidden behind; the autosave of a session that crashed is offered back and restores it.
+class StudioRobustness : public ::testing::Test {
+ protected:
+  /// All surface hits along o + t d (t ascending), with the faces hit.
+  static std::vector<std::pair<double, uint32_t>> hits(const RayCaster& rc, const Vec3d& o, const Vec3d& d) {
+    std::vector<std::pair<double, uint32_t>> out;
+    double t = 0;
+    while (const auto h = rc.cast(o, d, 1e300, t + 1e-6)) {
+      out.push_back({h->t, h->face});
+      t = h->t;
+    }
+    return out;
+  }
+  static void SetUpTestSuite() {
+    if (!have_xvfb()) return;
+    dir_ = test::temp_dir("studio_robust");
+    state_ = dir_ / "state";
+    fs::create_directories(state_);
+    std::ofstream(dir_ / "bad.stl") << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0\n";
+    // The bunny placed as the Studio places it (same vertex order as the file).
+    file_ = load_mesh(test::shared_models_dir() / "bunny.obj");
+    validate_and_repair(file_, "bunny");
+    Settings s;
+    apply_setting(s, "model.scale", "25");
+    apply_setting(s, "model.up", "y");
+    placed_ = file_;
+    place_on_bed(placed_, placement_options(s));
+    // A horizontal view through two layers of the bunny (the ears, or the head before the
+    // body): every ray of the brush's cylinder meets the front part first, and the axis
+    // then meets a face turned to the camera well behind it (hidden, but facing).
+    const RayCaster rc(placed_);
+    const BBox3d b = placed_.bbox();
+    double best = 0;
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2 * M_PI * k / 24;
+      const Vec3d d{std::cos(a), std::sin(a), 0};
+      const Vec3d side{-d.y, d.x, 0};
+      const Vec3d o0 = b.center() - d * b.diagonal();
+      for (int i = -20; i <= 20; ++i)
+        for (int j = 1; j < 40; ++j) {
+          const Vec3d o = o0 + side * (i * b.diagonal() / 40) + Vec3d{0, 0, b.min.z - b.center().z + j * (b.max.z - b.min.z) / 40};
+          const auto h = hits(rc, o, d);
+          if (h.size() < 4 || !(dot(normalized(placed_.face_normal(h[2].second)), d) < -0.3)) continue;
+          const double gap = h[2].first - h[1].first;
+          if (gap < 2 || h[1].first - h[0].first < 1) continue;
+          // The whole cylinder is covered by the front part, which ends before the axis's hidden hit.
+          bool covered = true;
+          for (int m = 0; m < 12 && covered; ++m) {
+            const double c = 2 * M_PI * m / 12;
+            const Vec3d up{0, 0, 1};
+            const Vec3d off = side * (kCircleMm * std::cos(c)) + up * (kCircleMm * std::sin(c));
+            const auto hm = hits(rc, o + off, d);
+            covered = hm.size() >= 2 && hm[1].first < h[2].first - 1.5 && hm[0].first > h[0].first - kCircleMm;
+          }
+          if (covered && gap > best) {
+            best = gap;
+            view_ = d;
+            origin_ = o;
+            front_t_ = h[0].first;
+            hidden_t_ = h[2].first;
+            const Face& f = placed_.faces[h[0].second];
+            // The first hit in the file's coordinates: the same barycentrics on the file mesh.
+            const auto hit = rc.cast(o, d);
+            center_file_ = file_.vertices[f[0]] * (1 - hit->u - hit->v) + file_.vertices[f[1]] * hit->u +
+                           file_.vertices[f[2]] * hit->v;
+          }
+        }
+    }
+    if (best == 0) return;  // the test reports it
+    auto circle = [&](bool visible_only) {
+      return json{{"paint", {{"points", {{center_file_.x, center_file_.y, center_file_.z}}}, {"radius", kCircleMm},
+                             {"value", 1.0}, {"strength", 1.0}, {"shape", "circle"}, {"visible_only", visible_only},
+                             {"refine", false}, {"view_dir", {view_.x, view_.y, view_.z}}}}};
+    };
+    const json crash = json::array({
+        json{{"set", {{"model.scale", 25}, {"model.up", "y"}}}},
+        json{{"expect_error", {{"action", {{"open", (dir_ / "bad.stl").string()}}}, {"contains", "bad.stl"}}}},
+        json{{"screenshot", (dir_ / "bad_file.png").string()}},
+        json{{"dismiss_error", json::object()}},
+        json{{"expect_error", {{"action", {{"set", {{"support.d_max", -3}}}}}, {"contains", "support.d_max"}}}},
+        json{{"screenshot", (dir_ / "bad_setting.png").string()}},
+        json{{"dismiss_error", json::object()}},
+        json{{"open", (test::shared_models_dir() / "bunny.obj").string()}},
+        json{{"save_quality", (dir_ / "q0.ply").string()}},
+        circle(false),
+        json{{"save_quality", (dir_ / "through.ply").string()}},
+        json{{"undo", json::object()}},
+        circle(true),
+        json{{"save_quality", (dir_ / "visible.ply").string()}},
+        json{{"wait_autosave", json::object()}},
+        json{{"crash", json::object()}},
+    });
+    const std::string env = "CURVY_STUDIO_STATE_DIR=\"" + state_.string() + "\"";
+    crashed_ = run_studio(write_script(dir_, crash), env);
+    autosave_existed_ = fs::exists(state_ / "autosave.json");
+    if (autosave_existed_) autosave_ = load_project(state_ / "autosave.json");
+    const json restore = json::array({
+        json{{"restore", true}},
+        json{{"save_quality", (dir_ / "restored.ply").string()}},
+    });
+    fs::create_directories(dir_ / "second");
+    restored_ = run_studio(write_script(dir_ / "second", restore), env);
+  }
+  void SetUp() override {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+  }
+  static constexpr double kCircleMm = 2;
+  static inline fs::path dir_, state_;
+  static inline TriangleMesh file_, placed_;
+  static inline Vec3d view_, origin_, center_file_;
+  static inline double front_t_ = 0, hidden_t_ = 0;
+  static inline test::CliResult crashed_, restored_;
+  static inline bool autosave_existed_ = false;
+  static inline Project autosave_;
+};
+
+TEST_F(StudioRobustness, BadFileAndBadSettingShowAnErrorDialogAndTheWindowGoesOn) {
+  ASSERT_GT(hidden_t_, 0.0) << "no view through two layers of the bunny found";
+  // The script got past both mistakes (to the crash at its end) and the dialogs named them.
+  EXPECT_NE(crashed_.out.find("crashing on purpose"), std::string::npos) << crashed_.out;
+  EXPECT_NE(crashed_.out.find("bad.stl"), std::string::npos) << crashed_.out;
+  EXPECT_NE(crashed_.out.find("support.d_max"), std::string::npos) << crashed_.out;
+  // The dialog is on the screenshot: a lighter box over the dark view, centred.
+  const Png img = read_png(dir_ / "bad_file.png");
+  ASSERT_EQ(img.w, 1280);
+  size_t text = 0;
+  for (int y = 300; y < 500; ++y)
+    for (int x = 400; x < 880; ++x) {
+      const uint8_t* p = &img.rgb[(size_t(y) * size_t(img.w) + size_t(x)) * 3];
+      text += p[0] > 200 && p[1] > 200 && p[2] > 200;
+    }
+  EXPECT_GT(text, 100u) << "no dialog text in the middle of the window";
+}
+
+TEST_F(StudioRobustness, CircleBrushDoesNotPaintTheHiddenSide) {
+  ASSERT_GT(hidden_t_, 0.0) << "no view through two layers of the bunny found";
+  const std::vector<float> q0 = load_mesh(dir_ / "q0.ply").quality;
+  const std::vector<float> through = load_mesh(dir_ / "through.ply").quality;
+  const std::vector<float> visible = load_mesh(dir_ / "visible.ply").quality;
+  ASSERT_EQ(q0.size(), placed_.vertices.size());
+  ASSERT_GE(through.size(), q0.size());
+  ASSERT_GE(visible.size(), q0.size());
+  size_t front_through = 0, front_visible = 0, hidden_through = 0, hidden_visible = 0;
+  for (size_t v = 0; v < q0.size(); ++v) {
+    const Vec3d rel = placed_.vertices[v] - origin_;
+    const double t = dot(rel, view_);
+    const Vec3d radial = rel - view_ * t;
+    if (norm(radial) > kCircleMm) continue;
+    const bool front = t < front_t_ + 1.0, hidden = t > hidden_t_ - 1.0;
+    if (front) front_through += through[v] != q0[v], front_visible += visible[v] != q0[v];
+    if (hidden) hidden_through += through[v] != q0[v], hidden_visible += visible[v] != q0[v];
+  }
+  EXPECT_GT(front_visible, 5u) << "the stroke paints the side the camera sees";
+  EXPECT_EQ(front_visible, front_through);
+  EXPECT_GT(hidden_through, 0u) << "without the occlusion test the circle reaches the hidden faces";
+  EXPECT_EQ(hidden_visible, 0u) << "the circle painted faces hidden behind the front of the bunny";
+}
+
+TEST_F(StudioRobustness, AutosaveOfACrashedSessionIsOfferedAndRestored) {
+  ASSERT_GT(hidden_t_, 0.0) << "no view through two layers of the bunny found";
+  EXPECT_NE(crashed_.code, 0) << "the first run crashed on purpose";
+  ASSERT_TRUE(autosave_existed_) << crashed_.out;
+  const std::vector<float> visible = load_mesh(dir_ / "visible.ply").quality;
+  EXPECT_EQ(autosave_.quality, visible) << "the autosave holds the last stroke";
+  ASSERT_EQ(restored_.code, 0) << restored_.out;
+  EXPECT_EQ(load_mesh(dir_ / "restored.ply").quality, visible);
+  EXPECT_FALSE(fs::exists(state_ / "autosave.json")) << "a clean exit removes the autosave";
 }
 
 TEST(StudioScript, FailingActionIsNamedAndExitIsNonZero) {
