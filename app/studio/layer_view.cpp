@@ -115,12 +115,13 @@ void App::draw_layer_view() {
   const SupportLayer* regions =
       p->regions && size_t(l) < p->regions->support.layers.size() ? &p->regions->support.layers[size_t(l)] : nullptr;
   ImGui::Text("layer %d, z = %.2f mm", l, p->layers[size_t(l)].z_mm);
-  ImGui::SameLine();
-  if (doc_.status().kind == JobKind::LayerView) ImGui::TextDisabled("computing the fields ...");
-  else if (!d && p->mode == SupportMode::Curvy && regions && !regions->S.empty())
-    ImGui::TextDisabled("fields: rest the slider");
-  else if (!regions || regions->S.empty())
-    ImGui::TextDisabled("no support on this layer");
+  const char* status = doc_.status().kind == JobKind::LayerView ? "computing the fields ..."
+                       : !d && p->mode == SupportMode::Curvy && regions && !regions->S.empty() ? "fields: rest the slider"
+                       : !regions || regions->S.empty() ? "no support on this layer" : nullptr;
+  if (status) {  // on the same line; without it the picture starts on the next line, full width
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s", status);
+  }
 
   const ImVec2 c0 = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -293,6 +294,8 @@ void App::render_layer_image(const SupportPreview& pv, int l, const CurvyLayerDe
   }
   GLint vp[4];
   glGetIntegerv(GL_VIEWPORT, vp);
+  const GLboolean scissor = glIsEnabled(GL_SCISSOR_TEST);
+  glDisable(GL_SCISSOR_TEST);  // the clear covers the whole texture
   glViewport(0, 0, tw, th);
   glClearColor(28 / 255.0f, 29 / 255.0f, 33 / 255.0f, 1);
   glClear(GL_COLOR_BUFFER_BIT);
@@ -309,6 +312,7 @@ void App::render_layer_image(const SupportPreview& pv, int l, const CurvyLayerDe
   ImGui_ImplOpenGL3_RenderDrawData(&data);
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
   glViewport(vp[0], vp[1], vp[2], vp[3]);
+  if (scissor) glEnable(GL_SCISSOR_TEST);
 }
 
 void App::release_layer_image() {
