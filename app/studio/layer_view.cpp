@@ -75,16 +75,38 @@ void App::draw_layer_view() {
   ImGui::SetNextWindowPos(ImVec2(disp.x - w - 10, ImGui::GetFrameHeight() + 8), ImGuiCond_Appearing);
   ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Appearing);
   bool open = true;
-  if (!ImGui::Begin("2D layer view", &open, ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoScrollbar)) {
+  // No window background under the picture: in software OpenGL every blended pixel costs,
+  // so the background is drawn around the picture only (channel 0, below the widgets).
+  if (!ImGui::Begin("2D layer view", &open,
+                    ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoBackground)) {
     ImGui::End();
     layer_view_ = open;
     return;
   }
   layer_view_ = open;
+  ImDrawList* wdl = ImGui::GetWindowDrawList();
+  const ImVec2 wp = ImGui::GetWindowPos(), ws = ImGui::GetWindowSize();
+  const ImVec2 we(wp.x + ws.x, wp.y + ws.y);
+  const ImU32 bg = ImGui::GetColorU32(ImGuiCol_WindowBg);
+  wdl->ChannelsSplit(2);
+  wdl->ChannelsSetCurrent(1);
+  auto end_window = [&](const ImVec2* img0, const ImVec2* img1) {
+    wdl->ChannelsSetCurrent(0);
+    if (!img0) {
+      wdl->AddRectFilled(wp, we, bg);
+    } else {
+      wdl->AddRectFilled(wp, ImVec2(we.x, img0->y), bg);                        // above
+      wdl->AddRectFilled(ImVec2(wp.x, img1->y), we, bg);                        // below
+      wdl->AddRectFilled(ImVec2(wp.x, img0->y), ImVec2(img0->x, img1->y), bg);  // left
+      wdl->AddRectFilled(ImVec2(img1->x, img0->y), ImVec2(we.x, img1->y), bg);  // right
+    }
+    wdl->ChannelsMerge();
+    ImGui::End();
+  };
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) {
     ImGui::TextWrapped("Generate supports (G) to see the layers.");
-    ImGui::End();
+    end_window(nullptr, nullptr);
     return;
   }
   const int top = int(p->layers.size()) - 1;
@@ -126,7 +148,7 @@ void App::draw_layer_view() {
   const ImVec2 c0 = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   if (avail.x < 20 || avail.y < 20) {
-    ImGui::End();
+    end_window(nullptr, nullptr);
     return;
   }
   // Zoom about the mouse with the wheel, pan by dragging, double-click fits.
@@ -159,9 +181,9 @@ void App::draw_layer_view() {
     lv_key_ = key;
     ++lv_renders_;
   }
-  ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(intptr_t(lv_tex_)), c0,
-                                       ImVec2(c0.x + avail.x, c0.y + avail.y), ImVec2(0, 1), ImVec2(1, 0));
-  ImGui::End();
+  const ImVec2 c1(c0.x + avail.x, c0.y + avail.y);
+  wdl->AddImage(reinterpret_cast<ImTextureID>(intptr_t(lv_tex_)), c0, c1, ImVec2(0, 1), ImVec2(1, 0));
+  end_window(&c0, &c1);
 }
 
 void App::render_layer_image(const SupportPreview& pv, int l, const CurvyLayerDebug* d, const SupportLayer* regions,
@@ -279,8 +301,8 @@ void App::render_layer_image(const SupportPreview& pv, int l, const CurvyLayerDe
     glGetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
     glBindTexture(GL_TEXTURE_2D, lv_tex_);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // one texel per pixel
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, lv_tex_, 0);
