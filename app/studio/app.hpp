@@ -134,6 +134,8 @@ class App {
   const Document& document() const { return doc_; }
   std::string renderer() const { return renderer_; }
   void quit() { quit_ = true; }
+  /// Help > Mouse and keys.
+  void show_help(bool on) { help_open_ = on; }
   /// The error dialog, as a failed menu action opens it (scripts check what a user sees).
   void show_error_dialog(const std::string& message) { show_error(message); }
   bool error_dialog_open() const { return error_popup_ || error_shown_; }
@@ -163,6 +165,9 @@ class App {
   void request_layer_view();
   void draw_legend();
   void draw_job_window();
+  void draw_help();
+  /// The layer slider one layer up (+1) or down (-1).
+  void step_layer(int delta);
   void draw_dialogs();
   void show_error(const std::string& message);
   /// Runs `f`; an exception becomes the error dialog (never a crash).
@@ -247,6 +252,7 @@ class App {
   std::string exported_;                     ///< "exported NAME ..." after Export
   const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds
   bool ghost_on_ = true;
+  bool help_open_ = false;  ///< Help > Mouse and keys
   bool orientation_open_ = false;  ///< the Orientation section is open (last frame)
   float omega_ui_ = 1.0f;
   double omega_changed_ = -1;  ///< when the ω slider last moved (-1: preview asked for)

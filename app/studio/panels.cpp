@@ -60,14 +60,54 @@ void App::handle_shortcuts() {
   if (tool_ == Tool::LayFlat && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) tool_ = Tool::Orbit;
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, true)) radius_mm_ = std::max(0.2f, radius_mm_ / 1.15f);
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET, true)) radius_mm_ = std::min(50.0f, radius_mm_ * 1.15f);
+  if (ImGui::IsKeyPressed(GLFW_KEY_UP, true)) step_layer(+1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_DOWN, true)) step_layer(-1);
+  if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) help_open_ = !help_open_;
+}
+
+void App::step_layer(int delta) {
   const SupportPreview* p = doc_.preview();
-  if (p && !p->layers.empty()) {
-    const int top = int(p->layers.size()) - 1;
-    int l = layer_ < 0 ? top : layer_;
-    if (ImGui::IsKeyPressed(GLFW_KEY_UP, true)) l = std::min(top, l + 1);
-    if (ImGui::IsKeyPressed(GLFW_KEY_DOWN, true)) l = std::max(0, l - 1);
-    layer_ = l == top ? -1 : l;
+  if (!p || p->layers.empty()) return;
+  const int top = int(p->layers.size()) - 1;
+  const int l = std::clamp((layer_ < 0 ? top : layer_) + delta, 0, top);
+  layer_ = l == top ? -1 : l;
+  layer_changed_ = glfwGetTime();
+}
+
+void App::draw_help() {
+  if (!help_open_) return;
+  ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(float(kPanelWidth) + 20, 40), ImGuiCond_Appearing);
+  if (ImGui::Begin("Mouse and keys", &help_open_, ImGuiWindowFlags_AlwaysAutoResize)) {
+    const char* rows[][2] = {
+        {"left drag", "paint / erase / smooth (Brush tool), else orbit"},
+        {"orbit tool + left drag", "orbit the view"},
+        {"right drag, Shift + left drag", "pan"},
+        {"middle drag", "orbit"},
+        {"wheel", "zoom"},
+        {"Alt + wheel, [ and ]", "brush radius"},
+        {"Ctrl + wheel", "clipping plane through the model"},
+        {"F", "fit the view to the model"},
+        {"G", "generate supports"},
+        {"Up / Down", "layer up / down (after generating)"},
+        {"L", "2D layer view (wheel zooms, drag pans, double-click fits)"},
+        {"Ctrl+Z / Ctrl+Y", "undo / redo a stroke or a rotation"},
+        {"Ctrl+O, Ctrl+S, Ctrl+Shift+S, Ctrl+E", "open, save Q (PLY), save project, export G-code"},
+        {"Esc", "leave lay-flat picking"},
+    };
+    if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+      for (const auto& r : rows) {
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(r[0]);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(r[1]);
+      }
+      ImGui::EndTable();
+    }
+    ImGui::TextWrapped("Steps: open a model, paint the faces that must print cleanly (Q = 1, red), optimise the "
+                       "orientation, generate supports, scrub the layers, export G-code.");
   }
+  ImGui::End();
 }
 
 void App::draw_menu() {
@@ -97,6 +137,19 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Reset to saliency", nullptr, false, model)) reset_to_saliency();
     ImGui::EndMenu();
   }
+  if (ImGui::BeginMenu("Supports")) {
+    const bool idle = model && doc_.can_start();
+    if (ImGui::MenuItem("Optimise orientation", nullptr, false, idle)) guarded([&] { optimize_orientation(); });
+    if (ImGui::MenuItem("Lay flat on a face...", nullptr, false, model)) tool_ = Tool::LayFlat;
+    ImGui::Separator();
+    if (ImGui::MenuItem("Generate supports", "G", false, idle)) guarded([&] { generate(); });
+    if (ImGui::MenuItem("Regenerate after each change", nullptr, auto_generate_)) auto_generate_ = !auto_generate_;
+    if (ImGui::MenuItem("Cancel", nullptr, false, doc_.busy())) doc_.cancel();
+    ImGui::Separator();
+    if (ImGui::MenuItem("Layer up", "Up", false, doc_.preview() != nullptr)) step_layer(+1);
+    if (ImGui::MenuItem("Layer down", "Down", false, doc_.preview() != nullptr)) step_layer(-1);
+    ImGui::EndMenu();
+  }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Fit view", "F")) fit_view();
     if (ImGui::MenuItem("2D layer view", "L", layer_view_)) show_layer_view(!layer_view_, overlays_);
@@ -104,6 +157,10 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Saliency", nullptr, view_ == ViewMode::Saliency)) set_view(ViewMode::Saliency);
     if (ImGui::MenuItem("Needs support", nullptr, view_ == ViewMode::NeedsSupport)) set_view(ViewMode::NeedsSupport);
     if (ImGui::MenuItem("Plain", nullptr, view_ == ViewMode::Plain)) set_view(ViewMode::Plain);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    if (ImGui::MenuItem("Mouse and keys", "F1", help_open_)) help_open_ = !help_open_;
     ImGui::EndMenu();
   }
   const std::string right = fmt("%.0f fps", smoothed_fps_);
@@ -252,8 +309,23 @@ void App::draw_tools_panel() {
   if (header("Supports", true)) {
     ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip(doc_.has_model() ? "slice the model with supports (support.mode, curvy by default);\n"
+                                           "the result shows in the 3D view and under Layers and stats"
+                                         : "open a model first (File > Open, Ctrl+O)");
+    ImGui::EndDisabled();
+    const SupportPreview* pv = doc_.preview();
+    ImGui::BeginDisabled(!pv || !pv->gcode);
+    if (ImGui::Button("Export G-code... (Ctrl+E)", ImVec2(-1, 0)))
+      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip(pv && pv->gcode ? "write the generated G-code to a file"
+                                        : "generate supports first; the G-code is written when it finishes");
     ImGui::EndDisabled();
     ImGui::Checkbox("regenerate after each change", &auto_generate_);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("generate again by itself half a second after a stroke or a setting changes\n"
+                        "(after a stroke only the support pattern is recomputed)");
     if (!exported_.empty()) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.5f, 0.9f, 0.5f, 1));
       ImGui::TextWrapped("%s", exported_.c_str());
@@ -450,6 +522,7 @@ void App::draw_restore_dialog() {
 }
 
 void App::draw_dialogs() {
+  draw_help();
   draw_restore_dialog();
   fs::path chosen;
   if (dialog_.draw(chosen)) {

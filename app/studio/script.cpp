@@ -240,6 +240,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
       app.set_saliency_scale(sc, arg.value("gamma", 0.5f));
     }
     if (arg.value("fit", false)) app.fit_view();
+    if (arg.contains("help")) app.show_help(arg["help"].get<bool>());
     if (arg.contains("panel")) {
       std::vector<std::string> names;
       for (const json& n : arg["panel"]) names.push_back(n.get<std::string>());
