@@ -454,6 +454,7 @@ class StudioRobustness : public ::testing::Test {
     state_ = dir_ / "state";
     fs::create_directories(state_);
     std::ofstream(dir_ / "bad.stl") << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0\n";
+    std::ofstream(dir_ / "broken.json") << "{\"format\": \"curvy-project\", \"quality\": [";
     // The bunny placed as the Studio places it (same vertex order as the file).
     file_ = load_mesh(test::shared_models_dir() / "bunny.obj");
     validate_and_repair(file_, "bunny");
@@ -517,6 +518,12 @@ class StudioRobustness : public ::testing::Test {
         json{{"expect_error", {{"action", {{"set", {{"support.d_max", -3}}}}}, {"contains", "support.d_max"}}}},
         json{{"screenshot", (dir_ / "bad_setting.png").string()}},
         json{{"dismiss_error", json::object()}},
+        json{{"expect_error", {{"action", {{"open", (dir_ / "missing.obj").string()}}}, {"contains", "missing.obj"}}}},
+        json{{"dismiss_error", json::object()}},
+        json{{"expect_error", {{"action", {{"open", (dir_ / "broken.json").string()}}}, {"contains", "broken.json"}}}},
+        json{{"dismiss_error", json::object()}},
+        json{{"expect_error", {{"action", {{"set", {{"support.no_such_key", 1}}}}}, {"contains", "no_such_key"}}}},
+        json{{"dismiss_error", json::object()}},
         json{{"open", (test::shared_models_dir() / "bunny.obj").string()}},
         json{{"save_quality", (dir_ / "q0.ply").string()}},
         circle(false),
@@ -551,12 +558,13 @@ class StudioRobustness : public ::testing::Test {
   static inline Project autosave_;
 };
 
-TEST_F(StudioRobustness, BadFileAndBadSettingShowAnErrorDialogAndTheWindowGoesOn) {
+TEST_F(StudioRobustness, BadFilesAndBadSettingsShowAnErrorDialogAndTheWindowGoesOn) {
   ASSERT_GT(hidden_t_, 0.0) << "no view through two layers of the bunny found";
   // The script got past both mistakes (to the crash at its end) and the dialogs named them.
   EXPECT_NE(crashed_.out.find("crashing on purpose"), std::string::npos) << crashed_.out;
   EXPECT_NE(crashed_.out.find("bad.stl"), std::string::npos) << crashed_.out;
-  EXPECT_NE(crashed_.out.find("support.d_max"), std::string::npos) << crashed_.out;
+  for (const char* named : {"support.d_max", "missing.obj", "broken.json", "no_such_key"})
+    EXPECT_NE(crashed_.out.find(named), std::string::npos) << named << ": " << crashed_.out;
   // The dialog is on the screenshot: a lighter box over the dark view, centred.
   const Png img = read_png(dir_ / "bad_file.png");
   ASSERT_EQ(img.w, 1280);
