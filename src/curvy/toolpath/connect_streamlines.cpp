@@ -199,6 +199,29 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     });
     return near;
   };
+  // Whether a connector has a point within a cell of the object above (ConnectOptions::under_object).
+  auto under_object = [&](const Candidate& c) {
+    if (!opt.grid || !opt.under_object) return true;
+    const detail::Grid2& g = *opt.grid;
+    for (const Vec2d& p : c.pts) {
+      int ix = 0, iy = 0;
+      if (!g.locate(p, ix, iy)) continue;
+      for (int y = std::max(0, iy - 1); y <= std::min(g.ny - 1, iy + 1); ++y)
+        for (int x = std::max(0, ix - 1); x <= std::min(g.nx - 1, ix + 1); ++x)
+          if ((*opt.under_object)[g.index(x, y)]) return true;
+    }
+    return false;
+  };
+  // Whether most of a connector's points lie on cells under the object.
+  auto mostly_under_object = [&](const Candidate& c) {
+    if (!opt.grid || !opt.under_object) return true;
+    size_t in = 0;
+    for (const Vec2d& p : c.pts) {
+      int ix = 0, iy = 0;
+      if (opt.grid->locate(p, ix, iy) && (*opt.under_object)[opt.grid->index(ix, iy)]) ++in;
+    }
+    return 2 * in >= c.pts.size();
+  };
   std::vector<Candidate> cands;
   // Boundary-following candidates: consecutive ends along each ring.
   std::vector<std::vector<size_t>> per_ring(rings.size());
@@ -321,7 +344,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     auto runs_along = [&](const Candidate& c) {
       // Needed where a line stops short of the path or meets it at a shallow angle: the
       // connector is then what carries it. Where both lines cross it, they carry it.
-      if (!crosses_at_end(c.e1) || !crosses_at_end(c.e2)) return false;
+      if ((!crosses_at_end(c.e1) || !crosses_at_end(c.e2)) && mostly_under_object(c)) return false;
       for (size_t k = 1; k < c.pts.size(); ++k) {
         const Vec2d a = c.pts[k - 1], b = c.pts[k];
         const double len = norm(b - a);
@@ -341,6 +364,16 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     const size_t before = cands.size();
     cands.erase(std::remove_if(cands.begin(), cands.end(), runs_along), cands.end());
     out.kept_clear = before - cands.size();
+  }
+  if (opt.carry_only_max_ratio > 0 && opt.grid && opt.under_object) {
+    std::vector<double> len(n);
+    for (size_t i = 0; i < n; ++i) len[i] = polyline_length(lines[i]);
+    cands.erase(std::remove_if(cands.begin(), cands.end(),
+                               [&](const Candidate& c) {
+                                 return c.length > opt.carry_only_max_ratio * std::min(len[c.e1 / 2], len[c.e2 / 2]) &&
+                                        !under_object(c);
+                               }),
+                cands.end());
   }
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.length < b.length; });
   // One selection run: returns the candidate taken at each end (-1: none).

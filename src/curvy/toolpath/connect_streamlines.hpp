@@ -20,10 +20,12 @@
 //   walk on the bunny), and the result is compared with the paper's walk on
 //   the same candidates: the one with more joins (fewer paths) is kept, so
 //   Global is never worse than Paper (measured in the README).
+#include <cstdint>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
 #include "curvy/geometry/polygon.hpp"
+#include "curvy/toolpath/detail/raster.hpp"
 
 namespace curvy {
 
@@ -52,6 +54,19 @@ struct ConnectOptions {
   /// Clipper's shrunk rings keep the tip of a needle of S^i as a spike out to its rim.
   const geo::ExPolygons* rim = nullptr;
   double rim_clearance_mm = 0.19;
+  /// Cells of `grid` under the object the layer carries (E^i), or null. A connector
+  /// with no point within a cell of them carries nothing of the object: it only joins
+  /// two lines into one path, which saves a travel move but costs its length in
+  /// material (in the narrow bands of C^i, where the lines carried down are short,
+  /// connectors about d_sep long each came to a third of the support's material). Such
+  /// a connector is a candidate only when it is at most carry_only_max_ratio times as
+  /// long as the shorter of the lines it joins (0: no limit). And with the mask, the
+  /// keep_clear exception for lines that stop short holds only under the object (where
+  /// the connector is what carries the perimeter); elsewhere a connector along a
+  /// perimeter carries nothing and is only a parallel contact.
+  const detail::Grid2* grid = nullptr;
+  const std::vector<uint8_t>* under_object = nullptr;
+  double carry_only_max_ratio = 0;
 };
 
 struct ConnectResult {
