@@ -342,8 +342,9 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       return hit;
     };
     auto runs_along = [&](const Candidate& c) {
-      // Needed where a line stops short of the path or meets it at a shallow angle: the
-      // connector is then what carries it. Where both lines cross it, they carry it.
+      // Needed where a line stops short of the path or meets it at a shallow angle, under
+      // the object: the connector is then what carries it. Where both lines cross it, they
+      // carry it; away from the object (ConnectOptions::under_object) it carries nothing.
       if ((!crosses_at_end(c.e1) || !crosses_at_end(c.e2)) && mostly_under_object(c)) return false;
       for (size_t k = 1; k < c.pts.size(); ++k) {
         const Vec2d a = c.pts[k - 1], b = c.pts[k];
