@@ -245,9 +245,9 @@ TEST_F(StudioSession, StatsCompareCurvyWithTheZigzagBaseline) {
   EXPECT_LT(q0["curvy"]["support_filament_mm"].get<double>(), painted["curvy"]["support_filament_mm"].get<double>());
   EXPECT_GT(painted["curvy"]["contact_high_q_mm2"].get<double>(), 0.0);
   EXPECT_GT(painted["zigzag"]["contact_high_q_mm2"].get<double>(), 0.0);
-  // The zigzag's straight lines at d_max take less material than curvy's at Q = 0 (the
-  // curvy lines follow the outline and are joined by connectors).
-  EXPECT_LT(q0["zigzag"]["support_filament_mm"].get<double>(), q0["curvy"]["support_filament_mm"].get<double>());
+  // Curvy at Q = 0 takes at most 1.3 times the zigzag's material at the same d_max (issue 7:
+  // connectors away from the object only where they are short against the lines they join).
+  EXPECT_LE(q0["curvy"]["support_filament_mm"].get<double>(), 1.3 * q0["zigzag"]["support_filament_mm"].get<double>());
   EXPECT_LT(q0["zigzag"]["print_time_s"].get<double>(), q0["curvy"]["print_time_s"].get<double>());
 }
 
