@@ -296,3 +296,22 @@ INSTANTIATE_TEST_SUITE_P(Shared, CurvyRealLayers,
                                            curvy::test::ModelCase{"mushroom.obj", 10, UpAxis::Y},
                                            curvy::test::ModelCase{"anchor.obj", 50, UpAxis::Z}),
                          curvy::test::model_case_name);
+
+// support.connector_ratio_outside: 0 joins every line it can away from the object (fewer,
+// longer paths, more material: sturdier walls); the default 0.5 leaves short lines apart.
+TEST(CurvyConnectorRatio, ZeroJoinsMoreLinesWithMoreMaterial) {
+  const curvy::test::ModelCase mc{"castle.stl", 1.0, UpAxis::Z};
+  const auto dir = curvy::test::temp_dir("curvy-ratio");
+  auto run = [&](double ratio) {
+    Settings s = curvy_settings(mc);
+    s.support.connector_ratio_outside = ratio;
+    return run_slice_job(mc.path(), s, dir / "out.gcode");
+  };
+  const SliceJobResult joined = run(0.0), apart = run(0.5);
+  ASSERT_TRUE(joined.has_curvy && apart.has_curvy);
+  const auto support_mm = [](const SliceJobResult& r) { return r.gcode.filament_mm_by_type.at("Support material"); };
+  EXPECT_LT(joined.curvy.total().paths, apart.curvy.total().paths);
+  EXPECT_GT(support_mm(joined), support_mm(apart));
+  EXPECT_GT(joined.curvy.total().connectors_straight + joined.curvy.total().connectors_boundary,
+            apart.curvy.total().connectors_straight + apart.curvy.total().connectors_boundary);
+}

@@ -285,6 +285,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(choice("support.field", {"doubled_angle", "paper"}, "curvy: line-field representation: doubled_angle (cos 2t, sin 2t; default, measured smoother) or paper (angle to the infill axis)", F(support.field)));
   v.push_back(choice("support.join", {"global", "paper"}, "curvy: joining streamlines: global (shortest connectors first, no cycles; fewer paths) or paper (closest-end walk from the shortest line)", F(support.join)));
   v.push_back(boolean("support.clear_perimeters", "curvy: no connector runs along a perimeter of the object layer it carries (crossings stay steep; those line ends stay open)", F(support.clear_perimeters)));
+  v.push_back(number("support.connector_ratio_outside", "", 0, 100, "curvy: away from the object, a connector joins two lines only when at most this many times as long as the shorter line (less material, more separate short lines); 0 joins them always (sturdier walls of support)", F(support.connector_ratio_outside)));
   v.push_back(boolean("support.gap_fill", "curvy: seed lines into every gap wider than d_sep so no gap under the object exceeds d_max", F(support.gap_fill)));
   v.push_back(number("support.zigzag_angle_deg", "deg", -360, 360, "direction of the baseline zigzag lines (0 = along X)", F(support.zigzag_angle_deg)));
   v.push_back(number("support.width", "mm", 0.1, 3, "support line width", F(support.width)));

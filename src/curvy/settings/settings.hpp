@@ -107,6 +107,8 @@ struct SupportSettings {
   /// perimeter unsupported; 3 mm: 0.3%).
   double transition_width = 3.0;
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
+  /// curvy: away from the object, connectors at most this many times the shorter line (0: always)
+  double connector_ratio_outside = 0.5;
   std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
   std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
   bool clear_perimeters = true;     ///< curvy: connectors never run along the carried perimeters
