@@ -196,7 +196,7 @@ TEST(ThreeMfReader, RefusesADeclaredModelSizeAboveTheLimitUnread) {
     EXPECT_NE(m.find("not unpacked"), std::string::npos) << m;
     EXPECT_NE(m.find("--max-triangles"), std::string::npos) << m;
   }
-  // Under the limit the size check passes and lib3mf's own error follows (the data lies).
+  // Under the limit the size check passes and the reader finds the data lies.
   test::write_declared_size_zip(p, 100);
   try {
     load_mesh(p, opt);

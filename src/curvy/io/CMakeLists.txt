@@ -7,4 +7,4 @@ add_library(curvy_io STATIC
   threemf.cpp
   detail/reader_util.cpp
 )
-target_link_libraries(curvy_io PUBLIC curvy_mesh PRIVATE PkgConfig::LIB3MF)
+target_link_libraries(curvy_io PUBLIC curvy_mesh PRIVATE PkgConfig::LIBZIP PkgConfig::EXPAT)
