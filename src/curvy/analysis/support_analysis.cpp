@@ -377,9 +377,11 @@ void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOp
     const Vec2d u = (s.b - s.a) * (1 / len), n{-u.y, u.x};
     // A length that is a whole number of steps gives that many samples, also when
     // round-off makes it a hair longer.
-    // At most 2^20 samples a segment: a 1e49 mm line (hostile G-code) stays bounded and defined.
+    // At most spacing_max_samples_per_segment samples: a 1e49 mm line (hostile G-code)
+    // stays bounded and defined.
     const double steps = std::ceil(len / opt.spacing_step_mm - 1e-9);
-    const int count = steps > 1 ? (steps < double(1 << 20) ? static_cast<int>(steps) : 1 << 20) : 1;
+    const double cap = double(std::max<size_t>(1, std::min<size_t>(opt.spacing_max_samples_per_segment, 1u << 20)));
+    const int count = steps > 1 ? static_cast<int>(std::min(steps, cap)) : 1;
     for (int k = 0; k < count; ++k) {
       const Vec2d p = s.a + (s.b - s.a) * ((k + 0.5) / count);
       // A neighbour at exactly spacing_max (PrusaSlicer's 10 mm outline offsets) counts.

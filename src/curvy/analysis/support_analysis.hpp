@@ -34,6 +34,11 @@ struct SupportAnalysisOptions {
   /// (top Z gap + one layer, with room for rounding).
   double carry_window_mm = 0.45;
   double spacing_step_mm = 0.5;          ///< sample pitch along support paths for the spacing
+  /// A support segment gets at most this many spacing samples, evenly spread: 1024 steps
+  /// of 0.5 mm are 512 mm, longer than any printer's bed, so real files' figures are
+  /// unchanged, while hostile G-code (a 377-byte file can hold a 26 m line in inches)
+  /// costs at most this much per segment instead of its length.
+  size_t spacing_max_samples_per_segment = 1024;
   double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
   double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
   /// Keep one SupportLayerFigures row per layer (SupportAnalysis::per_layer). Off, the

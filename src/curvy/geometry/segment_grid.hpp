@@ -82,6 +82,9 @@ class SegmentGrid {
 
   /// The grid never has more cells than this; the cell grows instead.
   static constexpr double kMaxCells = 4e6;
+  /// Nor more than this many per segment listed, when that is more than kMinCapCells
+  /// (a 256 x 256 mm layer at 1 mm cells always gets its cells).
+  static constexpr double kCellsPerSegment = 16, kMinCapCells = 1 << 16;
   /// Nor more than this along one axis (a segment 1e49 mm long and 1 um wide).
   static constexpr double kMaxAxisCells = 1 << 16;
 
@@ -106,7 +109,10 @@ SegmentGrid::SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t>
     ymax = std::max({ymax, s.a.y, s.b.y});
   }
   const double w = xmax - xmin + 1e-6, h = ymax - ymin + 1e-6;
-  cell_ = std::max({cell_, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxAxisCells, h / kMaxAxisCells});
+  // Cells beyond a few per segment only cost memory to clear: a layer of three 26 m lines
+  // (hostile G-code) gets 2^16 cells, not 4 million.
+  const double max_cells = std::min(kMaxCells, std::max(kMinCapCells, kCellsPerSegment * double(ids_.size())));
+  cell_ = std::max({cell_, std::sqrt(w) * std::sqrt(h / max_cells), w / kMaxAxisCells, h / kMaxAxisCells});
   if (!std::isfinite(cell_)) cell_ = std::numeric_limits<double>::max();  // extents of 1e308 mm
   x0_ = xmin;
   y0_ = ymin;
