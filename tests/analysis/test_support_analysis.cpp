@@ -363,6 +363,31 @@ TEST(SupportAnalysis, EverySupportLayerInTheWindowCarries) {
   EXPECT_EQ(a.per_layer[2].carried_by, (std::vector<int>{1, 0}));
 }
 
+// The carry window keeps ceil(carry_window_mm / 0.007 mm) + 1 layers (66 at 0.45 mm). Layers of
+// 0.01 mm, the thinnest any printer is sold for and then some: all 45 support layers under
+// the object layer carry it. At 0.004 mm more layers lie in the window than it keeps: the
+// lowest are not measured, and the report counts the object layer (issue 9).
+TEST(SupportAnalysis, TheCarryWindowKeepsEveryLayerOfRealThicknessAndCountsTheRest) {
+  for (const double h : {0.01, 0.004}) {
+    GcodeBuilder b;
+    const int n = int(std::lround(0.44 / h));  // support layers within the window
+    for (int l = 0; l < n; ++l) {
+      b.layer(0.2 + h * l, h);
+      support_lines(b, 1 + 2 * l, 2, 1, -3, 3, 0.4);  // one line a layer, each at its own x
+    }
+    b.layer(0.2 + h * n, h).type("Perimeter").width(0.4).path(0, 0, 2.0 * n + 2, 0);
+    const SupportAnalysis a = analyze(b);
+    const SupportAnalysis s = analyze_gcode_text(b.str());
+    ASSERT_FALSE(a.per_layer.empty());
+    const size_t kept = std::min<size_t>(size_t(n), 66);  // ceil(0.45 / 0.007) + 1
+    EXPECT_EQ(a.per_layer.back().carried_by.size(), kept) << h;
+    EXPECT_EQ(a.total.angles.count, kept) << h;  // one crossing per measured support line
+    EXPECT_EQ(a.layers_beyond_window, size_t(n) > kept ? 1u : 0u) << h;
+    EXPECT_EQ(s.layers_beyond_window, a.layers_beyond_window) << h;
+    EXPECT_EQ(s.total.angles.count, a.total.angles.count) << h;
+  }
+}
+
 TEST(SupportAnalysis, SupportInsideTheObject) {
   // Object line y = 0 (w 0.45), support (w 0.4) 0.2 mm beside it over x ∈ [5, 15]:
   // closer than (0.4 + 0.45)/2 − 0.1 = 0.325, so all 10 mm are inside.

@@ -33,9 +33,18 @@ constexpr double kContactTolMm = 1e-6;
 /// slicer's normal output stay exactly as they were.
 constexpr double kShortSegmentMm = 0.05;
 constexpr double kRunTolMm = 5e-4;
-/// At most this many layers are kept below the newest (the carry window): memory stays
-/// bounded when thousands of layers lie within it (layers under 0.007 mm thick).
-constexpr size_t kMaxWindowLayers = 64;
+/// The carry window keeps at most carry_window_mm / kThinnestLayerMm + 1 layers below the
+/// newest (66 at the default 0.45 mm), so memory and time stay bounded when thousands of
+/// layers lie within it. No FFF printer lays layers this thin (the finest are 0.025 mm):
+/// in real files every layer within the window is kept. Support layers beyond that count
+/// are not measured, and the object layers above them are counted
+/// (SupportAnalysis::layers_beyond_window), never silently.
+constexpr double kThinnestLayerMm = 0.007;
+constexpr size_t kMaxWindowLayersCap = 4096;  ///< whatever carry_window_mm a user sets
+size_t max_window_layers(double carry_window_mm) {
+  const double n = std::ceil(std::max(0.0, carry_window_mm) / kThinnestLayerMm - 1e-9) + 1;
+  return n < double(kMaxWindowLayersCap) ? std::max<size_t>(2, static_cast<size_t>(n)) : kMaxWindowLayersCap;
+}
 /// A contact with a run is taken piece by piece, as the file has it, when at most this
 /// many of its segments lie in reach: the crossing angle is then that of the segment
 /// touching longest, exactly as without runs. Beyond (a line cut into crumbs), the run.
@@ -485,6 +494,9 @@ struct SupportAnalyzer::Impl {
   double all_contact = 0;
   UnsupportedLength all_perimeter, all_infill;
   size_t next_layer = 0;
+  size_t max_window = 64;
+  /// Z of the newest support layer dropped from a full window (NaN: none).
+  double dropped_support_z = std::numeric_limits<double>::quiet_NaN();
 
   void add(LayerPaths&& L);
 };
@@ -523,6 +535,9 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
       if (j.has_obj && !bg) bg = &j.obj;
     }
     if (!below.empty()) measure_carried(L, below, bg, opt.d_max_mm, opt.contact_overlap_mm, raw);
+    // A support layer within reach was dropped from the full window: say so.
+    const double dz = L.z_mm - dropped_support_z;
+    if (dz <= opt.carry_window_mm + kZTolMm && dz > kZTolMm) ++a.layers_beyond_window;
   }
   if (k.has_sup) spacing_of(L, k.sup, opt, raw);
   SupportLayerFigures f;
@@ -563,13 +578,17 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
   }
   // Keep the layer for those above (its segments: the grids point into their buffer).
   if (k.has_sup || k.has_obj) k.segments = std::move(L.segments);
-  if (window.size() == kMaxWindowLayers) window.pop_front();
+  if (window.size() >= max_window) {
+    if (window.front().has_sup) dropped_support_z = window.front().z;
+    window.pop_front();
+  }
   window.push_back(std::move(k));
 }
 
 SupportAnalyzer::SupportAnalyzer(const SupportAnalysisOptions& opt, const std::string& source)
     : impl_(std::make_unique<Impl>()) {
   impl_->opt = opt;
+  impl_->max_window = max_window_layers(opt.carry_window_mm);
   impl_->a.source = source;
   impl_->a.options = opt;
 }
@@ -591,7 +610,10 @@ SupportAnalysis SupportAnalyzer::finish(const std::string& slicer, double filame
   a.total.spacing = summarize(std::move(m.all_spacing));
   const double d = filament_diameter_mm;
   a.support_volume_mm3 = a.total.support_filament_mm * kPi * d * d / 4;
-  impl_ = std::make_unique<Impl>();
+  auto fresh = std::make_unique<Impl>();  // ready for another file, with the same options
+  fresh->opt = opt;
+  fresh->max_window = m.max_window;
+  impl_ = std::move(fresh);
   return a;
 }
 

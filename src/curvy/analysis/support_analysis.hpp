@@ -112,6 +112,10 @@ struct SupportAnalysis {
   size_t layers = 0, support_layers = 0;
   double object_filament_mm = 0;
   double support_volume_mm3 = 0;  ///< support filament × filament cross-section
+  /// Object layers above a support layer within carry_window_mm that the window no longer
+  /// held: more layers lay within it than carry_window_mm / 0.007 mm + 1, which no FFF
+  /// printer makes (0 on real files). Their figures miss that support.
+  size_t layers_beyond_window = 0;
   SupportLayerFigures total;      ///< sums, pooled distributions
   std::vector<SupportLayerFigures> per_layer;  ///< layers with support or carried by support only
 };
@@ -152,7 +156,8 @@ SupportAnalysis analyze_gcode_text(std::string_view text, const SupportAnalysisO
                                    const std::string& source = "", size_t* moves = nullptr);
 
 /// The analysis fed one layer at a time, in file order (what analyze_gcode_file does
-/// with a LayerPathsBuilder): keeps only the layers within the carry window (at most 64).
+/// with a LayerPathsBuilder): keeps only the layers within the carry window (at most
+/// carry_window_mm / 0.007 mm + 1; SupportAnalysis::layers_beyond_window counts the rest).
 class SupportAnalyzer {
  public:
   explicit SupportAnalyzer(const SupportAnalysisOptions& opt = {}, const std::string& source = "");
