@@ -24,19 +24,19 @@ int run_preview(const PreviewArgs& a) {
   OutputSet io;
   io.add_input(a.gcode, "the G-code file");
   io.add_output(a.out, "-o");
-  const ParsedGcode g = parse_gcode_file(a.gcode);
-  if (g.moves.empty())
+  // Streamed: only the layer, the support below it and its travels are kept (issue 9).
+  const PreviewLayer in = read_preview_layer(a.gcode, a.opt);
+  if (in.moves == 0)
     throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
   if (ext == ".svg") {
-    const std::string svg = render_layer_svg(g, a.opt);
+    const std::string svg = render_layer_svg(in, a.opt);
     write_file_atomically(a.out, [&](std::ostream& f) { f << svg; }, true);
   } else {
-    write_png(render_layer(g, a.opt), a.out);
+    write_png(render_layer(in, a.opt), a.out);
   }
   io.commit();
   if (!a.quiet)
-    std::printf("%s: layer %d of %zu (z %.3f mm)\n", a.out.c_str(), a.opt.layer, g.layer_z.size(),
-                g.layer_z[size_t(a.opt.layer)]);
+    std::printf("%s: layer %d of %zu (z %.3f mm)\n", a.out.c_str(), a.opt.layer, in.layer_count, in.layer.z_mm);
   return 0;
 }
 }  // namespace

@@ -125,3 +125,63 @@ TEST(Preview, MissingLayerSaysHowManyThereAre) {
 
 }  // namespace
 }  // namespace curvy
+
+namespace curvy {
+namespace {
+
+// `curvy preview` streams the file (issue 9): it keeps the layer, the support below it
+// and its travels, not the file. The pictures are those of the parsed file, pixel for
+// pixel and byte for byte (SVG), on the peers' G-code, every option, every 3rd layer.
+TEST(PreviewStreaming, SamePictureAsFromTheParsedFile) {
+  const std::filesystem::path dir = std::filesystem::path(CURVY_ANALYSIS_TEST_DATA);
+  for (const char* name : {"prusa_u.gcode", "cura_u.gcode"}) {
+    const ParsedGcode g = parse_gcode_file(dir / name);
+    ASSERT_GT(g.layer_z.size(), 10u);
+    for (size_t l = 0; l < g.layer_z.size(); l += 3)
+      for (const int flags : {0, 1, 3}) {
+        PreviewOptions opt;
+        opt.layer = int(l);
+        opt.width_px = 200;
+        opt.below = flags & 1;
+        opt.travel = flags & 2;
+        const PreviewLayer in = read_preview_layer(dir / name, opt);
+        EXPECT_EQ(in.layer_count, g.layer_z.size());
+        EXPECT_EQ(in.moves, g.moves.size());
+        const PreviewImage a = render_layer(in, opt), b = render_layer(g, opt);
+        ASSERT_EQ(a.width, b.width);
+        ASSERT_EQ(a.height, b.height);
+        EXPECT_TRUE(a.rgb == b.rgb) << name << " layer " << l << " flags " << flags;
+        EXPECT_EQ(render_layer_svg(in, opt), render_layer_svg(g, opt)) << name << " layer " << l;
+      }
+  }
+  PreviewOptions opt;
+  opt.layer = 100000;
+  try {
+    const PreviewLayer in = read_preview_layer(dir / "prusa_u.gcode", opt);
+    render_layer(in, opt);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+}
+
+// The layers below are the run directly under the layer, down to the first that is more
+// than below_window_mm lower or above it (a sequential print starts again at the bed).
+TEST(PreviewStreaming, BelowIsTheRunDirectlyUnderTheLayer) {
+  GcodeBuilder b;
+  for (int l = 0; l < 5; ++l) b.layer(0.2 * (l + 1)).type("Support material").width(0.4).path(0, l, 10, l);
+  b.layer(0.2).type("Support material").width(0.4).path(0, 20, 10, 20);  // the next object, at the bed again
+  b.layer(0.4).type("External perimeter").width(0.45).path(0, 0, 10, 0);
+  PreviewOptions opt;
+  opt.below = true;
+  opt.layer = 4;  // z 1.0: layers 3 (0.8) and 2 (0.6) lie within 0.45 mm
+  PreviewLayer in = preview_layer_of(parse_gcode_text(b.str()), opt);
+  EXPECT_EQ(in.below.size(), 2u);
+  opt.layer = 6;  // z 0.4 after z 0.2 (layer 5); layer 4 at z 1.0 lies above: the run stops
+  in = preview_layer_of(parse_gcode_text(b.str()), opt);
+  ASSERT_EQ(in.below.size(), 1u);
+  EXPECT_NEAR(in.below[0][0].a.y, 20, 1e-9);
+}
+
+}  // namespace
+}  // namespace curvy

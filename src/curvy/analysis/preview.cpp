@@ -2,7 +2,10 @@
 
 #include <stb/stb_easy_font.h>
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
+#include <memory>
 #include <cstdio>
 #include <limits>
 
@@ -46,14 +49,71 @@ struct Scene {
   }
 };
 
-Scene build_scene(const ParsedGcode& g, const PreviewOptions& opt) {
-  const int n = static_cast<int>(g.layer_z.size());
-  if (opt.layer < 0 || opt.layer >= n)
+/// Collects a PreviewLayer from layers given in file order (a stream or a parsed file).
+struct PreviewCollector {
+  const PreviewOptions& opt;
+  PreviewLayer out;
+  /// Support segments and Z of the latest layers before the target: those that may still be
+  /// in the run below it (a layer more than below_window_mm under a later one never is).
+  std::deque<std::pair<double, std::vector<PathSegment>>> recent;
+
+  explicit PreviewCollector(const PreviewOptions& o) : opt(o) {}
+  bool is_target(size_t layer) const { return opt.layer >= 0 && layer == size_t(opt.layer); }
+  void travel(const GcodeMove& m) {
+    if (opt.travel && m.layer >= 0 && is_target(size_t(m.layer)) && !m.extrudes() && m.xy_length() > 0)
+      out.travels.push_back({{m.from.x, m.from.y}, {m.to.x, m.to.y}});
+  }
+  void layer(size_t index, LayerPaths&& L) {
+    out.layer_count = index + 1;
+    if (is_target(index)) {
+      out.found = true;
+      // The run of layers directly below: at most below_window_mm under it, not above it.
+      for (size_t j = recent.size(); opt.below && j-- > 0;) {
+        const double dz = L.z_mm - recent[j].first;
+        if (dz > opt.below_window_mm || dz < 0) break;
+        out.below.push_back(std::move(recent[j].second));
+      }
+      recent.clear();
+      out.layer = std::move(L);
+      return;
+    }
+    if (!opt.below || out.found) return;
+    std::vector<PathSegment> sup;
+    for (const PathSegment& s : L.segments)
+      if (L.paths[s.path].role == PathRole::Support) sup.push_back(s);
+    // A layer farther than the window under this one is never in the run below a later
+    // target (that run would hold this layer, so the target is at least as high): drop it
+    // and everything older.
+    size_t drop = 0;
+    for (size_t j = 0; j < recent.size(); ++j)
+      if (L.z_mm - recent[j].first > opt.below_window_mm) drop = j + 1;
+    recent.erase(recent.begin(), recent.begin() + long(drop));
+    recent.emplace_back(L.z_mm, std::move(sup));
+  }
+};
+
+struct PreviewSink : GcodeSink {
+  PreviewCollector c;
+  std::unique_ptr<LayerPathsBuilder> paths;
+  explicit PreviewSink(const PreviewOptions& o) : c(o) {}
+  void start(const GcodeFacts& facts) override {
+    paths = std::make_unique<LayerPathsBuilder>(LayerPathsOptions{}, filament_diameter_from(facts.filament_diameter));
+  }
+  void move(const GcodeMove& m) override {
+    ++c.out.moves;
+    paths->move(m);
+    c.travel(m);
+  }
+  void layer_end(size_t layer, double z_mm) override { c.layer(layer, paths->end_layer(z_mm)); }
+};
+
+Scene build_scene(const PreviewLayer& in, const PreviewOptions& opt) {
+  const size_t n = in.layer_count;
+  if (opt.layer < 0 || !in.found)
     throw Error(ErrorKind::BadInput, "layer " + std::to_string(opt.layer) + " does not exist: the G-code has " +
-                                         std::to_string(n) + " layers (0.." + std::to_string(n - 1) + ")");
-  const std::vector<LayerPaths> layers = extract_layer_paths(g);
+                                         std::to_string(n) + " layers (0.." + std::to_string(long(n) - 1) + ")");
   Scene sc;
-  const LayerPaths& L = layers[size_t(opt.layer)];
+  const LayerPaths& L = in.layer;
   sc.z_mm = L.z_mm;
   for (const PathSegment& s : L.segments) {
     const std::string& type = L.paths[s.path].type;
@@ -63,21 +123,15 @@ Scene build_scene(const ParsedGcode& g, const PreviewOptions& opt) {
     if (std::find(sc.legend.begin(), sc.legend.end(), type) == sc.legend.end()) sc.legend.push_back(type);
   }
   // The support that carries this layer, drawn over it so the bridges between it show.
-  for (int j = opt.layer - 1; opt.below && j >= 0 && L.z_mm - layers[size_t(j)].z_mm <= opt.below_window_mm; --j) {
-    const LayerPaths& B = layers[size_t(j)];
-    for (const PathSegment& s : B.segments)
-      if (B.paths[s.path].role == PathRole::Support) {
-        sc.strokes.push_back({s.a, s.b, s.width_mm, kBelow, kBelowAlpha});
-        sc.grow(s.a, s.width_mm / 2);
-        sc.grow(s.b, s.width_mm / 2);
-        sc.below = true;
-      }
-  }
+  for (const auto& B : in.below)
+    for (const PathSegment& s : B) {
+      sc.strokes.push_back({s.a, s.b, s.width_mm, kBelow, kBelowAlpha});
+      sc.grow(s.a, s.width_mm / 2);
+      sc.grow(s.b, s.width_mm / 2);
+      sc.below = true;
+    }
   if (sc.below) sc.legend.push_back(kBelowName);
-  if (opt.travel)
-    for (const GcodeMove& m : g.moves)
-      if (m.layer == opt.layer && !m.extrudes() && m.xy_length() > 0)
-        sc.strokes.push_back({{m.from.x, m.from.y}, {m.to.x, m.to.y}, 0, kTravel, kTravelAlpha});
+  for (const auto& [a, b] : in.travels) sc.strokes.push_back({a, b, 0, kTravel, kTravelAlpha});
   if (sc.xmin > sc.xmax) {  // nothing extruded on this layer: a 10 mm square around the origin
     sc.grow({0, 0}, 5);
   }
@@ -195,10 +249,31 @@ Rgb PreviewImage::at(int col, int row) const {
   return {p[0], p[1], p[2]};
 }
 
-PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt) {
+PreviewLayer read_preview_layer(const std::filesystem::path& gcode, const PreviewOptions& opt) {
+  PreviewSink sink(opt);
+  stream_gcode_file(gcode, sink);
+  return std::move(sink.c.out);
+}
+
+PreviewLayer preview_layer_of(const ParsedGcode& g, const PreviewOptions& opt) {
+  PreviewCollector c(opt);
+  std::vector<LayerPaths> layers = extract_layer_paths(g);
+  for (size_t l = 0; l < layers.size(); ++l) c.layer(l, std::move(layers[l]));
+  for (const GcodeMove& m : g.moves) c.travel(m);
+  c.out.moves = g.moves.size();
+  return std::move(c.out);
+}
+
+PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt) { return render_layer(preview_layer_of(g, opt), opt); }
+
+std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt) {
+  return render_layer_svg(preview_layer_of(g, opt), opt);
+}
+
+PreviewImage render_layer(const PreviewLayer& in, const PreviewOptions& opt) {
   if (opt.width_px < 16 || opt.width_px > 16384)
     throw Error(ErrorKind::BadInput, "image width " + std::to_string(opt.width_px) + " px: use 16..16384");
-  const Scene sc = build_scene(g, opt);
+  const Scene sc = build_scene(in, opt);
   PreviewImage img;
   img.z_mm = sc.z_mm;
   img.width = opt.width_px;
@@ -236,8 +311,8 @@ PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt) {
   return img;
 }
 
-std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt) {
-  const Scene sc = build_scene(g, opt);
+std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt) {
+  const Scene sc = build_scene(in, opt);
   const double x0 = sc.xmin - opt.margin_mm, y1 = sc.ymax + opt.margin_mm;
   const double w = sc.xmax - sc.xmin + 2 * opt.margin_mm, h = sc.ymax - sc.ymin + 2 * opt.margin_mm;
   const double band = opt.text ? 4.0 + 3.0 * double(sc.legend.size()) : 0.0;  // mm of text band

@@ -4,8 +4,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "curvy/analysis/layer_paths.hpp"
 #include "curvy/core/vec.hpp"
 #include "curvy/gcode/reader.hpp"
 
@@ -43,12 +45,36 @@ struct PreviewImage {
   Rgb at(int col, int row) const;
 };
 
+/// What the picture of layer opt.layer needs, and no more: its paths, the support of
+/// the layers directly below it within below_window_mm (when opt.below), its travels
+/// (when opt.travel), and the file's layer count.
+struct PreviewLayer {
+  size_t layer_count = 0;
+  size_t moves = 0;    ///< G0/G1 moves of the whole file (0: not G-code)
+  bool found = false;  ///< the file has layer opt.layer
+  LayerPaths layer;
+  /// Support segments of the layers below, newest first: from layer opt.layer − 1 down
+  /// to the first layer that lies above opt.layer or more than below_window_mm below it.
+  std::vector<std::vector<PathSegment>> below;
+  std::vector<std::pair<Vec2d, Vec2d>> travels;  ///< in file order
+};
+
+/// Reads only what the picture needs from a G-code file, streamed layer by layer (as
+/// `curvy analyze`): memory is bounded by the largest layer and the support layers
+/// within below_window_mm, not by the file. Errors as parse_gcode_file.
+PreviewLayer read_preview_layer(const std::filesystem::path& gcode, const PreviewOptions& opt);
+/// The same from a parsed G-code.
+PreviewLayer preview_layer_of(const ParsedGcode& g, const PreviewOptions& opt);
+
 /// Rasterises layer opt.layer with anti-aliased round-capped strokes of the extrusion width.
 /// Throws Error(BadInput) when the layer does not exist (the message gives the layer count).
 PreviewImage render_layer(const ParsedGcode& g, const PreviewOptions& opt = {});
 
+PreviewImage render_layer(const PreviewLayer& in, const PreviewOptions& opt = {});
+
 /// The same drawing as SVG (units mm, strokes of the extrusion width).
 std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt = {});
+std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt = {});
 
 /// Writes a PNG; throws Error(Io) when it cannot.
 void write_png(const PreviewImage& img, const std::filesystem::path& path);
