@@ -145,6 +145,20 @@ TEST(GcodeReader, AHugeArcHasABoundedNumberOfChords) {
   EXPECT_EQ(g.moves.back().to, (Vec3d{100000, 0, 0}));
 }
 
+// Found by fuzz_gcode (issue 9, build-fuzz/findings/gcode/crash-dc5933e7...): an R of 7.4e95 mm
+// made the chord step 0 and the chord count infinite, cast to int (undefined behaviour,
+// caught by UBSan). Now the arc gets the bounded number of chords and ends where it should.
+TEST(GcodeReader, AnAstronomicalArcRadiusGivesBoundedDefinedChords) {
+  const std::string r(96, '4');
+  const ParsedGcode g = parse_gcode_text("G1 X8 Y5\nG3 X10 Y7 R7" + r + " E0.1\n");
+  ASSERT_GE(g.moves.size(), 2u);
+  EXPECT_LE(g.moves.size(), 1u + 1000u);
+  EXPECT_EQ(g.moves.back().to, (Vec3d{10, 7, 0}));
+  double e = 0;
+  for (size_t i = 1; i < g.moves.size(); ++i) e += g.moves[i].e;
+  EXPECT_NEAR(e, 0.1, 1e-12);
+}
+
 TEST(GcodeReader, ArcsWithRTakeTheShortOrTheLongWay) {
   // From (0, 10) to (10, 0), clockwise: R 10 is the quarter about (0, 0), R -10 the three
   // quarters about (10, 10).

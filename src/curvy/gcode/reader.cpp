@@ -459,7 +459,11 @@ void Parser::arc(const Word* w, int n, bool ccw, std::string_view raw) {
   const double rmax = std::max(r0, r1);
   // Sagitta r (1 - cos(step / 2)) <= tol.
   const double step = rmax > kArcTolMm ? 2 * std::acos(1 - kArcTolMm / rmax) : kPi / 2;
-  const int chords = std::clamp(static_cast<int>(std::ceil(std::abs(sweep) / step)), 1, kMaxArcChords);
+  // Clamped as a double, then cast: a radius of 1e95 mm makes the step 0 and the count
+  // infinite (found by fuzz_gcode, UBSan), a NaN centre makes it NaN.
+  const double want = std::ceil(std::abs(sweep) / step);
+  const int chords =
+      want >= 1 ? (want < kMaxArcChords ? static_cast<int>(want) : kMaxArcChords) : (want < 1 ? 1 : kMaxArcChords);
   double e_done = 0;
   for (int k = 1; k <= chords; ++k) {
     const double f = double(k) / chords;
