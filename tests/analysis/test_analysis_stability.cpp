@@ -360,6 +360,17 @@ TEST(AnalysisHostile, LongLinesGetABoundedNumberOfSpacingSamples) {
   test::GcodeBuilder b;
   b.layer(0.2).type("Support material").width(0.4).path(0, 0, 0, 100).path(2, 0, 2, 100);
   EXPECT_EQ(analyze_gcode_text(b.str(), opt).total.spacing.count, 20u);
+  // The layer's cap: 10 lines of 400 steps (4000) into 1000 samples, 100 a line, same distances.
+  test::GcodeBuilder many;
+  many.layer(0.2).type("Support material").width(0.4);
+  for (int k = 0; k < 10; ++k) many.path(2.0 * k, 0, 2.0 * k, 200);
+  SupportAnalysisOptions lo;
+  lo.spacing_max_samples_per_layer = 1000;
+  const SupportAnalysis capped = analyze_gcode_text(many.str(), lo), full = analyze_gcode_text(many.str());
+  EXPECT_EQ(full.total.spacing.count, 4000u);
+  EXPECT_EQ(capped.total.spacing.count, 1000u);
+  EXPECT_NEAR(capped.total.spacing.p50, 2.0, 1e-9);
+  EXPECT_NEAR(capped.total.spacing.max, 2.0, 1e-9);
 }
 
 }  // namespace

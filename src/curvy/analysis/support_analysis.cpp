@@ -378,6 +378,14 @@ double nearest_across(const LayerPaths& L, const RoleGrid& sg, uint32_t self, Ve
 }
 
 void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOptions& opt, LayerRaw& raw) {
+  const double cap = double(std::max<size_t>(1, std::min<size_t>(opt.spacing_max_samples_per_segment, 1u << 20)));
+  auto steps_of = [&](double len) { return std::min(cap, std::max(1.0, std::ceil(len / opt.spacing_step_mm - 1e-9))); };
+  // The layer's samples: beyond spacing_max_samples_per_layer, every segment gets the same share fewer.
+  double total = 0;
+  for (const PathSegment& s : L.segments)
+    if (L.paths[s.path].role == PathRole::Support && norm(s.b - s.a) > 0) total += steps_of(norm(s.b - s.a));
+  const double layer_cap = double(std::max<size_t>(1, opt.spacing_max_samples_per_layer));
+  const double share = total > layer_cap ? layer_cap / total : 1.0;
   for (uint32_t i = 0; i < L.segments.size(); ++i) {
     const PathSegment& s = L.segments[i];
     if (L.paths[s.path].role != PathRole::Support) continue;
@@ -388,9 +396,8 @@ void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOp
     // round-off makes it a hair longer.
     // At most spacing_max_samples_per_segment samples: a 1e49 mm line (hostile G-code)
     // stays bounded and defined.
-    const double steps = std::ceil(len / opt.spacing_step_mm - 1e-9);
-    const double cap = double(std::max<size_t>(1, std::min<size_t>(opt.spacing_max_samples_per_segment, 1u << 20)));
-    const int count = steps > 1 ? static_cast<int>(std::min(steps, cap)) : 1;
+    const double steps = share < 1 ? std::floor(steps_of(len) * share) : steps_of(len);
+    const int count = steps > 1 ? static_cast<int>(steps) : 1;
     for (int k = 0; k < count; ++k) {
       const Vec2d p = s.a + (s.b - s.a) * ((k + 0.5) / count);
       // A neighbour at exactly spacing_max (PrusaSlicer's 10 mm outline offsets) counts.

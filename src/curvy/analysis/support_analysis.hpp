@@ -39,6 +39,11 @@ struct SupportAnalysisOptions {
   /// unchanged, while hostile G-code (a 377-byte file can hold a 26 m line in inches)
   /// costs at most this much per segment instead of its length.
   size_t spacing_max_samples_per_segment = 1024;
+  /// And a layer at most this many (2^18: 131 m of support at 0.5 mm, more than a 300 mm bed
+  /// filled at a 1 mm pitch holds): beyond, every segment's count shrinks by the same factor.
+  /// Real files' figures are unchanged; a 270-byte file with an arc of radius 1e94 mm (1000
+  /// chords of 1e92 mm) costs 2^18 samples, not 10^6.
+  size_t spacing_max_samples_per_layer = size_t(1) << 18;
   double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
   double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
   /// Keep one SupportLayerFigures row per layer (SupportAnalysis::per_layer). Off, the
