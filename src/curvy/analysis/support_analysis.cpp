@@ -33,9 +33,18 @@ constexpr double kContactTolMm = 1e-6;
 /// slicer's normal output stay exactly as they were.
 constexpr double kShortSegmentMm = 0.05;
 constexpr double kRunTolMm = 5e-4;
-/// At most this many layers are kept below the newest (the carry window): memory stays
-/// bounded when thousands of layers lie within it (layers under 0.007 mm thick).
-constexpr size_t kMaxWindowLayers = 64;
+/// The carry window keeps at most carry_window_mm / kThinnestLayerMm + 1 layers below the
+/// newest (66 at the default 0.45 mm), so memory and time stay bounded when thousands of
+/// layers lie within it. No FFF printer lays layers this thin (the finest are 0.025 mm):
+/// in real files every layer within the window is kept. Support layers beyond that count
+/// are not measured, and the object layers above them are counted
+/// (SupportAnalysis::layers_beyond_window), never silently.
+constexpr double kThinnestLayerMm = 0.007;
+constexpr size_t kMaxWindowLayersCap = 4096;  ///< whatever carry_window_mm a user sets
+size_t max_window_layers(double carry_window_mm) {
+  const double n = std::ceil(std::max(0.0, carry_window_mm) / kThinnestLayerMm - 1e-9) + 1;
+  return n < double(kMaxWindowLayersCap) ? std::max<size_t>(2, static_cast<size_t>(n)) : kMaxWindowLayersCap;
+}
 /// A contact with a run is taken piece by piece, as the file has it, when at most this
 /// many of its segments lie in reach: the crossing angle is then that of the segment
 /// touching longest, exactly as without runs. Beyond (a line cut into crumbs), the run.
@@ -369,6 +378,14 @@ double nearest_across(const LayerPaths& L, const RoleGrid& sg, uint32_t self, Ve
 }
 
 void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOptions& opt, LayerRaw& raw) {
+  const double cap = double(std::max<size_t>(1, std::min<size_t>(opt.spacing_max_samples_per_segment, 1u << 20)));
+  auto steps_of = [&](double len) { return std::min(cap, std::max(1.0, std::ceil(len / opt.spacing_step_mm - 1e-9))); };
+  // The layer's samples: beyond spacing_max_samples_per_layer, every segment gets the same share fewer.
+  double total = 0;
+  for (const PathSegment& s : L.segments)
+    if (L.paths[s.path].role == PathRole::Support && norm(s.b - s.a) > 0) total += steps_of(norm(s.b - s.a));
+  const double layer_cap = double(std::max<size_t>(1, opt.spacing_max_samples_per_layer));
+  const double share = total > layer_cap ? layer_cap / total : 1.0;
   for (uint32_t i = 0; i < L.segments.size(); ++i) {
     const PathSegment& s = L.segments[i];
     if (L.paths[s.path].role != PathRole::Support) continue;
@@ -377,9 +394,10 @@ void spacing_of(const LayerPaths& L, const RoleGrid& sg, const SupportAnalysisOp
     const Vec2d u = (s.b - s.a) * (1 / len), n{-u.y, u.x};
     // A length that is a whole number of steps gives that many samples, also when
     // round-off makes it a hair longer.
-    // At most 2^20 samples a segment: a 1e49 mm line (hostile G-code) stays bounded and defined.
-    const double steps = std::ceil(len / opt.spacing_step_mm - 1e-9);
-    const int count = steps > 1 ? (steps < double(1 << 20) ? static_cast<int>(steps) : 1 << 20) : 1;
+    // At most spacing_max_samples_per_segment samples: a 1e49 mm line (hostile G-code)
+    // stays bounded and defined.
+    const double steps = share < 1 ? std::floor(steps_of(len) * share) : steps_of(len);
+    const int count = steps > 1 ? static_cast<int>(steps) : 1;
     for (int k = 0; k < count; ++k) {
       const Vec2d p = s.a + (s.b - s.a) * ((k + 0.5) / count);
       // A neighbour at exactly spacing_max (PrusaSlicer's 10 mm outline offsets) counts.
@@ -483,6 +501,9 @@ struct SupportAnalyzer::Impl {
   double all_contact = 0;
   UnsupportedLength all_perimeter, all_infill;
   size_t next_layer = 0;
+  size_t max_window = 64;
+  /// Z of the newest support layer dropped from a full window (NaN: none).
+  double dropped_support_z = std::numeric_limits<double>::quiet_NaN();
 
   void add(LayerPaths&& L);
 };
@@ -521,6 +542,9 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
       if (j.has_obj && !bg) bg = &j.obj;
     }
     if (!below.empty()) measure_carried(L, below, bg, opt.d_max_mm, opt.contact_overlap_mm, raw);
+    // A support layer within reach was dropped from the full window: say so.
+    const double dz = L.z_mm - dropped_support_z;
+    if (dz <= opt.carry_window_mm + kZTolMm && dz > kZTolMm) ++a.layers_beyond_window;
   }
   if (k.has_sup) spacing_of(L, k.sup, opt, raw);
   SupportLayerFigures f;
@@ -561,13 +585,17 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
   }
   // Keep the layer for those above (its segments: the grids point into their buffer).
   if (k.has_sup || k.has_obj) k.segments = std::move(L.segments);
-  if (window.size() == kMaxWindowLayers) window.pop_front();
+  if (window.size() >= max_window) {
+    if (window.front().has_sup) dropped_support_z = window.front().z;
+    window.pop_front();
+  }
   window.push_back(std::move(k));
 }
 
 SupportAnalyzer::SupportAnalyzer(const SupportAnalysisOptions& opt, const std::string& source)
     : impl_(std::make_unique<Impl>()) {
   impl_->opt = opt;
+  impl_->max_window = max_window_layers(opt.carry_window_mm);
   impl_->a.source = source;
   impl_->a.options = opt;
 }
@@ -589,7 +617,10 @@ SupportAnalysis SupportAnalyzer::finish(const std::string& slicer, double filame
   a.total.spacing = summarize(std::move(m.all_spacing));
   const double d = filament_diameter_mm;
   a.support_volume_mm3 = a.total.support_filament_mm * kPi * d * d / 4;
-  impl_ = std::make_unique<Impl>();
+  auto fresh = std::make_unique<Impl>();  // ready for another file, with the same options
+  fresh->opt = opt;
+  fresh->max_window = m.max_window;
+  impl_ = std::move(fresh);
   return a;
 }
 

@@ -34,6 +34,16 @@ struct SupportAnalysisOptions {
   /// (top Z gap + one layer, with room for rounding).
   double carry_window_mm = 0.45;
   double spacing_step_mm = 0.5;          ///< sample pitch along support paths for the spacing
+  /// A support segment gets at most this many spacing samples, evenly spread: 1024 steps
+  /// of 0.5 mm are 512 mm, longer than any printer's bed, so real files' figures are
+  /// unchanged, while hostile G-code (a 377-byte file can hold a 26 m line in inches)
+  /// costs at most this much per segment instead of its length.
+  size_t spacing_max_samples_per_segment = 1024;
+  /// And a layer at most this many (2^18: 131 m of support at 0.5 mm, more than a 300 mm bed
+  /// filled at a 1 mm pitch holds): beyond, every segment's count shrinks by the same factor.
+  /// Real files' figures are unchanged; a 270-byte file with an arc of radius 1e94 mm (1000
+  /// chords of 1e92 mm) costs 2^18 samples, not 10^6.
+  size_t spacing_max_samples_per_layer = size_t(1) << 18;
   double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
   double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
   /// Keep one SupportLayerFigures row per layer (SupportAnalysis::per_layer). Off, the
@@ -107,6 +117,10 @@ struct SupportAnalysis {
   size_t layers = 0, support_layers = 0;
   double object_filament_mm = 0;
   double support_volume_mm3 = 0;  ///< support filament × filament cross-section
+  /// Object layers above a support layer within carry_window_mm that the window no longer
+  /// held: more layers lay within it than carry_window_mm / 0.007 mm + 1, which no FFF
+  /// printer makes (0 on real files). Their figures miss that support.
+  size_t layers_beyond_window = 0;
   SupportLayerFigures total;      ///< sums, pooled distributions
   std::vector<SupportLayerFigures> per_layer;  ///< layers with support or carried by support only
 };
@@ -147,7 +161,8 @@ SupportAnalysis analyze_gcode_text(std::string_view text, const SupportAnalysisO
                                    const std::string& source = "", size_t* moves = nullptr);
 
 /// The analysis fed one layer at a time, in file order (what analyze_gcode_file does
-/// with a LayerPathsBuilder): keeps only the layers within the carry window (at most 64).
+/// with a LayerPathsBuilder): keeps only the layers within the carry window (at most
+/// carry_window_mm / 0.007 mm + 1; SupportAnalysis::layers_beyond_window counts the rest).
 class SupportAnalyzer {
  public:
   explicit SupportAnalyzer(const SupportAnalysisOptions& opt = {}, const std::string& source = "");
