@@ -331,6 +331,29 @@ TEST(AnalysisHostile, HugeCoordinatesGiveDefinedFigures) {
 namespace curvy {
 namespace {
 
+// Found by fuzz_gcode (issue 9): an arc of radius 2.3e74 mm next to object paths (a 342-byte
+// input) took 4 s: its chords, 1e70 mm long, were each cut into 2^17 grid-sized pieces to be
+// checked against the object's paths (SegmentGrid::visit). Such queries are now clipped to the
+// grid first. The support far away is inside nothing; the short support line crossing the
+// perimeter still counts.
+TEST(AnalysisHostile, AstronomicalArcsNextToTheObjectAreClippedToItsGrid) {
+  test::GcodeBuilder b;
+  b.layer(0.2).type("External perimeter").width(0.45).path(5, 0, 5, 10);
+  b.type("Support material").width(0.4).path(0, 5, 10, 5);
+  // R < 0: the major arc, a circle of 1.5e75 mm cut into 1000 chords.
+  std::string text = b.str() + "G3 X10 Y7 R-" + std::string(75, '3') + " E0.1\n";
+  test::GcodeBuilder c;
+  c.layer(0.4).type("External perimeter").width(0.45).path(5, 0, 5, 10);
+  text += c.str().substr(c.str().find(";LAYER_CHANGE"));
+  const SupportAnalysis a = analyze_gcode_text(text);
+  EXPECT_EQ(a.layers, 2u);
+  EXPECT_TRUE(std::isfinite(a.total.inside_object_mm));
+  // The straight support line crosses the layer's own perimeter at x = 5: that overlap only
+  // (about the two half widths, 0.85 mm, each side of it), nothing from the arc's far chords.
+  EXPECT_LT(a.total.inside_object_mm, 3.0);
+  EXPECT_GE(a.total.angles.count, 1u);  // the perimeter above crosses the support line
+}
+
 // fuzz_gcode (issue 9) ran at ~30 inputs/s: a few hundred bytes can hold lines of 26 m
 // (inches), each sampled every 0.5 mm for the spacing. A segment now gets at most
 // spacing_max_samples_per_segment samples, spread evenly; a segment shorter than that

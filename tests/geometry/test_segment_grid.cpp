@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
 
 #include "curvy/geometry/segment_grid.hpp"
 
@@ -22,6 +24,43 @@ TEST(SegmentGrid, CapsuleIntervalExact) {
   ASSERT_TRUE(par);  // rectangle part [2, 4] widened by the end disks √(1 − 0.25)
   EXPECT_NEAR(par->t0, (2 - std::sqrt(0.75)) / 10, kTol);
   EXPECT_NEAR(par->t1, (4 + std::sqrt(0.75)) / 10, kTol);
+}
+
+// Queries reaching far beyond the grid (one end 1e7 to 1e75 mm away, as fuzzed arcs give) are
+// clipped to the grid before they are cut into pieces: they must still visit every listed
+// segment within r of them.
+TEST(SegmentGrid, FarReachingQueriesVisitEverySegmentNearThem) {
+  struct S { Vec2d a, b; };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<S> segs;
+  for (int k = 0; k < 400; ++k) {
+    const Vec2d a{10 * U(rng), 10 * U(rng)};
+    segs.push_back({a, a + Vec2d{U(rng) - 0.5, U(rng) - 0.5}});
+  }
+  std::vector<uint32_t> ids(segs.size());
+  for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
+  const geo::SegmentGrid grid(segs, ids, 0.5);
+  int near_total = 0;
+  for (int q = 0; q < 300; ++q) {
+    const Vec2d p{10 * U(rng), 10 * U(rng)};
+    const double far = std::pow(10.0, 7 + 68 * U(rng)), ang = 2 * kPi * U(rng);  // beyond kClipMm
+    const Vec2d e = p + Vec2d{std::cos(ang), std::sin(ang)} * far;
+    const double r = 0.3;
+    std::set<uint32_t> seen;
+    grid.visit(q % 2 ? p : e, q % 2 ? e : p, r, [&](uint32_t id) { seen.insert(id); });
+    for (uint32_t k = 0; k < segs.size(); ++k) {
+      // The distance from the segment to the query line's part near the grid (exact enough:
+      // the direction is a unit vector, the far end only sets where it stops).
+      const Vec2d d{std::cos(ang), std::sin(ang)};
+      const Vec2d cut = p + d * 50.0;  // the query is a ray from p for our 10 mm grid
+      if (geo::segment_distance(p, cut, segs[k].a, segs[k].b) < r) {
+        ++near_total;
+        EXPECT_TRUE(seen.count(k)) << "query " << q << " missed segment " << k;
+      }
+    }
+  }
+  EXPECT_GT(near_total, 300);
 }
 
 }  // namespace

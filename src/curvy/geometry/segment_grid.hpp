@@ -47,6 +47,11 @@ class SegmentGrid {
   template <class F>
   void visit(Vec2d p, Vec2d q, double r, F&& f) const {
     if (ids_.empty()) return;
+    // Only the part of p-q within r (and a cell) of the grid can come near a listed
+    // segment: a segment longer than kClipMm (never in a real file) is clipped to that box
+    // first, so one 1e75 mm long costs a few pieces, not 2^17 pieces clamped onto the
+    // grid's rim (a fuzzed arc took seconds). Shorter ones are left exactly as they are.
+    if (norm(q - p) > kClipMm && !clip_to_grid(p, q, r + cell_)) return;
     ++stamp_;
     const double len = norm(q - p);
     const int pieces = pieces_of(len);
@@ -72,6 +77,40 @@ class SegmentGrid {
   static int clamp_index(double c, int n) { return c > 0 ? (c < n - 1 ? static_cast<int>(c) : n - 1) : 0; }
   int cx(double x) const { return clamp_index(std::floor((x - x0_) / cell_), nx_); }
   int cy(double y) const { return clamp_index(std::floor((y - y0_) / cell_), ny_); }
+  /// Queries longer than this (mm) are clipped to the grid before they are cut in pieces.
+  static constexpr double kClipMm = 1e6;
+  /// Clips p-q to the grid's box grown by `margin` (Liang-Barsky, from the end nearer the
+  /// grid, so the clipped points keep its precision); false when it misses the box.
+  bool clip_to_grid(Vec2d& p, Vec2d& q, double margin) const {
+    const Vec2d mid{x0_ + nx_ * cell_ / 2, y0_ + ny_ * cell_ / 2};
+    if (norm(q - mid) < norm(p - mid)) return clip_to_grid(q, p, margin);  // parametrise from the near end
+    return clip_from(p, q, margin);
+  }
+  bool clip_from(Vec2d& p, Vec2d& q, double margin) const {
+    const double bx0 = x0_ - margin, by0 = y0_ - margin;
+    const double bx1 = x0_ + nx_ * cell_ + margin, by1 = y0_ + ny_ * cell_ + margin;
+    if (p.x >= bx0 && p.x <= bx1 && p.y >= by0 && p.y <= by1 && q.x >= bx0 && q.x <= bx1 && q.y >= by0 &&
+        q.y <= by1)
+      return true;  // inside: unchanged
+    double t0 = 0, t1 = 1;
+    const double dx = q.x - p.x, dy = q.y - p.y;
+    const double pe[4] = {-dx, dx, -dy, dy}, qe[4] = {p.x - bx0, bx1 - p.x, p.y - by0, by1 - p.y};
+    for (int k = 0; k < 4; ++k) {
+      if (pe[k] == 0) {
+        if (qe[k] < 0) return false;
+        continue;
+      }
+      const double t = qe[k] / pe[k];
+      if (pe[k] < 0) t0 = std::max(t0, t);
+      else t1 = std::min(t1, t);
+      if (t0 > t1) return false;
+    }
+    if (!(t0 <= t1)) return false;  // NaN coordinates
+    const Vec2d a = p + (q - p) * t0, b = p + (q - p) * t1;
+    p = a;
+    q = b;
+    return true;
+  }
   /// Pieces no longer than a cell, at most twice the cells along an axis.
   int pieces_of(double len) const {
     const double n = std::ceil(len / cell_);
