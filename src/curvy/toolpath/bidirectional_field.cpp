@@ -119,6 +119,22 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
   }
   detail::Grid2 cg;
   std::vector<float> c_field[2];
+  // The doubled-angle vectors are the same for every cell of an island (d) and for every
+  // cell nearest one segment (its normal): made once here, not per cell or per pass.
+  const bool doubled = rep_ == FieldRepresentation::DoubledAngle;
+  std::vector<Vec2d> d_vec, e_vec, s_vec;
+  if (doubled) {
+    const auto dv = [](double rad) { return Vec2d{std::cos(2 * rad), std::sin(2 * rad)}; };
+    for (size_t k = 0; k < E.size(); ++k)
+      d_vec.push_back(dv((k < f.per_island_rad.size() ? f.per_island_rad[k] : f.fallback_rad) + kPi / 2));
+    d_vec.push_back(dv(f.c_rad + kPi / 2));  // C^i
+    for (const Seg& sg : e_segs) e_vec.push_back(dv(normal_of(sg)));
+    for (const Seg& sg : s_segs) s_vec.push_back(dv(normal_of(sg)));
+  }
+  const auto lerp_vec = [](double& a, double& b, const Vec2d& v, double t) {
+    a = (1 - t) * v.x + t * a;
+    b = (1 - t) * v.y + t * b;
+  };
   for (const bool e_pass : {true, false}) {
     if (!e_pass) {
   // The field over C^i (S^i \ T^{i+1}): lines that leave E^i must run on into
@@ -202,22 +218,6 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
     c_field[1] = std::move(cb);
   }
     }
-  // The doubled-angle vectors are the same for every cell of an island (d) and for every
-  // cell nearest one segment (its normal): made once here, not per cell.
-  const bool doubled = rep_ == FieldRepresentation::DoubledAngle;
-  std::vector<Vec2d> d_vec, e_vec, s_vec;
-  if (doubled) {
-    const auto dv = [](double rad) { return Vec2d{std::cos(2 * rad), std::sin(2 * rad)}; };
-    for (size_t k = 0; k < E.size(); ++k)
-      d_vec.push_back(dv((k < f.per_island_rad.size() ? f.per_island_rad[k] : f.fallback_rad) + kPi / 2));
-    d_vec.push_back(dv(f.c_rad + kPi / 2));  // C^i
-    for (const Seg& sg : e_segs) e_vec.push_back(dv(normal_of(sg)));
-    for (const Seg& sg : s_segs) s_vec.push_back(dv(normal_of(sg)));
-  }
-  const auto lerp_vec = [](double& a, double& b, const Vec2d& v, double t) {
-    a = (1 - t) * v.x + t * a;
-    b = (1 - t) * v.y + t * b;
-  };
   for (size_t i = 0; i < g.size(); ++i) {
     const int isl = island_[i];
     if ((isl >= 0) != e_pass) continue;
