@@ -396,5 +396,20 @@ TEST(AnalysisHostile, LongLinesGetABoundedNumberOfSpacingSamples) {
   EXPECT_NEAR(capped.total.spacing.max, 2.0, 1e-9);
 }
 
+// fuzz_gcode (issue 9): 1001 layers of one 4e35 mm line each took 2 s: the grid's cells
+// grow with the extent (to 1e35 mm here), and every spacing ray still walked them 1 mm at a
+// time, ten visits of the same cell. The walk now steps by the grid's own cell. Lines beside
+// such a far one keep their exact spacing.
+TEST(AnalysisHostile, SpacingBesideAFarLineIsExactWithHugeCells) {
+  test::GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4).path(0, 0, 0, 10).path(2, 0, 2, 10).path(5, 0, 5, 10);
+  const std::string text = b.str() + "G0 X100 Y0\nG1 X100 Y4" + std::string(35, '4') + " E0.2\n";
+  const SupportAnalysis a = analyze_gcode_text(text);
+  EXPECT_EQ(a.layers, 1u);
+  ASSERT_GE(a.total.spacing.count, 60u);  // 20 samples on each short line, and the far one's
+  EXPECT_NEAR(a.total.spacing.min, 2.0, 1e-9);  // 0 to 2, and 2 to 5: 3 mm
+  EXPECT_NEAR(a.total.spacing.p50, 2.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace curvy

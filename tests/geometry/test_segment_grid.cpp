@@ -44,7 +44,7 @@ TEST(SegmentGrid, FarReachingQueriesVisitEverySegmentNearThem) {
   int near_total = 0;
   for (int q = 0; q < 300; ++q) {
     const Vec2d p{10 * U(rng), 10 * U(rng)};
-    const double far = std::pow(10.0, 7 + 68 * U(rng)), ang = 2 * kPi * U(rng);  // beyond kClipMm
+    const double far = std::pow(10.0, 3.5 + 71.5 * U(rng)), ang = 2 * kPi * U(rng);  // beyond kClipMm
     const Vec2d e = p + Vec2d{std::cos(ang), std::sin(ang)} * far;
     const double r = 0.3;
     std::set<uint32_t> seen;

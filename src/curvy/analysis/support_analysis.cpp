@@ -363,8 +363,11 @@ std::optional<double> hit_on_run(const LayerPaths& L, const Run& r, uint32_t sel
 /// `self` and its neighbours, up to max_mm; walks the ray a cell at a time.
 double nearest_across(const LayerPaths& L, const RoleGrid& sg, uint32_t self, Vec2d o, Vec2d dir, double max_mm) {
   double best = std::numeric_limits<double>::infinity();
-  for (double from = 0; from < max_mm && best > from; from += kCellMm) {
-    const double to = std::min(max_mm, from + kCellMm);
+  // A cell of the grid at a time: on a hostile layer whose extent makes the cells huge
+  // (a 1e35 mm line), one visit, not max_mm / kCellMm of the same cell.
+  const double step = std::max(kCellMm, sg.grid->cell_mm());
+  for (double from = 0; from < max_mm && best > from; from += step) {
+    const double to = std::min(max_mm, from + step);
     sg.grid->visit(o + dir * from, o + dir * to, 0, [&](uint32_t id) {
       const Run& r = sg.runs[id];
       // A segment through the sample point itself (t ~ 0) is not across from it.

@@ -43,12 +43,14 @@ class SegmentGrid {
   template <class Segment>
   SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t> ids, double cell_mm);
   bool empty() const { return ids_.empty(); }
+  /// The cell size in use: at least the one asked for, larger when the extent is huge.
+  double cell_mm() const { return cell_; }
   /// Calls f(id) once for every listed segment that may lie within r of segment p–q.
   template <class F>
   void visit(Vec2d p, Vec2d q, double r, F&& f) const {
     if (ids_.empty()) return;
     // Only the part of p-q within r (and a cell) of the grid can come near a listed
-    // segment: a segment longer than kClipMm (never in a real file) is clipped to that box
+    // segment: a segment longer than kClipMm (1 m, longer than any real move) is clipped to that box
     // first, so one 1e75 mm long costs a few pieces, not 2^17 pieces clamped onto the
     // grid's rim (a fuzzed arc took seconds). Shorter ones are left exactly as they are.
     if (norm(q - p) > kClipMm && !clip_to_grid(p, q, r + cell_)) return;
@@ -78,7 +80,7 @@ class SegmentGrid {
   int cx(double x) const { return clamp_index(std::floor((x - x0_) / cell_), nx_); }
   int cy(double y) const { return clamp_index(std::floor((y - y0_) / cell_), ny_); }
   /// Queries longer than this (mm) are clipped to the grid before they are cut in pieces.
-  static constexpr double kClipMm = 1e6;
+  static constexpr double kClipMm = 1e3;
   /// Clips p-q to the grid's box grown by `margin` (Liang-Barsky, from the end nearer the
   /// grid, so the clipped points keep its precision); false when it misses the box.
   bool clip_to_grid(Vec2d& p, Vec2d& q, double margin) const {
