@@ -63,5 +63,28 @@ TEST(SegmentGrid, FarReachingQueriesVisitEverySegmentNearThem) {
   EXPECT_GT(near_total, 300);
 }
 
+// fuzz_gcode (issue 9): 1001 layers of one 4e35 mm line each took 16 s under ASan, clearing a
+// grid of 65536 cells per layer (the cap along one axis). A grid of few segments gets few
+// cells whatever its shape, and still finds what is near a query.
+TEST(SegmentGrid, FewSegmentsGetFewCellsWhateverTheirExtent) {
+  struct S { Vec2d a, b; };
+  for (const double len : {10.0, 1e6, 4e35}) {
+    const std::vector<S> segs{{{4, 0}, {4, len}}, {{10, 0}, {10, 7}}};
+    const geo::SegmentGrid grid(segs, {0, 1}, 1.0);
+    const double w = 6, h = len;
+    const double cells = std::ceil(w / grid.cell_mm() + 1e-9) * std::ceil(h / grid.cell_mm() + 1e-9);
+    EXPECT_LE(cells, 4096 + 2 * 4096) << len;  // at most 4096, and one more row and column
+    if (len == 10.0) {
+      EXPECT_EQ(grid.cell_mm(), 1.0);  // a small layer keeps its 1 mm cells
+    }
+    std::set<uint32_t> seen;
+    grid.visit({9.5, 3}, {9.6, 3}, 0.6, [&](uint32_t id) { seen.insert(id); });
+    EXPECT_TRUE(seen.count(1)) << len;
+    if (len == 10.0) {
+      EXPECT_FALSE(seen.count(0));  // 5.5 mm away, beyond the cells around the query
+    }
+  }
+}
+
 }  // namespace
 }  // namespace curvy

@@ -124,8 +124,9 @@ class SegmentGrid {
   /// The grid never has more cells than this; the cell grows instead.
   static constexpr double kMaxCells = 4e6;
   /// Nor more than this many per segment listed, when that is more than kMinCapCells
-  /// (a 256 x 256 mm layer at 1 mm cells always gets its cells).
-  static constexpr double kCellsPerSegment = 16, kMinCapCells = 1 << 16;
+  /// (a 64 x 64 mm layer at 1 mm cells always gets its cells; a layer of one line, 4096
+  /// cells, not the 65536 that made 1001 layers of one hostile line each clear 0.5 GB).
+  static constexpr double kCellsPerSegment = 16, kMinCapCells = 1 << 12;
   /// Nor more than this along one axis (a segment 1e49 mm long and 1 um wide).
   static constexpr double kMaxAxisCells = 1 << 16;
 
@@ -153,7 +154,9 @@ SegmentGrid::SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t>
   // Cells beyond a few per segment only cost memory to clear: a layer of three 26 m lines
   // (hostile G-code) gets 2^16 cells, not 4 million.
   const double max_cells = std::min(kMaxCells, std::max(kMinCapCells, kCellsPerSegment * double(ids_.size())));
-  cell_ = std::max({cell_, std::sqrt(w) * std::sqrt(h / max_cells), w / kMaxAxisCells, h / kMaxAxisCells});
+  // Nor more along one axis than in all (a line 1e35 mm long and 6 mm wide: 4096 cells, not 65536).
+  const double axis_cells = std::min(kMaxAxisCells, max_cells);
+  cell_ = std::max({cell_, std::sqrt(w) * std::sqrt(h / max_cells), w / axis_cells, h / axis_cells});
   if (!std::isfinite(cell_)) cell_ = std::numeric_limits<double>::max();  // extents of 1e308 mm
   x0_ = xmin;
   y0_ = ymin;
