@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <utility>
+#include <type_traits>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
@@ -46,6 +47,7 @@ class SegmentGrid {
   /// The cell size in use: at least the one asked for, larger when the extent is huge.
   double cell_mm() const { return cell_; }
   /// Calls f(id) once for every listed segment that may lie within r of segment p–q.
+  /// When f returns bool, true stops the visit (a test that has its answer).
   template <class F>
   void visit(Vec2d p, Vec2d q, double r, F&& f) const {
     if (ids_.empty()) return;
@@ -68,7 +70,11 @@ class SegmentGrid {
             const uint32_t id = items_[i];
             if (seen_[id] == stamp_) continue;
             seen_[id] = stamp_;
-            f(id);
+            if constexpr (std::is_same_v<std::invoke_result_t<F&, uint32_t>, bool>) {
+              if (f(id)) return;
+            } else {
+              f(id);
+            }
           }
         }
     }

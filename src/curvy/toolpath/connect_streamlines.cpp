@@ -156,9 +156,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   std::vector<Seg> ring_seg_list;
   auto crosses_any = [](const geo::SegmentGrid& grid, const std::vector<Seg>& segs, const Vec2d& p, const Vec2d& q) {
     bool hit = false;
-    grid.visit(p, q, 1e-6, [&](uint32_t id) {
-      if (!hit && segments_cross(p, q, segs[id].a, segs[id].b)) hit = true;
-    });
+    grid.visit(p, q, 1e-6, [&](uint32_t id) { return hit = segments_cross(p, q, segs[id].a, segs[id].b); });
     return hit;
   };
   // Domain rings, for the boundary projection and the inside test.
@@ -285,6 +283,22 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       auto [bx, by] = bk(end_pt(e));
       buckets[size_t(by) * size_t(nx) + size_t(bx)].push_back(e);
     }
+    // The domain test of a candidate's midpoint (a point-in-polygon over every ring, the
+    // costliest test) only decides when an end lies outside the domain (thin-support
+    // lines) or the connector touches a ring vertex: otherwise a segment between two
+    // points of the domain that crosses none of its edges lies in it.
+    std::vector<uint8_t> end_inside(2 * n);
+    for (size_t e = 0; e < 2 * n; ++e) end_inside[e] = geo::contains(domain, geo::to_point(end_pt(e)));
+    auto ring_test = [&](const Vec2d& p, const Vec2d& q, bool& touches) {
+      bool hit = false;
+      ring_grid.visit(p, q, 1e-6, [&](uint32_t id) {
+        const Seg& s = ring_seg_list[id];
+        if (segments_cross(p, q, s.a, s.b)) return hit = true;
+        if (geo::segment_distance(s.a, s.a, p, q) < 1e-6 || geo::segment_distance(s.b, s.b, p, q) < 1e-6) touches = true;
+        return false;
+      });
+      return hit;
+    };
     for (size_t e = 0; e < 2 * n; ++e) {
       const Vec2d p = end_pt(e);
       auto [bx, by] = bk(p);
@@ -296,9 +310,11 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
             const Vec2d q = end_pt(f);
             const double len = norm(q - p);
             if (len > r || len < 1e-6) continue;
-            if (crosses_any(line_grid, line_seg_list, p, q) || crosses_any(ring_grid, ring_seg_list, p, q)) continue;
+            if (crosses_any(line_grid, line_seg_list, p, q)) continue;
+            bool touches = false;
+            if (ring_test(p, q, touches)) continue;
             const Vec2d mid = (p + q) * 0.5;
-            if (!geo::contains(domain, geo::to_point(mid))) continue;
+            if ((touches || !end_inside[e] || !end_inside[f]) && !geo::contains(domain, geo::to_point(mid))) continue;
             cands.push_back({len, e, f, {p, q}, false});
           }
     }
@@ -354,10 +370,9 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (norm(q - p) < 1e-9) return false;
       bool hit = false;
       grid.visit(p, q, r, [&](uint32_t id) {
-        if (hit) return;
         const KSeg& s = ks[id];
-        if (geo::acute_angle_deg(q - p, s.b - s.a) < opt.keep_clear_min_angle_deg) return;
-        if (geo::capsule_interval(p, q, s.a, s.b, r)) hit = true;
+        if (geo::acute_angle_deg(q - p, s.b - s.a) < opt.keep_clear_min_angle_deg) return false;
+        return hit = geo::capsule_interval(p, q, s.a, s.b, r).has_value();
       });
       return hit;
     };
@@ -372,11 +387,10 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
         if (len < 1e-9) continue;
         bool hit = false;
         grid.visit(a, b, r, [&](uint32_t id) {
-          if (hit) return;
           const KSeg& s = ks[id];
-          if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt.keep_clear_min_angle_deg) return;
+          if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt.keep_clear_min_angle_deg) return false;
           const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
-          if (iv && (iv->t1 - iv->t0) * len > opt.keep_clear_contact_mm) hit = true;
+          return hit = iv && (iv->t1 - iv->t0) * len > opt.keep_clear_contact_mm;
         });
         if (hit) return true;
       }

@@ -69,10 +69,14 @@ class PointIndex {
   std::vector<std::vector<Entry>> b_;
 };
 
-// Lowers dist (mm, per cell) to the distance to the points of `pts` within
-// `radius`. Every other point is enough: points lie h apart, so skipping one
-// overestimates a distance r by at most (2h)²/(8r), a few µm.
-void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<Vec2d>& pts, double radius) {
+// Lowers d2 (squared mm, per cell) to the squared distance to the points of `pts`
+// within `radius`. Every other point is enough: points lie h apart, so skipping one
+// overestimates a distance r by at most (2h)²/(8r), a few µm. Squared, so the inner loop
+// has no square root: the distance is taken once per cell when read (dist_of), and as
+// float(sqrt(.)) is monotone, float(sqrt(min d²)) is bit for bit the min of the distances.
+// Built for AVX2 too, chosen at run time: the same IEEE operations in wider lanes, no FMA.
+__attribute__((target_clones("avx2", "default")))
+void stamp(const detail::Grid2& g, std::vector<double>& d2, const std::vector<Vec2d>& pts, double radius) {
   const int rr = int(std::ceil(radius / g.cell));
   const double r2 = radius * radius;
   for (size_t k = 0; k < pts.size(); k += (k + 2 < pts.size() ? 2 : 1)) {
@@ -84,17 +88,17 @@ void stamp(const detail::Grid2& g, std::vector<float>& dist, const std::vector<V
       const double dy = g.y0 + (y + 0.5) * g.cell - p.y;
       const double dy2 = dy * dy;
       if (dy2 > r2) continue;
-      float* row = &dist[g.index(0, y)];
+      double* row = &d2[g.index(0, y)];
       for (int x = x0; x <= x1; ++x) {
         const double dx = g.x0 + (x + 0.5) * g.cell - p.x;
-        // min(row, float(sqrt(d2))) equals "if d2 < row² take float(sqrt(d2))" (row² is
-        // exact in double, the square root and the rounding to float are monotone), and
-        // without the branch the loop vectorises.
-        row[x] = std::min(row[x], float(std::sqrt(dx * dx + dy2)));
+        row[x] = std::min(row[x], dx * dx + dy2);
       }
     }
   }
 }
+
+// The distance (mm) of a stamped squared distance.
+float dist_of(double d2) { return float(std::sqrt(d2)); }
 
 // Unit tangent of a polyline at point k.
 Vec2d tangent_at(const std::vector<Vec2d>& pts, size_t k) {
@@ -267,12 +271,12 @@ class Placer {
   // The distance raster of gap filling, up to radius_ (infinity beyond); lines
   // from `stamped_` on are not in it yet.
   double radius_ = 0;
-  std::vector<float> dist_;
+  std::vector<double> dist_;  ///< squared (stamp)
   size_t stamped_ = 0;
   void update_dist() {
     if (dist_.empty()) {
       radius_ = 0.5 * opt_.d_max_mm + 2 * g_.cell;
-      dist_.assign(g_.size(), std::numeric_limits<float>::infinity());
+      dist_.assign(g_.size(), std::numeric_limits<double>::infinity());
     }
     for (; stamped_ < lines_.size(); ++stamped_) stamp(g_, dist_, lines_[stamped_].pts, radius_);
   }
@@ -280,7 +284,7 @@ class Placer {
   void gap_fill() {
     update_dist();
     const double radius = radius_;
-    std::vector<float>& dist = dist_;
+    const std::vector<double>& dist = dist_;
     using Item = std::pair<float, size_t>;  // excess over d_sep/2, cell
     std::priority_queue<Item> heap;
     std::vector<float> half(g_.size(), 0.f);
@@ -290,7 +294,7 @@ class Placer {
       // little apart after seeding), and never wider than d_max, is filled;
       // plus a quarter cell for measuring on the grid of points.
       half[i] = float(0.5 * std::min(1.1 * sp_.d_sep(g_.center(i)), opt_.d_max_mm) + 0.25 * g_.cell);
-      const float ex = std::min(dist[i], float(radius)) - half[i];
+      const float ex = std::min(dist_of(dist[i]), float(radius)) - half[i];
       if (ex > 0) heap.push({ex, i});
     }
     std::vector<uint8_t> blocked(g_.size(), 0);
@@ -298,7 +302,7 @@ class Placer {
       const auto [ex, i] = heap.top();
       heap.pop();
       if (blocked[i]) continue;
-      const float now = std::min(dist[i], float(radius)) - half[i];
+      const float now = std::min(dist_of(dist[i]), float(radius)) - half[i];
       if (now <= 0) continue;
       if (now < ex - 1e-4f) { heap.push({now, i}); continue; }
       const size_t before = lines_.size();
@@ -487,7 +491,7 @@ class Placer {
         const size_t c = g_.index(x, y);
         if (!dom_[c]) continue;
         const Vec2d s = g_.center(x, y);
-        if (double(dist_[c]) < std::min(0.999 * sp_.d_sep(s), radius_)) continue;
+        if (double(dist_of(dist_[c])) < std::min(0.999 * sp_.d_sep(s), radius_)) continue;
         if (seed_ok(s) && grow(s, SeedKind::GridSeed, opt_.d_test_ratio)) {
           drain();
           update_dist();
@@ -530,8 +534,10 @@ std::vector<Streamline> place_streamlines(const BidirectionalField& B, const Spa
 }
 
 std::vector<float> distance_to_lines(const detail::Grid2& g, const std::vector<Streamline>& lines, double radius_mm) {
-  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
-  for (const auto& l : lines) stamp(g, dist, l.pts, radius_mm);
+  std::vector<double> d2(g.size(), std::numeric_limits<double>::infinity());
+  for (const auto& l : lines) stamp(g, d2, l.pts, radius_mm);
+  std::vector<float> dist(g.size());
+  for (size_t c = 0; c < d2.size(); ++c) dist[c] = dist_of(d2[c]);
   return dist;
 }
 
