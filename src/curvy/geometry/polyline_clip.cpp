@@ -127,7 +127,9 @@ class EdgeGrid {
   template <class F>
   void cover(const Point& a, const Point& b, F&& f) const {
     const double ax = double(a.X), ay = double(a.Y), dx = double(b.X - a.X), dy = double(b.Y - a.Y);
-    const int pieces = std::max(1, int(std::ceil(std::hypot(dx, dy) / cell_)));
+    // Any count of pieces covers the segment (each piece adds its own box): sqrt, not the
+    // slower std::hypot, is exact enough.
+    const int pieces = std::max(1, int(std::ceil(std::sqrt(dx * dx + dy * dy) / cell_)));
     for (int k = 0; k < pieces; ++k) {
       const double t0 = double(k) / pieces, t1 = double(k + 1) / pieces;
       const double x0 = ax + dx * t0, x1 = ax + dx * t1, y0 = ay + dy * t0, y1 = ay + dy * t1;

@@ -33,6 +33,12 @@ ParamInterval disk(Vec2d p0, Vec2d d, Vec2d c, double r) {
 
 std::optional<ParamInterval> capsule_interval(Vec2d p0, Vec2d p1, Vec2d a, Vec2d b, double r) {
   if (r <= 0) return std::nullopt;
+  // Boxes farther apart than r (with a relative margin far above round-off): no point
+  // of one segment comes within r of the other. Most candidates of a grid query are these.
+  const double m = r * (1 + 1e-9) + 1e-12;
+  if (std::min(p0.x, p1.x) - std::max(a.x, b.x) > m || std::min(a.x, b.x) - std::max(p0.x, p1.x) > m ||
+      std::min(p0.y, p1.y) - std::max(a.y, b.y) > m || std::min(a.y, b.y) - std::max(p0.y, p1.y) > m)
+    return std::nullopt;
   const Vec2d d = p1 - p0;
   if (dot(d, d) < kDegenerate2) return std::nullopt;
   ParamInterval best{1, 0};

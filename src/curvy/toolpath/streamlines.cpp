@@ -79,18 +79,23 @@ __attribute__((target_clones("avx2", "default")))
 void stamp(const detail::Grid2& g, std::vector<double>& d2, const std::vector<Vec2d>& pts, double radius) {
   const int rr = int(std::ceil(radius / g.cell));
   const double r2 = radius * radius;
+  // Locals: the rows are doubles too, and a store to them could otherwise alias the grid's
+  // origin and cell (reloaded every step, and the loop would not vectorise).
+  const double gx0 = g.x0, gy0 = g.y0, cell = g.cell;
+  const int nx = g.nx, ny = g.ny;
+  double* const data = d2.data();
   for (size_t k = 0; k < pts.size(); k += (k + 2 < pts.size() ? 2 : 1)) {
     const Vec2d p = pts[k];
-    const int cx = int(std::floor((p.x - g.x0) / g.cell)), cy = int(std::floor((p.y - g.y0) / g.cell));
-    const int y0 = std::max(0, cy - rr), y1 = std::min(g.ny - 1, cy + rr);
-    const int x0 = std::max(0, cx - rr), x1 = std::min(g.nx - 1, cx + rr);
+    const int cx = int(std::floor((p.x - gx0) / cell)), cy = int(std::floor((p.y - gy0) / cell));
+    const int y0 = std::max(0, cy - rr), y1 = std::min(ny - 1, cy + rr);
+    const int x0 = std::max(0, cx - rr), x1 = std::min(nx - 1, cx + rr);
     for (int y = y0; y <= y1; ++y) {
-      const double dy = g.y0 + (y + 0.5) * g.cell - p.y;
+      const double dy = gy0 + (y + 0.5) * cell - p.y;
       const double dy2 = dy * dy;
       if (dy2 > r2) continue;
-      double* row = &d2[g.index(0, y)];
+      double* const row = data + size_t(y) * size_t(nx);
       for (int x = x0; x <= x1; ++x) {
-        const double dx = g.x0 + (x + 0.5) * g.cell - p.x;
+        const double dx = gx0 + (x + 0.5) * cell - p.x;
         row[x] = std::min(row[x], dx * dx + dy2);
       }
     }
