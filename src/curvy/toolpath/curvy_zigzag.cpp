@@ -168,7 +168,9 @@ std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo
 // One layer's fields with its D^i, in flight from the field stage to the streamlines.
 struct Prep {
   std::shared_ptr<const LayerFields> f;
-  std::vector<float> D;
+  /// D^i on f's grid (empty when the layer has no inner region); shared with the cache,
+  /// which keeps it while the layer's slab of Q does not change.
+  std::shared_ptr<const std::vector<float>> D = std::make_shared<const std::vector<float>>();
   std::vector<std::vector<Vec2d>> perimeters;  // of the object layers i+1 .. t_layer(i), for cut_grazing
   bool run = true;  // false: the layer keeps its cached result (incremental runs)
 };
@@ -412,7 +414,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
       carried.push_back(std::move(s));
     }
   }
-  SpacingField sp{&p.g, &pr.D, su.d_min, su.d_max};
+  SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
   StreamlineStats st;
   // Under the object, short gap-filling lines are kept (unless they run along the rim):
   // where a thin band of the object overhangs the support's rim, they carry its perimeter.
@@ -584,7 +586,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
     auto d = std::make_shared<CurvyLayerDebug>();
     d->index = i;
     d->grid = p.g;
-    d->D = r.prep->D;
+    d->D = *r.prep->D;
     d->angle.resize(p.g.size());
     for (size_t c = 0; c < p.g.size(); ++c) d->angle[c] = float(p.B.cell_angle(c));
     d->S = L.S; d->T = L.T_above; d->C = L.C; d->E = L.E;
@@ -610,6 +612,7 @@ struct CurvyCache::State {
   std::vector<size_t> debug_layers;
   std::vector<std::shared_ptr<const LayerState>> layers;    // per layer index
   std::vector<std::shared_ptr<const LayerFields>> fields;   // per layer index
+  std::vector<std::shared_ptr<const std::vector<float>>> density;  // D^i per layer index, for the fields' grid
 };
 
 namespace {
@@ -707,9 +710,11 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
   state->debug_layers = opt.debug_layers;
   state->layers.resize(n);
   state->fields.resize(n);
+  state->density.resize(n);
   if (old) {
     state->layers = old->layers;
     state->fields = old->fields;
+    state->density = old->density;
     for (size_t i : order)  // pictures no longer asked for are not kept
       if (state->layers[i] && state->layers[i]->debug && !want_debug[i]) {
         auto st = std::make_shared<LayerState>(*state->layers[i]);
@@ -727,6 +732,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
       if (state->layers[i]) lines_now[i] = state->layers[i]->lines;
     std::vector<std::shared_ptr<const LayerState>> made(n);     // written once per layer, by one stage
     std::vector<std::shared_ptr<const LayerFields>> fields(n);  // written by the streamline stage
+    std::vector<std::shared_ptr<const std::vector<float>>> density(n);  // written by the preparing stage
     bool carry_changed = false;  // the lines of the layer above came out different from the cache's
     std::atomic<bool> stopping{false};  // nothing further down changes
     size_t next = top + 1;       // input: top down
@@ -757,7 +763,16 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                     // f: the object's own lines on the layer this one carries.
                     pr->f = layer_fields(su, i, t < layers.size() ? object_fill_lines(layers[t]) : std::vector<geo::Path>{});
                   }
-                  if (!pr->f->inner.empty()) pr->D = qslabs.density(slab_of[i], pr->f->g);
+                  if (!pr->f->inner.empty()) {
+                    // D^i reads only the layer's slab of Q: unchanged unless the layer is
+                    // touched, and the fields' grid is the cached one whenever D is.
+                    const auto& kept = state->density[i];
+                    if (old && !touched[i] && state->fields[i] && kept && kept->size() == pr->f->g.size())
+                      pr->D = kept;
+                    else
+                      pr->D = std::make_shared<const std::vector<float>>(qslabs.density(slab_of[i], pr->f->g));
+                    if (cache && kKeepFields) density[i] = pr->D;
+                  }
                   if (!pr->f->inner.empty() && opt.grazing_min_angle_deg > 0)
                     for (size_t t = i + 1; t <= su.t_layer(i) && t < layers.size(); ++t) {
                       auto v = object_perimeters(layers[t]);
@@ -824,6 +839,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
     for (size_t i : order) {
       if (made[i]) state->layers[i] = made[i];
       if (fields[i]) state->fields[i] = kKeepFields ? fields[i] : nullptr;
+      if (density[i]) state->density[i] = density[i];
     }
   }
   for (size_t i : order) {
