@@ -179,11 +179,26 @@ void check_options(const GcodeOptions& o) {
 
 bool printable(const ExtrusionPath& p) { return p.points.size() >= 2; }
 
-bool layer_printable(const LayerToolpaths& l) {
-  for (const PathGroup& g : l.groups)
-    for (const ExtrusionPath& p : g.paths)
-      if (printable(p)) return true;
-  return false;
+// Calls f(group, index) for the groups of a layer view in print order: the layer's leading
+// skirt groups, the inserted groups, the rest (insert_support_groups' order).
+template <class F>
+void for_each_group(const LayerView& v, F&& f) {
+  const auto& own = v.layer->groups;
+  size_t at = 0;
+  while (at < own.size() && !own[at].paths.empty() && own[at].paths.front().role == ExtrusionRole::Skirt) ++at;
+  size_t gi = 0;
+  for (size_t k = 0; k < at; ++k) f(own[k], gi++);
+  if (v.inserted)
+    for (const PathGroup& g : *v.inserted) f(g, gi++);
+  for (size_t k = at; k < own.size(); ++k) f(own[k], gi++);
+}
+
+bool layer_printable(const LayerView& v) {
+  bool any = false;
+  for_each_group(v, [&](const PathGroup& g, size_t) {
+    for (const ExtrusionPath& p : g.paths) any = any || printable(p);
+  });
+  return any;
 }
 
 /// Renders the body (everything but the header) and records every move it writes.
@@ -192,7 +207,7 @@ class Writer {
   explicit Writer(const GcodeOptions& o) : o_(o) {}
 
   void start(const Placeholders& values);
-  void layer(const LayerToolpaths& l, size_t n);
+  void layer(const LayerView& v, size_t n);
   void finish(const Placeholders& values);
 
   std::string body;
@@ -431,7 +446,8 @@ void Writer::path(const ExtrusionPath& p, size_t layer_index, size_t group, size
   }
 }
 
-void Writer::layer(const LayerToolpaths& l, size_t n) {
+void Writer::layer(const LayerView& v, size_t n) {
+  const LayerToolpaths& l = *v.layer;
   layer_n_ = n;
   layer_marks.push_back({moves.size(), body.size()});
   line(";LAYER_CHANGE");
@@ -449,8 +465,7 @@ void Writer::layer(const LayerToolpaths& l, size_t n) {
   }
   move(false, {}, {}, l.print_z, 0, o_.z_speed_mm_s);
   const double travel = n == 0 ? o_.first_layer_travel_speed_mm_s : o_.travel_speed_mm_s;
-  for (size_t gi = 0; gi < l.groups.size(); ++gi) {
-    const PathGroup& g = l.groups[gi];
+  for_each_group(v, [&](const PathGroup& g, size_t gi) {
     bool in_group = false;
     for (size_t pi = 0; pi < g.paths.size(); ++pi) {
       const ExtrusionPath& p = g.paths[pi];
@@ -459,7 +474,7 @@ void Writer::layer(const LayerToolpaths& l, size_t n) {
       in_group = true;
       path(p, l.index, gi, pi);
     }
-  }
+  });
 }
 
 void Writer::finish(const Placeholders& values) {
@@ -520,8 +535,7 @@ double filament_per_mm(double width_mm, double height_mm, double filament_diamet
 
 GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& layers, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump) {
-  return write_gcode(out, layers.size(), [&](size_t i) -> const LayerToolpaths& { return layers[i]; }, opt,
-                     settings_dump);
+  return write_gcode(out, layers.size(), [&](size_t i) { return LayerView{&layers[i], nullptr}; }, opt, settings_dump);
 }
 
 GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
@@ -533,12 +547,13 @@ GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource&
   // avoids re-copying the growing buffers.
   size_t points = 0;
   for (size_t i = 0; i < layer_count; ++i) {
-    const LayerToolpaths& l = layer(i);
-    if (!layer_printable(l)) continue;
+    const LayerView v = layer(i);
+    if (!layer_printable(v)) continue;
     printed.push_back(i);
-    printed_h.push_back(l.height_mm);
-    for (const PathGroup& g : l.groups)
+    printed_h.push_back(v.layer->height_mm);
+    for_each_group(v, [&](const PathGroup& g, size_t) {
       for (const ExtrusionPath& p : g.paths) points += p.points.size() + 4;
+    });
   }
   const Placeholders values = {
       {"nozzle_temp", std::to_string(opt.nozzle_temp_c)},

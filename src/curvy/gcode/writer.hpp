@@ -67,10 +67,15 @@ GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& lay
                        const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
 
-/// The layers one at a time, by index: the reference stays valid until the next
-/// call, so a caller can assemble each layer when it is written instead of
-/// holding a merged copy of all of them (the pipeline session does).
-using LayerSource = std::function<const LayerToolpaths&(size_t index)>;
+/// One layer as written: `layer`'s groups, with the `inserted` groups (if any) placed
+/// after its leading skirt groups, as insert_support_groups would merge them, without
+/// copying either (the pipeline session keeps the object's and the support's apart).
+struct LayerView {
+  const LayerToolpaths* layer = nullptr;
+  const std::vector<PathGroup>* inserted = nullptr;
+};
+/// The layers one at a time, by index (the pointers stay valid while the writer runs).
+using LayerSource = std::function<LayerView(size_t index)>;
 /// The same for `layer_count` layers from `layer` (each is asked for twice).
 GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump = {});

@@ -434,19 +434,11 @@ void Session::run_support_pattern(const Progress& progress) {
 
 GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings) {
-  // Support first on each layer (after a skirt, which opens it), then the object; each
-  // layer merged when the writer asks for it, not a copy of all of them.
-  LayerToolpaths merged;
-  size_t merged_index = SIZE_MAX;
-  auto layer = [&](size_t i) -> const LayerToolpaths& {
-    const LayerToolpaths& o = object.layers[i];
-    if (i >= paths.groups.size() || !paths.groups[i]) return o;
-    if (merged_index != i) {
-      merged = o;
-      insert_support_groups(merged, *paths.groups[i]);
-      merged_index = i;
-    }
-    return merged;
+  // Support first on each layer (after a skirt, which opens it), then the object: the
+  // writer reads both in that order, neither merged nor copied.
+  auto layer = [&](size_t i) {
+    const std::vector<PathGroup>* support = i < paths.groups.size() && paths.groups[i] ? paths.groups[i].get() : nullptr;
+    return LayerView{&object.layers[i], support};
   };
   return write_gcode(out, object.layers.size(), layer, gcode_options(settings), settings_values(settings));
 }
