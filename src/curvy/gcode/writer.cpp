@@ -540,6 +540,16 @@ GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& lay
 
 GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump) {
+  std::string text;
+  const GcodeStats stats = write_gcode(text, layer_count, layer, opt, settings_dump);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out)
+    throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");
+  return stats;
+}
+
+GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
   check_options(opt);
   std::vector<size_t> printed;       // indices of the layers with something to print
   std::vector<double> printed_h;     // and their heights
@@ -607,21 +617,25 @@ GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource&
     done_s.push_back(total_s);
   }
   total_s += chunk_s.back();
-  out << head;
-  if (opt.emit_limits) out << limits_block(opt);
-  out << m73(0, total_s);
+  // Straight into one string of the final size (the body's pieces between M73 lines).
+  std::string tail = totals_block(stats);
+  for (const auto& [key, value] : settings_dump) tail += "; " + comment_safe(key) + " = " + comment_safe(value) + '\n';
+  text.clear();
+  text.reserve(head.size() + 512 + w.body.size() + 24 * (w.layer_marks.size() + 2) + tail.size());
+  text += head;
+  if (opt.emit_limits) text += limits_block(opt);
+  text += m73(0, total_s);
   size_t pos = 0;
   for (size_t k = 0; k < w.layer_marks.size(); ++k) {
     const size_t at = w.layer_marks[k].second;
-    out.write(w.body.data() + pos, static_cast<std::streamsize>(at - pos));
-    out << m73(done_s[k], total_s);
+    text.append(w.body, pos, at - pos);
+    text += m73(done_s[k], total_s);
     pos = at;
   }
-  out.write(w.body.data() + pos, static_cast<std::streamsize>(w.body.size() - pos));
-  out << m73(total_s, total_s) << '\n' << totals_block(stats);
-  for (const auto& [key, value] : settings_dump) out << "; " << comment_safe(key) << " = " << comment_safe(value) << '\n';
-  if (!out)
-    throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");
+  text.append(w.body, pos, std::string::npos);
+  text += m73(total_s, total_s);
+  text += '\n';
+  text += tail;
   return stats;
 }
 

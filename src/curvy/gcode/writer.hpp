@@ -79,6 +79,9 @@ using LayerSource = std::function<LayerView(size_t index)>;
 /// The same for `layer_count` layers from `layer` (each is asked for twice).
 GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
+/// The same into `text` (replaced), without a stream's copy.
+GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
 
 /// Filament mm per XY mm for a bead of width w and height h (both mm).
 double filament_per_mm(double width_mm, double height_mm, double filament_diameter_mm);

@@ -432,7 +432,7 @@ void Session::run_support_pattern(const Progress& progress) {
   put(Step::SupportPattern, std::move(r));
 }
 
-GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings) {
   // Support first on each layer (after a skirt, which opens it), then the object: the
   // writer reads both in that order, neither merged nor copied.
@@ -440,7 +440,7 @@ GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, con
     const std::vector<PathGroup>* support = i < paths.groups.size() && paths.groups[i] ? paths.groups[i].get() : nullptr;
     return LayerView{&object.layers[i], support};
   };
-  return write_gcode(out, object.layers.size(), layer, gcode_options(settings), settings_values(settings));
+  return write_gcode(text, object.layers.size(), layer, gcode_options(settings), settings_values(settings));
 }
 
 void Session::run_gcode(const Progress& progress) {
@@ -450,9 +450,7 @@ void Session::run_gcode(const Progress& progress) {
   {
     ScopedStage t(r->timings, "gcode");
     progress("gcode", 0);
-    std::ostringstream out;
-    r->stats = write_session_gcode(out, *object, *paths, settings_);
-    r->text = std::move(out).str();
+    r->stats = write_session_gcode(r->text, *object, *paths, settings_);
     progress("gcode", 1);
   }
   put(Step::GCode, std::move(r));

@@ -202,9 +202,9 @@ class Session {
   std::array<std::shared_ptr<const void>, kSteps> results_;
 };
 
-/// The G-code step's writing: `paths` merged into `object` layer by layer
+/// The G-code step's writing into `text`: `paths` merged into `object` layer by layer
 /// (support after a skirt, before the object), written per `settings`.
-GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings);
 
 /// Which steps a change of `key` stales directly (a bit per Step), given the

@@ -18,13 +18,6 @@ bool is_support(ExtrusionRole r) {
   return r == ExtrusionRole::SupportMaterial || r == ExtrusionRole::SupportMaterialInterface;
 }
 
-/// Swallows what is written to it: the baseline needs the writer's figures, not its text.
-class NullBuffer : public std::streambuf {
- protected:
-  int overflow(int c) override { return traits_type::not_eof(c); }
-  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
-};
-
 }  // namespace
 
 SupportContact support_contact(const SupportResult& regions,
@@ -119,11 +112,10 @@ ZigzagBaseline zigzag_baseline(const Settings& settings, const ObjectPaths& obje
   }
   Settings s = settings;
   s.support.mode = SupportMode::Zigzag;
-  NullBuffer sink;
-  std::ostream out(&sink);
   progress.check();
   ZigzagBaseline b;
-  b.stats = write_session_gcode(out, object, *paths, s);
+  std::string text;  // only its stats are kept
+  b.stats = write_session_gcode(text, object, *paths, s);
   b.paths = std::move(paths);
   return b;
 }
