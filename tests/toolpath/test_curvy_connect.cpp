@@ -95,7 +95,8 @@ TEST(CurvyConnectPrimitives, BoundaryAndStraightConnectors) {
 TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   const auto dom = rect(0, 0, 20, 10);
   ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
-  opt.keep_clear = {{{0, 0.2}, {20, 0.2}}};
+  const std::vector<std::vector<Vec2d>> perimeter{{{0, 0.2}, {20, 0.2}}};
+  opt.keep_clear = &perimeter;
   opt.keep_clear_radius_mm = 0.45;
   auto along_bottom = [](const ConnectResult& r) {
     size_t n = 0;

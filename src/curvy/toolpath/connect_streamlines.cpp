@@ -142,7 +142,6 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     for (const auto& p : l) { x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y); }
   const double cell = std::max(1.0, opt.straight_max_mm);
   x0 -= cell; y0 -= cell; x1 += cell; y1 += cell;
-  SegIndex ring_segs(x0, y0, x1, y1, cell);
   // The lines' segments (0.2 mm steps) for the crossing tests of straight candidates, on a
   // grid finer than the candidates' reach: a test then looks at the few segments along
   // the candidate, not at every segment in the 3 mm buckets around it.
@@ -154,9 +153,9 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   std::iota(line_ids.begin(), line_ids.end(), 0u);
   const geo::SegmentGrid line_grid(line_seg_list, std::move(line_ids), kCrossCellMm);
   std::vector<Seg> ring_seg_list;
-  auto crosses_any = [](const geo::SegmentGrid& grid, const std::vector<Seg>& segs, const Vec2d& p, const Vec2d& q) {
+  auto crosses_a_line = [&](const Vec2d& p, const Vec2d& q) {
     bool hit = false;
-    grid.visit(p, q, 1e-6, [&](uint32_t id) { return hit = segments_cross(p, q, segs[id].a, segs[id].b); });
+    line_grid.visit(p, q, 1e-6, [&](uint32_t id) { return hit = segments_cross(p, q, line_seg_list[id].a, line_seg_list[id].b); });
     return hit;
   };
   // Domain rings, for the boundary projection and the inside test.
@@ -170,7 +169,6 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       r.cum.push_back(0);
       for (size_t k = 0; k < r.pts.size(); ++k) r.cum.push_back(r.cum.back() + norm(r.pts[(k + 1) % r.pts.size()] - r.pts[k]));
       for (size_t k = 0; k < r.pts.size(); ++k) {
-        ring_segs.add(r.pts[k], r.pts[(k + 1) % r.pts.size()]);
         ring_seg_list.push_back({r.pts[k], r.pts[(k + 1) % r.pts.size()]});
         seg_ring.push_back({rings.size(), k});
       }
@@ -184,12 +182,12 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   const geo::SegmentGrid ring_grid(ring_seg_list, std::move(ring_ids), kCrossCellMm);
   auto end_pt = [&](size_t e) { return e % 2 == 0 ? lines[e / 2].front() : lines[e / 2].back(); };
   // Which ends lie on the boundary: the nearest ring segment within
-  // on_boundary_mm, found through the ring segments' buckets.
+  // on_boundary_mm, found through the ring segments' grid.
   std::vector<EndOnRing> on(2 * n);
   for (size_t e = 0; e < 2 * n; ++e) {
     const Vec2d p = end_pt(e);
     double best = opt.on_boundary_mm;
-    ring_segs.visit_near(p, best, [&](uint32_t sid) {
+    ring_grid.visit(p, p, opt.on_boundary_mm, [&](uint32_t sid) {
       const auto [r, k] = seg_ring[sid];
       const Ring& R = rings[r];
       const Vec2d a = R.pts[k], b = R.pts[(k + 1) % R.pts.size()];
@@ -310,7 +308,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
             const Vec2d q = end_pt(f);
             const double len = norm(q - p);
             if (len > r || len < 1e-6) continue;
-            if (crosses_any(line_grid, line_seg_list, p, q)) continue;
+            if (crosses_a_line(p, q)) continue;
             bool touches = false;
             if (ring_test(p, q, touches)) continue;
             const Vec2d mid = (p + q) * 0.5;
@@ -347,10 +345,10 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
   }
   // Connectors along the carried perimeters (ConnectOptions::keep_clear).
-  if (!opt.keep_clear.empty()) {
+  if (opt.keep_clear && !opt.keep_clear->empty()) {
     struct KSeg { Vec2d a, b; };
     std::vector<KSeg> ks;
-    for (const auto& pl : opt.keep_clear)
+    for (const auto& pl : *opt.keep_clear)
       for (size_t k = 1; k < pl.size(); ++k)
         if (norm(pl[k] - pl[k - 1]) > 1e-9) ks.push_back({pl[k - 1], pl[k]});
     std::vector<uint32_t> ids(ks.size());

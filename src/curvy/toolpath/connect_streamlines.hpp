@@ -45,7 +45,8 @@ struct ConnectOptions {
   /// "perpendicular to both perimeter and infill toolpaths"). Such line ends stay open.
   /// Only where both of the connector's ends touch the path: the two lines then cross it
   /// and carry it; where a line stops short, the connector is what carries the path.
-  std::vector<std::vector<Vec2d>> keep_clear;  ///< closed loops repeat their first point at the end
+  /// Closed loops repeat their first point at the end; null or empty: none.
+  const std::vector<std::vector<Vec2d>>* keep_clear = nullptr;
   double keep_clear_radius_mm = 0.45;
   double keep_clear_contact_mm = 0.25;
   double keep_clear_min_angle_deg = 30;

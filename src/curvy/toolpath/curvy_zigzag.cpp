@@ -171,7 +171,9 @@ struct Prep {
   /// D^i on f's grid (empty when the layer has no inner region); shared with the cache,
   /// which keeps it while the layer's slab of Q does not change.
   std::shared_ptr<const std::vector<float>> D = std::make_shared<const std::vector<float>>();
-  std::vector<std::vector<Vec2d>> perimeters;  // of the object layers i+1 .. t_layer(i), for cut_grazing
+  /// The perimeters of the object layers i+1 .. t_layer(i): what cut_grazing cuts at and
+  /// the connectors keep clear of (made once, read by both stages).
+  std::vector<std::vector<Vec2d>> perimeters;
   bool run = true;  // false: the layer keeps its cached result (incremental runs)
 };
 
@@ -484,8 +486,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
 
 // Step 4 for one layer: the lines minus the interface, joined, one group per
 // island in nearest-neighbour order, interface and thin parts appended.
-std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<LayerToolpaths>& layers, Placed& r,
-                                             bool want_debug) {
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug) {
   const CurvyOptions& opt = su.opt;
   const size_t i = r.i;
   const SupportLayer& L = su.support.layers[i];
@@ -506,14 +507,10 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
   }
   const Lines& lines = *joined;
   // The perimeters the connectors keep clear of: those of every object layer this one
-  // carries (i+1 up to the contact layer t_layer(i)). `layers` holds the object's paths
-  // only while the pattern is made (the support is inserted afterwards).
+  // carries (i+1 up to the contact layer t_layer(i)), as the preparing stage collected them.
   ConnectOptions copt = su.copt;
   if (opt.connectors_clear_perimeters) {
-    for (size_t t = i + 1; t <= su.t_layer(i) && t < layers.size(); ++t) {
-      auto v = object_perimeters(layers[t]);
-      std::move(v.begin(), v.end(), std::back_inserter(copt.keep_clear));
-    }
+    copt.keep_clear = &r.prep->perimeters;
     copt.keep_clear_radius_mm = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   }
   copt.grid = &p.g;
@@ -593,7 +590,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, const std::vector<
     d->O = geo::offset_ex(L.E, -opt.transition_width_mm);
     d->lines = std::move(r.streamlines);
     d->printed_lines = lines;
-    d->keep_clear = std::move(copt.keep_clear);
+    if (copt.keep_clear) d->keep_clear = *copt.keep_clear;
     d->keep_clear_radius_mm = copt.keep_clear_radius_mm;
     d->connectors = std::move(cr.connectors);
     state->debug = std::move(d);
@@ -773,7 +770,9 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                       pr->D = std::make_shared<const std::vector<float>>(qslabs.density(slab_of[i], pr->f->g));
                     if (cache && kKeepFields) density[i] = pr->D;
                   }
-                  if (!pr->f->inner.empty() && opt.grazing_min_angle_deg > 0)
+                  // `layers` holds the object's paths only while the pattern is made (the
+                  // support is inserted afterwards).
+                  if (!pr->f->inner.empty() && (opt.grazing_min_angle_deg > 0 || opt.connectors_clear_perimeters))
                     for (size_t t = i + 1; t <= su.t_layer(i) && t < layers.size(); ++t) {
                       auto v = object_perimeters(layers[t]);
                       std::move(v.begin(), v.end(), std::back_inserter(pr->perimeters));
@@ -832,7 +831,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                   if (!r || !r->join) return;
                   progress.check();
                   Timer tm(t_connect);
-                  made[r->i] = join_layer(su, layers, *r, want_debug[r->i] != 0);
+                  made[r->i] = join_layer(su, *r, want_debug[r->i] != 0);
                   ++joined;
                 }));
     // The run completed: its layers replace the cached ones.
