@@ -11,9 +11,9 @@
 #include <memory>
 #include <thread>
 
-#include "curvy/geometry/segment_grid.hpp"
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/density.hpp"
+#include "curvy/toolpath/detail/grazing_cut.hpp"
 
 namespace curvy {
 
@@ -301,92 +301,6 @@ void measure_gaps(const LayerFields& p, const Lines& trimmed, double d_max, doub
   }
 }
 
-// Cuts out of `lines` the pieces that touch a perimeter of the object layers this
-// layer carries (`perims`: layers i+1 .. t_layer(i); contact: centrelines closer than
-// r) at less than min_angle_deg, outside E^i. Sec. 3.4 wants the supports
-// "perpendicular to both T^{i+1} perimeter and the infill"; a line of C^i, carried
-// down from layers whose outline ran elsewhere, can end on the outline running along
-// it, and prints a long parallel contact under the perimeter (a scar, and a bond hard
-// to break) instead of a crossing. The cut piece lies outside the object of the layers
-// above, so no perimeter loses a crossing (the lines of E^i cross it); the rest of the
-// line stays where it was, so what is carried still stacks. A contact is judged as the
-// analyzer judges a crossing: by the perimeter segment touching longest. Returns the
-// number of pieces cut.
-size_t cut_grazing(const LayerFields& p, const std::vector<std::vector<Vec2d>>& perims, double r,
-                   double min_angle_deg, Lines& lines) {
-  struct KSeg { Vec2d a, b; };
-  std::vector<KSeg> ks;
-  for (const auto& pl : perims)
-    for (size_t k = 1; k < pl.size(); ++k)
-      if (norm(pl[k] - pl[k - 1]) > 1e-9) ks.push_back({pl[k - 1], pl[k]});
-  if (ks.empty()) return 0;
-  std::vector<uint32_t> ids(ks.size());
-  for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
-  const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
-  struct Touch { double s0, s1, len, angle; };
-  size_t cuts = 0;
-  Lines out;
-  out.reserve(lines.size());
-  std::vector<Touch> ts;
-  std::vector<std::pair<double, double>> cut;
-  for (auto& l : lines) {
-    ts.clear();
-    cut.clear();
-    std::vector<double> cum(l.size(), 0);
-    for (size_t k = 1; k < l.size(); ++k) cum[k] = cum[k - 1] + norm(l[k] - l[k - 1]);
-    for (size_t k = 1; k < l.size(); ++k) {
-      const Vec2d a = l[k - 1], b = l[k];
-      const double len = cum[k] - cum[k - 1];
-      if (len < 1e-9) continue;
-      grid.visit(a, b, r, [&](uint32_t id) {
-        const auto iv = geo::capsule_interval(a, b, ks[id].a, ks[id].b, r);
-        if (!iv) return;
-        ts.push_back({cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, (iv->t1 - iv->t0) * len,
-                      geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
-      });
-    }
-    if (ts.empty()) { out.push_back(std::move(l)); continue; }
-    std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) { return x.s0 < y.s0; });
-    auto at = [&](double s) {  // the point at arc length s
-      const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-      if (k == 0) return l.front();
-      if (k >= l.size()) return l.back();
-      const double seg = cum[k] - cum[k - 1];
-      return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
-    };
-    for (size_t a = 0; a < ts.size();) {
-      double e = ts[a].s1, best = -1, angle = 90;
-      size_t b = a;
-      for (; b < ts.size() && ts[b].s0 <= e + 1e-6; ++b) {
-        e = std::max(e, ts[b].s1);
-        if (ts[b].len > best) { best = ts[b].len; angle = ts[b].angle; }
-      }
-      int cx = 0, cy = 0;
-      const Vec2d mid = at(0.5 * (ts[a].s0 + e));
-      const bool in_e = p.g.locate(mid, cx, cy) && p.in_e[p.g.index(cx, cy)];
-      if (angle < min_angle_deg && !in_e) cut.push_back({ts[a].s0, e});
-      a = b;
-    }
-    if (cut.empty()) { out.push_back(std::move(l)); continue; }
-    cuts += cut.size();
-    // The kept pieces: between the cuts.
-    double from = 0;
-    cut.push_back({cum.back(), cum.back()});
-    for (const auto& [c0, c1] : cut) {
-      if (c0 - from >= kMinCarriedMm) {
-        std::vector<Vec2d> piece{at(from)};
-        for (size_t k = 0; k < l.size(); ++k)
-          if (cum[k] > from && cum[k] < c0) piece.push_back(l[k]);
-        piece.push_back(at(c0));
-        out.push_back(std::move(piece));
-      }
-      from = std::max(from, c1);
-    }
-  }
-  lines = std::move(out);
-  return cuts;
-}
-
 // Steps 3 of the file comment for one layer: the carried lines (`carry`, the
 // lines of S^{i+1}; null when layer i+1 has no support), elongated, new lines,
 // gap filling; trimmed to S^i.
@@ -448,7 +362,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   }
   if (opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
     const double r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
-    if (cut_grazing(p, pr.perimeters, r, opt.grazing_min_angle_deg, trimmed) > 0) {
+    if (detail::cut_grazing(p.g, p.in_e, pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, trimmed) > 0) {
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
     }
