@@ -89,9 +89,9 @@ TEST(CurvyConnectPrimitives, BoundaryAndStraightConnectors) {
 
 // Connectors keep clear of the perimeters above (ConnectOptions::keep_clear): a
 // perimeter 0.2 mm inside the bottom edge, which the lines cross at 90 degrees,
-// gets no connector along it (those ends stay open; the top ones still join);
-// where a line stops short of it, the connector along it is what carries it and
-// stays.
+// gets no connector along it (those ends stay open; the top ones still join), nor
+// where a line meets it at a shallow angle (a parallel contact either way; the
+// pattern's grazing cut takes such a line's piece too).
 TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   const auto dom = rect(0, 0, 20, 10);
   ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
@@ -118,9 +118,10 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   for (const auto& c : clear.connectors)
     for (const auto& q : c) EXPECT_NEAR(q.y, 8.0, 1e-6);
   // A perimeter that runs along the edge where one line bends along it (meets it at a
-  // shallow angle): its connector stays.
+  // shallow angle): the connector along it is refused too.
   const std::vector<Polyline> shallow{{{5, 0}, {5.1, 0.1}, {6, 0.15}, {6, 8}}, {{8, 0}, {8, 8}}};
-  const ConnectResult kept = connect_streamlines(shallow, dom, opt);
-  check_connectors(shallow, dom, kept, "shallow");
-  EXPECT_EQ(kept.kept_clear, 0u);
+  const ConnectResult refused = connect_streamlines(shallow, dom, opt);
+  check_connectors(shallow, dom, refused, "shallow");
+  EXPECT_GT(refused.kept_clear, 0u);
+  EXPECT_EQ(along_bottom(refused), 0u);
 }

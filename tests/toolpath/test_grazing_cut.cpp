@@ -1,6 +1,5 @@
 // The grazing cut (detail/grazing_cut.hpp) on hand-made lines: a line lying along a
-// perimeter outside E^i loses that piece; a line crossing it, or lying along it under
-// the object, is kept whole.
+// perimeter loses that piece (wherever it lies), a line crossing it is kept whole.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,31 +23,17 @@ std::vector<Vec2d> walk(Vec2d a, Vec2d b, double step) {
   return out;
 }
 
-struct LayerGrid {
-  detail::Grid2 g;
-  std::vector<uint8_t> in_e;
-  LayerGrid(bool under_object) {
-    g.x0 = -5;
-    g.y0 = -5;
-    g.cell = 0.2;
-    g.nx = 150;
-    g.ny = 100;
-    in_e.assign(g.size(), under_object ? 1 : 0);
-  }
-};
-
 }  // namespace
 
-TEST(GrazingCut, CutsTheParallelPieceOutsideTheObjectOnly) {
+TEST(GrazingCut, CutsTheParallelPieceAndKeepsTheCrossingLine) {
   // A perimeter along y = 5 from x = 4 to x = 8; r = 0.45 (line and perimeter widths).
   const std::vector<std::vector<Vec2d>> perims{{{4, 5}, {8, 5}}};
   const double r = 0.45;
   // Line 0 runs along it 0.1 mm off, from x = 0 to x = 12; line 1 crosses it at x = 6.
   const std::vector<std::vector<Vec2d>> lines{walk({0, 5.1}, {12, 5.1}, 0.2), walk({6, 1}, {6, 9}, 0.2)};
 
-  LayerGrid outside(false);
   std::vector<std::vector<Vec2d>> cut = lines;
-  EXPECT_EQ(detail::cut_grazing(outside.g, outside.in_e, perims, r, 30, 0.4, cut), 1u);
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, cut), 1u);
   ASSERT_EQ(cut.size(), 3u);  // line 0 in two pieces, line 1 whole
   double kept = 0;
   for (size_t k = 0; k < 2; ++k) {
@@ -59,8 +44,9 @@ TEST(GrazingCut, CutsTheParallelPieceOutsideTheObjectOnly) {
   EXPECT_NEAR(kept, 12.0 - (8.4 - 3.6), 0.1);
   EXPECT_NEAR(length(cut[2]), 8.0, 1e-9);
 
-  LayerGrid under(true);  // the same lines under the object: they carry it, nothing is cut
-  std::vector<std::vector<Vec2d>> kept_all = lines;
-  EXPECT_EQ(detail::cut_grazing(under.g, under.in_e, perims, r, 30, 0.4, kept_all), 0u);
-  EXPECT_EQ(kept_all, lines);
+  // At 60 degrees to the perimeter nothing is cut.
+  std::vector<std::vector<Vec2d>> steep{walk({6 - 4 * 0.5, 5 - 4 * std::sqrt(0.75)}, {6 + 4 * 0.5, 5 + 4 * std::sqrt(0.75)}, 0.2)};
+  const auto steep_before = steep;
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, steep), 0u);
+  EXPECT_EQ(steep, steep_before);
 }

@@ -228,16 +228,6 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     }
     return false;
   };
-  // Whether most of a connector's points lie on cells under the object.
-  auto mostly_under_object = [&](const Candidate& c) {
-    if (!opt.grid || !opt.under_object) return true;
-    size_t in = 0;
-    for (const Vec2d& p : c.pts) {
-      int ix = 0, iy = 0;
-      if (opt.grid->locate(p, ix, iy) && (*opt.under_object)[opt.grid->index(ix, iy)]) ++in;
-    }
-    return 2 * in >= c.pts.size();
-  };
   std::vector<Candidate> cands;
   // Boundary-following candidates: consecutive ends along each ring.
   std::vector<std::vector<size_t>> per_ring(rings.size());
@@ -355,30 +345,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     std::iota(ids.begin(), ids.end(), 0u);
     const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
     const double r = opt.keep_clear_radius_mm;
-    // Whether line end e crosses a keep-clear path: within r of it, its last piece
-    // (0.5 mm) at keep_clear_min_angle_deg or more to it.
-    auto crosses_at_end = [&](size_t e) {
-      const auto& l = lines[e / 2];
-      const Vec2d p = e % 2 == 0 ? l.front() : l.back();
-      Vec2d q = p;
-      for (size_t k = 1; k < l.size(); ++k) {
-        q = e % 2 == 0 ? l[k] : l[l.size() - 1 - k];
-        if (norm(q - p) >= 0.5) break;
-      }
-      if (norm(q - p) < 1e-9) return false;
-      bool hit = false;
-      grid.visit(p, q, r, [&](uint32_t id) {
-        const KSeg& s = ks[id];
-        if (geo::acute_angle_deg(q - p, s.b - s.a) < opt.keep_clear_min_angle_deg) return false;
-        return hit = geo::capsule_interval(p, q, s.a, s.b, r).has_value();
-      });
-      return hit;
-    };
     auto runs_along = [&](const Candidate& c) {
-      // Needed where a line stops short of the path or meets it at a shallow angle, under
-      // the object: the connector is then what carries it. Where both lines cross it, they
-      // carry it; away from the object (ConnectOptions::under_object) it carries nothing.
-      if ((!crosses_at_end(c.e1) || !crosses_at_end(c.e2)) && mostly_under_object(c)) return false;
       for (size_t k = 1; k < c.pts.size(); ++k) {
         const Vec2d a = c.pts[k - 1], b = c.pts[k];
         const double len = norm(b - a);

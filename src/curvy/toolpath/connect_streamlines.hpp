@@ -43,8 +43,10 @@ struct ConnectOptions {
   /// perimeters above and print a long parallel contact (a scar on the surface and a bond
   /// that is hard to break), where the paper wants crossings near 90 degrees (Sec. 3.4:
   /// "perpendicular to both perimeter and infill toolpaths"). Such line ends stay open.
-  /// Only where both of the connector's ends touch the path: the two lines then cross it
-  /// and carry it; where a line stops short, the connector is what carries the path.
+  /// (Until issue 7's last round a connector was let through where one of its lines
+  /// stopped short of the path under the object, as what carries it there; refusing it
+  /// too took the mushroom's crossings at 30 degrees or more from 90.9% to 93.8% and the
+  /// castle's from 92.8% to 97.1%, for 0.3 points more perimeter unsupported.)
   /// Closed loops repeat their first point at the end; null or empty: none.
   const std::vector<std::vector<Vec2d>>* keep_clear = nullptr;
   double keep_clear_radius_mm = 0.45;
@@ -61,10 +63,7 @@ struct ConnectOptions {
   /// material (in the narrow bands of C^i, where the lines carried down are short,
   /// connectors about d_sep long each came to a third of the support's material). Such
   /// a connector is a candidate only when it is at most carry_only_max_ratio times as
-  /// long as the shorter of the lines it joins (0: no limit). And with the mask, the
-  /// keep_clear exception for lines that stop short holds only under the object (where
-  /// the connector is what carries the perimeter); elsewhere a connector along a
-  /// perimeter carries nothing and is only a parallel contact.
+  /// long as the shorter of the lines it joins (0: no limit).
   const detail::Grid2* grid = nullptr;
   const std::vector<uint8_t>* under_object = nullptr;
   double carry_only_max_ratio = 0;

@@ -362,7 +362,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   }
   if (opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
     const double r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
-    if (detail::cut_grazing(p.g, p.in_e, pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, trimmed) > 0) {
+    if (detail::cut_grazing(pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, trimmed) > 0) {
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
     }
@@ -432,11 +432,26 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   copt.rim = &L.S;
   copt.rim_clearance_mm = su.w / 2 - 0.01;
   ConnectResult cr = connect_streamlines(lines, p.inner, copt);
+  // The grazing cut again, on the joined paths: the connectors along the boundary, and
+  // the lines joined to them, can still meet a perimeter side on (a connector along
+  // a perimeter is refused only where it runs along it for keep_clear_contact_mm).
+  // An island the cut leaves with nothing gets its paths uncut (a small column top
+  // whose every line meets a perimeter side on still needs its support): they follow
+  // the cut ones in `paths`, from index n_cut on.
+  std::vector<std::vector<Vec2d>> uncut;
+  if (opt.grazing_min_angle_deg > 0 && !r.prep->perimeters.empty()) {
+    uncut = cr.paths;
+    if (detail::cut_grazing(r.prep->perimeters, (su.w + opt.perimeter_width_mm) / 2 + 0.02, opt.grazing_min_angle_deg,
+                            kMinCarriedMm, cr.paths) == 0)
+      uncut.clear();
+  }
   r.rep.paths = cr.paths.size();
   r.rep.connectors_straight = cr.straight;
   r.rep.connectors_boundary = cr.along_boundary;
   r.rep.connectors_kept_clear = cr.kept_clear;
   geo::Point pos{0, 0};
+  const size_t n_cut = cr.paths.size();
+  std::move(uncut.begin(), uncut.end(), std::back_inserter(cr.paths));
   std::vector<uint8_t> used(cr.paths.size(), 0);
   std::vector<geo::Path> paths;
   for (const auto& pl : cr.paths) {
@@ -458,16 +473,23 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
     const geo::BBox2 bb = geo::bbox(island);
     std::vector<size_t> mine;
     geo::ExPolygons grown;  // the island grown by 0.05 mm, for ends on its rim (made once, when needed)
-    for (size_t k = 0; k < paths.size(); ++k) {
-      if (used[k] || paths[k].size() < 2) continue;
-      const geo::Point& a = paths[k].front();
-      if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
-      if (!geo::contains(island, a)) {
-        if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
-        if (!geo::contains(grown, a)) continue;
+    auto collect = [&](size_t from, size_t to) {
+      for (size_t k = from; k < to; ++k) {
+        if (used[k] || paths[k].size() < 2) continue;
+        const geo::Point& a = paths[k].front();
+        if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
+        if (!geo::contains(island, a)) {
+          if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
+          if (!geo::contains(grown, a)) continue;
+        }
+        used[k] = 1;
+        mine.push_back(k);
       }
-      used[k] = 1;
-      mine.push_back(k);
+    };
+    collect(0, n_cut);
+    if (mine.empty()) {
+      collect(n_cut, paths.size());
+      r.rep.paths += mine.size();
     }
     std::vector<uint8_t> taken(mine.size(), 0);
     for (size_t c = 0; c < mine.size(); ++c) {

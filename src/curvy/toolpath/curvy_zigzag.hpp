@@ -51,9 +51,9 @@ struct CurvyOptions {
   /// (ConnectOptions::keep_clear): the perimeters then cross support at steep angles only.
   bool connectors_clear_perimeters = true;
   double perimeter_width_mm = 0.45;  ///< the object's perimeter width (for the contact distance)
-  /// Pieces of lines outside E^i that touch a perimeter of the object layers this layer
-  /// carries at less than this angle are cut out (a parallel contact, not a crossing;
-  /// curvy_zigzag.cpp, cut_grazing). 0: never.
+  /// Pieces of lines and connectors that touch a perimeter of the object layers this
+  /// layer carries at less than this angle are cut out (a parallel contact, not a
+  /// crossing; toolpath/detail/grazing_cut.hpp), before and after joining. 0: never.
   double grazing_min_angle_deg = 30;
   /// A connector away from the object above joins two lines only when it is at most this
   /// many times as long as the shorter of them (ConnectOptions::carry_only_max_ratio). 0: always.

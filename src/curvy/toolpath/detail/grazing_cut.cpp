@@ -7,8 +7,8 @@
 
 namespace curvy::detail {
 
-size_t cut_grazing(const Grid2& g, const std::vector<uint8_t>& in_e, const std::vector<std::vector<Vec2d>>& perims,
-                   double r, double min_angle_deg, double min_piece_mm, std::vector<std::vector<Vec2d>>& lines) {
+size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
+                   double min_piece_mm, std::vector<std::vector<Vec2d>>& lines) {
   struct KSeg { Vec2d a, b; };
   std::vector<KSeg> ks;
   for (const auto& pl : perims)
@@ -18,7 +18,7 @@ size_t cut_grazing(const Grid2& g, const std::vector<uint8_t>& in_e, const std::
   std::vector<uint32_t> ids(ks.size());
   for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
   const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
-  struct Touch { double s0, s1, len, angle; };
+  struct Touch { double s0, s1, touching, angle; };  // arc lengths on the line; mm along the perimeter
   size_t cuts = 0;
   std::vector<std::vector<Vec2d>> out;
   out.reserve(lines.size());
@@ -36,7 +36,10 @@ size_t cut_grazing(const Grid2& g, const std::vector<uint8_t>& in_e, const std::
       grid.visit(a, b, r, [&](uint32_t id) {
         const auto iv = geo::capsule_interval(a, b, ks[id].a, ks[id].b, r);
         if (!iv) return;
-        ts.push_back({cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, (iv->t1 - iv->t0) * len,
+        // How long the perimeter segment touches the line's: along the perimeter.
+        const auto on_perim = geo::capsule_interval(ks[id].a, ks[id].b, a, b, r);
+        const double touching = on_perim ? (on_perim->t1 - on_perim->t0) * norm(ks[id].b - ks[id].a) : 0.0;
+        ts.push_back({cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, touching,
                       geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
       });
     }
@@ -54,12 +57,9 @@ size_t cut_grazing(const Grid2& g, const std::vector<uint8_t>& in_e, const std::
       size_t b = a;
       for (; b < ts.size() && ts[b].s0 <= e + 1e-6; ++b) {
         e = std::max(e, ts[b].s1);
-        if (ts[b].len > best) { best = ts[b].len; angle = ts[b].angle; }
+        if (ts[b].touching > best) { best = ts[b].touching; angle = ts[b].angle; }
       }
-      int cx = 0, cy = 0;
-      const Vec2d mid = at(0.5 * (ts[a].s0 + e));
-      const bool under = g.locate(mid, cx, cy) && in_e[g.index(cx, cy)];
-      if (angle < min_angle_deg && !under) cut.push_back({ts[a].s0, e});
+      if (angle < min_angle_deg) cut.push_back({ts[a].s0, e});
       a = b;
     }
     if (cut.empty()) { out.push_back(std::move(l)); continue; }
