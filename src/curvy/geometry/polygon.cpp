@@ -10,7 +10,6 @@ namespace {
 
 // Offsets round arcs to this chord error; 5 um is invisible in a 0.4 mm bead
 // and keeps vertex counts small (Clipper's default 0.25 units would be 0.25 um).
-constexpr double kArcToleranceMm = 0.005;
 
 void add_expolygons(Clipper& c, const ExPolygons& es, PolyType type) {
   for (const auto& e : es) {
@@ -153,9 +152,9 @@ ExPolygons intersection_ex(const ExPolygons& subject, const ExPolygons& clip) {
 
 // intersection_polylines / difference_polylines: polyline_clip.cpp.
 
-ExPolygons offset_ex(const ExPolygons& es, double delta_mm, JoinType join, double miter_limit) {
+ExPolygons offset_ex(const ExPolygons& es, double delta_mm, JoinType join, double miter_limit, double arc_tolerance_mm) {
   if (es.empty()) return {};
-  ClipperOffset co(miter_limit, kArcToleranceMm * kUnitsPerMm);
+  ClipperOffset co(miter_limit, arc_tolerance_mm * kUnitsPerMm);
   for (const auto& e : es) {
     co.AddPath(e.contour, join, etClosedPolygon);
     for (const auto& h : e.holes) co.AddPath(h, join, etClosedPolygon);

@@ -83,9 +83,11 @@ Paths difference_polylines(const Paths& lines, const ExPolygons& clip);
 
 // ---- offsets ---------------------------------------------------------------
 /// Offset by delta_mm (negative shrinks), miter joins with limit 3 (as slicers
-/// use for perimeters: corners stay sharp but spikes are cut).
-ExPolygons offset_ex(const ExPolygons& es, double delta_mm,
-                     ClipperLib::JoinType join = ClipperLib::jtMiter, double miter_limit = 3.0);
+/// use for perimeters: corners stay sharp but spikes are cut). Round joins follow
+/// the arc to within arc_tolerance_mm (Clipper's ArcTolerance; the chords lie inside it).
+constexpr double kArcToleranceMm = 0.005;
+ExPolygons offset_ex(const ExPolygons& es, double delta_mm, ClipperLib::JoinType join = ClipperLib::jtMiter,
+                     double miter_limit = 3.0, double arc_tolerance_mm = kArcToleranceMm);
 /// Shrink then grow by the same amount: removes parts thinner than 2*delta_mm.
 ExPolygons opening_ex(const ExPolygons& es, double delta_mm);
 /// Grow then shrink: closes gaps narrower than 2*delta_mm.

@@ -34,6 +34,15 @@ constexpr double kStripOverlapMm = 0.005;
 // its own outline needs no finer detail, and offsetting the simplified outline costs a
 // quarter less of the whole stage (bunny, one core).
 constexpr double kClosingSimplifyMm = 0.02;
+// Round joins of the support's offsets follow the arc to within 0.02 mm (the
+// object's perimeters keep geo::kArcToleranceMm, 0.005): a support outline needs no
+// finer, and the contacts grown round at 0.005 mm carried 3-4x the vertices down
+// every column, through every boolean of the trim and the pattern below (the
+// regions took 15% longer on the bunny).
+constexpr double kSupportArcToleranceMm = 0.02;
+geo::ExPolygons grow_round(const geo::ExPolygons& es, double delta_mm) {
+  return geo::offset_ex(es, delta_mm, ClipperLib::jtRound, 3.0, kSupportArcToleranceMm);
+}
 
 // The regular layer height (layer 0 may differ): what gaps are rounded against.
 double regular_layer_height(const std::vector<SliceLayer>& L) {
@@ -62,9 +71,9 @@ geo::ExPolygons bridge_contacts(const geo::ExPolygons& grown, const geo::ExPolyg
   if (grown.size() < 2 || carried.empty()) return grown;
   const geo::ExPolygons near_carried = geo::near_box(carried, geo::bbox(grown), opt.contact_bridge_mm);
   const geo::ExPolygons belt = geo::difference_ex(
-      geo::offset_ex(near_carried, opt.contact_expansion_mm, ClipperLib::jtRound), near_carried);
+      grow_round(near_carried, opt.contact_expansion_mm), near_carried);
   const geo::ExPolygons pieces = geo::difference_ex(
-      geo::intersection_ex(belt, geo::offset_ex(grown, opt.contact_bridge_mm, ClipperLib::jtRound)), grown);
+      geo::intersection_ex(belt, grow_round(grown, opt.contact_bridge_mm)), grown);
   constexpr double kTouchMm = 0.01;  // a piece cut from `grown` touches it along the cut
   geo::ExPolygons joins;
   for (const auto& piece : pieces) {
@@ -121,7 +130,7 @@ geo::ExPolygons wall_keep_out(const geo::ExPolygons& here, const geo::ExPolygons
   // the object is then within 2 xy_gap of the overhang above.
   geo::ExPolygons out = grow(here, near_gap);
   // Round joins: a miter would reach up to 3 xy_gap beyond a sharp corner of the overhang.
-  const geo::ExPolygons far = difference_near(here, geo::offset_ex(overhang_above, xy_gap_mm, ClipperLib::jtRound));
+  const geo::ExPolygons far = difference_near(here, grow_round(overhang_above, xy_gap_mm));
   const geo::ExPolygons far_out = grow(far, xy_gap_mm);
   out.insert(out.end(), far_out.begin(), far_out.end());
   return out;
@@ -168,7 +177,7 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     // object back out (the parts over the object's own slices go with them).
     if (opt.contact_expansion_mm > 0 && !contact[k].empty()) {
       // Round joins: the grown area stays within contact_expansion of the overhang (a miter reaches 3x at sharp corners).
-      contact[k] = geo::offset_ex(contact[k], opt.contact_expansion_mm, ClipperLib::jtRound);
+      contact[k] = grow_round(contact[k], opt.contact_expansion_mm);
       // Grown overhangs end contact_expansion past the object below (the T's
       // post): join those near each other along the carried layer's edge,
       // within that layer grown by the expansion (never farther out).
