@@ -1,6 +1,7 @@
 #include "curvy/toolpath/detail/grazing_cut.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <utility>
 
 #include "curvy/geometry/segment_grid.hpp"
@@ -9,16 +10,28 @@ namespace curvy::detail {
 
 size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
                    double min_piece_mm, std::vector<std::vector<Vec2d>>& lines) {
-  struct KSeg { Vec2d a, b; };
+  struct KSeg { Vec2d a, b; uint32_t perim; };
   std::vector<KSeg> ks;
-  for (const auto& pl : perims)
-    for (size_t k = 1; k < pl.size(); ++k)
-      if (norm(pl[k] - pl[k - 1]) > 1e-9) ks.push_back({pl[k - 1], pl[k]});
+  for (uint32_t p = 0; p < perims.size(); ++p)
+    for (size_t k = 1; k < perims[p].size(); ++k)
+      if (norm(perims[p][k] - perims[p][k - 1]) > 1e-9) ks.push_back({perims[p][k - 1], perims[p][k], p});
   if (ks.empty()) return 0;
   std::vector<uint32_t> ids(ks.size());
   for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
   const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
-  struct Touch { double s0, s1, touching, angle; };  // arc lengths on the line; mm along the perimeter
+  struct Touch {
+    uint32_t perim, seg;
+    double s0, s1;  ///< arc lengths on the line
+    double p0, p1;  ///< mm along the perimeter segment within r of the line's
+    double angle;
+  };
+  // Per perimeter segment of one contact: how long it touches the line (the hull of
+  // its touches by the line's segments) and at what angle (that of its longest touch).
+  struct SegTouch {
+    uint32_t seg;
+    double p0, p1, longest, angle;
+  };
+  std::vector<SegTouch> per_seg;
   size_t cuts = 0;
   std::vector<std::vector<Vec2d>> out;
   out.reserve(lines.size());
@@ -38,13 +51,18 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
         if (!iv) return;
         // How long the perimeter segment touches the line's: along the perimeter.
         const auto on_perim = geo::capsule_interval(ks[id].a, ks[id].b, a, b, r);
-        const double touching = on_perim ? (on_perim->t1 - on_perim->t0) * norm(ks[id].b - ks[id].a) : 0.0;
-        ts.push_back({cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, touching,
-                      geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
+        if (!on_perim) return;
+        const double slen = norm(ks[id].b - ks[id].a);
+        ts.push_back({ks[id].perim, id, cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, on_perim->t0 * slen,
+                      on_perim->t1 * slen, geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
       });
     }
     if (ts.empty()) { out.push_back(std::move(l)); continue; }
-    std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) { return x.s0 < y.s0; });
+    // Per perimeter, as the analyzer judges each object path's crossings on its own (a
+    // line can cross one carried layer's perimeter and graze the next one's).
+    std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) {
+      return x.perim != y.perim ? x.perim < y.perim : x.s0 < y.s0;
+    });
     auto at = [&](double s) {  // the point at arc length s
       const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
       if (k == 0) return l.front();
@@ -53,17 +71,31 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
       return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
     };
     for (size_t a = 0; a < ts.size();) {
-      double e = ts[a].s1, best = -1, angle = 90;
+      double e = ts[a].s1;
       size_t b = a;
-      for (; b < ts.size() && ts[b].s0 <= e + 1e-6; ++b) {
+      per_seg.clear();
+      for (; b < ts.size() && ts[b].perim == ts[a].perim && ts[b].s0 <= e + 1e-6; ++b) {
         e = std::max(e, ts[b].s1);
-        if (ts[b].touching > best) { best = ts[b].touching; angle = ts[b].angle; }
+        auto it = std::find_if(per_seg.begin(), per_seg.end(), [&](const SegTouch& q) { return q.seg == ts[b].seg; });
+        if (it == per_seg.end()) {
+          per_seg.push_back({ts[b].seg, ts[b].p0, ts[b].p1, ts[b].p1 - ts[b].p0, ts[b].angle});
+        } else {
+          it->p0 = std::min(it->p0, ts[b].p0);
+          it->p1 = std::max(it->p1, ts[b].p1);
+          if (ts[b].p1 - ts[b].p0 > it->longest) { it->longest = ts[b].p1 - ts[b].p0; it->angle = ts[b].angle; }
+        }
       }
-      if (angle < min_angle_deg) cut.push_back({ts[a].s0, e});
+      // The contact's angle: that of the perimeter segment touching longest.
+      const SegTouch* best = &per_seg.front();
+      for (const SegTouch& q : per_seg)
+        if (q.p1 - q.p0 > best->p1 - best->p0) best = &q;
+      const bool grazing = best->angle < min_angle_deg;
+      if (grazing) cut.push_back({ts[a].s0, e});
       a = b;
     }
     if (cut.empty()) { out.push_back(std::move(l)); continue; }
     cuts += cut.size();
+    std::sort(cut.begin(), cut.end());  // pieces of different perimeters' contacts may overlap
     // The kept pieces: between the cuts.
     double from = 0;
     cut.push_back({cum.back(), cum.back()});

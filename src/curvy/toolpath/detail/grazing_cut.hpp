@@ -19,9 +19,12 @@ namespace curvy::detail {
 // support of the layer above rests on it and what is carried still stacks.
 //
 // A contact is judged as the analyzer judges a crossing (analysis/support_analysis.cpp,
-// crossings_of): the touching pieces of one line that overlap form one contact, and its
-// angle is that of the perimeter segment touching longest, measured along the
-// perimeter. (Measured along the line instead, a line ending on a 0.3 mm jag of a
+// crossings_of): per perimeter (one object path), the touching pieces of one line that
+// overlap form one contact, and its angle is that of the perimeter segment touching
+// longest, measured along the perimeter (the hull of its touches by the line's 0.15 mm
+// steps, as it touches the simplified line the G-code prints). Grouped over all the
+// carried layers' perimeters at once, a line crossing layer i+1's outline at 60
+// degrees hid its graze of layer i+2's. (Measured along the line instead, a line ending on a 0.3 mm jag of a
 // perimeter took the angle of the steep segment next to the jag, which its end cap
 // overlapped for longer, and the graze stayed.) Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
