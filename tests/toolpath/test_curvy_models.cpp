@@ -282,7 +282,7 @@ TEST_P(CurvyRealLayers, ConnectorsAndGlobalVersusPaper) {
     // The re-join is the pipeline's own (same lines, same options).
     for (const auto& l : rep.layers)
       if (l.index == d.index) {
-        EXPECT_EQ(l.paths, global.paths.size()) << what;
+        EXPECT_EQ(l.paths_joined, global.paths.size()) << what;
       }
   }
   EXPECT_GT(layers_checked, 0u);

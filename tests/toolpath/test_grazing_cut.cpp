@@ -33,7 +33,7 @@ TEST(GrazingCut, CutsTheParallelPieceAndKeepsTheCrossingLine) {
   const std::vector<std::vector<Vec2d>> lines{walk({0, 5.1}, {12, 5.1}, 0.2), walk({6, 1}, {6, 9}, 0.2)};
 
   std::vector<std::vector<Vec2d>> cut = lines;
-  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, cut), 1u);
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, nullptr, 0.4, cut), 1u);
   ASSERT_EQ(cut.size(), 3u);  // line 0 in two pieces, line 1 whole
   double kept = 0;
   for (size_t k = 0; k < 2; ++k) {
@@ -47,6 +47,23 @@ TEST(GrazingCut, CutsTheParallelPieceAndKeepsTheCrossingLine) {
   // At 60 degrees to the perimeter nothing is cut.
   std::vector<std::vector<Vec2d>> steep{walk({6 - 4 * 0.5, 5 - 4 * std::sqrt(0.75)}, {6 + 4 * 0.5, 5 + 4 * std::sqrt(0.75)}, 0.2)};
   const auto steep_before = steep;
-  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, steep), 0u);
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, nullptr, 0.4, steep), 0u);
   EXPECT_EQ(steep, steep_before);
+}
+
+TEST(GrazingCut, KeepsWhatTheLayerAboveRestsOn) {
+  // The grazing line of the test above, with a line of the layer above lying over its
+  // part x = 6 .. 12 (as next to an overhang, where the xy rule lets that support come
+  // close to the object): only x ~ 3.6 .. 6 is cut, the stack over x >= 6 holds.
+  const std::vector<std::vector<Vec2d>> perims{{{4, 5}, {8, 5}}};
+  const double r = 0.45, w = 0.4;
+  const std::vector<std::vector<Vec2d>> above{walk({6, 5.15}, {12, 5.15}, 0.2)};
+  std::vector<std::vector<Vec2d>> lines{walk({0, 5.1}, {12, 5.1}, 0.2)};
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, &above, w, lines), 1u);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_NEAR(lines[0].front().x, 0.0, 1e-9);
+  EXPECT_NEAR(lines[0].back().x, 3.6, 0.1);
+  // Kept from where the layer above comes within w: x = 6 - w.
+  EXPECT_NEAR(lines[1].front().x, 6.0 - w, 0.1);
+  EXPECT_NEAR(lines[1].back().x, 12.0, 1e-9);
 }

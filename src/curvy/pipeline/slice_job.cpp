@@ -191,6 +191,8 @@ std::string slice_stats_json(const SliceJobResult& r) {
     c["connectors_straight"] = t.connectors_straight;
     c["connectors_boundary"] = t.connectors_boundary;
     c["connectors_kept_clear"] = t.connectors_kept_clear;
+    c["paths_joined"] = t.paths_joined;
+    c["grazing_cut"] = t.grazing_cut;
     c["zigzag_islands"] = t.zigzag_islands;
     c["line_length_mm"] = t.line_length_mm;
     c["under_object_mm2"] = t.e_area_mm2;

@@ -35,10 +35,11 @@ constexpr double kStripOverlapMm = 0.005;
 // quarter less of the whole stage (bunny, one core).
 constexpr double kClosingSimplifyMm = 0.02;
 // Round joins of the support's offsets follow the arc to within 0.02 mm (the
-// object's perimeters keep geo::kArcToleranceMm, 0.005): a support outline needs no
-// finer, and the contacts grown round at 0.005 mm carried 3-4x the vertices down
-// every column, through every boolean of the trim and the pattern below (the
-// regions took 15% longer on the bunny).
+// object's perimeters keep geo::kArcToleranceMm, 0.005): a support outline printed
+// with 0.4 mm lines 0.7 mm off the object needs no finer, and the arcs of the grown
+// contacts go down every column, through every boolean of the trim and the pattern
+// below (at 0.005 mm the bunny's regions took 0.83 s instead of 0.72 s, its pattern
+// 1.05 s instead of 0.97 s).
 constexpr double kSupportArcToleranceMm = 0.02;
 geo::ExPolygons grow_round(const geo::ExPolygons& es, double delta_mm) {
   return geo::offset_ex(es, delta_mm, ClipperLib::jtRound, 3.0, kSupportArcToleranceMm);

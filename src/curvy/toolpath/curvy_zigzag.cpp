@@ -49,6 +49,7 @@ CurvyLayerReport CurvyReport::total() const {
     t.dropped_short += l.dropped_short; t.paths += l.paths;
     t.connectors_straight += l.connectors_straight; t.connectors_boundary += l.connectors_boundary;
     t.connectors_kept_clear += l.connectors_kept_clear;
+    t.paths_joined += l.paths_joined; t.grazing_cut += l.grazing_cut;
     t.zigzag_islands += l.zigzag_islands;
     t.line_length_mm += l.line_length_mm; t.dropped_length_mm += l.dropped_length_mm;
     t.e_area_mm2 += l.e_area_mm2; t.uncovered_mm2 += l.uncovered_mm2;
@@ -179,7 +180,8 @@ struct Prep {
 
 // One layer's result, as kept in the cache.
 struct LayerState {
-  std::shared_ptr<const Lines> lines;  // trimmed to S^i: what the layer below carries
+  std::shared_ptr<const Lines> lines;  // trimmed to S^i: what the layer joined
+  std::shared_ptr<const Lines> carry;  // what the layer below carries: those lines and the thin parts' centrelines
   std::shared_ptr<const std::vector<PathGroup>> groups;
   CurvyLayerReport rep;
   std::shared_ptr<const CurvyLayerDebug> debug;
@@ -191,6 +193,8 @@ struct Placed {
   size_t i = 0;
   Lines lines;                         // trimmed to S^i (place_layer's output)
   std::shared_ptr<const Lines> shared; // the same, shared with the carry-over and the cache
+  std::shared_ptr<const Lines> carry;  // `shared` and the centrelines of the thin parts: what the layer below carries
+  std::shared_ptr<const Lines> above;  // the carry of S^{i+1} (what the grazing cut must leave resting on this layer)
   std::vector<Streamline> streamlines; // before trimming (debug)
   CurvyLayerReport rep;
   bool join = false;                   // false: keep the cached paths
@@ -362,7 +366,8 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   }
   if (opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
     const double r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
-    if (detail::cut_grazing(pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, trimmed) > 0) {
+    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, carry, su.w, trimmed);
+    if (out.rep.grazing_cut > 0) {
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
     }
@@ -408,6 +413,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   const auto [base, top] = support_styles(L, opt.print);
   auto state = std::make_shared<LayerState>();
   state->lines = r.shared;
+  state->carry = r.carry;
   if (!p.inner.empty()) measure_gaps(p, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
   const Lines* joined = r.shared.get();
   Lines outside_interface;
@@ -439,11 +445,13 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   // whose every line meets a perimeter side on still needs its support): they follow
   // the cut ones in `paths`, from index n_cut on.
   std::vector<std::vector<Vec2d>> uncut;
+  r.rep.paths_joined = cr.paths.size();
   if (opt.grazing_min_angle_deg > 0 && !r.prep->perimeters.empty()) {
     uncut = cr.paths;
-    if (detail::cut_grazing(r.prep->perimeters, (su.w + opt.perimeter_width_mm) / 2 + 0.02, opt.grazing_min_angle_deg,
-                            kMinCarriedMm, cr.paths) == 0)
-      uncut.clear();
+    const size_t cut = detail::cut_grazing(r.prep->perimeters, (su.w + opt.perimeter_width_mm) / 2 + 0.02,
+                                           opt.grazing_min_angle_deg, kMinCarriedMm, r.above.get(), su.w, cr.paths);
+    r.rep.grazing_cut += cut;
+    if (cut == 0) uncut.clear();
   }
   r.rep.paths = cr.paths.size();
   r.rep.connectors_straight = cr.straight;
@@ -662,7 +670,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
     // Serial state of the carry-over: the lines each layer leaves for the one below, as of this run.
     std::vector<std::shared_ptr<const Lines>> lines_now(n);
     for (size_t i : order)
-      if (state->layers[i]) lines_now[i] = state->layers[i]->lines;
+      if (state->layers[i]) lines_now[i] = state->layers[i]->carry ? state->layers[i]->carry : state->layers[i]->lines;
     std::vector<std::shared_ptr<const LayerState>> made(n);     // written once per layer, by one stage
     std::vector<std::shared_ptr<const LayerFields>> fields(n);  // written by the streamline stage
     std::vector<std::shared_ptr<const std::vector<float>>> density(n);  // written by the preparing stage
@@ -735,14 +743,28 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                   out->i = i;
                   out->prep = p;
                   out->cached = cached;
-                  place_layer(su, *p, above ? lines_now[i + 1].get() : nullptr, want_debug[i] != 0, *out);
+                  if (above) out->above = lines_now[i + 1];
+                  place_layer(su, *p, out->above.get(), want_debug[i] != 0, *out);
                   ++placed;
                   if (cache && kKeepFields) fields[i] = p->f;  // else freed once the layer is joined
                   out->shared = std::make_shared<const Lines>(std::move(out->lines));
+                  // The thin parts' one-line paths (append_thin_support) are carried down
+                  // too: the support below must hold them up as it holds the lines.
+                  out->carry = out->shared;
+                  if (std::any_of(p->f->thin_of.begin(), p->f->thin_of.end(), [](const auto& t) { return !t.empty(); })) {
+                    Lines down = *out->shared;
+                    for (const auto& isl : p->f->thin_of)
+                      for (const ExtrusionPath& e : isl) {
+                        std::vector<Vec2d> v;
+                        for (const geo::Point& q : e.points) v.push_back(geo::to_vec(q));
+                        if (v.size() >= 2) down.push_back(std::move(v));
+                      }
+                    out->carry = std::make_shared<const Lines>(std::move(down));
+                  }
                   carry_changed = !cached || !cached->lines || *cached->lines != *out->shared;
                   out->join = carry_changed || want_debug[i];
                   if (carry_changed) {
-                    lines_now[i] = out->shared;
+                    lines_now[i] = out->carry;
                   } else if (!out->join) {
                     // The same lines make the same paths: keep them, with this run's figures of the lines.
                     auto st = std::make_shared<LayerState>(*cached);
@@ -752,6 +774,8 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                     st->rep.connectors_straight = was.connectors_straight;
                     st->rep.connectors_boundary = was.connectors_boundary;
                     st->rep.connectors_kept_clear = was.connectors_kept_clear;
+                    st->rep.paths_joined = was.paths_joined;
+                    st->rep.grazing_cut = was.grazing_cut;
                     st->rep.e_area_mm2 = was.e_area_mm2;
                     st->rep.uncovered_mm2 = was.uncovered_mm2;
                     st->rep.max_gap_mm = was.max_gap_mm;

@@ -67,6 +67,8 @@ struct CurvyLayerReport {
   size_t lines = 0, carried = 0, gap_fill_lines = 0, dropped_short = 0, paths = 0;
   size_t connectors_straight = 0, connectors_boundary = 0;
   size_t connectors_kept_clear = 0;  ///< candidates refused along a crossed perimeter (clear_perimeters)
+  size_t paths_joined = 0;     ///< paths as the joining made them (`paths`: as printed, after the grazing cut)
+  size_t grazing_cut = 0;      ///< pieces cut out as grazing a perimeter (before and after joining)
   size_t zigzag_islands = 0;   ///< islands too small for a streamline, filled with the baseline zigzag
   double line_length_mm = 0, dropped_length_mm = 0;
   double e_area_mm2 = 0;       ///< E^i inside the line domain

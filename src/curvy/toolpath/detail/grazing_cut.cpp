@@ -1,6 +1,8 @@
 #include "curvy/toolpath/detail/grazing_cut.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <cstdint>
 #include <utility>
 
@@ -9,7 +11,8 @@
 namespace curvy::detail {
 
 size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
-                   double min_piece_mm, std::vector<std::vector<Vec2d>>& lines) {
+                   double min_piece_mm, const std::vector<std::vector<Vec2d>>* above, double above_r,
+                   std::vector<std::vector<Vec2d>>& lines) {
   struct KSeg { Vec2d a, b; uint32_t perim; };
   std::vector<KSeg> ks;
   for (uint32_t p = 0; p < perims.size(); ++p)
@@ -37,6 +40,55 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
   out.reserve(lines.size());
   std::vector<Touch> ts;
   std::vector<std::pair<double, double>> cut;
+  // The support of the layer above, which what is cut must not leave hanging: a piece
+  // within above_r of one of its lines stays (built when the first cut needs it).
+  struct ASeg { Vec2d a, b; };
+  std::vector<ASeg> above_segs;
+  std::unique_ptr<geo::SegmentGrid> above_grid;
+  auto under_above = [&](Vec2d q) {
+    if (!above || above->empty()) return false;
+    if (!above_grid) {
+      for (const auto& al : *above)
+        for (size_t k = 1; k < al.size(); ++k) above_segs.push_back({al[k - 1], al[k]});
+      std::vector<uint32_t> aid(above_segs.size());
+      for (uint32_t k = 0; k < aid.size(); ++k) aid[k] = k;
+      above_grid = std::make_unique<geo::SegmentGrid>(above_segs, std::move(aid), 1.0);
+    }
+    bool hit = false;
+    above_grid->visit(q, q, above_r, [&](uint32_t id) {
+      return hit = geo::segment_distance(q, q, above_segs[id].a, above_segs[id].b) <= above_r;
+    });
+    return hit;
+  };
+  // Adds to `cut` the parts of [s0, s1] on line l (arc lengths cum) not under the layer
+  // above, sampled every kStepMm.
+  constexpr double kStepMm = 0.05;
+  auto cut_piece = [&](const std::vector<Vec2d>& l, const std::vector<double>& cum, double s0, double s1,
+                       std::vector<std::pair<double, double>>& into) {
+    auto at = [&](double s) {
+      const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+      if (k == 0) return l.front();
+      if (k >= l.size()) return l.back();
+      const double seg = cum[k] - cum[k - 1];
+      return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
+    };
+    if (!above || above->empty()) {
+      into.push_back({s0, s1});
+      return;
+    }
+    const int n = std::max(1, int(std::ceil((s1 - s0) / kStepMm)));
+    double run = -1;  // start of the current run of free samples
+    for (int k = 0; k <= n; ++k) {
+      const double s = s0 + (s1 - s0) * double(k) / n;
+      const bool free = !under_above(at(s));
+      if (free && run < 0) run = s;
+      if ((!free || k == n) && run >= 0) {
+        const double end = free ? s : s - (s1 - s0) / n;
+        if (end > run) into.push_back({run, end});
+        run = -1;
+      }
+    }
+  };
   for (auto& l : lines) {
     ts.clear();
     cut.clear();
@@ -90,7 +142,7 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
       for (const SegTouch& q : per_seg)
         if (q.p1 - q.p0 > best->p1 - best->p0) best = &q;
       const bool grazing = best->angle < min_angle_deg;
-      if (grazing) cut.push_back({ts[a].s0, e});
+      if (grazing) cut_piece(l, cum, ts[a].s0, e, cut);
       a = b;
     }
     if (cut.empty()) { out.push_back(std::move(l)); continue; }

@@ -15,8 +15,11 @@ namespace curvy::detail {
 // outline ran elsewhere, can end on the outline running along it, a line of E^i can
 // meet a jag or a tip of a perimeter side on, and a connector can follow a perimeter:
 // each prints a long parallel contact under the perimeter (a scar, and a bond hard to
-// break) instead of a crossing. A cut piece lies under the object's perimeter, so no
-// support of the layer above rests on it and what is carried still stacks.
+// break) instead of a crossing. A cut piece lies under the object's perimeter, and
+// mostly nothing of the layer above rests on it; where the support of the layer above
+// does (`above`, its lines: within above_r of them, e.g. next to an overhang, where the
+// xy rule lets that support come within xy_gap_overhang of the object), it stays, so
+// the stack holds.
 //
 // A contact is judged as the analyzer judges a crossing (analysis/support_analysis.cpp,
 // crossings_of): per perimeter (one object path), the touching pieces of one line that
@@ -29,6 +32,7 @@ namespace curvy::detail {
 // overlapped for longer, and the graze stayed.) Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
 size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
-                   double min_piece_mm, std::vector<std::vector<Vec2d>>& lines);
+                   double min_piece_mm, const std::vector<std::vector<Vec2d>>* above, double above_r,
+                   std::vector<std::vector<Vec2d>>& lines);
 
 }  // namespace curvy::detail
