@@ -7,10 +7,13 @@
 
 namespace curvy {
 
-/// Named stage durations in seconds, in the order the stages ran.
+/// Named stage durations in seconds, in the order the stages ran (or started: some
+/// run side by side, so the durations may add up to more than the time taken).
 struct StageTimings {
   std::vector<std::pair<std::string, double>> stages;
+  double wall_s = 0;  ///< the time all of them took, when measured (0: their sum is)
   double total() const {
+    if (wall_s > 0) return wall_s;
     double t = 0;
     for (const auto& s : stages) t += s.second;
     return t;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -13,6 +14,8 @@
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/settings/schema.hpp"
 #include "curvy/toolpath/zigzag.hpp"
+
+#include <tbb/parallel_invoke.h>
 
 namespace curvy {
 
@@ -256,8 +259,26 @@ size_t Session::runs(Step step) const { return runs_[size_t(step)]; }
 
 void Session::ensure(Step step, const Progress& progress) {
   const unsigned need = with_dependencies(step);
+  auto wanted = [&](Step t) { return (need & (1u << size_t(t))) && !valid(t); };
   for (size_t t = 0; t < kSteps; ++t) {
-    if (!(need & (1u << t)) || valid(Step(t))) continue;
+    if (!wanted(Step(t))) continue;
+    // The object's toolpaths and the support regions both read only the slices: made
+    // side by side, each fills the cores the other leaves idle (the regions' top-down
+    // column chain is serial). The progress callback is called from one of them at a time.
+    if (Step(t) == Step::ObjectToolpaths && wanted(Step::SupportRegions)) {
+      std::mutex report_mutex;
+      Progress one_at_a_time = progress;
+      if (progress.report)
+        one_at_a_time.report = [&report_mutex, &progress](std::string_view stage, double fraction) {
+          std::lock_guard lock(report_mutex);
+          progress.report(stage, fraction);
+        };
+      tbb::parallel_invoke([&] { run_step(Step::ObjectToolpaths, one_at_a_time); },
+                           [&] { run_step(Step::SupportRegions, one_at_a_time); });
+      ++runs_[size_t(Step::ObjectToolpaths)];
+      ++runs_[size_t(Step::SupportRegions)];
+      continue;
+    }
     run_step(Step(t), progress);
     ++runs_[t];
   }

@@ -1,5 +1,6 @@
 #include "curvy/pipeline/slice_job.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <sstream>
 
@@ -117,6 +118,7 @@ SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings&
 SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
                              const std::filesystem::path& out_gcode, const Progress& progress,
                              const SliceJobOptions& job) {
+  const auto started = std::chrono::steady_clock::now();
   validate_settings(settings);
   check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
@@ -149,6 +151,9 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
   // One "gcode" stage, as before the session: making the text and writing it.
   if (g.stages.size() == 2 && g.stages[0].first == "gcode") g.stages = {{"gcode", g.total()}};
   add_timings(r.timings, g);
+  // The object's toolpaths and the support regions run side by side (Session::ensure):
+  // the job's time is its wall clock, not the stages' sum.
+  r.timings.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   r.gcode = gcode->stats;
   return r;
 }
