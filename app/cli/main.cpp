@@ -1,5 +1,7 @@
 // curvy: command-line front end. Arguments -> Settings -> pipeline; no
 // algorithms here. Exit codes: 0 ok, 1 bad input or settings, 2 internal error.
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "commands.hpp"
@@ -21,6 +23,14 @@ int main(int argc, char** argv) {
       add_saliency_command(app),
       add_render_command(app),
   };
+  // The slicer's big buffers (a layer's fields and grids, the G-code text and its
+  // moves, Clipper's edge tables) are made and freed over and over; above glibc's
+  // default mmap threshold each one is mapped afresh and faulted in page by page
+  // (4.5% of the bunny's samples were the kernel's page faults). Keep freed memory in
+  // the process and grow the heap in big steps instead (as curvy-studio does for Mesa).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   curvy::install_signal_cleanup();  // a signal while writing removes the temporary files
   try {
     app.parse(argc, argv);
