@@ -2,13 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <utility>
 
 #include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy::detail {
+
+namespace {
+
+/// The point of polyline l at arc length s (cum: its vertices' arc lengths).
+Vec2d point_at(const std::vector<Vec2d>& l, const std::vector<double>& cum, double s) {
+  const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
+  if (k == 0) return l.front();
+  if (k >= l.size()) return l.back();
+  const double seg = cum[k] - cum[k - 1];
+  return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
+}
+
+}  // namespace
 
 size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
                    double min_piece_mm, const std::vector<std::vector<Vec2d>>* above, double above_r,
@@ -65,13 +78,7 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
   constexpr double kStepMm = 0.05;
   auto cut_piece = [&](const std::vector<Vec2d>& l, const std::vector<double>& cum, double s0, double s1,
                        std::vector<std::pair<double, double>>& into) {
-    auto at = [&](double s) {
-      const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-      if (k == 0) return l.front();
-      if (k >= l.size()) return l.back();
-      const double seg = cum[k] - cum[k - 1];
-      return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
-    };
+    auto at = [&](double s) { return point_at(l, cum, s); };
     if (!above || above->empty()) {
       into.push_back({s0, s1});
       return;
@@ -115,13 +122,7 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
     std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) {
       return x.perim != y.perim ? x.perim < y.perim : x.s0 < y.s0;
     });
-    auto at = [&](double s) {  // the point at arc length s
-      const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-      if (k == 0) return l.front();
-      if (k >= l.size()) return l.back();
-      const double seg = cum[k] - cum[k - 1];
-      return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
-    };
+    auto at = [&](double s) { return point_at(l, cum, s); };
     for (size_t a = 0; a < ts.size();) {
       double e = ts[a].s1;
       size_t b = a;
