@@ -119,9 +119,23 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
     for (const auto& q : c) EXPECT_NEAR(q.y, 8.0, 1e-6);
   // A perimeter that runs along the edge where one line bends along it (meets it at a
   // shallow angle): the connector along it is refused too.
-  const std::vector<Polyline> shallow{{{5, 0}, {5.1, 0.1}, {6, 0.15}, {6, 8}}, {{8, 0}, {8, 8}}};
+  // (Their other ends lie 10 mm apart on the top edge, too far to join: the bottom
+  // connector is the only one possible at all.)
+  const std::vector<Polyline> shallow{{{5, 0}, {5.1, 0.1}, {6, 0.15}, {6, 10}}, {{8, 0}, {8, 5}, {16, 5}, {16, 10}}};
+  const ConnectResult shallow_free = connect_streamlines(shallow, dom, pipeline_connect_options(JoinMethod::Global));
+  EXPECT_GT(along_bottom(shallow_free), 0u) << "without keep_clear the bottom ends join along the edge";
   const ConnectResult refused = connect_streamlines(shallow, dom, opt);
   check_connectors(shallow, dom, refused, "shallow");
   EXPECT_GT(refused.kept_clear, 0u);
   EXPECT_EQ(along_bottom(refused), 0u);
+  // Nor where a line stops short of the perimeter (which the connector would then be
+  // all that carries): a parallel contact is refused there too.
+  // (As above, only the bottom connector is possible.)
+  const std::vector<Polyline> short_of{{{5, 0.3}, {5, 10}}, {{6.5, 0}, {6.5, 5}, {15, 5}, {15, 10}}};
+  const ConnectResult short_free = connect_streamlines(short_of, dom, pipeline_connect_options(JoinMethod::Global));
+  EXPECT_GT(along_bottom(short_free), 0u) << "without keep_clear the ends at the bottom join";
+  const ConnectResult short_clear = connect_streamlines(short_of, dom, opt);
+  check_connectors(short_of, dom, short_clear, "stops short");
+  EXPECT_EQ(along_bottom(short_clear), 0u);
+  EXPECT_GT(short_clear.kept_clear, 0u);
 }

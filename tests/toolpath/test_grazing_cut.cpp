@@ -67,3 +67,22 @@ TEST(GrazingCut, KeepsWhatTheLayerAboveRestsOn) {
   EXPECT_NEAR(lines[1].front().x, 6.0 - w, 0.1);
   EXPECT_NEAR(lines[1].back().x, 12.0, 1e-9);
 }
+
+TEST(GrazingCut, JudgesEachPerimeterOnItsOwn) {
+  // Two carried layers' perimeters at one place: A (layer i+1) runs along x = 6 and the
+  // line crosses it at 90 degrees; B (layer i+2) runs along y = 5.1 beside the line's
+  // first part. Judged together, the crossing of A touches longest along one segment
+  // and hid the graze of B; judged per perimeter, B's piece goes and the crossing of A
+  // stays.
+  const std::vector<std::vector<Vec2d>> perims{{{6, 0}, {6, 10}}, {{2, 5.1}, {6.5, 5.1}}};
+  const double r = 0.45;
+  std::vector<std::vector<Vec2d>> lines{walk({0, 5}, {12, 5}, 0.2)};
+  EXPECT_EQ(detail::cut_grazing(perims, r, 30, 0.4, nullptr, 0.4, lines), 1u);
+  ASSERT_EQ(lines.size(), 2u);
+  // What is within r of B (x from about 1.6 to 6.9) is cut, the crossing of A included
+  // (it lies inside that piece); the rest of the line stays on both sides.
+  EXPECT_NEAR(lines[0].front().x, 0.0, 1e-9);
+  EXPECT_NEAR(lines[0].back().x, 2.0 - std::sqrt(r * r - 0.01), 0.05);
+  EXPECT_NEAR(lines[1].front().x, 6.5 + std::sqrt(r * r - 0.01), 0.05);
+  EXPECT_NEAR(lines[1].back().x, 12.0, 1e-9);
+}

@@ -8,9 +8,6 @@ using namespace ClipperLib;
 
 namespace {
 
-// Offsets round arcs to this chord error; 5 um is invisible in a 0.4 mm bead
-// and keeps vertex counts small (Clipper's default 0.25 units would be 0.25 um).
-
 void add_expolygons(Clipper& c, const ExPolygons& es, PolyType type) {
   for (const auto& e : es) {
     if (e.contour.size() >= 3) c.AddPath(e.contour, type, true);

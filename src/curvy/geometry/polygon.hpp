@@ -84,7 +84,9 @@ Paths difference_polylines(const Paths& lines, const ExPolygons& clip);
 // ---- offsets ---------------------------------------------------------------
 /// Offset by delta_mm (negative shrinks), miter joins with limit 3 (as slicers
 /// use for perimeters: corners stay sharp but spikes are cut). Round joins follow
-/// the arc to within arc_tolerance_mm (Clipper's ArcTolerance; the chords lie inside it).
+/// the arc to within arc_tolerance_mm (Clipper's ArcTolerance; the chords lie inside
+/// it). The default, 5 um, is invisible in a 0.4 mm bead and keeps vertex counts small
+/// (Clipper's default 0.25 units would be 0.25 um).
 constexpr double kArcToleranceMm = 0.005;
 ExPolygons offset_ex(const ExPolygons& es, double delta_mm, ClipperLib::JoinType join = ClipperLib::jtMiter,
                      double miter_limit = 3.0, double arc_tolerance_mm = kArcToleranceMm);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
-#include <mutex>
+#include <exception>
 #include <optional>
 #include <sstream>
 
@@ -264,17 +264,26 @@ void Session::ensure(Step step, const Progress& progress) {
     if (!wanted(Step(t))) continue;
     // The object's toolpaths and the support regions both read only the slices: made
     // side by side, each fills the cores the other leaves idle (the regions' top-down
-    // column chain is serial). The progress callback is called from one of them at a time.
+    // column chain is serial). Only the toolpaths report progress (two stages reporting
+    // by turns would make a progress line flicker); both observe cancellation. An
+    // exception is caught in its branch and thrown after both have stopped: let into
+    // TBB, it would cancel the other branch's loops, which would then return early and
+    // store a partial result as valid.
     if (Step(t) == Step::ObjectToolpaths && wanted(Step::SupportRegions)) {
-      std::mutex report_mutex;
-      Progress one_at_a_time = progress;
-      if (progress.report)
-        one_at_a_time.report = [&report_mutex, &progress](std::string_view stage, double fraction) {
-          std::lock_guard lock(report_mutex);
-          progress.report(stage, fraction);
-        };
-      tbb::parallel_invoke([&] { run_step(Step::ObjectToolpaths, one_at_a_time); },
-                           [&] { run_step(Step::SupportRegions, one_at_a_time); });
+      Progress silent;
+      silent.cancel = progress.cancel;
+      std::exception_ptr failed[2];
+      auto guarded = [&](int k, Step s, const Progress& p) {
+        try {
+          run_step(s, p);
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+      };
+      tbb::parallel_invoke([&] { guarded(0, Step::ObjectToolpaths, progress); },
+                           [&] { guarded(1, Step::SupportRegions, silent); });
+      for (const auto& e : failed)
+        if (e) std::rethrow_exception(e);
       ++runs_[size_t(Step::ObjectToolpaths)];
       ++runs_[size_t(Step::SupportRegions)];
       continue;

@@ -182,6 +182,7 @@ struct Prep {
 struct LayerState {
   std::shared_ptr<const Lines> lines;  // trimmed to S^i: what the layer joined
   std::shared_ptr<const Lines> carry;  // what the layer below carries: those lines and the thin parts' centrelines
+  std::shared_ptr<const Lines> above;  // the carry of layer i+1 the paths were cut against (join_layer's grazing cut)
   std::shared_ptr<const std::vector<PathGroup>> groups;
   CurvyLayerReport rep;
   std::shared_ptr<const CurvyLayerDebug> debug;
@@ -193,7 +194,10 @@ struct Placed {
   size_t i = 0;
   Lines lines;                         // trimmed to S^i (place_layer's output)
   std::shared_ptr<const Lines> shared; // the same, shared with the carry-over and the cache
-  std::shared_ptr<const Lines> carry;  // `shared` and the centrelines of the thin parts: what the layer below carries
+  // `shared` and the centrelines of the thin parts: what the layer below carries. (Pieces the
+  // grazing cut after joining takes out of this layer's paths are still carried: the layer
+  // below then holds up a little more than this one prints, never less.)
+  std::shared_ptr<const Lines> carry;
   std::shared_ptr<const Lines> above;  // the carry of S^{i+1} (what the grazing cut must leave resting on this layer)
   std::vector<Streamline> streamlines; // before trimming (debug)
   CurvyLayerReport rep;
@@ -268,7 +272,9 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   return p;
 }
 
-// Gaps under the object, measured on the lines as printed.
+// Gaps under the object, measured on the layer's lines as placed and trimmed: before
+// joining, so without the connectors and without what the grazing cut after joining
+// takes out (a few pieces along perimeters; the figures lean optimistic by that much).
 void measure_gaps(const LayerFields& p, const Lines& trimmed, double d_max, double cell_mm, CurvyLayerReport& rep) {
   std::vector<Streamline> as_printed(trimmed.size());
   for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
@@ -414,6 +420,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   auto state = std::make_shared<LayerState>();
   state->lines = r.shared;
   state->carry = r.carry;
+  state->above = r.above;
   if (!p.inner.empty()) measure_gaps(p, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
   const Lines* joined = r.shared.get();
   Lines outside_interface;
@@ -762,7 +769,10 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                     out->carry = std::make_shared<const Lines>(std::move(down));
                   }
                   carry_changed = !cached || !cached->lines || *cached->lines != *out->shared;
-                  out->join = carry_changed || want_debug[i];
+                  // The same lines make the same paths only if the layer above's carry, which
+                  // the grazing cut after joining leaves alone, is the one they were cut against
+                  // (lines_now holds a new pointer whenever a layer's carry changes).
+                  out->join = carry_changed || want_debug[i] || (cached && cached->above != out->above);
                   if (carry_changed) {
                     lines_now[i] = out->carry;
                   } else if (!out->join) {

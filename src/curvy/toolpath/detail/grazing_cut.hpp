@@ -16,10 +16,11 @@ namespace curvy::detail {
 // meet a jag or a tip of a perimeter side on, and a connector can follow a perimeter:
 // each prints a long parallel contact under the perimeter (a scar, and a bond hard to
 // break) instead of a crossing. A cut piece lies under the object's perimeter, and
-// mostly nothing of the layer above rests on it; where the support of the layer above
-// does (`above`, its lines: within above_r of them, e.g. next to an overhang, where the
-// xy rule lets that support come within xy_gap_overhang of the object), it stays, so
-// the stack holds.
+// mostly nothing of the layer above rests on it; where the lines of the layer above do
+// (`above`, its lines and thin parts' centrelines: within above_r of them, e.g. next to
+// an overhang, where the xy rule lets that support come within xy_gap_overhang of the
+// object), it stays, so the carried lines stack. (The layer above's connectors are not
+// in `above`: they are joined afresh on every layer and not carried, Sec. 3.4.3.)
 //
 // A contact is judged as the analyzer judges a crossing (analysis/support_analysis.cpp,
 // crossings_of): per perimeter (one object path), the touching pieces of one line that
