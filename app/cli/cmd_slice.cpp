@@ -72,7 +72,7 @@ int run_slice(const SliceArgs& a) {
     std::printf("  sliced in %.2f s (", r.timings.total());
     for (size_t i = 0; i < r.timings.stages.size(); ++i)
       std::printf("%s%s %.2f", i ? ", " : "", r.timings.stages[i].first.c_str(), r.timings.stages[i].second);
-    std::printf(")\n");
+    std::printf(")%s\n", r.timings.wall_s > 0 ? "; toolpaths and support_regions run side by side" : "");
     if (r.has_curvy && r.curvy.layers.empty()) {
       std::printf("  curvy supports: none needed (no face overhangs more than support.overhang_angle_deg)\n");
     } else if (r.has_curvy) {
