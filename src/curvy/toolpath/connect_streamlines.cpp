@@ -336,14 +336,8 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   }
   // Connectors along the carried perimeters (ConnectOptions::keep_clear).
   if (opt.keep_clear && !opt.keep_clear->empty()) {
-    struct KSeg { Vec2d a, b; };
-    std::vector<KSeg> ks;
-    for (const auto& pl : *opt.keep_clear)
-      for (size_t k = 1; k < pl.size(); ++k)
-        if (norm(pl[k] - pl[k - 1]) > 1e-9) ks.push_back({pl[k - 1], pl[k]});
-    std::vector<uint32_t> ids(ks.size());
-    std::iota(ids.begin(), ids.end(), 0u);
-    const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
+    const auto& ks = opt.keep_clear->segments;
+    const geo::SegmentGrid& grid = opt.keep_clear->grid;
     const double r = opt.keep_clear_radius_mm;
     auto runs_along = [&](const Candidate& c) {
       for (size_t k = 1; k < c.pts.size(); ++k) {
@@ -352,7 +346,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
         if (len < 1e-9) continue;
         bool hit = false;
         grid.visit(a, b, r, [&](uint32_t id) {
-          const KSeg& s = ks[id];
+          const auto& s = ks[id];
           if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt.keep_clear_min_angle_deg) return false;
           const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
           return hit = iv && (iv->t1 - iv->t0) * len > opt.keep_clear_contact_mm;

@@ -172,9 +172,9 @@ struct Prep {
   /// D^i on f's grid (empty when the layer has no inner region); shared with the cache,
   /// which keeps it while the layer's slab of Q does not change.
   std::shared_ptr<const std::vector<float>> D = std::make_shared<const std::vector<float>>();
-  /// The perimeters of the object layers i+1 .. t_layer(i): what cut_grazing cuts at and
-  /// the connectors keep clear of (made once, read by both stages).
-  std::vector<std::vector<Vec2d>> perimeters;
+  /// The perimeters of the object layers i+1 .. t_layer(i), indexed: what cut_grazing cuts
+  /// at and the connectors keep clear of (made once, read by both stages).
+  detail::PolylineSegments perimeters;
   bool run = true;  // false: the layer keeps its cached result (incremental runs)
 };
 
@@ -210,6 +210,9 @@ struct Setup {
   const SupportResult& support;
   const CurvyOptions& opt;
   double w = 0, d_max = 0, d_min = 0;
+  /// Centreline distance at which a support bead touches a perimeter bead (and a little
+  /// more): the grazing cut's and the keep-clear test's contact radius.
+  double contact_r = 0;
   int gap = 0;
   FieldOptions fopt;
   StreamlineOptions sopt;
@@ -222,8 +225,9 @@ struct Setup {
 constexpr bool kKeepFields = true;
 
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
-  Setup su{support, opt, 0, 0, 0, 0, {}, {}, {}};
+  Setup su{support, opt, 0, 0, 0, 0, 0, {}, {}, {}};
   su.w = opt.print.width_mm;
+  su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
   su.d_min = std::clamp(opt.d_min_ratio, 0.01, 1.0) * su.d_max;
   su.gap = support.top_gap_layers;
@@ -371,8 +375,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
     trimmed.push_back(std::move(l));
   }
   if (opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
-    const double r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
-    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, r, opt.grazing_min_angle_deg, kMinCarriedMm, carry, su.w, trimmed);
+    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, su.contact_r, opt.grazing_min_angle_deg, kMinCarriedMm, carry, su.w, trimmed);
     if (out.rep.grazing_cut > 0) {
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
@@ -438,7 +441,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   ConnectOptions copt = su.copt;
   if (opt.connectors_clear_perimeters) {
     copt.keep_clear = &r.prep->perimeters;
-    copt.keep_clear_radius_mm = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
+    copt.keep_clear_radius_mm = su.contact_r;
   }
   copt.grid = &p.g;
   copt.under_object = &p.in_e;
@@ -455,7 +458,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   r.rep.paths_joined = cr.paths.size();
   if (opt.grazing_min_angle_deg > 0 && !r.prep->perimeters.empty()) {
     uncut = cr.paths;
-    const size_t cut = detail::cut_grazing(r.prep->perimeters, (su.w + opt.perimeter_width_mm) / 2 + 0.02,
+    const size_t cut = detail::cut_grazing(r.prep->perimeters, su.contact_r,
                                            opt.grazing_min_angle_deg, kMinCarriedMm, r.above.get(), su.w, cr.paths);
     r.rep.grazing_cut += cut;
     if (cut == 0) uncut.clear();
@@ -541,7 +544,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
     d->O = geo::offset_ex(L.E, -opt.transition_width_mm);
     d->lines = std::move(r.streamlines);
     d->printed_lines = lines;
-    if (copt.keep_clear) d->keep_clear = *copt.keep_clear;
+    if (copt.keep_clear) d->keep_clear = copt.keep_clear->polylines;
     d->keep_clear_radius_mm = copt.keep_clear_radius_mm;
     d->connectors = std::move(cr.connectors);
     state->debug = std::move(d);
@@ -723,11 +726,14 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                   }
                   // `layers` holds the object's paths only while the pattern is made (the
                   // support is inserted afterwards).
-                  if (!pr->f->inner.empty() && (opt.grazing_min_angle_deg > 0 || opt.connectors_clear_perimeters))
+                  if (!pr->f->inner.empty() && (opt.grazing_min_angle_deg > 0 || opt.connectors_clear_perimeters)) {
+                    std::vector<std::vector<Vec2d>> perims;
                     for (size_t t = i + 1; t <= su.t_layer(i) && t < layers.size(); ++t) {
                       auto v = object_perimeters(layers[t]);
-                      std::move(v.begin(), v.end(), std::back_inserter(pr->perimeters));
+                      std::move(v.begin(), v.end(), std::back_inserter(perims));
                     }
+                    pr->perimeters = detail::PolylineSegments(std::move(perims));
+                  }
                   return std::shared_ptr<const Prep>(pr);
                 }) &
             tbb::make_filter<std::shared_ptr<const Prep>, std::shared_ptr<Placed>>(

@@ -6,7 +6,6 @@
 #include <memory>
 #include <utility>
 
-#include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy::detail {
 
@@ -23,18 +22,10 @@ Vec2d point_at(const std::vector<Vec2d>& l, const std::vector<double>& cum, doub
 
 }  // namespace
 
-size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
-                   double min_piece_mm, const std::vector<std::vector<Vec2d>>* above, double above_r,
-                   std::vector<std::vector<Vec2d>>& lines) {
-  struct KSeg { Vec2d a, b; uint32_t perim; };
-  std::vector<KSeg> ks;
-  for (uint32_t p = 0; p < perims.size(); ++p)
-    for (size_t k = 1; k < perims[p].size(); ++k)
-      if (norm(perims[p][k] - perims[p][k - 1]) > 1e-9) ks.push_back({perims[p][k - 1], perims[p][k], p});
-  if (ks.empty()) return 0;
-  std::vector<uint32_t> ids(ks.size());
-  for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
-  const geo::SegmentGrid grid(ks, std::move(ids), 1.0);
+size_t cut_grazing(const PolylineSegments& perims, double r, double min_angle_deg, double min_piece_mm,
+                   const std::vector<std::vector<Vec2d>>* above, double above_r, std::vector<std::vector<Vec2d>>& lines) {
+  if (perims.empty()) return 0;
+  const auto& ks = perims.segments;
   struct Touch {
     uint32_t perim, seg;
     double s0, s1;  ///< arc lengths on the line
@@ -54,22 +45,14 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
   std::vector<Touch> ts;
   std::vector<std::pair<double, double>> cut;
   // The support of the layer above, which what is cut must not leave hanging: a piece
-  // within above_r of one of its lines stays (built when the first cut needs it).
-  struct ASeg { Vec2d a, b; };
-  std::vector<ASeg> above_segs;
-  std::unique_ptr<geo::SegmentGrid> above_grid;
+  // within above_r of one of its lines stays (indexed when the first cut needs it).
+  std::unique_ptr<PolylineSegments> above_index;
   auto under_above = [&](Vec2d q) {
     if (!above || above->empty()) return false;
-    if (!above_grid) {
-      for (const auto& al : *above)
-        for (size_t k = 1; k < al.size(); ++k) above_segs.push_back({al[k - 1], al[k]});
-      std::vector<uint32_t> aid(above_segs.size());
-      for (uint32_t k = 0; k < aid.size(); ++k) aid[k] = k;
-      above_grid = std::make_unique<geo::SegmentGrid>(above_segs, std::move(aid), 1.0);
-    }
+    if (!above_index) above_index = std::make_unique<PolylineSegments>(*above);
     bool hit = false;
-    above_grid->visit(q, q, above_r, [&](uint32_t id) {
-      return hit = geo::segment_distance(q, q, above_segs[id].a, above_segs[id].b) <= above_r;
+    above_index->grid.visit(q, q, above_r, [&](uint32_t id) {
+      return hit = geo::segment_distance(q, q, above_index->segments[id].a, above_index->segments[id].b) <= above_r;
     });
     return hit;
   };
@@ -105,14 +88,14 @@ size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, doub
       const Vec2d a = l[k - 1], b = l[k];
       const double len = cum[k] - cum[k - 1];
       if (len < 1e-9) continue;
-      grid.visit(a, b, r, [&](uint32_t id) {
+      perims.grid.visit(a, b, r, [&](uint32_t id) {
         const auto iv = geo::capsule_interval(a, b, ks[id].a, ks[id].b, r);
         if (!iv) return;
         // How long the perimeter segment touches the line's: along the perimeter.
         const auto on_perim = geo::capsule_interval(ks[id].a, ks[id].b, a, b, r);
         if (!on_perim) return;
         const double slen = norm(ks[id].b - ks[id].a);
-        ts.push_back({ks[id].perim, id, cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, on_perim->t0 * slen,
+        ts.push_back({ks[id].polyline, id, cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, on_perim->t0 * slen,
                       on_perim->t1 * slen, geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
       });
     }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "curvy/core/vec.hpp"
+#include "curvy/toolpath/detail/polyline_segments.hpp"
 
 namespace curvy::detail {
 
@@ -32,8 +33,7 @@ namespace curvy::detail {
 // perimeter took the angle of the steep segment next to the jag, which its end cap
 // overlapped for longer, and the graze stayed.) Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
-size_t cut_grazing(const std::vector<std::vector<Vec2d>>& perims, double r, double min_angle_deg,
-                   double min_piece_mm, const std::vector<std::vector<Vec2d>>* above, double above_r,
-                   std::vector<std::vector<Vec2d>>& lines);
+size_t cut_grazing(const PolylineSegments& perims, double r, double min_angle_deg, double min_piece_mm,
+                   const std::vector<std::vector<Vec2d>>* above, double above_r, std::vector<std::vector<Vec2d>>& lines);
 
 }  // namespace curvy::detail
