@@ -496,7 +496,11 @@ void App::write_stats(const fs::path& path) const {
                           {"contact_length_mm", s.contact.contact_length_mm},
                           {"contact_area_mm2", s.contact.contact_area_mm2},
                           {"contact_high_q_mm2", s.contact.high_q_area_mm2},
-                          {"contact_layers", s.contact.contact_layers}};
+                          {"contact_layers", s.contact.contact_layers},
+                          {"support_time_s", s.print.support_time_s},
+                          {"support_paths_per_layer", s.paths.paths_per_layer()},
+                          {"support_mean_path_mm", s.paths.mean_path_mm()},
+                          {"support_short_length_fraction", s.paths.short_fraction()}};
   };
   const std::string mode = p->mode == SupportMode::Zigzag ? "zigzag" : "curvy";
   nlohmann::json j = {{"mode", mode},

@@ -626,6 +626,7 @@ void Document::start_generate() {
     PatternStats stats;
     stats.print = print_figures(gcode->stats, go);
     stats.contact = support_contact(regions->support, pattern->groups, mesh, *q);
+    stats.paths = support_path_figures(pattern->groups);
     stats.ready = true;
 
     // 3. The baseline zigzag over the same regions (kept while they and the settings stay:
@@ -643,6 +644,7 @@ void Document::start_generate() {
       }
       baseline.print = print_figures(engine->baseline.stats, go);
       baseline.contact = support_contact(regions->support, engine->baseline.paths->groups, mesh, *q);
+      baseline.paths = support_path_figures(engine->baseline.paths->groups);
     }
     std::array<size_t, kSteps> runs{};
     for (size_t k = 0; k < kSteps; ++k) runs[k] = session.runs(Step(k));

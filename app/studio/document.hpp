@@ -51,6 +51,7 @@ struct PatternStats {
   bool ready = false;     ///< false until the G-code (and for the baseline its zigzag) is written
   PrintFigures print;     ///< support material, total material, the G-code's time estimate
   SupportContact contact; ///< support contact area, and the part on Q > 0.5
+  SupportPathFigures paths;  ///< how the support is broken up: paths per layer, stubs
 };
 
 /// The result of the last generation, for the 3D view, the layer slider and the stats panel.

@@ -428,6 +428,13 @@ void App::draw_stats_table(const SupportPreview& p) {
   row("total (g)", "all filament of the print", "%.1f", c.print.total_filament_g, z.print.total_filament_g);
   row("time (min)", "the G-code's own print time estimate", "%.0f", c.print.print_time_s / 60,
       z.print.print_time_s / 60);
+  row("support time (min)", "the support's part of the estimate: its extrusion and the travel into each path", "%.0f",
+      c.print.support_time_s / 60, z.print.support_time_s / 60);
+  row("paths per layer", "support paths per support layer; each one costs a travel move", "%.1f",
+      c.paths.paths_per_layer(), z.paths.paths_per_layer());
+  row("mean path (mm)", "mean length of a support path", "%.1f", c.paths.mean_path_mm(), z.paths.mean_path_mm());
+  row("in stubs (%)", "share of the support length in paths shorter than 3 mm (free-standing fins)", "%.1f",
+      100 * c.paths.short_fraction(), 100 * z.paths.short_fraction());
   row("contact (mm²)", "support bead area the object rests on (support paths in E^i, times their width)", "%.0f",
       c.contact.contact_area_mm2, z.contact.contact_area_mm2);
   row("on Q>0.5 (mm²)", "the part of the contact under surfaces painted high quality (Q > 0.5)", "%.0f",

@@ -32,6 +32,32 @@ TEST(AnalysisCli, AnalyzeJsonOnPeerGcode) {
   }
 }
 
+// Our own G-code read back: the analysis' time estimate (from the file's M201/M204/M205)
+// is the writer's, and the support's fragmentation figures are there for every slicer.
+TEST(AnalysisCli, TimeOfOurOwnGcodeIsTheWritersAndFragmentationIsReported) {
+  const fs::path dir = curvy::test::temp_dir("analysis_cli_time");
+  const std::string model = (curvy::test::shared_models_dir() / "u_overhang.obj").string();
+  const Result s = run("slice " + model + " -q --set support.mode=curvy -o " + (dir / "u.gcode").string() +
+                       " --stats " + (dir / "u.json").string());
+  ASSERT_EQ(s.code, 0) << s.out;
+  const auto stats = nlohmann::json::parse(curvy::test::read_file(dir / "u.json"));
+  const Result r = run("analyze " + (dir / "u.gcode").string() + " --json", false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const double ours = stats["print_time_s"].get<double>(), read = j["total"]["time_s"].get<double>();
+  EXPECT_NEAR(read, ours, 0.01 * ours);
+  EXPECT_GT(j["support_paths_per_layer"].get<double>(), 0);
+  EXPECT_GT(j["support_mean_path_mm"].get<double>(), 0);
+  const double support_time =
+      j["total"]["support"]["time_s"].get<double>() + j["total"]["support"]["travel_time_s"].get<double>();
+  EXPECT_NEAR(j["support_time_fraction"].get<double>(), support_time / read, 1e-3);
+  EXPECT_GT(j["total"]["support"]["travels"].get<int>(), 0);
+  const Result peer = run("analyze " + (kData / "prusa_u.gcode").string(), false);
+  ASSERT_EQ(peer.code, 0) << peer.out;
+  EXPECT_NE(peer.out.find("per support layer"), std::string::npos) << peer.out;
+  EXPECT_NE(peer.out.find("moves into support paths"), std::string::npos) << peer.out;
+}
+
 TEST(AnalysisCli, TableAndDmax) {
   const Result r = run("analyze " + (kData / "prusa_u.gcode").string() + " --d-max 0.5 --layers");
   ASSERT_EQ(r.code, 0) << r.out;

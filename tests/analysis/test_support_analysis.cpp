@@ -492,5 +492,41 @@ INSTANTIATE_TEST_SUITE_P(Peers, PeerFixture,
                          ::testing::Values(PeerCase{"prusa_u.gcode", 2.0}, PeerCase{"cura_u.gcode", 0.8}),
                          [](const auto& i) { return std::string(i.param.file).substr(0, 5); });
 
+// How the support is broken up: paths per support layer, stubs under short_path_mm,
+// travel moves into support paths and the support's share of the estimated time.
+TEST(SupportAnalysis, FragmentationFigures) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  b.path(0, 0, 10, 0);           // 10 mm, after a travel of 0 mm from the origin: no travel
+  b.path(0, 2, 1, 2);            // 1 mm stub, travel from (10, 0): sqrt(100 + 4)
+  b.path(0, 4, 2, 4);            // 2 mm stub, travel sqrt(1 + 4)
+  b.layer(0.4).type("Support material").width(0.4);
+  b.path(2, 4, 2, 24);           // 20 mm, no travel (it starts where the last one ended)
+  b.type("External perimeter").width(0.45).path(0, 30, 10, 30);
+  const SupportAnalysis a = analyze(b);
+  const SupportLayerFigures& t = a.total;
+  EXPECT_EQ(a.support_layers, 2u);
+  EXPECT_EQ(t.support_paths, 4u);  // a path never continues into the next layer
+  EXPECT_EQ(t.short_support_paths, 2u);
+  EXPECT_NEAR(t.short_support_length_mm, 3.0, kTol);
+  EXPECT_EQ(t.support_travels, 2u);
+  EXPECT_NEAR(t.support_travel_mm, std::sqrt(104.0) + std::sqrt(5.0), 1e-4);
+  const SupportFragmentation f = support_fragmentation(a);
+  EXPECT_NEAR(f.paths_per_layer, 2.0, kTol);
+  EXPECT_NEAR(f.mean_path_mm, 33.0 / 4, kTol);
+  EXPECT_NEAR(f.short_length_fraction, 3.0 / 33, kTol);
+  // Times: every move's time is somewhere; the support's paths and their travels are part of it.
+  EXPECT_GT(t.support_time_s, 33.0 / 30);  // 30 mm/s (F1800) at best
+  EXPECT_GT(t.support_travel_time_s, 0);
+  EXPECT_GT(t.time_s, t.support_time_s + t.support_travel_time_s);
+  EXPECT_GT(f.time_fraction, 0.5);
+  EXPECT_LT(f.time_fraction, 1.0);
+  const nlohmann::json j = nlohmann::json::parse(support_analysis_json(a));
+  EXPECT_EQ(j["total"]["support"]["short_paths"], 2);
+  EXPECT_EQ(j["total"]["support"]["travels"], 2);
+  EXPECT_NEAR(j["support_paths_per_layer"].get<double>(), 2.0, 1e-4);
+  EXPECT_NEAR(j["support_short_length_fraction"].get<double>(), 3.0 / 33, 1e-4);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -80,5 +80,28 @@ TEST(Estimate, RetractionAndZMovesAreTimedAtTheirFeed) {
   EXPECT_EQ(estimate_time_s({{{10, 0, 0}, 0, 0}}, {1000, 8}), 0);
 }
 
+// Per-move times are the planner's own split: they sum to the total, and a move's share
+// follows its kinematics (the travel between two extrusions at its own acceleration).
+TEST(Estimate, MoveTimesSumToTheTotalAndTravelsUseTheirAcceleration) {
+  const std::vector<TimedMove> moves = {{{10, 0, 0}, 0.5, 50}, {{0, 0, 0}, -0.8, 35}, {{0, 20, 0}, 0, 150},
+                                        {{0, 0, 0}, 0.8, 35},  {{10, 0, 0}, 0.5, 50}};
+  KinematicLimits lim{1000, 8};
+  lim.travel_accel_mm_s2 = 2000;
+  const std::vector<double> t = estimate_move_times_s(moves, lim);
+  ASSERT_EQ(t.size(), moves.size());
+  double sum = 0;
+  for (double x : t) sum += x;
+  EXPECT_NEAR(sum, estimate_time_s(moves, lim), 1e-12);
+  // Each move here is its own chain (retractions stop the head): from rest to rest.
+  EXPECT_NEAR(t[0], trapezoid_time_s(10, 0, 50, 0, 1000), 1e-12);
+  EXPECT_NEAR(t[2], trapezoid_time_s(20, 0, 150, 0, 2000), 1e-12);
+  EXPECT_NEAR(t[4], t[0], 1e-12);
+  // The X/Y feedrate cap and the axes' acceleration cap slow the travel down.
+  lim.max_feedrate_mm_s = 100;
+  lim.axis_accel_mm_s2 = 500;
+  EXPECT_NEAR(estimate_move_times_s(moves, lim)[2], trapezoid_time_s(20, 0, 100, 0, 500), 1e-12);
+  EXPECT_NEAR(estimate_move_times_s(moves, lim)[0], trapezoid_time_s(10, 0, 50, 0, 500), 1e-12);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -391,5 +391,26 @@ TEST(GcodeReader, TruncatedAndCorruptedFilesParseOrThrowCurvyError) {
   parse_or_error(std::string("G1 X") + std::string(400, '9') + "\n");
 }
 
+// The machine limits of PrusaSlicer's header (and ours) reach the time estimate: M204 S sets
+// both accelerations, P and T then each their own, M201 caps them, M205 X/Y is the jerk.
+TEST(GcodeReader, MachineLimitsCommands) {
+  const ParsedGcode g = parse_gcode_text(
+      "M201 X900 Y800 Z500 E5000\nM203 X200 Y150 Z12\nM204 S1500\nM204 P1200 R1100 T1300\nM205 X9 Y10 Z0.2\n"
+      "G1 X10 F600\n");
+  const KinematicLimits lim = machine_limits_of(g);
+  EXPECT_EQ(lim.axis_accel_mm_s2, 800);
+  EXPECT_EQ(lim.max_feedrate_mm_s, 150);
+  EXPECT_EQ(lim.accel_mm_s2, 1200);
+  EXPECT_EQ(lim.travel_accel_mm_s2, 1300);
+  EXPECT_EQ(lim.retract_accel_mm_s2, 1100);
+  EXPECT_EQ(lim.jerk_mm_s, 9);
+  // Without limit commands the given ones stay.
+  const KinematicLimits given{700, 5};
+  const KinematicLimits same = machine_limits_of(parse_gcode_text("G1 X10 F600\n"), given);
+  EXPECT_EQ(same.accel_mm_s2, 700);
+  EXPECT_EQ(same.jerk_mm_s, 5);
+  EXPECT_EQ(same.axis_accel_mm_s2, 0);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -372,9 +372,12 @@ TEST(GcodeWriter, M73ProgressFollowsTheTimeEstimate) {
   EXPECT_NEAR(back.print_time_s, stats.print_time_s, 1e-6 * stats.print_time_s);
 }
 
-// The machine limits from the printer settings, before the start template, only when asked.
+// The machine limits from the printer settings, before the start template, unless turned
+// off; never M203, which viewers of foreign G-code read in mm/min.
 TEST(GcodeWriter, MachineLimitsFromThePrinterSettings) {
   GcodeOptions opt;
+  EXPECT_TRUE(opt.emit_limits);
+  opt.emit_limits = false;
   opt.start_template = "G28 ; start\n";
   std::ostringstream off;
   write_gcode(off, test::sample_layers(2, false), opt);
@@ -397,9 +400,9 @@ TEST(GcodeWriter, MachineLimitsFromThePrinterSettings) {
   };
   EXPECT_EQ(value("M201", 'X'), 1500);
   EXPECT_EQ(value("M201", 'Y'), 1500);
-  EXPECT_EQ(value("M203", 'X'), 250);
-  EXPECT_EQ(value("M203", 'Z'), 12);
+  EXPECT_EQ(t.find("M203"), std::string::npos);
   EXPECT_EQ(value("M204", 'P'), 1500);
+  EXPECT_EQ(value("M204", 'R'), 1500);
   EXPECT_EQ(value("M204", 'T'), 1500);
   EXPECT_EQ(value("M205", 'X'), 9);
   EXPECT_LT(t.find("\nM201 "), t.find("G28 ; start"));

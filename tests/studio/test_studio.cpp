@@ -235,6 +235,14 @@ TEST_F(StudioSession, StatsCompareCurvyWithTheZigzagBaseline) {
       EXPECT_LE(f.at("contact_high_q_mm2").get<double>(), f.at("contact_area_mm2").get<double>()) << pattern;
       EXPECT_LT(f.at("contact_area_mm2").get<double>(),
                 f.at("support_length_mm").get<double>() * 0.5) << pattern << ": contact is the top of the support only";
+      // How the support is broken up: shown for both, and the same as the path lengths say.
+      const double per_layer = f.at("support_paths_per_layer").get<double>(), mean = f.at("support_mean_path_mm").get<double>();
+      EXPECT_GE(per_layer, 1.0) << pattern;
+      EXPECT_GT(mean, 0.0) << pattern;
+      EXPECT_GE(f.at("support_short_length_fraction").get<double>(), 0.0) << pattern;
+      EXPECT_LE(f.at("support_short_length_fraction").get<double>(), 1.0) << pattern;
+      EXPECT_GT(f.at("support_time_s").get<double>(), 0.0) << pattern;
+      EXPECT_LT(f.at("support_time_s").get<double>(), f.at("print_time_s").get<double>()) << pattern;
     }
     EXPECT_LE(j->at("view_seconds").get<double>(), j->at("seconds").get<double>());
   }

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "curvy/gcode/stats.hpp"
 #include "curvy/gcode/writer.hpp"
 
 namespace curvy {
@@ -14,6 +15,10 @@ constexpr double kJoinTolMm = 1e-3;
 /// Moves shorter than this in XY (mm) are retractions or Z moves, not path segments.
 constexpr double kMinSegmentMm = 1e-6;
 constexpr double kDefaultFilamentMm = 1.75;
+/// LayerPathsBuilder::owner_ of a move that belongs to no path (yet), and of the moves
+/// before path p (kTravelInto - p).
+constexpr int64_t kTrailing = -1;
+constexpr int64_t kTravelInto = -2;
 
 }  // namespace
 
@@ -59,13 +64,18 @@ bool LayerPaths::has(PathRole r) const {
 }
 
 LayerPathsBuilder::LayerPathsBuilder(const LayerPathsOptions& opt, double filament_diameter_mm)
-    : opt_(opt), fil_area_(kPi * filament_diameter_mm * filament_diameter_mm / 4) {}
+    : opt_(opt), fil_area_(kPi * filament_diameter_mm * filament_diameter_mm / 4), lim_(opt.limits) {}
+
+void LayerPathsBuilder::command(const GcodeCommand& c) { apply_machine_limits(c, lim_); }
 
 void LayerPathsBuilder::move(const GcodeMove& m) {
   if (m.layer < 0) return;
+  timed_.push_back({m.to - m.from, m.e, m.feed_mm_s});
+  owner_.push_back(kTrailing);
   const double len = m.xy_length();
   if (!m.extrudes()) {
     if (len > kMinSegmentMm) open_ = false;  // travel breaks the path
+    pending_travel_mm_ += len;
     return;
   }
   if (len <= kMinSegmentMm) return;  // unretract, or a Z move that extrudes
@@ -77,8 +87,16 @@ void LayerPathsBuilder::move(const GcodeMove& m) {
     p.type = m.type;
     p.role = classify_feature(m.type);
     p.first_segment = static_cast<uint32_t>(L.segments.size());
+    p.travel_mm = pending_travel_mm_;
+    p.after_travel = pending_travel_mm_ > kMinSegmentMm;
     L.paths.push_back(std::move(p));
   }
+  // The moves since the last extrusion lead into this path (or continue it).
+  const auto path_index = static_cast<int64_t>(L.paths.size() - 1);
+  for (size_t k = pending_from_; k + 1 < owner_.size(); ++k) owner_[k] = extend ? path_index : kTravelInto - path_index;
+  owner_.back() = path_index;
+  pending_from_ = owner_.size();
+  pending_travel_mm_ = 0;
   LayerPath& p = L.paths.back();
   // A width from E needs the layer height, known when the layer ends.
   if (m.width_mm <= 0) pending_.push_back({static_cast<uint32_t>(L.segments.size()), m.e, len, m.height_mm});
@@ -103,6 +121,15 @@ LayerPaths LayerPathsBuilder::end_layer(double z_mm) {
     L.segments[w.segment].width_mm = std::clamp(w.e * fil_area_ / (w.len * hh), opt_.min_width_mm, opt_.max_width_mm);
   }
   pending_.clear();
+  const std::vector<double> t = estimate_move_times_s(timed_, lim_);
+  for (size_t k = 0; k < t.size(); ++k) {
+    L.time_s += t[k];
+    if (owner_[k] >= 0) L.paths[size_t(owner_[k])].time_s += t[k];
+    else if (owner_[k] <= kTravelInto) L.paths[size_t(kTravelInto - owner_[k])].travel_time_s += t[k];
+  }
+  timed_.clear();
+  owner_.clear();
+  pending_from_ = 0;
   for (LayerPath& p : L.paths) {
     const Vec2d s = L.segments[p.first_segment].a;
     const Vec2d e = L.segments[p.first_segment + p.segment_count - 1].b;
@@ -115,7 +142,9 @@ LayerPaths LayerPathsBuilder::end_layer(double z_mm) {
 std::vector<LayerPaths> extract_layer_paths(const ParsedGcode& g, const LayerPathsOptions& opt) {
   std::vector<LayerPaths> layers;
   layers.reserve(g.layer_z.size());
-  LayerPathsBuilder b(opt, filament_diameter_of(g, opt.filament_diameter_mm));
+  LayerPathsOptions o = opt;
+  o.limits = machine_limits_of(g, opt.limits);  // a parsed file's limits, wherever they stand
+  LayerPathsBuilder b(o, filament_diameter_of(g, opt.filament_diameter_mm));
   // Parsed moves come layer by layer; hand-made ones may not: then by layer, stably.
   std::vector<size_t> order(g.moves.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "curvy/core/vec.hpp"
+#include "curvy/gcode/estimate.hpp"
 #include "curvy/gcode/reader.hpp"
 #include "curvy/path/toolpaths.hpp"
 
@@ -42,6 +43,12 @@ struct LayerPath {
   bool closed = false;                            ///< ends where it starts (a loop)
   double length_mm = 0;
   double filament_mm = 0;  ///< E pushed by the run's moves (XY-moving extrusions only)
+  /// The moves between the previous extrusion and this path (travel, retraction, z-hop):
+  /// their XY length, whether they moved at all (a travel into this path), and their time.
+  double travel_mm = 0;
+  bool after_travel = false;
+  double travel_time_s = 0;
+  double time_s = 0;  ///< estimated time of the path's own moves (from the G-code's parsing only)
 };
 
 /// The paths of one layer, in print order.
@@ -51,6 +58,9 @@ struct LayerPaths {
   double height_mm = 0;  ///< layer thickness used for widths derived from E
   std::vector<PathSegment> segments;
   std::vector<LayerPath> paths;
+  /// Estimated time of every move of the layer (its paths, the travels into them and the
+  /// moves after its last path); 0 for layers made from toolpaths.
+  double time_s = 0;
   bool has(PathRole r) const;
 };
 
@@ -60,6 +70,9 @@ struct LayerPathsOptions {
   double filament_diameter_mm = 0;
   /// Derived widths are clamped to [min, max] so a blob or a wipe gives no absurd width.
   double min_width_mm = 0.05, max_width_mm = 3.0;
+  /// The limits the time estimate starts from; the file's own M201/M203/M204/M205
+  /// (LayerPathsBuilder::command) replace them as they come.
+  KinematicLimits limits;
 };
 
 /// Builds the LayerPaths of moves given in file order, one layer at a time, as a GcodeSink
@@ -70,6 +83,8 @@ class LayerPathsBuilder {
   LayerPathsBuilder(const LayerPathsOptions& opt, double filament_diameter_mm);
   /// A move of the current layer (moves of layer < 0, before the first layer, are skipped).
   void move(const GcodeMove& m);
+  /// A command of the file: machine limits change the time estimate from here on.
+  void command(const GcodeCommand& c);
   /// The current layer is complete at print Z `z_mm`: returns it; the next layer starts empty.
   LayerPaths end_layer(double z_mm);
 
@@ -85,6 +100,13 @@ class LayerPathsBuilder {
   double prev_z_ = 0;
   bool open_ = false;  ///< the last path of the current layer can be extended
   Vec2d last_end_;
+  // The time estimate of the current layer: its moves, and which path each one's time
+  // belongs to (kTrailing: none yet; kTravelInto - p: the travel into path p).
+  KinematicLimits lim_;
+  std::vector<TimedMove> timed_;
+  std::vector<int64_t> owner_;
+  size_t pending_from_ = 0;      ///< first move since the last extrusion
+  double pending_travel_mm_ = 0;
 };
 
 /// Groups the extruding moves of `g` by layer (every layer of g.layer_z gets an entry,

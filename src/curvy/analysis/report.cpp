@@ -29,7 +29,14 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
   j["support"] = {{"length_mm", r4(f.support_length_mm)},
                   {"filament_mm", r4(f.support_filament_mm)},
                   {"interface_length_mm", r4(f.interface_length_mm)},
-                  {"paths", f.support_paths}};
+                  {"paths", f.support_paths},
+                  {"short_paths", f.short_support_paths},
+                  {"short_length_mm", r4(f.short_support_length_mm)},
+                  {"travels", f.support_travels},
+                  {"travel_mm", r4(f.support_travel_mm)},
+                  {"time_s", r4(f.support_time_s)},
+                  {"travel_time_s", r4(f.support_travel_time_s)}};
+  j["time_s"] = r4(f.time_s);
   j["object_length_mm"] = r4(f.object_length_mm);
   j["inside_object"] = {{"length_mm", r4(f.inside_object_mm)},
                         {"fraction", f.support_length_mm > 0 ? r4(f.inside_object_mm / f.support_length_mm) : 0.0}};
@@ -72,16 +79,35 @@ json document_json(const SupportAnalysis& a) {
                   {"carry_window_mm", o.carry_window_mm},
                   {"spacing_step_mm", o.spacing_step_mm},
                   {"spacing_max_mm", o.spacing_max_mm},
-                  {"angle_bin_deg", o.angle_bin_deg}};
+                  {"angle_bin_deg", o.angle_bin_deg},
+                  {"short_path_mm", o.short_path_mm}};
   j["layers"] = a.layers;
   j["support_layers"] = a.support_layers;
   j["object_filament_mm"] = r4(a.object_filament_mm);
   j["support_volume_mm3"] = r4(a.support_volume_mm3);
   j["total"] = figures_json(a.total, o.angle_bin_deg);
+  const SupportFragmentation fr = support_fragmentation(a);
+  j["support_paths_per_layer"] = r4(fr.paths_per_layer);
+  j["support_mean_path_mm"] = r4(fr.mean_path_mm);
+  j["support_short_length_fraction"] = r4(fr.short_length_fraction);
+  j["support_time_fraction"] = r4(fr.time_fraction);
   j["per_layer"] = json::array();
   return j;
 }
 
+}  // namespace
+
+SupportFragmentation support_fragmentation(const SupportAnalysis& a) {
+  const SupportLayerFigures& t = a.total;
+  SupportFragmentation f;
+  if (a.support_layers > 0) f.paths_per_layer = double(t.support_paths) / double(a.support_layers);
+  if (t.support_paths > 0) f.mean_path_mm = t.support_length_mm / double(t.support_paths);
+  if (t.support_length_mm > 0) f.short_length_fraction = t.short_support_length_mm / t.support_length_mm;
+  if (t.time_s > 0) f.time_fraction = (t.support_time_s + t.support_travel_time_s) / t.time_s;
+  return f;
+}
+
+namespace {
 const char* const kTableRowHeader = "%6s %8s %9s %6s %8s %6s %6s %7s %7s %6s %6s %6s %6s %6s\n";
 }  // namespace
 
@@ -144,6 +170,13 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("%s (%s): %zu layers, %zu with support\n", a.source.c_str(), a.slicer.c_str(), a.layers, a.support_layers);
   add("support          %10.1f mm extruded, %.1f mm filament (%.0f mm3), %zu paths; interface %.1f mm\n",
       t.support_length_mm, t.support_filament_mm, a.support_volume_mm3, t.support_paths, t.interface_length_mm);
+  const SupportFragmentation fr = support_fragmentation(a);
+  add("  paths          %10.2f per support layer, mean %.2f mm; %.1f%% of the length in %zu paths under %.1f mm\n",
+      fr.paths_per_layer, fr.mean_path_mm, 100 * fr.short_length_fraction, t.short_support_paths, a.options.short_path_mm);
+  add("  travel         %10zu moves into support paths, %.1f mm\n", t.support_travels, t.support_travel_mm);
+  add("  time           %10.0f s of %.0f s estimated (%.1f%%): %.0f s extruding, %.0f s travel into it\n",
+      t.support_time_s + t.support_travel_time_s, t.time_s, 100 * fr.time_fraction, t.support_time_s,
+      t.support_travel_time_s);
   add("object           %10.1f mm extruded, %.1f mm filament\n", t.object_length_mm, a.object_filament_mm);
   add("inside object    %10.2f mm of support centreline (%.2f%%)\n", t.inside_object_mm,
       t.support_length_mm > 0 ? 100 * t.inside_object_mm / t.support_length_mm : 0.0);

@@ -455,7 +455,8 @@ SpanFigures span_figures(const std::vector<double>& spans, double contact_mm, do
   return f;
 }
 
-void fill_amounts(const LayerPaths& L, SupportLayerFigures& f) {
+void fill_amounts(const LayerPaths& L, double short_mm, SupportLayerFigures& f) {
+  f.time_s = L.time_s;
   for (const LayerPath& p : L.paths) {
     if (p.role == PathRole::Object) f.object_length_mm += p.length_mm;
     if (p.role != PathRole::Support) continue;
@@ -463,7 +464,30 @@ void fill_amounts(const LayerPaths& L, SupportLayerFigures& f) {
     f.support_filament_mm += p.filament_mm;
     if (p.type == "Support material interface") f.interface_length_mm += p.length_mm;
     ++f.support_paths;
+    if (p.length_mm < short_mm) {
+      ++f.short_support_paths;
+      f.short_support_length_mm += p.length_mm;
+    }
+    if (p.after_travel) {
+      ++f.support_travels;
+      f.support_travel_mm += p.travel_mm;
+    }
+    f.support_time_s += p.time_s;
+    f.support_travel_time_s += p.travel_time_s;
   }
+}
+
+void add_amounts(const SupportLayerFigures& f, SupportLayerFigures& t) {
+  t.support_length_mm += f.support_length_mm;
+  t.support_filament_mm += f.support_filament_mm;
+  t.interface_length_mm += f.interface_length_mm;
+  t.support_paths += f.support_paths;
+  t.short_support_paths += f.short_support_paths;
+  t.short_support_length_mm += f.short_support_length_mm;
+  t.support_travels += f.support_travels;
+  t.support_travel_mm += f.support_travel_mm;
+  t.support_time_s += f.support_time_s;
+  t.support_travel_time_s += f.support_travel_time_s;
 }
 }  // namespace
 
@@ -553,18 +577,16 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
   SupportLayerFigures f;
   f.layer = static_cast<int>(l);
   f.z_mm = L.z_mm;
-  fill_amounts(L, f);
+  fill_amounts(L, opt.short_path_mm, f);
   for (const LayerPath& p : L.paths)
     if (p.role == PathRole::Object) a.object_filament_mm += p.filament_mm;
   a.total.object_length_mm += f.object_length_mm;
+  a.total.time_s += f.time_s;
   const bool row = k.has_sup || !raw.spans.empty() || !raw.angles.empty();
   if (row) {
     if (k.has_sup) ++a.support_layers;
     f.inside_object_mm = k.has_sup ? inside_object(L, k.obj, opt.inside_tolerance_mm) : 0;
-    a.total.support_length_mm += f.support_length_mm;
-    a.total.support_filament_mm += f.support_filament_mm;
-    a.total.interface_length_mm += f.interface_length_mm;
-    a.total.support_paths += f.support_paths;
+    add_amounts(f, a.total);
     a.total.inside_object_mm += f.inside_object_mm;
     if (opt.keep_per_layer || opt.on_layer) {
       f.carried_by = raw.carried_by;
@@ -653,6 +675,7 @@ struct AnalysisSink : GcodeSink {
     paths->move(m);
   }
   void layer_end(size_t, double z_mm) override { analyzer.add_layer(paths->end_layer(z_mm)); }
+  void command(const GcodeCommand& c) override { paths->command(c); }
   void header_comment(std::string_view line) override { slicer.header_comment(line); }
   void key_value(std::string_view k, std::string_view) override { slicer.key(k); }
 };

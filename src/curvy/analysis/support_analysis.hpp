@@ -46,6 +46,9 @@ struct SupportAnalysisOptions {
   size_t spacing_max_samples_per_layer = size_t(1) << 18;
   double spacing_max_mm = 10.0;          ///< no neighbour within this: the sample is not counted
   double angle_bin_deg = 10.0;           ///< histogram bin width over [0°, 90°]
+  /// Support paths shorter than this are stubs: a free-standing fin that sways under the
+  /// nozzle, and a travel (often a retraction) each.
+  double short_path_mm = 3.0;
   /// Keep one SupportLayerFigures row per layer (SupportAnalysis::per_layer). Off, the
   /// memory of a streamed analysis no longer grows with the layer count (only the pooled
   /// samples of the totals do, a few numbers per layer).
@@ -99,6 +102,16 @@ struct SupportLayerFigures {
   double support_length_mm = 0, support_filament_mm = 0;
   double interface_length_mm = 0;  ///< the part of support_length_mm that is interface
   size_t support_paths = 0;
+  /// Support paths shorter than short_path_mm, and their length.
+  size_t short_support_paths = 0;
+  double short_support_length_mm = 0;
+  /// Travel moves into support paths (each path reached by a move through the air), their
+  /// XY length, and time (our estimator, with the file's machine limits): the support's
+  /// own print time is support_time_s + support_travel_time_s.
+  size_t support_travels = 0;
+  double support_travel_mm = 0;
+  double support_time_s = 0, support_travel_time_s = 0;
+  double time_s = 0;  ///< estimated time of every move of the layer (or the file's layers)
   double object_length_mm = 0;
   double inside_object_mm = 0;     ///< support centreline overlapping object paths of this layer
   /// Support layers below within the carry window, over which this layer's object paths
@@ -177,6 +190,14 @@ class SupportAnalyzer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// How a file's support is broken up, from the totals: paths per support layer, mean
+/// path length, the share of the length in paths under short_path_mm, and the support's
+/// share of the estimated time (its extrusion and the travel into it).
+struct SupportFragmentation {
+  double paths_per_layer = 0, mean_path_mm = 0, short_length_fraction = 0, time_fraction = 0;
+};
+SupportFragmentation support_fragmentation(const SupportAnalysis& a);
 
 /// The report as JSON (schema "curvy.support_analysis/1": options, totals, per-layer rows),
 /// made to be compared across slicers by a benchmark.

@@ -15,7 +15,8 @@ struct PlannedMove {
   double length = 0;
   Vec3d dir;
   double cruise = 0;
-  bool filament_only = false;  ///< retraction / unretraction: planned on its own, from and to rest
+  double accel = 0;
+  size_t index = 0;  ///< position in the input sequence
 };
 
 /// Classic (Marlin 1.x) jerk rule: the highest speed at which the step from
@@ -28,8 +29,9 @@ double jerk_junction_speed(const PlannedMove& a, const PlannedMove& b, double je
   return jerk / max_component;
 }
 
-/// Times one chain of connected moves (from rest to rest).
-double chain_time_s(const std::vector<PlannedMove>& chain, double accel, double jerk) {
+/// Times one chain of connected moves (from rest to rest); each move's time goes to
+/// times[move.index] when `times` is given.
+double chain_time_s(const std::vector<PlannedMove>& chain, double jerk, double* times) {
   const size_t n = chain.size();
   if (n == 0) return 0;
   // v[i] is the speed at the start of move i; v[n] the speed at the end of the chain.
@@ -37,12 +39,16 @@ double chain_time_s(const std::vector<PlannedMove>& chain, double accel, double 
   for (size_t i = 1; i < n; ++i) v[i] = jerk_junction_speed(chain[i - 1], chain[i], jerk);
   // Backward pass: every move must be able to decelerate to its exit speed.
   for (size_t i = n; i-- > 0;)
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * accel * chain[i].length));
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2 * chain[i].accel * chain[i].length));
   // Forward pass: every move must be able to accelerate to its exit speed.
   for (size_t i = 0; i < n; ++i)
-    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * accel * chain[i].length));
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2 * chain[i].accel * chain[i].length));
   double t = 0;
-  for (size_t i = 0; i < n; ++i) t += trapezoid_time_s(chain[i].length, v[i], chain[i].cruise, v[i + 1], accel);
+  for (size_t i = 0; i < n; ++i) {
+    const double ti = trapezoid_time_s(chain[i].length, v[i], chain[i].cruise, v[i + 1], chain[i].accel);
+    if (times) times[chain[i].index] = ti;
+    t += ti;
+  }
   return t;
 }
 
@@ -67,25 +73,49 @@ double trapezoid_time_s(double length, double v0, double v, double v1, double a)
   return (peak - v0) / a + (peak - v1) / a;
 }
 
-double estimate_time_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim) {
+namespace {
+
+/// Plans and times `moves`; with `times` (one slot per move), each move's share.
+double plan(const std::vector<TimedMove>& moves, const KinematicLimits& lim, double* times) {
+  const double cap = lim.axis_accel_mm_s2 > 0 ? lim.axis_accel_mm_s2 : 1e300;
+  const double accel = std::min(lim.accel_mm_s2, cap);
+  const double travel_accel = std::min(lim.travel_accel_mm_s2 > 0 ? lim.travel_accel_mm_s2 : lim.accel_mm_s2, cap);
+  const double retract_accel = lim.retract_accel_mm_s2 > 0 ? lim.retract_accel_mm_s2 : lim.accel_mm_s2;
   std::vector<PlannedMove> chain;
   chain.reserve(std::min<size_t>(moves.size(), 1 << 16));
   double total = 0;
-  for (const TimedMove& m : moves) {
+  for (size_t k = 0; k < moves.size(); ++k) {
+    const TimedMove& m = moves[k];
     if (!(m.feed_mm_s > 0) || !std::isfinite(m.feed_mm_s)) continue;  // cannot be timed
     const double len = norm(m.delta);
     if (len > kMinMoveMm) {
-      chain.push_back({len, m.delta / len, m.feed_mm_s, false});
+      const bool xy = std::hypot(m.delta.x, m.delta.y) > kMinMoveMm;
+      const double cruise = xy && lim.max_feedrate_mm_s > 0 ? std::min(m.feed_mm_s, lim.max_feedrate_mm_s) : m.feed_mm_s;
+      chain.push_back({len, m.delta / len, cruise, m.e > kMinMoveMm ? accel : travel_accel, k});
       continue;
     }
     if (std::abs(m.e) <= kMinMoveMm) continue;
     // A filament-only move stops the head: the chain before it ends at rest.
-    total += chain_time_s(chain, lim.accel_mm_s2, lim.jerk_mm_s);
+    total += chain_time_s(chain, lim.jerk_mm_s, times);
     chain.clear();
-    total += trapezoid_time_s(std::abs(m.e), 0, m.feed_mm_s, 0, lim.accel_mm_s2);
+    const double t = trapezoid_time_s(std::abs(m.e), 0, m.feed_mm_s, 0, retract_accel);
+    if (times) times[k] = t;
+    total += t;
   }
-  total += chain_time_s(chain, lim.accel_mm_s2, lim.jerk_mm_s);
+  total += chain_time_s(chain, lim.jerk_mm_s, times);
   return total;
+}
+
+}  // namespace
+
+double estimate_time_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim) {
+  return plan(moves, lim, nullptr);
+}
+
+std::vector<double> estimate_move_times_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim) {
+  std::vector<double> times(moves.size(), 0.0);
+  plan(moves, lim, times.data());
+  return times;
 }
 
 }  // namespace curvy

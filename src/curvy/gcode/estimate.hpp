@@ -11,8 +11,12 @@
 namespace curvy {
 
 struct KinematicLimits {
-  double accel_mm_s2 = 1000;
-  double jerk_mm_s = 8;
+  double accel_mm_s2 = 1000;       ///< extruding moves (Marlin M204 P)
+  double jerk_mm_s = 8;            ///< classic jerk, X and Y (M205 X Y)
+  double travel_accel_mm_s2 = 0;   ///< moves that do not extrude (M204 T); 0: accel_mm_s2
+  double retract_accel_mm_s2 = 0;  ///< filament-only moves (M204 R); 0: accel_mm_s2
+  double max_feedrate_mm_s = 0;    ///< cap on X/Y speed (M203 X Y); 0: none
+  double axis_accel_mm_s2 = 0;     ///< cap on every acceleration but retraction's (M201 X Y); 0: none
 };
 
 /// A move to be timed: XYZ displacement, filament-only displacement, speed.
@@ -24,6 +28,10 @@ struct TimedMove {
 
 /// Total time in seconds for the sequence of moves.
 double estimate_time_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim);
+
+/// The time of each move in seconds, as estimate_time_s plans them (the same sum):
+/// what a feature's share of the print time is made of.
+std::vector<double> estimate_move_times_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim);
 
 /// Time in seconds of one move of `length` mm from speed v0 to v1 with cruise v and accel a.
 double trapezoid_time_s(double length, double v0, double v, double v1, double a);

@@ -335,6 +335,12 @@ void Parser::command(std::string_view code, std::string_view raw) {
     case 190: record_command("M190", w, words(params, w, true, raw), true); break;
     case 106: record_command("M106", w, words(params, w, true, raw), false); break;
     case 107: record_command("M107", w, 0, false); break;
+    // The machine limits PrusaSlicer writes (and ours with printer.emit_limits): what a
+    // time estimate of the file should assume.
+    case 201: record_command("M201", w, words(params, w, true, raw), false); break;
+    case 203: record_command("M203", w, words(params, w, true, raw), false); break;
+    case 204: record_command("M204", w, words(params, w, true, raw), false); break;
+    case 205: record_command("M205", w, words(params, w, true, raw), false); break;
     default: break;
   }
 }
@@ -346,6 +352,7 @@ void Parser::record_command(const char* code, const Word* w, int n, bool wait) {
   bool has_s = false;
   for (int i = 0; i < n; ++i) {
     if (!w[i].has_value) continue;
+    c.params.emplace_back(w[i].letter, w[i].value);
     if (w[i].letter == 'S') { c.value = w[i].value; has_s = true; }
     if (w[i].letter == 'R' && wait && !has_s) c.value = w[i].value;  // M109 R: wait, also when cooling
   }

@@ -33,8 +33,10 @@ struct GcodeMove {
 
 /// A temperature or fan command, with the index of the first move after it.
 struct GcodeCommand {
-  std::string code;  ///< "M104", "M109", "M140", "M190", "M106", "M107"
+  std::string code;  ///< "M104", "M109", "M140", "M190", "M106", "M107"; "M201", "M203", "M204", "M205"
   double value = 0;  ///< S parameter
+  /// Every parameter with a value (letter, value): the machine limits' X, Y, E, P, R, T.
+  std::vector<std::pair<char, double>> params;
   size_t before_move = 0;
   size_t line = 0;
 };

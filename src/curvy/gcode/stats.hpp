@@ -42,6 +42,14 @@ GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::ve
                             size_t layers, double filament_diameter_mm = 1.75, double density_g_cm3 = 1.24,
                             const KinematicLimits& lim = {});
 
+/// Updates `lim` by one machine-limits command of a file (M201 X/Y accelerations, M203 X/Y
+/// feedrates, M204 P/S/T/R accelerations, M205 X/Y jerk), as Marlin applies them; other
+/// commands leave it. Extruding moves then accelerate at min(M204 P, M201 X/Y), travels at
+/// min(M204 T, M201 X/Y), retractions at M204 R.
+void apply_machine_limits(const GcodeCommand& c, KinematicLimits& lim);
+/// The limits `g` sets, starting from `lim` (in file order; the last of each wins).
+KinematicLimits machine_limits_of(const ParsedGcode& g, KinematicLimits lim = {});
+
 /// stats_from_moves over a parsed file; layers = parsed layer count.
 GcodeStats stats_from_parsed(const ParsedGcode& g, double filament_diameter_mm = 1.75,
                              double density_g_cm3 = 1.24, const KinematicLimits& lim = {});

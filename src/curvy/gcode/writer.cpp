@@ -502,14 +502,15 @@ std::string m73(double done_s, double total_s) {
   return "M73 P" + std::to_string(p) + " R" + std::to_string(r) + "\n";
 }
 
-/// The limits the estimate assumes, as PrusaSlicer writes them.
+/// The limits the estimate assumes, as PrusaSlicer writes them. No M203 (feedrates): a
+/// viewer that does not know the firmware reads it in mm/min (PrusaSlicer's G-code viewer
+/// takes a file of another slicer as RepRap flavour: M203 X200 became 3.3 mm/s and its
+/// estimate of the bunny 24 h), and every move's F is below the cap anyway.
 std::string limits_block(const GcodeOptions& o) {
-  const std::string a = shortest(std::round(o.max_accel_mm_s2)), v = shortest(o.max_feedrate_mm_s),
-                    j = shortest(o.max_jerk_mm_s);
+  const std::string a = shortest(std::round(o.max_accel_mm_s2)), j = shortest(o.max_jerk_mm_s);
   std::string t;
   t += "M201 X" + a + " Y" + a + " ; sets maximum accelerations, mm/sec^2\n";
-  t += "M203 X" + v + " Y" + v + " Z" + shortest(o.z_speed_mm_s) + " ; sets maximum feedrates, mm/sec\n";
-  t += "M204 P" + a + " T" + a + " ; sets acceleration (P, T), mm/sec^2\n";
+  t += "M204 P" + a + " R" + a + " T" + a + " ; sets acceleration (P, T) and retract acceleration (R), mm/sec^2\n";
   t += "M205 X" + j + " Y" + j + " ; sets the jerk limits, mm/sec\n";
   return t;
 }
@@ -585,7 +586,8 @@ GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource&
 
   // The totals and the M73 progress both estimate the time of the moves: side by side,
   // and the progress per layer in parallel (summed in order afterwards, as before).
-  const KinematicLimits lim{opt.max_accel_mm_s2, opt.max_jerk_mm_s};
+  KinematicLimits lim{opt.max_accel_mm_s2, opt.max_jerk_mm_s};
+  lim.max_feedrate_mm_s = opt.max_feedrate_mm_s;
   GcodeStats stats;
   std::vector<double> chunk_s(w.layer_marks.size() + 1, 0.0);  // the moves before each mark, and after the last
   tbb::parallel_invoke(

@@ -36,10 +36,11 @@ struct GcodeOptions {
   bool avoid_crossing_perimeters = true; ///< travel inside the island without retracting
   double max_accel_mm_s2 = 1000;         ///< for the time estimate (Marlin M201/M204)
   double max_jerk_mm_s = 8;              ///< classic jerk: speed change allowed without slowing
-  /// Write the machine limits the estimate assumes (M201 / M203 / M204 / M205, as
-  /// PrusaSlicer does) before the start template, so the printer runs as estimated.
-  bool emit_limits = false;
-  double max_feedrate_mm_s = 200;        ///< M203 X Y (Z: z_speed_mm_s)
+  /// Write the machine limits the estimate assumes (M201 / M204 / M205, as PrusaSlicer
+  /// does) before the start template, so that the printer runs as estimated and another
+  /// slicer's viewer estimates the file with the same limits.
+  bool emit_limits = true;
+  double max_feedrate_mm_s = 200;        ///< cap on X/Y speed in the estimate (not written: see limits_block)
   double z_speed_mm_s = 10;
   double bed_x_mm = 220, bed_y_mm = 220;
   std::string start_template;  ///< placeholders: {bed_temp} {nozzle_temp} {first_layer_bed_temp} ...
@@ -57,6 +58,9 @@ struct GcodeStats {
   double print_time_s = 0;
   std::map<std::string, double> extrusion_mm_by_type;  ///< XY path length per ;TYPE:
   std::map<std::string, double> filament_mm_by_type;
+  /// Estimated seconds per ;TYPE:, each extrusion with the travel and retraction before it
+  /// (the time after the last extrusion is in print_time_s only).
+  std::map<std::string, double> time_s_by_type;
   size_t retractions = 0;
   double travel_mm = 0;
 };

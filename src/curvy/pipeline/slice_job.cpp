@@ -171,6 +171,7 @@ std::string slice_stats_json(const SliceJobResult& r) {
   j["retractions"] = r.gcode.retractions;
   j["extrusion_mm_by_type"] = r.gcode.extrusion_mm_by_type;
   j["filament_mm_by_type"] = r.gcode.filament_mm_by_type;
+  j["time_s_by_type"] = r.gcode.time_s_by_type;
   j["size_mm"] = {r.placement.size_mm.x, r.placement.size_mm.y, r.placement.size_mm.z};
   j["mesh"] = {{"faces", r.validation.faces},
                {"shells", r.validation.shells},

@@ -84,6 +84,26 @@ SupportContact support_contact(const SupportResult& regions,
   return total;
 }
 
+SupportPathFigures support_path_figures(const std::vector<std::shared_ptr<const std::vector<PathGroup>>>& groups,
+                                        double short_mm) {
+  SupportPathFigures f;
+  for (const auto& layer : groups) {
+    if (!layer || layer->empty()) continue;
+    ++f.layers;
+    for (const PathGroup& g : *layer)
+      for (const ExtrusionPath& p : g.paths) {
+        const double len = p.length_mm();
+        ++f.paths;
+        f.length_mm += len;
+        if (len < short_mm) {
+          ++f.short_paths;
+          f.short_length_mm += len;
+        }
+      }
+  }
+  return f;
+}
+
 PrintFigures print_figures(const GcodeStats& stats, const GcodeOptions& gcode) {
   PrintFigures f;
   // g = mm of filament × its cross-section (mm²) × density (g/cm³) / 1000.
@@ -96,6 +116,9 @@ PrintFigures print_figures(const GcodeStats& stats, const GcodeOptions& gcode) {
   f.total_filament_mm = stats.filament_mm;
   f.total_filament_g = stats.filament_g;
   f.print_time_s = stats.print_time_s;
+  for (const auto& [type, s] : stats.time_s_by_type)
+    if (type == role_name(ExtrusionRole::SupportMaterial) || type == role_name(ExtrusionRole::SupportMaterialInterface))
+      f.support_time_s += s;
   return f;
 }
 

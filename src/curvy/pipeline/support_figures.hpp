@@ -47,11 +47,27 @@ SupportContact support_contact(const SupportResult& regions,
                                const TriangleMesh& mesh, const std::vector<float>& quality,
                                const SupportContactOptions& opt = {});
 
+/// How a pattern's support is broken up (the figures `curvy analyze` reads off a G-code,
+/// from the paths themselves): each path is reached by a travel, so paths are travels too.
+struct SupportPathFigures {
+  size_t layers = 0;              ///< layers with support
+  size_t paths = 0;
+  double length_mm = 0;
+  size_t short_paths = 0;         ///< paths shorter than short_mm
+  double short_length_mm = 0;
+  double paths_per_layer() const { return layers ? double(paths) / double(layers) : 0; }
+  double mean_path_mm() const { return paths ? length_mm / double(paths) : 0; }
+  double short_fraction() const { return length_mm > 0 ? short_length_mm / length_mm : 0; }
+};
+SupportPathFigures support_path_figures(const std::vector<std::shared_ptr<const std::vector<PathGroup>>>& groups,
+                                        double short_mm = 3.0);
+
 /// Material and time of a G-code's print, from its stats and the filament it was written for.
 struct PrintFigures {
   double support_filament_mm = 0, support_filament_g = 0;  ///< "Support material" and its interface
   double total_filament_mm = 0, total_filament_g = 0;
   double print_time_s = 0;  ///< the G-code's own estimate (gcode/estimate.hpp)
+  double support_time_s = 0;  ///< the support's part of it: its extrusion and the travel into it
 };
 PrintFigures print_figures(const GcodeStats& stats, const GcodeOptions& gcode);
 

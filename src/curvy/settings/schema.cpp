@@ -214,8 +214,8 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("printer.filament_diameter", "mm", 1.0, 3.5, "filament diameter", F(printer.filament_diameter)));
   v.push_back(number("printer.max_accel", "mm/s^2", 10, 100000, "acceleration used by the print-time estimate", F(printer.max_accel)));
   v.push_back(number("printer.max_jerk", "mm/s", 0, 100, "jerk (instant speed change) used by the print-time estimate", F(printer.max_jerk)));
-  v.push_back(boolean("printer.emit_limits", "write the machine limits (M201 accel, M203 feedrate, M204, M205 jerk) from max_accel, max_feedrate, max_jerk, as PrusaSlicer does", F(printer.emit_limits)));
-  v.push_back(number("printer.max_feedrate", "mm/s", 1, 2000, "maximum XY feedrate written as M203 with emit_limits", F(printer.max_feedrate)));
+  v.push_back(boolean("printer.emit_limits", "write the machine limits (M201 and M204 accelerations, M205 jerk) from max_accel and max_jerk, as PrusaSlicer does, so the printer and other slicers' viewers time the file as we do", F(printer.emit_limits)));
+  v.push_back(number("printer.max_feedrate", "mm/s", 1, 2000, "maximum XY feedrate the print-time estimate allows (not written to the G-code)", F(printer.max_feedrate)));
   v.push_back(number("printer.z_speed", "mm/s", 0.5, 100, "speed of Z moves at layer changes", F(printer.z_speed)));
   v.push_back(text("printer.start_gcode", "start G-code; placeholders {nozzle_temp} {first_layer_nozzle_temp} {bed_temp} {first_layer_bed_temp} {bed_x} {bed_y} {filament_diameter} {layer_count} {printer_name}", F(printer.start_gcode), true));
   v.push_back(text("printer.end_gcode", "end G-code; same placeholders as start_gcode", F(printer.end_gcode), true));

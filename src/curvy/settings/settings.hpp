@@ -18,8 +18,8 @@ struct PrinterSettings {
   double max_accel = 1000;          ///< mm/s^2, for the time estimate
   double max_jerk = 8;              ///< mm/s
   double z_speed = 10;              ///< mm/s
-  bool emit_limits = false;         ///< write M201/M203/M204/M205 from max_accel, max_feedrate, max_jerk
-  double max_feedrate = 200;        ///< mm/s, M203 X Y (with emit_limits)
+  bool emit_limits = true;          ///< write M201/M204/M205 from max_accel and max_jerk
+  double max_feedrate = 200;        ///< mm/s, X/Y speed cap of the time estimate
   std::string start_gcode =
       "G28 ; home all axes\nG1 Z5 F5000 ; lift nozzle\nG92 E0\n";
   std::string end_gcode =
