@@ -16,6 +16,7 @@
 #include "curvy/geometry/polygon.hpp"
 #include "curvy/toolpath/bidirectional_field.hpp"
 #include "curvy/toolpath/connect_streamlines.hpp"
+#include "curvy/toolpath/curvy_zigzag.hpp"
 #include "curvy/toolpath/detail/raster.hpp"
 #include "curvy/toolpath/streamlines.hpp"
 
@@ -236,21 +237,12 @@ inline SyntheticLayer make_layer(const geo::ExPolygons& S, double f_rad, const s
   return L;
 }
 
-/// The pipeline's streamline options for d_max = 2, d_min = 0.3 d_max (curvy_zigzag.cpp).
-inline StreamlineOptions pipeline_streamline_options() {
-  StreamlineOptions o;
-  o.d_max_mm = 2.0;
-  o.d_min_mm = 0.6;
-  o.step_mm = std::min(0.2, 0.25 * o.d_min_mm);
-  o.min_length_mm = 1.0;
-  return o;
-}
+/// The pipeline's streamline options for d_max = 2, d_min = 0.3 d_max (the defaults).
+inline StreamlineOptions pipeline_streamline_options() { return curvy_streamline_options(CurvyOptions{}); }
 /// The pipeline's joining options for d_max = 2.
 inline ConnectOptions pipeline_connect_options(JoinMethod m) {
-  ConnectOptions c;
+  ConnectOptions c = curvy_connect_options(CurvyOptions{});
   c.method = m;
-  c.straight_max_mm = 1.5 * 2.0;
-  c.boundary_max_mm = 3.0 * 2.0;
   return c;
 }
 

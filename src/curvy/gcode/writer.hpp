@@ -46,6 +46,7 @@ struct GcodeOptions {
   std::string start_template;  ///< placeholders: {bed_temp} {nozzle_temp} {first_layer_bed_temp} ...
   std::string end_template;
   std::string printer_name = "Generic Marlin 220x220";
+  bool operator==(const GcodeOptions&) const = default;
 };
 
 /// Totals measured while writing (and, from the reader, when reading back);

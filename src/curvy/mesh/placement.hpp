@@ -18,6 +18,7 @@ struct PlacementOptions {
   std::array<double, 3> rotate_deg{0, 0, 0};  ///< extra rotation about X, then Y, then Z (degrees)
   double bed_x_mm = 220, bed_y_mm = 220, max_z_mm = 250;
   bool center = true;                       ///< centre the XY bounding box on the bed
+  bool operator==(const PlacementOptions&) const = default;
 };
 
 /// What placement did, for reports.

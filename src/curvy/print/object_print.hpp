@@ -45,7 +45,8 @@ struct PrintOptions {
   double top_solid_infill_speed = 30;
   double bridge_speed = 30;
   double first_layer_speed = 20;
-  double skirt_speed = 30;
+  double skirt_speed = 20;  ///< the first layer's speed (print.first_layer_speed): the skirt is printed on it
+  bool operator==(const PrintOptions&) const = default;
 };
 
 /// Generates every layer's toolpaths for the object. Parallel over layers.

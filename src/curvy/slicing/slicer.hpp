@@ -27,6 +27,7 @@ struct SliceOptions {
   double close_gap_mm = 2.0;          ///< the farthest open chain ends that may be joined
   double min_area_mm2 = 0.01;         ///< islands and holes below this are dropped
   double simplify_tolerance_mm = 0.01;  ///< Douglas-Peucker tolerance on slice rings
+  bool operator==(const SliceOptions&) const = default;
 };
 
 /// One sliced layer of the object.

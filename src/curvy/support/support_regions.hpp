@@ -67,6 +67,7 @@ struct SupportOptions {
   /// they carry nothing above them and support may pass through them. 0: every
   /// island counts.
   double min_printed_width_mm = 0.45;
+  bool operator==(const SupportOptions&) const = default;
 };
 
 /// The support regions of one layer (index = the object layer it is printed with).

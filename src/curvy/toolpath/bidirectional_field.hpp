@@ -27,8 +27,9 @@ namespace curvy {
 enum class FieldRepresentation { Paper, DoubledAngle };
 
 struct FieldOptions {
-  double transition_width_mm = 2.0;  ///< the band between ∂E^i and O^i
+  double transition_width_mm = 3.0;  ///< the band between ∂E^i and O^i (support.transition_width)
   FieldRepresentation representation = FieldRepresentation::DoubledAngle;
+  bool operator==(const FieldOptions&) const = default;
 };
 
 /// f per island of E^i: the object's line direction (radians, mod π) above it.

@@ -61,6 +61,36 @@ CurvyLayerReport CurvyReport::total() const {
 }
 
 namespace {
+// Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
+// shortest piece under the object kept after trimming: longer than a bead is
+// wide, so it prints as a stroke, and joined into a path it costs no travel.
+constexpr double kMinFillMm = 0.5;
+}  // namespace
+
+double curvy_d_min(const CurvyOptions& opt) { return std::clamp(opt.d_min_ratio, 0.01, 1.0) * opt.print.d_max_mm; }
+
+StreamlineOptions curvy_streamline_options(const CurvyOptions& opt) {
+  StreamlineOptions o;
+  o.d_max_mm = opt.print.d_max_mm;
+  o.d_min_mm = curvy_d_min(opt);
+  o.d_test_ratio = opt.d_test_ratio;
+  o.step_mm = std::min(opt.step_mm, 0.25 * o.d_min_mm);
+  o.min_length_mm = opt.min_length_mm;
+  o.min_fill_length_mm = kMinFillMm;
+  o.gap_fill = opt.gap_fill;
+  return o;
+}
+
+ConnectOptions curvy_connect_options(const CurvyOptions& opt) {
+  ConnectOptions o;
+  o.method = opt.join;
+  o.straight_max_mm = 1.5 * opt.print.d_max_mm;
+  o.boundary_max_mm = 3.0 * opt.print.d_max_mm;
+  o.carry_only_max_ratio = opt.connector_max_ratio_outside;
+  return o;
+}
+
+namespace {
 
 using Clock = std::chrono::steady_clock;
 
@@ -69,11 +99,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMinCarriedMm = 0.4;
 // Tolerance of the printed support paths to the lines and connectors they follow.
 constexpr double kPrintToleranceMm = 0.01;
-// Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
-// shortest piece under the object kept after trimming: longer than a bead is
-// wide, so it prints as a stroke, and joined into a path it costs no travel.
-constexpr double kMinFillMm = 0.5;
-
 struct Timer {
   std::atomic<int64_t>& acc;
   Clock::time_point t0 = Clock::now();
@@ -229,21 +254,12 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   su.w = opt.print.width_mm;
   su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
-  su.d_min = std::clamp(opt.d_min_ratio, 0.01, 1.0) * su.d_max;
+  su.d_min = curvy_d_min(opt);
   su.gap = support.top_gap_layers;
   su.fopt.transition_width_mm = opt.transition_width_mm;
   su.fopt.representation = opt.representation;
-  su.sopt.d_max_mm = su.d_max;
-  su.sopt.d_min_mm = su.d_min;
-  su.sopt.d_test_ratio = opt.d_test_ratio;
-  su.sopt.step_mm = std::min(opt.step_mm, 0.25 * su.d_min);
-  su.sopt.min_length_mm = opt.min_length_mm;
-  su.sopt.min_fill_length_mm = kMinFillMm;
-  su.sopt.gap_fill = opt.gap_fill;
-  su.copt.method = opt.join;
-  su.copt.straight_max_mm = 1.5 * su.d_max;
-  su.copt.boundary_max_mm = 3.0 * su.d_max;
-  su.copt.carry_only_max_ratio = opt.connector_max_ratio_outside;
+  su.sopt = curvy_streamline_options(opt);
+  su.copt = curvy_connect_options(opt);
   return su;
 }
 

@@ -59,7 +59,14 @@ struct CurvyOptions {
   /// many times as long as the shorter of them (ConnectOptions::carry_only_max_ratio). 0: always.
   double connector_max_ratio_outside = 0.5;
   std::vector<size_t> debug_layers;  ///< layers whose fields and lines are kept for pictures
+  bool operator==(const CurvyOptions&) const = default;
 };
+
+/// The curvy pattern's d_min (d_min_ratio · d_max, the ratio clamped to [0.01, 1]), and the
+/// options its streamlines and its joining run with (the one place they are derived).
+double curvy_d_min(const CurvyOptions& opt);
+StreamlineOptions curvy_streamline_options(const CurvyOptions& opt);
+ConnectOptions curvy_connect_options(const CurvyOptions& opt);
 
 /// Figures of one layer.
 struct CurvyLayerReport {

@@ -25,6 +25,7 @@ struct ZigzagOptions {
   /// Neighbouring lines are joined when the boundary between their ends is at
   /// most this many pitches long (longer connectors would leave the support's shape).
   double max_connect_pitches = 4.0;
+  bool operator==(const ZigzagOptions&) const = default;
 };
 
 /// The zigzag of one support layer: one PathGroup per island of S^i (travel
