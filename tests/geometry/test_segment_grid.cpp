@@ -1,6 +1,10 @@
 // The exact segment tests of the segment grid, with answers worked out by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
 #include <cmath>
 #include <random>
 #include <set>
@@ -87,4 +91,57 @@ TEST(SegmentGrid, FewSegmentsGetFewCellsWhateverTheirExtent) {
 }
 
 }  // namespace
+// The grid is immutable: threads may query one grid at once and each gets the answer a
+// lone query gets (the dedup scratch is per thread, not in the grid).
+TEST(SegmentGrid, ConcurrentQueriesOfOneGridAgree) {
+  struct S { Vec2d a, b; };
+  std::vector<S> segs;
+  std::vector<uint32_t> ids;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.1 * i;
+    segs.push_back({{t, std::sin(t) * 5}, {t + 3 * std::cos(t), std::sin(t) * 5 + 2}});
+    ids.push_back(uint32_t(i));
+  }
+  const geo::SegmentGrid grid(segs, ids, 1.0);
+  auto answer = [&](int q) {
+    std::vector<uint32_t> got;
+    const Vec2d p{0.07 * q, -3.0 + 0.01 * q}, e{0.07 * q + 4, 3.0};
+    grid.visit(p, e, 0.8, [&](uint32_t id) { got.push_back(id); });
+    std::sort(got.begin(), got.end());
+    return got;
+  };
+  std::vector<std::vector<uint32_t>> alone;
+  for (int q = 0; q < 500; ++q) alone.push_back(answer(q));
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 20; ++rep)
+        for (int q = 0; q < 500; ++q) {
+          const auto got = answer(q);
+          if (got != alone[size_t(q)] || std::adjacent_find(got.begin(), got.end()) != got.end()) ++mismatches[size_t(t)];
+        }
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(mismatches[size_t(t)], 0) << "thread " << t;
+}
+
+// A query's callback that starts another query on the same thread is a bug the grid names.
+TEST(SegmentGrid, NestedQueryIsAnInternalError) {
+  struct S { Vec2d a, b; };
+  const std::vector<S> segs = {{{0, 0}, {1, 0}}};
+  const geo::SegmentGrid grid(segs, {0}, 1.0);
+  try {
+    grid.visit({0, 0}, {1, 0}, 0.1, [&](uint32_t) { grid.visit({0, 0}, {1, 0}, 0.1, [](uint32_t) {}); });
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Internal);
+    EXPECT_NE(std::string(e.what()).find("internal error"), std::string::npos) << e.what();
+  }
+  // The grid is usable afterwards.
+  size_t n = 0;
+  grid.visit({0, 0}, {1, 0}, 0.1, [&](uint32_t) { ++n; });
+  EXPECT_EQ(n, 1u);
+}
+
 }  // namespace curvy

@@ -5,6 +5,11 @@
 
 namespace curvy::geo {
 
+GridQueryScratch& query_scratch() {
+  thread_local GridQueryScratch scratch;
+  return scratch;
+}
+
 namespace {
 /// Squared lengths below this (mm²) are degenerate segments.
 constexpr double kDegenerate2 = 1e-18;

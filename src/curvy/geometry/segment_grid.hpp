@@ -10,6 +10,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "curvy/core/assert.hpp"
 #include "curvy/core/vec.hpp"
 
 namespace curvy::geo {
@@ -34,9 +35,32 @@ std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b, double end_t
 /// Acute angle between two directions, degrees in [0, 90].
 double acute_angle_deg(Vec2d u, Vec2d v);
 
+/// The scratch a query uses to visit each candidate once: per segment id, the stamp of the
+/// last query that visited it. One per thread (query_scratch), shared by every grid that
+/// thread queries: stamps only grow, so a mark left by another grid's query never matches.
+struct GridQueryScratch {
+  std::vector<uint32_t> seen;
+  uint32_t stamp = 0;
+  bool busy = false;  ///< a query runs (its callback must not start another on this thread)
+  /// A fresh stamp for a query over ids below `n`.
+  uint32_t begin(size_t n) {
+    CURVY_ASSERT(!busy, "a SegmentGrid query's callback started another query on the same thread");
+    busy = true;
+    if (seen.size() < n) seen.resize(n, 0);
+    if (++stamp == 0) {  // wrapped: forget every mark
+      std::fill(seen.begin(), seen.end(), 0);
+      stamp = 1;
+    }
+    return stamp;
+  }
+};
+/// This thread's scratch.
+GridQueryScratch& query_scratch();
+
 /// Uniform grid over a subset of a list of segments. A segment is listed in every cell
 /// that a piece of it (pieces no longer than a cell) touches, so long diagonal infill lines
-/// do not fill their whole bounding box. Queries visit each candidate once.
+/// do not fill their whole bounding box. Queries visit each candidate once. The grid is
+/// immutable once built: threads may query one grid at the same time.
 class SegmentGrid {
  public:
   /// `ids` index into `segs`, whose elements have their ends as Vec2d members a and b;
@@ -56,7 +80,13 @@ class SegmentGrid {
     // first, so one 1e75 mm long costs a few pieces, not 2^17 pieces clamped onto the
     // grid's rim (a fuzzed arc took seconds). Shorter ones are left exactly as they are.
     if (norm(q - p) > kClipMm && !clip_to_grid(p, q, r + cell_)) return;
-    ++stamp_;
+    GridQueryScratch& scratch = query_scratch();
+    const uint32_t stamp = scratch.begin(segment_count_);
+    struct Done {  // the query ends however f leaves it (a return, an exception)
+      GridQueryScratch& s;
+      ~Done() { s.busy = false; }
+    } done{scratch};
+    uint32_t* seen = scratch.seen.data();
     const double len = norm(q - p);
     const int pieces = pieces_of(len);
     for (int k = 0; k < pieces; ++k) {
@@ -68,8 +98,8 @@ class SegmentGrid {
           const size_t c = size_t(y) * size_t(nx_) + size_t(x);
           for (uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
             const uint32_t id = items_[i];
-            if (seen_[id] == stamp_) continue;
-            seen_[id] = stamp_;
+            if (seen[id] == stamp) continue;
+            seen[id] = stamp;
             if constexpr (std::is_same_v<std::invoke_result_t<F&, uint32_t>, bool>) {
               if (f(id)) return;
             } else {
@@ -140,8 +170,7 @@ class SegmentGrid {
   double cell_ = 1, x0_ = 0, y0_ = 0;
   int nx_ = 1, ny_ = 1;
   std::vector<uint32_t> start_, items_;  ///< CSR: cell c lists items_[start_[c] .. start_[c+1])
-  mutable std::vector<uint32_t> seen_;   ///< per segment: stamp of the last query that visited it
-  mutable uint32_t stamp_ = 0;
+  size_t segment_count_ = 0;             ///< ids are below this (the query scratch's size)
 };
 
 template <class Segment>
@@ -175,7 +204,7 @@ SegmentGrid::SegmentGrid(const std::vector<Segment>& segs, std::vector<uint32_t>
   items_.resize(start_[cells]);
   std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
   for (uint32_t id : ids_) cells_of(segs[id].a, segs[id].b, [&](size_t c) { items_[fill[c]++] = id; });
-  seen_.assign(segs.size(), 0);
+  segment_count_ = segs.size();
 }
 
 template <class F>

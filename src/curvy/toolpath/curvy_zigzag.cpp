@@ -11,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "curvy/core/assert.hpp"
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/density.hpp"
 #include "curvy/toolpath/detail/grazing_cut.hpp"
@@ -835,6 +836,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
   }
   for (size_t i : order) {
     const auto& ls = state->layers[i];
+    CURVY_ASSERT(ls && ls->groups, "every support layer has a result after a completed run (made or cached)");
     result.groups[i] = ls->groups;
     result.report.layers.push_back(ls->rep);
     if (ls->debug && want_debug[i]) result.debug.push_back(*ls->debug);
