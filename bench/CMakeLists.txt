@@ -19,3 +19,7 @@ target_compile_definitions(bench_refine PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE
 add_executable(bench_brush bench_brush.cpp)
 target_link_libraries(bench_brush PRIVATE curvy_quality curvy_io curvy_flags)
 target_compile_definitions(bench_brush PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
+# Build orientation on every shared model: eq. 1-2 alone vs the stable-pose print objective (README table).
+add_executable(bench_orient_poses orient_poses/bench_orient_poses.cpp)
+target_link_libraries(bench_orient_poses PRIVATE curvy_orient curvy_saliency curvy_io curvy_flags)
+target_compile_definitions(bench_orient_poses PRIVATE CURVY_BENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")

@@ -1,5 +1,7 @@
-// curvy orient MODEL [--quality Q.ply] --report R.json [-o ROTATED.ply]:
-// the quality-aware build orientation of the paper's Sec. 3.3 (eq. 1-2).
+// curvy orient MODEL [--quality Q.ply] --report R.json [-o ROTATED.ply] [--candidates N [--json]]:
+// the build orientation: by default the best stable pose (hull facets scored by
+// quality, support, bed contact, height); orient.objective=paper minimises the
+// paper's eq. 1-2 alone (Sec. 3.3).
 #include <cctype>
 #include <cstdio>
 
@@ -19,9 +21,46 @@ namespace curvy::cli {
 namespace {
 struct OrientArgs {
   std::string model, quality, report, out;
-  bool quiet = false;
+  bool quiet = false, json = false;
+  int candidates = 0;
   SettingsArgs settings;
 };
+
+nlohmann::ordered_json candidate_json(const OrientCandidate& c, size_t rank) {
+  const PoseTerms& t = c.terms;
+  return {{"rank", rank},
+          {"alpha_deg", rad_to_deg(c.alpha)},
+          {"beta_deg", rad_to_deg(c.beta)},
+          {"up", {c.pose.up.x, c.pose.up.y, c.pose.up.z}},
+          {"score", c.score},
+          {"within_limits", c.within_limits},
+          {"refused", c.refused},
+          {"quality", t.quality},
+          {"support_volume_mm3", t.support_volume_mm3},
+          {"support_contact_mm2", t.support_contact_mm2()},
+          {"contact_high_q_mm2", t.contact_high_q_mm2},
+          {"bed_contact_mm2", t.bed_contact_mm2},
+          {"height_mm", t.height_mm},
+          {"tilt_deg", t.tilt_deg},
+          {"facet_area_mm2", c.pose.facet_area},
+          {"com_margin_fraction", c.pose.margin_fraction},
+          {"tip_angle_deg", c.pose.tip_angle_deg}};
+}
+
+/// The --candidates table: one stable pose a line, best first.
+void print_candidates(const std::vector<OrientCandidate>& cs, size_t n) {
+  std::printf("%4s %7s %7s %7s %9s %9s %8s %8s %7s %7s %6s  %s\n", "rank", "alpha", "beta", "score", "support",
+              "contact", "high-Q", "bed", "height", "margin", "tip", "limits");
+  std::printf("%4s %7s %7s %7s %9s %9s %8s %8s %7s %7s %6s\n", "", "deg", "deg", "", "mm^3", "mm^2", "mm^2", "mm^2",
+              "mm", "", "deg");
+  for (size_t i = 0; i < std::min(n, cs.size()); ++i) {
+    const OrientCandidate& c = cs[i];
+    std::printf("%4zu %7.2f %7.2f %7.4f %9.0f %9.0f %8.0f %8.1f %7.1f %6.0f%% %6.1f  %s\n", i + 1,
+                rad_to_deg(c.alpha), rad_to_deg(c.beta), c.score, c.terms.support_volume_mm3,
+                c.terms.support_contact_mm2(), c.terms.contact_high_q_mm2, c.terms.bed_contact_mm2, c.terms.height_mm,
+                100 * c.pose.margin_fraction, c.pose.tip_angle_deg, c.within_limits ? "ok" : c.refused.c_str());
+  }
+}
 
 int run_orient(const OrientArgs& a) {
   OutputSet io;
@@ -31,6 +70,9 @@ int run_orient(const OrientArgs& a) {
   if (!a.report.empty()) io.add_output(a.report, "--report");
   if (!a.out.empty()) io.add_output(a.out, "-o");
   const Settings s = load_settings(a.settings);
+  if (a.candidates > 0 && s.orient.objective != OrientObjectiveKind::Print)
+    throw Error(ErrorKind::BadInput, "--candidates lists stable poses: it needs orient.objective=print");
+  if (a.json && a.candidates == 0) throw Error(ErrorKind::BadInput, "--json prints the --candidates list: give --candidates N");
   const std::string ext = lower_extension(a.out);
   if (!a.out.empty() && ext != ".stl" && ext != ".ply")
     throw Error(ErrorKind::BadInput, "output '" + a.out + "': use a .stl or .ply file name");
@@ -52,6 +94,12 @@ int run_orient(const OrientArgs& a) {
     j["evaluations"] = r.evaluations;
     j["seconds"] = r.seconds;
     j["method"] = r.method;
+    j["objective"] = r.print_objective ? "print" : "paper";
+    if (r.print_objective) {
+      j["stable"] = r.stable;
+      j["chosen"] = candidate_json(r.chosen, 1);
+    }
+    if (!r.note.empty()) j["note"] = r.note;
     if (r.anneal_cost >= 0) j["anneal"] = {{"cost", r.anneal_cost}, {"seconds", r.anneal_seconds}};
     if (r.global_cost >= 0) j["global"] = {{"cost", r.global_cost}, {"seconds", r.global_seconds}};
     j["omega"] = s.orient.omega;
@@ -70,6 +118,16 @@ int run_orient(const OrientArgs& a) {
     else write_ply(mesh, a.out);
   }
   io.commit();
+  if (a.candidates > 0) {
+    const size_t n = std::min(size_t(a.candidates), r.candidates.size());
+    if (a.json) {
+      nlohmann::ordered_json list = nlohmann::ordered_json::array();
+      for (size_t i = 0; i < n; ++i) list.push_back(candidate_json(r.candidates[i], i + 1));
+      std::printf("%s\n", list.dump(2).c_str());
+      return 0;
+    }
+    print_candidates(r.candidates, n);
+  }
   if (!a.quiet) {
     for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
     std::printf("%s; quality from %s; support area %.1f -> %.1f mm^2\n", orient_message(r).c_str(), q.source.c_str(),
@@ -91,6 +149,10 @@ Command add_orient_command(CLI::App& app) {
       ->check(NonEmptyFileName);
   cmd->add_option("-o,--output", a->out, "rotated, placed mesh to write (.stl or .ply with quality)")
       ->check(NonEmptyFileName);
+  cmd->add_option("--candidates", a->candidates,
+                  "list the N best stable poses with each term (orient.objective=print); the first is the one taken")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_flag("--json", a->json, "print the --candidates list as JSON on stdout instead of a table");
   cmd->add_flag("-q,--quiet", a->quiet, "no summary");
   add_settings_args(cmd, a->settings);
   return {cmd, [a] { return run_orient(*a); }};

@@ -145,6 +145,7 @@ TEST(Orient, BoxAnyFaceDownCostsNothing) {
   orient_rotate_mesh(box, 0.4, 1.1);  // start from an awkward orientation
   for (OrientMethod m : {OrientMethod::Anneal, OrientMethod::Global, OrientMethod::Both}) {
     OrientOptions o;
+    o.objective = OrientObjectiveKind::Paper;  // eq. 1-2 alone
     o.method = m;
     o.omega = 0;
     const OrientResult r = optimize_orientation(box, {}, o);
@@ -164,6 +165,7 @@ TEST(Orient, TShapeLiesOnItsSide) {
   // (100 mm^2); lying on its 10 mm side nothing hangs.
   const TriangleMesh t = test::make_t_shape();
   OrientOptions o;
+  o.objective = OrientObjectiveKind::Paper;  // eq. 1-2 alone
   o.omega = 0;
   const OrientResult r = optimize_orientation(t, {}, o);
   EXPECT_GT(r.cost_initial, 0.0);
@@ -192,6 +194,7 @@ TEST(Orient, MushroomTurnsOverAsOmegaGoesToOne) {
     return a / total;
   };
   OrientOptions o;
+  o.objective = OrientObjectiveKind::Paper;  // eq. 1-2 alone
   o.method = OrientMethod::Both;
   o.omega = 0;
   const OrientResult r0 = optimize_orientation(m, q, o);
@@ -208,6 +211,7 @@ TEST(Orient, ReproducibleAndNeverWorseThanTheStart) {
   const TriangleMesh m = placed({"bunny_lowpoly.stl", 0.6, UpAxis::Z});
   const auto q = random_quality(m.vertices.size(), 3);
   OrientOptions o;
+  o.objective = OrientObjectiveKind::Paper;  // eq. 1-2 alone
   o.omega = 0.5;
   o.iterations = 1500;
   const OrientResult a = optimize_orientation(m, q, o), b = optimize_orientation(m, q, o);
@@ -222,6 +226,7 @@ TEST(Orient, PlacedMeshSupportAreaIsTheCostAtOmegaZero) {
   double total = 0;
   for (size_t f = 0; f < m.faces.size(); ++f) total += m.face_area(f);
   Settings s;
+  s.orient.objective = OrientObjectiveKind::Paper;
   s.orient.omega = 0;
   const OrientResult r = orient_placed_mesh(m, {}, s);
   EXPECT_NEAR(overhang_area_mm2(m, 45) / total, r.cost, 1e-9);
@@ -235,6 +240,7 @@ TEST_P(OrientVsGrid, NeverWorseThanATwoDegreeGrid) {
   const auto sal = mesh_saliency(m);
   for (double omega : {0.0, 1.0}) {
     OrientOptions o;  // defaults: the paper's annealing
+    o.objective = OrientObjectiveKind::Paper;  // eq. 1-2 alone
     o.omega = omega;
     const OrientResult r = optimize_orientation(m, sal, o);
     const OrientObjective obj(m, sal, omega, o.p, o.overhang_angle_deg);

@@ -28,7 +28,7 @@ std::string model(const std::string& name) { return (test::shared_models_dir() /
 TEST(OrientCli, ReportHoldsTheObjectiveAtItsAngles) {
   const auto dir = test::temp_dir("orient-cli");
   const std::string rep = (dir / "r.json").string();
-  const CliRun r = run("orient " + model("cactus.obj") + " --set model.scale=50 --set model.up=y --set orient.omega=0.5 --report " +
+  const CliRun r = run("orient " + model("cactus.obj") + " --set model.scale=50 --set model.up=y --set orient.omega=0.5 --set orient.objective=paper --report " +
                     rep + " -o " + (dir / "rot.ply").string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(rep);
@@ -105,7 +105,7 @@ TEST(OrientCli, SliceWithAutoOrientSaysWhatItDid) {
   std::ifstream in(dir / "s.json");
   const auto j = nlohmann::json::parse(in);
   bool said = false;
-  for (const auto& m : j["messages"]) said = said || m.get<std::string>().find("orient: rotated alpha=") == 0;
+  for (const auto& m : j["messages"]) said = said || m.get<std::string>().find("orient: stable pose alpha=") == 0;
   EXPECT_TRUE(said) << j["messages"].dump();
   EXPECT_TRUE(j["timings_s"].contains("orient"));
 }

@@ -2,5 +2,9 @@
 add_library(curvy_orient STATIC
   objective.cpp
   optimize.cpp
+  convex_hull.cpp
+  stable_poses.cpp
+  pose_terms.cpp
+  stable_search.cpp
 )
-target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings)
+target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings PRIVATE TBB::tbb)

@@ -252,11 +252,56 @@ OrientOptions orient_options(const Settings& s) {
                                          : OrientMethod::Anneal;
   o.iterations = s.orient.iterations;
   o.seed = uint64_t(s.orient.seed);
+  o.objective = s.orient.objective;
+  o.weights = {s.orient.quality_weight, s.orient.support_volume_weight, s.orient.support_contact_weight,
+               s.orient.bed_contact_weight, s.orient.height_weight, s.orient.upright_weight};
+  o.min_margin = s.orient.min_margin;
+  o.min_tip_angle_deg = s.orient.min_tip_angle_deg;
+  o.min_bed_contact_mm2 = s.orient.min_bed_contact_mm2;
+  o.first_layer_mm = s.print.first_layer_height;
+  o.snap_deg = s.orient.snap_deg;
   return o;
 }
 
+namespace {
+
+/// The note of a pose outside the limits, for the user.
+std::string unstable_note(const OrientCandidate& c) {
+  return "no pose is stable within the limits (the best " + c.refused +
+         "); took the best pose: it needs a brim or supports to stay put";
+}
+
+/// The print objective: the best stable pose (orientation_candidates).
+OrientResult optimize_print_objective(const TriangleMesh& mesh, const std::vector<float>& quality,
+                                      const OrientOptions& opt, const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OrientResult r;
+  r.print_objective = true;
+  r.method = "stable poses";
+  r.candidates = orientation_candidates(mesh, quality, opt, progress);
+  r.evaluations = r.candidates.size();
+  // The placed pose, taken as resting on the stable facet it is within snap_deg of.
+  r.cost_initial = -1;
+  double nearest = std::cos(deg_to_rad(opt.snap_deg));
+  for (const OrientCandidate& c : r.candidates)
+    if (c.pose.up.z >= nearest) nearest = c.pose.up.z, r.cost_initial = c.score;
+  if (!r.candidates.empty()) {
+    r.chosen = r.candidates.front();
+    r.alpha = r.chosen.alpha, r.beta = r.chosen.beta, r.cost = r.chosen.score;
+    r.stable = r.chosen.within_limits;
+    if (!r.stable) r.note = unstable_note(r.chosen);
+  } else {
+    r.note = "the mesh spans no volume: no resting pose; left as placed";
+  }
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+}  // namespace
+
 OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<float>& quality,
                                   const OrientOptions& opt, const Progress& progress) {
+  if (opt.objective == OrientObjectiveKind::Print) return optimize_print_objective(mesh, quality, opt, progress);
   const auto t0 = std::chrono::steady_clock::now();
   const OrientObjective obj(mesh, quality, opt.omega, opt.p, opt.overhang_angle_deg);
   Counted f{obj};
@@ -308,7 +353,22 @@ OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& qu
     const Vec3d size = box.size();
     return size.x <= s.printer.bed_x && size.y <= s.printer.bed_y && size.z <= s.printer.max_z;
   };
+  if (r.print_objective && !fits(r.alpha, r.beta)) {
+    // The best candidate that fits; the grid below only when none does.
+    for (const OrientCandidate& c : r.candidates)
+      if (fits(c.alpha, c.beta)) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the best pose (score %.4f) does not fit the build volume; took the best "
+                      "orientation that fits (a stable pose, score %.4f)", r.cost, c.score);
+        r.note = buf;
+        r.chosen = c;
+        r.alpha = c.alpha, r.beta = c.beta, r.cost = c.score, r.stable = c.within_limits;
+        if (!r.stable) r.note += "; " + unstable_note(c);
+        break;
+      }
+  }
   if (!fits(r.alpha, r.beta)) {
+    r.print_objective = false;  // the grid scores eq. 1-2
     const OrientOptions oo = orient_options(s);
     const OrientObjective obj(mesh, quality, oo.omega, oo.p, oo.overhang_angle_deg);
     double best = std::numeric_limits<double>::infinity(), ba = 0, bb = 0;
@@ -349,6 +409,17 @@ OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& qu
 }
 
 std::string orient_message(const OrientResult& r) {
+  if (r.print_objective) {
+    const OrientCandidate& c = r.chosen;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "orient: %s pose alpha=%.2f beta=%.2f deg (score %.4f; support %.0f mm^3, bed contact %.1f mm^2, "
+                  "centre of mass %.0f%% inside, height %.1f mm; best of %zu stable poses, %.2f s)",
+                  r.stable ? "stable" : "best", rad_to_deg(r.alpha), rad_to_deg(r.beta), r.cost,
+                  c.terms.support_volume_mm3, c.terms.bed_contact_mm2, 100 * c.pose.margin_fraction,
+                  c.terms.height_mm, r.candidates.size(), r.seconds);
+    return r.note.empty() ? std::string(buf) : std::string(buf) + "; " + r.note;
+  }
   char buf[160];
   std::snprintf(buf, sizeof buf, "orient: rotated alpha=%.2f beta=%.2f deg (cost %.5f -> %.5f, %s, %zu evaluations, %.2f s)",
                 rad_to_deg(r.alpha), rad_to_deg(r.beta), r.cost_initial, r.cost, r.method.c_str(), r.evaluations,

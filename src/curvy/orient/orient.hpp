@@ -13,7 +13,9 @@
 
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
+#include "curvy/mesh/overhang.hpp"
 #include "curvy/mesh/topology.hpp"
+#include "curvy/orient/stable_poses.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy {
@@ -26,6 +28,15 @@ enum class OrientMethod {
 
 /// Options of the orientation optimiser; defaults follow the settings schema.
 struct OrientOptions {
+  OrientObjectiveKind objective = OrientObjectiveKind::Print;
+  PrintWeights weights;             ///< print objective only
+  double min_margin = 0.05;         ///< CoM margin / sqrt(contact polygon area) a stable pose needs
+  double min_tip_angle_deg = 3;     ///< tilt that must not tip it over (a sphere's facets fail this)
+  double min_bed_contact_mm2 = 0.5; ///< less is a part on a point: refused
+  double first_layer_mm = 0.2;      ///< bed contact = footprint within this of the bed
+  double flat_tol_mm = kOnBedTolMm; ///< hull triangles this close to one plane form one facet
+  double snap_deg = 5;              ///< the placed pose within this of a stable facet counts as on it
+  int max_candidates = 64;          ///< stable poses scored in full (the most stable first)
   double omega = 1.0;               ///< eq. 1 weight: 0 = support area only, 1 = quality only
   double p = 1.0;                   ///< eq. 1 penalty exponent (q^(1/p))
   double overhang_angle_deg = 45;   ///< phi_t, from the build direction
@@ -108,6 +119,23 @@ class OrientObjective {
   std::vector<uint32_t> svid_;
 };
 
+/// One stable pose of the print objective, scored.
+struct OrientCandidate {
+  double alpha = 0, beta = 0;  ///< radians: the pose as eq. 2's angles
+  RestingPose pose;
+  PoseTerms terms;
+  double score = 0;            ///< weighted sum of the scale-free terms (lower is better)
+  bool within_limits = false;  ///< stable (margin, tip angle) and standing on more than a point
+  std::string refused;         ///< why not within limits ("" when it is)
+};
+
+/// The stable poses of the print objective, best first: those within the
+/// limits by score, then the others by score. At most opt.max_candidates, the
+/// most stable facets (largest tip angle) chosen for scoring; empty only for
+/// a mesh without volume.
+std::vector<OrientCandidate> orientation_candidates(const TriangleMesh& mesh, const std::vector<float>& quality,
+                                                    const OrientOptions& opt, const Progress& progress = {});
+
 /// What the optimiser found.
 struct OrientResult {
   double alpha = 0, beta = 0;    ///< radians; cost = objective(alpha, beta)
@@ -119,12 +147,22 @@ struct OrientResult {
   double anneal_cost = -1, global_cost = -1;        ///< per method when run (-1: not run)
   double anneal_seconds = 0, global_seconds = 0;
   /// Set when the optimum did not fit the build volume and the best
-  /// orientation that fits was taken instead (orient_placed_mesh).
+  /// orientation that fits was taken instead (orient_placed_mesh), or when
+  /// no pose is stable within the limits (print objective).
   std::string note;
+  /// Print objective: the chosen pose and its terms (stable: within limits),
+  /// and every candidate scored (best first).
+  bool print_objective = false;
+  bool stable = false;
+  OrientCandidate chosen;
+  std::vector<OrientCandidate> candidates;
 };
 
-/// Minimises eq. 2 over alpha in [-pi, pi], beta in [0, pi]. Never returns a
-/// cost above cost_initial. Reports progress as "orient".
+/// Paper objective: minimises eq. 2 over alpha in [-pi, pi], beta in [0, pi];
+/// never returns a cost above cost_initial. Print objective: the best
+/// orientation_candidates() pose; cost is its score and cost_initial the
+/// score of the placed pose (snapped onto a stable facet within snap_deg).
+/// Reports progress as "orient".
 OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<float>& quality,
                                   const OrientOptions& opt, const Progress& progress = {});
 

@@ -301,6 +301,17 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("orient.p", "", 0.01, 100, "penalty p in eq. 1 (quality enters as q^(1/p))", F(orient.p)));
   v.push_back(integer("orient.iterations", "", 1, 10000000, "simulated-annealing evaluations of the objective", F(orient.iterations)));
   v.push_back(integer("orient.seed", "", 0, 2147483647, "random seed for simulated annealing (same seed, same result)", F(orient.seed)));
+  v.push_back(enum_choice<OrientObjectiveKind>("orient.objective", {{"print", OrientObjectiveKind::Print}, {"paper", OrientObjectiveKind::Paper}}, "print: only stable poses on the convex hull's facets, scored by quality (eq. 1-2), support volume, support contact, bed contact and height; paper: eq. 1-2 alone over all angles (orient.method)", F(orient.objective)));
+  v.push_back(number("orient.quality_weight", "", 0, 1000, "print objective: weight of eq. 1-2 (support on high-quality surface, with omega and p)", F(orient.quality_weight)));
+  v.push_back(number("orient.support_volume_weight", "", 0, 1000, "print objective: weight of the support volume over the part volume (material, time)", F(orient.support_volume_weight)));
+  v.push_back(number("orient.support_contact_weight", "", 0, 1000, "print objective: weight of the support contact (overhangs plus landings on the part) over the part surface", F(orient.support_contact_weight)));
+  v.push_back(number("orient.bed_contact_weight", "", 0, 1000, "print objective: weight of 1 - bed contact / largest hull facet (adhesion)", F(orient.bed_contact_weight)));
+  v.push_back(number("orient.height_weight", "", 0, 1000, "print objective: weight of the build height over the bounding-box diagonal (time)", F(orient.height_weight)));
+  v.push_back(number("orient.upright_weight", "", 0, 1000, "print objective: weight of (1 - cos tilt) / 2, the tilt from the model's up (model.up): figurines stand as modelled", F(orient.upright_weight)));
+  v.push_back(number("orient.min_margin", "", 0, 0.5, "print objective: least centre-of-mass margin inside the contact polygon, as a fraction of sqrt(its area)", F(orient.min_margin)));
+  v.push_back(number("orient.min_tip_angle_deg", "deg", 0, 45, "print objective: a stable pose must not tip over when tilted by less than this", F(orient.min_tip_angle_deg)));
+  v.push_back(number("orient.min_bed_contact_mm2", "mm^2", 0, 1e6, "print objective: less footprint within the first layer is a part on a point (refused)", F(orient.min_bed_contact_mm2)));
+  v.push_back(number("orient.snap_deg", "deg", 0, 20, "print objective: the placed pose this close to a stable facet is taken as resting on it", F(orient.snap_deg)));
   return v;
 }
 

@@ -124,6 +124,12 @@ struct QualitySettings {
   double uniform_value = 0.0;       ///< Q when source = uniform
 };
 
+/// What the build orientation minimises (orient.objective).
+enum class OrientObjectiveKind {
+  Print,  ///< stable poses on hull facets: quality (eq. 1-2), support volume and contact, bed contact, height
+  Paper   ///< eq. 1-2 alone over all (alpha, beta), as in the paper (Sec. 3.3)
+};
+
 struct OrientSettings {
   std::string mode = "none";        ///< none | auto (optimise before slicing)
   std::string method = "anneal";    ///< anneal (paper, Sec. 3.3) | global (deterministic) | both
@@ -131,6 +137,17 @@ struct OrientSettings {
   double p = 1.0;                   ///< eq. 1 penalty exponent (q^(1/p))
   int iterations = 4000;            ///< simulated-annealing objective evaluations
   int seed = 1;                     ///< random seed (reproducible)
+  OrientObjectiveKind objective = OrientObjectiveKind::Print;  ///< print | paper
+  double quality_weight = 1.0;      ///< print objective: eq. 1-2 term
+  double support_volume_weight = 1.0;   ///< support volume / part volume
+  double support_contact_weight = 0.5;  ///< support contact / part surface
+  double bed_contact_weight = 0.25;     ///< 1 - bed contact / largest hull facet
+  double height_weight = 0.1;           ///< build height / bbox diagonal
+  double upright_weight = 1.2;          ///< (1 - cos tilt) / 2, tilt from the model's up
+  double min_margin = 0.05;         ///< CoM margin as a fraction of the contact polygon's size
+  double min_tip_angle_deg = 3;     ///< a pose must not tip over when tilted less than this
+  double min_bed_contact_mm2 = 0.5; ///< less is a part on a point
+  double snap_deg = 5;              ///< the placed pose this close to a stable facet counts as on it
 };
 
 struct Settings {
