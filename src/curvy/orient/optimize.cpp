@@ -414,7 +414,7 @@ std::string orient_message(const OrientResult& r) {
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "orient: %s pose alpha=%.2f beta=%.2f deg (score %.4f; support %.0f mm^3, bed contact %.1f mm^2, "
-                  "centre of mass %.0f%% inside, height %.1f mm; best of %zu stable poses, %.2f s)",
+                  "centre of mass %.0f%% inside, height %.1f mm; best of %zu candidate poses, %.2f s)",
                   r.stable ? "stable" : "best", rad_to_deg(r.alpha), rad_to_deg(r.beta), r.cost,
                   c.terms.support_volume_mm3, c.terms.bed_contact_mm2, 100 * c.pose.margin_fraction,
                   c.terms.height_mm, r.candidates.size(), r.seconds);

@@ -72,9 +72,12 @@ std::vector<OrientCandidate> orientation_candidates(const TriangleMesh& mesh, co
     c.refused = refusal(c.pose, c.terms, opt);
     c.within_limits = c.refused.empty();
   });
-  // Within the limits first; then poses only too easy to tip; then the rest.
+  // Within the limits first; then poses only too easy to tip; then those with
+  // the centre of mass inside at all; then the rest.
   auto tier = [&](const OrientCandidate& c) {
-    return c.within_limits ? 0 : c.terms.bed_contact_mm2 >= opt.min_bed_contact_mm2 && c.pose.margin > 0 ? 1 : 2;
+    if (c.within_limits) return 0;
+    if (c.terms.bed_contact_mm2 < opt.min_bed_contact_mm2 || !(c.pose.margin > 0)) return 3;
+    return c.pose.margin_fraction >= opt.min_margin ? 1 : 2;
   };
   std::stable_sort(out.begin(), out.end(), [&](const OrientCandidate& a, const OrientCandidate& b) {
     if (tier(a) != tier(b)) return tier(a) < tier(b);
