@@ -72,7 +72,7 @@ TEST(RenderCli, OverhangsShowWhatOrientationChanged) {
   ASSERT_EQ(test::run_cli("render " + t + common + before.string()).code, 0);
   const auto r = test::run_cli("render " + t + " --set orient.mode=auto --set orient.omega=0" + common + after.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("orient: rotated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("orient: stable pose"), std::string::npos) << r.out;  // the default print objective
   EXPECT_NE(r.out.find(" 0 of "), std::string::npos) << r.out;  // no face needs support
   // Upright, the bar's underside is green seen from below.
   const auto below = dir / "below.png";
