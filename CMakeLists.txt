@@ -43,6 +43,8 @@ if(CURVY_SANITIZE)
   target_link_options(curvy_flags INTERFACE -fsanitize=${CURVY_SANITIZE})
 endif()
 target_include_directories(curvy_flags INTERFACE ${CMAKE_SOURCE_DIR}/src)
+# The one version string (core/version.hpp): the CLI's --version, the G-code header.
+target_compile_definitions(curvy_flags INTERFACE CURVY_VERSION="${PROJECT_VERSION}")
 
 # One static library per pipeline stage; dependencies are declared, so a
 # stage can only include the stages below it.

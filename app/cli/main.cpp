@@ -7,11 +7,12 @@
 #include "commands.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace curvy::cli;
   CLI::App app{"Curvy: varying-density support structures for FFF printing (and the slicer around them)"};
-  app.set_version_flag("--version", "curvy 0.1.0");
+  app.set_version_flag("--version", std::string("curvy ") + curvy::kVersion);
   app.require_subcommand(1);
   const std::vector<Command> commands = {
       add_slice_command(app),

@@ -3,8 +3,8 @@
 // Sec. 3.4 "Generating Streamlines"): S^i the support polygons of layer i,
 // T^{i+1} the slice of the object that S^i carries, C^i = S^i \ T^{i+1} (the
 // part that only carries support above it) and E^i = T^{i+1} ∩ S^i (the part
-// that touches the object). The pattern that fills S^i (zigzag, later curvy)
-// lives in toolpath/.
+// that touches the object). The patterns that fill S^i (the baseline zigzag and
+// the curvy zigzag) live in toolpath/.
 //
 // Layers are the object's own (layer-synchronous support, like PrusaSlicer
 // with max_layer_height = layer height): support layer i is printed at the
@@ -28,7 +28,7 @@
 
 namespace curvy {
 
-/// Where supports go (the settings support.* map here one to one).
+/// Where supports go (pipeline/options.cpp fills it from the settings support.*).
 struct SupportOptions {
   double overhang_angle_deg = 45;  ///< phi_t, from the build direction
   /// Top contact distance. Rounded to whole layers: gap layers = round(z_gap / h)
