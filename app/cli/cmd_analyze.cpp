@@ -3,7 +3,9 @@
 // spans, crossing angles, spacing.
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +14,7 @@
 #include "commands.hpp"
 #include "curvy/analysis/support_analysis.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/temp_file.hpp"
 #include "curvy/core/timer.hpp"
 
 namespace curvy::cli {
@@ -23,19 +26,19 @@ struct AnalyzeArgs {
   SupportAnalysisOptions opt;
 };
 
-/// A scratch file for the per-layer rows, removed when done.
+/// A scratch file for the per-layer rows: nameless (temp_file.hpp), so it can
+/// neither be planted (a symlink in TMPDIR) nor outlive the process.
 struct RowsFile {
-  std::filesystem::path path;
-  std::ofstream out;
-  RowsFile() {
-    std::error_code ec;
-    path = std::filesystem::temp_directory_path(ec) / ("curvy-analyze-rows." + std::to_string(::getpid()));
-    out.open(path, std::ios::binary | std::ios::trunc);
-    if (ec || !out) throw Error(ErrorKind::Io, "cannot create a temporary file for the per-layer rows; check TMPDIR");
-  }
-  ~RowsFile() {
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
+  int fd;
+  FdOStream out;
+  RowsFile() : fd(open_scratch_file()), out(fd) {}
+  ~RowsFile() { ::close(fd); }
+  RowsFile(const RowsFile&) = delete;
+  RowsFile& operator=(const RowsFile&) = delete;
+  void check() const {
+    if (!out)
+      throw Error(ErrorKind::Io, std::string("cannot write the per-layer rows to a temporary file: ") +
+                                     std::strerror(out.error() ? out.error() : EIO) + "; check TMPDIR and its free space");
   }
 };
 
@@ -52,7 +55,7 @@ int run_analyze(const AnalyzeArgs& a) {
     opt.on_layer = [&](const SupportLayerFigures& f) {
       if (a.json) rows->out << support_layer_json(f, opt) << '\0';
       else rows->out << support_layer_table_row(f);
-      if (!rows->out) throw Error(ErrorKind::Io, "cannot write the per-layer rows to a temporary file; check TMPDIR");
+      rows->check();
     };
   }
   size_t moves = 0;
@@ -60,13 +63,15 @@ int run_analyze(const AnalyzeArgs& a) {
   if (moves == 0)  // a mesh, an image, random bytes: not an empty print
     throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");
   if (rows) {
-    rows->out.close();
-    std::ifstream in(rows->path, std::ios::binary);
+    rows->out.flush();
+    rows->check();
+    if (::lseek(rows->fd, 0, SEEK_SET) != 0) throw Error(ErrorKind::Io, "cannot read back the per-layer rows");
+    FdIStream in(rows->fd);
     if (a.json) {
       write_support_analysis_json(std::cout, r, in);
     } else {
       std::cout << support_analysis_table(r, false);
-      if (in.peek() != std::ifstream::traits_type::eof()) std::cout << "\n" << support_layer_table_header() << in.rdbuf();
+      if (in.peek() != std::istream::traits_type::eof()) std::cout << "\n" << support_layer_table_header() << in.rdbuf();
     }
     std::cout.flush();
   } else {

@@ -17,8 +17,29 @@ struct SliceArgs {
   SettingsArgs settings;
 };
 
+/// The folders that creating --debug-dir made, removed again (those still empty)
+/// when the run fails, so a failed run leaves nothing behind.
+struct MadeFolders {
+  std::vector<std::filesystem::path> made;  // outermost first
+  bool keep = false;
+  void note(const std::filesystem::path& dir) {
+    std::error_code ec;
+    for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(std::filesystem::symlink_status(p, ec));
+         p = p.parent_path()) {
+      made.insert(made.begin(), p);
+      if (p == p.parent_path()) break;
+    }
+  }
+  ~MadeFolders() {
+    std::error_code ec;
+    if (!keep)
+      for (auto it = made.rbegin(); it != made.rend(); ++it) std::filesystem::remove(*it, ec);  // only if empty
+  }
+};
+
 int run_slice(const SliceArgs& a) {
   // Every output is checked before any work and renamed into place only when the whole run succeeded.
+  MadeFolders made;  // destroyed after `io`, whose pending pictures are gone by then
   OutputSet io;
   io.add_input(a.model, "the model");
   io.add_input(a.quality, "the --quality file");
@@ -34,6 +55,7 @@ int run_slice(const SliceArgs& a) {
       throw Error(ErrorKind::BadSettings, "--debug-layers draws the curvy pattern; add --supports (support.mode=curvy)");
     if (a.debug_dir.empty()) throw Error(ErrorKind::BadSettings, "--debug-layers needs --debug-dir DIR (where the pictures go)");
     std::error_code ec;
+    made.note(a.debug_dir);
     std::filesystem::create_directories(a.debug_dir, ec);
     if (ec || !std::filesystem::is_directory(a.debug_dir))
       throw Error(ErrorKind::Io, "cannot create the debug folder " + a.debug_dir + ": " + ec.message());
@@ -64,6 +86,7 @@ int run_slice(const SliceArgs& a) {
     write_file_atomically(a.stats, [&](std::ostream& o) { o << json << "\n"; });
   }
   io.commit();
+  made.keep = true;
   if (!a.quiet) {
     std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", a.out.c_str(), r.gcode.layers, r.placement.size_mm.x,
                 r.placement.size_mm.y, r.placement.size_mm.z);

@@ -57,9 +57,11 @@ std::string fmt_time(double s) {
 Progress make_progress(bool quiet) {
   Progress p;
   if (quiet) return p;
-  p.report = [last = std::string()](std::string_view stage, double) mutable {
-    if (stage != last) {
-      std::fprintf(stderr, "curvy: %.*s...\n", int(stage.size()), stage.data());
+  // A closed or full stderr (`2>&1 | head -1`) only ends the progress lines: the
+  // job itself goes on (SIGPIPE is ignored, see install_signal_cleanup).
+  p.report = [last = std::string(), lost = false](std::string_view stage, double) mutable {
+    if (stage != last && !lost) {
+      lost = std::fprintf(stderr, "curvy: %.*s...\n", int(stage.size()), stage.data()) < 0 || std::fflush(stderr) != 0;
       last = std::string(stage);
     }
   };

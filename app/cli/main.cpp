@@ -2,11 +2,31 @@
 // algorithms here. Exit codes: 0 ok, 1 bad input or settings, 2 internal error.
 #include <malloc.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
 
 #include "commands.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/temp_file.hpp"
+
+namespace {
+// Output lost on the way (a full disk, a closed pipe, a closed stdout) is a
+// failed run: the last buffered bytes are only written, and so only fail, here.
+bool finish_stdout() {
+  std::cout.flush();
+  const bool stream_ok = bool(std::cout);
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+  const int e = errno;
+  if (stream_ok && flushed) return true;
+  std::fprintf(stderr, "curvy: error: cannot write to standard output: %s\n",
+               e ? std::strerror(e) : "the output was lost (closed, full disk or broken pipe)");
+  return false;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace curvy::cli;
@@ -34,6 +54,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   mallopt(M_TOP_PAD, 64 << 20);
+  curvy::reserve_standard_fds();    // no file opened later becomes a closed stdout
   curvy::install_signal_cleanup();  // a signal while writing removes the temporary files
   try {
     app.parse(argc, argv);
@@ -42,7 +63,10 @@ int main(int argc, char** argv) {
   }
   try {
     for (const auto& c : commands)
-      if (c.app->parsed()) return c.run();
+      if (c.app->parsed()) {
+        const int code = c.run();
+        return finish_stdout() ? code : 1;
+      }
   } catch (const curvy::Error& e) {
     std::fprintf(stderr, "curvy: error: %s\n", e.what());
     return e.kind() == curvy::ErrorKind::Internal ? 2 : 1;

@@ -22,6 +22,37 @@ TriangleMesh to_soup(const TriangleMesh& m) {
   return s;
 }
 
+/// A closed UV sphere (welded, poles shared), faces outwards.
+TriangleMesh make_sphere(double r, Vec3d c, int n = 16) {
+  TriangleMesh m;
+  const double pi = std::acos(-1.0);
+  m.vertices.push_back(c + Vec3d{0, 0, -r});
+  for (int i = 1; i < n; ++i)
+    for (int j = 0; j < 2 * n; ++j) {
+      const double th = pi * i / n - pi / 2, ph = pi * j / n;
+      m.vertices.push_back(c + Vec3d{r * std::cos(th) * std::cos(ph), r * std::cos(th) * std::sin(ph), r * std::sin(th)});
+    }
+  m.vertices.push_back(c + Vec3d{0, 0, r});
+  const uint32_t top = uint32_t(m.vertices.size() - 1), w = uint32_t(2 * n);
+  auto at = [&](int i, int j) { return uint32_t(1 + (i - 1) * int(w) + (j % int(w))); };
+  for (int j = 0; j < 2 * n; ++j) {
+    m.faces.push_back({0, at(1, j + 1), at(1, j)});
+    m.faces.push_back({top, at(n - 1, j), at(n - 1, j + 1)});
+    for (int i = 1; i < n - 1; ++i) {
+      m.faces.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      m.faces.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  }
+  if (m.volume() < 0)
+    for (auto& f : m.faces) std::swap(f[1], f[2]);
+  return m;
+}
+
+TriangleMesh inverted(TriangleMesh m) {
+  for (auto& f : m.faces) std::swap(f[1], f[2]);
+  return m;
+}
+
 TEST(Weld, SoupBecomesIndexedInFirstOccurrenceOrder) {
   const TriangleMesh box = test::make_box(2, 3, 4);
   TriangleMesh soup = to_soup(box);
@@ -147,6 +178,49 @@ TEST(Validate, SeparateShellsAreCounted) {
   const ValidationReport r = validate_and_repair(m, "t");
   EXPECT_EQ(r.shells, 2u);
   EXPECT_TRUE(r.closed());
+}
+
+// A closed shell inside another with the opposite orientation is a cavity, not
+// an error: a hollow cube keeps its inward-facing inner shell.
+TEST(Validate, HollowCubeKeepsItsCavity) {
+  TriangleMesh m = test::merge({test::make_box(20, 20, 20), inverted(test::make_box(10, 10, 10, {5, 5, 5}))});
+  ASSERT_NEAR(m.volume(), 8000 - 1000, 1e-6);
+  const ValidationReport r = validate_and_repair(m, "hollow");
+  EXPECT_EQ(r.inverted_shells, 0u);
+  EXPECT_EQ(r.cavities, 1u);
+  EXPECT_NEAR(m.volume(), 7000, 1e-6) << "the cavity is still a cavity";
+}
+
+// Orientation follows nesting depth, whatever the file said: a sphere in a
+// sphere both facing out becomes a hollow ball, one in a hollow ball both
+// facing in (depth 2) a solid core again.
+TEST(Validate, ShellsAreOrientedByNestingDepth) {
+  const TriangleMesh outer = make_sphere(20, {0, 0, 20}), inner = make_sphere(10, {0, 0, 20}),
+                     core = make_sphere(5, {1, 0, 20});
+  const double vo = outer.volume(), vi = inner.volume(), vc = core.volume();
+  TriangleMesh both_out = test::merge({outer, inner});
+  ValidationReport r = validate_and_repair(both_out, "spheres");
+  EXPECT_EQ(r.inverted_shells, 1u);
+  EXPECT_NEAR(both_out.volume(), vo - vi, 1e-6 * vo);
+  TriangleMesh three = test::merge({inverted(outer), inverted(inner), inverted(core)});
+  r = validate_and_repair(three, "three spheres");
+  EXPECT_EQ(r.inverted_shells, 2u) << "outer and core turned, the cavity left";
+  EXPECT_EQ(r.cavities, 1u);
+  EXPECT_NEAR(three.volume(), vo - vi + vc, 1e-6 * vo);
+}
+
+// Two separate bodies, one inside out: the inverted one is turned, the other
+// left; overlapping bodies (not nested) both face outwards.
+TEST(Validate, SeparateInvertedBodyIsTurnedAndOverlappingBodiesAreNotCavities) {
+  TriangleMesh m = test::merge({test::make_box(10, 10, 10), inverted(test::make_box(10, 10, 10, {20, 0, 0}))});
+  ValidationReport r = validate_and_repair(m, "two");
+  EXPECT_EQ(r.inverted_shells, 1u);
+  EXPECT_NEAR(m.volume(), 2000, 1e-6);
+  TriangleMesh overlap = test::merge({test::make_box(20, 20, 20), test::make_box(10, 10, 30, {5, 5, 5})});
+  r = validate_and_repair(overlap, "overlap");
+  EXPECT_EQ(r.inverted_shells, 0u);
+  EXPECT_EQ(r.cavities, 0u);
+  EXPECT_NEAR(overlap.volume(), 8000 + 3000, 1e-6);
 }
 
 TEST(Validate, NaNVertexIsFatalAndNamed) {

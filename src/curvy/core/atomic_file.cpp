@@ -1,10 +1,14 @@
 #include "curvy/core/atomic_file.hpp"
 
-#include <atomic>
-#include <csignal>
-#include <cstring>
-#include <system_error>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <system_error>
 
 #include "curvy/core/error.hpp"
 
@@ -14,59 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Temporaries in progress, for the signal handlers: fixed slots so that the
-// handler only reads plain memory and calls unlink(). state 0 free, 1 being
-// filled, 2 holds a path. Without a free slot a write still works, it is only
-// not cleaned up on a signal.
-constexpr int kSlots = 256;
-constexpr size_t kPathBytes = 4096;
-struct TempSlot {
-  std::atomic<int> state{0};
-  char path[kPathBytes];
-};
-TempSlot g_slots[kSlots];
-static_assert(std::atomic<int>::is_always_lock_free);
-
-int register_temporary(const fs::path& tmp) {
-  std::error_code ec;
-  fs::path abs = fs::absolute(tmp, ec);
-  if (ec) abs = tmp;
-  const std::string s = abs.string();
-  if (s.size() >= kPathBytes) return -1;
-  for (int i = 0; i < kSlots; ++i) {
-    int expected = 0;
-    if (g_slots[i].state.compare_exchange_strong(expected, 1)) {
-      std::memcpy(g_slots[i].path, s.c_str(), s.size() + 1);
-      g_slots[i].state.store(2);
-      return i;
-    }
-  }
-  return -1;
-}
-
-void unregister_temporary(int slot) {
-  if (slot >= 0) g_slots[slot].state.store(0);
-}
-
-void cleanup_and_die(int sig) {
-  remove_temporaries_signal_safe();
-  ::signal(sig, SIG_DFL);
-  ::raise(sig);  // delivered when the handler returns: the process ends by `sig`
-}
-
 OutputSet* g_active = nullptr;
 
 fs::path folder_of(const fs::path& path) { return path.has_parent_path() ? path.parent_path() : fs::path("."); }
-
-// A short, unused name in `dir`: ".curvy-PID-N.tmp" (the target's own name may be 255 bytes).
-fs::path temporary_name(const fs::path& dir) {
-  static std::atomic<unsigned> counter{0};
-  std::error_code ec;
-  for (;;) {
-    const fs::path p = dir / (".curvy-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".tmp");
-    if (!fs::exists(fs::symlink_status(p, ec))) return p;
-  }
-}
 
 // One file however it is named: ./x, a/../x and symlinks resolve to the same key.
 fs::path identity_key(const fs::path& p) {
@@ -121,40 +75,146 @@ void check_output_path(const fs::path& path, const std::string& what) {
                                    "' is not writable; check its permissions or choose another folder");
 }
 
+namespace {
+
+mode_t process_umask() {
+  static const mode_t m = [] {
+    std::ifstream st("/proc/self/status");
+    std::string line;
+    while (std::getline(st, line))
+      if (line.rfind("Umask:", 0) == 0) return mode_t(std::stoul(line.substr(6), nullptr, 8));
+    const mode_t u = ::umask(022);  // no /proc: read it the racy way, once
+    ::umask(u);
+    return u;
+  }();
+  return m;
+}
+
+// The new file's mode: the old file's when it replaces one (a private 0600
+// output stays private), else what creating it afresh gives (0666 & ~umask).
+mode_t output_mode(const fs::path& target) {
+  struct stat st{};
+  if (::stat(target.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return st.st_mode & 07777;
+  return 0666 & ~process_umask();
+}
+
+Error io_error(const std::string& what, const fs::path& path, int e, const std::string& tail = "") {
+  return Error(ErrorKind::Io, what + " '" + path.string() + "': " + std::strerror(e) + tail);
+}
+
+const char* kNothingChanged = "; no output of this run was changed";
+
+// The mode set, the name given, the descriptor closed (NFS reports write errors at close).
+void finish_temporary(PendingOutput& p) {
+  if (::fchmod(p.tmp.fd, output_mode(p.target)) != 0) throw io_error("cannot set the mode of", p.target, errno);
+  name_temporary(p.tmp);
+  const int fd = p.tmp.fd;
+  p.tmp.fd = -1;
+  if (::close(fd) != 0) throw io_error("writing", p.target, errno, " (disk full?)");
+}
+
+// One target of a commit and what has been done to it so far.
+struct CommitStep {
+  PendingOutput* p = nullptr;
+  fs::path backup;     ///< the old file's second name; empty when there was none
+  bool moved = false;  ///< no hard links here: the old file itself was renamed to `backup`
+  bool done = false;   ///< the temporary is now the target
+};
+
+// Keeps the old target under a backup name: a hard link, so the target never
+// disappears; where hard links are refused, the target is moved aside.
+void keep_old(CommitStep& s) {
+  const fs::path& target = s.p->target;
+  struct stat st{};
+  if (::lstat(target.c_str(), &st) != 0) return;  // nothing to keep
+  s.backup = make_fresh(folder_of(target), ".old", "a backup of '" + target.string() + "'", [&](const fs::path& b) {
+    if (::link(target.c_str(), b.c_str()) == 0) return 0;
+    if (errno == EEXIST) return EEXIST;
+    if (::lstat(b.c_str(), &st) == 0) return EEXIST;
+    if (::rename(target.c_str(), b.c_str()) != 0) return errno;
+    s.moved = true;
+    return 0;
+  });
+}
+
+// Undoes every step: old files back under their names, new ones removed.
+void roll_back(std::vector<CommitStep>& steps) noexcept {
+  for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
+    const fs::path& target = it->p->target;
+    if (it->done || it->moved) {
+      if (!it->backup.empty()) ::rename(it->backup.c_str(), target.c_str());
+      else ::unlink(target.c_str());
+    } else if (!it->backup.empty()) {
+      ::unlink(it->backup.c_str());
+    }
+  }
+}
+
+void commit_steps(std::vector<CommitStep>& steps) {
+  for (CommitStep& s : steps) check_output_path(s.p->target, "'" + s.p->target.filename().string() + "'");
+  for (CommitStep& s : steps) finish_temporary(*s.p);
+  try {
+    for (CommitStep& s : steps) keep_old(s);
+    for (CommitStep& s : steps) {
+      if (::rename(s.p->tmp.name.c_str(), s.p->target.c_str()) != 0)
+        throw io_error("cannot replace", s.p->target, errno, kNothingChanged);
+      s.done = true;
+      unregister_temporary(s.p->tmp.slot);
+      s.p->tmp = TempFile{};
+    }
+  } catch (...) {
+    roll_back(steps);
+    throw;
+  }
+  for (CommitStep& s : steps)
+    if (!s.backup.empty()) ::unlink(s.backup.c_str());
+}
+
+}  // namespace
+
+void commit_outputs(std::vector<PendingOutput>& pending) {
+  const SignalBlock block;  // a handler in the middle would leave half the outputs replaced
+  std::vector<CommitStep> steps;
+  for (PendingOutput& p : pending) steps.push_back(CommitStep{&p, {}, false, false});
+  try {
+    commit_steps(steps);
+  } catch (const Error& e) {
+    for (PendingOutput& p : pending) discard_temporary(p.tmp);
+    pending.clear();
+    const std::string m = e.what();
+    if (m.find(kNothingChanged) != std::string::npos) throw;
+    throw Error(e.kind(), m + kNothingChanged);
+  } catch (...) {
+    for (PendingOutput& p : pending) discard_temporary(p.tmp);
+    pending.clear();
+    throw;
+  }
+  pending.clear();
+}
+
 void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& write, bool binary) {
+  (void)binary;  // POSIX files have no text mode
   check_output_folder(path);
   OutputSet* set = OutputSet::active();
   if (!set) check_output_path(path, "output");
   else if (!set->declares(path)) set->add_output(path, "'" + path.filename().string() + "'");
-  const fs::path tmp = temporary_name(folder_of(path));
-  const int slot = register_temporary(tmp);
-  std::error_code ec;
+  TempFile tmp = create_temporary(folder_of(path));
   try {
     {
-      std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-      if (!out) {
-        throw Error(ErrorKind::Io, "cannot create a temporary file in '" + folder_of(path).string() +
-                                       "' for '" + path.string() + "'");
-      }
+      FdOStream out(tmp.fd);
       write(out);
       out.flush();
-      if (!out) {
-        throw Error(ErrorKind::Io, "writing '" + path.string() + "' failed (disk full?)");
-      }
+      if (!out)
+        throw io_error("writing", path, out.error() ? out.error() : EIO,
+                       " (disk full or over a file size limit?); the old file, if any, is unchanged");
     }
-    if (set) {
-      set->defer(tmp, path, slot);
-      return;
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-      throw Error(ErrorKind::Io, "cannot rename '" + tmp.string() + "' to '" + path.string() +
-                                     "': " + ec.message());
-    }
-    unregister_temporary(slot);
+    std::vector<PendingOutput> one;
+    one.push_back({tmp, path});
+    tmp = TempFile{};  // owned by `one` now
+    if (set) set->defer(std::move(one.front().tmp), path);
+    else commit_outputs(one);
   } catch (...) {
-    fs::remove(tmp, ec);
-    unregister_temporary(slot);
+    discard_temporary(tmp);
     throw;
   }
 }
@@ -162,11 +222,7 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
 OutputSet::OutputSet() : previous_(g_active) { g_active = this; }
 
 OutputSet::~OutputSet() {
-  std::error_code ec;
-  for (const Pending& p : pending_) {
-    fs::remove(p.tmp, ec);
-    unregister_temporary(p.slot);
-  }
+  for (PendingOutput& p : pending_) discard_temporary(p.tmp);
   g_active = previous_;
 }
 
@@ -202,36 +258,11 @@ bool OutputSet::declares(const fs::path& path) const {
   return false;
 }
 
-void OutputSet::defer(const fs::path& tmp, const fs::path& target, int slot) { pending_.push_back({tmp, target, slot}); }
+void OutputSet::defer(TempFile&& tmp, const fs::path& target) { pending_.push_back({std::move(tmp), target}); }
 
 void OutputSet::commit() {
-  std::error_code ec;
-  while (!pending_.empty()) {
-    const Pending p = pending_.front();
-    fs::rename(p.tmp, p.target, ec);
-    if (ec)
-      throw Error(ErrorKind::Io, "cannot rename '" + p.tmp.string() + "' to '" + p.target.string() +
-                                     "': " + ec.message());
-    unregister_temporary(p.slot);
-    pending_.erase(pending_.begin());
-  }
-}
-
-void remove_temporaries_signal_safe() noexcept {
-  for (TempSlot& s : g_slots)
-    if (s.state.load() == 2) ::unlink(s.path);
-}
-
-void install_signal_cleanup() {
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
-    struct sigaction old{};
-    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
-    struct sigaction sa{};
-    sa.sa_handler = cleanup_and_die;
-    sigemptyset(&sa.sa_mask);
-    for (int other : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&sa.sa_mask, other);
-    ::sigaction(sig, &sa, nullptr);
-  }
+  commit_outputs(pending_);
+  pending_.clear();
 }
 
 }  // namespace curvy

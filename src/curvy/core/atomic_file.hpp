@@ -1,14 +1,17 @@
 #pragma once
 // Writing output files so that a reader never sees half a file: write to a
-// temporary file beside the target, flush, then rename over it. An OutputSet
-// groups the outputs of one run so that they are checked before any work and
-// renamed into place only when the whole run has succeeded.
+// temporary file beside the target (unnamed where the file system allows), then
+// rename it over the target. An OutputSet groups the outputs of one run so that
+// they are checked before any work and replaced together, or not at all, when
+// the whole run has succeeded.
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "curvy/core/temp_file.hpp"
 
 namespace curvy {
 
@@ -26,8 +29,9 @@ void check_output_path(const std::filesystem::path& path, const std::string& wha
 /// `path` on success. On any exception the temporary is removed and the
 /// previous content of `path` (if any) is left untouched. Throws Error(Io).
 /// While an OutputSet is active, the rename waits for OutputSet::commit().
-/// The temporary has a short name (".curvy-PID-N.tmp"), so any valid `path`
-/// works, and is removed by the handlers of install_signal_cleanup().
+/// The temporary is unnamed (O_TMPFILE) until the rename, else it has a short
+/// random name (".curvy-PID-RANDOM.tmp", O_EXCL, 0600; see temp_file.hpp), so
+/// any valid `path` works. The new file keeps the mode of the file it replaces.
 /// A `path` that is a symbolic link to an unrelated regular file: the link is
 /// replaced by the new file, and the file it pointed to is left as it was (as
 /// `mv` and PrusaSlicer's export do; writing through the link would change a
@@ -36,6 +40,19 @@ void check_output_path(const std::filesystem::path& path, const std::string& wha
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write,
                            bool binary = false);
+
+/// A complete temporary that waits to be renamed over `target`.
+struct PendingOutput {
+  TempFile tmp;
+  std::filesystem::path target;
+};
+
+/// Replaces every target by its temporary, or none: each target is checked
+/// first, the old files are kept under backup names until every rename has
+/// succeeded, and a failed rename puts back the ones already done. The
+/// temporaries are consumed either way. Signals wait until it is done.
+/// Throws Error(Io).
+void commit_outputs(std::vector<PendingOutput>& pending);
 
 /// The inputs and outputs of one run (one CLI command). While it lives it is
 /// the active set: write_file_atomically() leaves its temporaries pending, and
@@ -57,11 +74,12 @@ class OutputSet {
   void add_output(const std::filesystem::path& path, const std::string& what);
   /// Whether add_output() was called with exactly this path.
   bool declares(const std::filesystem::path& path) const;
-  /// Renames every pending temporary to its target. Throws Error(Io).
+  /// Replaces every target by its pending temporary, or none (commit_outputs).
+  /// Throws Error(Io).
   void commit();
 
   /// Called by write_file_atomically(): `tmp` is complete and waits for commit().
-  void defer(const std::filesystem::path& tmp, const std::filesystem::path& target, int slot);
+  void defer(TempFile&& tmp, const std::filesystem::path& target);
   /// The active set, or nullptr.
   static OutputSet* active();
 
@@ -70,21 +88,9 @@ class OutputSet {
     std::filesystem::path path, key;
     std::string what;
   };
-  struct Pending {
-    std::filesystem::path tmp, target;
-    int slot;
-  };
   std::vector<File> inputs_, outputs_;
-  std::vector<Pending> pending_;
+  std::vector<PendingOutput> pending_;
   OutputSet* previous_ = nullptr;
 };
-
-/// Removes every temporary file that write_file_atomically() has open or pending.
-/// Async-signal-safe (only unlink()), for signal handlers.
-void remove_temporaries_signal_safe() noexcept;
-
-/// SIGINT, SIGTERM and SIGHUP remove the temporaries, then end the process by
-/// the same signal (signals that are ignored, e.g. under nohup, stay ignored).
-void install_signal_cleanup();
 
 }  // namespace curvy

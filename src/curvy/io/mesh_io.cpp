@@ -47,9 +47,9 @@ TriangleMesh load_mesh(const std::filesystem::path& path, const MeshReadOptions&
   std::error_code dir_ec;
   if (std::filesystem::is_directory(path, dir_ec))  // every format, 3MF (lib3mf) included
     throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it is a directory, not a file");
-  if (ext == ".stl") return read_stl(path);
-  if (ext == ".obj") return read_obj(path);
-  if (ext == ".ply") return read_ply(path);
+  if (ext == ".stl") return read_stl(path, opt);
+  if (ext == ".obj") return read_obj(path, opt);
+  if (ext == ".ply") return read_ply(path, opt);
   if (ext == ".3mf") return read_3mf(path, opt);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {

@@ -11,7 +11,7 @@ namespace curvy {
 
 /// Limits on what a mesh file may make the reader allocate.
 struct MeshReadOptions {
-  /// Triangles at most (3MF: after components are expanded; `curvy --max-triangles`,
+  /// Triangles at most, in every format (3MF: after components are expanded; `curvy --max-triangles`,
   /// the setting model.max_triangles). 20 million (~1 GB of mesh in memory) by default;
   /// a 3MF package whose declared model size could hold more (kMaxModelBytesPerTriangle
   /// bytes of XML per triangle) is refused before it is unpacked.
@@ -28,9 +28,11 @@ inline constexpr double kMaxModelBytesPerTriangle = 400;
 /// file cannot be opened.
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshReadOptions& opt = {});
 
-TriangleMesh read_stl(const std::filesystem::path& path);
-TriangleMesh read_obj(const std::filesystem::path& path);
-TriangleMesh read_ply(const std::filesystem::path& path);
+/// Every reader refuses a file with more than opt.max_triangles triangles before
+/// it stores them (the count of a binary STL or a PLY header is checked first).
+TriangleMesh read_stl(const std::filesystem::path& path, const MeshReadOptions& opt = {});
+TriangleMesh read_obj(const std::filesystem::path& path, const MeshReadOptions& opt = {});
+TriangleMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opt = {});
 TriangleMesh read_3mf(const std::filesystem::path& path, const MeshReadOptions& opt = {});
 
 /// Binary little-endian PLY with a per-vertex float `quality` when the mesh has one. Atomic.

@@ -1,6 +1,7 @@
 // Wavefront OBJ reader: `v` and `f` only. Polygons are split into triangle
 // fans; `f a/b/c` forms and negative (relative) indices are accepted; texture
 // coordinates, normals, groups and materials are ignored.
+#include <algorithm>
 #include <cstdlib>
 
 #include "curvy/io/detail/reader_util.hpp"
@@ -34,12 +35,12 @@ struct ForwardRef {
 
 }  // namespace
 
-TriangleMesh read_obj(const std::filesystem::path& path) {
+TriangleMesh read_obj(const std::filesystem::path& path, const MeshReadOptions& opt) {
   const std::string data = io_detail::read_whole_file(path);
   TriangleMesh m;
   // Rough upper bounds from the size, so big files do not reallocate often.
   m.vertices.reserve(data.size() / 40);
-  m.faces.reserve(data.size() / 20);
+  m.faces.reserve(opt.max_triangles ? std::min(data.size() / 20, opt.max_triangles) : data.size() / 20);
   io_detail::LineReader lines(data);
   io_detail::LineScanner s{};
   std::vector<uint32_t> poly;
@@ -85,6 +86,8 @@ TriangleMesh read_obj(const std::filesystem::path& path) {
                  " vertices; a face needs at least 3",
              kObjHint);
       }
+      io_detail::check_triangle_limit(path, io_detail::at_line(lines.line), m.faces.size() + poly.size() - 2,
+                                      opt.max_triangles);
       for (size_t k = 1; k + 1 < poly.size(); ++k) m.faces.push_back({poly[0], poly[k], poly[k + 1]});
     }
     // vt, vn, vp, g, o, s, usemtl, mtllib, l and other statements are ignored.

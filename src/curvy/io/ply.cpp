@@ -206,6 +206,7 @@ struct Layout {
   size_t vertex_element = SIZE_MAX;
   int x = -1, y = -1, z = -1, quality = -1;
   int face_list = -1;
+  size_t max_triangles = 0;  ///< 0: no limit
 };
 
 template <class Src>
@@ -231,7 +232,12 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
       m.vertices.reserve(size_t(e.count));
       if (L.quality >= 0) m.quality.reserve(size_t(e.count));
     }
-    if (is_face) m.faces.reserve(size_t(e.count));
+    if (is_face) {
+      // Each face is at least one triangle: a header over the limit is refused unread.
+      io_detail::check_triangle_limit(path, "header (line " + std::to_string(e.header_line) + ")", e.count,
+                                      L.max_triangles);
+      m.faces.reserve(size_t(e.count));
+    }
     // An element without properties takes no bytes: no loop over its count, which a
     // 300-byte header can make 10^13 (found by fuzz_quality).
     if (e.props.empty()) continue;
@@ -271,6 +277,7 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
             fail(path, src.where(), "face " + std::to_string(i) + " has " + std::to_string(poly.size()) +
                                         " vertices; a face needs at least 3", kPlyHint);
           }
+          io_detail::check_triangle_limit(path, src.where(), m.faces.size() + poly.size() - 2, L.max_triangles);
           for (size_t k = 1; k + 1 < poly.size(); ++k) m.faces.push_back({poly[0], poly[k], poly[k + 1]});
         }
       }
@@ -324,10 +331,11 @@ Layout find_layout(const std::filesystem::path& path, const Header& h) {
 
 }  // namespace
 
-TriangleMesh read_ply(const std::filesystem::path& path) {
+TriangleMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& opt) {
   const std::string data = io_detail::read_whole_file(path);
   const Header h = parse_header(path, data);
-  const Layout L = find_layout(path, h);
+  Layout L = find_layout(path, h);
+  L.max_triangles = opt.max_triangles;
   TriangleMesh m;
   if (h.format == Format::Ascii) {
     AsciiSource src{data.data() + h.body_offset, data.data() + data.size(), h.body_line};

@@ -41,7 +41,7 @@ bool looks_like_ascii_stl(std::string_view data) {
   return head.find("facet") != std::string_view::npos || head.find("endsolid") != std::string_view::npos;
 }
 
-TriangleMesh read_binary_stl(const std::filesystem::path& path, std::string_view data) {
+TriangleMesh read_binary_stl(const std::filesystem::path& path, std::string_view data, size_t limit) {
   if (data.empty()) fail(path, "", "the file is empty", "export the model again");
   if (data.size() < 84) {
     fail(path, io_detail::at_byte(data.size()),
@@ -59,6 +59,7 @@ TriangleMesh read_binary_stl(const std::filesystem::path& path, std::string_view
              std::to_string(complete) + " is cut off",
          kStlHint);
   }
+  io_detail::check_triangle_limit(path, "header", n, limit);
   TriangleMesh m;
   m.vertices.resize(size_t(n) * 3);
   m.faces.resize(n);
@@ -73,7 +74,7 @@ TriangleMesh read_binary_stl(const std::filesystem::path& path, std::string_view
   return m;
 }
 
-TriangleMesh read_ascii_stl(const std::filesystem::path& path, std::string_view data) {
+TriangleMesh read_ascii_stl(const std::filesystem::path& path, std::string_view data, size_t limit) {
   TriangleMesh m;
   io_detail::LineReader lines(data);
   io_detail::LineScanner s{};
@@ -108,6 +109,7 @@ TriangleMesh read_ascii_stl(const std::filesystem::path& path, std::string_view 
                                 std::to_string(std::max(corners, 0)) + " vertices instead of 3",
              kStlHint);
       }
+      io_detail::check_triangle_limit(path, where(), m.faces.size() + 1, limit);
       const uint32_t b = uint32_t(m.vertices.size());
       for (const auto& c : corner) m.vertices.push_back(c);
       m.faces.push_back({b, b + 1, b + 2});
@@ -127,7 +129,7 @@ TriangleMesh read_ascii_stl(const std::filesystem::path& path, std::string_view 
 
 }  // namespace
 
-TriangleMesh read_stl(const std::filesystem::path& path) {
+TriangleMesh read_stl(const std::filesystem::path& path, const MeshReadOptions& opt) {
   const std::string data = io_detail::read_whole_file(path);
   bool binary = true;
   if (data.size() >= 84) {
@@ -141,7 +143,7 @@ TriangleMesh read_stl(const std::filesystem::path& path) {
   } else {
     binary = !looks_like_ascii_stl(data);
   }
-  TriangleMesh m = binary ? read_binary_stl(path, data) : read_ascii_stl(path, data);
+  TriangleMesh m = binary ? read_binary_stl(path, data, opt.max_triangles) : read_ascii_stl(path, data, opt.max_triangles);
   if (m.faces.empty()) {
     fail(path, "", "the STL file contains no triangles", "export the model again with its geometry");
   }

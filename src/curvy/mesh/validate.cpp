@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 
@@ -170,8 +171,101 @@ uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
   return x;
 }
 
-/// Counts shells (faces joined by any shared edge) and turns closed shells
-/// with negative signed volume inside out.
+// Crossings of the ray from `p` along `d` with `faces` (Moller-Trumbore), or -1
+// when the ray passes within a hair of an edge or a vertex, or starts on a face,
+// where the count would be ambiguous.
+long ray_crossings(const TriangleMesh& mesh, const std::vector<uint32_t>& faces, const Vec3d& p, const Vec3d& d) {
+  constexpr double kEdge = 1e-9;
+  long n = 0;
+  for (const uint32_t f : faces) {
+    const Face& t = mesh.faces[f];
+    const Vec3d a = mesh.vertices[t[0]], e1 = mesh.vertices[t[1]] - a, e2 = mesh.vertices[t[2]] - a;
+    const Vec3d h = cross(d, e2);
+    const double det = dot(e1, h);
+    if (std::abs(det) < 1e-300) continue;  // parallel to the face
+    const Vec3d s = p - a;
+    const double u = dot(s, h) / det;
+    if (u < -kEdge || u > 1 + kEdge) continue;
+    const Vec3d q = cross(s, e1);
+    const double v = dot(d, q) / det;
+    if (v < -kEdge || u + v > 1 + kEdge) continue;
+    const double dist = dot(e2, q) / det;
+    if (dist < -kEdge * norm(e1)) continue;
+    if (u < kEdge || v < kEdge || u + v > 1 - kEdge || dist < kEdge * norm(e1)) return -1;
+    ++n;
+  }
+  return n;
+}
+
+// Whether `p` lies inside the closed shell `faces`: ray parity, along skew
+// directions (no simple ratio to the axes, so rays of grid-aligned models miss
+// their edges), the next one when a ray grazes an edge.
+bool inside_shell(const TriangleMesh& mesh, const std::vector<uint32_t>& faces, const Vec3d& p) {
+  static const Vec3d dirs[] = {{0.7548776662466927, 0.5698402909980532, 0.3247179572447460},
+                               {-0.3090169943749474, 0.8090169943749475, 0.5},
+                               {0.5773502691896258, -0.6324555320336759, 0.5163977794943222}};
+  for (const Vec3d& d : dirs) {
+    const long n = ray_crossings(mesh, faces, p, d);
+    if (n >= 0) return n % 2 == 1;
+  }
+  return false;  // every ray grazed an edge: not counted as nested
+}
+
+// Probe points of a shell: its extreme vertices along each axis (the ones that
+// leave a containing shell first if the two overlap instead of nesting).
+std::vector<Vec3d> shell_probes(const TriangleMesh& mesh, const std::vector<uint32_t>& faces) {
+  std::vector<Vec3d> probes(6, mesh.vertices[mesh.faces[faces[0]][0]]);
+  for (const uint32_t f : faces)
+    for (const uint32_t v : mesh.faces[f]) {
+      const Vec3d& x = mesh.vertices[v];
+      for (int k = 0; k < 3; ++k) {
+        if (x[k] < probes[size_t(2 * k)][k]) probes[size_t(2 * k)] = x;
+        if (x[k] > probes[size_t(2 * k + 1)][k]) probes[size_t(2 * k + 1)] = x;
+      }
+    }
+  return probes;
+}
+
+// Work limit of the nesting test (face tests): beyond it shells keep the plain
+// rule (positive volume), so thousands of small shells cannot make repair quadratic.
+constexpr double kMaxNestingTests = 2e8;
+
+// How many other closed shells contain each closed shell: all its probe points
+// inside (odd ray parity) and its box within theirs. Overlapping bodies, whose
+// probes are not all inside, do not count as nested.
+std::vector<size_t> nesting_depths(const TriangleMesh& mesh, const std::vector<std::vector<uint32_t>>& faces_of,
+                                   const std::vector<char>& closed) {
+  const size_t ns = faces_of.size();
+  std::vector<BBox3d> box(ns);
+  for (size_t s = 0; s < ns; ++s)
+    for (const uint32_t f : faces_of[s])
+      for (const uint32_t v : mesh.faces[f]) box[s].add(mesh.vertices[v]);
+  auto within = [&](size_t a, size_t b) {  // a's box inside b's
+    return box[b].min.x <= box[a].min.x && box[b].min.y <= box[a].min.y && box[b].min.z <= box[a].min.z &&
+           box[a].max.x <= box[b].max.x && box[a].max.y <= box[b].max.y && box[a].max.z <= box[b].max.z;
+  };
+  std::vector<std::pair<size_t, size_t>> candidates;  // (inner, outer)
+  double work = 0;
+  for (size_t a = 0; a < ns; ++a)
+    for (size_t b = 0; b < ns && closed[a]; ++b)
+      if (a != b && closed[b] && within(a, b) && !within(b, a)) {
+        candidates.push_back({a, b});
+        work += 6.0 * double(faces_of[b].size());  // one ray per probe, as a rule
+      }
+  std::vector<size_t> depth(ns, 0);
+  if (work > kMaxNestingTests) return depth;
+  for (const auto& [a, b] : candidates) {
+    bool inside = true;
+    for (const Vec3d& p : shell_probes(mesh, faces_of[a])) inside = inside && inside_shell(mesh, faces_of[b], p);
+    if (inside) ++depth[a];
+  }
+  return depth;
+}
+
+/// Counts shells (faces joined by any shared edge) and orients closed shells by
+/// their nesting, as admesh and PrusaSlicer do: a shell inside an even number of
+/// others is an outer surface (positive volume), inside an odd number a cavity
+/// (negative volume), so a hollow part keeps its cavity.
 void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& r) {
   const size_t nf = mesh.faces.size();
   std::vector<uint32_t> parent(nf);
@@ -199,15 +293,24 @@ void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& 
   // Volumes relative to the bbox centre, to keep the sums well conditioned.
   const Vec3d c = mesh.bbox().center();
   std::vector<double> volume(r.shells, 0.0);
+  std::vector<std::vector<uint32_t>> faces_of(r.shells);
   for (size_t f = 0; f < nf; ++f) {
     const Face& t = mesh.faces[f];
     volume[shell_of[f]] += dot(mesh.vertices[t[0]] - c, cross(mesh.vertices[t[1]] - c, mesh.vertices[t[2]] - c));
+    faces_of[shell_of[f]].push_back(uint32_t(f));
   }
-  for (size_t s = 0; s < r.shells; ++s)
-    if (closed[s] && volume[s] < 0) ++r.inverted_shells;
+  const std::vector<size_t> depth =
+      r.shells > 1 ? nesting_depths(mesh, faces_of, closed) : std::vector<size_t>(r.shells, 0);
+  std::vector<char> flip_shell(r.shells, 0);
+  for (size_t s = 0; s < r.shells; ++s) {
+    const bool want_outward = depth[s] % 2 == 0;
+    flip_shell[s] = closed[s] && volume[s] != 0 && (volume[s] > 0) != want_outward;
+    if (flip_shell[s]) ++r.inverted_shells;
+    if (closed[s] && depth[s] % 2 == 1) ++r.cavities;
+  }
   if (r.inverted_shells == 0) return;
   for (size_t f = 0; f < nf; ++f)
-    if (closed[shell_of[f]] && volume[shell_of[f]] < 0) flip(mesh.faces[f]);
+    if (flip_shell[shell_of[f]]) flip(mesh.faces[f]);
 }
 
 }  // namespace
@@ -270,7 +373,10 @@ std::vector<std::string> ValidationReport::messages() const {
   if (duplicate_faces) m.push_back("repaired: removed " + n(duplicate_faces) + " duplicate faces");
   if (flipped_faces) m.push_back("repaired: flipped " + n(flipped_faces) + " faces to agree with their neighbours");
   if (inverted_shells)
-    m.push_back("repaired: turned " + n(inverted_shells) + " closed shells inside out (they had negative volume)");
+    m.push_back("repaired: turned " + n(inverted_shells) +
+                " closed shells inside out (a shell inside an even number of others must face outwards, "
+                "inside an odd number (a cavity) inwards)");
+  if (cavities) m.push_back("note: " + n(cavities) + " closed shells lie inside another one: printed as cavities");
   if (zero_area_faces_kept)
     m.push_back("note: kept " + n(zero_area_faces_kept) +
                 " zero-area faces because removing them would open the mesh");

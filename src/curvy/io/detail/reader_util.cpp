@@ -52,4 +52,13 @@ bool starts_with_nocase(std::string_view s, std::string_view prefix) {
   return true;
 }
 
+void check_triangle_limit(const std::filesystem::path& path, const std::string& where, uint64_t triangles,
+                          size_t limit) {
+  if (limit == 0 || triangles <= limit) return;
+  fail(path, where,
+       "the file holds more than the limit of " + std::to_string(limit) + " triangles (" + std::to_string(triangles) +
+           " so far); not read further",
+       "raise the limit with --max-triangles N (or --set model.max_triangles=N) if the file is trusted");
+}
+
 }  // namespace curvy::io_detail

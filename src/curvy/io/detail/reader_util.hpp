@@ -19,6 +19,11 @@ std::string read_whole_file(const std::filesystem::path& path);
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& where,
                        const std::string& what, const std::string& hint);
 
+/// Throws Error(BadInput) when a reader is about to store more than `limit`
+/// triangles (0: no limit), naming the file, `where` and how to raise the limit.
+void check_triangle_limit(const std::filesystem::path& path, const std::string& where, uint64_t triangles,
+                          size_t limit);
+
 /// "line N" for text formats.
 inline std::string at_line(size_t line) { return "line " + std::to_string(line); }
 /// "byte N" for binary formats.
