@@ -300,45 +300,44 @@ TEST(CliFiles, InputWithoutMovesIsNotGcode) {
   expect_refused(f, "preview " + f.box + " --layer 0 -o " + f / "p.png", "not G-code");
 }
 
-// SIGINT, SIGTERM and SIGHUP while the G-code is written: the temporary is
-// removed (the output, if the signal came after the rename, is whole). The signal is sent as soon as the temporary
-// shows up in the folder; a run that ends before that is not counted.
-TEST(CliFiles, ASignalWhileWritingLeavesNoTemporary) {
+// A signal at any moment of a run, SIGKILL included, leaves either the old
+// output or the whole new one, and no temporary: nameless ones vanish with the
+// process, named ones are removed by the handlers or, after a SIGKILL in the
+// instant of the renames, by the next run in the folder.
+TEST(CliFiles, ASignalAtAnyMomentLeavesNoTemporary) {
   const Folder f;
   const std::string model = (curvy::test::data_dir() / "models" / "gazebo.stl").string();
-  int caught = 0;
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
-    const fs::path out = f.dir / ("o" + std::to_string(sig) + ".gcode");
-    const std::string cli = curvy::test::cli_path().string();
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      const int null_fd = ::open("/dev/null", O_WRONLY);
-      ::dup2(null_fd, 1);
-      ::dup2(null_fd, 2);
-      ::execl(cli.c_str(), "curvy", "slice", model.c_str(), "-o", out.string().c_str(), "--set",
-              "print.layer_height=0.1", "--set", "print.first_layer_height=0.1", static_cast<char*>(nullptr));
-      ::_exit(127);
+  const fs::path ref = f.dir / "ref.gcode";
+  const std::string args = " --set print.layer_height=0.1 --set print.first_layer_height=0.1 -q";
+  ASSERT_EQ(run("slice " + model + " -o " + ref.string() + args).code, 0);
+  const std::string whole = curvy::test::read_file(ref);
+  const std::string cli = curvy::test::cli_path().string();
+  int n = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGKILL})
+    for (int delay_us : {2000, 30000, 80000}) {
+      const fs::path out = f.dir / ("o" + std::to_string(n++) + ".gcode");
+      const pid_t pid = ::fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        const int null_fd = ::open("/dev/null", O_WRONLY);
+        ::dup2(null_fd, 1);
+        ::dup2(null_fd, 2);
+        ::execl(cli.c_str(), "curvy", "slice", model.c_str(), "-o", out.string().c_str(), "--set",
+                "print.layer_height=0.1", "--set", "print.first_layer_height=0.1", static_cast<char*>(nullptr));
+        ::_exit(127);
+      }
+      ::usleep(useconds_t(delay_us));
+      ::kill(pid, sig);
+      int status = 0;
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      if (WIFSIGNALED(status)) {
+        EXPECT_EQ(WTERMSIG(status), sig);
+      }
+      if (fs::exists(out)) {
+        EXPECT_EQ(curvy::test::read_file(out), whole) << "half a file after signal " << sig;
+      }
     }
-    int status = 0;
-    bool sent = false;
-    for (;;) {
-      const pid_t w = ::waitpid(pid, &status, sent ? 0 : WNOHANG);
-      if (w == pid) break;
-      for (const auto& e : fs::directory_iterator(f.dir))
-        if (!sent && e.path().filename().string().rfind(".curvy-", 0) == 0) {
-          ::kill(pid, sig);
-          sent = true;
-        }
-      if (!sent) ::usleep(200);
-    }
-    if (sent && WIFSIGNALED(status)) {
-      ++caught;
-      EXPECT_EQ(WTERMSIG(status), sig);
-    }
-    for (const auto& e : fs::directory_iterator(f.dir))
-      EXPECT_EQ(e.path().filename().string().rfind(".curvy-", 0), std::string::npos)
-          << "signal " << sig << " left " << e.path();
-  }
-  if (caught == 0) GTEST_SKIP() << "every run ended before the signal arrived";
+  ASSERT_EQ(run("slice " + f.box + " -o " + f / "last.gcode -q").code, 0);  // sweeps stale temporaries
+  for (const auto& e : fs::directory_iterator(f.dir))
+    EXPECT_EQ(e.path().filename().string().rfind(".curvy-", 0), std::string::npos) << "left " << e.path();
 }

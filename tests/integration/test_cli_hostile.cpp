@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "curvy/gcode/reader.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "test_support.hpp"
 
@@ -128,4 +129,43 @@ TEST(CliHostile, AFailedRunRemovesTheDebugFolderItMade) {
                                          " --supports --debug-layers 3 --debug-dir " + f / "mine");
   EXPECT_EQ(r2.code, 1) << r2.out;
   EXPECT_TRUE(fs::is_directory(f.dir / "mine"));
+}
+
+namespace {
+// Points of the extruding moves of the object layers between z0 and z1 that lie wholly inside
+// the square of half-size `r` around the centre of those layers' extrusions
+// (sampled every 0.2 mm along each move): how much is printed there.
+size_t moves_in_centre(const curvy::ParsedGcode& g, double z0, double z1, double r) {
+  curvy::BBox3d box;
+  for (const auto& m : g.moves)
+    if (m.extrudes() && m.to.z > z0 && m.to.z < z1) box.add(m.to);
+  const curvy::Vec3d c = box.center();
+  size_t n = 0;
+  auto in = [&](const curvy::Vec3d& p) { return std::abs(p.x - c.x) < r && std::abs(p.y - c.y) < r; };
+  for (const auto& m : g.moves)
+    if (m.extrudes() && m.to.z > z0 && m.to.z < z1) {
+      const int steps = 1 + int(m.xy_length() / 0.2);
+      for (int i = 0; i <= steps; ++i) n += in(m.from + (m.to - m.from) * (double(i) / steps)) ? 1 : 0;
+    }
+  return n;
+}
+}  // namespace
+
+// A 20 mm cube with an inward-facing 10 mm inner shell is hollow: the G-code is
+// not the solid cube's, and nothing is extruded inside the cavity.
+TEST(CliHostile, AHollowCubeKeepsItsCavity) {
+  const Folder f;
+  curvy::TriangleMesh inner = curvy::test::make_box(10, 10, 10, {5, 5, 5});
+  for (auto& t : inner.faces) std::swap(t[1], t[2]);
+  curvy::write_stl(curvy::test::merge({curvy::test::make_box(20, 20, 20), inner}), f / "hollow.stl");
+  curvy::write_stl(curvy::test::make_box(20, 20, 20), f / "solid.stl");
+  for (const char* m : {"hollow", "solid"}) {
+    const Result r = curvy::test::run_cli("slice " + f / (std::string(m) + ".stl") + " -o " + f / (std::string(m) + ".gcode") + " -q");
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  EXPECT_NE(curvy::test::read_file(f.dir / "hollow.gcode"), curvy::test::read_file(f.dir / "solid.gcode"));
+  const auto hollow = curvy::parse_gcode_file(f.dir / "hollow.gcode");
+  const auto solid = curvy::parse_gcode_file(f.dir / "solid.gcode");
+  EXPECT_GT(moves_in_centre(solid, 7, 13, 3), 0u) << "the solid cube's infill";
+  EXPECT_EQ(moves_in_centre(hollow, 7, 13, 3), 0u) << "extruded inside the cavity";
 }

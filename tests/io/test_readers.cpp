@@ -215,5 +215,35 @@ TEST(LoadMesh, UnknownExtensionListsSupportedFormats) {
   expect_error([&] { load_mesh(p); }, ErrorKind::BadInput, {p.string(), ".stl", ".obj", ".ply", ".3mf"});
 }
 
+// --max-triangles holds for every format, not only 3MF: the box's 12 triangles
+// are refused under a limit of 11 (binary STL and PLY from their header counts,
+// before anything is stored), and read under a limit of 12.
+TEST(Readers, TriangleLimitAppliesToEveryFormat) {
+  const fs::path dir = test::temp_dir("max-triangles");
+  const TriangleMesh box = test::make_box(10, 10, 5);
+  write_stl(box, dir / "box.stl");
+  write_ply(box, dir / "box.ply");
+  std::string obj, ascii = "solid box\n";
+  for (const Vec3d& v : box.vertices) obj += "v " + std::to_string(v.x) + " " + std::to_string(v.y) + " " + std::to_string(v.z) + "\n";
+  for (const Face& f : box.faces) {
+    obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+    ascii += "facet normal 0 0 0\nouter loop\n";
+    for (uint32_t v : f)
+      ascii += "vertex " + std::to_string(box.vertices[v].x) + " " + std::to_string(box.vertices[v].y) + " " +
+               std::to_string(box.vertices[v].z) + "\n";
+    ascii += "endloop\nendfacet\n";
+  }
+  write_bytes(dir / "box.obj", obj);
+  write_bytes(dir / "ascii.stl", ascii + "endsolid box\n");
+  for (const char* name : {"box.stl", "ascii.stl", "box.obj", "box.ply"}) {
+    MeshReadOptions opt;
+    opt.max_triangles = 11;
+    expect_error([&] { load_mesh(dir / name, opt); }, ErrorKind::BadInput,
+                 {name, "more than the limit of 11 triangles", "--max-triangles"});
+    opt.max_triangles = 12;
+    EXPECT_EQ(load_mesh(dir / name, opt).faces.size(), 12u) << name;
+  }
+}
+
 }  // namespace
 }  // namespace curvy
