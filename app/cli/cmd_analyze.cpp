@@ -77,12 +77,12 @@ int run_analyze(const AnalyzeArgs& a) {
   } else {
     std::fputs(support_analysis_table(r, false).c_str(), stdout);
   }
-  if (!a.quiet && r.support_layers == 0) std::fprintf(stderr, "curvy: %s: no support extrusions found\n", a.gcode.c_str());
+  if (!a.quiet && r.support_layers == 0) print_note(a.gcode + ": no support extrusions found");
   if (!a.quiet && r.layers_beyond_window)
     std::fprintf(stderr,
                  "curvy: %s: %zu object layers lie above more layers within the carry window (%.3g mm) than it "
                  "keeps (layers thinner than 0.007 mm); the lowest support layers were not measured for them\n",
-                 a.gcode.c_str(), r.layers_beyond_window, r.options.carry_window_mm);
+                 printable(a.gcode).c_str(), r.layers_beyond_window, r.options.carry_window_mm);
   return 0;
 }
 

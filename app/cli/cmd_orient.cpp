@@ -71,7 +71,7 @@ int run_orient(const OrientArgs& a) {
   }
   io.commit();
   if (!a.quiet) {
-    for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : job.messages) print_note(m);
     std::printf("%s; quality from %s; support area %.1f -> %.1f mm^2\n", orient_message(r).c_str(), q.source.c_str(),
                 area_before, area_after);
   }

@@ -31,7 +31,7 @@ int run_place(const PlaceArgs& a) {
   else write_ply(mesh, a.out);
   io.commit();
   if (!a.quiet) {
-    for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : r.messages) print_note(m);
     std::printf("%s: %zu faces, %.1f x %.1f x %.1f mm\n", a.out.c_str(), mesh.faces.size(), r.placement.size_mm.x,
                 r.placement.size_mm.y, r.placement.size_mm.z);
   }

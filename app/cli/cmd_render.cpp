@@ -49,7 +49,7 @@ int run_render(const RenderArgs& a) {
   write_png(img, a.out);
   io.commit();
   if (!a.quiet) {
-    for (const auto& m : job.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : job.messages) print_note(m);
     size_t n = 0;
     for (char g : green) n += g ? 1 : 0;
     std::printf("%s: %d x %d px, %s view, quality from %s", a.out.c_str(), img.width, img.height, a.view.c_str(),

@@ -36,7 +36,7 @@ int run_saliency(const SaliencyArgs& a) {
   write_ply(mesh, a.out);
   io.commit();
   if (!a.quiet) {
-    for (const auto& m : v.messages()) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : v.messages()) print_note(m);
     std::printf("%s: saliency of %zu vertices in %.3f s\n", a.out.c_str(), mesh.vertices.size(), secs);
   }
   return 0;

@@ -71,7 +71,7 @@ int run_slice(const SliceArgs& a) {
     write_curvy_debug_png(d, base.string() + ".png");
     const std::string svg = curvy_debug_svg(d);
     write_file_atomically(base.string() + ".svg", [&](std::ostream& o) { o << svg; });
-    if (!a.quiet) std::fprintf(stderr, "curvy: wrote %s.png and .svg\n", base.string().c_str());
+    if (!a.quiet) print_note("wrote " + base.string() + ".png and .svg");
   }
   if (!a.quiet)
     for (size_t L : a.debug_layers) {
@@ -80,7 +80,7 @@ int run_slice(const SliceArgs& a) {
       if (!found) std::fprintf(stderr, "curvy: layer %zu has no support; no debug picture\n", L);
     }
   if (!a.quiet)
-    for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : r.messages) print_note(m);
   if (!a.stats.empty()) {
     const std::string json = slice_stats_json(r);
     write_file_atomically(a.stats, [&](std::ostream& o) { o << json << "\n"; });
@@ -88,7 +88,7 @@ int run_slice(const SliceArgs& a) {
   io.commit();
   made.keep = true;
   if (!a.quiet) {
-    std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", a.out.c_str(), r.gcode.layers, r.placement.size_mm.x,
+    std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", printable(a.out).c_str(), r.gcode.layers, r.placement.size_mm.x,
                 r.placement.size_mm.y, r.placement.size_mm.z);
     std::printf("  filament %.2f m (%.2f cm3, %.1f g), estimated time %s\n", r.gcode.filament_mm / 1000,
                 r.gcode.filament_cm3, r.gcode.filament_g, fmt_time(r.gcode.print_time_s).c_str());

@@ -46,6 +46,33 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  auto hex = [&](unsigned char c) {
+    static const char kHex[] = "0123456789abcdef";
+    out += "\\x";
+    out += kHex[c >> 4];
+    out += kHex[c & 15];
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const bool c1 = c == 0xc2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+                    static_cast<unsigned char>(text[i + 1]) <= 0x9f;  // U+0080..U+009F
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      hex(c);
+    } else if (c1) {
+      hex(c);
+      hex(static_cast<unsigned char>(text[++i]));
+    } else {
+      out += char(c);
+    }
+  }
+  return out;
+}
+
+void print_note(const std::string& message) { std::fprintf(stderr, "curvy: %s\n", printable(message).c_str()); }
+
 std::string fmt_time(double s) {
   const long t = std::lround(s);
   char buf[64];

@@ -28,6 +28,12 @@ extern const CLI::Validator FiniteNumber;
 /// Stage lines on stderr unless quiet.
 Progress make_progress(bool quiet);
 std::string fmt_time(double seconds);
+/// `text` with control characters (C0 but newline and tab, DEL, and UTF-8 C1)
+/// written as \xHH, so no message echoing a file name, a --set key or a file's
+/// content can drive the terminal (an ESC[31m, a carriage return).
+std::string printable(std::string_view text);
+/// "curvy: <printable message>" on stderr.
+void print_note(const std::string& message);
 /// The file name's extension in lower case (".stl"), for choosing output formats.
 std::string lower_extension(const std::string& path);
 

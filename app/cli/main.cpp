@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Echoes the argument at fault: escaped, like every message.
+    std::fprintf(stderr, "%s", printable(CLI::FailureMessage::simple(&app, e)).c_str());
+    return 1;
   }
   try {
     for (const auto& c : commands)
@@ -68,11 +71,11 @@ int main(int argc, char** argv) {
         return finish_stdout() ? code : 1;
       }
   } catch (const curvy::Error& e) {
-    std::fprintf(stderr, "curvy: error: %s\n", e.what());
+    std::fprintf(stderr, "curvy: error: %s\n", printable(e.what()).c_str());
     return e.kind() == curvy::ErrorKind::Internal ? 2 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "curvy: internal error: %s\nplease report this with the command line and the model\n",
-                 e.what());
+                 printable(e.what()).c_str());
     return 2;
   }
   return 0;

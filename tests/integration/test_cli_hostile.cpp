@@ -169,3 +169,20 @@ TEST(CliHostile, AHollowCubeKeepsItsCavity) {
   EXPECT_GT(moves_in_centre(solid, 7, 13, 3), 0u) << "the solid cube's infill";
   EXPECT_EQ(moves_in_centre(hollow, 7, 13, 3), 0u) << "extruded inside the cavity";
 }
+
+// Control characters from the command line or a file never reach the terminal
+// raw: an ESC[31m inside a --set key, an option or a file name is shown as \x1b.
+TEST(CliHostile, ControlCharactersInMessagesAreEscaped) {
+  const Folder f;
+  const std::string esc = "\x1b[31m";
+  std::ofstream(f.dir / ("bad" + esc + ".stl")) << "solid x\n" << esc << "facet\n";
+  for (const std::string& args :
+       {"slice " + f.box + " -o " + f / "o.gcode --set 'pr" + esc + "int.x=1'",
+        "slice " + f.box + " -o " + f / "o.gcode --se" + esc, "slice '" + f / ("bad" + esc + ".stl") + "' -o " + f / "o.gcode",
+        "slice " + f.box + " -o " + f / "o.gcode --set 'print.layer_height=" + esc + "'"}) {
+    const Result r = curvy::test::run_cli(args);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "raw ESC in: " << r.out;
+    EXPECT_NE(r.out.find("\\x1b[31m"), std::string::npos) << r.out;
+  }
+}
