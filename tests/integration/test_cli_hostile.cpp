@@ -186,3 +186,19 @@ TEST(CliHostile, ControlCharactersInMessagesAreEscaped) {
     EXPECT_NE(r.out.find("\\x1b[31m"), std::string::npos) << r.out;
   }
 }
+
+// Everything extruded must lie on the bed: a skirt 100 mm from a centred 30 mm
+// plate runs off a 220 mm bed, so the run fails with a message and writes nothing.
+TEST(CliHostile, ASkirtOffTheBedIsRefused) {
+  const Folder f;
+  curvy::write_stl(curvy::test::make_box(30, 30, 2), f / "plate.stl");
+  const Result off = curvy::test::run_cli("slice " + f / "plate.stl" + " -o " + f / "o.gcode" +
+                                          " -q --set print.skirt_loops=2 --set print.skirt_distance=100");
+  EXPECT_EQ(off.code, 1) << off.out;
+  EXPECT_NE(off.out.find("beyond the 220 x 220 mm bed"), std::string::npos) << off.out;
+  EXPECT_NE(off.out.find("print.skirt_distance"), std::string::npos) << off.out;
+  EXPECT_FALSE(fs::exists(f.dir / "o.gcode"));
+  const Result near = curvy::test::run_cli("slice " + f / "plate.stl" + " -o " + f / "o.gcode" +
+                                           " -q --set print.skirt_loops=2 --set print.skirt_distance=3");
+  EXPECT_EQ(near.code, 0) << near.out;
+}

@@ -57,12 +57,16 @@ GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
                             double filament_diameter_mm, double density_g_cm3,
                             const KinematicLimits& lim) {
   std::map<std::string, double> ext, fil;
+  std::map<std::string, BBox3d> box;
   GcodeStats s = accumulate(moves, layers, filament_diameter_mm, density_g_cm3, lim, [&](const GcodeMove& m, double xy) {
     ext[m.type] += xy;
     fil[m.type] += m.e;
+    box[m.type].add(m.from);
+    box[m.type].add(m.to);
   });
   s.extrusion_mm_by_type = std::move(ext);
   s.filament_mm_by_type = std::move(fil);
+  s.extent_by_type = std::move(box);
   return s;
 }
 
@@ -71,10 +75,13 @@ GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::ve
                             const KinematicLimits& lim) {
   std::vector<double> ext(type_names.size(), 0), fil(type_names.size(), 0);
   std::vector<char> seen(type_names.size(), 0);
+  std::vector<BBox3d> box(type_names.size());
   GcodeStats s = accumulate(moves, layers, filament_diameter_mm, density_g_cm3, lim, [&](const CompactMove& m, double xy) {
     ext[m.type] += xy;
     fil[m.type] += m.e;
     seen[m.type] = 1;
+    box[m.type].add(m.from);
+    box[m.type].add(m.to);
   });
   // The writer interns names, so each appears once in the table and the sums
   // are the same additions in the same order as in the GcodeMove version.
@@ -82,6 +89,9 @@ GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::ve
     if (!seen[t]) continue;
     s.extrusion_mm_by_type[type_names[t]] += ext[t];
     s.filament_mm_by_type[type_names[t]] += fil[t];
+    BBox3d& b = s.extent_by_type[type_names[t]];
+    b.add(box[t].min);
+    b.add(box[t].max);
   }
   return s;
 }

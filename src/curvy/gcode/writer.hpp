@@ -59,6 +59,8 @@ struct GcodeStats {
   std::map<std::string, double> filament_mm_by_type;
   size_t retractions = 0;
   double travel_mm = 0;
+  /// Where each feature type extrudes (its moves' end points), to check them against the bed.
+  std::map<std::string, BBox3d> extent_by_type;
 };
 
 /// Writes complete G-code (header, start, layers, end) to `out`; returns the stats.

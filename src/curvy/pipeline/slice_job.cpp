@@ -109,6 +109,27 @@ PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, S
   return p;
 }
 
+namespace {
+// Everything extruded (skirt and brim included, which lie outside the placed
+// model) must be on the bed: a skirt 100 mm away runs off a 220 mm bed.
+void check_on_bed(const GcodeStats& stats, const PrinterSettings& printer) {
+  constexpr double kSlack_mm = 1e-3;  // G-code coordinates are rounded to 1 um
+  for (const auto& [type, b] : stats.extent_by_type) {
+    if (b.empty()) continue;
+    if (b.min.x >= -kSlack_mm && b.min.y >= -kSlack_mm && b.max.x <= printer.bed_x + kSlack_mm &&
+        b.max.y <= printer.bed_y + kSlack_mm)
+      continue;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "the %s extrusions reach X %.1f..%.1f, Y %.1f..%.1f mm, beyond the %.0f x %.0f mm bed "
+                  "(printer.bed_x, printer.bed_y); reduce print.skirt_distance or the brim, or scale the model down",
+                  type.empty() ? "untyped" : type.c_str(), b.min.x, b.max.x, b.min.y, b.max.y, printer.bed_x,
+                  printer.bed_y);
+    throw Error(ErrorKind::BadSettings, buf);
+  }
+}
+}  // namespace
+
 SliceJobResult run_slice_job(const std::filesystem::path& model, const Settings& settings,
                              const std::filesystem::path& out_gcode, const Progress& progress,
                              const SliceJobOptions& job) {
@@ -143,6 +164,7 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
     r.has_curvy = true;
   }
   const auto gcode = session.gcode();
+  check_on_bed(gcode->stats, settings.printer);
   StageTimings g = gcode->timings;
   {
     ScopedStage t(g, "write");
