@@ -249,12 +249,25 @@ TEST(Cli, ModelThinnerThanALayerIsAnError) {
   const std::string out = (dir / "x.gcode").string();
   const Result flat = run("slice " + (dir / "flat.obj").string() + " -o " + out);
   EXPECT_EQ(flat.code, 1) << flat.out;
-  EXPECT_NE(flat.out.find("thinner than one layer"), std::string::npos) << flat.out;
+  EXPECT_NE(flat.out.find("its height is 0 mm, less than half the first layer"), std::string::npos) << flat.out;
   EXPECT_NE(flat.out.find("model.scale"), std::string::npos) << flat.out;
   EXPECT_FALSE(fs::exists(out));
   const Result tiny = run("slice " + model("castle.stl") + " -o " + out + " --set model.scale=0.001");
   EXPECT_EQ(tiny.code, 1) << tiny.out;
-  EXPECT_NE(tiny.out.find("thinner than one layer"), std::string::npos) << tiny.out;
+  EXPECT_NE(tiny.out.find("has no volume to print: its height is"), std::string::npos) << tiny.out;
+  EXPECT_FALSE(fs::exists(out));
+  // One rule for every thin model, and a message that names the thin dimension:
+  // a 0.001 mm plate is refused like the tiny castle (it printed one layer), a
+  // needle is too thin in X and Y, not in its 20 mm height.
+  curvy::write_stl(curvy::test::make_box(20, 20, 0.001), dir / "plate.stl");
+  const Result plate = run("slice " + (dir / "plate.stl").string() + " -o " + out);
+  EXPECT_EQ(plate.code, 1) << plate.out;
+  EXPECT_NE(plate.out.find("its height is 0.001 mm"), std::string::npos) << plate.out;
+  curvy::write_stl(curvy::test::make_box(0.01, 0.01, 20), dir / "needle.stl");
+  const Result needle = run("slice " + (dir / "needle.stl").string() + " -o " + out);
+  EXPECT_EQ(needle.code, 1) << needle.out;
+  EXPECT_NE(needle.out.find("its footprint is 0.01 x 0.01 mm"), std::string::npos) << needle.out;
+  EXPECT_EQ(needle.out.find("less than"), std::string::npos) << needle.out;
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }

@@ -191,17 +191,23 @@ TEST(Validate, HollowCubeKeepsItsCavity) {
   EXPECT_NEAR(m.volume(), 7000, 1e-6) << "the cavity is still a cavity";
 }
 
-// Orientation follows nesting depth, whatever the file said: a sphere in a
-// sphere both facing out becomes a hollow ball, one in a hollow ball both
-// facing in (depth 2) a solid core again.
+// Orientation follows nesting depth: a sphere in a sphere, both inside out,
+// becomes a hollow ball (the outer one turned, the inner one a cavity); a third
+// inside (depth 2, inside out) a solid core again. Both facing out is a union
+// (as in PrusaSlicer's extruder_idler.obj) and left.
 TEST(Validate, ShellsAreOrientedByNestingDepth) {
   const TriangleMesh outer = make_sphere(20, {0, 0, 20}), inner = make_sphere(10, {0, 0, 20}),
                      core = make_sphere(5, {1, 0, 20});
   const double vo = outer.volume(), vi = inner.volume(), vc = core.volume();
-  TriangleMesh both_out = test::merge({outer, inner});
-  ValidationReport r = validate_and_repair(both_out, "spheres");
+  TriangleMesh both_in = test::merge({inverted(outer), inverted(inner)});
+  ValidationReport r = validate_and_repair(both_in, "spheres");
   EXPECT_EQ(r.inverted_shells, 1u);
-  EXPECT_NEAR(both_out.volume(), vo - vi, 1e-6 * vo);
+  EXPECT_EQ(r.cavities, 1u);
+  EXPECT_NEAR(both_in.volume(), vo - vi, 1e-6 * vo);
+  TriangleMesh both_out = test::merge({outer, inner});
+  r = validate_and_repair(both_out, "spheres out");
+  EXPECT_EQ(r.inverted_shells, 0u);
+  EXPECT_NEAR(both_out.volume(), vo + vi, 1e-6 * vo);
   TriangleMesh three = test::merge({inverted(outer), inverted(inner), inverted(core)});
   r = validate_and_repair(three, "three spheres");
   EXPECT_EQ(r.inverted_shells, 2u) << "outer and core turned, the cavity left";

@@ -263,9 +263,9 @@ std::vector<size_t> nesting_depths(const TriangleMesh& mesh, const std::vector<s
 }
 
 /// Counts shells (faces joined by any shared edge) and orients closed shells by
-/// their nesting, as admesh and PrusaSlicer do: a shell inside an even number of
-/// others is an outer surface (positive volume), inside an odd number a cavity
-/// (negative volume), so a hollow part keeps its cavity.
+/// their nesting: a shell inside an even number of others is an outer surface
+/// and is turned to face out; one inside an odd number that faces in is a
+/// cavity and kept, so a hollow part keeps its cavity.
 void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& r) {
   const size_t nf = mesh.faces.size();
   std::vector<uint32_t> parent(nf);
@@ -303,10 +303,13 @@ void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& 
       r.shells > 1 ? nesting_depths(mesh, faces_of, closed) : std::vector<size_t>(r.shells, 0);
   std::vector<char> flip_shell(r.shells, 0);
   for (size_t s = 0; s < r.shells; ++s) {
-    const bool want_outward = depth[s] % 2 == 0;
-    flip_shell[s] = closed[s] && volume[s] != 0 && (volume[s] > 0) != want_outward;
+    // Even depth must face out. At odd depth an inward shell is a cavity and
+    // kept; an outward one is left too: files mean a union by it (PrusaSlicer's
+    // extruder_idler.obj has two such blocks inside its part), not a hole.
+    const bool even = depth[s] % 2 == 0;
+    flip_shell[s] = closed[s] && even && volume[s] < 0;
     if (flip_shell[s]) ++r.inverted_shells;
-    if (closed[s] && depth[s] % 2 == 1) ++r.cavities;
+    if (closed[s] && !even && volume[s] < 0) ++r.cavities;
   }
   if (r.inverted_shells == 0) return;
   for (size_t f = 0; f < nf; ++f)

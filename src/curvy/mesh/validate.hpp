@@ -7,7 +7,8 @@
 //    "zero area" is area < kZeroAreaRel * bbox_diagonal^2 (relative to the model scale);
 //  - faces whose orientation disagrees with their shell's majority are flipped; a
 //    closed shell is oriented by nesting depth (how many closed shells contain
-//    it): even depth faces outwards, odd depth (a cavity) inwards;
+//    it): at even depth it is turned to face outwards; at odd depth an inward
+//    shell is a cavity (kept), an outward one is left (a union, not a hole);
 //  - boundary and non-manifold edges are reported (the slicer closes open contours).
 #include <cstddef>
 #include <string>
@@ -28,7 +29,7 @@ struct ValidationReport {
   size_t duplicate_faces = 0;     ///< removed
   size_t flipped_faces = 0;       ///< reoriented to agree with their neighbours
   size_t inverted_shells = 0;     ///< closed shells turned inside out (against their nesting depth)
-  size_t cavities = 0;            ///< closed shells at odd nesting depth (facing inwards)
+  size_t cavities = 0;            ///< closed shells at odd nesting depth facing inwards
   size_t shells = 0;              ///< connected components (by shared edges)
   bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0; }
   /// One human-readable line per finding, empty when the mesh is clean.

@@ -393,14 +393,23 @@ void Session::run_slice(const Progress& progress) {
   }
   {
     ScopedStage t(r->timings, "slice");
-    r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
+    // One rule for too-thin models: lower than the first layer's slicing plane
+    // (half its height), or no area in any slice; the message names the
+    // dimension that is too small, not one that is fine.
+    const Vec3d size = r->mesh.bbox().size();
+    const bool too_low = size.z < settings_.print.first_layer_height / 2;
+    if (!too_low) r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
     bool any = false;
     for (const auto& l : r->slices.layers) any = any || !l.regions.empty();
-    if (!any) {
-      char h[160];
-      std::snprintf(h, sizeof h, "the model is thinner than one layer (height %.4g mm, first layer %.3g mm)",
-                    r->mesh.bbox().size().z, settings_.print.first_layer_height);
-      throw Error(ErrorKind::BadInput, std::string(h) + ": nothing to print; check model.scale and the file's units "
+    if (too_low || !any) {
+      char h[200];
+      if (too_low)
+        std::snprintf(h, sizeof h, "the model has no volume to print: its height is %.4g mm, less than half the "
+                      "first layer (%.3g mm)", size.z, settings_.print.first_layer_height);
+      else
+        std::snprintf(h, sizeof h, "the model has no volume to print: its footprint is %.4g x %.4g mm (height %.4g "
+                      "mm), too thin for any slice", size.x, size.y, size.z);
+      throw Error(ErrorKind::BadInput, std::string(h) + "; check model.scale and the file's units "
                                                         "(and model.up for +Y-up files)");
     }
     if (r->slices.report.open_chains_closed > 0)
