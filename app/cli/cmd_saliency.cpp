@@ -28,6 +28,8 @@ int run_saliency(const SaliencyArgs& a) {
   io.add_output(a.out, "-o");
   MeshReadOptions ro;
   ro.max_triangles = static_cast<size_t>(a.max_triangles);
+  std::vector<std::string> read_notes;
+  ro.notes = &read_notes;
   TriangleMesh mesh = load_mesh(a.model, ro);
   const ValidationReport v = validate_and_repair(mesh, a.model);
   const auto t0 = std::chrono::steady_clock::now();
@@ -36,6 +38,7 @@ int run_saliency(const SaliencyArgs& a) {
   write_ply(mesh, a.out);
   io.commit();
   if (!a.quiet) {
+    for (const auto& m : read_notes) print_note(m);
     for (const auto& m : v.messages()) print_note(m);
     std::printf("%s: saliency of %zu vertices in %.3f s\n", a.out.c_str(), mesh.vertices.size(), secs);
   }

@@ -106,10 +106,14 @@ void Document::start_open(const fs::path& path) {
       l->refined = std::move(p.mesh);
     }
     progress("load", 0);
-    l->mesh = l->refined ? std::move(*l->refined) : load_mesh(l->model);
+    std::vector<std::string> read_notes;
+    MeshReadOptions ro;
+    ro.notes = &read_notes;
+    l->mesh = l->refined ? std::move(*l->refined) : load_mesh(l->model, ro);
     progress("validate", 0);
     const ValidationReport rep = validate_and_repair(l->mesh, l->model.string());
-    l->messages = rep.messages();
+    l->messages = std::move(read_notes);
+    for (auto& m : rep.messages()) l->messages.push_back(std::move(m));
     // Saliency is the baseline Q and the display of the saliency view (Sec. 3.2).
     l->saliency = mesh_saliency(l->mesh, {}, progress);
     const size_t n = l->mesh.vertices.size();

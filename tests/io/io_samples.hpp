@@ -49,7 +49,7 @@ inline std::string cube_binary_stl(const std::string& header_text) {
 inline std::string cube_ply(const std::string& format) {
   const bool ascii = format == "ascii";
   const bool big = format == "binary_big_endian";
-  const float quality[8] = {-0.5f, 0.f, 0.25f, 0.5f, 0.75f, 1.f, 2.f, 0.125f};
+  const float quality[8] = {0.f, 0.0625f, 0.25f, 0.5f, 0.75f, 1.f, 0.875f, 0.125f};
   std::string s = "ply\nformat " + format + " 1.0\ncomment made by the test\n"
                   "element vertex 8\nproperty float nx\nproperty double x\nproperty float32 y\n"
                   "property int16 z\nproperty uchar red\nproperty float quality\n"

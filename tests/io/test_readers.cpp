@@ -129,7 +129,7 @@ TEST_P(PlyFormats, CubeWithQualityAndSkippedElements) {
   write_bytes(p, cube_ply(GetParam()));
   TriangleMesh m = load_mesh(p);
   ASSERT_EQ(m.quality.size(), 8u);
-  const float expected[8] = {0.f, 0.f, 0.25f, 0.5f, 0.75f, 1.f, 1.f, 0.125f};  // clamped to [0, 1]
+  const float expected[8] = {0.f, 0.0625f, 0.25f, 0.5f, 0.75f, 1.f, 0.875f, 0.125f};
   for (uint32_t i = 0; i < 8; ++i) {
     EXPECT_EQ(m.vertices[i], corner(i)) << GetParam();
     EXPECT_FLOAT_EQ(m.quality[i], expected[i]) << GetParam() << " vertex " << i;

@@ -4,6 +4,8 @@
 // vertices deterministically; validation is a separate step (mesh/validate.hpp).
 #include <cstddef>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "curvy/mesh/mesh.hpp"
 
@@ -16,6 +18,10 @@ struct MeshReadOptions {
   /// a 3MF package whose declared model size could hold more (kMaxModelBytesPerTriangle
   /// bytes of XML per triangle) is refused before it is unpacked.
   size_t max_triangles = 20'000'000;
+  /// Where the readers say how they read what the file did not say plainly (a quality
+  /// stored as bytes, vertices that disagree, a file named for another format), one line
+  /// per finding naming the file; null: not kept. The caller shows them to the user.
+  std::vector<std::string>* notes = nullptr;
 };
 
 /// A 3MF model part (XML) of more than this many bytes per allowed triangle is refused

@@ -1,6 +1,7 @@
 // PLY reader: ascii, binary_little_endian and binary_big_endian. Vertex
 // positions are found by name (x, y, z) with any scalar type; a per-vertex
-// `quality` is kept (clamped to [0, 1]); faces come from the `vertex_indices`
+// `quality` is kept: it must lie in [0, 1] (refused otherwise, naming the vertex),
+// except that a uchar quality is read as 0..255 scaled to 0..1; faces come from the `vertex_indices`
 // (or `vertex_index`) list and polygons are split into triangle fans. Other
 // elements and properties are read past and ignored. Every count from the
 // header is checked against the bytes that follow before anything is reserved.
@@ -9,6 +10,8 @@
 #include <cstdio>
 #include <cstring>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "curvy/io/detail/reader_util.hpp"
 #include "curvy/io/mesh_io.hpp"
@@ -205,9 +208,24 @@ std::string index_text(double v) {
 struct Layout {
   size_t vertex_element = SIZE_MAX;
   int x = -1, y = -1, z = -1, quality = -1;
+  Type quality_type = Type::F32;
   int face_list = -1;
   size_t max_triangles = 0;  ///< 0: no limit
 };
+
+/// Q of vertex `i` as stored: a byte is 0..255 for 0..1 (as colour channels are);
+/// any other type must already be in [0, 1]. Clamping would hide a file written on
+/// another scale (0..100, or -1..1), so such a file is refused, naming the vertex.
+float checked_quality(const std::filesystem::path& path, const std::string& where, uint64_t i, double q,
+                      const Layout& L) {
+  if (L.quality_type == Type::U8) return float(q / 255.0);
+  if (std::isfinite(q) && q >= 0 && q <= 1) return float(q);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", q);
+  fail(path, where, "vertex " + std::to_string(i) + " has quality " + text + ", outside [0, 1]",
+       "Q runs from 0 to 1: rescale the values into [0, 1] (or store them as uchar 0..255), or write the file "
+       "with 'curvy saliency MODEL -o Q.ply' or the editor");
+}
 
 template <class Src>
 void read_body(const std::filesystem::path& path, const Header& h, const Layout& L, Src& src,
@@ -283,13 +301,7 @@ void read_body(const std::filesystem::path& path, const Header& h, const Layout&
       }
       if (is_vertex) {
         m.vertices.push_back({vals[size_t(L.x)], vals[size_t(L.y)], vals[size_t(L.z)]});
-        if (L.quality >= 0) {
-          const double q = vals[size_t(L.quality)];
-          if (!std::isfinite(q)) {
-            fail(path, src.where(), "vertex " + std::to_string(i) + " has a non-finite quality", kPlyHint);
-          }
-          m.quality.push_back(float(std::clamp(q, 0.0, 1.0)));
-        }
+        if (L.quality >= 0) m.quality.push_back(checked_quality(path, src.where(), i, vals[size_t(L.quality)], L));
       }
     }
   }
@@ -307,7 +319,10 @@ Layout find_layout(const std::filesystem::path& path, const Header& h) {
         if (p.name == "x") L.x = int(pi);
         if (p.name == "y") L.y = int(pi);
         if (p.name == "z") L.z = int(pi);
-        if (p.name == "quality") L.quality = int(pi);
+        if (p.name == "quality") {
+          L.quality = int(pi);
+          L.quality_type = p.type;
+        }
       }
       if (L.x < 0 || L.y < 0 || L.z < 0) {
         fail(path, io_detail::at_line(e.header_line),
@@ -327,6 +342,28 @@ Layout find_layout(const std::filesystem::path& path, const Header& h) {
   }
   if (L.vertex_element == SIZE_MAX) fail(path, "header", "there is no 'vertex' element", kPlyHint);
   return L;
+}
+
+std::string q_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// What the user should know about the file's Q: how bytes were scaled, and how
+// vertices at one position that disagree were merged.
+void note_quality(const std::filesystem::path& path, const Layout& L, const WeldReport& w,
+                  std::vector<std::string>& notes) {
+  if (L.quality >= 0 && L.quality_type == Type::U8)
+    notes.push_back(path.string() + ": the per-vertex quality is stored as bytes (uchar); read 0..255 as 0..1 "
+                    "(value / 255)");
+  if (w.quality_conflicts == 0) return;
+  const Vec3d& p = w.first_position;
+  notes.push_back(path.string() + ": warning: " + std::to_string(w.quality_conflicts) +
+                  " vertices lie at the position of an earlier vertex but have another quality (the first at (" +
+                  q_text(p.x) + ", " + q_text(p.y) + ", " + q_text(p.z) + "): " + q_text(w.first_kept) +
+                  " and " + q_text(w.first_dropped) + "; the largest difference " + q_text(w.largest_difference) +
+                  "); each was merged into the earlier vertex, keeping the earlier vertex's quality");
 }
 
 }  // namespace
@@ -352,7 +389,8 @@ TriangleMesh read_ply(const std::filesystem::path& path, const MeshReadOptions& 
   if (m.faces.empty()) {
     fail(path, "", "the PLY file contains no faces", "export the model as a surface mesh, not a point cloud");
   }
-  weld_vertices(m);
+  const WeldReport w = weld_vertices(m);
+  if (opt.notes) note_quality(path, L, w, *opt.notes);
   return m;
 }
 

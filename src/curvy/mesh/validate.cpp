@@ -318,7 +318,8 @@ void fix_shells(TriangleMesh& mesh, const MeshTopology& topo, ValidationReport& 
 
 }  // namespace
 
-void weld_vertices(TriangleMesh& mesh) {
+WeldReport weld_vertices(TriangleMesh& mesh) {
+  WeldReport w;
   const size_t n = mesh.vertices.size();
   const bool has_quality = mesh.quality.size() == n && n > 0;
   std::vector<uint32_t> table(std::bit_ceil(std::max<size_t>(16, n * 2)), kNone);
@@ -336,6 +337,14 @@ void weld_vertices(TriangleMesh& mesh) {
       table[h] = uint32_t(verts.size());
       verts.push_back(mesh.vertices[i]);
       if (has_quality) quality.push_back(mesh.quality[i]);
+    } else if (has_quality && quality[table[h]] != mesh.quality[i]) {
+      const float kept = quality[table[h]], dropped = mesh.quality[i];
+      if (w.quality_conflicts++ == 0) {
+        w.first_position = mesh.vertices[i];
+        w.first_kept = kept;
+        w.first_dropped = dropped;
+      }
+      w.largest_difference = std::max(w.largest_difference, std::abs(kept - dropped));
     }
     remap[i] = table[h];
   }
@@ -344,6 +353,7 @@ void weld_vertices(TriangleMesh& mesh) {
       if (v < n) v = remap[v];  // out-of-range indices are left for validation to report
   mesh.vertices = std::move(verts);
   if (has_quality) mesh.quality = std::move(quality);
+  return w;
 }
 
 ValidationReport validate_and_repair(TriangleMesh& mesh, const std::string& source) {

@@ -40,8 +40,17 @@ struct ValidationReport {
 /// Error(BadInput) naming `source` (the file) and the element for fatal problems.
 ValidationReport validate_and_repair(TriangleMesh& mesh, const std::string& source);
 
+/// What welding merged that the file did not agree on.
+struct WeldReport {
+  /// Vertices dropped into an earlier one at the same position whose quality differs.
+  size_t quality_conflicts = 0;
+  Vec3d first_position;           ///< of the first conflict
+  float first_kept = 0, first_dropped = 0;
+  float largest_difference = 0;   ///< |kept - dropped| over all conflicts
+};
+
 /// Merges vertices with exactly equal coordinates (deterministic: first
-/// occurrence wins, order kept) and remaps faces and quality.
-void weld_vertices(TriangleMesh& mesh);
+/// occurrence wins, its quality included, order kept) and remaps faces and quality.
+WeldReport weld_vertices(TriangleMesh& mesh);
 
 }  // namespace curvy

@@ -34,6 +34,7 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
     ScopedStage t(r.timings, "load");
     MeshReadOptions ro;
     ro.max_triangles = static_cast<size_t>(settings.model.max_triangles);
+    ro.notes = &r.messages;
     m.mesh = load_mesh(in.model, ro);
     r.input_faces = m.mesh.faces.size();
   }
@@ -46,7 +47,7 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
     if (quality_file_used(settings)) {
       ScopedStage t(r.timings, "quality_file");
       // In the model file's coordinates, so before placement; repair kept every vertex.
-      m.mesh.quality = load_quality_for(m.mesh, in.quality);
+      m.mesh.quality = load_quality_for(m.mesh, in.quality, &r.messages);
       m.quality_file = in.quality.string();
     } else {
       r.messages.push_back("quality: " + in.quality.string() + " not used because quality.source=" +

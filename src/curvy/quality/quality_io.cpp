@@ -100,8 +100,11 @@ class PointCells {
 
 }  // namespace
 
-std::vector<float> load_quality_for(const TriangleMesh& mesh, const fs::path& quality_file) {
-  const TriangleMesh q = load_mesh(quality_file);
+std::vector<float> load_quality_for(const TriangleMesh& mesh, const fs::path& quality_file,
+                                    std::vector<std::string>* notes) {
+  MeshReadOptions ro;
+  ro.notes = notes;
+  const TriangleMesh q = load_mesh(quality_file, ro);
   const std::string where = quality_file.string() + ": ";
   const std::string what_to_do =
       "; a quality file holds the model's own vertices in the model file's coordinates (before model.scale, "

@@ -25,7 +25,10 @@ void save_quality_ply(const QualityField& field, const std::filesystem::path& pa
 /// list the vertices in another order. Throws Error(BadInput) naming the file when
 /// it has no quality, another vertex count, or a vertex without a partner (the
 /// first one is named with its position).
-std::vector<float> load_quality_for(const TriangleMesh& mesh, const std::filesystem::path& quality_file);
+/// `notes` (when given) receives the reader's notes: a byte quality scaled, vertices at
+/// one position with conflicting Q merged.
+std::vector<float> load_quality_for(const TriangleMesh& mesh, const std::filesystem::path& quality_file,
+                                    std::vector<std::string>* notes = nullptr);
 
 /// Q and where it came from, for messages ("file", "saliency", "uniform").
 struct QualitySource {
