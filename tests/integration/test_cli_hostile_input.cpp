@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "curvy/io/mesh_io.hpp"
@@ -48,4 +49,29 @@ TEST(CliHostileInput, QualityOutsideZeroOneIsRefusedAndBytesAreSaidSo) {
   EXPECT_NE(ok.out.find("bytes.ply: the per-vertex quality is stored as bytes (uchar); read 0..255 as 0..1"),
             std::string::npos)
       << ok.out;
+}
+
+// An OBJ and a 3MF named .stl, and a gzipped STL, used to get "binary STL header says
+// 774905904 triangles ... but the file has 220 bytes".
+TEST(CliHostileInput, FilesAreIdentifiedByContentNotOnlyByName) {
+  const fs::path dir = curvy::test::temp_dir("cli-hostile-sniff");
+  const curvy::TriangleMesh box = curvy::test::make_box(10, 10, 5);
+  {
+    std::ofstream obj(dir / "box.stl");
+    for (const auto& v : box.vertices) obj << "v " << v.x << ' ' << v.y << ' ' << v.z << '\n';
+    for (const auto& f : box.faces) obj << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+  }
+  const std::string out = (dir / "o.gcode").string();
+  const Result obj = curvy::test::run_cli("slice " + (dir / "box.stl").string() + " -o " + out);
+  EXPECT_EQ(obj.code, 0) << obj.out;
+  EXPECT_NE(obj.out.find("box.stl': this looks like an OBJ file named .stl; read it as such"), std::string::npos)
+      << obj.out;
+  curvy::write_stl(box, dir / "real.stl");
+  ASSERT_EQ(std::system(("gzip -c " + (dir / "real.stl").string() + " > " + (dir / "gz.stl").string()).c_str()), 0);
+  const Result gz = curvy::test::run_cli("slice " + (dir / "gz.stl").string() + " -o " + out + "2");
+  EXPECT_EQ(gz.code, 1) << gz.out;
+  EXPECT_NE(gz.out.find("this looks like a gzip-compressed file named .stl; curvy reads uncompressed files: "
+                        "decompress it first"),
+            std::string::npos)
+      << gz.out;
 }

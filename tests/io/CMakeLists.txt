@@ -4,5 +4,5 @@
 # reference reader the new one is compared with (test_3mf.cpp).
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 curvy_add_test(io_tests
-  SOURCES test_readers.cpp test_ply_quality.cpp test_3mf.cpp test_3mf_reader.cpp lib3mf_reference.cpp test_models.cpp test_fuzz.cpp
+  SOURCES test_readers.cpp test_ply_quality.cpp test_sniff.cpp test_3mf.cpp test_3mf_reader.cpp lib3mf_reference.cpp test_models.cpp test_fuzz.cpp
   LIBS curvy_io PkgConfig::LIB3MF PkgConfig::LIBZIP)

@@ -35,7 +35,11 @@ TEST(SharedModels, AllLoadAndValidateClosedWithStatedCounts) {
     SCOPED_TRACE(c.file);
     const auto it = kSources.find(c.file);
     ASSERT_NE(it, kSources.end());
-    TriangleMesh m = load_mesh(c.path());
+    std::vector<std::string> notes;
+    MeshReadOptions ro;
+    ro.notes = &notes;
+    TriangleMesh m = load_mesh(c.path(), ro);
+    EXPECT_TRUE(notes.empty()) << notes.front();  // each content agrees with its name
     EXPECT_EQ(m.faces.size(), it->second.triangles);
     const ValidationReport r = validate_and_repair(m, c.file);
     EXPECT_TRUE(r.closed()) << r.boundary_edges << " boundary, " << r.non_manifold_edges << " non-manifold";

@@ -6,5 +6,6 @@ add_library(curvy_io STATIC
   ply.cpp
   threemf.cpp
   detail/reader_util.cpp
+  detail/sniff.cpp
 )
 target_link_libraries(curvy_io PUBLIC curvy_mesh PRIVATE PkgConfig::LIBZIP PkgConfig::EXPAT)

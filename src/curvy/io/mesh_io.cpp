@@ -9,6 +9,7 @@
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/io/detail/sniff.hpp"
 
 namespace curvy {
 
@@ -42,21 +43,76 @@ void check_writable(const TriangleMesh& mesh, const std::filesystem::path& path)
 
 }  // namespace
 
+namespace {
+
+enum class Reader { None, Stl, Obj, Ply, ThreeMf };
+
+Reader reader_for_extension(const std::string& ext) {
+  if (ext == ".stl") return Reader::Stl;
+  if (ext == ".obj") return Reader::Obj;
+  if (ext == ".ply") return Reader::Ply;
+  if (ext == ".3mf") return Reader::ThreeMf;
+  return Reader::None;
+}
+
+Reader reader_for_content(io_detail::Looks looks) {
+  using io_detail::Looks;
+  switch (looks) {
+    case Looks::BinaryStl: case Looks::AsciiStl: return Reader::Stl;
+    case Looks::Obj: return Reader::Obj;
+    case Looks::Ply: return Reader::Ply;
+    case Looks::Zip: return Reader::ThreeMf;
+    case Looks::Gzip: case Looks::Unknown: break;
+  }
+  return Reader::None;
+}
+
+TriangleMesh read_with(Reader r, const std::filesystem::path& path, const MeshReadOptions& opt) {
+  switch (r) {
+    case Reader::Stl: return read_stl(path, opt);
+    case Reader::Obj: return read_obj(path, opt);
+    case Reader::Ply: return read_ply(path, opt);
+    case Reader::ThreeMf: return read_3mf(path, opt);
+    case Reader::None: break;
+  }
+  throw Error(ErrorKind::Internal, "no reader for '" + path.string() + "'");
+}
+
+std::string named(const std::string& ext) { return ext.empty() ? "named without an extension" : "named " + ext; }
+
+}  // namespace
+
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshReadOptions& opt) {
   const std::string ext = lower_extension(path);
   std::error_code dir_ec;
   if (std::filesystem::is_directory(path, dir_ec))  // every format, 3MF (lib3mf) included
     throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it is a directory, not a file");
-  if (ext == ".stl") return read_stl(path, opt);
-  if (ext == ".obj") return read_obj(path, opt);
-  if (ext == ".ply") return read_ply(path, opt);
-  if (ext == ".3mf") return read_3mf(path, opt);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    throw Error(ErrorKind::Io, "cannot open mesh file '" + path.string() + "': it does not exist; check the path");
+  const Reader by_name = reader_for_extension(ext);
+  const io_detail::Looks looks = io_detail::sniff_mesh_file(path);
+  const std::string file = "mesh file '" + path.string() + "'";
+  if (looks == io_detail::Looks::Gzip)
+    throw Error(ErrorKind::BadInput, file + ": this looks like a gzip-compressed file " + named(ext) +
+                                         "; curvy reads uncompressed files: decompress it first (e.g. 'gzip -dc " +
+                                         path.string() + " > model.stl') and give the result");
+  const Reader by_content = reader_for_content(looks);
+  if (by_content == Reader::None || by_content == by_name) {
+    if (by_name != Reader::None) return read_with(by_name, path, opt);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+      throw Error(ErrorKind::Io, "cannot open " + file + ": it does not exist; check the path");
+    throw Error(ErrorKind::BadInput, file + ": unknown extension '" + ext +
+                                         "' and content of no known format; supported formats are .stl, .obj, "
+                                         ".ply and .3mf");
   }
-  throw Error(ErrorKind::BadInput, "mesh file '" + path.string() + "': unknown extension '" + ext +
-                                       "'; supported formats are .stl, .obj, .ply and .3mf");
+  // The content plainly shows another format than the name: read it as what it is.
+  const std::string seen = "this looks like " + io_detail::describe(looks) + " " + named(ext);
+  if (opt.notes) opt.notes->push_back(file + ": " + seen + "; read it as such");
+  try {
+    return read_with(by_content, path, opt);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    throw Error(ErrorKind::BadInput, std::string(e.what()) + " (" + seen + ", so it was read as one)");
+  }
 }
 
 void write_ply(const TriangleMesh& mesh, const std::filesystem::path& path) {

@@ -28,8 +28,11 @@ struct MeshReadOptions {
 /// unread: real exports spend 60-120 bytes per triangle (its vertices included).
 inline constexpr double kMaxModelBytesPerTriangle = 400;
 
-/// Reads a mesh, choosing the format by content where possible (STL binary vs
-/// ASCII) and by extension otherwise. Throws Error(BadInput) with the file
+/// Reads a mesh, choosing the format by content where it is plain (a binary STL's
+/// size, zip magic for 3MF, "solid", "ply", OBJ keyword lines) and by extension
+/// otherwise. A file whose content shows another format than its name is read as
+/// what it is, with a note ("this looks like an OBJ file named .stl"); a gzip file
+/// is refused with how to decompress it. Throws Error(BadInput) with the file
 /// name, the line or byte offset and the element at fault; Error(Io) when the
 /// file cannot be opened.
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshReadOptions& opt = {});
