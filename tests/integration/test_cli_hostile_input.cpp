@@ -75,3 +75,53 @@ TEST(CliHostileInput, FilesAreIdentifiedByContentNotOnlyByName) {
             std::string::npos)
       << gz.out;
 }
+
+namespace {
+// The command's result and how long it took, in seconds.
+std::pair<Result, double> timed_cli(const std::string& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Result r = curvy::test::run_cli(args);
+  return {r, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
+std::string model(const std::string& file) { return (curvy::test::shared_models_dir() / file).string(); }
+}  // namespace
+
+// Settings in range that ran 900 s (castle, a 15 um pitch) and 1200 s / 6.7 GB
+// (armadillo x120 at 0.02 mm layers) without finishing: refused at once, naming
+// the estimate and the settings to change.
+TEST(CliHostileInput, RunawayCurvyWorkIsRefusedAtOnce) {
+  const fs::path dir = curvy::test::temp_dir("cli-hostile-work");
+  const std::string out = " -o " + (dir / "o.gcode").string();
+  for (const std::string& args :
+       {"slice " + model("castle.stl") + out +
+            " --set support.mode=curvy --set support.d_max=0.3 --set support.d_min_ratio=0.05"
+            " --set quality.source=uniform --set quality.uniform_value=1",
+        "slice " + model("armadillo.obj") + out +
+            " --supports --set model.scale=120 --set model.up=y --set print.layer_height=0.02"
+            " --set print.first_layer_height=0.02"}) {
+    SCOPED_TRACE(args);
+    const auto [r, secs] = timed_cli(args);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_LT(secs, 20.0);  // about 0.1 s alone; the machine may be busy
+    EXPECT_NE(r.out.find("the curvy pattern would trace about "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("more than support.max_work = 5e+07; raise support.max_work"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "o.gcode"));
+  }
+}
+
+// The castle at Q = 1 passes the estimate from the mesh under 300 000 points (about
+// 225 000) but not the exact one from the support regions (about 348 000): the
+// check before the pattern refuses it; raising support.max_work lets it through.
+TEST(CliHostileInput, TheWorkBudgetIsCheckedOnTheSupportRegionsAndCanBeRaised) {
+  const fs::path dir = curvy::test::temp_dir("cli-hostile-work");
+  const std::string args = "slice " + model("castle.stl") + " -o " + (dir / "o.gcode").string() +
+                           " --supports --set quality.source=uniform --set quality.uniform_value=1";
+  const Result low = curvy::test::run_cli(args + " --set support.max_work=3e5");
+  EXPECT_EQ(low.code, 1) << low.out;
+  EXPECT_NE(low.out.find("support.max_work = 3e+05"), std::string::npos) << low.out;
+  // The layers with support (219), not every layer of the model (250) as the mesh's estimate counts.
+  EXPECT_NE(low.out.find("over 219 layers"), std::string::npos) << "not refused on the regions: " << low.out;
+  const Result raised = curvy::test::run_cli(args + " --set support.max_work=1e6 -q");
+  EXPECT_EQ(raised.code, 0) << raised.out;
+}

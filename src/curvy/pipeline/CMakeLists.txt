@@ -3,6 +3,7 @@ add_library(curvy_pipeline STATIC
   options.cpp
   slice_job.cpp
   session.cpp
+  curvy_work.cpp
   support_figures.cpp
 )
 target_link_libraries(curvy_pipeline PUBLIC curvy_settings curvy_io curvy_slicing curvy_print curvy_gcode

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "curvy/core/error.hpp"
+#include "curvy/pipeline/curvy_work.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/print/object_print.hpp"
@@ -391,6 +392,12 @@ void Session::run_slice(const Progress& progress) {
     p.rotate_deg = rotation_;
     place_on_bed(r->mesh, p);
   }
+  if (settings_.support.mode == SupportMode::Curvy) {
+    // Before slicing and the support regions, which at fine layers take minutes
+    // themselves: a pattern beyond its budget is refused while that is quick.
+    const auto q = quality_for_steps(r->timings);
+    check_curvy_work(estimate_curvy_work(r->mesh, settings_, *q), settings_);
+  }
   {
     ScopedStage t(r->timings, "slice");
     // One rule for too-thin models: lower than the first layer's slicing plane
@@ -454,6 +461,8 @@ void Session::run_support_pattern(const Progress& progress) {
     for (size_t i = 0; i < groups.size() && i < r->groups.size(); ++i)
       if (!groups[i].empty()) r->groups[i] = std::make_shared<const std::vector<PathGroup>>(std::move(groups[i]));
   } else if (r->mode == SupportMode::Curvy) {
+    // Exact areas now; the estimate from the mesh (run_slice) saw them before slicing.
+    check_curvy_work(estimate_curvy_work(regions->support, settings_, *q), settings_);
     ScopedStage t(r->timings, "support_pattern");
     CurvyOptions copt = curvy_options(settings_);
     copt.debug_layers = debug_layers_;

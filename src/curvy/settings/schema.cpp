@@ -291,6 +291,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("support.width", "mm", 0.1, 3, "support line width", F(support.width)));
   v.push_back(number("support.speed", "mm/s", 1, 1000, "support printing speed", F(support.speed)));
   v.push_back(number("support.interface_speed", "mm/s", 1, 1000, "support interface printing speed", F(support.interface_speed)));
+  v.push_back(number("support.max_work", "points", 1e4, 1e12, "curvy: the most streamline points the pattern may trace, estimated before it runs (support area / narrowest line pitch / step, over the layers); a larger job is refused at once instead of running for hours", F(support.max_work)));
   // quality (Sec. 3.2)
   v.push_back(choice("quality.source", {"auto", "file", "saliency", "uniform"}, "where the quality field Q comes from: auto = the file's per-vertex quality if any, else mesh saliency", F(quality.source)));
   v.push_back(number("quality.uniform_value", "", 0, 1, "Q everywhere when quality.source = uniform", F(quality.uniform_value)));

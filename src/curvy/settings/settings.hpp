@@ -117,6 +117,9 @@ struct SupportSettings {
   double width = 0.4;               ///< mm, support line width
   double speed = 50;                ///< mm/s
   double interface_speed = 50;      ///< mm/s
+  /// curvy: the most streamline points the pattern may trace, estimated from the support
+  /// area before it runs (estimate_curvy_work); a job above it is refused at once
+  double max_work = 5e7;
 };
 
 struct QualitySettings {
