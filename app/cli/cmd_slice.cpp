@@ -17,8 +17,29 @@ struct SliceArgs {
   SettingsArgs settings;
 };
 
+/// The folders that creating --debug-dir made, removed again (those still empty)
+/// when the run fails, so a failed run leaves nothing behind.
+struct MadeFolders {
+  std::vector<std::filesystem::path> made;  // outermost first
+  bool keep = false;
+  void note(const std::filesystem::path& dir) {
+    std::error_code ec;
+    for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(std::filesystem::symlink_status(p, ec));
+         p = p.parent_path()) {
+      made.insert(made.begin(), p);
+      if (p == p.parent_path()) break;
+    }
+  }
+  ~MadeFolders() {
+    std::error_code ec;
+    if (!keep)
+      for (auto it = made.rbegin(); it != made.rend(); ++it) std::filesystem::remove(*it, ec);  // only if empty
+  }
+};
+
 int run_slice(const SliceArgs& a) {
   // Every output is checked before any work and renamed into place only when the whole run succeeded.
+  MadeFolders made;  // destroyed after `io`, whose pending pictures are gone by then
   OutputSet io;
   io.add_input(a.model, "the model");
   io.add_input(a.quality, "the --quality file");
@@ -34,6 +55,7 @@ int run_slice(const SliceArgs& a) {
       throw Error(ErrorKind::BadSettings, "--debug-layers draws the curvy pattern; add --supports (support.mode=curvy)");
     if (a.debug_dir.empty()) throw Error(ErrorKind::BadSettings, "--debug-layers needs --debug-dir DIR (where the pictures go)");
     std::error_code ec;
+    made.note(a.debug_dir);
     std::filesystem::create_directories(a.debug_dir, ec);
     if (ec || !std::filesystem::is_directory(a.debug_dir))
       throw Error(ErrorKind::Io, "cannot create the debug folder " + a.debug_dir + ": " + ec.message());
@@ -49,7 +71,7 @@ int run_slice(const SliceArgs& a) {
     write_curvy_debug_png(d, base.string() + ".png");
     const std::string svg = curvy_debug_svg(d);
     write_file_atomically(base.string() + ".svg", [&](std::ostream& o) { o << svg; });
-    if (!a.quiet) std::fprintf(stderr, "curvy: wrote %s.png and .svg\n", base.string().c_str());
+    if (!a.quiet) print_note("wrote " + base.string() + ".png and .svg");
   }
   if (!a.quiet)
     for (size_t L : a.debug_layers) {
@@ -58,14 +80,15 @@ int run_slice(const SliceArgs& a) {
       if (!found) std::fprintf(stderr, "curvy: layer %zu has no support; no debug picture\n", L);
     }
   if (!a.quiet)
-    for (const auto& m : r.messages) std::fprintf(stderr, "curvy: %s\n", m.c_str());
+    for (const auto& m : r.messages) print_note(m);
   if (!a.stats.empty()) {
     const std::string json = slice_stats_json(r);
     write_file_atomically(a.stats, [&](std::ostream& o) { o << json << "\n"; });
   }
   io.commit();
+  made.keep = true;
   if (!a.quiet) {
-    std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", a.out.c_str(), r.gcode.layers, r.placement.size_mm.x,
+    std::printf("%s: %zu layers, %.1f x %.1f x %.1f mm\n", printable(a.out).c_str(), r.gcode.layers, r.placement.size_mm.x,
                 r.placement.size_mm.y, r.placement.size_mm.z);
     std::printf("  filament %.2f m (%.2f cm3, %.1f g), estimated time %s\n", r.gcode.filament_mm / 1000,
                 r.gcode.filament_cm3, r.gcode.filament_g, fmt_time(r.gcode.print_time_s).c_str());

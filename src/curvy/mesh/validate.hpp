@@ -6,7 +6,9 @@
 //    except zero-area slivers whose removal would open a hole (kept and reported);
 //    "zero area" is area < kZeroAreaRel * bbox_diagonal^2 (relative to the model scale);
 //  - faces whose orientation disagrees with their shell's majority are flipped; a
-//    closed shell with negative volume is turned inside out;
+//    closed shell is oriented by nesting depth (how many closed shells contain
+//    it): at even depth it is turned to face outwards; at odd depth an inward
+//    shell is a cavity (kept), an outward one is left (a union, not a hole);
 //  - boundary and non-manifold edges are reported (the slicer closes open contours).
 #include <cstddef>
 #include <string>
@@ -26,7 +28,8 @@ struct ValidationReport {
   size_t zero_area_faces_kept = 0;
   size_t duplicate_faces = 0;     ///< removed
   size_t flipped_faces = 0;       ///< reoriented to agree with their neighbours
-  size_t inverted_shells = 0;     ///< closed shells turned inside out (negative volume)
+  size_t inverted_shells = 0;     ///< closed shells turned inside out (against their nesting depth)
+  size_t cavities = 0;            ///< closed shells at odd nesting depth facing inwards
   size_t shells = 0;              ///< connected components (by shared edges)
   bool closed() const { return boundary_edges == 0 && non_manifold_edges == 0; }
   /// One human-readable line per finding, empty when the mesh is clean.
@@ -37,8 +40,17 @@ struct ValidationReport {
 /// Error(BadInput) naming `source` (the file) and the element for fatal problems.
 ValidationReport validate_and_repair(TriangleMesh& mesh, const std::string& source);
 
+/// What welding merged that the file did not agree on.
+struct WeldReport {
+  /// Vertices dropped into an earlier one at the same position whose quality differs.
+  size_t quality_conflicts = 0;
+  Vec3d first_position;           ///< of the first conflict
+  float first_kept = 0, first_dropped = 0;
+  float largest_difference = 0;   ///< |kept - dropped| over all conflicts
+};
+
 /// Merges vertices with exactly equal coordinates (deterministic: first
-/// occurrence wins, order kept) and remaps faces and quality.
-void weld_vertices(TriangleMesh& mesh);
+/// occurrence wins, its quality included, order kept) and remaps faces and quality.
+WeldReport weld_vertices(TriangleMesh& mesh);
 
 }  // namespace curvy

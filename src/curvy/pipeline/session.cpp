@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "curvy/core/error.hpp"
+#include "curvy/pipeline/curvy_work.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/print/object_print.hpp"
@@ -391,16 +392,31 @@ void Session::run_slice(const Progress& progress) {
     p.rotate_deg = rotation_;
     place_on_bed(r->mesh, p);
   }
+  if (settings_.support.mode == SupportMode::Curvy) {
+    // Before slicing and the support regions, which at fine layers take minutes
+    // themselves: a pattern beyond its budget is refused while that is quick.
+    const auto q = quality_for_steps(r->timings);
+    check_curvy_work(estimate_curvy_work(r->mesh, settings_, *q), settings_);
+  }
   {
     ScopedStage t(r->timings, "slice");
-    r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
+    // One rule for too-thin models: lower than the first layer's slicing plane
+    // (half its height), or no area in any slice; the message names the
+    // dimension that is too small, not one that is fine.
+    const Vec3d size = r->mesh.bbox().size();
+    const bool too_low = size.z < settings_.print.first_layer_height / 2;
+    if (!too_low) r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
     bool any = false;
     for (const auto& l : r->slices.layers) any = any || !l.regions.empty();
-    if (!any) {
-      char h[160];
-      std::snprintf(h, sizeof h, "the model is thinner than one layer (height %.4g mm, first layer %.3g mm)",
-                    r->mesh.bbox().size().z, settings_.print.first_layer_height);
-      throw Error(ErrorKind::BadInput, std::string(h) + ": nothing to print; check model.scale and the file's units "
+    if (too_low || !any) {
+      char h[200];
+      if (too_low)
+        std::snprintf(h, sizeof h, "the model has no volume to print: its height is %.4g mm, less than half the "
+                      "first layer (%.3g mm)", size.z, settings_.print.first_layer_height);
+      else
+        std::snprintf(h, sizeof h, "the model has no volume to print: its footprint is %.4g x %.4g mm (height %.4g "
+                      "mm), too thin for any slice", size.x, size.y, size.z);
+      throw Error(ErrorKind::BadInput, std::string(h) + "; check model.scale and the file's units "
                                                         "(and model.up for +Y-up files)");
     }
     if (r->slices.report.open_chains_closed > 0)
@@ -445,6 +461,8 @@ void Session::run_support_pattern(const Progress& progress) {
     for (size_t i = 0; i < groups.size() && i < r->groups.size(); ++i)
       if (!groups[i].empty()) r->groups[i] = std::make_shared<const std::vector<PathGroup>>(std::move(groups[i]));
   } else if (r->mode == SupportMode::Curvy) {
+    // Exact areas now; the estimate from the mesh (run_slice) saw them before slicing.
+    check_curvy_work(estimate_curvy_work(regions->support, settings_, *q), settings_);
     ScopedStage t(r->timings, "support_pattern");
     CurvyOptions copt = curvy_options(settings_);
     copt.debug_layers = debug_layers_;
