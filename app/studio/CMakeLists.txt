@@ -22,12 +22,13 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 # colours) in a library, so tests can link them.
 add_library(curvy_studio_core STATIC
   document.cpp
+  document_orient.cpp
   autosave.cpp
   rotation.cpp
   colormap.cpp
 )
 target_include_directories(curvy_studio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(curvy_studio_core PUBLIC curvy_pipeline curvy_orient curvy_saliency curvy_quality
+target_link_libraries(curvy_studio_core PUBLIC curvy_pipeline curvy_orient curvy_render curvy_saliency curvy_quality
   curvy_analysis curvy_flags Threads::Threads)
 
 add_executable(curvy-studio
@@ -39,6 +40,8 @@ add_executable(curvy-studio
   layer_view.cpp
   file_dialog.cpp
   script.cpp
+  script_orient.cpp
+  orient_panel.cpp
 )
 target_link_libraries(curvy-studio PRIVATE curvy_studio_core curvy_imgui_backends curvy_flags
   CLI11::CLI11 nlohmann_json::nlohmann_json)

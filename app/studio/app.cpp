@@ -385,7 +385,8 @@ void App::handle_input() {
       else if (tool_ == Tool::LayFlat && cursor_hit_) {
         const uint32_t face = cursor_face_;
         tool_ = Tool::Orbit;
-        guarded([&] { doc_.lay_flat(face); });
+        const Vec3d at = cursor_;
+        guarded([&] { doc_.place_on_face(face, at); });
         fit_pending_ = true;
         drag_ = Drag::Orbit;
       } else if ((tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_) {

@@ -87,6 +87,15 @@ class App {
   void rotate(const std::array<double, 3>& deg) { doc_.set_rotation(deg); }
   /// The face at `file_point` (the model file's coordinates, on the surface) points down; one undo step.
   void lay_flat_at(const Vec3d& file_point);
+  // --- stable poses (orient_panel.cpp) ---
+  /// Lists the n best stable poses (the Orientation section's thumbnails); with
+  /// `apply_best` the best one is set, as the Optimise button does.
+  void orient_candidates(size_t n, bool apply_best) { doc_.start_orient_candidates(n, apply_best); }
+  /// Puts the model into the listed pose of this rank (1 = best); one undo step.
+  void pick_candidate(size_t rank);
+  /// "Place on face" at a point of the model file (on its surface); true when it
+  /// snapped onto the stable pose of the hull facet there.
+  bool place_on_face_at(const Vec3d& file_point);
   /// The live preview of the optimum for ω (on the worker).
   void preview_omega(double omega);
   void apply_orient_preview() { doc_.apply_orient_preview(); }
@@ -157,6 +166,12 @@ class App {
   void draw_layers_and_stats();
   void draw_stats_table(const SupportPreview& p);
   void draw_orientation_section();
+  /// The stable poses as thumbnails with their figures; a click takes one.
+  void draw_orient_candidates();
+  /// The Optimise button: the stable-pose list (best applied) or, with
+  /// orient.objective=paper, eq. 1-2's optimum alone.
+  void optimise_from_ui();
+  void upload_orient_thumbnails();
   void draw_layer_view();
   /// Draws the 2D layer view's picture into its texture (lv_tex_), `size` in ImGui pixels.
   void render_layer_image(const SupportPreview& p, int layer, const CurvyLayerDebug* d, const SupportLayer* regions,
@@ -248,6 +263,10 @@ class App {
   // orientation: manual rotation and the ω live preview
   std::array<float, 3> rot_edit_{};  ///< the rotation sliders while one is dragged
   bool rot_editing_ = false;
+  // the stable poses' thumbnails as textures, for the list of this version
+  std::vector<unsigned> orient_tex_;
+  uint64_t orient_tex_version_ = 0;
+  int orient_n_ = 4;  ///< poses listed
   std::vector<std::string> open_sections_;  ///< to open on the next frame (scripts)
   std::string exported_;                     ///< "exported NAME ..." after Export
   const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds

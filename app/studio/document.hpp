@@ -23,10 +23,12 @@
 #include "curvy/mesh/mesh.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/raycast.hpp"
+#include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/support_figures.hpp"
 #include "curvy/quality/quality_field.hpp"
 #include "curvy/quality/quality_io.hpp"
+#include "curvy/render/render.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy::studio {
@@ -186,6 +188,29 @@ class Document {
   /// Sets the previewed rotation (and its ω into orient.omega); one undo step.
   void apply_orient_preview();
 
+  // --- stable poses (document_orient.cpp) ---
+  /// One of the best stable poses, as `curvy orient --candidates` lists them.
+  struct OrientChoice {
+    OrientCandidate candidate;           ///< its terms; alpha, beta relative to the placement it was found in
+    std::array<double, 3> rotate_deg{};  ///< model.rotate_deg that puts the model in this pose
+    Image thumbnail;                     ///< the model so placed, iso view, Q and overhangs coloured
+  };
+  /// Scores the stable poses (the print objective, whatever orient.objective says)
+  /// on the worker and keeps the `n` best; with `apply_best` the best one is set
+  /// (one undo step), as Optimise does.
+  void start_orient_candidates(size_t n, bool apply_best);
+  /// The last list (empty before the first, and after another model was opened).
+  const std::vector<OrientChoice>& orient_candidates() const;
+  /// Changes whenever the list does.
+  uint64_t orient_candidates_version() const { return orient_choices_version_; }
+  /// Puts the model into candidate `index` (0 = best); one undo step.
+  void pick_orient_candidate(size_t index);
+  /// Turns the model so that `face` rests on the bed, snapped onto the stable pose
+  /// of the hull facet under `build_point` (on the face) when that facet is within
+  /// orient.snap_deg of the face; else the face itself points down. One undo step.
+  /// Returns whether it snapped.
+  bool place_on_face(uint32_t face, const Vec3d& build_point);
+
   // --- layer view ---
   /// Computes the curvy fields and lines of `layer` (D, B, streamlines, connectors) on
   /// the worker, for the generation shown (support.mode curvy; a no-op otherwise).
@@ -255,6 +280,9 @@ class Document {
   bool preview_stale_ = false;
   double orient_before_ = -1, orient_after_ = -1;
   std::optional<OrientPreview> orient_preview_;
+  std::vector<OrientChoice> orient_choices_;
+  std::filesystem::path orient_choices_model_;  ///< the model they were found for
+  uint64_t orient_choices_version_ = 0;
   std::shared_ptr<const CurvyLayerDebug> layer_debug_;
   uint64_t preview_serial_ = 0;
   /// Rotations in the undo timeline: the rotation before the change and the depth of

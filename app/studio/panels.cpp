@@ -139,8 +139,9 @@ void App::draw_menu() {
   }
   if (ImGui::BeginMenu("Supports")) {
     const bool idle = model && doc_.can_start();
-    if (ImGui::MenuItem("Optimise orientation", nullptr, false, idle)) guarded([&] { optimize_orientation(); });
-    if (ImGui::MenuItem("Lay flat on a face...", nullptr, false, model)) tool_ = Tool::LayFlat;
+    if (ImGui::MenuItem("Optimise orientation", nullptr, false, idle)) guarded([&] { optimise_from_ui(); });
+    if (ImGui::MenuItem("Place on face...", nullptr, false, model)) tool_ = Tool::LayFlat;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("click the face of the model that should rest on the bed");
     ImGui::Separator();
     if (ImGui::MenuItem("Generate supports", "G", false, idle)) guarded([&] { generate(); });
     if (ImGui::MenuItem("Regenerate after each change", nullptr, auto_generate_)) auto_generate_ = !auto_generate_;
@@ -368,12 +369,23 @@ void App::draw_orientation_section() {
   }
   rot_editing_ = active;
   if (released) guarded([&] { rotate({double(edit[0]), double(edit[1]), double(edit[2])}); });
-  if (ImGui::Button(tool_ == Tool::LayFlat ? "Click a face (Esc: cancel)" : "Lay flat on a face..."))
+  if (ImGui::Button(tool_ == Tool::LayFlat ? "Click a face (Esc: cancel)" : "Place on face..."))
     tool_ = tool_ == Tool::LayFlat ? Tool::Orbit : Tool::LayFlat;
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("then click the face that should rest on the bed");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Place on face: then click the face that should rest on the bed.\n"
+                      "Near a flat side of the part's hull it snaps onto that side's stable pose.");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) guarded([&] { rotate({0, 0, 0}); });
   ImGui::EndDisabled();
+  ImGui::BeginDisabled(!model || !doc_.can_start());
+  if (ImGui::Button("Optimise orientation")) guarded([&] { optimise_from_ui(); });
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Lists the best stable poses and takes the first; click another to take it.\n"
+                      "orient.objective=paper: the paper's eq. 1-2 optimum alone.");
+  ImGui::EndDisabled();
+  draw_orient_candidates();
+  if (doc_.orient_cost_before() >= 0)
+    ImGui::Text("cost %.4g -> %.4g", doc_.orient_cost_before(), doc_.orient_cost_after());
   ImGui::Separator();
   draw_settings_section("orient.");
   // ω live preview: the optimum for the slider's ω, computed on the worker once the slider rests.
@@ -392,11 +404,6 @@ void App::draw_orientation_section() {
   } else if (doc_.status().kind == JobKind::OrientPreview) {
     ImGui::TextDisabled("finding the optimum for omega %.2f ...", omega_ui_);
   }
-  ImGui::BeginDisabled(!model || !doc_.can_start());
-  if (ImGui::Button("Optimise orientation")) guarded([&] { optimize_orientation(); });
-  ImGui::EndDisabled();
-  if (doc_.orient_cost_before() >= 0)
-    ImGui::Text("cost %.4g -> %.4g", doc_.orient_cost_before(), doc_.orient_cost_after());
 }
 
 void App::draw_stats_table(const SupportPreview& p) {

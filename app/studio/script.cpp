@@ -22,7 +22,9 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "screenshot", "layer", "measure_fps", "view", "wait_frames", "input",
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
-                          "dismiss_error"};
+                          "dismiss_error",
+                          // stable poses (script_orient.cpp)
+                          "orient_candidates", "pick_candidate", "place_on_face"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -137,6 +139,15 @@ void ScriptRunner::step(App& app) {
     case Wait::None: break;
   }
   wait_ = Wait::None;
+  if (after_job_) {
+    const auto then = std::move(after_job_);
+    after_job_ = nullptr;
+    try {
+      then();
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+  }
   if (next_ >= actions_.size()) {
     finished_ = true;
     return;
@@ -151,6 +162,7 @@ void ScriptRunner::step(App& app) {
 
 void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
   const fs::path base = fs::absolute(file_).parent_path();
+  if (start_orient_action(app, name, arg, base)) return;
   if (name == "open") {
     app.open(path_arg(arg, name, base));
     wait_ = Wait::Job;

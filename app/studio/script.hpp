@@ -5,6 +5,7 @@
 // first failing action is named on stderr and the exit code is 1.
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,10 +26,14 @@ class ScriptRunner {
  private:
   enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView, Autosave, ExpectError };
   void start(App& app, const std::string& name, const nlohmann::json& arg);
+  /// The stable-pose actions (script_orient.cpp); false when `name` is another action.
+  bool start_orient_action(App& app, const std::string& name, const nlohmann::json& arg,
+                           const std::filesystem::path& base);
   void fail(const std::string& message);
   std::string current() const;
 
   std::filesystem::path file_;
+  std::function<void()> after_job_;  ///< runs once the awaited job has finished (its output files)
   nlohmann::json actions_;
   size_t next_ = 0;
   Wait wait_ = Wait::None;
