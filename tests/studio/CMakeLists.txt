@@ -5,7 +5,7 @@ curvy_add_test(studio_document_tests
   LIBS curvy_studio_core curvy_io)
 # One ctest entry for the whole binary: its tests share one scripted session
 # (SetUpTestSuite), which per-test discovery would start once per test.
-add_executable(studio_tests test_studio.cpp)
+add_executable(studio_tests test_studio.cpp test_studio_orient.cpp)
 target_link_libraries(studio_tests PRIVATE curvy_test_support curvy_io curvy_gcode curvy_pipeline PkgConfig::STB_STUDIO_TEST
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(studio_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
