@@ -17,7 +17,7 @@
 #include "curvy/toolpath/bidirectional_field.hpp"
 #include "curvy/toolpath/connect_streamlines.hpp"
 #include "curvy/toolpath/curvy_zigzag.hpp"
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 #include "curvy/toolpath/streamlines.hpp"
 
 namespace curvy::curvy_test {
@@ -201,7 +201,7 @@ inline std::vector<Polyline> to_polylines(const geo::Paths& paths) {
 /// a 0.4 mm line width) and a density field D.
 struct SyntheticLayer {
   geo::ExPolygons S, inner;
-  detail::Grid2 g;
+  geo::RasterGrid g;
   BidirectionalField B;
   std::vector<uint8_t> dom;
   std::vector<float> D;
@@ -226,12 +226,12 @@ inline SyntheticLayer make_layer(const geo::ExPolygons& S, double f_rad, const s
   SyntheticLayer L;
   L.S = S;
   L.inner = geo::offset_ex(S, -kWidth / 2);
-  L.g = detail::Grid2::covering(geo::bbox(S), kCell, 2 * kCell);
+  L.g = geo::RasterGrid::covering(geo::bbox(S), kCell, 2 * kCell);
   FieldOptions fo;
   fo.transition_width_mm = tw;
   fo.representation = rep;
   L.B = BidirectionalField(L.g, S, S, one_direction(f_rad), fo);
-  L.dom = detail::rasterize(L.g, L.inner);
+  L.dom = geo::rasterize(L.g, L.inner);
   L.D.resize(L.g.size());
   for (size_t i = 0; i < L.g.size(); ++i) L.D[i] = D(L.g.center(i));
   return L;

@@ -48,7 +48,7 @@ Spacing spacing_on_side(const CurvyLayerDebug& d, const std::vector<Polyline>& l
   s.median = quantile(gaps, 0.5);
   double sum = 0;
   size_t n = 0;
-  const auto m = detail::rasterize(d.grid, inner);
+  const auto m = geo::rasterize(d.grid, inner);
   for (size_t i = 0; i < d.grid.size(); ++i)
     if (m[i] && (d.grid.center(i).x < 20) == left) { sum += d.D[i]; ++n; }
   s.mean_D = n ? sum / double(n) : 0;

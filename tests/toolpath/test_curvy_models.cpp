@@ -265,8 +265,8 @@ TEST_P(CurvyRealLayers, ConnectorsAndGlobalVersusPaper) {
     c.keep_clear = &keep_clear;
     c.keep_clear_radius_mm = d.keep_clear_radius_mm;
     // What lies under the object (E^i on the line domain), as the pipeline masks it.
-    std::vector<uint8_t> under = detail::rasterize(d.grid, d.E);
-    const std::vector<uint8_t> dom = detail::rasterize(d.grid, inner);
+    std::vector<uint8_t> under = geo::rasterize(d.grid, d.E);
+    const std::vector<uint8_t> dom = geo::rasterize(d.grid, inner);
     for (size_t q = 0; q < under.size(); ++q) under[q] = under[q] && dom[q];
     c.grid = &d.grid;
     c.under_object = &under;

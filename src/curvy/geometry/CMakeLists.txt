@@ -1,9 +1,11 @@
 # geometry: integer 2D polygons and boolean/offset operations (Clipper 1), booleans
-# culled by bounding boxes, and uniform grids over 2D segments and 3D points.
+# culled by bounding boxes, uniform grids over 2D segments and 3D points, and rasters
+# on a regular 2D grid.
 add_library(curvy_geometry STATIC
   polygon.cpp
   polyline_clip.cpp
   culled_booleans.cpp
+  raster_grid.cpp
   segment_grid.cpp
   point_grid.cpp
 )

@@ -27,7 +27,7 @@ void add_segments(const geo::ExPolygons& es, std::vector<Seg>& out) {
 // Buckets of segments for "nearest segment within r" queries.
 class SegBuckets {
  public:
-  SegBuckets(const std::vector<Seg>& segs, const detail::Grid2& g, double r) : segs_(segs), r_(r) {
+  SegBuckets(const std::vector<Seg>& segs, const geo::RasterGrid& g, double r) : segs_(segs), r_(r) {
     x0_ = g.x0; y0_ = g.y0;
     nx_ = std::max(1, int(std::ceil(g.nx * g.cell / r)) + 1);
     ny_ = std::max(1, int(std::ceil(g.ny * g.cell / r)) + 1);
@@ -79,11 +79,11 @@ double wrap_pi(double a) {
 
 }  // namespace
 
-BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPolygons& S, const geo::ExPolygons& E,
+BidirectionalField::BidirectionalField(const geo::RasterGrid& g, const geo::ExPolygons& S, const geo::ExPolygons& E,
                                        const InfillDirections& f, const FieldOptions& opt)
     : g_(g), rep_(opt.representation), a_(g.size(), 0.f), b_(g.size(), 0.f), island_(g.size(), -1) {
   const double tw = std::max(opt.transition_width_mm, g.cell);
-  island_ = detail::rasterize_labels(g, E);
+  island_ = geo::rasterize_labels(g, E);
   std::vector<Seg> e_segs, s_segs;
   add_segments(E, e_segs);
   add_segments(S, s_segs);
@@ -104,7 +104,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
   // The cells within kNearCells of S^i: the only ones a streamline's step (inside S^i
   // shrunk by w/2, a step of at most a cell or two beyond it) samples bilinearly.
   constexpr int kNearCells = 4;
-  std::vector<uint8_t> near_s = detail::rasterize(g, S);
+  std::vector<uint8_t> near_s = geo::rasterize(g, S);
   for (int pass = 0; pass < 2; ++pass) {  // dilation by kNearCells, rows then columns
     std::vector<uint8_t> out(near_s.size(), 0);
     for (int y = 0; y < g.ny; ++y)
@@ -117,7 +117,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
       }
     near_s = std::move(out);
   }
-  detail::Grid2 cg;
+  geo::RasterGrid cg;
   std::vector<float> c_field[2];
   // The doubled-angle vectors are the same for every cell of an island (d) and for every
   // cell nearest one segment (its normal): made once here, not per cell or per pass.
@@ -154,7 +154,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
     cg.cell = g.cell * K;
     cg.nx = (g.nx + K - 1) / K;
     cg.ny = (g.ny + K - 1) / K;
-    const std::vector<uint8_t> in_s = detail::rasterize(cg, S);
+    const std::vector<uint8_t> in_s = geo::rasterize(cg, S);
     std::vector<float> ca(cg.size(), 0.f), cb(cg.size(), 0.f);
     std::vector<int> ne(cg.size(), 0);
     std::vector<uint8_t> state(cg.size(), 0);  // 0 outside, 1 free, 2 fixed
@@ -185,7 +185,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
       std::vector<uint8_t> fixed(cg.size());
       for (size_t ci = 0; ci < cg.size(); ++ci) fixed[ci] = state[ci] == 2;
       std::vector<float> ia = ca, ib = cb;
-      if (detail::extend_nearest(cg, ia, fixed) && detail::extend_nearest(cg, ib, fixed))
+      if (geo::extend_nearest(cg, ia, fixed) && geo::extend_nearest(cg, ib, fixed))
         for (size_t ci = 0; ci < cg.size(); ++ci)
           if (state[ci] == 1) { ca[ci] = ia[ci]; cb[ci] = ib[ci]; }
     }
@@ -212,8 +212,8 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
     }
     std::vector<uint8_t> known(cg.size());
     for (size_t ci = 0; ci < cg.size(); ++ci) known[ci] = state[ci] != 0;
-    detail::extend_nearest(cg, ca, known);
-    detail::extend_nearest(cg, cb, known);
+    geo::extend_nearest(cg, ca, known);
+    geo::extend_nearest(cg, cb, known);
     c_field[0] = std::move(ca);
     c_field[1] = std::move(cb);
   }
@@ -231,8 +231,8 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
         const int se = eb.nearest(c, dist);
         if (se >= 0) lerp_vec(a, b, e_vec[size_t(se)], std::clamp(dist / tw, 0.0, 1.0));
       } else if (!c_field[0].empty()) {
-        a = detail::sample_bilinear(cg, c_field[0], c);
-        b = detail::sample_bilinear(cg, c_field[1], c);
+        a = geo::sample_bilinear(cg, c_field[0], c);
+        b = geo::sample_bilinear(cg, c_field[1], c);
         const int ss = sb.nearest(c, dist);
         if (ss >= 0) lerp_vec(a, b, s_vec[size_t(ss)], std::clamp(dist / tw_s, 0.0, 1.0));
       }
@@ -259,7 +259,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
       if (se >= 0) lerp_dir(a, b, theta(normal_of(e_segs[size_t(se)])), std::clamp(dist / tw, 0.0, 1.0));
     } else if (!c_field[0].empty()) {
       // C^i: the smooth extension of E's field and ∂S^i's normals (below), then the band of ∂S^i.
-      const double ca = detail::sample_bilinear(cg, c_field[0], c), cb = detail::sample_bilinear(cg, c_field[1], c);
+      const double ca = geo::sample_bilinear(cg, c_field[0], c), cb = geo::sample_bilinear(cg, c_field[1], c);
       a = ca;
       if (rep_ == FieldRepresentation::DoubledAngle) b = cb;
       const int ss = sb.nearest(c, dist);
@@ -272,7 +272,7 @@ BidirectionalField::BidirectionalField(const detail::Grid2& g, const geo::ExPoly
 }
 
 Vec2d BidirectionalField::direction(const Vec2d& p, double* strength) const {
-  const double a = detail::sample_bilinear(g_, a_, p), b = detail::sample_bilinear(g_, b_, p);
+  const double a = geo::sample_bilinear(g_, a_, p), b = geo::sample_bilinear(g_, b_, p);
   double phi, st = 1;
   if (rep_ == FieldRepresentation::DoubledAngle) {
     st = std::min(1.0, std::hypot(a, b));

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "curvy/geometry/polygon.hpp"
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 namespace curvy {
 
@@ -45,7 +45,7 @@ class BidirectionalField {
  public:
   BidirectionalField() = default;
   /// Builds B over `g` for the support polygons S (the field's domain) and E ⊆ S.
-  BidirectionalField(const detail::Grid2& g, const geo::ExPolygons& S, const geo::ExPolygons& E,
+  BidirectionalField(const geo::RasterGrid& g, const geo::ExPolygons& S, const geo::ExPolygons& E,
                      const InfillDirections& f, const FieldOptions& opt);
 
   /// The line direction at p as a unit vector (sign arbitrary) and a strength in
@@ -53,12 +53,12 @@ class BidirectionalField {
   Vec2d direction(const Vec2d& p, double* strength = nullptr) const;
   /// The line angle (radians, mod π) stored at cell i, for pictures and tests.
   double cell_angle(size_t i) const;
-  const detail::Grid2& grid() const { return g_; }
+  const geo::RasterGrid& grid() const { return g_; }
   /// Which E island (index) each cell belongs to, -1 outside E.
   const std::vector<int>& island() const { return island_; }
 
  private:
-  detail::Grid2 g_;
+  geo::RasterGrid g_;
   FieldRepresentation rep_ = FieldRepresentation::DoubledAngle;
   std::vector<float> a_, b_;  // doubled: cos 2φ, sin 2φ; paper: θ from Γ, Γ's angle
   std::vector<int> island_;

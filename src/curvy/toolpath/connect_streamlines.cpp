@@ -218,7 +218,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   // Whether a connector has a point within a cell of the object above (ConnectOptions::under_object).
   auto under_object = [&](const Candidate& c) {
     if (!opt.grid || !opt.under_object) return true;
-    const detail::Grid2& g = *opt.grid;
+    const geo::RasterGrid& g = *opt.grid;
     for (const Vec2d& p : c.pts) {
       int ix = 0, iy = 0;
       if (!g.locate(p, ix, iy)) continue;

@@ -26,7 +26,7 @@
 #include "curvy/core/vec.hpp"
 #include "curvy/geometry/polygon.hpp"
 #include "curvy/toolpath/detail/polyline_segments.hpp"
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 namespace curvy {
 
@@ -65,7 +65,7 @@ struct ConnectOptions {
   /// connectors about d_sep long each came to a third of the support's material). Such
   /// a connector is a candidate only when it is at most carry_only_max_ratio times as
   /// long as the shorter of the lines it joins (0: no limit).
-  const detail::Grid2* grid = nullptr;
+  const geo::RasterGrid* grid = nullptr;
   const std::vector<uint8_t>* under_object = nullptr;
   double carry_only_max_ratio = 0;
 };

@@ -162,7 +162,7 @@ struct LayerFields {
   size_t i = 0;
   geo::ExPolygons inner;      // S^i shrunk by w/2: where line centres go
   geo::ExPolygons C_inner;    // C^i ∩ inner: where lines from above are carried
-  detail::Grid2 g;
+  geo::RasterGrid g;
   std::vector<uint8_t> dom, in_e;
   BidirectionalField B;
   std::vector<Vec2d> seeds;
@@ -278,9 +278,9 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   }
   if (p->inner.empty()) return p;
   p->C_inner = geo::intersection_ex(p->inner, L.C);
-  p->g = detail::Grid2::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
-  p->dom = detail::rasterize(p->g, p->inner);
-  p->in_e = detail::rasterize(p->g, L.E);
+  p->g = geo::RasterGrid::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
+  p->dom = geo::rasterize(p->g, p->inner);
+  p->in_e = geo::rasterize(p->g, L.E);
   for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
   size_t ne = 0;
   for (uint8_t v : p->in_e) ne += v;
@@ -371,7 +371,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   Lines raw;
   for (const auto& s : sl) raw.push_back(s.pts);
   Lines trimmed;
-  auto on_rim = [&](const Vec2d& q) { return detail::near_outside(p.g, p.dom, q, 2); };
+  auto on_rim = [&](const Vec2d& q) { return geo::near_outside(p.g, p.dom, q, 2); };
   // Pieces of carried lines stay whatever their length: they
   // carry the piece above them (the stack must hold).
   for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p.inner))) {

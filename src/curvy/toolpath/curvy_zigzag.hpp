@@ -94,7 +94,7 @@ struct CurvyReport {
 /// What a debug picture of one layer shows (the paper's Fig. 5, 8, 9).
 struct CurvyLayerDebug {
   size_t index = 0;
-  detail::Grid2 grid;
+  geo::RasterGrid grid;
   std::vector<float> D;
   std::vector<float> angle;      ///< B^i's line angle per cell (radians)
   geo::ExPolygons S, T, C, E, O;

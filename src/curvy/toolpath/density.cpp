@@ -30,7 +30,7 @@ std::vector<QPoint> clip_z(const std::vector<QPoint>& in, double z, bool keep_ab
   return out;
 }
 
-void put(const detail::Grid2& g, std::vector<float>& d, std::vector<uint8_t>& known, int ix, int iy, float q) {
+void put(const geo::RasterGrid& g, std::vector<float>& d, std::vector<uint8_t>& known, int ix, int iy, float q) {
   if (!g.inside(ix, iy)) return;
   const size_t i = g.index(ix, iy);
   if (!known[i] || q > d[i]) d[i] = q;
@@ -39,7 +39,7 @@ void put(const detail::Grid2& g, std::vector<float>& d, std::vector<uint8_t>& kn
 
 // Rasterise the projected triangle (a, b, c) with linear Q: cells whose centre is
 // inside, plus the cells its edges pass through (slivers and walls seen edge-on).
-void raster_triangle(const detail::Grid2& g, const QPoint& a, const QPoint& b, const QPoint& c,
+void raster_triangle(const geo::RasterGrid& g, const QPoint& a, const QPoint& b, const QPoint& c,
                      std::vector<float>& d, std::vector<uint8_t>& known) {
   const Vec2d A{a.p.x, a.p.y}, B{b.p.x, b.p.y}, C{c.p.x, c.p.y};
   const double area = cross(B - A, C - A);
@@ -106,7 +106,7 @@ std::vector<uint8_t> QualitySlabs::slabs_with_faces(const std::vector<uint8_t>& 
   return out;
 }
 
-std::vector<float> QualitySlabs::density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled) const {
+std::vector<float> QualitySlabs::density(size_t k, const geo::RasterGrid& g, std::vector<uint8_t>* sampled) const {
   if (uniform_ && !sampled) return std::vector<float>(g.size(), uniform_value_);  // D ≡ Q: nothing to interpolate
   std::vector<float> d(g.size(), 0.0f);
   std::vector<uint8_t> known(g.size(), 0);
@@ -122,7 +122,7 @@ std::vector<float> QualitySlabs::density(size_t k, const detail::Grid2& g, std::
     }
   }
   if (sampled) *sampled = known;
-  detail::extend_nearest(g, d, known);
+  geo::extend_nearest(g, d, known);
   return d;
 }
 

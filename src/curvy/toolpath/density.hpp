@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "curvy/mesh/mesh.hpp"
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 namespace curvy {
 
@@ -38,7 +38,7 @@ class QualitySlabs {
   /// D over grid `g` for slab k: Q of the sampled surface where there is one,
   /// the nearest sample's elsewhere; all zero when the slab holds no face.
   /// `sampled` (optional) receives 1 for the cells covered by the slab's surface.
-  std::vector<float> density(size_t k, const detail::Grid2& g, std::vector<uint8_t>* sampled = nullptr) const;
+  std::vector<float> density(size_t k, const geo::RasterGrid& g, std::vector<uint8_t>* sampled = nullptr) const;
   size_t faces_in(size_t k) const { return faces_[k].size(); }
   /// Every vertex has the same Q (D is that value in every slab, with or without faces).
   bool uniform() const { return uniform_; }

@@ -11,7 +11,7 @@ namespace curvy {
 double Streamline::length_mm() const { return polyline_length(pts); }
 
 double SpacingField::d_sep(const Vec2d& p) const {
-  const double d = D && grid && grid->size() ? std::clamp(double(detail::sample_bilinear(*grid, *D, p)), 0.0, 1.0) : 0.0;
+  const double d = D && grid && grid->size() ? std::clamp(double(geo::sample_bilinear(*grid, *D, p)), 0.0, 1.0) : 0.0;
   return d_min + (1 - d) * (d_max - d_min);  // eq. 3
 }
 
@@ -20,7 +20,7 @@ namespace {
 // Uniform buckets of streamline points for the distance tests (Jobard & Lefer's grid).
 class PointIndex {
  public:
-  PointIndex(const detail::Grid2& g, double cell) : cs_(cell) {
+  PointIndex(const geo::RasterGrid& g, double cell) : cs_(cell) {
     x0_ = g.x0; y0_ = g.y0;
     nx_ = std::max(1, int(std::ceil(g.nx * g.cell / cell)) + 1);
     ny_ = std::max(1, int(std::ceil(g.ny * g.cell / cell)) + 1);
@@ -76,7 +76,7 @@ class PointIndex {
 // float(sqrt(.)) is monotone, float(sqrt(min d²)) is bit for bit the min of the distances.
 // Built for AVX2 too, chosen at run time: the same IEEE operations in wider lanes, no FMA.
 __attribute__((target_clones("avx2", "default")))
-void stamp(const detail::Grid2& g, std::vector<double>& d2, const std::vector<Vec2d>& pts, double radius) {
+void stamp(const geo::RasterGrid& g, std::vector<double>& d2, const std::vector<Vec2d>& pts, double radius) {
   const int rr = int(std::ceil(radius / g.cell));
   const double r2 = radius * radius;
   // Locals: the rows are doubles too, and a store to them could otherwise alias the grid's
@@ -193,7 +193,7 @@ class Placer {
   }
 
   // Within two cells of the domain's rim (a short line with both ends there runs along it).
-  bool near_rim(const Vec2d& p) const { return detail::near_outside(g_, dom_, p, 2); }
+  bool near_rim(const Vec2d& p) const { return geo::near_outside(g_, dom_, p, 2); }
 
   bool short_ok(const Vec2d& p) const {
     int ix, iy;
@@ -514,7 +514,7 @@ class Placer {
   const std::vector<uint8_t>& dom_;
   const StreamlineOptions& opt_;
   StreamlineStats& st_;
-  const detail::Grid2& g_;
+  const geo::RasterGrid& g_;
   PointIndex index_;
   std::vector<Streamline> lines_;
   std::deque<size_t> queue_;
@@ -538,7 +538,7 @@ std::vector<Streamline> place_streamlines(const BidirectionalField& B, const Spa
   return place_streamlines_seeded(B, spacing, domain, std::move(carried), {}, opt, stats);
 }
 
-std::vector<float> distance_to_lines(const detail::Grid2& g, const std::vector<Streamline>& lines, double radius_mm) {
+std::vector<float> distance_to_lines(const geo::RasterGrid& g, const std::vector<Streamline>& lines, double radius_mm) {
   std::vector<double> d2(g.size(), std::numeric_limits<double>::infinity());
   for (const auto& l : lines) stamp(g, d2, l.pts, radius_mm);
   std::vector<float> dist(g.size());

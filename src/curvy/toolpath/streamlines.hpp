@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "curvy/toolpath/bidirectional_field.hpp"
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 namespace curvy {
 
@@ -82,7 +82,7 @@ struct StreamlineStats {
 
 /// The spacing field: d_sep from D on the grid.
 struct SpacingField {
-  const detail::Grid2* grid = nullptr;
+  const geo::RasterGrid* grid = nullptr;
   const std::vector<float>* D = nullptr;
   double d_min = 0.6, d_max = 2.0;
   double d_sep(const Vec2d& p) const;
@@ -104,6 +104,6 @@ std::vector<Streamline> place_streamlines_seeded(const BidirectionalField& B, co
 
 /// Distance (mm) from every grid cell centre to the nearest streamline point,
 /// exact up to `radius_mm` (infinity beyond).
-std::vector<float> distance_to_lines(const detail::Grid2& g, const std::vector<Streamline>& lines, double radius_mm);
+std::vector<float> distance_to_lines(const geo::RasterGrid& g, const std::vector<Streamline>& lines, double radius_mm);
 
 }  // namespace curvy

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 using namespace curvy;
 
@@ -14,7 +14,7 @@ TEST(Raster, RowsThroughVerticesAreFilledLikePointInPolygon) {
   std::uniform_real_distribution<double> U(0, 1);
   int checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    detail::Grid2 g;
+    geo::RasterGrid g;
     g.cell = 0.2;
     g.x0 = std::round((90 + 30 * U(rng)) * 1000) / 1000;  // micrometre origins, as the slices give
     g.y0 = std::round((90 + 30 * U(rng)) * 1000) / 1000;
@@ -30,8 +30,8 @@ TEST(Raster, RowsThroughVerticesAreFilledLikePointInPolygon) {
       e.contour.push_back(geo::to_point({cx + 3.5 * std::cos(a), g.y0 + (row + 0.5) * g.cell}));
     }
     if (geo::area_mm2(e.contour) < 0) std::reverse(e.contour.begin(), e.contour.end());
-    const auto mask = detail::rasterize(g, {e});
-    const auto labels = detail::rasterize_labels(g, {e});
+    const auto mask = geo::rasterize(g, {e});
+    const auto labels = geo::rasterize_labels(g, {e});
     for (size_t i = 0; i < g.size(); ++i) {
       const geo::Point c = geo::to_point(g.center(i));
       // Centres within a micrometre of an edge may go either way.

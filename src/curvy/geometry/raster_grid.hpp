@@ -1,22 +1,22 @@
 #pragma once
-// A regular grid over one support layer, in millimetres, on which the curvy
-// pattern keeps its per-layer fields (D^i, B^i, the domain mask, distances to
-// the streamlines). Cell (ix, iy) has its centre at origin + (ix + 0.5, iy + 0.5)·cell.
+// A regular grid over a region of the plane, in millimetres, and rasters on it: the
+// curvy pattern keeps its per-layer fields on one (D^i, B^i, the domain mask, distances
+// to the streamlines). Cell (ix, iy) has its centre at origin + (ix + 0.5, iy + 0.5)·cell.
 #include <cstdint>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
 #include "curvy/geometry/polygon.hpp"
 
-namespace curvy::detail {
+namespace curvy::geo {
 
-struct Grid2 {
+struct RasterGrid {
   double x0 = 0, y0 = 0;  ///< mm, lower-left corner
   double cell = 0.25;     ///< mm
   int nx = 0, ny = 0;
 
   /// A grid covering `box` (integer units) grown by margin_mm.
-  static Grid2 covering(const geo::BBox2& box, double cell_mm, double margin_mm);
+  static RasterGrid covering(const geo::BBox2& box, double cell_mm, double margin_mm);
   size_t size() const { return size_t(nx) * size_t(ny); }
   size_t index(int ix, int iy) const { return size_t(iy) * size_t(nx) + size_t(ix); }
   Vec2d center(int ix, int iy) const { return {x0 + (ix + 0.5) * cell, y0 + (iy + 0.5) * cell}; }
@@ -28,22 +28,22 @@ struct Grid2 {
 
 /// 1 for the cells whose centre is inside `region` (non-zero winding over all
 /// rings: contours counter-clockwise, holes clockwise), else 0.
-std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region);
+std::vector<uint8_t> rasterize(const RasterGrid& g, const geo::ExPolygons& region);
 
 /// For each cell, the index of the polygon of `region` whose inside holds its
 /// centre (non-zero winding per polygon), or -1. One pass over each polygon's rows.
-std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region);
+std::vector<int> rasterize_labels(const RasterGrid& g, const geo::ExPolygons& region);
 
 /// Whether a cell within r cells (Chebyshev) of the one holding p is off the grid or 0 in
 /// `mask` (p near the rim of the masked region); true when p is off the grid.
-bool near_outside(const Grid2& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r);
+bool near_outside(const RasterGrid& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r);
 
 /// Bilinear interpolation of a float field at p (clamped to the grid).
-float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p);
+float sample_bilinear(const RasterGrid& g, const std::vector<float>& f, const Vec2d& p);
 
 /// Fills the cells where known[i] == 0 with the value of (approximately) the
 /// nearest known cell: two-pass 3x3 chamfer propagation (Borgefors), which
 /// carries each source's value with its distance. Returns false if nothing was known.
-bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector<uint8_t>& known);
+bool extend_nearest(const RasterGrid& g, std::vector<float>& value, const std::vector<uint8_t>& known);
 
-}  // namespace curvy::detail
+}  // namespace curvy::geo

@@ -1,13 +1,13 @@
-#include "curvy/toolpath/detail/raster.hpp"
+#include "curvy/geometry/raster_grid.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace curvy::detail {
+namespace curvy::geo {
 
-Grid2 Grid2::covering(const geo::BBox2& box, double cell_mm, double margin_mm) {
-  Grid2 g;
+RasterGrid RasterGrid::covering(const geo::BBox2& box, double cell_mm, double margin_mm) {
+  RasterGrid g;
   g.cell = cell_mm;
   if (box.empty()) return g;
   g.x0 = geo::unscaled(box.min_x) - margin_mm;
@@ -17,7 +17,7 @@ Grid2 Grid2::covering(const geo::BBox2& box, double cell_mm, double margin_mm) {
   return g;
 }
 
-bool Grid2::locate(const Vec2d& p, int& ix, int& iy) const {
+bool RasterGrid::locate(const Vec2d& p, int& ix, int& iy) const {
   const double fx = std::floor((p.x - x0) / cell), fy = std::floor((p.y - y0) / cell);
   if (!(fx >= 0 && fy >= 0 && fx < nx && fy < ny)) return false;
   ix = int(fx);
@@ -32,7 +32,7 @@ namespace {
 // clockwise), so touching or overlapping rings cannot flip a whole row. Calls
 // fill(row, c0, c1) for the runs inside; only the rows the polygons span.
 template <class Fill>
-void scan(const Grid2& g, const geo::ExPolygons& region, Fill fill) {
+void scan(const RasterGrid& g, const geo::ExPolygons& region, Fill fill) {
   if (g.size() == 0 || region.empty()) return;
   const geo::BBox2 bb = geo::bbox(region);
   const int rlo = std::max(0, int(std::floor((geo::unscaled(bb.min_y) - g.y0) / g.cell)) - 1);
@@ -78,7 +78,7 @@ void scan(const Grid2& g, const geo::ExPolygons& region, Fill fill) {
 
 }  // namespace
 
-std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
+std::vector<uint8_t> rasterize(const RasterGrid& g, const geo::ExPolygons& region) {
   std::vector<uint8_t> mask(g.size(), 0);
   scan(g, region, [&](int r, int c0, int c1) {
     for (int c = c0; c <= c1; ++c) mask[g.index(c, r)] = 1;
@@ -86,7 +86,7 @@ std::vector<uint8_t> rasterize(const Grid2& g, const geo::ExPolygons& region) {
   return mask;
 }
 
-std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region) {
+std::vector<int> rasterize_labels(const RasterGrid& g, const geo::ExPolygons& region) {
   std::vector<int> label(g.size(), -1);
   for (size_t k = 0; k < region.size(); ++k)
     scan(g, geo::ExPolygons{region[k]}, [&](int r, int c0, int c1) {
@@ -95,7 +95,7 @@ std::vector<int> rasterize_labels(const Grid2& g, const geo::ExPolygons& region)
   return label;
 }
 
-float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& p) {
+float sample_bilinear(const RasterGrid& g, const std::vector<float>& f, const Vec2d& p) {
   double fx = (p.x - g.x0) / g.cell - 0.5, fy = (p.y - g.y0) / g.cell - 0.5;
   fx = std::clamp(fx, 0.0, double(g.nx - 1));
   fy = std::clamp(fy, 0.0, double(g.ny - 1));
@@ -106,7 +106,7 @@ float sample_bilinear(const Grid2& g, const std::vector<float>& f, const Vec2d& 
   return float((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
 }
 
-bool near_outside(const Grid2& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r) {
+bool near_outside(const RasterGrid& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r) {
   int cx, cy;
   if (!g.locate(p, cx, cy)) return true;
   for (int y = cy - r; y <= cy + r; ++y)
@@ -115,7 +115,7 @@ bool near_outside(const Grid2& g, const std::vector<uint8_t>& mask, const Vec2d&
   return false;
 }
 
-bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector<uint8_t>& known) {
+bool extend_nearest(const RasterGrid& g, std::vector<float>& value, const std::vector<uint8_t>& known) {
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> dist(g.size(), inf);
   bool any = false;
@@ -139,4 +139,4 @@ bool extend_nearest(const Grid2& g, std::vector<float>& value, const std::vector
   return true;
 }
 
-}  // namespace curvy::detail
+}  // namespace curvy::geo
