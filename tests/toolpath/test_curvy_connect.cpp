@@ -96,7 +96,7 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   const auto dom = rect(0, 0, 20, 10);
   ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
   const std::vector<std::vector<Vec2d>> perimeter{{{0, 0.2}, {20, 0.2}}};
-  const detail::PolylineSegments perimeter_index(perimeter);
+  const geo::PolylineSegments perimeter_index(perimeter);
   opt.keep_clear = &perimeter_index;
   opt.keep_clear_radius_mm = 0.45;
   auto along_bottom = [](const ConnectResult& r) {

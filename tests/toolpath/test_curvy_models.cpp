@@ -261,7 +261,7 @@ TEST_P(CurvyRealLayers, ConnectorsAndGlobalVersusPaper) {
     ConnectOptions c = pipeline_connect_options(JoinMethod::Paper);
     c.straight_max_mm = 1.5 * co.print.d_max_mm;
     c.boundary_max_mm = 3.0 * co.print.d_max_mm;
-    const detail::PolylineSegments keep_clear(d.keep_clear);  // the perimeters above, as the pipeline used them
+    const geo::PolylineSegments keep_clear(d.keep_clear);  // the perimeters above, as the pipeline used them
     c.keep_clear = &keep_clear;
     c.keep_clear_radius_mm = d.keep_clear_radius_mm;
     // What lies under the object (E^i on the line domain), as the pipeline masks it.

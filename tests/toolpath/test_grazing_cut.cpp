@@ -33,7 +33,7 @@ TEST(GrazingCut, CutsTheParallelPieceAndKeepsTheCrossingLine) {
   const std::vector<std::vector<Vec2d>> lines{walk({0, 5.1}, {12, 5.1}, 0.2), walk({6, 1}, {6, 9}, 0.2)};
 
   std::vector<std::vector<Vec2d>> cut = lines;
-  EXPECT_EQ(detail::cut_grazing(detail::PolylineSegments(perims), r, 30, 0.4, nullptr, 0.4, cut), 1u);
+  EXPECT_EQ(detail::cut_grazing(geo::PolylineSegments(perims), nullptr, {r, 30, 0.4, 0.4}, cut), 1u);
   ASSERT_EQ(cut.size(), 3u);  // line 0 in two pieces, line 1 whole
   double kept = 0;
   for (size_t k = 0; k < 2; ++k) {
@@ -47,7 +47,7 @@ TEST(GrazingCut, CutsTheParallelPieceAndKeepsTheCrossingLine) {
   // At 60 degrees to the perimeter nothing is cut.
   std::vector<std::vector<Vec2d>> steep{walk({6 - 4 * 0.5, 5 - 4 * std::sqrt(0.75)}, {6 + 4 * 0.5, 5 + 4 * std::sqrt(0.75)}, 0.2)};
   const auto steep_before = steep;
-  EXPECT_EQ(detail::cut_grazing(detail::PolylineSegments(perims), r, 30, 0.4, nullptr, 0.4, steep), 0u);
+  EXPECT_EQ(detail::cut_grazing(geo::PolylineSegments(perims), nullptr, {r, 30, 0.4, 0.4}, steep), 0u);
   EXPECT_EQ(steep, steep_before);
 }
 
@@ -59,7 +59,7 @@ TEST(GrazingCut, KeepsWhatTheLayerAboveRestsOn) {
   const double r = 0.45, w = 0.4;
   const std::vector<std::vector<Vec2d>> above{walk({6, 5.15}, {12, 5.15}, 0.2)};
   std::vector<std::vector<Vec2d>> lines{walk({0, 5.1}, {12, 5.1}, 0.2)};
-  EXPECT_EQ(detail::cut_grazing(detail::PolylineSegments(perims), r, 30, 0.4, &above, w, lines), 1u);
+  EXPECT_EQ(detail::cut_grazing(geo::PolylineSegments(perims), &above, {r, 30, 0.4, w}, lines), 1u);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_NEAR(lines[0].front().x, 0.0, 1e-9);
   EXPECT_NEAR(lines[0].back().x, 3.6, 0.1);
@@ -77,7 +77,7 @@ TEST(GrazingCut, JudgesEachPerimeterOnItsOwn) {
   const std::vector<std::vector<Vec2d>> perims{{{6, 0}, {6, 10}}, {{2, 5.1}, {6.5, 5.1}}};
   const double r = 0.45;
   std::vector<std::vector<Vec2d>> lines{walk({0, 5}, {12, 5}, 0.2)};
-  EXPECT_EQ(detail::cut_grazing(detail::PolylineSegments(perims), r, 30, 0.4, nullptr, 0.4, lines), 1u);
+  EXPECT_EQ(detail::cut_grazing(geo::PolylineSegments(perims), nullptr, {r, 30, 0.4, 0.4}, lines), 1u);
   ASSERT_EQ(lines.size(), 2u);
   // What is within r of B (x from about 1.6 to 6.9) is cut, the crossing of A included
   // (it lies inside that piece); the rest of the line stays on both sides.

@@ -5,6 +5,7 @@ add_library(curvy_geometry STATIC
   polygon.cpp
   polyline_clip.cpp
   culled_booleans.cpp
+  polyline_segments.cpp
   raster_grid.cpp
   segment_grid.cpp
   point_grid.cpp

@@ -9,7 +9,6 @@ add_library(curvy_toolpath STATIC
   curvy_zigzag.cpp
   debug_pictures.cpp
   detail/grazing_cut.cpp
-  detail/polyline_segments.cpp
 )
 target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb)
 # The pattern's inner loops (distance stamping, field sampling) take square roots by the

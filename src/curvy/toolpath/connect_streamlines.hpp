@@ -25,7 +25,7 @@
 
 #include "curvy/core/vec.hpp"
 #include "curvy/geometry/polygon.hpp"
-#include "curvy/toolpath/detail/polyline_segments.hpp"
+#include "curvy/geometry/polyline_segments.hpp"
 #include "curvy/geometry/raster_grid.hpp"
 
 namespace curvy {
@@ -49,7 +49,7 @@ struct ConnectOptions {
   /// too took the mushroom's crossings at 30 degrees or more from 90.9% to 93.8% and the
   /// castle's from 92.8% to 97.1%, for 0.3 points more perimeter unsupported.)
   /// Closed loops repeat their first point at the end; null or empty: none.
-  const detail::PolylineSegments* keep_clear = nullptr;
+  const geo::PolylineSegments* keep_clear = nullptr;
   double keep_clear_radius_mm = 0.45;
   double keep_clear_contact_mm = 0.25;
   double keep_clear_min_angle_deg = 30;

@@ -200,7 +200,7 @@ struct Prep {
   std::shared_ptr<const std::vector<float>> D = std::make_shared<const std::vector<float>>();
   /// The perimeters of the object layers i+1 .. t_layer(i), indexed: what cut_grazing cuts
   /// at and the connectors keep clear of (made once, read by both stages).
-  detail::PolylineSegments perimeters;
+  geo::PolylineSegments perimeters;
   bool run = true;  // false: the layer keeps its cached result (incremental runs)
 };
 
@@ -243,6 +243,7 @@ struct Setup {
   FieldOptions fopt;
   StreamlineOptions sopt;
   ConnectOptions copt;
+  detail::GrazingCutOptions gopt;
   size_t t_layer(size_t i) const { return i + 1 + size_t(gap); }
 };
 
@@ -251,7 +252,7 @@ struct Setup {
 constexpr bool kKeepFields = true;
 
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
-  Setup su{support, opt, 0, 0, 0, 0, 0, {}, {}, {}};
+  Setup su{support, opt, 0, 0, 0, 0, 0, {}, {}, {}, {}};
   su.w = opt.print.width_mm;
   su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
@@ -261,6 +262,10 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   su.fopt.representation = opt.representation;
   su.sopt = curvy_streamline_options(opt);
   su.copt = curvy_connect_options(opt);
+  su.gopt.contact_radius_mm = su.contact_r;
+  su.gopt.min_angle_deg = opt.grazing_min_angle_deg;
+  su.gopt.min_piece_mm = kMinCarriedMm;
+  su.gopt.above_radius_mm = su.w;
   return su;
 }
 
@@ -392,7 +397,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
     trimmed.push_back(std::move(l));
   }
   if (opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
-    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, su.contact_r, opt.grazing_min_angle_deg, kMinCarriedMm, carry, su.w, trimmed);
+    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, carry, su.gopt, trimmed);
     if (out.rep.grazing_cut > 0) {
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
@@ -475,8 +480,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   r.rep.paths_joined = cr.paths.size();
   if (opt.grazing_min_angle_deg > 0 && !r.prep->perimeters.empty()) {
     uncut = cr.paths;
-    const size_t cut = detail::cut_grazing(r.prep->perimeters, su.contact_r,
-                                           opt.grazing_min_angle_deg, kMinCarriedMm, r.above.get(), su.w, cr.paths);
+    const size_t cut = detail::cut_grazing(r.prep->perimeters, r.above.get(), su.gopt, cr.paths);
     r.rep.grazing_cut += cut;
     if (cut == 0) uncut.clear();
   }
@@ -749,7 +753,7 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
                       auto v = object_perimeters(layers[t]);
                       std::move(v.begin(), v.end(), std::back_inserter(perims));
                     }
-                    pr->perimeters = detail::PolylineSegments(std::move(perims));
+                    pr->perimeters = geo::PolylineSegments(std::move(perims));
                   }
                   return std::shared_ptr<const Prep>(pr);
                 }) &

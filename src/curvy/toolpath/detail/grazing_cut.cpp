@@ -22,9 +22,11 @@ Vec2d point_at(const std::vector<Vec2d>& l, const std::vector<double>& cum, doub
 
 }  // namespace
 
-size_t cut_grazing(const PolylineSegments& perims, double r, double min_angle_deg, double min_piece_mm,
-                   const std::vector<std::vector<Vec2d>>* above, double above_r, std::vector<std::vector<Vec2d>>& lines) {
+size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::vector<Vec2d>>* above,
+                   const GrazingCutOptions& opt, std::vector<std::vector<Vec2d>>& lines) {
   if (perims.empty()) return 0;
+  const double r = opt.contact_radius_mm, min_angle_deg = opt.min_angle_deg, min_piece_mm = opt.min_piece_mm,
+               above_r = opt.above_radius_mm;
   const auto& ks = perims.segments;
   struct Touch {
     uint32_t perim, seg;
@@ -46,10 +48,10 @@ size_t cut_grazing(const PolylineSegments& perims, double r, double min_angle_de
   std::vector<std::pair<double, double>> cut;
   // The support of the layer above, which what is cut must not leave hanging: a piece
   // within above_r of one of its lines stays (indexed when the first cut needs it).
-  std::unique_ptr<PolylineSegments> above_index;
+  std::unique_ptr<geo::PolylineSegments> above_index;
   auto under_above = [&](Vec2d q) {
     if (!above || above->empty()) return false;
-    if (!above_index) above_index = std::make_unique<PolylineSegments>(*above);
+    if (!above_index) above_index = std::make_unique<geo::PolylineSegments>(*above);
     bool hit = false;
     above_index->grid.visit(q, q, above_r, [&](uint32_t id) {
       return hit = geo::segment_distance(q, q, above_index->segments[id].a, above_index->segments[id].b) <= above_r;

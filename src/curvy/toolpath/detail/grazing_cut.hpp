@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "curvy/core/vec.hpp"
-#include "curvy/toolpath/detail/polyline_segments.hpp"
+#include "curvy/geometry/polyline_segments.hpp"
 
 namespace curvy::detail {
 
@@ -33,7 +33,14 @@ namespace curvy::detail {
 // perimeter took the angle of the steep segment next to the jag, which its end cap
 // overlapped for longer, and the graze stayed.) Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
-size_t cut_grazing(const PolylineSegments& perims, double r, double min_angle_deg, double min_piece_mm,
-                   const std::vector<std::vector<Vec2d>>* above, double above_r, std::vector<std::vector<Vec2d>>& lines);
+struct GrazingCutOptions {
+  double contact_radius_mm = 0.445;  ///< r: centrelines closer than this touch
+  double min_angle_deg = 30;         ///< contacts at a smaller angle are cut out
+  double min_piece_mm = 0.4;         ///< kept pieces shorter than this are dropped
+  double above_radius_mm = 0.4;      ///< above_r: within this of the layer above's lines nothing is cut
+  bool operator==(const GrazingCutOptions&) const = default;
+};
+size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::vector<Vec2d>>* above,
+                   const GrazingCutOptions& opt, std::vector<std::vector<Vec2d>>& lines);
 
 }  // namespace curvy::detail

@@ -1,14 +1,14 @@
 #pragma once
-// The segments of a set of polylines with a uniform grid over them: the carried
-// perimeters of a support layer, as the grazing cut (grazing_cut.hpp) and the
-// connectors' keep-clear test (connect_streamlines.hpp) both ask them, built once.
+// The segments of a set of polylines with a uniform grid over them, built once and
+// queried by many (the curvy pattern's carried perimeters: its grazing cut and its
+// connectors' keep-clear test both ask them).
 #include <cstdint>
 #include <vector>
 
 #include "curvy/core/vec.hpp"
 #include "curvy/geometry/segment_grid.hpp"
 
-namespace curvy::detail {
+namespace curvy::geo {
 
 struct PolylineSegments {
   struct Segment {
@@ -17,10 +17,10 @@ struct PolylineSegments {
   };
   std::vector<std::vector<Vec2d>> polylines;  ///< as given (loops repeat their first point)
   std::vector<Segment> segments;              ///< their segments longer than 1e-9 mm
-  geo::SegmentGrid grid;                      ///< over `segments`, 1 mm cells
+  SegmentGrid grid;                      ///< over `segments`, 1 mm cells
 
   explicit PolylineSegments(std::vector<std::vector<Vec2d>> lines = {});
   bool empty() const { return segments.empty(); }
 };
 
-}  // namespace curvy::detail
+}  // namespace curvy::geo

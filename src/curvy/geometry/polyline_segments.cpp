@@ -1,9 +1,9 @@
-#include "curvy/toolpath/detail/polyline_segments.hpp"
+#include "curvy/geometry/polyline_segments.hpp"
 
 #include <numeric>
 #include <utility>
 
-namespace curvy::detail {
+namespace curvy::geo {
 
 namespace {
 
@@ -26,4 +26,4 @@ std::vector<uint32_t> all_ids(size_t n) {
 PolylineSegments::PolylineSegments(std::vector<std::vector<Vec2d>> lines)
     : polylines(std::move(lines)), segments(segments_of(polylines)), grid(segments, all_ids(segments.size()), 1.0) {}
 
-}  // namespace curvy::detail
+}  // namespace curvy::geo
