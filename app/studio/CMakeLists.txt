@@ -22,6 +22,7 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 # colours) in a library, so tests can link them.
 add_library(curvy_studio_core STATIC
   document.cpp
+  document_advice.cpp
   autosave.cpp
   rotation.cpp
   colormap.cpp
@@ -39,6 +40,8 @@ add_executable(curvy-studio
   layer_view.cpp
   file_dialog.cpp
   script.cpp
+  unsaved.cpp
+  measure.cpp
 )
 target_link_libraries(curvy-studio PRIVATE curvy_studio_core curvy_imgui_backends curvy_flags
   CLI11::CLI11 nlohmann_json::nlohmann_json)

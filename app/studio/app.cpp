@@ -27,6 +27,12 @@ void drop_callback(GLFWwindow* w, int count, const char** paths) {
   for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
 }
 
+void close_callback(GLFWwindow* w) {
+  // The window stays until the unsaved-changes question is answered (request_quit).
+  glfwSetWindowShouldClose(w, GLFW_FALSE);
+  static_cast<App*>(glfwGetWindowUserPointer(w))->request_quit();
+}
+
 namespace {
 double cpu_seconds() {
   timespec t{};
@@ -74,6 +80,7 @@ int App::run(const StudioOptions& opt) {
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
+  glfwSetWindowCloseCallback(window_, close_callback);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
@@ -114,7 +121,8 @@ int App::run(const StudioOptions& opt) {
       std::error_code ec;
       fs::create_directories(dir, ec);
       autosave_ = dir / "autosave.json";
-      offer_restore_ = fs::exists(autosave_, ec) && opt.model.empty();
+      // Offered also when a model was given: until the answer, nothing overwrites it.
+      offer_restore_ = fs::exists(autosave_, ec);
       autosaver_ = std::make_unique<AutosaveWriter>(autosave_);
     }
   }
@@ -149,24 +157,23 @@ void App::frame() {
   if (!dropped_.empty()) {
     const std::string p = dropped_.front();
     dropped_.clear();
-    guarded([&] { open(p); });
+    guarded([&] { request_open(p); });
   }
-  const std::string err = doc_.poll();
-  if (!err.empty()) {
-    job_error_ = err;
-    auto_generate_ = false;  // no retry loop on a failing design; the dialog says why
-    if (!script_) show_error(err);
-  }
+  poll_document(t);
   guarded([&] { sync_viewer(); });
-  // Debounced regeneration: half a second after the last change, when nothing runs
-  // and no stroke is open; on the worker (start_generate), and after a stroke the
-  // Session re-runs only the support pattern, so it is cheap.
+  // Regeneration after a change, when no stroke is open: on the worker (start_generate),
+  // and after a stroke the Session re-runs only the support layers it reaches. A stroke
+  // regenerates at once (the feedback a designer waits for); typed settings after a
+  // short rest, so a run of edits costs one generation.
   if (doc_.quality_version() != seen_quality_) {
     seen_quality_ = doc_.quality_version();
     last_change_ = t;
   }
-  if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && doc_.can_start() &&
-      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 0.5)
+  const double rest = doc_.preview_stale() && doc_.preview() && doc_.preview()->quality_version != doc_.quality_version()
+                          ? 0.0 : 0.5;
+  if (auto_generate_ && drag_ != Drag::Paint && !doc_.stroke_open() && doc_.has_model() &&
+      doc_.can_start(JobKind::Generate) &&
+      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ >= rest)
     guarded([&] { generate(); });
   // The ω preview once the slider has rested 0.3 s; the layer view's fields once the layer slider has.
   if (omega_changed_ >= 0 && t - omega_changed_ > 0.3 && doc_.has_model() && doc_.can_start()) {
@@ -229,6 +236,40 @@ void App::frame() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (!screenshot_path_.empty() && --screenshot_wait_ <= 0) capture_screenshot();
   glfwSwapBuffers(window_);
+  const uint64_t drawn = shown_preview_ ? shown_preview_->quality_version : 0;
+  if (drawn != drawn_quality_) drawn_at_ = glfwGetTime();
+  drawn_quality_ = drawn;
+  update_title();
+}
+
+void App::poll_document(double now) {
+  (void)now;
+  if (restore_pending_ && !doc_.busy()) {
+    restore_pending_ = false;
+    fit_pending_ = true;
+    project_path_.clear();  // Save asks where: the autosave is no project of the user's
+    guarded([&] { doc_.start_open(autosave_, true); });
+  }
+  const std::string err = doc_.poll();
+  const bool cancelled_by_user = user_cancelled_;
+  if (!doc_.busy()) user_cancelled_ = false;
+  if (err.empty()) return;
+  if (cancelled_by_user && err.size() >= 9 && err.compare(err.size() - 9, 9, "cancelled") == 0) {
+    if (!restore_pending_) notify(err);  // what the user asked for: a notice, not an error
+    auto_generate_ = false;
+    return;
+  }
+  job_error_ = err;
+  auto_generate_ = false;  // no retry loop on a failing design; the dialog says why
+  show_error(err);
+}
+
+double App::now() const { return glfwGetTime(); }
+
+void App::cancel_job() {
+  if (!doc_.busy()) return;
+  user_cancelled_ = true;
+  doc_.cancel();
 }
 
 void App::sync_viewer() {
@@ -321,7 +362,9 @@ void App::answer_restore(bool restore) {
   if (!offer_restore_) throw Error(ErrorKind::BadInput, "restore: no autosave is offered (the last run closed cleanly)");
   offer_restore_ = false;
   if (restore) {
-    open(autosave_);
+    // The model given on the command line may still be loading: the autosave follows it.
+    if (doc_.busy() && !doc_.can_start()) cancel_job();
+    restore_pending_ = true;
   } else if (autosaver_) {
     autosaver_->remove();
   }
@@ -346,26 +389,71 @@ void App::set_saliency_scale(SaliencyScale s, float gamma) {
 
 // ---------------------------------------------------------------- input
 
+std::optional<RayHit> App::pick_at(double x, double y, Vec3d& dir) const {
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  if (!doc_.has_model() || w <= 0 || h <= 0 || x < kPanelWidth || y < 0) return std::nullopt;
+  Vec3d o;
+  cam_.ray(x - kPanelWidth, y, w - kPanelWidth, h, o, dir);
+  double t_min = 0;  // the brush reaches the surface behind the clipping plane only
+  if (cut_ > 0) {
+    Vec3d n;
+    double pd = 0;
+    clip_plane(n, pd);
+    if (dot(n, dir) > 1e-9) t_min = std::max(0.0, (pd - dot(n, o)) / dot(n, dir));
+  }
+  return doc_.pick(o, dir, t_min);
+}
+
+void App::paint_along(double mx, double my) {
+  if (!cursor_hit_) {
+    last_paint_px_.reset();  // off the model: the stroke goes on where it comes back
+    return;
+  }
+  // Dabs a quarter radius apart along the drag, whatever the frame rate: the segment
+  // from the last dab's pointer position is sampled in the window and picked again,
+  // so a fast drag paints a band on the surface as seen, not dots at the mouse events.
+  const double spacing = 0.25 * radius_mm_;
+  if (last_dab_ && norm(cursor_ - *last_dab_) <= spacing) return;
+  const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
+                         : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
+  if (last_dab_ && last_paint_px_) {
+    constexpr int kMaxDabs = 160;  // a jump across the whole model stays one frame's work
+    const int steps = std::min(kMaxDabs, int(std::ceil(norm(cursor_ - *last_dab_) / spacing)));
+    const auto [x0, y0] = *last_paint_px_;
+    for (int k = 1; k < steps; ++k) {
+      const double t = double(k) / steps;
+      Vec3d dir;
+      if (const auto hit = pick_at(x0 + t * (mx - x0), y0 + t * (my - y0), dir)) {
+        doc_.brush_options().view_dir = dir;
+        doc_.dab(doc_.file_point(*hit), radius_mm_, value_, strength_, mode);
+      }
+    }
+  }
+  doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
+  doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
+  last_dab_ = cursor_;
+  last_paint_px_ = {mx, my};
+}
+
 void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   int w = 0, h = 0;
   glfwGetWindowSize(window_, &w, &h);
-  const double mx = io.MousePos.x, my = io.MousePos.y;
-  const bool over_ui = io.WantCaptureMouse;
+  // A script's synthetic pointer stands in for the mouse (measure_strokes, drags).
+  const bool synthetic = pointer_.has_value();
+  const double mx = synthetic ? pointer_->x : io.MousePos.x, my = synthetic ? pointer_->y : io.MousePos.y;
+  const bool over_ui = synthetic ? mx < kPanelWidth : io.WantCaptureMouse;
+  const bool down0 = synthetic ? pointer_->down : ImGui::IsMouseDown(0);
+  const bool clicked0 = synthetic ? pointer_->down && !pointer_was_down_ : ImGui::IsMouseClicked(0);
+  const bool other_down = !synthetic && (ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2));
+  pointer_was_down_ = synthetic && pointer_->down;
 
   cursor_hit_ = false;
-  if (script_ && !script_input_) return;  // a scripted run has no user at the mouse
-  if (doc_.has_model() && !over_ui && w > 0 && h > 0 && mx >= 0 && my >= 0) {
-    Vec3d o, d;
-    cam_.ray(mx - kPanelWidth, my, w - kPanelWidth, h, o, d);
-    double t_min = 0;  // the brush reaches the surface behind the clipping plane only
-    if (cut_ > 0) {
-      Vec3d n;
-      double pd = 0;
-      clip_plane(n, pd);
-      if (dot(n, d) > 1e-9) t_min = std::max(0.0, (pd - dot(n, o)) / dot(n, d));
-    }
-    if (const auto hit = doc_.pick(o, d, t_min)) {
+  if (script_ && !script_input_ && !synthetic) return;  // a scripted run has no user at the mouse
+  if (!over_ui) {
+    Vec3d d;
+    if (const auto hit = pick_at(mx, my, d)) {
       cursor_hit_ = true;
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
@@ -373,15 +461,15 @@ void App::handle_input() {
       cursor_ray_ = d;
     }
   }
-  if (!over_ui && io.MouseWheel != 0) {
+  if (!over_ui && !synthetic && io.MouseWheel != 0) {
     if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
     else if (io.KeyCtrl) cut_ = std::clamp(cut_ + 0.025 * io.MouseWheel, 0.0, 0.95);
     else cam_.zoom(io.MouseWheel);
   }
   const bool painting_tool = tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth;
   if (drag_ == Drag::None && !over_ui) {
-    if (ImGui::IsMouseClicked(0)) {
-      if (io.KeyShift) drag_ = Drag::Pan;
+    if (clicked0) {
+      if (io.KeyShift && !synthetic) drag_ = Drag::Pan;
       else if (tool_ == Tool::LayFlat && cursor_hit_) {
         const uint32_t face = cursor_face_;
         tool_ = Tool::Orbit;
@@ -396,8 +484,9 @@ void App::handle_input() {
         drag_ = Drag::Paint;
         doc_.begin_stroke();
         last_dab_.reset();
+        last_paint_px_.reset();
       } else drag_ = Drag::Orbit;
-    } else if (ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2)) {
+    } else if (!synthetic && (ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2))) {
       drag_ = ImGui::IsMouseClicked(2) && !io.KeyShift ? Drag::Orbit : Drag::Pan;
     }
     last_x_ = mx;
@@ -409,20 +498,14 @@ void App::handle_input() {
   switch (drag_) {
     case Drag::Orbit: cam_.orbit(dx, dy); break;
     case Drag::Pan: cam_.pan(dx, dy, h); break;
-    case Drag::Paint:
-      // Dabs along the drag, a fraction of the radius apart, so a fast stroke has no gaps.
-      if (cursor_hit_ && (!last_dab_ || norm(cursor_ - *last_dab_) > 0.25 * radius_mm_)) {
-        const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
-                               : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
-        doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
-        doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
-        last_dab_ = cursor_;
-      }
-      break;
+    case Drag::Paint: paint_along(mx, my); break;
     case Drag::None: break;
   }
-  if (drag_ != Drag::None && !ImGui::IsMouseDown(0) && !ImGui::IsMouseDown(1) && !ImGui::IsMouseDown(2)) {
-    if (drag_ == Drag::Paint) doc_.end_stroke();
+  if (drag_ != Drag::None && !down0 && !other_down) {
+    if (drag_ == Drag::Paint) {
+      doc_.end_stroke();
+      stroke_ended_ = glfwGetTime();
+    }
     drag_ = Drag::None;
   }
 }
@@ -432,6 +515,9 @@ void App::handle_input() {
 void App::open(const fs::path& path) {
   doc_.start_open(path);
   fit_pending_ = true;
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  project_path_ = ext == ".json" ? path : fs::path();
   std::erase(recent_, path);
   recent_.insert(recent_.begin(), path);
   if (recent_.size() > 8) recent_.resize(8);
@@ -455,8 +541,16 @@ void App::redo() {
   if (!doc_.redo()) throw Error(ErrorKind::BadInput, "nothing to redo");
 }
 void App::reset_to_saliency() { doc_.reset_to_saliency(); }
-void App::save_quality(const fs::path& p) { doc_.save_quality(p); }
-void App::save_project(const fs::path& p) { doc_.save_project(p); }
+void App::save_quality(const fs::path& p) {
+  doc_.save_quality(p);
+  notify("saved the quality field to " + p.filename().string());
+}
+void App::save_project(const fs::path& p) {
+  doc_.save_project(p);
+  doc_.mark_saved();
+  project_path_ = p;
+  notify("saved the project " + p.filename().string());
+}
 void App::export_gcode(const fs::path& p) {
   doc_.export_gcode(p);
   const SupportPreview* v = doc_.preview();
@@ -464,6 +558,7 @@ void App::export_gcode(const fs::path& p) {
   std::snprintf(line, sizeof line, "exported %s: %zu layers, %.1f g, %.0f min", p.filename().string().c_str(),
                 v ? v->gcode->stats.layers : 0, v ? v->filament_g : 0.0, v ? v->print_time_s / 60 : 0.0);
   exported_ = line;
+  notify(line);
 }
 void App::optimize_orientation() { doc_.start_orient(); }
 void App::generate() { doc_.start_generate(); }

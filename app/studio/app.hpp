@@ -35,6 +35,11 @@ struct StudioOptions {
 };
 
 enum class ViewMode { Quality, Saliency, NeedsSupport, Plain };
+/// What the file dialog was opened for.
+enum DialogPurpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode };
+/// What waits for the answer to "save your changes?".
+enum class PendingAction { None, Quit, Open };
+enum class UnsavedAnswer { Save, Discard, Cancel };
 enum class Tool { Orbit, Paint, Erase, Smooth, Fill, Planar, LayFlat };
 
 /// What the 2D layer view overlays (the paper's Fig. 5, 8, 9: regions, fields, streamlines).
@@ -69,6 +74,51 @@ class App {
 
   // --- actions, shared by the menus and scripts; each throws curvy::Error on failure ---
   void open(const std::filesystem::path& path);
+  /// File > Open, a recent file, a dropped file: asks first when there is unsaved work.
+  void request_open(const std::filesystem::path& path);
+  /// Ctrl+Q, File > Quit and the window's close button: ask first when there is unsaved work.
+  void request_quit();
+  /// The answer to the unsaved-changes dialog; Save writes the project to `path`
+  /// (empty: the project it came from, else the save dialog asks).
+  void answer_unsaved(UnsavedAnswer a, const std::filesystem::path& path = {});
+  bool unsaved_dialog_open() const { return ask_unsaved_; }
+  /// The window title: the file name, and "*" while there is unsaved work.
+  const std::string& title() const { return title_; }
+  /// The transient notice (saved, exported, cancelled), "" when none shows.
+  std::string notice() const;
+  /// A scale offer of the size hint (ModelAdvice::scale_offers), or Y up.
+  void accept_scale_offer(double scale);
+  void accept_y_up();
+  /// A synthetic mouse for scripts: replaces the real pointer in handle_input, so a
+  /// scripted stroke goes through the same picking, interpolation and stroke code.
+  struct Pointer {
+    double x = 0, y = 0;  ///< window pixels
+    bool down = false;
+  };
+  void set_pointer(std::optional<Pointer> p) { pointer_ = p; }
+  /// Regenerates by itself after each change ("regenerate after each change").
+  void set_auto_generate(bool on) { auto_generate_ = on; }
+  bool auto_generate() const { return auto_generate_; }
+  /// The tools panel's brush: tool, radius, value, strength.
+  void set_brush(Tool t, float radius_mm, float value, float strength) {
+    tool_ = t;
+    radius_mm_ = radius_mm;
+    value_ = value;
+    strength_ = strength;
+  }
+  /// The quality version of the support layers drawn now (0: none), and when they were first drawn.
+  uint64_t drawn_quality() const { return drawn_quality_; }
+  double drawn_at() const { return drawn_at_; }
+  /// When the last painting drag ended (mouse-up), on the clock of now().
+  double stroke_ended_at() const { return stroke_ended_; }
+  double now() const;
+  /// The model is under window pixel (x, y) (the 3D view, beyond the clipping plane).
+  bool hits_model(double x, double y) const {
+    Vec3d d;
+    return pick_at(x, y, d).has_value();
+  }
+  /// The window's size in screen pixels.
+  std::array<int, 2> window_size() const;
   void set_setting(const std::string& key, const std::string& value);
   /// One stroke through `points` (the model file's coordinates), radius in mm.
   void paint(const std::vector<Vec3d>& points, double radius_mm, float value, double strength, BrushMode mode);
@@ -101,7 +151,8 @@ class App {
   /// The layer view waits for the current layer's fields (asked for or being computed).
   bool layer_view_pending() const;
   void generate();
-  void cancel_job() { doc_.cancel(); }
+  /// The user's own Cancel: the job ends without an error dialog.
+  void cancel_job();
   /// Layer index for the slider (clamped errors throw).
   void set_layer(int layer);
   void set_view(ViewMode mode) { view_ = mode; colors_dirty_ = true; }
@@ -117,7 +168,7 @@ class App {
   void start_fps(double seconds, bool painting);
   /// The finished measurement, once.
   std::optional<FpsReport> take_fps();
-  bool job_running() const { return doc_.busy(); }
+  bool job_running() const { return doc_.busy() || restore_pending_; }
   /// The restore offer after a crash (scripts answer it): restore opens the autosave, else it is discarded.
   void answer_restore(bool restore);
   bool restore_offered() const { return offer_restore_; }
@@ -149,6 +200,10 @@ class App {
   void sync_viewer();
   void update_colors();
   void handle_input();
+  /// The surface under window pixel (x, y) beyond the clipping plane; `dir` gets the ray.
+  std::optional<RayHit> pick_at(double x, double y, Vec3d& dir) const;
+  /// A painting drag reached (mx, my): dabs from the last one to here.
+  void paint_along(double mx, double my);
   void handle_shortcuts();
   void draw_menu();
   void draw_tools_panel();
@@ -176,6 +231,15 @@ class App {
   void capture_screenshot();
   void autosave(double now);
   void draw_restore_dialog();
+  void draw_unsaved_dialog();
+  void draw_notice();
+  void draw_advice();
+  void update_title();
+  void notify(std::string message);
+  /// Goes on with what the unsaved-changes dialog held back.
+  void continue_pending();
+  /// Fits on one frame of the loop: a deferred restore, and a finished job's result.
+  void poll_document(double now);
 
   GLFWwindow* window_ = nullptr;
   Document doc_;
@@ -275,6 +339,24 @@ class App {
   double last_x_ = 0, last_y_ = 0;
   std::optional<Vec3d> last_dab_;  ///< build coordinates
 
+  // unsaved work, the title and notices
+  PendingAction pending_ = PendingAction::None;
+  std::filesystem::path pending_path_;
+  bool ask_unsaved_ = false;       ///< the unsaved-changes dialog is to show
+  bool save_then_continue_ = false;  ///< the save dialog is open for the pending action
+  std::filesystem::path project_path_;  ///< the project the work was opened from or saved to
+  std::string title_;
+  std::string notice_;
+  double notice_until_ = 0;
+  bool user_cancelled_ = false;
+  bool restore_pending_ = false;   ///< restore once the running job (the model argument's open) ends
+  std::optional<Pointer> pointer_;
+  bool pointer_was_down_ = false;
+  uint64_t drawn_quality_ = 0;
+  double stroke_ended_ = -1;
+  double drawn_at_ = -1;  ///< when the last stroke's mouse-up came (glfwGetTime)
+  std::optional<std::pair<double, double>> last_paint_px_;  ///< last dab's pointer position
+
   // dialogs and errors
   std::string error_;
   bool error_popup_ = false;
@@ -301,6 +383,7 @@ class App {
   double last_frame_time_ = 0, smoothed_fps_ = 0;
 
   friend void drop_callback(GLFWwindow*, int, const char**);
+  friend void close_callback(GLFWwindow*);
 };
 
 }  // namespace curvy::studio

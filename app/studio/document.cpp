@@ -78,11 +78,12 @@ Document::~Document() {
 
 void Document::set_setting(const std::string& key, const std::string& value) {
   apply_setting(settings_, key, value);  // throws Error(BadSettings) naming the key
+  ++settings_version_;
   if (key.rfind("model.", 0) == 0 || key.rfind("printer.bed_", 0) == 0 || key == "printer.max_z") replace();
   preview_stale_ = preview_ != nullptr;
 }
 
-void Document::start_open(const fs::path& path) {
+void Document::start_open(const fs::path& path, bool unsaved) {
   struct Loaded {
     fs::path model;
     TriangleMesh mesh;
@@ -92,8 +93,13 @@ void Document::start_open(const fs::path& path) {
     std::optional<TriangleMesh> refined;  ///< a project's refined mesh
     std::vector<std::string> messages;
   };
-  const Settings current = settings_;
-  run_job(JobKind::Open, [path, current](const Progress& progress) -> Apply {
+  if (!model_defaults_) model_defaults_ = settings_.model;
+  Settings current = settings_;
+  // A new mesh never inherits the last model's placement (a project brings its own).
+  current.model.scale = model_defaults_->scale;
+  current.model.up = model_defaults_->up;
+  current.model.rotate_deg = model_defaults_->rotate_deg;
+  run_job(JobKind::Open, [path, current, unsaved](const Progress& progress) -> Apply {
     auto l = std::make_shared<Loaded>();
     l->model = path;
     l->settings = current;
@@ -119,8 +125,12 @@ void Document::start_open(const fs::path& path) {
                                            " values but the model has " + std::to_string(n) +
                                            " vertices; was the model file changed?");
     l->mesh.quality.clear();
-    return [l](Document& d) {
+    return [l, unsaved](Document& d) {
       d.settings_ = l->settings;
+      d.model_has_units_ = lower_ext(l->model) == ".3mf";
+      d.rot_undo_.clear();
+      d.rot_redo_.clear();
+      d.orient_preview_.reset();
       d.model_path_ = l->model;
       d.field_ = std::make_unique<QualityField>(l->mesh, l->q, l->saliency);
       d.mesh_version_ = d.field_->mesh_version();
@@ -134,8 +144,16 @@ void Document::start_open(const fs::path& path) {
       for (auto& m : l->messages) d.log_.push_back(m);
       d.replace();
       d.bump_quality();
+      d.mark_saved();
+      if (unsaved) d.saved_quality_ = ~uint64_t(0);
     };
   });
+}
+
+void Document::mark_saved() {
+  saved_quality_ = quality_version_;
+  saved_geometry_ = geometry_version_;
+  saved_settings_ = settings_version_;
 }
 
 void Document::replace(bool keep_preview) {
@@ -149,6 +167,7 @@ void Document::replace(bool keep_preview) {
   caster_.reset();
   placed_ = file_;
   placed_.quality.clear();
+  std::string placement_error;
   if (!placed_.vertices.empty()) {
     PlacementOptions po = placement_options(settings_);
     try {
@@ -156,6 +175,7 @@ void Document::replace(bool keep_preview) {
     } catch (const Error& e) {
       // Show it anyway (generating reports the same error); centred on the bed by hand.
       log_.push_back(std::string("placement: ") + e.what());
+      placement_error = e.what();
       placed_ = file_;
       po.bed_x_mm = po.bed_y_mm = po.max_z_mm = 1e12;
       po.center = false;
@@ -171,6 +191,7 @@ void Document::replace(bool keep_preview) {
   to_placed_ = fit_affine_map(file_.vertices, placed_.vertices);
   to_file_ = to_placed_ ? to_placed_->inverse() : std::nullopt;
   ++geometry_version_;
+  if (!keep_preview) check_placement(placement_error);
 }
 
 void Document::compute_normals() {
@@ -524,7 +545,7 @@ void Document::start_layer_view(size_t layer) {
 
 void Document::start_generate() {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  if (!can_start()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
+  if (!can_start(JobKind::Generate)) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
                                                    "' is still running; wait for it or press Cancel");
   Settings s = settings_;
   if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
@@ -590,6 +611,7 @@ void Document::start_generate() {
     }
     auto p = std::make_shared<SupportPreview>();
     p->id = id;
+    p->quality_version = qv;
     p->mode = s.support.mode;
     p->object_layers = engine->object_layers;
     p->regions = regions;
@@ -616,6 +638,7 @@ void Document::start_generate() {
       d.preview_stale_ = d.quality_version_ != qv;
       d.layer_debug_.reset();
     });
+    generate_yields_ = true;  // from here on only the G-code and figures run: a newer design preempts them
 
     // 2. The G-code (Export) and its figures.
     session.ensure(Step::GCode, progress);
@@ -677,14 +700,16 @@ void Document::start_generate() {
 }
 
 void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work) {
-  if (busy() && preemptible(status().kind)) {  // a preview gives way: cancelled, its result dropped
+  const bool yielding = kind == JobKind::Generate && generate_yields_;
+  if (busy() && (preemptible(status().kind) || yielding)) {  // a preview gives way: cancelled, its result dropped
     cancel_->cancel();
     worker_.join();
     std::lock_guard lock(mutex_);
     status_ = JobStatus{};
     apply_ = nullptr;
-    posted_.clear();
+    if (!yielding) posted_.clear();  // a generation's posted paths are still the newest shown
   }
+  generate_yields_ = false;
   if (busy()) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
                                                    "' is still running; wait for it or press Cancel");
   if (worker_.joinable()) worker_.join();

@@ -76,6 +76,15 @@ struct SupportPreview {
   std::vector<std::string> messages;
   /// The Session's run counters (Session::runs) after this generation: which steps it re-ran.
   std::array<size_t, kSteps> step_runs{};
+  uint64_t quality_version = 0;  ///< Document::quality_version() of the Q it was generated from
+};
+
+/// What the Studio tells a user about a freshly placed model (PrusaSlicer's import checks).
+struct ModelAdvice {
+  std::string fit_warning;      ///< "" or why the model does not fit the bed, and by how much
+  std::string scale_hint;       ///< "" or why the size looks wrong (a file without units, tiny)
+  std::vector<std::pair<std::string, double>> scale_offers;  ///< button label, model.scale to set
+  bool offer_y_up = false;      ///< a graphics format (OBJ, PLY) still placed Z-up
 };
 
 /// How a dab reaches the surface, besides radius, value and strength (the tools panel).
@@ -106,8 +115,20 @@ class Document {
   void set_setting(const std::string& key, const std::string& value);
 
   // --- files ---
-  /// Starts loading a mesh (STL/OBJ/PLY/3MF) or a project (.json) on the worker.
-  void start_open(const std::filesystem::path& path);
+  /// Starts loading a mesh (STL/OBJ/PLY/3MF) or a project (.json) on the worker. A mesh
+  /// gets the scale, up axis and rotation the first model opened got (each model its own;
+  /// a 3MF's unit is applied by the reader). `unsaved`: the result counts as modified
+  /// (a restored autosave).
+  void start_open(const std::filesystem::path& path, bool unsaved = false);
+  /// Work a save would keep: strokes, rotations or settings since the open or the last save.
+  bool modified() const {
+    return field_ && (quality_version_ != saved_quality_ || geometry_version_ != saved_geometry_ ||
+                      settings_version_ != saved_settings_);
+  }
+  /// The current state is saved (a project written).
+  void mark_saved();
+  /// The checks of the current placement (bed fit, a suspicious size).
+  const ModelAdvice& advice() const { return advice_; }
   bool has_model() const { return field_ != nullptr; }
   const std::filesystem::path& model_path() const { return model_path_; }
   /// The model in the file's coordinates with Q as a per-vertex `quality` (binary PLY, atomic).
@@ -203,8 +224,11 @@ class Document {
   void start_generate();
   void cancel();
   bool busy() const;
-  /// No job runs, or only a preview that a new job cancels.
-  bool can_start() const { return !busy() || preemptible(status().kind); }
+  /// No job runs, or only a preview that a new job cancels. A generation whose paths are
+  /// shown gives way to the next generation too (its G-code and figures would be stale).
+  bool can_start(JobKind next = JobKind::None) const {
+    return !busy() || preemptible(status().kind) || (next == JobKind::Generate && generate_yields_);
+  }
   JobStatus status() const;
   /// Called once a frame by the UI thread: applies a finished job. Returns the
   /// error of a failed job ("" for none; cancelled jobs report "cancelled").
@@ -232,6 +256,8 @@ class Document {
   void compute_normals();
   void rebuild_caster();
   void bump_quality();
+  /// advice_ for the current placement (document_advice.cpp).
+  void check_placement(const std::string& placement_error);
 
   Settings settings_;
   std::filesystem::path model_path_;
@@ -249,7 +275,12 @@ class Document {
   bool stroke_limit_logged_ = false;
   std::vector<Vec3d> normals_;
   std::unique_ptr<RayCaster> caster_;
-  uint64_t geometry_version_ = 0, quality_version_ = 0;
+  uint64_t geometry_version_ = 0, quality_version_ = 0, settings_version_ = 0;
+  uint64_t saved_geometry_ = 0, saved_quality_ = 0, saved_settings_ = 0;
+  /// model.* as the first open had them: every mesh opened later starts from these.
+  std::optional<ModelSettings> model_defaults_;
+  bool model_has_units_ = false;  ///< the open file states its unit (3MF)
+  ModelAdvice advice_;
   bool stroke_open_ = false;
   std::unique_ptr<SupportPreview> preview_;
   bool preview_stale_ = false;
@@ -285,6 +316,7 @@ class Document {
 
   // Worker state: the thread works on copies and hands back an Apply to run on the UI thread.
   mutable std::mutex mutex_;
+  std::atomic<bool> generate_yields_{false};  ///< the running generation has shown its paths
   std::thread worker_;
   std::unique_ptr<CancelToken> cancel_;
   JobStatus status_;

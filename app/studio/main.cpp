@@ -15,11 +15,26 @@ int main(int argc, char** argv) {
   cli.add_option("model", model, "model (STL, OBJ, PLY, 3MF) or project (.json) to open");
   cli.add_option("--script", script, "run the UI actions of this JSON file, then exit (0 when all succeed)");
   cli.add_option("--set", opt.overrides, "set one key: section.key=value (repeatable), as in curvy slice");
-  cli.add_option("--size", opt.width, "window width in pixels")->check(CLI::Range(320, 8192));
+  std::string size;
+  cli.add_option("--size", size, "window size in pixels: WIDTH:HEIGHT (e.g. 1280:800), or WIDTH for 16:10")
+      ->check([](const std::string& v) -> std::string {
+        int w = 0, h = 0;
+        char extra = 0;
+        const int n = std::sscanf(v.c_str(), "%d%*[:xX]%d%c", &w, &h, &extra);
+        const bool ok = (n == 1 && v.find_first_not_of("0123456789") == std::string::npos) || n == 2;
+        if (!ok) return "expected WIDTH:HEIGHT (e.g. 1280:800) or WIDTH";
+        if (w < 320 || w > 8192 || (n == 2 && (h < 200 || h > 8192)))
+          return "width 320..8192, height 200..8192 pixels";
+        return "";
+      });
   CLI11_PARSE(cli, argc, argv);
   opt.model = model;
   opt.script = script;
-  opt.height = opt.width * 10 / 16;
+  if (!size.empty()) {
+    int w = 0, h = 0;
+    opt.width = std::sscanf(size.c_str(), "%d%*[:xX]%d", &w, &h) >= 1 ? w : opt.width;
+    opt.height = h > 0 ? h : opt.width * 10 / 16;
+  }
   // Mesa's software rasteriser (llvmpipe) allocates and frees its vertex buffers
   // on every draw; with glibc's default trim threshold each frame hands those pages
   // back to the kernel and faults them in again, which doubled the frame time on

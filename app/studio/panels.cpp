@@ -15,7 +15,6 @@ namespace fs = std::filesystem;
 namespace curvy::studio {
 
 namespace {
-enum Purpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode };
 
 const std::vector<std::string> kModelExt = {".stl", ".obj", ".ply", ".3mf", ".json"};
 
@@ -51,11 +50,11 @@ void App::handle_shortcuts() {
     dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
   if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E, false))
     dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit();
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit();
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)) doc_.undo();
   if (ctrl && (ImGui::IsKeyPressed(GLFW_KEY_Y, true) || (shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)))) doc_.redo();
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_F, false)) fit_view();
-  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && doc_.can_start()) generate();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && doc_.can_start(JobKind::Generate)) generate();
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_L, false)) show_layer_view(!layer_view_, overlays_);
   if (tool_ == Tool::LayFlat && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) tool_ = Tool::Orbit;
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, true)) radius_mm_ = std::max(0.2f, radius_mm_ / 1.15f);
@@ -117,7 +116,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Open...", "Ctrl+O")) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
     if (ImGui::BeginMenu("Open recent", !recent_.empty())) {
       for (const auto& r : recent_)
-        if (ImGui::MenuItem(r.string().c_str())) guarded([&] { open(r); });
+        if (ImGui::MenuItem(r.string().c_str())) guarded([&, r] { request_open(r); });
       ImGui::EndMenu();
     }
     ImGui::Separator();
@@ -128,7 +127,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Export G-code...", "Ctrl+E", false, doc_.preview() != nullptr))
       dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
@@ -144,7 +143,7 @@ void App::draw_menu() {
     ImGui::Separator();
     if (ImGui::MenuItem("Generate supports", "G", false, idle)) guarded([&] { generate(); });
     if (ImGui::MenuItem("Regenerate after each change", nullptr, auto_generate_)) auto_generate_ = !auto_generate_;
-    if (ImGui::MenuItem("Cancel", nullptr, false, doc_.busy())) doc_.cancel();
+    if (ImGui::MenuItem("Cancel", nullptr, false, doc_.busy())) cancel_job();
     ImGui::Separator();
     if (ImGui::MenuItem("Layer up", "Up", false, doc_.preview() != nullptr)) step_layer(+1);
     if (ImGui::MenuItem("Layer down", "Down", false, doc_.preview() != nullptr)) step_layer(-1);
@@ -241,6 +240,7 @@ void App::draw_tools_panel() {
   } else {
     ImGui::TextWrapped("%s", doc_.model_path().filename().string().c_str());
     ImGui::Text("%zu faces, %zu vertices", doc_.placed_mesh().faces.size(), doc_.placed_mesh().vertices.size());
+    draw_advice();
   }
   if (header("Display", true)) {
     int v = int(view_);
@@ -260,7 +260,10 @@ void App::draw_tools_panel() {
     ImGui::Checkbox("object paths", &show_object_paths_);
     ImGui::Checkbox("cut the model at the layer", &clip_to_layer_);
     float cut = float(cut_);
-    if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)")) cut_ = cut;
+    // Clamped also when a value is typed (Ctrl+click): beyond the range the model vanishes.
+    if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)",
+                           ImGuiSliderFlags_AlwaysClamp))
+      set_cut(cut);
   }
   if (header("Brush", true)) {
     int t = int(tool_);
@@ -307,7 +310,7 @@ void App::draw_tools_panel() {
   if (orientation_open_) draw_orientation_section();
   if (header("Model")) draw_settings_section("model.");
   if (header("Supports", true)) {
-    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
+    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start(JobKind::Generate));
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(doc_.has_model() ? "slice the model with supports (support.mode, curvy by default);\n"
@@ -446,7 +449,10 @@ void App::draw_layers_and_stats() {
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) return;
   if (header("Layers and stats", true)) {
-    if (doc_.preview_stale()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
+    if (doc_.preview_stale() && auto_generate_)
+      ImGui::TextDisabled("regenerating after the change ...");
+    else if (doc_.preview_stale())
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
     const int top = int(p->layers.size()) - 1;
     int l = layer_ < 0 ? top : layer_;
     ImGui::SetNextItemWidth(-60);
@@ -505,7 +511,7 @@ void App::draw_job_window() {
   ImGui::Text("%s: %s (%.1f s)", job_name(s.kind), s.stage.c_str(), s.seconds);
   ImGui::ProgressBar(float(s.fraction), ImVec2(-80, 0));
   ImGui::SameLine();
-  if (ImGui::Button("Cancel")) doc_.cancel();
+  if (ImGui::Button("Cancel")) cancel_job();
   ImGui::End();
 }
 
@@ -530,18 +536,26 @@ void App::draw_restore_dialog() {
 
 void App::draw_dialogs() {
   draw_help();
+  draw_notice();
   draw_restore_dialog();
+  draw_unsaved_dialog();
   fs::path chosen;
   if (dialog_.draw(chosen)) {
     guarded([&] {
       switch (dialog_.purpose) {
-        case kOpen: open(chosen); break;
+        case kOpen: request_open(chosen); break;
         case kSaveQuality: save_quality(chosen); break;
-        case kSaveProject: save_project(chosen); break;
+        case kSaveProject:
+          save_project(chosen);
+          if (save_then_continue_) continue_pending();  // saved: go on with the quit or open
+          break;
         case kExportGcode: export_gcode(chosen); break;
         default: break;
       }
     });
+  } else if (save_then_continue_ && !dialog_.visible()) {
+    save_then_continue_ = false;  // the save dialog was closed: the quit or open is off
+    pending_ = PendingAction::None;
   }
   if (error_popup_) {
     ImGui::OpenPopup("Error");

@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <fstream>
 
+#include <csignal>
+
 #include "app.hpp"
+#include "measure.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 
@@ -22,7 +25,8 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "screenshot", "layer", "measure_fps", "view", "wait_frames", "input",
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
-                          "dismiss_error"};
+                          "dismiss_error", "quit", "close_window", "unsaved", "ui_state", "cancel",
+                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -63,6 +67,8 @@ ScriptRunner::ScriptRunner(const fs::path& script) : file_(script) {
                                            a.begin().key() + "' is unknown");
   }
 }
+
+ScriptRunner::~ScriptRunner() = default;
 
 std::string ScriptRunner::current() const {
   return "action " + std::to_string(next_) + " (" + actions_[next_ - 1].begin().key() + ")";
@@ -134,6 +140,24 @@ void ScriptRunner::step(App& app) {
       if (app.layer_view_pending() || app.job_running()) return;
       if (const std::string e = app.take_job_error(); !e.empty()) return fail(e);
       break;
+    case Wait::Strokes:
+      try {
+        if (!strokes_->step(app)) return;
+      } catch (const std::exception& e) {
+        return fail(e.what());
+      }
+      strokes_.reset();
+      break;
+    case Wait::File:
+      if (!fs::exists(wait_file_)) {
+        if (std::chrono::steady_clock::now() - wait_started_ > std::chrono::seconds(60))
+          return fail("waited 60 s for " + wait_file_.string());
+        return;
+      }
+      break;
+    case Wait::Seconds:
+      if (app.now() < wait_until_) return;
+      break;
     case Wait::None: break;
   }
   wait_ = Wait::None;
@@ -151,9 +175,11 @@ void ScriptRunner::step(App& app) {
 
 void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
   const fs::path base = fs::absolute(file_).parent_path();
+  if (start_window_action(app, name, arg, base)) return;
   if (name == "open") {
-    app.open(path_arg(arg, name, base));
-    wait_ = Wait::Job;
+    // As File > Open: with unsaved work the question comes first (answered by "unsaved").
+    app.request_open(path_arg(arg, name, base));
+    wait_ = app.unsaved_dialog_open() ? Wait::None : Wait::Job;
   } else if (name == "set") {
     if (!arg.is_object()) throw Error(ErrorKind::BadInput, "set takes {\"section.key\": value, ...}");
     for (const auto& [key, value] : arg.items()) app.set_setting(key, setting_text(value));
@@ -206,7 +232,8 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     wait_ = Wait::Job;
   } else if (name == "generate") {
     app.generate();
-    wait_ = Wait::Job;
+    // {"wait": false}: goes on at once (to cancel it, or paint meanwhile).
+    wait_ = arg.is_object() && !arg.value("wait", true) ? Wait::None : Wait::Job;
   } else if (name == "export_gcode") {
     app.export_gcode(path_arg(arg, name, base));
   } else if (name == "screenshot") {
@@ -307,6 +334,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     // Dies as a crash does (SIGABRT, no clean-up): for tests of the crash recovery.
     std::fprintf(stderr, "curvy-studio: script %s: crashing on purpose\n", file_.string().c_str());
     std::fflush(stderr);
+    if (arg == "kill") std::raise(SIGKILL);  // as `kill -9`: not even a signal handler runs
     std::abort();
   } else if (name == "expect_error") {
     // {"action": {NAME: ARG}, "contains": TEXT}: the action fails the way the window reports it
@@ -343,6 +371,79 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     frames_left_ = arg.is_number_integer() ? arg.get<int>() : 1;
     wait_ = Wait::Frames;
   }
+}
+
+}  // namespace curvy::studio
+
+namespace curvy::studio {
+
+bool ScriptRunner::start_window_action(App& app, const std::string& name, const json& arg, const fs::path& base) {
+  if (name == "quit") {
+    app.request_quit();  // as Ctrl+Q: with unsaved work the question comes first
+  } else if (name == "close_window") {
+    app.request_quit();  // what the window's close button calls (close_callback)
+  } else if (name == "unsaved") {
+    // {"answer": "save" | "discard" | "cancel", "path": PROJECT.json}: the unsaved-changes question.
+    if (!app.unsaved_dialog_open()) throw Error(ErrorKind::BadInput, "unsaved: no unsaved-changes question is open");
+    const std::string a = arg.is_object() ? arg.value("answer", std::string()) : std::string();
+    if (a != "save" && a != "discard" && a != "cancel")
+      throw Error(ErrorKind::BadInput, "unsaved takes {\"answer\": \"save\" | \"discard\" | \"cancel\"}");
+    const fs::path p = arg.contains("path") ? path_arg(arg["path"], "unsaved.path", base) : fs::path();
+    app.answer_unsaved(a == "save" ? UnsavedAnswer::Save : a == "discard" ? UnsavedAnswer::Discard
+                                                                          : UnsavedAnswer::Cancel, p);
+    wait_ = Wait::Job;
+  } else if (name == "ui_state") {
+    // What the window shows besides the 3D view: title, notice, dialogs, advice.
+    if (!arg.is_object() || !arg.contains("out")) throw Error(ErrorKind::BadInput, "ui_state takes {\"out\": PATH.json}");
+    const Document& d = app.document();
+    const auto [w, h] = app.window_size();
+    json offers = json::array();
+    for (const auto& [label, scale] : d.advice().scale_offers) offers.push_back({{"label", label}, {"scale", scale}});
+    const json j = {{"title", app.title()},
+                    {"modified", d.modified()},
+                    {"notice", app.notice()},
+                    {"unsaved_dialog", app.unsaved_dialog_open()},
+                    {"error_dialog", app.error_dialog_open()},
+                    {"restore_offered", app.restore_offered()},
+                    {"fit_warning", d.advice().fit_warning},
+                    {"scale_hint", d.advice().scale_hint},
+                    {"scale_offers", offers},
+                    {"offer_y_up", d.advice().offer_y_up},
+                    {"window", {w, h}},
+                    {"model", d.model_path().string()},
+                    {"scale", d.settings().model.scale},
+                    {"up", d.settings().model.up},
+                    {"rotate_deg", d.settings().model.rotate_deg}};
+    write_file_atomically(path_arg(arg["out"], "ui_state.out", base), [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  } else if (name == "cancel") {
+    app.cancel_job();  // the Working window's Cancel button
+    wait_ = Wait::Job;
+  } else if (name == "measure_strokes") {
+    if (!arg.is_object() || !arg.contains("out"))
+      throw Error(ErrorKind::BadInput, "measure_strokes takes {\"n\": 20, \"out\": PATH.json}");
+    strokes_ = std::make_unique<StrokeMeasure>(app, arg.value("n", 20), path_arg(arg["out"], "measure_strokes.out", base),
+                                               arg.value("timeout_s", 30.0));
+    wait_ = Wait::Strokes;
+  } else if (name == "wait_file") {
+    wait_file_ = path_arg(arg, name, base);  // another process (a test driving xdotool) says go
+    wait_started_ = std::chrono::steady_clock::now();
+    wait_ = Wait::File;
+  } else if (name == "wait_seconds") {
+    wait_until_ = app.now() + (arg.is_number() ? arg.get<double>() : 1.0);
+    wait_ = Wait::Seconds;
+  } else if (name == "auto_generate") {
+    app.set_auto_generate(arg.is_boolean() ? arg.get<bool>() : true);
+  } else if (name == "scale_offer") {
+    // An index into the size hint's offers, or "y_up": the buttons under the model's name.
+    if (arg == "y_up") return app.accept_y_up(), true;
+    const auto& offers = app.document().advice().scale_offers;
+    if (!arg.is_number_integer() || arg.get<int>() < 0 || size_t(arg.get<int>()) >= offers.size())
+      throw Error(ErrorKind::BadInput, "scale_offer: no such offer (" + std::to_string(offers.size()) + " shown)");
+    app.accept_scale_offer(offers[size_t(arg.get<int>())].second);
+  } else {
+    return false;
+  }
+  return true;
 }
 
 }  // namespace curvy::studio

@@ -5,6 +5,7 @@
 // first failing action is named on stderr and the exit code is 1.
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -12,18 +13,23 @@
 namespace curvy::studio {
 
 class App;
+class StrokeMeasure;
 
 class ScriptRunner {
  public:
   /// Reads the script; throws Error(BadInput) naming the file and what is wrong.
   explicit ScriptRunner(const std::filesystem::path& script);
+  ~ScriptRunner();
   /// Called once a frame: starts the next action or checks the running one.
   void step(App& app);
   bool finished() const { return finished_; }
   int exit_code() const { return code_; }
 
  private:
-  enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView, Autosave, ExpectError };
+  enum class Wait { None, Job, Screenshot, Fps, Frames, LayerView, Autosave, ExpectError, Strokes, File, Seconds };
+  /// The actions about unsaved work, the window and notices (quit, unsaved, ui_state, ...).
+  bool start_window_action(App& app, const std::string& name, const nlohmann::json& arg,
+                           const std::filesystem::path& base);
   void start(App& app, const std::string& name, const nlohmann::json& arg);
   void fail(const std::string& message);
   std::string current() const;
@@ -36,6 +42,9 @@ class ScriptRunner {
   std::string expect_text_;  ///< expect_error: what the dialog must say
   std::chrono::steady_clock::time_point wait_started_;
   std::filesystem::path fps_out_;
+  std::unique_ptr<StrokeMeasure> strokes_;
+  std::filesystem::path wait_file_;
+  double wait_until_ = 0;
   bool fps_painting_ = false;
   bool finished_ = false;
   int code_ = 0;

@@ -245,6 +245,38 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
   EXPECT_EQ(ran(before, session), 0u);
 }
 
+// A G-code-only change (printer, filament, travel) leaves the pattern and its
+// per-layer cache: the next stroke still places only the layers it reaches.
+TEST(Session, GcodeOnlyChangeKeepsTheCurvyCache) {
+  const SessionModel model = test::bunny_lowpoly_model();
+  Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  const TriangleMesh& built = session.sliced()->mesh;
+  const std::vector<size_t> candidates = overhang_vertices(built);
+  ASSERT_GE(candidates.size(), 3u);
+  const size_t support_layers = session.support_paths()->curvy.layers.size();
+  std::vector<float> q(model.mesh.vertices.size(), 0.0f);
+  stroke(q, built, candidates[0], 2.0);  // from uniform Q: every layer's field changes
+  session.set_quality(q);
+  session.ensure(Step::GCode);
+  size_t k = 0;
+  for (const char* change : {"filament.temperature=231", "printer.max_accel=1234", "print.travel_speed=140"}) {
+    apply_override(s, change);
+    auto before = counts(session);
+    session.set_settings(s);
+    session.ensure(Step::GCode);
+    EXPECT_EQ(ran(before, session), bit(Step::GCode)) << change;
+    stroke(q, built, candidates[++k * candidates.size() / 4], 2.0);
+    before = counts(session);
+    session.set_quality(q);
+    session.ensure(Step::GCode);
+    EXPECT_EQ(ran(before, session), bit(Step::SupportPattern) | bit(Step::GCode)) << change;
+    EXPECT_LT(session.support_paths()->layers_placed, support_layers) << change << ": the cache was lost";
+  }
+  EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, q)), "");
+}
+
 // The Studio's refinement under the brush gives the session a new mesh of the
 // same surface: the placed, oriented and sliced meshes follow without slicing
 // again, as a fresh session on the refined mesh would place them.

@@ -12,3 +12,13 @@ target_compile_definitions(studio_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE
 add_dependencies(studio_tests curvy-studio curvy)
 add_test(NAME studio_tests COMMAND studio_tests)
 set_tests_properties(studio_tests PROPERTIES TIMEOUT 600)
+
+# Work is never lost, settings per model, painting feel and live feedback: scripted
+# sessions (and an xdotool drag) in the real window.
+add_executable(studio_trust_tests test_studio_trust.cpp)
+target_link_libraries(studio_trust_tests PRIVATE curvy_test_support curvy_io curvy_quality PkgConfig::STB_STUDIO_TEST
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(studio_trust_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
+add_dependencies(studio_trust_tests curvy-studio)
+add_test(NAME studio_trust_tests COMMAND studio_trust_tests)
+set_tests_properties(studio_trust_tests PROPERTIES TIMEOUT 600)

@@ -246,7 +246,10 @@ void Session::invalidate(Step step, bool keep_curvy_cache) {
     for (size_t t = 0; t < kSteps; ++t)
       if (m & (1u << t)) results_[t].reset();
   }
-  if (!(keep_curvy_cache && step == Step::SupportPattern)) curvy_cache_.clear();
+  // The cache holds the pattern's per-layer state: a change that leaves the pattern
+  // standing (G-code only: printer.*, filament.*, travel) must not lose it, or the
+  // next stroke recomputes every layer.
+  if ((m & bit(Step::SupportPattern)) && !(keep_curvy_cache && step == Step::SupportPattern)) curvy_cache_.clear();
   if (m & bit(Step::Place)) resolved_.reset();
 }
 

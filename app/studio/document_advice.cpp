@@ -1,0 +1,52 @@
+// The checks a slicer makes on import (PrusaSlicer asks about inches and metres):
+// does the placed model fit the bed, and does its size look like a unit mistake.
+#include <algorithm>
+#include <cstdio>
+
+#include "document.hpp"
+
+namespace curvy::studio {
+
+namespace {
+/// Below this, a model from a file without units is more likely in cm, inches or metres
+/// than a real part (the bunny's file gives 1.5 mm).
+constexpr double kTinyMm = 5;
+/// A size that prints well on any bed, offered when no unit guess fits.
+constexpr double kPlainSizeMm = 50;
+}  // namespace
+
+void Document::check_placement(const std::string& placement_error) {
+  advice_ = ModelAdvice{};
+  if (placed_.vertices.empty()) return;
+  const BBox3d b = placed_.bbox();
+  const Vec3d size = b.max - b.min;
+  const double largest = std::max({size.x, size.y, size.z});
+  const std::string name = model_path_.filename().string();
+  char line[400];
+  if (!placement_error.empty()) {
+    std::snprintf(line, sizeof line, "%s does not fit the bed (%.0f x %.0f x %.0f mm on %.0f x %.0f x %.0f): %s",
+                  name.c_str(), size.x, size.y, size.z, settings_.printer.bed_x, settings_.printer.bed_y,
+                  settings_.printer.max_z, placement_error.c_str());
+    advice_.fit_warning = line;
+  }
+  if (model_has_units_ || !(largest > 0) || largest >= kTinyMm) return;
+  std::snprintf(line, sizeof line,
+                "%s is only %.2f mm across. Its file has no units: it may be in centimetres, inches or metres.",
+                name.c_str(), largest);
+  advice_.scale_hint = line;
+  auto fits = [&](double f) {
+    return size.x * f <= settings_.printer.bed_x && size.y * f <= settings_.printer.bed_y &&
+           size.z * f <= settings_.printer.max_z;
+  };
+  const double scale = settings_.model.scale;
+  const std::pair<const char*, double> units[] = {{"cm (x10)", 10}, {"inches (x25.4)", 25.4}, {"metres (x1000)", 1000}};
+  for (const auto& [label, f] : units)
+    if (fits(f)) advice_.scale_offers.emplace_back(label, scale * f);
+  std::snprintf(line, sizeof line, "%.0f mm (x%.3g)", kPlainSizeMm, kPlainSizeMm / largest);
+  if (fits(kPlainSizeMm / largest)) advice_.scale_offers.emplace_back(line, scale * kPlainSizeMm / largest);
+  std::string ext = model_path_.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  advice_.offer_y_up = settings_.model.up == "z" && (ext == ".obj" || ext == ".ply");
+}
+
+}  // namespace curvy::studio
