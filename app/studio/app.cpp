@@ -194,6 +194,7 @@ void App::frame() {
     handle_shortcuts();
     handle_input();
   });
+  update_title();  // what a script reads this frame
   if (script_) script_->step(*this);
   fps_frame(dt);
   autosave(t);

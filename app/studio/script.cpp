@@ -26,7 +26,7 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
                           "dismiss_error", "quit", "close_window", "unsaved", "ui_state", "cancel",
-                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer"};
+                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer", "brush"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -431,6 +431,10 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
   } else if (name == "wait_seconds") {
     wait_until_ = app.now() + (arg.is_number() ? arg.get<double>() : 1.0);
     wait_ = Wait::Seconds;
+  } else if (name == "brush") {
+    // {"radius": MM, "value": Q, "strength": S}: the tools panel's paint brush.
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "brush takes {\"radius\": MM, \"value\": Q, \"strength\": S}");
+    app.set_brush(Tool::Paint, arg.value("radius", 3.0f), arg.value("value", 1.0f), arg.value("strength", 0.6f));
   } else if (name == "auto_generate") {
     app.set_auto_generate(arg.is_boolean() ? arg.get<bool>() : true);
   } else if (name == "scale_offer") {

@@ -267,7 +267,7 @@ TEST(Session, GcodeOnlyChangeKeepsTheCurvyCache) {
     session.set_settings(s);
     session.ensure(Step::GCode);
     EXPECT_EQ(ran(before, session), bit(Step::GCode)) << change;
-    stroke(q, built, candidates[++k * candidates.size() / 4], 2.0);
+    stroke(q, built, candidates[candidates.size() - 1 - k++], 2.0);  // low: few layers below it
     before = counts(session);
     session.set_quality(q);
     session.ensure(Step::GCode);

@@ -200,9 +200,10 @@ TEST_F(TrustSession, UsersOwnCancelIsANoticeNotAnError) {
 namespace curvy {
 namespace {
 
-// A 400 px drag in 0.3 s with xdotool (a few frames under Xvfb): the painted band along
-// it has no gaps. Q is 0 everywhere first, so every painted pixel changes colour.
-constexpr int kDragY = 530, kDragX0 = 590, kDragX1 = 990;
+// A 400 px drag in 0.3 s with xdotool, in 20 px mouse events with a 1 mm (7 px) brush:
+// the painted band along it has no gaps. Q is 0 everywhere first, so every painted
+// pixel changes colour.
+constexpr int kDragY = 500, kDragX0 = 590, kDragX1 = 990;
 TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   SKIP_WITHOUT_XVFB();
   if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed";
@@ -212,6 +213,7 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
       json{{"open", model("bunny.obj").string()}},
       json{{"paint", {{"points", {{0, 0, 0}}}, {"radius", 1e5}, {"value", 0.0}}}},
       json{{"view", {{"fit", true}}}},
+      json{{"brush", {{"radius", 1.0}, {"value", 1.0}, {"strength", 0.6}}}},  // 1 mm: about 7 px here
       json{{"input", true}},
       json{{"wait_frames", 5}},
       json{{"screenshot", (dir / "before.png").string()}},
@@ -222,7 +224,7 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   });
   const fs::path s = write_script(dir, script);
   std::string drag = "xdotool mousemove --window $wid " + std::to_string(kDragX0) + " " + std::to_string(kDragY) +
-                     " mousedown 1";
+                     " sleep 0.3 mousedown 1";  // a user's hover before the press
   for (int k = 1; k <= 20; ++k)
     drag += " sleep 0.015 mousemove --window $wid " + std::to_string(kDragX0 + k * (kDragX1 - kDragX0) / 20) + " " +
             std::to_string(kDragY);
@@ -230,7 +232,10 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   const std::string inner = "\"" + std::string(CURVY_STUDIO_PATH) + "\" --script \"" + s.string() + "\" & pid=$!; " +
                             "i=0; while [ ! -f \"" + (dir / "before.png").string() +
                             "\" ] && [ $i -lt 900 ]; do sleep 0.1; i=$((i+1)); done; sleep 0.5; " +
-                            "wid=$(xdotool search --name 'Curvy Studio' | head -1); " + drag + "; touch \"" +
+                            "wid=$(xdotool search --name 'Curvy Studio' | head -1); " +
+                            // No window manager: the window is focused by hand, or the pointer, inside it
+                            // since it was mapped, would reach ImGui only after the first click.
+                            "xdotool windowfocus --sync $wid; " + drag + "; touch \"" +
                             (dir / "go").string() + "\"; wait $pid";
   std::ofstream(dir / "drag.sh") << inner << "\n";
   const test::CliResult r = test::run_shell("ulimit -c 0; LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" sh \"" +
