@@ -81,6 +81,7 @@ int App::run(const StudioOptions& opt) {
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
   glfwSetWindowCloseCallback(window_, close_callback);
+  doc_.set_wake([] { glfwPostEmptyEvent(); });  // thread-safe: the worker ends the frame wait
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
@@ -128,7 +129,16 @@ int App::run(const StudioOptions& opt) {
   }
   last_frame_time_ = glfwGetTime();
   while (!quit_ && !glfwWindowShouldClose(window_)) {
+    const double start = glfwGetTime();
     frame();
+    // Without vsync (Xvfb, some drivers) the loop would spin at thousands of frames a
+    // second and take the cores the worker generates on: full rate while the user drags
+    // or a measurement runs, less while a job runs or nothing moves. Input, and the
+    // worker's results (Document's wake), end the wait at once.
+    const bool live = drag_ != Drag::None || fps_until_ >= 0 || pointer_.has_value() || !screenshot_path_.empty();
+    const double fps = live ? kMaxFps : doc_.busy() ? kBusyFps : kIdleFps;
+    const double left = 1.0 / fps - (glfwGetTime() - start);
+    if (left > 0) glfwWaitEventsTimeout(left);
     if (script_ && script_->finished()) {
       code = script_->exit_code();
       quit_ = true;
@@ -161,20 +171,6 @@ void App::frame() {
   }
   poll_document(t);
   guarded([&] { sync_viewer(); });
-  // Regeneration after a change, when no stroke is open: on the worker (start_generate),
-  // and after a stroke the Session re-runs only the support layers it reaches. A stroke
-  // regenerates at once (the feedback a designer waits for); typed settings after a
-  // short rest, so a run of edits costs one generation.
-  if (doc_.quality_version() != seen_quality_) {
-    seen_quality_ = doc_.quality_version();
-    last_change_ = t;
-  }
-  const double rest = doc_.preview_stale() && doc_.preview() && doc_.preview()->quality_version != doc_.quality_version()
-                          ? 0.0 : 0.5;
-  if (auto_generate_ && drag_ != Drag::Paint && !doc_.stroke_open() && doc_.has_model() &&
-      doc_.can_start(JobKind::Generate) &&
-      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ >= rest)
-    guarded([&] { generate(); });
   // The ω preview once the slider has rested 0.3 s; the layer view's fields once the layer slider has.
   if (omega_changed_ >= 0 && t - omega_changed_ > 0.3 && doc_.has_model() && doc_.can_start()) {
     omega_changed_ = -1;
@@ -194,6 +190,7 @@ void App::frame() {
     handle_shortcuts();
     handle_input();
   });
+  auto_regenerate(t);
   update_title();  // what a script reads this frame
   if (script_) script_->step(*this);
   fps_frame(dt);
@@ -241,6 +238,22 @@ void App::frame() {
   if (drawn != drawn_quality_) drawn_at_ = glfwGetTime();
   drawn_quality_ = drawn;
   update_title();
+}
+
+void App::auto_regenerate(double t) {
+  // Regeneration after a change, when no stroke is open: on the worker (start_generate),
+  // and after a stroke the Session re-runs only the support layers it reaches. A stroke
+  // regenerates at once, in the frame of its mouse-up (the feedback a designer waits
+  // for); typed settings after a short rest, so a run of edits costs one generation.
+  if (doc_.quality_version() != seen_quality_) {
+    seen_quality_ = doc_.quality_version();
+    last_change_ = t;
+  }
+  const SupportPreview* p = doc_.preview();
+  const double rest = p && p->quality_version != doc_.quality_version() ? 0.0 : 0.5;
+  if (auto_generate_ && drag_ != Drag::Paint && !doc_.stroke_open() && doc_.has_model() &&
+      doc_.can_start(JobKind::Generate) && (p == nullptr || doc_.preview_stale()) && t - last_change_ >= rest)
+    guarded([&] { generate(); });
 }
 
 void App::poll_document(double now) {

@@ -66,6 +66,7 @@ class App {
  public:
   /// Width of the tools panel on the left; the 3D view is the rest of the window.
   static constexpr double kPanelWidth = 340;
+  static constexpr double kMaxFps = 60, kIdleFps = 30, kBusyFps = 15;
   App();
   ~App();
   /// Opens the window and runs until it is closed; returns the exit code
@@ -240,6 +241,8 @@ class App {
   void continue_pending();
   /// Fits on one frame of the loop: a deferred restore, and a finished job's result.
   void poll_document(double now);
+  /// "Regenerate after each change": starts a generation when the design changed.
+  void auto_regenerate(double now);
 
   GLFWwindow* window_ = nullptr;
   Document doc_;

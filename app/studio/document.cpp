@@ -741,16 +741,22 @@ void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work)
     } catch (...) {
       error = "unknown error";
     }
-    std::lock_guard lock(mutex_);
-    apply_ = std::move(apply);
-    error_ = std::move(error);
-    finished_ = true;
+    {
+      std::lock_guard lock(mutex_);
+      apply_ = std::move(apply);
+      error_ = std::move(error);
+      finished_ = true;
+    }
+    if (wake_) wake_();
   });
 }
 
 void Document::post(Apply apply) {
-  std::lock_guard lock(mutex_);
-  posted_.push_back(std::move(apply));
+  {
+    std::lock_guard lock(mutex_);
+    posted_.push_back(std::move(apply));
+  }
+  if (wake_) wake_();
 }
 
 void Document::cancel() {

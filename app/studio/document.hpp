@@ -239,6 +239,8 @@ class Document {
   /// Costs of eq. 2 before and after the last optimisation (-1 when none).
   double orient_cost_before() const { return orient_before_; }
   double orient_cost_after() const { return orient_after_; }
+  /// Called from the worker when it has something for poll() (the UI may be waiting for events).
+  void set_wake(std::function<void()> wake) { wake_ = std::move(wake); }
   /// Informational lines for the log panel (repairs, orientation, timings).
   const std::vector<std::string>& log() const { return log_; }
 
@@ -316,7 +318,8 @@ class Document {
 
   // Worker state: the thread works on copies and hands back an Apply to run on the UI thread.
   mutable std::mutex mutex_;
-  std::atomic<bool> generate_yields_{false};  ///< the running generation has shown its paths
+  std::atomic<bool> generate_yields_{false};
+  std::function<void()> wake_;  ///< set before the first job; called from the worker  ///< the running generation has shown its paths
   std::thread worker_;
   std::unique_ptr<CancelToken> cancel_;
   JobStatus status_;

@@ -263,3 +263,35 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
 
 }  // namespace
 }  // namespace curvy
+
+namespace curvy {
+namespace {
+
+// measure_strokes through the window's input path with regeneration on: every
+// stroke's new support layers are drawn, and the figures are written.
+TEST(StudioLiveFeedback, MeasureStrokesWritesTheFigures) {
+  SKIP_WITHOUT_XVFB();
+  const fs::path dir = test::temp_dir("studio_strokes");
+  const json script = json::array({
+      json{{"set", {{"model.scale", 25}, {"model.up", "y"}, {"print.layer_height", 0.3},
+                    {"print.first_layer_height", 0.3}}}},
+      json{{"open", model("bunny.obj").string()}},
+      json{{"view", {{"fit", true}}}},
+      json{{"generate", json::object()}},
+      json{{"measure_strokes", {{"n", 4}, {"out", (dir / "strokes.json").string()}}}},
+      json{{"ui_state", {{"out", (dir / "after.json").string()}}}},
+  });
+  const test::CliResult r = run_studio(write_script(dir, script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json m = read_json(dir / "strokes.json");
+  EXPECT_EQ(m.value("strokes", 0), 4);
+  EXPECT_EQ(m.value("drawn", 0) + m.value("unchanged", 0), 4) << m.dump();
+  EXPECT_GE(m.value("drawn", 0), 3) << m.dump();
+  for (const char* k : {"median_s", "p95_s", "max_s"}) EXPECT_GT(m.value(k, 0.0), 0.0) << k;
+  EXPECT_LE(m.value("median_s", 0.0), m.value("p95_s", 0.0));
+  EXPECT_LE(m.value("p95_s", 0.0), m.value("max_s", 0.0));
+  EXPECT_TRUE(read_json(dir / "after.json").value("modified", false)) << "the strokes are the user's now";
+}
+
+}  // namespace
+}  // namespace curvy
