@@ -122,6 +122,9 @@ int App::run(const StudioOptions& opt) {
       std::error_code ec;
       fs::create_directories(dir, ec);
       autosave_ = dir / "autosave.json";
+      recent_file_ = dir / "recent.txt";
+      load_recent();
+      save_recent();
       // Offered also when a model was given: until the answer, nothing overwrites it.
       offer_restore_ = fs::exists(autosave_, ec);
       autosaver_ = std::make_unique<AutosaveWriter>(autosave_);
@@ -218,12 +221,21 @@ void App::frame() {
   d.brush_radius = radius_mm_;
   d.brush_circle = doc_.brush_options().shape == BrushShape::Circle;
   d.brush_axis = cursor_ray_;
+  // The ring tells the tools apart: the colour the paint brush moves Q towards,
+  // light blue for erase (back to saliency), white for smooth.
+  if (tool_ == Tool::Paint) {
+    const Rgb c = ramp(value_);
+    d.brush_color = {0.35f + 0.65f * float(c[0]) / 255, 0.35f + 0.65f * float(c[1]) / 255, 0.35f + 0.65f * float(c[2]) / 255};
+  } else if (tool_ == Tool::Erase) {
+    d.brush_color = {0.55f, 0.8f, 1.0f};
+  }
   SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
   key.circle = d.brush_circle;
+  key.brush_tool = int(tool_) * 1000 + int(std::lround(value_ * 100));
   d.show_ghost = ghost_on_ && orientation_open_ && shown_ghost_ != nullptr;
   key.ghost = d.show_ghost ? shown_ghost_ : nullptr;
   if (!(key == rendered_)) {
@@ -337,12 +349,12 @@ void App::update_colors() {
     const std::vector<float> s = display_saliency(doc_.saliency(), sal_scale_, gamma_);
     for (size_t i = 0; i < n; ++i) c[i] = ramp(s[i]);
   } else if (view_ == ViewMode::NeedsSupport) {
-    // Faces that need support in this orientation, green as in the paper's Fig. 3.
+    // Faces that need support in this orientation, orange: green is the supports' colour.
     const std::vector<char> need = doc_.faces_needing_support();
     const auto& faces = doc_.placed_mesh().faces;
     for (size_t f = 0; f < faces.size(); ++f)
       if (need[f])
-        for (uint32_t v : faces[f]) c[v] = Rgb{60, 200, 80};
+        for (uint32_t v : faces[f]) c[v] = Rgb{240, 130, 40};
   }
   viewer_.set_colors(c);
   ++colors_serial_;
@@ -532,9 +544,11 @@ void App::open(const fs::path& path) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   project_path_ = ext == ".json" ? path : fs::path();
-  std::erase(recent_, path);
-  recent_.insert(recent_.begin(), path);
+  const fs::path abs = fs::absolute(path);
+  std::erase(recent_, abs);
+  recent_.insert(recent_.begin(), abs);
   if (recent_.size() > 8) recent_.resize(8);
+  save_recent();
 }
 
 void App::set_setting(const std::string& key, const std::string& value) { doc_.set_setting(key, value); }

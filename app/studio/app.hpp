@@ -233,6 +233,11 @@ class App {
   void autosave(double now);
   void draw_restore_dialog();
   void draw_unsaved_dialog();
+  /// Open recent survives the run: recent.txt beside the autosave.
+  void load_recent();
+  void save_recent() const;
+  /// Opens the file dialog for `purpose`, with the folder and file name to offer.
+  void ask_file(DialogPurpose purpose);
   void draw_notice();
   void draw_advice();
   void update_title();
@@ -269,6 +274,7 @@ class App {
     double cut = 0;
     const void* ghost = nullptr;
     bool circle = false;
+    int brush_tool = 0;  ///< tool and value: the ring's colour
     bool operator==(const SceneKey&) const = default;
   };
   SceneKey rendered_;
@@ -368,6 +374,7 @@ class App {
   std::string job_error_;
   std::vector<std::string> dropped_;
   std::vector<std::filesystem::path> recent_;
+  std::filesystem::path recent_file_;  ///< empty: not kept (no state folder)
 
   // autosave: painted work survives a crash or a forced quit
   std::filesystem::path autosave_;   ///< empty: off (scripted runs, unless CURVY_STUDIO_STATE_DIR is set)

@@ -25,7 +25,8 @@ void FileDialog::open(const std::string& title, std::vector<std::string> extensi
   visible_ = popup_pending_ = true;
   error_.clear();
   std::error_code ec;
-  fs::path dir = start.empty() ? fs::current_path(ec) : start;
+  // The folder of the last file chosen, as desktop dialogs remember it.
+  fs::path dir = !start.empty() ? start : !last_dir_.empty() ? last_dir_ : fs::current_path(ec);
   if (!fs::is_directory(dir, ec)) {
     path_text_ = dir.string();
     dir = dir.parent_path();
@@ -105,6 +106,7 @@ bool FileDialog::draw(fs::path& chosen) {
         done = false;
       } else {
         chosen = p;
+        last_dir_ = p.parent_path();
         visible_ = false;
         ImGui::CloseCurrentPopup();
       }

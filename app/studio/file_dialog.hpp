@@ -10,11 +10,14 @@ namespace curvy::studio {
 class FileDialog {
  public:
   /// Opens the dialog; `extensions` like {".stl", ".obj"} (empty: all files). `save` allows new names.
+  /// `start`: a folder, or a file whose name is offered; empty: the folder last chosen from.
   void open(const std::string& title, std::vector<std::string> extensions, bool save,
             const std::filesystem::path& start = {});
   /// Draws it (once a frame); returns true on the frame a file was chosen, set in `chosen`.
   bool draw(std::filesystem::path& chosen);
   bool visible() const { return visible_; }
+  const std::filesystem::path& last_dir() const { return last_dir_; }
+  void set_last_dir(std::filesystem::path d) { last_dir_ = std::move(d); }
   /// What the dialog is for (set by the caller with open()).
   int purpose = 0;
 
@@ -23,7 +26,7 @@ class FileDialog {
   std::string title_;
   std::vector<std::string> ext_;
   bool save_ = false, visible_ = false, popup_pending_ = false;
-  std::filesystem::path dir_;
+  std::filesystem::path dir_, last_dir_;
   std::string path_text_, error_;
   std::vector<std::filesystem::path> dirs_, files_;
 };

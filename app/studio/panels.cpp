@@ -43,13 +43,13 @@ void App::handle_shortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput || dialog_.visible()) return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) ask_file(kOpen);
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
-    dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+    ask_file(kSaveQuality);
   if (ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
-    dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+    ask_file(kSaveProject);
   if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E, false))
-    dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+    ask_file(kExportGcode);
   if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit();
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)) doc_.undo();
   if (ctrl && (ImGui::IsKeyPressed(GLFW_KEY_Y, true) || (shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)))) doc_.redo();
@@ -62,6 +62,23 @@ void App::handle_shortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_UP, true)) step_layer(+1);
   if (ImGui::IsKeyPressed(GLFW_KEY_DOWN, true)) step_layer(-1);
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) help_open_ = !help_open_;
+}
+
+void App::ask_file(DialogPurpose purpose) {
+  // Save dialogs offer the model's name with the right extension, in the folder last
+  // used (else the model's own), as desktop slicers do.
+  const fs::path model = project_path_.empty() ? doc_.model_path() : project_path_;
+  const fs::path dir = !dialog_.last_dir().empty() ? dialog_.last_dir() : model.parent_path();
+  auto offer = [&](const char* ext) { return model.empty() ? fs::path() : dir / (model.stem().string() + ext); };
+  switch (purpose) {
+    case kOpen: dialog_.open("Open model or project", kModelExt, false, dialog_.last_dir().empty() ? dir : fs::path()); break;
+    case kSaveQuality: dialog_.open("Save quality PLY", {".ply"}, true, offer("_quality.ply")); break;
+    case kSaveProject:
+      dialog_.open("Save project", {".json"}, true, project_path_.empty() ? offer(".json") : project_path_);
+      break;
+    case kExportGcode: dialog_.open("Export G-code", {".gcode"}, true, offer(".gcode")); break;
+  }
+  dialog_.purpose = purpose;
 }
 
 void App::step_layer(int delta) {
@@ -113,7 +130,7 @@ void App::draw_menu() {
   if (!ImGui::BeginMainMenuBar()) return;
   const bool model = doc_.has_model();
   if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) ask_file(kOpen);
     if (ImGui::BeginMenu("Open recent", !recent_.empty())) {
       for (const auto& r : recent_)
         if (ImGui::MenuItem(r.string().c_str())) guarded([&, r] { request_open(r); });
@@ -121,11 +138,11 @@ void App::draw_menu() {
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Save quality PLY...", "Ctrl+S", false, model))
-      dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+      ask_file(kSaveQuality);
     if (ImGui::MenuItem("Save project...", "Ctrl+Shift+S", false, model))
-      dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+      ask_file(kSaveProject);
     if (ImGui::MenuItem("Export G-code...", "Ctrl+E", false, doc_.preview() != nullptr))
-      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+      ask_file(kExportGcode);
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
@@ -278,7 +295,7 @@ void App::draw_tools_panel() {
     ImGui::SameLine();
     ImGui::RadioButton("planar face", &t, 5);
     tool_ = Tool(t);
-    if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle (deg)", &fill_angle_deg_, 1.0f, 90.0f, "%.0f");
+    if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle", &fill_angle_deg_, 1.0f, 90.0f, "%.0f deg");
     ImGui::SliderFloat("radius (mm)", &radius_mm_, 0.2f, 50.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
     ImGui::SliderFloat("value Q", &value_, 0.0f, 1.0f, "%.2f");
     ImGui::SliderFloat("strength", &strength_, 0.05f, 1.0f, "%.2f");
@@ -320,7 +337,7 @@ void App::draw_tools_panel() {
     const SupportPreview* pv = doc_.preview();
     ImGui::BeginDisabled(!pv || !pv->gcode);
     if (ImGui::Button("Export G-code... (Ctrl+E)", ImVec2(-1, 0)))
-      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+      ask_file(kExportGcode);
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(pv && pv->gcode ? "write the generated G-code to a file"
                                         : "generate supports first; the G-code is written when it finishes");
@@ -476,7 +493,7 @@ void App::draw_legend() {
   ImGui::SetNextWindowSize(size, ImGuiCond_Always);
   ImGui::Begin("Legend", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoInputs);
   if (view_ == ViewMode::NeedsSupport) {
-    ImGui::TextColored(ImVec4(0.24f, 0.78f, 0.31f, 1), "green: needs support");
+    ImGui::TextColored(ImVec4(0.94f, 0.51f, 0.16f, 1), "orange: needs support");
     ImGui::Text("overhang angle %.0f deg", doc_.settings().support.overhang_angle_deg);
   } else {
     const char* scale[] = {"linear", "gamma", "percentile"};

@@ -4,9 +4,12 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 
 #include "app.hpp"
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -43,8 +46,7 @@ void App::answer_unsaved(UnsavedAnswer a, const fs::path& path) {
     case UnsavedAnswer::Save: {
       const fs::path target = path.empty() ? project_path_ : path;
       if (target.empty()) {  // never saved: ask where, then go on
-        dialog_.open("Save project", {".json"}, true);
-        dialog_.purpose = kSaveProject;
+        ask_file(kSaveProject);
         save_then_continue_ = true;
         return;
       }
@@ -153,6 +155,28 @@ void App::accept_scale_offer(double scale) {
 void App::accept_y_up() {
   set_setting("model.up", "y");
   fit_view();
+}
+
+void App::load_recent() {
+  std::ifstream in(recent_file_);
+  std::vector<fs::path> files;
+  for (std::string line; std::getline(in, line) && files.size() < 8;)
+    if (!line.empty()) files.emplace_back(line);
+  // This run's files first (a model given on the command line), then the last run's.
+  for (const fs::path& f : files)
+    if (std::find(recent_.begin(), recent_.end(), f) == recent_.end() && recent_.size() < 8) recent_.push_back(f);
+  if (dialog_.last_dir().empty() && !recent_.empty()) dialog_.set_last_dir(recent_.front().parent_path());
+}
+
+void App::save_recent() const {
+  if (recent_file_.empty()) return;
+  try {
+    write_file_atomically(recent_file_, [&](std::ostream& out) {
+      for (const fs::path& f : recent_) out << f.string() << "\n";
+    });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "curvy-studio: cannot keep the recent files: %s\n", e.what());
+  }
 }
 
 std::array<int, 2> App::window_size() const {

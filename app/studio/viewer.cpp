@@ -42,6 +42,7 @@ uniform float u_clip_z;
 uniform vec4 u_plane;
 uniform vec4 u_brush;
 uniform vec4 u_brush_axis;  // w = 1: circle brush, xyz its axis (unit)
+uniform vec3 u_brush_color;  // the tool's: what a stroke will do
 out vec4 frag;
 void main() {
 #ifdef CLIP
@@ -59,8 +60,8 @@ void main() {
     if (u_brush_axis.w > 0.5) dv -= u_brush_axis.xyz * dot(dv, u_brush_axis.xyz);
     float r = length(dv);
     float w = 1.5 * fwidth(r);
-    if (abs(r - u_brush.w) < w) c = vec3(1.0);
-    else if (r < u_brush.w) c = mix(c, vec3(1.0), 0.18);
+    if (abs(r - u_brush.w) < w) c = u_brush_color;
+    else if (r < u_brush.w) c = mix(c, u_brush_color, 0.18);
   }
   frag = vec4(c, 1.0);
 })";
@@ -364,6 +365,8 @@ void Viewer::draw(const Camera& cam, int width, int height, double scene_radius,
     const Vec3d b = opt.brush_center;
     glUniform4f(glGetUniformLocation(prog, "u_brush"), float(b.x), float(b.y), float(b.z),
                 opt.brush_visible ? float(opt.brush_radius) : 0.0f);
+    glUniform3f(glGetUniformLocation(prog, "u_brush_color"), opt.brush_color[0], opt.brush_color[1],
+                opt.brush_color[2]);
     const Vec3d ax = normalized(opt.brush_axis);
     glUniform4f(glGetUniformLocation(prog, "u_brush_axis"), float(ax.x), float(ax.y), float(ax.z),
                 opt.brush_circle ? 1.0f : 0.0f);

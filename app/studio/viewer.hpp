@@ -4,6 +4,7 @@
 // headlight; the bed and build volume as lines; the toolpaths as coloured lines
 // ordered by layer, so a layer range is one draw call. The brush cursor and the
 // layer clip are uniforms, not geometry.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct DrawOptions {
   bool show_ghost = false;     ///< the candidate orientation (set_ghost), translucent
   bool brush_circle = false;   ///< the circle brush: a cylinder around brush_axis
   Vec3d brush_axis{0, 0, -1};  ///< the view ray's direction
+  std::array<float, 3> brush_color{1, 1, 1};  ///< the ring: the paint value's colour, blue-white to erase
 };
 
 class Viewer {

@@ -219,8 +219,11 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
       json{{"screenshot", (dir / "before.png").string()}},
       json{{"wait_file", (dir / "go").string()}},
       json{{"wait_frames", 5}},
-      json{{"input", false}},
       json{{"screenshot", (dir / "after.png").string()}},
+      // Then Ctrl+Q on the keyboard: the painting is unsaved, so the window asks first.
+      json{{"wait_file", (dir / "keyed").string()}},
+      json{{"wait_frames", 5}},
+      json{{"ui_state", {{"out", (dir / "ctrl_q.json").string()}}}},
   });
   const fs::path s = write_script(dir, script);
   std::string drag = "xdotool mousemove --window $wid " + std::to_string(kDragX0) + " " + std::to_string(kDragY) +
@@ -236,7 +239,10 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
                             // No window manager: the window is focused by hand, or the pointer, inside it
                             // since it was mapped, would reach ImGui only after the first click.
                             "xdotool windowfocus --sync $wid; " + drag + "; touch \"" +
-                            (dir / "go").string() + "\"; wait $pid";
+                            (dir / "go").string() + "\"; " + "i=0; while [ ! -f \"" + (dir / "after.png").string() +
+                            "\" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done; sleep 0.3; " +
+                            "xdotool key --window $wid ctrl+q; sleep 0.3; touch \"" + (dir / "keyed").string() +
+                            "\"; wait $pid";
   std::ofstream(dir / "drag.sh") << inner << "\n";
   const test::CliResult r = test::run_shell("ulimit -c 0; LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" sh \"" +
                                             (dir / "drag.sh").string() + "\" 2>&1");
@@ -259,6 +265,8 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   }
   EXPECT_GT(changed, total * 95 / 100) << "the band along the drag has gaps";
   EXPECT_LT(longest_gap, 6) << "a gap of " << longest_gap << " px in the painted band";
+  const json q = read_json(dir / "ctrl_q.json");
+  EXPECT_TRUE(q.value("unsaved_dialog", false)) << "Ctrl+Q with unsaved painting asks first: " << q.dump();
 }
 
 }  // namespace
