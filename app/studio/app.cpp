@@ -172,7 +172,7 @@ void App::frame() {
     dropped_.clear();
     guarded([&] { request_open(p); });
   }
-  poll_document(t);
+  poll_document();
   guarded([&] { sync_viewer(); });
   // The ω preview once the slider has rested 0.3 s; the layer view's fields once the layer slider has.
   if (omega_changed_ >= 0 && t - omega_changed_ > 0.3 && doc_.has_model() && doc_.can_start()) {
@@ -268,8 +268,7 @@ void App::auto_regenerate(double t) {
     guarded([&] { generate(); });
 }
 
-void App::poll_document(double now) {
-  (void)now;
+void App::poll_document() {
   if (restore_pending_ && !doc_.busy()) {
     restore_pending_ = false;
     fit_pending_ = true;
@@ -355,6 +354,14 @@ void App::update_colors() {
     for (size_t f = 0; f < faces.size(); ++f)
       if (need[f])
         for (uint32_t v : faces[f]) c[v] = Rgb{240, 130, 40};
+  }
+  if (!fill_faces_.empty()) {  // the fill tools' preview: half way to the value's colour
+    const Rgb v = ramp(value_);
+    const auto& faces = doc_.placed_mesh().faces;
+    for (uint32_t f : fill_faces_)
+      if (f < faces.size())
+        for (uint32_t i : faces[f])
+          for (size_t k = 0; k < 3; ++k) c[i][k] = uint8_t((int(c[i][k]) + int(v[k]) + 255) / 3);
   }
   viewer_.set_colors(c);
   ++colors_serial_;
@@ -462,6 +469,23 @@ void App::paint_along(double mx, double my) {
   last_paint_px_ = {mx, my};
 }
 
+void App::update_fill_preview() {
+  const bool fill = (tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_;
+  if (!fill) {
+    if (!fill_faces_.empty()) fill_faces_.clear(), colors_dirty_ = true;
+    fill_key_ = FillKey{};
+    return;
+  }
+  const FillKey key{cursor_face_, int(tool_), fill_angle_deg_, doc_.geometry_version()};
+  const double now = glfwGetTime();
+  // A flood over a large mesh takes a few ms: at most ten a second while the mouse moves.
+  if (key == fill_key_ || now - fill_at_ < 0.1) return;
+  fill_key_ = key;
+  fill_at_ = now;
+  fill_faces_ = doc_.fill_region(cursor_face_, tool_ == Tool::Planar, fill_angle_deg_);
+  colors_dirty_ = true;
+}
+
 void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   int w = 0, h = 0;
@@ -487,6 +511,7 @@ void App::handle_input() {
       cursor_ray_ = d;
     }
   }
+  update_fill_preview();
   if (!over_ui && !synthetic && io.MouseWheel != 0) {
     if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
     else if (io.KeyCtrl) cut_ = std::clamp(cut_ + 0.025 * io.MouseWheel, 0.0, 0.95);

@@ -162,6 +162,7 @@ class App {
   void fit_view();
   /// The clipping plane's position, 0 (off) .. 0.95 of the model's depth.
   void set_cut(double c) { cut_ = std::clamp(c, 0.0, 0.95); }
+  double cut() const { return cut_; }
   /// Asks for a PNG of the next complete frame.
   void request_screenshot(const std::filesystem::path& p);
   bool screenshot_pending() const { return !screenshot_path_.empty(); }
@@ -205,6 +206,8 @@ class App {
   std::optional<RayHit> pick_at(double x, double y, Vec3d& dir) const;
   /// A painting drag reached (mx, my): dabs from the last one to here.
   void paint_along(double mx, double my);
+  /// The fill tools' hover preview: the region a click would fill, tinted.
+  void update_fill_preview();
   void handle_shortcuts();
   void draw_menu();
   void draw_tools_panel();
@@ -244,8 +247,8 @@ class App {
   void notify(std::string message);
   /// Goes on with what the unsaved-changes dialog held back.
   void continue_pending();
-  /// Fits on one frame of the loop: a deferred restore, and a finished job's result.
-  void poll_document(double now);
+  /// Once a frame: starts a deferred restore, applies a finished job's result or reports its error.
+  void poll_document();
   /// "Regenerate after each change": starts a generation when the design changed.
   void auto_regenerate(double now);
 
@@ -365,6 +368,15 @@ class App {
   double stroke_ended_ = -1;
   double drawn_at_ = -1;  ///< when the last stroke's mouse-up came (glfwGetTime)
   std::optional<std::pair<double, double>> last_paint_px_;  ///< last dab's pointer position
+  std::vector<uint32_t> fill_faces_;  ///< the hover preview's faces
+  struct FillKey {
+    uint32_t face = ~0u;
+    int tool = -1;
+    float angle = 0;
+    uint64_t geometry = 0;
+    bool operator==(const FillKey&) const = default;
+  } fill_key_;
+  double fill_at_ = 0;  ///< when the preview was last computed
 
   // dialogs and errors
   std::string error_;

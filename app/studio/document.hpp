@@ -181,6 +181,12 @@ class Document {
   void fill_by_angle(uint32_t face, double max_angle_deg, float value);
   /// The planar face `face` belongs to (mechanical parts) gets Q = value.
   void fill_planar(uint32_t face, float value);
+  /// The faces fill_planar (planar) or fill_by_angle would fill from `face`, for the
+  /// hover preview; empty during a stroke.
+  std::vector<uint32_t> fill_region(uint32_t face, bool planar, double max_angle_deg) const {
+    if (!field_ || stroke_open_ || face >= placed_.faces.size()) return {};
+    return planar ? field_->planar_face(face) : field_->faces_by_angle(face, max_angle_deg);
+  }
   bool can_undo() const { return field_ && (field_->can_undo() || !rot_undo_.empty()); }
   bool can_redo() const { return field_ && (field_->can_redo() || !rot_redo_.empty()); }
   bool undo();

@@ -1,6 +1,8 @@
-// The checks a slicer makes on import (PrusaSlicer asks about inches and metres):
-// does the placed model fit the bed, and does its size look like a unit mistake.
+// Questions about the open model: the checks a slicer makes on import (PrusaSlicer
+// asks about inches and metres: does it fit the bed, does its size look like a unit
+// mistake), and the face nearest to a point (scripted picks).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "document.hpp"
@@ -47,6 +49,37 @@ void Document::check_placement(const std::string& placement_error) {
   std::string ext = model_path_.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   advice_.offer_y_up = settings_.model.up == "z" && (ext == ".obj" || ext == ".ply");
+}
+
+std::optional<uint32_t> Document::face_near(const Vec3d& p, double max_mm) const {
+  // Distance from p to each triangle: to its plane where p projects inside it, else to its nearest edge.
+  auto segment = [](const Vec3d& x, const Vec3d& a, const Vec3d& b) {
+    const Vec3d ab = b - a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(x - a, ab) / l2, 0.0, 1.0) : 0.0;
+    return norm(x - (a + ab * t));
+  };
+  std::optional<uint32_t> best;
+  double best_d = max_mm / mm_per_unit();
+  for (size_t f = 0; f < file_.faces.size(); ++f) {
+    const Vec3d& a = file_.vertices[file_.faces[f][0]];
+    const Vec3d& b = file_.vertices[file_.faces[f][1]];
+    const Vec3d& c = file_.vertices[file_.faces[f][2]];
+    const Vec3d n = cross(b - a, c - a);
+    const double n2 = dot(n, n);
+    if (!(n2 > 0)) continue;
+    const double plane = dot(p - a, n) / std::sqrt(n2);
+    if (std::fabs(plane) >= best_d) continue;
+    const Vec3d q = p - n * (dot(p - a, n) / n2);
+    const bool inside = dot(cross(b - a, q - a), n) >= 0 && dot(cross(c - b, q - b), n) >= 0 &&
+                        dot(cross(a - c, q - c), n) >= 0;
+    const double d = inside ? std::fabs(plane) : std::min({segment(p, a, b), segment(p, b, c), segment(p, c, a)});
+    if (d < best_d) {
+      best_d = d;
+      best = uint32_t(f);
+    }
+  }
+  return best;
 }
 
 }  // namespace curvy::studio

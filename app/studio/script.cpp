@@ -410,6 +410,7 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
                     {"scale_offers", offers},
                     {"offer_y_up", d.advice().offer_y_up},
                     {"window", {w, h}},
+                    {"cut", app.cut()},
                     {"model", d.model_path().string()},
                     {"scale", d.settings().model.scale},
                     {"up", d.settings().model.up},

@@ -220,7 +220,8 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
       json{{"wait_file", (dir / "go").string()}},
       json{{"wait_frames", 5}},
       json{{"screenshot", (dir / "after.png").string()}},
-      // Then Ctrl+Q on the keyboard: the painting is unsaved, so the window asks first.
+      // Then a value typed into the clipping-plane slider, and Ctrl+Q on the keyboard:
+      // the painting is unsaved, so the window asks first.
       json{{"wait_file", (dir / "keyed").string()}},
       json{{"wait_frames", 5}},
       json{{"ui_state", {{"out", (dir / "ctrl_q.json").string()}}}},
@@ -241,7 +242,9 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
                             "xdotool windowfocus --sync $wid; " + drag + "; touch \"" +
                             (dir / "go").string() + "\"; " + "i=0; while [ ! -f \"" + (dir / "after.png").string() +
                             "\" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done; sleep 0.3; " +
-                            "xdotool key --window $wid ctrl+q; sleep 0.3; touch \"" + (dir / "keyed").string() +
+                            "xdotool mousemove --window $wid 120 181 keydown ctrl click 1 keyup ctrl sleep 0.3 type 4534447; "
+                            "xdotool key Return; sleep 0.3; xdotool mousemove --window $wid 800 700 sleep 0.2; "
+                            "xdotool key ctrl+q; sleep 0.3; touch \"" + (dir / "keyed").string() +
                             "\"; wait $pid";
   std::ofstream(dir / "drag.sh") << inner << "\n";
   const test::CliResult r = test::run_shell("ulimit -c 0; LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" sh \"" +
@@ -267,6 +270,9 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   EXPECT_LT(longest_gap, 6) << "a gap of " << longest_gap << " px in the painted band";
   const json q = read_json(dir / "ctrl_q.json");
   EXPECT_TRUE(q.value("unsaved_dialog", false)) << "Ctrl+Q with unsaved painting asks first: " << q.dump();
+  // 4534447 typed into the clipping-plane slider (Ctrl+click) stays in its range.
+  EXPECT_GT(q.value("cut", -1.0), 0.0) << "the typed value did not reach the slider: " << q.dump();
+  EXPECT_LE(q.value("cut", 1.0), 0.95) << q.dump();
 }
 
 }  // namespace
