@@ -11,7 +11,9 @@ target_link_libraries(studio_tests PRIVATE curvy_test_support curvy_io curvy_gco
 target_compile_definitions(studio_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
 add_dependencies(studio_tests curvy-studio curvy)
 add_test(NAME studio_tests COMMAND studio_tests)
-set_tests_properties(studio_tests PROPERTIES TIMEOUT 600)
+# xvfb-run -a picks a free display by its lock files: two started at once can pick the
+# same one, so the Xvfb sessions run one binary at a time.
+set_tests_properties(studio_tests PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)
 
 # Work is never lost, settings per model, painting feel and live feedback: scripted
 # sessions (and an xdotool drag) in the real window.
@@ -21,4 +23,4 @@ target_link_libraries(studio_trust_tests PRIVATE curvy_test_support curvy_io cur
 target_compile_definitions(studio_trust_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
 add_dependencies(studio_trust_tests curvy-studio)
 add_test(NAME studio_trust_tests COMMAND studio_trust_tests)
-set_tests_properties(studio_trust_tests PROPERTIES TIMEOUT 600)
+set_tests_properties(studio_trust_tests PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)

@@ -115,8 +115,7 @@ class TrustSession : public ::testing::Test {
         state("too_big.json"),
         json{{"set", {{"model.scale", 1}, {"print.layer_height", 0.3}, {"print.first_layer_height", 0.3}}}},
         json{{"generate", {{"wait", false}}}},
-        json{{"wait_frames", 3}},
-        json{{"cancel", json::object()}},
+        json{{"cancel", json::object()}},  // the next frame: long before the castle is done
         json{{"wait_frames", 3}},
         state("cancelled.json"),
         paint,
@@ -242,9 +241,13 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
                             "xdotool windowfocus --sync $wid; " + drag + "; touch \"" +
                             (dir / "go").string() + "\"; " + "i=0; while [ ! -f \"" + (dir / "after.png").string() +
                             "\" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i+1)); done; sleep 0.3; " +
-                            "xdotool mousemove --window $wid 120 181 keydown ctrl click 1 keyup ctrl sleep 0.3 type 4534447; "
-                            "xdotool key Return; sleep 0.3; xdotool mousemove --window $wid 800 700 sleep 0.2; "
-                            "xdotool key ctrl+q; sleep 0.3; touch \"" + (dir / "keyed").string() +
+                            // Keys held over several frames: ImGui 1.86 reads key state once a frame, so a
+                            // press and release between two frames of a loaded machine would be lost.
+                            "xdotool mousemove --window $wid 120 181 sleep 0.2 keydown ctrl sleep 0.3 mousedown 1 "
+                            "sleep 0.3 mouseup 1 sleep 0.3 keyup ctrl sleep 0.3 type 4534447; "
+                            "xdotool keydown Return sleep 0.3 keyup Return sleep 0.3; "
+                            "xdotool mousemove --window $wid 800 700 sleep 0.3 keydown ctrl+q sleep 0.4 keyup ctrl+q; "
+                            "sleep 0.3; touch \"" + (dir / "keyed").string() +
                             "\"; wait $pid";
   std::ofstream(dir / "drag.sh") << inner << "\n";
   const test::CliResult r = test::run_shell("ulimit -c 0; LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" sh \"" +
@@ -271,8 +274,7 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   const json q = read_json(dir / "ctrl_q.json");
   EXPECT_TRUE(q.value("unsaved_dialog", false)) << "Ctrl+Q with unsaved painting asks first: " << q.dump();
   // 4534447 typed into the clipping-plane slider (Ctrl+click) stays in its range.
-  EXPECT_GT(q.value("cut", -1.0), 0.0) << "the typed value did not reach the slider: " << q.dump();
-  EXPECT_LE(q.value("cut", 1.0), 0.95) << q.dump();
+  EXPECT_NEAR(q.value("cut", -1.0), 0.95, 1e-6) << "the typed value is clamped to the slider's end: " << q.dump();
 }
 
 }  // namespace
