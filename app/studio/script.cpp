@@ -26,7 +26,7 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
                           "dismiss_error", "quit", "close_window", "unsaved", "ui_state", "cancel",
-                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer", "brush"};
+                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer", "brush", "pointer"};
 
 /// Relative paths are taken from the script's folder, so a script can travel with its files.
 fs::path path_arg(const json& a, const std::string& name, const fs::path& base) {
@@ -411,6 +411,7 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
                     {"offer_y_up", d.advice().offer_y_up},
                     {"window", {w, h}},
                     {"cut", app.cut()},
+                    {"stroke_open", d.stroke_open()},
                     {"model", d.model_path().string()},
                     {"scale", d.settings().model.scale},
                     {"up", d.settings().model.up},
@@ -432,6 +433,12 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
   } else if (name == "wait_seconds") {
     wait_until_ = app.now() + (arg.is_number() ? arg.get<double>() : 1.0);
     wait_ = Wait::Seconds;
+  } else if (name == "pointer") {
+    // {"x": PX, "y": PX, "down": true}: the synthetic mouse (window pixels), as the real one
+    // moves and presses; {"release": true} gives the mouse back.
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "pointer takes {\"x\": PX, \"y\": PX, \"down\": true}");
+    if (arg.value("release", false)) app.set_pointer(std::nullopt);
+    else app.set_pointer(App::Pointer{arg.value("x", 0.0), arg.value("y", 0.0), arg.value("down", false)});
   } else if (name == "brush") {
     // {"radius": MM, "value": Q, "strength": S}: the tools panel's paint brush.
     if (!arg.is_object()) throw Error(ErrorKind::BadInput, "brush takes {\"radius\": MM, \"value\": Q, \"strength\": S}");

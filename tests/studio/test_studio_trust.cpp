@@ -28,8 +28,9 @@ fs::path model(const char* name) { return test::shared_models_dir() / name; }
 #define SKIP_WITHOUT_XVFB() \
   if (!test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)"
 
-// A stroke, then `kill -9`; the state folder is copied for each restart, since a
-// restart that restores and exits cleanly removes the autosave.
+// A stroke, autosaved; then the next stroke begins (the mouse held down on the model)
+// and the app gets `kill -9` mid-stroke. The state folder is copied for each restart,
+// since a restart that restores and exits cleanly removes the autosave.
 class CrashRecovery : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -42,6 +43,13 @@ class CrashRecovery : public ::testing::Test {
         json{{"paint", {{"points", {{30, 0, 60}, {35, 0, 70}}}, {"radius", 30}, {"value", 1.0}}}},
         json{{"save_quality", (dir_ / "painted.ply").string()}},
         json{{"wait_autosave", json::object()}},
+        json{{"pointer", {{"x", 810}, {"y", 420}, {"down", false}}}},
+        json{{"wait_frames", 2}},
+        json{{"pointer", {{"x", 810}, {"y", 420}, {"down", true}}}},
+        json{{"wait_frames", 3}},
+        json{{"pointer", {{"x", 830}, {"y", 430}, {"down", true}}}},
+        json{{"wait_frames", 3}},
+        json{{"ui_state", {{"out", (dir_ / "mid_stroke.json").string()}}}},
         json{{"crash", "kill"}},
     });
     crashed_ = run_studio(write_script(dir_, crash), "CURVY_STUDIO_STATE_DIR=\"" + state.string() + "\"");
@@ -69,15 +77,17 @@ class CrashRecovery : public ::testing::Test {
   static inline uintmax_t autosave_bytes_ = 0;
 };
 
-TEST_F(CrashRecovery, PaintingComesBackWithAndWithoutAModelArgument) {
+TEST_F(CrashRecovery, KillMidStrokeKeepsTheFinishedStrokeWithAndWithoutAModelArgument) {
   EXPECT_NE(crashed_.code, 0) << crashed_.out;
   ASSERT_GT(autosave_bytes_, 0u) << crashed_.out;
+  EXPECT_TRUE(read_json(dir_ / "mid_stroke.json").value("stroke_open", false)) << "killed mid-stroke";
   const std::vector<float> painted = load_mesh(dir_ / "painted.ply").quality;
   ASSERT_FALSE(painted.empty());
   for (const char* tag : {"plain", "model"}) {
     const test::CliResult& r = std::string(tag) == "plain" ? plain_ : with_model_;
     ASSERT_EQ(r.code, 0) << tag << ": " << r.out;
     EXPECT_TRUE(read_json(dir_ / tag / "offer.json").value("restore_offered", false)) << tag;
+    // The finished stroke is back; the one open at the kill was never complete work.
     EXPECT_EQ(load_mesh(dir_ / tag / "restored.ply").quality, painted) << tag << ": the painting is back";
     const json after = read_json(dir_ / tag / "after.json");
     EXPECT_TRUE(after.value("modified", false)) << tag << ": restored work is not saved yet";
