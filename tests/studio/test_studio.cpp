@@ -2,7 +2,6 @@
 // (open the bunny, paint a stroke, undo, redo, generate supports, scrub to a
 // layer, export, screenshots, fps), then checks of what it wrote, parsed back.
 #include <gtest/gtest.h>
-#include <stb/stb_image.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "curvy/pipeline/options.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/settings/schema.hpp"
+#include "studio_harness.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -25,41 +25,12 @@ using nlohmann::json;
 namespace curvy {
 namespace {
 
-bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
-
-/// Runs the Studio with `script` under Xvfb; exit code and output (stderr merged).
-test::CliResult run_studio(const fs::path& script, const std::string& env = "") {
-  const std::string cmd = "ulimit -c 0; " + env + " LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" \"" +
-                          std::string(CURVY_STUDIO_PATH) + "\" --script \"" + script.string() + "\" 2>&1";
-  test::CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-fs::path write_script(const fs::path& dir, const json& actions) {
-  const fs::path p = dir / "script.json";
-  std::ofstream(p) << actions.dump(2);
-  return p;
-}
-
-struct Png {
-  int w = 0, h = 0;
-  std::vector<uint8_t> rgb;
-};
-Png read_png(const fs::path& p) {
-  Png out;
-  int n = 0;
-  unsigned char* px = stbi_load(p.string().c_str(), &out.w, &out.h, &n, 3);
-  if (px) out.rgb.assign(px, px + size_t(out.w) * size_t(out.h) * 3);
-  stbi_image_free(px);
-  return out;
-}
+using test::have_xvfb;
+using test::Png;
+using test::read_json;
+using test::read_png;
+using test::run_studio;
+using test::write_script;
 
 // The session every test below reads.
 constexpr double kScale = 25;      // bunny file units -> mm (39 mm tall)
@@ -215,11 +186,6 @@ TEST_F(StudioSession, ProjectAndFpsFilesAreWritten) {
   const json fps = json::parse(f);
   EXPECT_GT(fps.at("fps").get<double>(), 0.0);
   EXPECT_GT(fps.at("frames").get<long>(), 0);
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
 }
 
 TEST_F(StudioSession, StatsCompareCurvyWithTheZigzagBaseline) {
