@@ -23,6 +23,7 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 add_library(curvy_studio_core STATIC
   document.cpp
   document_orient.cpp
+  document_advice.cpp
   autosave.cpp
   rotation.cpp
   colormap.cpp
@@ -42,6 +43,8 @@ add_executable(curvy-studio
   script.cpp
   script_orient.cpp
   orient_panel.cpp
+  unsaved.cpp
+  measure.cpp
 )
 target_link_libraries(curvy-studio PRIVATE curvy_studio_core curvy_imgui_backends curvy_flags
   CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -27,6 +27,12 @@ void drop_callback(GLFWwindow* w, int count, const char** paths) {
   for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
 }
 
+void close_callback(GLFWwindow* w) {
+  // The window stays until the unsaved-changes question is answered (request_quit).
+  glfwSetWindowShouldClose(w, GLFW_FALSE);
+  static_cast<App*>(glfwGetWindowUserPointer(w))->request_quit();
+}
+
 namespace {
 double cpu_seconds() {
   timespec t{};
@@ -74,6 +80,8 @@ int App::run(const StudioOptions& opt) {
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
+  glfwSetWindowCloseCallback(window_, close_callback);
+  doc_.set_wake([] { glfwPostEmptyEvent(); });  // thread-safe: the worker ends the frame wait
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
@@ -114,13 +122,26 @@ int App::run(const StudioOptions& opt) {
       std::error_code ec;
       fs::create_directories(dir, ec);
       autosave_ = dir / "autosave.json";
-      offer_restore_ = fs::exists(autosave_, ec) && opt.model.empty();
+      recent_file_ = dir / "recent.txt";
+      load_recent();
+      save_recent();
+      // Offered also when a model was given: until the answer, nothing overwrites it.
+      offer_restore_ = fs::exists(autosave_, ec);
       autosaver_ = std::make_unique<AutosaveWriter>(autosave_);
     }
   }
   last_frame_time_ = glfwGetTime();
   while (!quit_ && !glfwWindowShouldClose(window_)) {
+    const double start = glfwGetTime();
     frame();
+    // Without vsync (Xvfb, some drivers) the loop would spin at thousands of frames a
+    // second and take the cores the worker generates on: full rate while the user drags
+    // or a measurement runs, less while a job runs or nothing moves. Input, and the
+    // worker's results (Document's wake), end the wait at once.
+    const bool live = drag_ != Drag::None || fps_until_ >= 0 || pointer_.has_value() || !screenshot_path_.empty();
+    const double fps = live ? kMaxFps : doc_.busy() ? kBusyFps : kIdleFps;
+    const double left = 1.0 / fps - (glfwGetTime() - start);
+    if (left > 0) glfwWaitEventsTimeout(left);
     if (script_ && script_->finished()) {
       code = script_->exit_code();
       quit_ = true;
@@ -149,25 +170,10 @@ void App::frame() {
   if (!dropped_.empty()) {
     const std::string p = dropped_.front();
     dropped_.clear();
-    guarded([&] { open(p); });
+    guarded([&] { request_open(p); });
   }
-  const std::string err = doc_.poll();
-  if (!err.empty()) {
-    job_error_ = err;
-    auto_generate_ = false;  // no retry loop on a failing design; the dialog says why
-    if (!script_) show_error(err);
-  }
+  poll_document();
   guarded([&] { sync_viewer(); });
-  // Debounced regeneration: half a second after the last change, when nothing runs
-  // and no stroke is open; on the worker (start_generate), and after a stroke the
-  // Session re-runs only the support pattern, so it is cheap.
-  if (doc_.quality_version() != seen_quality_) {
-    seen_quality_ = doc_.quality_version();
-    last_change_ = t;
-  }
-  if (auto_generate_ && !script_ && drag_ != Drag::Paint && doc_.has_model() && doc_.can_start() &&
-      (doc_.preview() == nullptr || doc_.preview_stale()) && t - last_change_ > 0.5)
-    guarded([&] { generate(); });
   // The ω preview once the slider has rested 0.3 s; the layer view's fields once the layer slider has.
   if (omega_changed_ >= 0 && t - omega_changed_ > 0.3 && doc_.has_model() && doc_.can_start()) {
     omega_changed_ = -1;
@@ -187,6 +193,8 @@ void App::frame() {
     handle_shortcuts();
     handle_input();
   });
+  auto_regenerate(t);
+  update_title();  // what a script reads this frame
   if (script_) script_->step(*this);
   fps_frame(dt);
   autosave(t);
@@ -213,12 +221,21 @@ void App::frame() {
   d.brush_radius = radius_mm_;
   d.brush_circle = doc_.brush_options().shape == BrushShape::Circle;
   d.brush_axis = cursor_ray_;
+  // The ring tells the tools apart: the colour the paint brush moves Q towards,
+  // light blue for erase (back to saliency), white for smooth.
+  if (tool_ == Tool::Paint) {
+    const Rgb c = ramp(value_);
+    d.brush_color = {0.35f + 0.65f * float(c[0]) / 255, 0.35f + 0.65f * float(c[1]) / 255, 0.35f + 0.65f * float(c[2]) / 255};
+  } else if (tool_ == Tool::Erase) {
+    d.brush_color = {0.55f, 0.8f, 1.0f};
+  }
   SceneKey key{cam_.target.x, cam_.target.y, cam_.target.z, cam_.yaw, cam_.pitch, cam_.distance,
                      d.brush_center.x, d.brush_center.y, d.brush_center.z, d.brush_visible ? d.brush_radius : 0.0,
                      d.clip_z, w, h, d.max_layer, d.viewport_x, colors_serial_, shown_geometry_, paths_serial_,
                      d.show_model, d.show_paths, d.brush_visible};
   key.cut = cut_;
   key.circle = d.brush_circle;
+  key.brush_tool = int(tool_) * 1000 + int(std::lround(value_ * 100));
   d.show_ghost = ghost_on_ && orientation_open_ && shown_ghost_ != nullptr;
   key.ghost = d.show_ghost ? shown_ghost_ : nullptr;
   if (!(key == rendered_)) {
@@ -229,6 +246,55 @@ void App::frame() {
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (!screenshot_path_.empty() && --screenshot_wait_ <= 0) capture_screenshot();
   glfwSwapBuffers(window_);
+  const uint64_t drawn = shown_preview_ ? shown_preview_->quality_version : 0;
+  if (drawn != drawn_quality_) drawn_at_ = glfwGetTime();
+  drawn_quality_ = drawn;
+  update_title();
+}
+
+void App::auto_regenerate(double t) {
+  // Regeneration after a change, when no stroke is open: on the worker (start_generate),
+  // and after a stroke the Session re-runs only the support layers it reaches. A stroke
+  // regenerates at once, in the frame of its mouse-up (the feedback a designer waits
+  // for); typed settings after a short rest, so a run of edits costs one generation.
+  if (doc_.quality_version() != seen_quality_) {
+    seen_quality_ = doc_.quality_version();
+    last_change_ = t;
+  }
+  const SupportPreview* p = doc_.preview();
+  const double rest = p && p->quality_version != doc_.quality_version() ? 0.0 : 0.5;
+  if (auto_generate_ && drag_ != Drag::Paint && !doc_.stroke_open() && doc_.has_model() &&
+      doc_.can_start(JobKind::Generate) && (p == nullptr || doc_.preview_stale()) && t - last_change_ >= rest)
+    guarded([&] { generate(); });
+}
+
+void App::poll_document() {
+  if (restore_pending_ && !doc_.busy()) {
+    restore_pending_ = false;
+    fit_pending_ = true;
+    project_path_.clear();  // Save asks where: the autosave is no project of the user's
+    guarded([&] { doc_.start_open(autosave_, true); });
+  }
+  const std::string err = doc_.poll();
+  const bool cancelled_by_user = user_cancelled_;
+  if (!doc_.busy()) user_cancelled_ = false;
+  if (err.empty()) return;
+  if (cancelled_by_user && err.size() >= 9 && err.compare(err.size() - 9, 9, "cancelled") == 0) {
+    if (!restore_pending_) notify(err);  // what the user asked for: a notice, not an error
+    auto_generate_ = false;
+    return;
+  }
+  job_error_ = err;
+  auto_generate_ = false;  // no retry loop on a failing design; the dialog says why
+  show_error(err);
+}
+
+double App::now() const { return glfwGetTime(); }
+
+void App::cancel_job() {
+  if (!doc_.busy()) return;
+  user_cancelled_ = true;
+  doc_.cancel();
 }
 
 void App::sync_viewer() {
@@ -282,12 +348,20 @@ void App::update_colors() {
     const std::vector<float> s = display_saliency(doc_.saliency(), sal_scale_, gamma_);
     for (size_t i = 0; i < n; ++i) c[i] = ramp(s[i]);
   } else if (view_ == ViewMode::NeedsSupport) {
-    // Faces that need support in this orientation, green as in the paper's Fig. 3.
+    // Faces that need support in this orientation, orange: green is the supports' colour.
     const std::vector<char> need = doc_.faces_needing_support();
     const auto& faces = doc_.placed_mesh().faces;
     for (size_t f = 0; f < faces.size(); ++f)
       if (need[f])
-        for (uint32_t v : faces[f]) c[v] = Rgb{60, 200, 80};
+        for (uint32_t v : faces[f]) c[v] = Rgb{240, 130, 40};
+  }
+  if (!fill_faces_.empty()) {  // the fill tools' preview: half way to the value's colour
+    const Rgb v = ramp(value_);
+    const auto& faces = doc_.placed_mesh().faces;
+    for (uint32_t f : fill_faces_)
+      if (f < faces.size())
+        for (uint32_t i : faces[f])
+          for (size_t k = 0; k < 3; ++k) c[i][k] = uint8_t((int(c[i][k]) + int(v[k]) + 255) / 3);
   }
   viewer_.set_colors(c);
   ++colors_serial_;
@@ -321,7 +395,9 @@ void App::answer_restore(bool restore) {
   if (!offer_restore_) throw Error(ErrorKind::BadInput, "restore: no autosave is offered (the last run closed cleanly)");
   offer_restore_ = false;
   if (restore) {
-    open(autosave_);
+    // The model given on the command line may still be loading: the autosave follows it.
+    if (doc_.busy() && !doc_.can_start()) cancel_job();
+    restore_pending_ = true;
   } else if (autosaver_) {
     autosaver_->remove();
   }
@@ -346,26 +422,88 @@ void App::set_saliency_scale(SaliencyScale s, float gamma) {
 
 // ---------------------------------------------------------------- input
 
+std::optional<RayHit> App::pick_at(double x, double y, Vec3d& dir) const {
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  if (!doc_.has_model() || w <= 0 || h <= 0 || x < kPanelWidth || y < 0) return std::nullopt;
+  Vec3d o;
+  cam_.ray(x - kPanelWidth, y, w - kPanelWidth, h, o, dir);
+  double t_min = 0;  // the brush reaches the surface behind the clipping plane only
+  if (cut_ > 0) {
+    Vec3d n;
+    double pd = 0;
+    clip_plane(n, pd);
+    if (dot(n, dir) > 1e-9) t_min = std::max(0.0, (pd - dot(n, o)) / dot(n, dir));
+  }
+  return doc_.pick(o, dir, t_min);
+}
+
+void App::paint_along(double mx, double my) {
+  if (!cursor_hit_) {
+    last_paint_px_.reset();  // off the model: the stroke goes on where it comes back
+    return;
+  }
+  // Dabs a quarter radius apart along the drag, whatever the frame rate: the segment
+  // from the last dab's pointer position is sampled in the window and picked again,
+  // so a fast drag paints a band on the surface as seen, not dots at the mouse events.
+  const double spacing = 0.25 * radius_mm_;
+  if (last_dab_ && norm(cursor_ - *last_dab_) <= spacing) return;
+  const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
+                         : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
+  if (last_dab_ && last_paint_px_) {
+    constexpr int kMaxDabs = 160;  // a jump across the whole model stays one frame's work
+    const int steps = std::min(kMaxDabs, int(std::ceil(norm(cursor_ - *last_dab_) / spacing)));
+    const auto [x0, y0] = *last_paint_px_;
+    for (int k = 1; k < steps; ++k) {
+      const double t = double(k) / steps;
+      Vec3d dir;
+      if (const auto hit = pick_at(x0 + t * (mx - x0), y0 + t * (my - y0), dir)) {
+        doc_.brush_options().view_dir = dir;
+        doc_.dab(doc_.file_point(*hit), radius_mm_, value_, strength_, mode);
+      }
+    }
+  }
+  doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
+  doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
+  last_dab_ = cursor_;
+  last_paint_px_ = {mx, my};
+}
+
+void App::update_fill_preview() {
+  const bool fill = (tool_ == Tool::Fill || tool_ == Tool::Planar) && cursor_hit_;
+  if (!fill) {
+    if (!fill_faces_.empty()) fill_faces_.clear(), colors_dirty_ = true;
+    fill_key_ = FillKey{};
+    return;
+  }
+  const FillKey key{cursor_face_, int(tool_), fill_angle_deg_, doc_.geometry_version()};
+  const double now = glfwGetTime();
+  // A flood over a large mesh takes a few ms: at most ten a second while the mouse moves.
+  if (key == fill_key_ || now - fill_at_ < 0.1) return;
+  fill_key_ = key;
+  fill_at_ = now;
+  fill_faces_ = doc_.fill_region(cursor_face_, tool_ == Tool::Planar, fill_angle_deg_);
+  colors_dirty_ = true;
+}
+
 void App::handle_input() {
   ImGuiIO& io = ImGui::GetIO();
   int w = 0, h = 0;
   glfwGetWindowSize(window_, &w, &h);
-  const double mx = io.MousePos.x, my = io.MousePos.y;
-  const bool over_ui = io.WantCaptureMouse;
+  // A script's synthetic pointer stands in for the mouse (measure_strokes, drags).
+  const bool synthetic = pointer_.has_value();
+  const double mx = synthetic ? pointer_->x : io.MousePos.x, my = synthetic ? pointer_->y : io.MousePos.y;
+  const bool over_ui = synthetic ? mx < kPanelWidth : io.WantCaptureMouse;
+  const bool down0 = synthetic ? pointer_->down : ImGui::IsMouseDown(0);
+  const bool clicked0 = synthetic ? pointer_->down && !pointer_was_down_ : ImGui::IsMouseClicked(0);
+  const bool other_down = !synthetic && (ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2));
+  pointer_was_down_ = synthetic && pointer_->down;
 
   cursor_hit_ = false;
-  if (script_ && !script_input_) return;  // a scripted run has no user at the mouse
-  if (doc_.has_model() && !over_ui && w > 0 && h > 0 && mx >= 0 && my >= 0) {
-    Vec3d o, d;
-    cam_.ray(mx - kPanelWidth, my, w - kPanelWidth, h, o, d);
-    double t_min = 0;  // the brush reaches the surface behind the clipping plane only
-    if (cut_ > 0) {
-      Vec3d n;
-      double pd = 0;
-      clip_plane(n, pd);
-      if (dot(n, d) > 1e-9) t_min = std::max(0.0, (pd - dot(n, o)) / dot(n, d));
-    }
-    if (const auto hit = doc_.pick(o, d, t_min)) {
+  if (script_ && !script_input_ && !synthetic) return;  // a scripted run has no user at the mouse
+  if (!over_ui) {
+    Vec3d d;
+    if (const auto hit = pick_at(mx, my, d)) {
       cursor_hit_ = true;
       cursor_ = hit->point;
       cursor_file_ = doc_.file_point(*hit);
@@ -373,15 +511,16 @@ void App::handle_input() {
       cursor_ray_ = d;
     }
   }
-  if (!over_ui && io.MouseWheel != 0) {
+  update_fill_preview();
+  if (!over_ui && !synthetic && io.MouseWheel != 0) {
     if (io.KeyAlt) radius_mm_ = std::clamp(radius_mm_ * std::pow(1.1f, io.MouseWheel), 0.2f, 50.0f);
     else if (io.KeyCtrl) cut_ = std::clamp(cut_ + 0.025 * io.MouseWheel, 0.0, 0.95);
     else cam_.zoom(io.MouseWheel);
   }
   const bool painting_tool = tool_ == Tool::Paint || tool_ == Tool::Erase || tool_ == Tool::Smooth;
   if (drag_ == Drag::None && !over_ui) {
-    if (ImGui::IsMouseClicked(0)) {
-      if (io.KeyShift) drag_ = Drag::Pan;
+    if (clicked0) {
+      if (io.KeyShift && !synthetic) drag_ = Drag::Pan;
       else if (tool_ == Tool::LayFlat && cursor_hit_) {
         const uint32_t face = cursor_face_;
         tool_ = Tool::Orbit;
@@ -397,8 +536,9 @@ void App::handle_input() {
         drag_ = Drag::Paint;
         doc_.begin_stroke();
         last_dab_.reset();
+        last_paint_px_.reset();
       } else drag_ = Drag::Orbit;
-    } else if (ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2)) {
+    } else if (!synthetic && (ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2))) {
       drag_ = ImGui::IsMouseClicked(2) && !io.KeyShift ? Drag::Orbit : Drag::Pan;
     }
     last_x_ = mx;
@@ -410,20 +550,14 @@ void App::handle_input() {
   switch (drag_) {
     case Drag::Orbit: cam_.orbit(dx, dy); break;
     case Drag::Pan: cam_.pan(dx, dy, h); break;
-    case Drag::Paint:
-      // Dabs along the drag, a fraction of the radius apart, so a fast stroke has no gaps.
-      if (cursor_hit_ && (!last_dab_ || norm(cursor_ - *last_dab_) > 0.25 * radius_mm_)) {
-        const BrushMode mode = tool_ == Tool::Erase ? BrushMode::Erase
-                               : tool_ == Tool::Smooth ? BrushMode::Smooth : BrushMode::Paint;
-        doc_.brush_options().view_dir = cursor_ray_;  // the circle brush looks along the pick ray
-        doc_.dab(cursor_file_, radius_mm_, value_, strength_, mode);
-        last_dab_ = cursor_;
-      }
-      break;
+    case Drag::Paint: paint_along(mx, my); break;
     case Drag::None: break;
   }
-  if (drag_ != Drag::None && !ImGui::IsMouseDown(0) && !ImGui::IsMouseDown(1) && !ImGui::IsMouseDown(2)) {
-    if (drag_ == Drag::Paint) doc_.end_stroke();
+  if (drag_ != Drag::None && !down0 && !other_down) {
+    if (drag_ == Drag::Paint) {
+      doc_.end_stroke();
+      stroke_ended_ = glfwGetTime();
+    }
     drag_ = Drag::None;
   }
 }
@@ -433,9 +567,14 @@ void App::handle_input() {
 void App::open(const fs::path& path) {
   doc_.start_open(path);
   fit_pending_ = true;
-  std::erase(recent_, path);
-  recent_.insert(recent_.begin(), path);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  project_path_ = ext == ".json" ? path : fs::path();
+  const fs::path abs = fs::absolute(path);
+  std::erase(recent_, abs);
+  recent_.insert(recent_.begin(), abs);
   if (recent_.size() > 8) recent_.resize(8);
+  save_recent();
 }
 
 void App::set_setting(const std::string& key, const std::string& value) { doc_.set_setting(key, value); }
@@ -456,8 +595,16 @@ void App::redo() {
   if (!doc_.redo()) throw Error(ErrorKind::BadInput, "nothing to redo");
 }
 void App::reset_to_saliency() { doc_.reset_to_saliency(); }
-void App::save_quality(const fs::path& p) { doc_.save_quality(p); }
-void App::save_project(const fs::path& p) { doc_.save_project(p); }
+void App::save_quality(const fs::path& p) {
+  doc_.save_quality(p);
+  notify("saved the quality field to " + p.filename().string());
+}
+void App::save_project(const fs::path& p) {
+  doc_.save_project(p);
+  doc_.mark_saved();
+  project_path_ = p;
+  notify("saved the project " + p.filename().string());
+}
 void App::export_gcode(const fs::path& p) {
   doc_.export_gcode(p);
   const SupportPreview* v = doc_.preview();
@@ -465,6 +612,7 @@ void App::export_gcode(const fs::path& p) {
   std::snprintf(line, sizeof line, "exported %s: %zu layers, %.1f g, %.0f min", p.filename().string().c_str(),
                 v ? v->gcode->stats.layers : 0, v ? v->filament_g : 0.0, v ? v->print_time_s / 60 : 0.0);
   exported_ = line;
+  notify(line);
 }
 void App::optimize_orientation() { doc_.start_orient(); }
 void App::generate() { doc_.start_generate(); }

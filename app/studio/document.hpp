@@ -78,6 +78,15 @@ struct SupportPreview {
   std::vector<std::string> messages;
   /// The Session's run counters (Session::runs) after this generation: which steps it re-ran.
   std::array<size_t, kSteps> step_runs{};
+  uint64_t quality_version = 0;  ///< Document::quality_version() of the Q it was generated from
+};
+
+/// What the Studio tells a user about a freshly placed model (PrusaSlicer's import checks).
+struct ModelAdvice {
+  std::string fit_warning;      ///< "" or why the model does not fit the bed, and by how much
+  std::string scale_hint;       ///< "" or why the size looks wrong (a file without units, tiny)
+  std::vector<std::pair<std::string, double>> scale_offers;  ///< button label, model.scale to set
+  bool offer_y_up = false;      ///< a graphics format (OBJ, PLY) still placed Z-up
 };
 
 /// How a dab reaches the surface, besides radius, value and strength (the tools panel).
@@ -108,8 +117,20 @@ class Document {
   void set_setting(const std::string& key, const std::string& value);
 
   // --- files ---
-  /// Starts loading a mesh (STL/OBJ/PLY/3MF) or a project (.json) on the worker.
-  void start_open(const std::filesystem::path& path);
+  /// Starts loading a mesh (STL/OBJ/PLY/3MF) or a project (.json) on the worker. A mesh
+  /// gets the scale, up axis and rotation the first model opened got (each model its own;
+  /// a 3MF's unit is applied by the reader). `unsaved`: the result counts as modified
+  /// (a restored autosave).
+  void start_open(const std::filesystem::path& path, bool unsaved = false);
+  /// Work a save would keep: strokes, rotations or settings since the open or the last save.
+  bool modified() const {
+    return field_ && (quality_version_ != saved_quality_ || geometry_version_ != saved_geometry_ ||
+                      settings_version_ != saved_settings_);
+  }
+  /// The current state is saved (a project written).
+  void mark_saved();
+  /// The checks of the current placement (bed fit, a suspicious size).
+  const ModelAdvice& advice() const { return advice_; }
   bool has_model() const { return field_ != nullptr; }
   const std::filesystem::path& model_path() const { return model_path_; }
   /// The model in the file's coordinates with Q as a per-vertex `quality` (binary PLY, atomic).
@@ -162,6 +183,12 @@ class Document {
   void fill_by_angle(uint32_t face, double max_angle_deg, float value);
   /// The planar face `face` belongs to (mechanical parts) gets Q = value.
   void fill_planar(uint32_t face, float value);
+  /// The faces fill_planar (planar) or fill_by_angle would fill from `face`, for the
+  /// hover preview; empty during a stroke.
+  std::vector<uint32_t> fill_region(uint32_t face, bool planar, double max_angle_deg) const {
+    if (!field_ || stroke_open_ || face >= placed_.faces.size()) return {};
+    return planar ? field_->planar_face(face) : field_->faces_by_angle(face, max_angle_deg);
+  }
   bool can_undo() const { return field_ && (field_->can_undo() || !rot_undo_.empty()); }
   bool can_redo() const { return field_ && (field_->can_redo() || !rot_redo_.empty()); }
   bool undo();
@@ -228,8 +255,11 @@ class Document {
   void start_generate();
   void cancel();
   bool busy() const;
-  /// No job runs, or only a preview that a new job cancels.
-  bool can_start() const { return !busy() || preemptible(status().kind); }
+  /// No job runs, or only a preview that a new job cancels. A generation whose paths are
+  /// shown gives way to the next generation too (its G-code and figures would be stale).
+  bool can_start(JobKind next = JobKind::None) const {
+    return !busy() || preemptible(status().kind) || (next == JobKind::Generate && generate_yields_);
+  }
   JobStatus status() const;
   /// Called once a frame by the UI thread: applies a finished job. Returns the
   /// error of a failed job ("" for none; cancelled jobs report "cancelled").
@@ -240,6 +270,8 @@ class Document {
   /// Costs of eq. 2 before and after the last optimisation (-1 when none).
   double orient_cost_before() const { return orient_before_; }
   double orient_cost_after() const { return orient_after_; }
+  /// Called from the worker when it has something for poll() (the UI may be waiting for events).
+  void set_wake(std::function<void()> wake) { wake_ = std::move(wake); }
   /// Informational lines for the log panel (repairs, orientation, timings).
   const std::vector<std::string>& log() const { return log_; }
 
@@ -257,6 +289,8 @@ class Document {
   void compute_normals();
   void rebuild_caster();
   void bump_quality();
+  /// advice_ for the current placement (document_advice.cpp).
+  void check_placement(const std::string& placement_error);
 
   Settings settings_;
   std::filesystem::path model_path_;
@@ -274,7 +308,12 @@ class Document {
   bool stroke_limit_logged_ = false;
   std::vector<Vec3d> normals_;
   std::unique_ptr<RayCaster> caster_;
-  uint64_t geometry_version_ = 0, quality_version_ = 0;
+  uint64_t geometry_version_ = 0, quality_version_ = 0, settings_version_ = 0;
+  uint64_t saved_geometry_ = 0, saved_quality_ = 0, saved_settings_ = 0;
+  /// model.* as the first open had them: every mesh opened later starts from these.
+  std::optional<ModelSettings> model_defaults_;
+  bool model_has_units_ = false;  ///< the open file states its unit (3MF)
+  ModelAdvice advice_;
   bool stroke_open_ = false;
   std::unique_ptr<SupportPreview> preview_;
   bool preview_stale_ = false;
@@ -313,6 +352,8 @@ class Document {
 
   // Worker state: the thread works on copies and hands back an Apply to run on the UI thread.
   mutable std::mutex mutex_;
+  std::atomic<bool> generate_yields_{false};
+  std::function<void()> wake_;  ///< set before the first job; called from the worker  ///< the running generation has shown its paths
   std::thread worker_;
   std::unique_ptr<CancelToken> cancel_;
   JobStatus status_;

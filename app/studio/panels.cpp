@@ -15,7 +15,6 @@ namespace fs = std::filesystem;
 namespace curvy::studio {
 
 namespace {
-enum Purpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode };
 
 const std::vector<std::string> kModelExt = {".stl", ".obj", ".ply", ".3mf", ".json"};
 
@@ -44,18 +43,18 @@ void App::handle_shortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput || dialog_.visible()) return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) ask_file(kOpen);
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
-    dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+    ask_file(kSaveQuality);
   if (ctrl && shift && ImGui::IsKeyPressed(GLFW_KEY_S, false))
-    dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+    ask_file(kSaveProject);
   if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E, false))
-    dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) quit();
+    ask_file(kExportGcode);
+  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit();
   if (ctrl && !shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)) doc_.undo();
   if (ctrl && (ImGui::IsKeyPressed(GLFW_KEY_Y, true) || (shift && ImGui::IsKeyPressed(GLFW_KEY_Z, true)))) doc_.redo();
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_F, false)) fit_view();
-  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && doc_.can_start()) generate();
+  if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_G, false) && doc_.has_model() && doc_.can_start(JobKind::Generate)) generate();
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_L, false)) show_layer_view(!layer_view_, overlays_);
   if (tool_ == Tool::LayFlat && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) tool_ = Tool::Orbit;
   if (!ctrl && ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, true)) radius_mm_ = std::max(0.2f, radius_mm_ / 1.15f);
@@ -63,6 +62,23 @@ void App::handle_shortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_UP, true)) step_layer(+1);
   if (ImGui::IsKeyPressed(GLFW_KEY_DOWN, true)) step_layer(-1);
   if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) help_open_ = !help_open_;
+}
+
+void App::ask_file(DialogPurpose purpose) {
+  // Save dialogs offer the model's name with the right extension, in the folder last
+  // used (else the model's own), as desktop slicers do.
+  const fs::path model = project_path_.empty() ? doc_.model_path() : project_path_;
+  const fs::path dir = !dialog_.last_dir().empty() ? dialog_.last_dir() : model.parent_path();
+  auto offer = [&](const char* ext) { return model.empty() ? fs::path() : dir / (model.stem().string() + ext); };
+  switch (purpose) {
+    case kOpen: dialog_.open("Open model or project", kModelExt, false, dialog_.last_dir().empty() ? dir : fs::path()); break;
+    case kSaveQuality: dialog_.open("Save quality PLY", {".ply"}, true, offer("_quality.ply")); break;
+    case kSaveProject:
+      dialog_.open("Save project", {".json"}, true, project_path_.empty() ? offer(".json") : project_path_);
+      break;
+    case kExportGcode: dialog_.open("Export G-code", {".gcode"}, true, offer(".gcode")); break;
+  }
+  dialog_.purpose = purpose;
 }
 
 void App::step_layer(int delta) {
@@ -114,21 +130,21 @@ void App::draw_menu() {
   if (!ImGui::BeginMainMenuBar()) return;
   const bool model = doc_.has_model();
   if (ImGui::BeginMenu("File")) {
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) dialog_.open("Open model or project", kModelExt, false), dialog_.purpose = kOpen;
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) ask_file(kOpen);
     if (ImGui::BeginMenu("Open recent", !recent_.empty())) {
       for (const auto& r : recent_)
-        if (ImGui::MenuItem(r.string().c_str())) guarded([&] { open(r); });
+        if (ImGui::MenuItem(r.string().c_str())) guarded([&, r] { request_open(r); });
       ImGui::EndMenu();
     }
     ImGui::Separator();
     if (ImGui::MenuItem("Save quality PLY...", "Ctrl+S", false, model))
-      dialog_.open("Save quality PLY", {".ply"}, true), dialog_.purpose = kSaveQuality;
+      ask_file(kSaveQuality);
     if (ImGui::MenuItem("Save project...", "Ctrl+Shift+S", false, model))
-      dialog_.open("Save project", {".json"}, true), dialog_.purpose = kSaveProject;
+      ask_file(kSaveProject);
     if (ImGui::MenuItem("Export G-code...", "Ctrl+E", false, doc_.preview() != nullptr))
-      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+      ask_file(kExportGcode);
     ImGui::Separator();
-    if (ImGui::MenuItem("Quit", "Ctrl+Q")) quit();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
@@ -145,7 +161,7 @@ void App::draw_menu() {
     ImGui::Separator();
     if (ImGui::MenuItem("Generate supports", "G", false, idle)) guarded([&] { generate(); });
     if (ImGui::MenuItem("Regenerate after each change", nullptr, auto_generate_)) auto_generate_ = !auto_generate_;
-    if (ImGui::MenuItem("Cancel", nullptr, false, doc_.busy())) doc_.cancel();
+    if (ImGui::MenuItem("Cancel", nullptr, false, doc_.busy())) cancel_job();
     ImGui::Separator();
     if (ImGui::MenuItem("Layer up", "Up", false, doc_.preview() != nullptr)) step_layer(+1);
     if (ImGui::MenuItem("Layer down", "Down", false, doc_.preview() != nullptr)) step_layer(-1);
@@ -242,6 +258,7 @@ void App::draw_tools_panel() {
   } else {
     ImGui::TextWrapped("%s", doc_.model_path().filename().string().c_str());
     ImGui::Text("%zu faces, %zu vertices", doc_.placed_mesh().faces.size(), doc_.placed_mesh().vertices.size());
+    draw_advice();
   }
   if (header("Display", true)) {
     int v = int(view_);
@@ -261,7 +278,10 @@ void App::draw_tools_panel() {
     ImGui::Checkbox("object paths", &show_object_paths_);
     ImGui::Checkbox("cut the model at the layer", &clip_to_layer_);
     float cut = float(cut_);
-    if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)")) cut_ = cut;
+    // Clamped also when a value is typed (Ctrl+click): beyond the range the model vanishes.
+    if (ImGui::SliderFloat("clipping plane", &cut, 0.0f, 0.95f, cut > 0 ? "%.2f" : "off (Ctrl+wheel)",
+                           ImGuiSliderFlags_AlwaysClamp))
+      set_cut(cut);
   }
   if (header("Brush", true)) {
     int t = int(tool_);
@@ -276,7 +296,7 @@ void App::draw_tools_panel() {
     ImGui::SameLine();
     ImGui::RadioButton("planar face", &t, 5);
     tool_ = Tool(t);
-    if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle (deg)", &fill_angle_deg_, 1.0f, 90.0f, "%.0f");
+    if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle", &fill_angle_deg_, 1.0f, 90.0f, "%.0f deg");
     ImGui::SliderFloat("radius (mm)", &radius_mm_, 0.2f, 50.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
     ImGui::SliderFloat("value Q", &value_, 0.0f, 1.0f, "%.2f");
     ImGui::SliderFloat("strength", &strength_, 0.05f, 1.0f, "%.2f");
@@ -308,7 +328,7 @@ void App::draw_tools_panel() {
   if (orientation_open_) draw_orientation_section();
   if (header("Model")) draw_settings_section("model.");
   if (header("Supports", true)) {
-    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start());
+    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start(JobKind::Generate));
     if (ImGui::Button("Generate supports (G)", ImVec2(-1, 0))) guarded([&] { generate(); });
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(doc_.has_model() ? "slice the model with supports (support.mode, curvy by default);\n"
@@ -318,7 +338,7 @@ void App::draw_tools_panel() {
     const SupportPreview* pv = doc_.preview();
     ImGui::BeginDisabled(!pv || !pv->gcode);
     if (ImGui::Button("Export G-code... (Ctrl+E)", ImVec2(-1, 0)))
-      dialog_.open("Export G-code", {".gcode"}, true), dialog_.purpose = kExportGcode;
+      ask_file(kExportGcode);
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(pv && pv->gcode ? "write the generated G-code to a file"
                                         : "generate supports first; the G-code is written when it finishes");
@@ -453,7 +473,10 @@ void App::draw_layers_and_stats() {
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) return;
   if (header("Layers and stats", true)) {
-    if (doc_.preview_stale()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
+    if (doc_.preview_stale() && auto_generate_)
+      ImGui::TextDisabled("regenerating after the change ...");
+    else if (doc_.preview_stale())
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
     const int top = int(p->layers.size()) - 1;
     int l = layer_ < 0 ? top : layer_;
     ImGui::SetNextItemWidth(-60);
@@ -477,7 +500,7 @@ void App::draw_legend() {
   ImGui::SetNextWindowSize(size, ImGuiCond_Always);
   ImGui::Begin("Legend", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoInputs);
   if (view_ == ViewMode::NeedsSupport) {
-    ImGui::TextColored(ImVec4(0.24f, 0.78f, 0.31f, 1), "green: needs support");
+    ImGui::TextColored(ImVec4(0.94f, 0.51f, 0.16f, 1), "orange: needs support");
     ImGui::Text("overhang angle %.0f deg", doc_.settings().support.overhang_angle_deg);
   } else {
     const char* scale[] = {"linear", "gamma", "percentile"};
@@ -512,7 +535,7 @@ void App::draw_job_window() {
   ImGui::Text("%s: %s (%.1f s)", job_name(s.kind), s.stage.c_str(), s.seconds);
   ImGui::ProgressBar(float(s.fraction), ImVec2(-80, 0));
   ImGui::SameLine();
-  if (ImGui::Button("Cancel")) doc_.cancel();
+  if (ImGui::Button("Cancel")) cancel_job();
   ImGui::End();
 }
 
@@ -537,18 +560,26 @@ void App::draw_restore_dialog() {
 
 void App::draw_dialogs() {
   draw_help();
+  draw_notice();
   draw_restore_dialog();
+  draw_unsaved_dialog();
   fs::path chosen;
   if (dialog_.draw(chosen)) {
     guarded([&] {
       switch (dialog_.purpose) {
-        case kOpen: open(chosen); break;
+        case kOpen: request_open(chosen); break;
         case kSaveQuality: save_quality(chosen); break;
-        case kSaveProject: save_project(chosen); break;
+        case kSaveProject:
+          save_project(chosen);
+          if (save_then_continue_) continue_pending();  // saved: go on with the quit or open
+          break;
         case kExportGcode: export_gcode(chosen); break;
         default: break;
       }
     });
+  } else if (save_then_continue_ && !dialog_.visible()) {
+    save_then_continue_ = false;  // the save dialog was closed: the quit or open is off
+    pending_ = PendingAction::None;
   }
   if (error_popup_) {
     ImGui::OpenPopup("Error");
