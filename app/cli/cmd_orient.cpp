@@ -13,6 +13,7 @@
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/orient_report.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"
 
@@ -25,27 +26,6 @@ struct OrientArgs {
   int candidates = 0;
   SettingsArgs settings;
 };
-
-nlohmann::ordered_json candidate_json(const OrientCandidate& c, size_t rank) {
-  const PoseTerms& t = c.terms;
-  return {{"rank", rank},
-          {"alpha_deg", rad_to_deg(c.alpha)},
-          {"beta_deg", rad_to_deg(c.beta)},
-          {"up", {c.pose.up.x, c.pose.up.y, c.pose.up.z}},
-          {"score", c.score},
-          {"within_limits", c.within_limits},
-          {"refused", c.refused},
-          {"quality", t.quality},
-          {"support_volume_mm3", t.support_volume_mm3},
-          {"support_contact_mm2", t.support_contact_mm2()},
-          {"contact_high_q_mm2", t.contact_high_q_mm2},
-          {"bed_contact_mm2", t.bed_contact_mm2},
-          {"height_mm", t.height_mm},
-          {"tilt_deg", t.tilt_deg},
-          {"facet_area_mm2", c.pose.facet_area},
-          {"com_margin_fraction", c.pose.margin_fraction},
-          {"tip_angle_deg", c.pose.tip_angle_deg}};
-}
 
 /// The --candidates table: one stable pose a line, best first.
 void print_candidates(const std::vector<OrientCandidate>& cs, size_t n) {
@@ -97,7 +77,7 @@ int run_orient(const OrientArgs& a) {
     j["objective"] = r.print_objective ? "print" : "paper";
     if (r.print_objective) {
       j["stable"] = r.stable;
-      j["chosen"] = candidate_json(r.chosen, 1);
+      j["chosen"] = orient_candidate_json(r.chosen, 1);
     }
     if (!r.note.empty()) j["note"] = r.note;
     if (r.anneal_cost >= 0) j["anneal"] = {{"cost", r.anneal_cost}, {"seconds", r.anneal_seconds}};
@@ -122,7 +102,7 @@ int run_orient(const OrientArgs& a) {
     const size_t n = std::min(size_t(a.candidates), r.candidates.size());
     if (a.json) {
       nlohmann::ordered_json list = nlohmann::ordered_json::array();
-      for (size_t i = 0; i < n; ++i) list.push_back(candidate_json(r.candidates[i], i + 1));
+      for (size_t i = 0; i < n; ++i) list.push_back(orient_candidate_json(r.candidates[i], i + 1));
       std::printf("%s\n", list.dump(2).c_str());
       return 0;
     }

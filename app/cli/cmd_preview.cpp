@@ -24,7 +24,7 @@ int run_preview(const PreviewArgs& a) {
   OutputSet io;
   io.add_input(a.gcode, "the G-code file");
   io.add_output(a.out, "-o");
-  // Streamed: only the layer, the support below it and its travels are kept (issue 9).
+  // Streamed: only the layer, the support below it and its travels are kept.
   const PreviewLayer in = read_preview_layer(a.gcode, a.opt);
   if (in.moves == 0)
     throw Error(ErrorKind::BadInput, "'" + a.gcode + "' is not G-code: it has no G0/G1 moves");

@@ -1,5 +1,5 @@
 #pragma once
-// Autosave off the UI thread (issue 8 "Robust and responsive"): the UI takes a
+// Autosave off the UI thread: the UI takes a
 // snapshot of the project (Document::project_snapshot, a copy of Q, the settings
 // and a refined mesh) and hands it over; a worker thread writes it atomically
 // (curvy::save_project via core/atomic_file.hpp), so a frame never waits for the

@@ -5,6 +5,7 @@
 #include "app.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/pipeline/orient_report.hpp"
 #include "script.hpp"
 
 namespace fs = std::filesystem;
@@ -14,22 +15,10 @@ namespace curvy::studio {
 
 namespace {
 json choice_json(const Document::OrientChoice& c, size_t rank) {
-  const OrientCandidate& k = c.candidate;
-  const PoseTerms& t = k.terms;
-  return {{"rank", rank},
-          {"alpha_deg", rad_to_deg(k.alpha)},
-          {"beta_deg", rad_to_deg(k.beta)},
-          {"up", {k.pose.up.x, k.pose.up.y, k.pose.up.z}},
-          {"rotate_deg", c.rotate_deg},
-          {"score", k.score},
-          {"within_limits", k.within_limits},
-          {"quality", t.quality},
-          {"support_volume_mm3", t.support_volume_mm3},
-          {"support_contact_mm2", t.support_contact_mm2()},
-          {"contact_high_q_mm2", t.contact_high_q_mm2},
-          {"bed_contact_mm2", t.bed_contact_mm2},
-          {"height_mm", t.height_mm},
-          {"thumbnail", {c.thumbnail.width, c.thumbnail.height}}};
+  json j(orient_candidate_json(c.candidate, rank));
+  j["rotate_deg"] = c.rotate_deg;
+  j["thumbnail"] = {c.thumbnail.width, c.thumbnail.height};
+  return j;
 }
 
 /// Relative to the script's folder, as every other action's paths.

@@ -61,7 +61,7 @@ std::string hex(uint64_t h) {
   return s.str();
 }
 
-/// The settings every golden is made with: issue 17's comparison settings
+/// The settings every golden is made with: the support-comparison settings
 /// (0.2 mm layers, d_max 2, curvy supports, Q = 0 uniform), the model's placement.
 Settings golden_settings(const test::ModelCase& m) {
   Settings s;

@@ -1,6 +1,6 @@
 #pragma once
-// Conforming local refinement of a triangle mesh for painting on coarse meshes
-// (issue 8 "Painting"): CAD exports carry a few long triangles, so a brush has
+// Conforming local refinement of a triangle mesh for painting on coarse meshes:
+// CAD exports carry a few long triangles, so a brush has
 // no vertices to paint. PrusaSlicer's TriangleSelector splits the triangles
 // under its cursor into a tree of sub-triangles kept beside the mesh; here the
 // mesh itself is refined, because Q lives on its vertices (paper Sec. 3.2) and

@@ -1,6 +1,7 @@
 # pipeline: settings -> stage options, and the named steps mesh -> G-code.
 add_library(curvy_pipeline STATIC
   options.cpp
+  orient_report.cpp
   slice_job.cpp
   session.cpp
   curvy_work.cpp
@@ -8,5 +9,5 @@ add_library(curvy_pipeline STATIC
 )
 target_link_libraries(curvy_pipeline PUBLIC curvy_settings curvy_io curvy_slicing curvy_print curvy_gcode
   curvy_support curvy_toolpath
-  PRIVATE nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
 target_link_libraries(curvy_pipeline PUBLIC curvy_orient curvy_saliency curvy_quality)

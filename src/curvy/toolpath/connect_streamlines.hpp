@@ -44,10 +44,9 @@ struct ConnectOptions {
   /// perimeters above and print a long parallel contact (a scar on the surface and a bond
   /// that is hard to break), where the paper wants crossings near 90 degrees (Sec. 3.4:
   /// "perpendicular to both perimeter and infill toolpaths"). Such line ends stay open.
-  /// (Until issue 7's last round a connector was let through where one of its lines
-  /// stopped short of the path under the object, as what carries it there; refusing it
-  /// too took the mushroom's crossings at 30 degrees or more from 90.9% to 93.8% and the
-  /// castle's from 92.8% to 97.1%, for 0.3 points more perimeter unsupported.)
+  /// A connector is refused here even where one of its lines stops short of the path
+  /// under the object (as what carries it there): refusing those too gave steeper crossings
+  /// for a little more perimeter unsupported (docs/benchmarks.md).
   /// Closed loops repeat their first point at the end; null or empty: none.
   const geo::PolylineSegments* keep_clear = nullptr;
   double keep_clear_radius_mm = 0.45;
