@@ -9,6 +9,7 @@ add_library(curvy_toolpath STATIC
   curvy_zigzag.cpp
   debug_pictures.cpp
   detail/grazing_cut.cpp
+  detail/layer_parts.cpp
 )
 target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb)
 # The pattern's inner loops (distance stamping, field sampling) take square roots by the

@@ -15,6 +15,7 @@
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/density.hpp"
 #include "curvy/toolpath/detail/grazing_cut.hpp"
+#include "curvy/toolpath/detail/layer_parts.hpp"
 
 namespace curvy {
 
@@ -135,27 +136,6 @@ Lines to_lines(const geo::Paths& paths) {
 }
 
 
-// Points along the rings of E at `pitch` (the paper's first seed is "an
-// arbitrary point on the boundary of E^i"; we offer the whole boundary, in order).
-std::vector<Vec2d> boundary_seeds(const geo::ExPolygons& E, double pitch) {
-  std::vector<Vec2d> out;
-  auto ring = [&](const geo::Path& r) {
-    double carry = 0;
-    for (size_t k = 0; k < r.size(); ++k) {
-      const Vec2d a = geo::to_vec(r[k]), b = geo::to_vec(r[(k + 1) % r.size()]);
-      const double len = norm(b - a);
-      double s = carry;
-      for (; s < len; s += pitch) out.push_back(a + (b - a) * (s / len));
-      carry = s - len;
-    }
-  };
-  for (const auto& e : E) {
-    ring(e.contour);
-    for (const auto& h : e.holes) ring(h);
-  }
-  return out;
-}
-
 // The Q-independent part of one support layer's fields (paper Sec. 3.4.1):
 // where line centres go, B^i, the seeds. Kept between runs by the cache.
 struct LayerFields {
@@ -172,25 +152,6 @@ struct LayerFields {
   std::vector<geo::ExPolygons> inner_of;
   std::vector<std::vector<ExtrusionPath>> thin_of;
 };
-
-// Each island's part of `inner` (S shrunk by w/2): shrinking the islands one by one
-// gives the same polygons, as shrunk islands never meet.
-std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo::ExPolygons& inner) {
-  std::vector<geo::ExPolygons> out(S.size());
-  std::vector<geo::BBox2> boxes;
-  for (const auto& island : S) boxes.push_back(geo::bbox(island));
-  for (const auto& e : inner) {
-    if (e.contour.empty()) continue;
-    const geo::Point& a = e.contour.front();
-    for (size_t k = 0; k < S.size(); ++k)
-      if (a.X >= boxes[k].min_x && a.X <= boxes[k].max_x && a.Y >= boxes[k].min_y && a.Y <= boxes[k].max_y &&
-          geo::contains(S[k], a)) {
-        out[k].push_back(e);
-        break;
-      }
-  }
-  return out;
-}
 
 // One layer's fields with its D^i, in flight from the field stage to the streamlines.
 struct Prep {
@@ -275,7 +236,7 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   const CurvyOptions& opt = su.opt;
   p->i = i;
   p->inner = geo::offset_ex(L.S, -su.w / 2);
-  p->inner_of = split_by_island(L.S, p->inner);
+  p->inner_of = detail::split_by_island(L.S, p->inner);
   {
     const auto [base, top] = support_styles(L, opt.print);
     for (size_t k = 0; k < L.S.size(); ++k)
@@ -294,47 +255,8 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   const InfillDirections f = infill_directions(L.E, fill_lines, deg_to_rad(opt.infill_angle_deg + turn),
                                                deg_to_rad(opt.infill_angle_deg));
   p->B = BidirectionalField(p->g, L.S, L.E, f, su.fopt);
-  p->seeds = boundary_seeds(L.E, 0.5 * su.d_max);
+  p->seeds = detail::boundary_seeds(L.E, 0.5 * su.d_max);
   return p;
-}
-
-// Gaps under the object, measured on the layer's lines as placed and trimmed: before
-// joining, so without the connectors and without what the grazing cut after joining
-// takes out (a few pieces along perimeters; the figures lean optimistic by that much).
-void measure_gaps(const LayerFields& p, const Lines& trimmed, double d_max, double cell_mm, CurvyLayerReport& rep) {
-  std::vector<Streamline> as_printed(trimmed.size());
-  for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
-  // Distances out to d_max/2 first (a quarter of the work of the full radius); then,
-  // only around the cells under the object left farther than that, out to the full
-  // radius, from the points that can reach them.
-  const double near_r = 0.5 * d_max + 2 * cell_mm, full_r = d_max + 2 * cell_mm;
-  auto dist = distance_to_lines(p.g, as_printed, near_r);
-  double fx0 = 1e300, fy0 = 1e300, fx1 = -1e300, fy1 = -1e300;
-  for (size_t c = 0; c < dist.size(); ++c) {
-    if (!p.in_e[c] || double(dist[c]) < near_r) continue;
-    const Vec2d q = p.g.center(c);
-    fx0 = std::min(fx0, q.x); fy0 = std::min(fy0, q.y); fx1 = std::max(fx1, q.x); fy1 = std::max(fy1, q.y);
-  }
-  if (fx0 <= fx1) {
-    fx0 -= full_r; fy0 -= full_r; fx1 += full_r; fy1 += full_r;
-    std::vector<Streamline> reach(1);
-    for (const auto& l : trimmed) {
-      for (const Vec2d& q : l)
-        if (q.x >= fx0 && q.x <= fx1 && q.y >= fy0 && q.y <= fy1) reach.back().pts.push_back(q);
-      reach.emplace_back();
-    }
-    const auto far = distance_to_lines(p.g, reach, full_r);
-    for (size_t c = 0; c < dist.size(); ++c)
-      if (double(dist[c]) >= near_r) dist[c] = far[c];
-  }
-  const double cell2 = p.g.cell * p.g.cell;
-  rep.e_area_mm2 = p.e_area;
-  for (size_t c = 0; c < dist.size(); ++c) {
-    if (!p.in_e[c]) continue;
-    const double d = std::min(double(dist[c]), d_max + 2 * cell_mm);
-    rep.max_gap_mm = std::max(rep.max_gap_mm, 2 * d);
-    if (d > 0.5 * d_max) rep.uncovered_mm2 += cell2;
-  }
 }
 
 // Steps 3 of the file comment for one layer: the carried lines (`carry`, the
@@ -446,7 +368,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   state->lines = r.shared;
   state->carry = r.carry;
   state->above = r.above;
-  if (!p.inner.empty()) measure_gaps(p, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
+  if (!p.inner.empty()) detail::measure_gaps(p.g, p.in_e, p.e_area, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
   const Lines* joined = r.shared.get();
   Lines outside_interface;
   geo::ExPolygons dense;

@@ -1,0 +1,30 @@
+#pragma once
+// Small per-layer pieces of the curvy pattern (curvy_zigzag.cpp): the seeds on the
+// boundary of E^i, each island's part of the line domain, and the gaps the placed lines
+// leave under the object.
+#include <cstdint>
+#include <vector>
+
+#include "curvy/core/vec.hpp"
+#include "curvy/geometry/polygon.hpp"
+#include "curvy/geometry/raster_grid.hpp"
+#include "curvy/toolpath/curvy_zigzag.hpp"
+
+namespace curvy::detail {
+
+// Points along the rings of E at `pitch` (the paper's first seed is "an
+// arbitrary point on the boundary of E^i"; we offer the whole boundary, in order).
+std::vector<Vec2d> boundary_seeds(const geo::ExPolygons& E, double pitch);
+
+// Each island's part of `inner` (S shrunk by w/2): shrinking the islands one by one
+// gives the same polygons, as shrunk islands never meet.
+std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo::ExPolygons& inner);
+
+// Gaps under the object, measured on the layer's lines as placed and trimmed: before
+// joining, so without the connectors and without what the grazing cut after joining
+// takes out (a few pieces along perimeters; the figures lean optimistic by that much).
+void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e, double e_area,
+                  const std::vector<std::vector<Vec2d>>& trimmed,
+                  double d_max, double cell_mm, CurvyLayerReport& rep);
+
+}  // namespace curvy::detail
