@@ -1,5 +1,5 @@
 # tests for toolpath: the baseline zigzag support pattern and the curvy zigzag.
-curvy_add_test(toolpath_tests SOURCES test_zigzag.cpp test_grazing_cut.cpp LIBS curvy_toolpath)
+curvy_add_test(toolpath_tests SOURCES test_zigzag.cpp test_grazing_cut.cpp test_quality_slabs.cpp LIBS curvy_toolpath)
 # The curvy pattern on synthetic layers: field, streamlines, joining.
 curvy_add_test(curvy_pattern_tests SOURCES test_curvy_field.cpp test_curvy_streamlines.cpp test_curvy_connect.cpp
   LIBS curvy_toolpath)

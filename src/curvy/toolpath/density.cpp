@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "curvy/core/assert.hpp"
+
 namespace curvy {
 
 namespace {
@@ -80,6 +82,8 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
   uniform_ = std::all_of(quality.begin(), quality.end(), [&](float v) { return v == quality.front(); });
   uniform_value_ = quality.empty() ? 0.f : std::clamp(quality.front(), 0.0f, 1.0f);
   // Slabs are sorted by z_lo (one per support layer, bottom up); find the range by bisection.
+  CURVY_ASSERT(std::is_sorted(slabs.begin(), slabs.end(), [](const auto& a, const auto& b) { return a.first < b.first; }),
+               "QualitySlabs' slabs come bottom up (sorted by their lower z)");
   std::vector<double> lo(slabs.size());
   double widest = 0;
   for (size_t k = 0; k < slabs.size(); ++k) {

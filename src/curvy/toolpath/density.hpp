@@ -32,7 +32,8 @@ namespace curvy {
 /// Faces of a mesh bucketed by the z-slabs they meet, for D^i of many layers.
 class QualitySlabs {
  public:
-  /// slabs[k] = {z_lo, z_hi}; faces are listed per slab they touch (down/side faces only).
+  /// slabs[k] = {z_lo, z_hi}, bottom up (sorted by z_lo: an internal error otherwise); faces
+  /// are listed per slab they touch (down/side faces only).
   QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& quality,
                const std::vector<std::pair<double, double>>& slabs);
   /// D over grid `g` for slab k: Q of the sampled surface where there is one,
