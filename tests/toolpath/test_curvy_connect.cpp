@@ -97,7 +97,8 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
   const std::vector<std::vector<Vec2d>> perimeter{{{0, 0.2}, {20, 0.2}}};
   const geo::PolylineSegments perimeter_index(perimeter);
-  opt.keep_clear = &perimeter_index;
+  ConnectInput in;
+  in.keep_clear = &perimeter_index;
   opt.keep_clear_radius_mm = 0.45;
   auto along_bottom = [](const ConnectResult& r) {
     size_t n = 0;
@@ -110,7 +111,7 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   };
   const std::vector<Polyline> crossing{{{5, 0}, {5, 8}}, {{7, 0}, {7, 8}}, {{9, 0}, {9, 8}}, {{11, 0}, {11, 8}}};
   const ConnectResult free = connect_streamlines(crossing, dom, pipeline_connect_options(JoinMethod::Global));
-  const ConnectResult clear = connect_streamlines(crossing, dom, opt);
+  const ConnectResult clear = connect_streamlines(crossing, dom, opt, in);
   check_connectors(crossing, dom, clear, "keep clear");
   EXPECT_GT(along_bottom(free), 0u) << "without keep_clear the bottom ends join along the edge";
   EXPECT_EQ(along_bottom(clear), 0u) << "no connector runs along the crossed perimeter";
@@ -125,7 +126,7 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   const std::vector<Polyline> shallow{{{5, 0}, {5.1, 0.1}, {6, 0.15}, {6, 10}}, {{8, 0}, {8, 5}, {16, 5}, {16, 10}}};
   const ConnectResult shallow_free = connect_streamlines(shallow, dom, pipeline_connect_options(JoinMethod::Global));
   EXPECT_GT(along_bottom(shallow_free), 0u) << "without keep_clear the bottom ends join along the edge";
-  const ConnectResult refused = connect_streamlines(shallow, dom, opt);
+  const ConnectResult refused = connect_streamlines(shallow, dom, opt, in);
   check_connectors(shallow, dom, refused, "shallow");
   EXPECT_GT(refused.kept_clear, 0u);
   EXPECT_EQ(along_bottom(refused), 0u);
@@ -135,7 +136,7 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   const std::vector<Polyline> short_of{{{5, 0.3}, {5, 10}}, {{6.5, 0}, {6.5, 5}, {15, 5}, {15, 10}}};
   const ConnectResult short_free = connect_streamlines(short_of, dom, pipeline_connect_options(JoinMethod::Global));
   EXPECT_GT(along_bottom(short_free), 0u) << "without keep_clear the ends at the bottom join";
-  const ConnectResult short_clear = connect_streamlines(short_of, dom, opt);
+  const ConnectResult short_clear = connect_streamlines(short_of, dom, opt, in);
   check_connectors(short_of, dom, short_clear, "stops short");
   EXPECT_EQ(along_bottom(short_clear), 0u);
   EXPECT_GT(short_clear.kept_clear, 0u);

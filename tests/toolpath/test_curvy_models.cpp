@@ -262,18 +262,19 @@ TEST_P(CurvyRealLayers, ConnectorsAndGlobalVersusPaper) {
     c.straight_max_mm = 1.5 * co.print.d_max_mm;
     c.boundary_max_mm = 3.0 * co.print.d_max_mm;
     const geo::PolylineSegments keep_clear(d.keep_clear);  // the perimeters above, as the pipeline used them
-    c.keep_clear = &keep_clear;
+    ConnectInput in;
+    in.keep_clear = &keep_clear;
     c.keep_clear_radius_mm = d.keep_clear_radius_mm;
     // What lies under the object (E^i on the line domain), as the pipeline masks it.
     std::vector<uint8_t> under = geo::rasterize(d.grid, d.E);
     const std::vector<uint8_t> dom = geo::rasterize(d.grid, inner);
     for (size_t q = 0; q < under.size(); ++q) under[q] = under[q] && dom[q];
-    c.grid = &d.grid;
-    c.under_object = &under;
+    in.grid = &d.grid;
+    in.under_object = &under;
     c.carry_only_max_ratio = co.connector_max_ratio_outside;
-    const ConnectResult paper = connect_streamlines(lines, inner, c);
+    const ConnectResult paper = connect_streamlines(lines, inner, c, in);
     c.method = JoinMethod::Global;
-    const ConnectResult global = connect_streamlines(lines, inner, c);
+    const ConnectResult global = connect_streamlines(lines, inner, c, in);
     const std::string what = "layer " + std::to_string(d.index);
     check_connectors(lines, inner, paper, what + " paper");
     check_connectors(lines, inner, global, what + " global");

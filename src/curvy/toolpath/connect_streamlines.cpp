@@ -132,7 +132,7 @@ std::vector<Vec2d> arc_points(const Ring& r, double s1, double s2) {
 }  // namespace
 
 ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
-                                  const ConnectOptions& opt) {
+                                  const ConnectOptions& opt, const ConnectInput& in) {
   ConnectResult out;
   const size_t n = lines.size();
   if (n == 0) return out;
@@ -200,8 +200,8 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
   }
   // The rim of the region the domain was shrunk from, for the clearance of the arcs.
   SegIndex rim_segs(x0, y0, x1, y1, cell);
-  if (opt.rim)
-    for (const auto& e : *opt.rim) {
+  if (in.rim)
+    for (const auto& e : *in.rim) {
       auto add = [&](const geo::Path& path) {
         for (size_t k = 0; k < path.size(); ++k) rim_segs.add(geo::to_vec(path[k]), geo::to_vec(path[(k + 1) % path.size()]));
       };
@@ -215,16 +215,16 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     });
     return near;
   };
-  // Whether a connector has a point within a cell of the object above (ConnectOptions::under_object).
+  // Whether a connector has a point within a cell of the object above (ConnectInput::under_object).
   auto under_object = [&](const Candidate& c) {
-    if (!opt.grid || !opt.under_object) return true;
-    const geo::RasterGrid& g = *opt.grid;
+    if (!in.grid || !in.under_object) return true;
+    const geo::RasterGrid& g = *in.grid;
     for (const Vec2d& p : c.pts) {
       int ix = 0, iy = 0;
       if (!g.locate(p, ix, iy)) continue;
       for (int y = std::max(0, iy - 1); y <= std::min(g.ny - 1, iy + 1); ++y)
         for (int x = std::max(0, ix - 1); x <= std::min(g.nx - 1, ix + 1); ++x)
-          if ((*opt.under_object)[g.index(x, y)]) return true;
+          if ((*in.under_object)[g.index(x, y)]) return true;
     }
     return false;
   };
@@ -249,7 +249,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
       if (len > opt.boundary_max_mm) continue;
       Candidate c{len, a, b, forward ? arc_points(rings[r], on[a].s, on[b].s) : arc_points(rings[r], on[b].s, on[a].s), true};
       if (!forward) std::reverse(c.pts.begin(), c.pts.end());
-      if (opt.rim && std::any_of(c.pts.begin() + 1, c.pts.end() - 1, too_near_rim)) continue;
+      if (in.rim && std::any_of(c.pts.begin() + 1, c.pts.end() - 1, too_near_rim)) continue;
       // The arc runs from exactly one line end to the other (the projection
       // onto the ring is within on_boundary_mm of them).
       c.pts.front() = end_pt(a);
@@ -334,10 +334,10 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     };
     cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
   }
-  // Connectors along the carried perimeters (ConnectOptions::keep_clear).
-  if (opt.keep_clear && !opt.keep_clear->empty()) {
-    const auto& ks = opt.keep_clear->segments;
-    const geo::SegmentGrid& grid = opt.keep_clear->grid;
+  // Connectors along the carried perimeters (ConnectInput::keep_clear).
+  if (in.keep_clear && !in.keep_clear->empty()) {
+    const auto& ks = in.keep_clear->segments;
+    const geo::SegmentGrid& grid = in.keep_clear->grid;
     const double r = opt.keep_clear_radius_mm;
     auto runs_along = [&](const Candidate& c) {
       for (size_t k = 1; k < c.pts.size(); ++k) {
@@ -359,7 +359,7 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, 
     cands.erase(std::remove_if(cands.begin(), cands.end(), runs_along), cands.end());
     out.kept_clear = before - cands.size();
   }
-  if (opt.carry_only_max_ratio > 0 && opt.grid && opt.under_object) {
+  if (opt.carry_only_max_ratio > 0 && in.grid && in.under_object) {
     std::vector<double> len(n);
     for (size_t i = 0; i < n; ++i) len[i] = polyline_length(lines[i]);
     cands.erase(std::remove_if(cands.begin(), cands.end(),

@@ -32,41 +32,50 @@ namespace curvy {
 
 enum class JoinMethod { Paper, Global };
 
+/// What a user could tune about the joining (the pipeline derives it from CurvyOptions).
 struct ConnectOptions {
   JoinMethod method = JoinMethod::Global;
   double straight_max_mm = 3.0;   ///< a straight connector is at most this long
   double boundary_max_mm = 6.0;   ///< a boundary-following connector is at most this long
   double on_boundary_mm = 0.02;   ///< an end this close to the domain boundary lies on it
-  /// Object paths the connectors must not run along (the perimeters of the object layers
-  /// this support layer carries): a connector piece within keep_clear_radius_mm of one of
-  /// them, for more than keep_clear_contact_mm and at less than keep_clear_min_angle_deg to
-  /// it, is no candidate. Along the outline a zigzag's connectors lie right under the
-  /// perimeters above and print a long parallel contact (a scar on the surface and a bond
-  /// that is hard to break), where the paper wants crossings near 90 degrees (Sec. 3.4:
-  /// "perpendicular to both perimeter and infill toolpaths"). Such line ends stay open.
-  /// A connector is refused here even where one of its lines stops short of the path
-  /// under the object (as what carries it there): refusing those too gave steeper crossings
-  /// for a little more perimeter unsupported (docs/benchmarks.md).
-  /// Closed loops repeat their first point at the end; null or empty: none.
-  const geo::PolylineSegments* keep_clear = nullptr;
+  /// ConnectInput::keep_clear: a connector piece within keep_clear_radius_mm of one of its
+  /// paths, for more than keep_clear_contact_mm and at less than keep_clear_min_angle_deg
+  /// to it, is no candidate.
   double keep_clear_radius_mm = 0.45;
   double keep_clear_contact_mm = 0.25;
   double keep_clear_min_angle_deg = 30;
-  /// The region the domain was shrunk from (S^i), or null. A boundary-following
-  /// connector with a point closer than rim_clearance_mm to its rim is no candidate:
-  /// Clipper's shrunk rings keep the tip of a needle of S^i as a spike out to its rim.
-  const geo::ExPolygons* rim = nullptr;
+  /// ConnectInput::rim: a boundary-following connector with a point closer than this to
+  /// the rim is no candidate.
   double rim_clearance_mm = 0.19;
-  /// Cells of `grid` under the object the layer carries (E^i), or null. A connector
-  /// with no point within a cell of them carries nothing of the object: it only joins
-  /// two lines into one path, which saves a travel move but costs its length in
-  /// material (in the narrow bands of C^i, where the lines carried down are short,
-  /// connectors about d_sep long each came to a third of the support's material). Such
-  /// a connector is a candidate only when it is at most carry_only_max_ratio times as
-  /// long as the shorter of the lines it joins (0: no limit).
+  /// ConnectInput::under_object: a connector that carries nothing of the object is a
+  /// candidate only when it is at most this many times as long as the shorter of the lines
+  /// it joins (0: no limit).
+  double carry_only_max_ratio = 0;
+  bool operator==(const ConnectOptions&) const = default;
+};
+
+/// What one call reads besides the lines and the domain (each optional: null, none).
+struct ConnectInput {
+  /// Object paths the connectors must not run along (the perimeters of the object layers
+  /// this support layer carries). Along the outline a zigzag's connectors lie right under
+  /// the perimeters above and print a long parallel contact (a scar on the surface and a
+  /// bond that is hard to break), where the paper wants crossings near 90 degrees (Sec.
+  /// 3.4: "perpendicular to both perimeter and infill toolpaths"). Such line ends stay
+  /// open. A connector is refused here even where one of its lines stops short of the path
+  /// under the object (as what carries it there): refusing those too gave steeper crossings
+  /// for a little more perimeter unsupported (docs/benchmarks.md). Closed loops repeat
+  /// their first point at the end.
+  const geo::PolylineSegments* keep_clear = nullptr;
+  /// The region the domain was shrunk from (S^i): Clipper's shrunk rings keep the tip of a
+  /// needle of S^i as a spike out to its rim, which a connector must not follow.
+  const geo::ExPolygons* rim = nullptr;
+  /// Cells of `grid` under the object the layer carries (E^i). A connector with no point
+  /// within a cell of them carries nothing of the object: it only joins two lines into one
+  /// path, which saves a travel move but costs its length in material (in the narrow bands
+  /// of C^i, where the lines carried down are short, connectors about d_sep long each came
+  /// to a third of the support's material).
   const geo::RasterGrid* grid = nullptr;
   const std::vector<uint8_t>* under_object = nullptr;
-  double carry_only_max_ratio = 0;
 };
 
 struct ConnectResult {
@@ -78,7 +87,7 @@ struct ConnectResult {
 
 /// Connects `lines` (open polylines inside `domain`, mm).
 ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
-                                  const ConnectOptions& opt);
+                                  const ConnectOptions& opt, const ConnectInput& in = {});
 
 /// Whether segments ab and cd cross at a point interior to both (touching ends do not count).
 bool segments_cross(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d& d);

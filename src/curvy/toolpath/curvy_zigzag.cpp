@@ -223,6 +223,8 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
   su.fopt.representation = opt.representation;
   su.sopt = curvy_streamline_options(opt);
   su.copt = curvy_connect_options(opt);
+  su.copt.keep_clear_radius_mm = su.contact_r;
+  su.copt.rim_clearance_mm = su.w / 2 - 0.01;
   su.gopt.contact_radius_mm = su.contact_r;
   su.gopt.min_angle_deg = opt.grazing_min_angle_deg;
   su.gopt.min_piece_mm = kMinCarriedMm;
@@ -382,16 +384,12 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   const Lines& lines = *joined;
   // The perimeters the connectors keep clear of: those of every object layer this one
   // carries (i+1 up to the contact layer t_layer(i)), as the preparing stage collected them.
-  ConnectOptions copt = su.copt;
-  if (opt.connectors_clear_perimeters) {
-    copt.keep_clear = &r.prep->perimeters;
-    copt.keep_clear_radius_mm = su.contact_r;
-  }
-  copt.grid = &p.g;
-  copt.under_object = &p.in_e;
-  copt.rim = &L.S;
-  copt.rim_clearance_mm = su.w / 2 - 0.01;
-  ConnectResult cr = connect_streamlines(lines, p.inner, copt);
+  ConnectInput cin;
+  if (opt.connectors_clear_perimeters) cin.keep_clear = &r.prep->perimeters;
+  cin.grid = &p.g;
+  cin.under_object = &p.in_e;
+  cin.rim = &L.S;
+  ConnectResult cr = connect_streamlines(lines, p.inner, su.copt, cin);
   // The grazing cut again, on the joined paths: the connectors along the boundary, and
   // the lines joined to them, can still meet a perimeter side on (a connector along
   // a perimeter is refused only where it runs along it for keep_clear_contact_mm).
@@ -487,8 +485,8 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
     d->O = geo::offset_ex(L.E, -opt.transition_width_mm);
     d->lines = std::move(r.streamlines);
     d->printed_lines = lines;
-    if (copt.keep_clear) d->keep_clear = copt.keep_clear->polylines;
-    d->keep_clear_radius_mm = copt.keep_clear_radius_mm;
+    if (cin.keep_clear) d->keep_clear = cin.keep_clear->polylines;
+    d->keep_clear_radius_mm = su.copt.keep_clear_radius_mm;
     d->connectors = std::move(cr.connectors);
     state->debug = std::move(d);
   }

@@ -48,7 +48,7 @@ struct CurvyOptions {
   JoinMethod join = JoinMethod::Global;
   bool gap_fill = true;
   /// No connector runs along a perimeter of the object layers this layer carries
-  /// (ConnectOptions::keep_clear): the perimeters then cross support at steep angles only.
+  /// (ConnectInput::keep_clear): the perimeters then cross support at steep angles only.
   bool connectors_clear_perimeters = true;
   double perimeter_width_mm = 0.45;  ///< the object's perimeter width (for the contact distance)
   /// Pieces of lines and connectors that touch a perimeter of the object layers this
