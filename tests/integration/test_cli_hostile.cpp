@@ -21,17 +21,7 @@ namespace {
 using Result = curvy::test::CliResult;
 
 // Runs a shell command line (its stdout and stderr as the line itself redirects them).
-Result shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result shell(const std::string& cmd) { return curvy::test::run_command(cmd); }
 
 std::string cli() { return curvy::test::cli_path().string(); }
 

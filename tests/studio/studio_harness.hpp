@@ -17,23 +17,11 @@ namespace curvy::test {
 
 inline bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
-inline CliResult run_shell_once(const std::string& cmd) {
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-/// As run_shell_once, again once when Xvfb could not start (another test, or another
+/// As run_command, again once when Xvfb could not start (another test, or another
 /// user's, took the display xvfb-run -a had picked).
 inline CliResult run_shell(const std::string& cmd) {
-  CliResult r = run_shell_once(cmd);
-  if (r.code != 0 && r.out.find("xvfb-run: error") != std::string::npos) r = run_shell_once(cmd);
+  CliResult r = run_command(cmd);
+  if (r.code != 0 && r.out.find("xvfb-run: error") != std::string::npos) r = run_command(cmd);
   return r;
 }
 

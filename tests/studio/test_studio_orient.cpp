@@ -12,6 +12,7 @@
 #include "curvy/mesh/validate.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/quality/quality_io.hpp"
+#include "studio_harness.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -19,22 +20,6 @@ using nlohmann::json;
 
 namespace curvy {
 namespace {
-
-bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
-
-test::CliResult run_studio(const fs::path& script) {
-  const std::string cmd = "ulimit -c 0; LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s \"-screen 0 1280x800x24\" \"" +
-                          std::string(CURVY_STUDIO_PATH) + "\" --script \"" + script.string() + "\" 2>&1";
-  test::CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 /// A 20 x 20 x 10 mm box whose base is a shallow dome: the centre of the base is
 /// 0.5 mm up, so each base triangle is 2.9 degrees off the hull's square facet.
@@ -61,7 +46,7 @@ void expect_rotation(const fs::path& project, const json& rotate_deg, const char
 class StudioOrientSession : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!have_xvfb()) return;
+    if (!test::have_xvfb()) return;
     dir_ = test::temp_dir("studio_orient");
     write_domed_box(dir_ / "domed_box.obj");
     // The idler's largest face (on a flat side) and a base triangle of the box.
@@ -94,10 +79,10 @@ class StudioOrientSession : public ::testing::Test {
         json{{"save_project", "box.json"}},
     });
     std::ofstream(dir_ / "script.json") << script.dump(2);
-    result_ = run_studio(dir_ / "script.json");
+    result_ = test::run_studio(dir_ / "script.json");
   }
   void SetUp() override {
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    if (!test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static fs::path idler_path() { return test::shared_models_dir() / "extruder_idler.obj"; }

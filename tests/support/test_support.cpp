@@ -21,7 +21,10 @@ fs::path data_dir() { return CURVY_DATA_DIR; }
 fs::path cli_path() { return CURVY_CLI_PATH; }
 
 CliResult run_cli(const std::string& args, bool merge_stderr) {
-  const std::string cmd = cli_path().string() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  return run_command(cli_path().string() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null"));
+}
+
+CliResult run_command(const std::string& cmd) {
   CliResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -24,6 +24,9 @@ struct CliResult {
   int code = -1;
   std::string out;  ///< stdout, and stderr too when merged
 };
+/// Runs a shell command line: exit code (-1 when it did not exit) and its stdout, as
+/// the line itself redirects it.
+CliResult run_command(const std::string& cmd);
 /// Runs `curvy ARGS` through the shell; stderr joins stdout when merge_stderr.
 CliResult run_cli(const std::string& args, bool merge_stderr = true);
 /// The whole content of a file (binary), "" when it cannot be read.

@@ -109,16 +109,20 @@ PrintFigures print_figures(const GcodeStats& stats, const GcodeOptions& gcode) {
   // g = mm of filament × its cross-section (mm²) × density (g/cm³) / 1000.
   const double g_per_mm = std::numbers::pi * gcode.filament_diameter_mm * gcode.filament_diameter_mm / 4 *
                           gcode.filament_density_g_cm3 / 1000;
-  for (const auto& [type, mm] : stats.filament_mm_by_type)
-    if (type == role_name(ExtrusionRole::SupportMaterial) || type == role_name(ExtrusionRole::SupportMaterialInterface))
-      f.support_filament_mm += mm;
+  // The support's part of a per-type figure: "Support material" and its interface.
+  auto support_sum = [](const std::map<std::string, double>& by_type) {
+    double sum = 0;
+    for (const auto& [type, v] : by_type)
+      if (type == role_name(ExtrusionRole::SupportMaterial) || type == role_name(ExtrusionRole::SupportMaterialInterface))
+        sum += v;
+    return sum;
+  };
+  f.support_filament_mm = support_sum(stats.filament_mm_by_type);
   f.support_filament_g = f.support_filament_mm * g_per_mm;
   f.total_filament_mm = stats.filament_mm;
   f.total_filament_g = stats.filament_g;
   f.print_time_s = stats.print_time_s;
-  for (const auto& [type, s] : stats.time_s_by_type)
-    if (type == role_name(ExtrusionRole::SupportMaterial) || type == role_name(ExtrusionRole::SupportMaterialInterface))
-      f.support_time_s += s;
+  f.support_time_s = support_sum(stats.time_s_by_type);
   return f;
 }
 
