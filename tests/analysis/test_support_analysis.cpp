@@ -528,5 +528,26 @@ TEST(SupportAnalysis, FragmentationFigures) {
   EXPECT_NEAR(j["support_short_length_fraction"].get<double>(), 3.0 / 33, 1e-4);
 }
 
+// Corners and turning of the support paths: a square path turns 90 degrees three times
+// (three corners, 270 degrees); a gentle arc of 10 degree turns has no corner.
+TEST(SupportAnalysis, CornersAndTurning) {
+  GcodeBuilder b;
+  b.layer(0.2).type("Support material").width(0.4);
+  b.travel(0, 0).line(10, 0).line(10, 10).line(0, 10).line(0, 0);
+  b.travel(50, 0);  // an arc of radius 20: 9 segments, 8 turns of 10 degrees
+  for (int k = 1; k <= 9; ++k) {
+    const double t = deg_to_rad(10.0 * k);
+    b.line(50 + 20 * std::sin(t), 20 * (1 - std::cos(t)));
+  }
+  const SupportAnalysis a = analyze(b);
+  EXPECT_EQ(a.total.support_corners, 3u);
+  EXPECT_NEAR(a.total.support_turning_deg, 270.0 + 80.0, 0.01);  // coordinates written to 0.1 µm
+  const SupportFragmentation f = support_fragmentation(a);
+  EXPECT_NEAR(f.corners_per_mm, 3.0 / a.total.support_length_mm, 1e-9);
+  const nlohmann::json j = nlohmann::json::parse(support_analysis_json(a));
+  EXPECT_EQ(j["total"]["support"]["corners"], 3);
+  EXPECT_NEAR(j["support_turning_deg_per_mm"].get<double>(), 350.0 / a.total.support_length_mm, 1e-3);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "curvy/toolpath/curvy/chains.hpp"
 #include "curvy_test_util.hpp"
 #include "test_support.hpp"
 
@@ -140,4 +141,58 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   check_connectors(short_of, dom, short_clear, "stops short");
   EXPECT_EQ(along_bottom(short_clear), 0u);
   EXPECT_GT(short_clear.kept_clear, 0u);
+}
+
+// Connectors away from the object that are long for the lines they join are held back
+// (ConnectOptions::carry_only_max_ratio), but a path shorter than stub_mm still joins a
+// neighbour through one: a stub is never left printed alone when a connector could join it.
+TEST(CurvyConnectPrimitives, StubsJoinThroughHeldBackConnectors) {
+  const auto dom = rect(0, 0, 30, 20);
+  ConnectOptions opt = pipeline_connect_options(JoinMethod::Global);
+  opt.carry_only_max_ratio = 0.5;
+  opt.stub_mm = 3.0;
+  opt.stub_connector_max_mm = 3.0;
+  // The object is nowhere above: every connector carries nothing.
+  const geo::RasterGrid grid = geo::RasterGrid::covering(geo::bbox(dom), 0.5, 1.0);
+  const std::vector<uint8_t> nothing(grid.size(), 0);
+  ConnectInput in;
+  in.grid = &grid;
+  in.under_object = &nothing;
+  // A 10 mm line and a 2 mm stub in line with it, 1.5 mm apart (interior ends): the
+  // connector is more than half the stub, held back, and taken for the stub.
+  const std::vector<Polyline> stub{{{5, 10}, {15, 10}}, {{16.5, 10}, {18.5, 10}}};
+  const ConnectResult joined = connect_streamlines(stub, dom, opt, in);
+  check_connectors(stub, dom, joined, "stub");
+  EXPECT_EQ(joined.paths.size(), 1u) << "the stub joins the long line";
+  // Two 4 mm lines 2.5 mm apart: held back (2.5 > 0.5 · 4), and neither is a stub.
+  const std::vector<Polyline> pair{{{5, 10}, {9, 10}}, {{11.5, 10}, {15.5, 10}}};
+  const ConnectResult apart = connect_streamlines(pair, dom, opt, in);
+  EXPECT_EQ(apart.paths.size(), 2u) << "two lines longer than a stub stay apart: the connector costs more than it saves";
+  // Without the ratio the same pair joins.
+  opt.carry_only_max_ratio = 0;
+  EXPECT_EQ(connect_streamlines(pair, dom, opt, in).paths.size(), 1u);
+  // The stub pass joins nothing farther than stub_connector_max_mm.
+  opt.carry_only_max_ratio = 0.5;
+  opt.stub_connector_max_mm = 1.0;
+  EXPECT_EQ(connect_streamlines(stub, dom, opt, in).paths.size(), 2u);
+}
+
+// The chain assembly that the joining and the healing of tracks share: lines in the order
+// their ends are joined, each entered by the end its predecessor joined.
+TEST(CurvyConnectPrimitives, ChainsOfJoinedEnds) {
+  // Line 0's back joins line 1's front; line 1's back joins line 2's back; line 3 alone.
+  std::vector<long> next(8, -1);
+  next[1] = 2, next[2] = 1;
+  next[3] = 5, next[5] = 3;
+  const auto chains = detail::chains_of(4, next);
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0], (std::vector<size_t>{0, 2, 5})) << "line 0 forward, line 1 forward, line 2 reversed";
+  EXPECT_EQ(chains[1], (std::vector<size_t>{6}));
+  // Started from the middle line, the walk first goes back to the chain's end.
+  std::vector<long> mid(6, -1);
+  mid[0] = 3, mid[3] = 0;  // line 1's back (3) joins line 0's front (0)
+  mid[1] = 4, mid[4] = 1;  // line 0's back (1) joins line 2's front (4)
+  const auto c2 = detail::chains_of(3, mid);
+  ASSERT_EQ(c2.size(), 1u);
+  EXPECT_EQ(c2[0], (std::vector<size_t>{2, 0, 4})) << "line 1, line 0, line 2, each forward";
 }

@@ -35,7 +35,9 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
                   {"travels", f.support_travels},
                   {"travel_mm", r4(f.support_travel_mm)},
                   {"time_s", r4(f.support_time_s)},
-                  {"travel_time_s", r4(f.support_travel_time_s)}};
+                  {"travel_time_s", r4(f.support_travel_time_s)},
+                  {"corners", f.support_corners},
+                  {"turning_deg", r4(f.support_turning_deg)}};
   j["time_s"] = r4(f.time_s);
   j["object_length_mm"] = r4(f.object_length_mm);
   j["inside_object"] = {{"length_mm", r4(f.inside_object_mm)},
@@ -91,6 +93,8 @@ json document_json(const SupportAnalysis& a) {
   j["support_mean_path_mm"] = r4(fr.mean_path_mm);
   j["support_short_length_fraction"] = r4(fr.short_length_fraction);
   j["support_time_fraction"] = r4(fr.time_fraction);
+  j["support_corners_per_mm"] = r4(fr.corners_per_mm);
+  j["support_turning_deg_per_mm"] = r4(fr.turning_deg_per_mm);
   j["per_layer"] = json::array();
   return j;
 }
@@ -104,6 +108,10 @@ SupportFragmentation support_fragmentation(const SupportAnalysis& a) {
   if (t.support_paths > 0) f.mean_path_mm = t.support_length_mm / double(t.support_paths);
   if (t.support_length_mm > 0) f.short_length_fraction = t.short_support_length_mm / t.support_length_mm;
   if (t.time_s > 0) f.time_fraction = (t.support_time_s + t.support_travel_time_s) / t.time_s;
+  if (t.support_length_mm > 0) {
+    f.corners_per_mm = double(t.support_corners) / t.support_length_mm;
+    f.turning_deg_per_mm = t.support_turning_deg / t.support_length_mm;
+  }
   return f;
 }
 
@@ -174,6 +182,8 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
   add("  paths          %10.2f per support layer, mean %.2f mm; %.1f%% of the length in %zu paths under %.1f mm\n",
       fr.paths_per_layer, fr.mean_path_mm, 100 * fr.short_length_fraction, t.short_support_paths, a.options.short_path_mm);
   add("  travel         %10zu moves into support paths, %.1f mm\n", t.support_travels, t.support_travel_mm);
+  add("  corners        %10.3f per mm (turns of %.0f deg or more), turning %.1f deg per mm\n", fr.corners_per_mm,
+      kSupportCornerDeg, fr.turning_deg_per_mm);
   add("  time           %10.0f s of %.0f s estimated (%.1f%%): %.0f s extruding, %.0f s travel into it\n",
       t.support_time_s + t.support_travel_time_s, t.time_s, 100 * fr.time_fraction, t.support_time_s,
       t.support_travel_time_s);

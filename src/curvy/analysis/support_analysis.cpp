@@ -474,6 +474,23 @@ void fill_amounts(const LayerPaths& L, double short_mm, SupportLayerFigures& f) 
     }
     f.support_time_s += p.time_s;
     f.support_travel_time_s += p.travel_time_s;
+    // Turning along the path: the angle between consecutive moves (moves shorter than a
+    // micrometre have no direction and are skipped).
+    Vec2d prev{0, 0};
+    bool have = false;
+    for (uint32_t k = p.first_segment; k < p.first_segment + p.segment_count; ++k) {
+      const Vec2d d = L.segments[k].b - L.segments[k].a;
+      const double len = norm(d);
+      if (len < 1e-3) continue;
+      const Vec2d u = d * (1 / len);
+      if (have) {
+        const double turn = rad_to_deg(std::acos(std::clamp(dot(prev, u), -1.0, 1.0)));
+        f.support_turning_deg += turn;
+        if (turn >= kSupportCornerDeg) ++f.support_corners;
+      }
+      prev = u;
+      have = true;
+    }
   }
 }
 
@@ -488,6 +505,8 @@ void add_amounts(const SupportLayerFigures& f, SupportLayerFigures& t) {
   t.support_travel_mm += f.support_travel_mm;
   t.support_time_s += f.support_time_s;
   t.support_travel_time_s += f.support_travel_time_s;
+  t.support_corners += f.support_corners;
+  t.support_turning_deg += f.support_turning_deg;
 }
 }  // namespace
 

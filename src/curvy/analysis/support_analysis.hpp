@@ -95,6 +95,9 @@ struct AngleFigures {
   std::vector<size_t> histogram;  ///< bin k counts angles in [k·bin, (k+1)·bin), the last bin includes 90°
 };
 
+/// A turn between two moves of a support path at least this sharp counts as a corner.
+inline constexpr double kSupportCornerDeg = 45.0;
+
 /// Support amounts and figures of one layer (or, summed and pooled, of the whole file).
 struct SupportLayerFigures {
   int layer = -1;            ///< layer index (-1 for the whole file)
@@ -111,6 +114,10 @@ struct SupportLayerFigures {
   size_t support_travels = 0;
   double support_travel_mm = 0;
   double support_time_s = 0, support_travel_time_s = 0;
+  /// Corners of the support paths (a turn of kSupportCornerDeg or more between two moves
+  /// of one path, where a printer must slow down), and their turning summed (degrees).
+  size_t support_corners = 0;
+  double support_turning_deg = 0;
   double time_s = 0;  ///< estimated time of every move of the layer (or the file's layers)
   double object_length_mm = 0;
   double inside_object_mm = 0;     ///< support centreline overlapping object paths of this layer
@@ -196,6 +203,7 @@ class SupportAnalyzer {
 /// share of the estimated time (its extrusion and the travel into it).
 struct SupportFragmentation {
   double paths_per_layer = 0, mean_path_mm = 0, short_length_fraction = 0, time_fraction = 0;
+  double corners_per_mm = 0, turning_deg_per_mm = 0;  ///< support corners and turning per mm of support
 };
 SupportFragmentation support_fragmentation(const SupportAnalysis& a);
 

@@ -1,5 +1,6 @@
 # toolpath: support toolpaths: the baseline zigzag and the curvy zigzag
-# (density and bidirectional fields, streamlines, joining).
+# (density and bidirectional fields, streamlines, joining). curvy/ holds the phases of
+# the curvy pattern and of the joining (internal: nothing outside toolpath/ includes it).
 add_library(curvy_toolpath STATIC
   zigzag.cpp
   density.cpp
@@ -7,6 +8,13 @@ add_library(curvy_toolpath STATIC
   streamlines.cpp
   connect_streamlines.cpp
   curvy_zigzag.cpp
+  curvy/layer_fields.cpp
+  curvy/place_layer.cpp
+  curvy/join_layer.cpp
+  curvy/incremental.cpp
+  curvy/chains.cpp
+  curvy/connect_candidates.cpp
+  curvy/connect_selection.cpp
   debug_pictures.cpp
   detail/grazing_cut.cpp
   detail/layer_parts.cpp

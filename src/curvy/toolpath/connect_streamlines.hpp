@@ -51,6 +51,10 @@ struct ConnectOptions {
   /// candidate only when it is at most this many times as long as the shorter of the lines
   /// it joins (0: no limit).
   double carry_only_max_ratio = 0;
+  /// Such a connector is still taken, after all others, when one of the paths it joins is
+  /// shorter than this (a stub: a fin printed alone, and a travel of its own).
+  double stub_mm = 3.0;
+  double stub_connector_max_mm = 3.0;  ///< and the connector is at most this long
   bool operator==(const ConnectOptions&) const = default;
 };
 

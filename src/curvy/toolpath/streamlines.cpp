@@ -6,6 +6,8 @@
 #include <limits>
 #include <queue>
 
+#include "curvy/toolpath/curvy/chains.hpp"
+
 namespace curvy {
 
 double Streamline::length_mm() const { return polyline_length(pts); }
@@ -208,11 +210,24 @@ class Placer {
   void elongate(Streamline& c, int self) {
     if (c.pts.size() < 2) return;
     const size_t n0 = c.pts.size();
-    auto unit = [](Vec2d v) { const double l = norm(v); return l > 0 ? v * (1 / l) : v; };
+    // The direction an end leaves in: over the last step h of the line, not its last
+    // segment. The trim to C^i leaves a last segment of any length down to the
+    // coordinates' micrometre, whose direction is noise; from it, the first step could
+    // turn by more than max_turn and stop a line that runs on straight.
+    auto leaving = [&](bool at_back) {
+      const Vec2d end = at_back ? c.pts.back() : c.pts.front();
+      Vec2d v{0, 0};
+      for (size_t k = 1; k < n0; ++k) {
+        v = end - (at_back ? c.pts[n0 - 1 - k] : c.pts[k]);
+        if (norm(v) >= opt_.step_mm) break;
+      }
+      const double l = norm(v);
+      return l > 0 ? v * (1 / l) : v;
+    };
     std::vector<Vec2d> back{c.pts.back()};
-    c.stop_back = trace(back, unit(c.pts[n0 - 1] - c.pts[n0 - 2]), opt_.d_test_ratio, self, 0);
+    c.stop_back = trace(back, leaving(true), opt_.d_test_ratio, self, 0);
     std::vector<Vec2d> front{c.pts.front()};
-    c.stop_front = trace(front, unit(c.pts[0] - c.pts[1]), opt_.d_test_ratio, self, 0);
+    c.stop_front = trace(front, leaving(false), opt_.d_test_ratio, self, 0);
     std::vector<Vec2d> pts(front.rbegin(), front.rend() - 1);
     c.front_new = pts.size();
     c.carried_points = n0;
@@ -415,27 +430,15 @@ class Placer {
     }
     // Rebuild the chains as single lines.
     std::vector<Streamline> out;
-    std::vector<uint8_t> done(n, 0);
-    for (size_t start = 0; start < n; ++start) {
-      if (done[start]) continue;
-      // Walk to a chain end: enter `line` at end `from`.
-      size_t line = start, from = 2 * start;
-      for (size_t guard = 0; partner[from] >= 0 && guard <= n; ++guard) {
-        const size_t other = size_t(partner[from]);
-        line = other / 2;
-        from = other ^ 1;
-      }
+    for (const std::vector<size_t>& chain : detail::chains_of(n, partner)) {
       Streamline merged;
-      bool first = true;
-      size_t enter = from;
-      while (true) {
-        done[line] = 1;
-        Streamline& l = lines_[line];
-        if (first) {
+      for (size_t j = 0; j < chain.size(); ++j) {
+        const size_t enter = chain[j];
+        Streamline& l = lines_[enter / 2];
+        if (j == 0) {
           merged = l;  // keeps seed kind, order, stop reasons of the first piece
           merged.pts.clear();
           merged.stop_front = enter % 2 == 0 ? l.stop_front : l.stop_back;
-          first = false;
         } else {
           // The joined line keeps the smallest d_test of its pieces, and the
           // latest creation order (every line made after it kept its own
@@ -443,16 +446,12 @@ class Placer {
           merged.test_ratio = std::min(merged.test_ratio, l.test_ratio);
           merged.order = std::max(merged.order, l.order);
           if (l.seed == SeedKind::Carried) merged.seed = SeedKind::Carried;
+          st_.healed++;
         }
         if (enter % 2 == 0) merged.pts.insert(merged.pts.end(), l.pts.begin(), l.pts.end());
         else merged.pts.insert(merged.pts.end(), l.pts.rbegin(), l.pts.rend());
         const size_t exit = enter ^ 1;
         merged.stop_back = exit % 2 ? l.stop_back : l.stop_front;
-        if (partner[exit] < 0) break;
-        enter = size_t(partner[exit]);
-        line = enter / 2;
-        if (done[line]) break;
-        st_.healed++;
       }
       // Carried points of a merged line: not tracked per piece; 0 = none.
       if (merged.seed == SeedKind::Carried) { merged.front_new = 0; merged.carried_points = 0; }

@@ -1,0 +1,182 @@
+// Phase 3 of the curvy pattern (layer_state.hpp): one layer's lines joined into paths
+// (Sec. 3.4.3 "Toolpath Generation"), cut where they graze a perimeter, and ordered per
+// island with the interface and the thin parts.
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include "curvy/path/path_helpers.hpp"
+#include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/detail/layer_parts.hpp"
+
+namespace curvy::curvy_phase {
+
+namespace {
+
+// The joined paths of one layer as printed.
+struct Joined {
+  std::vector<geo::Path> paths;  // simplified; those from n_cut on are the uncut paths (below)
+  size_t n_cut = 0;
+  ConnectResult cr;              // its paths moved into `paths`; connectors kept for pictures
+};
+
+// The lines joined, then the grazing cut again on the joined paths: the connectors along
+// the boundary, and the lines joined to them, can still meet a perimeter side on (a
+// connector along a perimeter is refused only where it runs along it for
+// keep_clear_contact_mm). An island the cut leaves with nothing gets its paths uncut (a
+// small column top whose every line meets a perimeter side on still needs its support):
+// they follow the cut ones, from index n_cut on.
+Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const ConnectInput& cin, CurvyLayerReport& rep) {
+  const LayerFields& p = *r.prep->f;
+  Joined j;
+  j.cr = connect_streamlines(lines, p.inner, su.copt, cin);
+  ConnectResult& cr = j.cr;
+  std::vector<std::vector<Vec2d>> uncut;
+  rep.paths_joined = cr.paths.size();
+  if (su.opt.grazing_min_angle_deg > 0 && !r.prep->perimeters.empty()) {
+    uncut = cr.paths;
+    const size_t cut = detail::cut_grazing(r.prep->perimeters, r.above.get(), su.gopt, cr.paths);
+    rep.grazing_cut += cut;
+    if (cut == 0) uncut.clear();
+  }
+  rep.paths = cr.paths.size();
+  rep.connectors_straight = cr.straight;
+  rep.connectors_boundary = cr.along_boundary;
+  rep.connectors_kept_clear = cr.kept_clear;
+  j.n_cut = cr.paths.size();
+  std::move(uncut.begin(), uncut.end(), std::back_inserter(cr.paths));
+  for (const auto& pl : cr.paths) {
+    geo::Path gp;
+    for (const auto& v : pl) {
+      const geo::Point q = geo::to_point(v);
+      if (gp.empty() || gp.back() != q) gp.push_back(q);
+    }
+    // The lines are traced in steps of h (0.2 mm): as printed, within 0.01 mm of them
+    // with as few moves as that allows (a printer's planner stalls on runs of tiny
+    // segments; PrusaSlicer's resolution is 0.0125 mm).
+    j.paths.push_back(geo::simplify_polyline(gp, kPrintToleranceMm));
+  }
+  cr.paths.clear();
+  return j;
+}
+
+// The paths whose first point lies in `island` (or within 0.05 mm of it, for ends on its
+// rim), from [from, to) of `paths`, not yet used by another island.
+std::vector<size_t> paths_of_island(const geo::ExPolygon& island, const std::vector<geo::Path>& paths, size_t from,
+                                    size_t to, std::vector<uint8_t>& used) {
+  const geo::BBox2 bb = geo::bbox(island);
+  std::vector<size_t> mine;
+  geo::ExPolygons grown;  // made once, when needed
+  for (size_t k = from; k < to; ++k) {
+    if (used[k] || paths[k].size() < 2) continue;
+    const geo::Point& a = paths[k].front();
+    if (a.X < bb.min_x || a.X > bb.max_x || a.Y < bb.min_y || a.Y > bb.max_y) continue;
+    if (!geo::contains(island, a)) {
+      if (grown.empty()) grown = geo::offset_ex(geo::ExPolygons{island}, 0.05);
+      if (!geo::contains(grown, a)) continue;
+    }
+    used[k] = 1;
+    mine.push_back(k);
+  }
+  return mine;
+}
+
+// `mine` in nearest-neighbour order from `pos`, each path reversed where its far end is nearer.
+void append_nearest_first(const std::vector<geo::Path>& paths, const std::vector<size_t>& mine,
+                          const ExtrusionPath& style, geo::Point& pos, std::vector<ExtrusionPath>& out) {
+  std::vector<uint8_t> taken(mine.size(), 0);
+  for (size_t c = 0; c < mine.size(); ++c) {
+    size_t best = 0;
+    bool rev = false;
+    double bd = 1e300;
+    for (size_t m = 0; m < mine.size(); ++m) {
+      if (taken[m]) continue;
+      const auto& pp = paths[mine[m]];
+      const double d0 = std::hypot(double(pp.front().X - pos.X), double(pp.front().Y - pos.Y));
+      const double d1 = std::hypot(double(pp.back().X - pos.X), double(pp.back().Y - pos.Y));
+      if (d0 < bd) { bd = d0; best = m; rev = false; }
+      if (d1 < bd) { bd = d1; best = m; rev = true; }
+    }
+    taken[best] = 1;
+    ExtrusionPath e = style;
+    e.points = paths[mine[best]];
+    if (rev) std::reverse(e.points.begin(), e.points.end());
+    pos = e.points.back();
+    out.push_back(std::move(e));
+  }
+}
+
+std::shared_ptr<const CurvyLayerDebug> layer_debug(const Setup& su, Placed& r, const Lines& lines,
+                                                   const ConnectInput& cin, ConnectResult& cr) {
+  const LayerFields& p = *r.prep->f;
+  const SupportLayer& L = su.support.layers[r.i];
+  auto d = std::make_shared<CurvyLayerDebug>();
+  d->index = r.i;
+  d->grid = p.g;
+  d->D = *r.prep->D;
+  d->angle.resize(p.g.size());
+  for (size_t c = 0; c < p.g.size(); ++c) d->angle[c] = float(p.B.cell_angle(c));
+  d->S = L.S; d->T = L.T_above; d->C = L.C; d->E = L.E;
+  d->O = geo::offset_ex(L.E, -su.opt.transition_width_mm);
+  d->lines = std::move(r.streamlines);
+  d->printed_lines = lines;
+  if (cin.keep_clear) d->keep_clear = cin.keep_clear->polylines;
+  d->keep_clear_radius_mm = su.copt.keep_clear_radius_mm;
+  d->connectors = std::move(cr.connectors);
+  return d;
+}
+
+}  // namespace
+
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug) {
+  const CurvyOptions& opt = su.opt;
+  const SupportLayer& L = su.support.layers[r.i];
+  const LayerFields& p = *r.prep->f;
+  const auto [base, top] = support_styles(L, opt.print);
+  auto state = std::make_shared<LayerState>();
+  state->lines = r.shared;
+  state->carry = r.carry;
+  state->above = r.above;
+  if (!p.inner.empty()) detail::measure_gaps(p.g, p.in_e, p.e_area, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
+  const Lines* joined = r.shared.get();
+  Lines outside_interface;
+  geo::ExPolygons dense;
+  if (!L.interface.empty() && !p.inner.empty()) {
+    dense = geo::intersection_ex(p.inner, L.interface);
+    if (!dense.empty()) {
+      outside_interface = to_lines(geo::difference_polylines(to_paths(*joined), dense));
+      joined = &outside_interface;
+    }
+  }
+  const Lines& lines = *joined;
+  // The perimeters the connectors keep clear of: those of every object layer this one
+  // carries (i+1 up to the contact layer t_layer(i)), as the preparing stage collected them.
+  ConnectInput cin;
+  if (opt.connectors_clear_perimeters) cin.keep_clear = &r.prep->perimeters;
+  cin.grid = &p.g;
+  cin.under_object = &p.in_e;
+  cin.rim = &L.S;
+  Joined j = join_and_cut(su, r, lines, cin, r.rep);
+  geo::Point pos{0, 0};
+  std::vector<uint8_t> used(j.paths.size(), 0);
+  auto groups = std::make_shared<std::vector<PathGroup>>();
+  for (size_t isl = 0; isl < L.S.size(); ++isl) {
+    PathGroup g;
+    g.travel_area = {L.S[isl]};
+    std::vector<size_t> mine = paths_of_island(L.S[isl], j.paths, 0, j.n_cut, used);
+    if (mine.empty()) {
+      mine = paths_of_island(L.S[isl], j.paths, j.n_cut, j.paths.size(), used);
+      r.rep.paths += mine.size();
+    }
+    append_nearest_first(j.paths, mine, base, pos, g.paths);
+    if (!dense.empty()) append_interface_lines(geo::intersection_ex(dense, p.inner_of[isl]), opt.print, top, pos, g.paths);
+    g.paths.insert(g.paths.end(), p.thin_of[isl].begin(), p.thin_of[isl].end());
+    if (!g.paths.empty()) groups->push_back(std::move(g));
+  }
+  if (want_debug && p.g.size() != 0) state->debug = layer_debug(su, r, lines, cin, j.cr);
+  state->groups = std::move(groups);
+  state->rep = r.rep;
+  return state;
+}
+
+}  // namespace curvy::curvy_phase

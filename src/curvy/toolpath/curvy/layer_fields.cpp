@@ -1,0 +1,98 @@
+// Phase 1 of the curvy pattern (layer_state.hpp): the Q-independent fields of a support
+// layer, and the setup every phase reads.
+#include "curvy/core/vec.hpp"
+#include "curvy/path/path_helpers.hpp"
+#include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/detail/layer_parts.hpp"
+
+namespace curvy::curvy_phase {
+
+geo::Paths to_paths(const Lines& lines) {
+  geo::Paths out;
+  out.reserve(lines.size());
+  for (const auto& l : lines) {
+    geo::Path p;
+    p.reserve(l.size());
+    for (const auto& v : l) {
+      const geo::Point q = geo::to_point(v);
+      if (p.empty() || p.back() != q) p.push_back(q);
+    }
+    if (p.size() >= 2) out.push_back(std::move(p));
+  }
+  return out;
+}
+
+Lines to_lines(const geo::Paths& paths) {
+  Lines out;
+  for (const auto& p : paths) {
+    std::vector<Vec2d> l;
+    for (const auto& q : p) l.push_back(geo::to_vec(q));
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+Lines object_perimeters(const LayerToolpaths& layer) {
+  Lines out;
+  for (const auto& g : layer.groups)
+    for (const auto& p : g.paths)
+      if ((p.role == ExtrusionRole::ExternalPerimeter || p.role == ExtrusionRole::Perimeter) && p.points.size() >= 2) {
+        std::vector<Vec2d> v;
+        v.reserve(p.points.size() + 1);
+        for (const auto& q : p.points) v.push_back(geo::to_vec(q));
+        if (p.closed) v.push_back(v.front());
+        out.push_back(std::move(v));
+      }
+  return out;
+}
+
+Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
+  Setup su{support, opt, 0, 0, 0, 0, 0, {}, {}, {}, {}};
+  su.w = opt.print.width_mm;
+  su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
+  su.d_max = opt.print.d_max_mm;
+  su.d_min = curvy_d_min(opt);
+  su.gap = support.top_gap_layers;
+  su.fopt.transition_width_mm = opt.transition_width_mm;
+  su.fopt.representation = opt.representation;
+  su.sopt = curvy_streamline_options(opt);
+  su.copt = curvy_connect_options(opt);
+  su.copt.keep_clear_radius_mm = su.contact_r;
+  su.copt.rim_clearance_mm = su.w / 2 - 0.01;
+  su.gopt.contact_radius_mm = su.contact_r;
+  su.gopt.min_angle_deg = opt.grazing_min_angle_deg;
+  su.gopt.min_piece_mm = kMinCarriedMm;
+  su.gopt.above_radius_mm = su.w;
+  return su;
+}
+
+std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines) {
+  auto p = std::make_shared<LayerFields>();
+  const SupportLayer& L = su.support.layers[i];
+  const CurvyOptions& opt = su.opt;
+  p->i = i;
+  p->inner = geo::offset_ex(L.S, -su.w / 2);
+  p->inner_of = detail::split_by_island(L.S, p->inner);
+  {
+    const auto [base, top] = support_styles(L, opt.print);
+    for (size_t k = 0; k < L.S.size(); ++k)
+      append_thin_support(L.S[k], p->inner_of[k], L, su.w, base, top, p->thin_of.emplace_back());
+  }
+  if (p->inner.empty()) return p;
+  p->C_inner = geo::intersection_ex(p->inner, L.C);
+  p->g = geo::RasterGrid::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
+  p->dom = geo::rasterize(p->g, p->inner);
+  p->in_e = geo::rasterize(p->g, L.E);
+  for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
+  size_t ne = 0;
+  for (uint8_t v : p->in_e) ne += v;
+  p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid
+  const double turn = (su.t_layer(i) % 2) ? 90.0 : 0.0;
+  const InfillDirections f = infill_directions(L.E, fill_lines, deg_to_rad(opt.infill_angle_deg + turn),
+                                               deg_to_rad(opt.infill_angle_deg));
+  p->B = BidirectionalField(p->g, L.S, L.E, f, su.fopt);
+  p->seeds = detail::boundary_seeds(L.E, 0.5 * su.d_max);
+  return p;
+}
+
+}  // namespace curvy::curvy_phase

@@ -1,0 +1,125 @@
+#pragma once
+// What the phases of the curvy pattern (curvy_zigzag.hpp) hand each other, per support
+// layer i, top down:
+//   layer_fields   the Q-independent fields of S^i (Sec. 3.4.1): domain, B^i, seeds;
+//   place_layer    the streamlines: carried from S^{i+1}, elongated, new, gap filling,
+//                  trimmed to S^i (Sec. 3.4.2);
+//   join_layer     the lines joined into paths (Sec. 3.4.3), ordered per island;
+//   incremental    which layers a change of Q reaches (the cache of an earlier run);
+//   pipeline       the run: fields in parallel, streamlines in order, joining in parallel.
+// Internal to toolpath/: nothing outside it includes this header.
+#include <memory>
+#include <vector>
+
+#include "curvy/geometry/polyline_segments.hpp"
+#include "curvy/toolpath/curvy_zigzag.hpp"
+#include "curvy/toolpath/detail/grazing_cut.hpp"
+
+namespace curvy::curvy_phase {
+
+using Lines = std::vector<std::vector<Vec2d>>;
+
+// Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
+// shortest piece under the object kept after trimming: longer than a bead is
+// wide, so it prints as a stroke, and joined into a path it costs no travel.
+inline constexpr double kMinFillMm = 0.5;
+// Carried pieces shorter than this are dropped after all (below a line width
+// they are dots, not lines).
+inline constexpr double kMinCarriedMm = 0.4;
+// Tolerance of the printed support paths to the lines and connectors they follow.
+inline constexpr double kPrintToleranceMm = 0.01;
+
+geo::Paths to_paths(const Lines& lines);
+Lines to_lines(const geo::Paths& paths);
+
+/// The perimeters of an object layer as polylines (mm); loops repeat their first point.
+Lines object_perimeters(const LayerToolpaths& layer);
+
+// The Q-independent part of one support layer's fields (paper Sec. 3.4.1):
+// where line centres go, B^i, the seeds. Kept between runs by the cache.
+struct LayerFields {
+  size_t i = 0;
+  geo::ExPolygons inner;      // S^i shrunk by w/2: where line centres go
+  geo::ExPolygons C_inner;    // C^i ∩ inner: where lines from above are carried
+  geo::RasterGrid g;
+  std::vector<uint8_t> dom, in_e;
+  BidirectionalField B;
+  std::vector<Vec2d> seeds;
+  double e_area = 0;
+  // Per island of S^i: its part of `inner`, and the one-line paths of its parts too thin
+  // for a line (append_thin_support), which read nothing that depends on Q.
+  std::vector<geo::ExPolygons> inner_of;
+  std::vector<std::vector<ExtrusionPath>> thin_of;
+};
+
+// One layer's fields with its D^i, in flight from the field stage to the streamlines.
+struct Prep {
+  std::shared_ptr<const LayerFields> f;
+  /// D^i on f's grid (empty when the layer has no inner region); shared with the cache,
+  /// which keeps it while the layer's slab of Q does not change.
+  std::shared_ptr<const std::vector<float>> D = std::make_shared<const std::vector<float>>();
+  /// The perimeters of the object layers i+1 .. t_layer(i), indexed: what cut_grazing cuts
+  /// at and the connectors keep clear of (made once, read by both stages).
+  geo::PolylineSegments perimeters;
+  bool run = true;  // false: the layer keeps its cached result (incremental runs)
+};
+
+// One layer's result, as kept in the cache.
+struct LayerState {
+  std::shared_ptr<const Lines> lines;  // trimmed to S^i: what the layer joined
+  std::shared_ptr<const Lines> carry;  // what the layer below carries: those lines and the thin parts' centrelines
+  std::shared_ptr<const Lines> above;  // the carry of layer i+1 the paths were cut against (join_layer's grazing cut)
+  std::shared_ptr<const std::vector<PathGroup>> groups;
+  CurvyLayerReport rep;
+  std::shared_ptr<const CurvyLayerDebug> debug;
+};
+
+// In flight from the streamlines to the joining.
+struct Placed {
+  std::shared_ptr<const Prep> prep;
+  size_t i = 0;
+  Lines lines;                         // trimmed to S^i (place_layer's output)
+  std::shared_ptr<const Lines> shared; // the same, shared with the carry-over and the cache
+  // `shared` and the centrelines of the thin parts: what the layer below carries. (Pieces the
+  // grazing cut after joining takes out of this layer's paths are still carried: the layer
+  // below then holds up a little more than this one prints, never less.)
+  std::shared_ptr<const Lines> carry;
+  std::shared_ptr<const Lines> above;  // the carry of S^{i+1} (what the grazing cut must leave resting on this layer)
+  std::vector<Streamline> streamlines; // before trimming (debug)
+  CurvyLayerReport rep;
+  bool join = false;                   // false: keep the cached paths
+  std::shared_ptr<const LayerState> cached;
+};
+
+// Everything one layer's phases read, set up once per run.
+struct Setup {
+  const SupportResult& support;
+  const CurvyOptions& opt;
+  double w = 0, d_max = 0, d_min = 0;
+  /// Centreline distance at which a support bead touches a perimeter bead (and a little
+  /// more): the grazing cut's and the keep-clear test's contact radius.
+  double contact_r = 0;
+  int gap = 0;
+  FieldOptions fopt;
+  StreamlineOptions sopt;
+  ConnectOptions copt;
+  detail::GrazingCutOptions gopt;
+  size_t t_layer(size_t i) const { return i + 1 + size_t(gap); }
+};
+
+Setup make_setup(const SupportResult& support, const CurvyOptions& opt);
+
+/// Phase 1: the Q-independent fields of support layer i; f from `fill_lines`, the object's
+/// lines on the layer it carries.
+std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines);
+
+/// Phase 2: the streamlines of one layer. `carry` holds the lines of S^{i+1} (null when
+/// layer i+1 has no support); they are carried into C^i, elongated, then new lines and
+/// gap filling follow; all trimmed to S^i into out.lines.
+void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out);
+
+/// Phase 3: the lines minus the interface, joined, one group per island in
+/// nearest-neighbour order, interface and thin parts appended.
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug);
+
+}  // namespace curvy::curvy_phase

@@ -1,0 +1,120 @@
+// Phase 2 of the curvy pattern (layer_state.hpp): one layer's streamlines (Sec. 3.4.2),
+// carried from the layer above, elongated, new ones, gap filling; trimmed to S^i.
+#include <algorithm>
+
+#include "curvy/path/path_helpers.hpp"
+#include "curvy/toolpath/curvy/layer_state.hpp"
+
+namespace curvy::curvy_phase {
+
+namespace {
+
+// Carry-over: the lines of S^{i+1} trimmed to C^i, longest first. The Placer elongates
+// carried lines in this order, so where two ends reach for the same room, the line that
+// carries more of the layer above gets it. (The order used to be whatever Clipper's
+// sweep gave; on the six test models this order is as good or better, and it does not
+// hang on a library's internals.)
+std::vector<Streamline> carried_lines(const LayerFields& p, const Lines* carry) {
+  std::vector<Streamline> carried;
+  if (!carry || carry->empty() || p.C_inner.empty()) return carried;
+  geo::Paths pieces = geo::intersection_polylines(to_paths(*carry), p.C_inner);
+  std::vector<std::pair<double, size_t>> by_length;
+  for (size_t k = 0; k < pieces.size(); ++k) by_length.push_back({-geo::length_mm(pieces[k], false), k});
+  std::stable_sort(by_length.begin(), by_length.end());
+  geo::Paths sorted;
+  for (const auto& bl : by_length) sorted.push_back(std::move(pieces[bl.second]));
+  for (auto& l : to_lines(sorted)) {
+    if (l.size() < 2) continue;
+    Streamline s;
+    s.pts = std::move(l);
+    s.seed = SeedKind::Carried;
+    carried.push_back(std::move(s));
+  }
+  return carried;
+}
+
+// The placed lines trimmed to S^i's line domain; short pieces are dropped unless they
+// carry the layer above (pieces of carried lines stay whatever their length: the stack
+// must hold) or lie under the object away from the rim.
+Lines trimmed_lines(const Setup& su, const LayerFields& p, const std::vector<Streamline>& sl, CurvyLayerReport& rep) {
+  Lines raw;
+  for (const auto& s : sl) raw.push_back(s.pts);
+  Lines trimmed;
+  auto on_rim = [&](const Vec2d& q) { return geo::near_outside(p.g, p.dom, q, 2); };
+  for (auto& l : to_lines(geo::intersection_polylines(to_paths(raw), p.inner))) {
+    const double len = polyline_length(l);
+    int cx = 0, cy = 0;
+    const bool carried_piece = !l.empty() && !p.C_inner.empty() && p.g.locate(l[l.size() / 2], cx, cy) &&
+                               p.dom[p.g.index(cx, cy)] && !p.in_e[p.g.index(cx, cy)];
+    // A short piece under the object, away from the rim of the domain (a short line
+    // along the rim would run along the perimeter above, not across it).
+    const bool under_object = !l.empty() && p.g.locate(l[l.size() / 2], cx, cy) && p.in_e[p.g.index(cx, cy)] &&
+                              !(on_rim(l.front()) && on_rim(l.back()));
+    if (len < su.opt.min_length_mm && !(carried_piece && len >= kMinCarriedMm) &&
+        !(under_object && len >= kMinFillMm)) {
+      rep.dropped_short++;
+      rep.dropped_length_mm += len;
+      continue;
+    }
+    rep.line_length_mm += len;
+    trimmed.push_back(std::move(l));
+  }
+  return trimmed;
+}
+
+// Islands where no streamline long enough fits (small column tops): straight lines at
+// d_max along d on the bed-origin grid (the baseline zigzag's lines), so no island the
+// zigzag would carry goes without support; they are carried and joined like streamlines.
+void fill_bare_islands(const Setup& su, const LayerFields& p, Lines& trimmed, CurvyLayerReport& rep) {
+  for (const geo::ExPolygon& island : p.inner) {
+    const geo::BBox2 bb = geo::bbox(island);
+    bool any = false;
+    for (const auto& l : trimmed) {
+      const geo::Point a = geo::to_point(l[l.size() / 2]);
+      if (a.X >= bb.min_x && a.X <= bb.max_x && a.Y >= bb.min_y && a.Y <= bb.max_y && geo::contains(island, a)) {
+        any = true;
+        break;
+      }
+    }
+    if (any) continue;
+    const auto zl = rectilinear_lines(geo::ExPolygons{island}, su.opt.print.angle_deg, su.d_max);
+    if (zl.empty()) continue;
+    rep.zigzag_islands++;
+    for (const auto& z : zl) trimmed.push_back({geo::to_vec(z.a), geo::to_vec(z.b)});
+  }
+}
+
+}  // namespace
+
+void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out) {
+  const LayerFields& p = *pr.f;
+  out.rep.index = p.i;
+  if (p.inner.empty()) return;
+  SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
+  StreamlineStats st;
+  // Under the object, short gap-filling lines are kept (unless they run along the rim):
+  // where a thin band of the object overhangs the support's rim, they carry its perimeter.
+  StreamlineOptions sopt = su.sopt;
+  sopt.short_fill_cells = &p.in_e;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, carried_lines(p, carry), p.seeds, sopt, &st);
+  Lines trimmed = trimmed_lines(su, p, sl, out.rep);
+  if (su.opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
+    out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, carry, su.gopt, trimmed);
+    if (out.rep.grazing_cut > 0) {
+      out.rep.line_length_mm = 0;
+      for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
+    }
+  }
+  fill_bare_islands(su, p, trimmed, out.rep);
+  out.rep.lines = trimmed.size();
+  out.rep.carried = st.carried;
+  out.rep.gap_fill_lines = st.gap_fill_lines;
+  out.rep.dropped_short += st.dropped_short;
+  out.rep.dropped_length_mm += st.dropped_length_mm;
+  out.rep.healed = st.healed;
+  for (int k = 0; k < kStopReasons; ++k) out.rep.stops[k] = st.stops[k];
+  out.lines = std::move(trimmed);
+  if (want_debug) out.streamlines = std::move(sl);
+}
+
+}  // namespace curvy::curvy_phase
