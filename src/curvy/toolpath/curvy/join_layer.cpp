@@ -13,6 +13,48 @@ namespace curvy::curvy_phase {
 
 namespace {
 
+// Laplacian smoothing of a path as printed (after Botsch et al., as the paper smooths the
+// junctions, Sec. 3.4.3): resampled at kSmoothStepMm, kSmoothPasses passes, the ends fixed; a
+// point moves only where it stays a cell inside the line domain, and never within
+// kSmoothClearRatio contact radii of a perimeter of the object layers this one carries (the
+// crossings stay as placed).
+constexpr double kSmoothStepMm = 0.2;
+constexpr int kSmoothPasses = 4;
+constexpr double kSmoothClearRatio = 2.0;
+void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm) {
+  if (pts.size() < 3 || p.g.size() == 0) return;
+  std::vector<Vec2d> r{pts.front()};
+  for (size_t k = 1; k < pts.size(); ++k) {
+    const Vec2d a = pts[k - 1], b = pts[k];
+    const int m = std::max(1, int(std::ceil(norm(b - a) / kSmoothStepMm)));
+    for (int j = 1; j <= m; ++j) r.push_back(a + (b - a) * (double(j) / m));
+  }
+  auto deep_inside = [&](const Vec2d& q) {
+    int ix = 0, iy = 0;
+    if (!p.g.locate(q, ix, iy)) return false;
+    for (int y = iy - 1; y <= iy + 1; ++y)
+      for (int x = ix - 1; x <= ix + 1; ++x)
+        if (x < 0 || y < 0 || x >= p.g.nx || y >= p.g.ny || !p.dom[p.g.index(x, y)]) return false;
+    return true;
+  };
+  std::vector<uint8_t> fixed(r.size(), 0);
+  if (!perimeters.empty())
+    for (size_t k = 1; k + 1 < r.size(); ++k)
+      perimeters.grid.visit(r[k], r[k], clear_mm, [&](uint32_t id) {
+        const auto& sg = perimeters.segments[id];
+        return fixed[k] = geo::segment_distance(r[k], r[k], sg.a, sg.b) < clear_mm;
+      });
+  std::vector<Vec2d> next = r;
+  for (int pass = 0; pass < kSmoothPasses; ++pass) {
+    for (size_t k = 1; k + 1 < r.size(); ++k) {
+      const Vec2d q = r[k] * 0.5 + (r[k - 1] + r[k + 1]) * 0.25;
+      next[k] = !fixed[k] && deep_inside(q) ? q : r[k];
+    }
+    std::swap(r, next);
+  }
+  pts = std::move(r);
+}
+
 // The joined paths of one layer as printed.
 struct Joined {
   std::vector<geo::Path> paths;  // simplified; those from n_cut on are the uncut paths (below)
@@ -45,7 +87,8 @@ Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const 
   rep.connectors_kept_clear = cr.kept_clear;
   j.n_cut = cr.paths.size();
   std::move(uncut.begin(), uncut.end(), std::back_inserter(cr.paths));
-  for (const auto& pl : cr.paths) {
+  for (auto& pl : cr.paths) {
+    smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
     geo::Path gp;
     for (const auto& v : pl) {
       const geo::Point q = geo::to_point(v);
