@@ -23,3 +23,6 @@ target_compile_definitions(bench_brush PRIVATE CURVY_SHARED_MODELS_DIR="${CMAKE_
 add_executable(bench_orient_poses orient_poses/bench_orient_poses.cpp)
 target_link_libraries(bench_orient_poses PRIVATE curvy_orient curvy_saliency curvy_io curvy_flags)
 target_compile_definitions(bench_orient_poses PRIVATE CURVY_BENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models")
+# Bigger models made from the shared ones by longest-edge bisection (bench/scale, saliency).
+add_executable(bench_remesh tools/bench_remesh.cpp)
+target_link_libraries(bench_remesh PRIVATE curvy_mesh curvy_io curvy_flags)

@@ -7,6 +7,8 @@
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
+#include "curvy/mesh/refine.hpp"
+#include "curvy/mesh/topology.hpp"
 #include "curvy/saliency/saliency.hpp"
 #include "test_support.hpp"
 
@@ -143,6 +145,7 @@ double spearman(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 class SaliencyProxy : public ::testing::TestWithParam<test::ModelCase> {};
+class SaliencyBounded : public ::testing::TestWithParam<test::ModelCase> {};
 
 }  // namespace
 
@@ -169,22 +172,92 @@ TEST_P(SaliencyProxy, RanksVerticesAsTheExactSumsDo) {
 INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyProxy, ::testing::ValuesIn(test::shared_model_suite()),
                          test::model_case_name);
 
-// Auto keeps the exact sums on the bunny and takes the proxy on a dense sphere;
-// the window's share of the vertices follows the density, not the scale.
+// The bounded method (clustered sums, evaluated once per cell of vertices and
+// carried to each by the gradient) ranks the vertices about as the unbounded
+// exact sums do on every shared model, with the method forced even where Auto
+// keeps the exact sums (CAD meshes of a few long triangles, where ranks of
+// nearly flat saliency move most, are the least close).
+TEST_P(SaliencyBounded, RanksVerticesAsTheExactSumsDo) {
+  TriangleMesh m = load_mesh(GetParam().path());
+  validate_and_repair(m, GetParam().file);
+  SaliencyOptions exact, bounded;
+  exact.method = SaliencyMethod::Exact;
+  bounded.method = SaliencyMethod::Bounded;
+  const auto a = mesh_saliency(m, exact), b = mesh_saliency(m, bounded);
+  ASSERT_EQ(a.size(), b.size());
+  for (float x : b) {
+    ASSERT_GE(x, 0.0f);
+    ASSERT_LE(x, 1.0f);
+  }
+  const double rho = spearman(a, b);
+  RecordProperty("spearman_rho", std::to_string(rho));
+  EXPECT_GE(rho, 0.95) << GetParam().file;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyBounded, ::testing::ValuesIn(test::shared_model_suite()),
+                         test::model_case_name);
+
+namespace {
+/// The bunny with its last `share` of the x extent refined by longest-edge
+/// bisection until the mesh has `faces` faces: dense detail in one part, the
+/// rest as scanned.
+TriangleMesh locally_dense_bunny(size_t faces, double share) {
+  TriangleMesh m = load_mesh(test::shared_models_dir() / "bunny.obj");
+  const BBox3d box = m.bbox();
+  const double x_from = box.max.x - share * (box.max.x - box.min.x);
+  std::vector<uint32_t> opposite = opposite_sides(MeshTopology(m));
+  for (double edge = 0.01 * box.diagonal(); m.faces.size() < faces; edge *= 0.8) {
+    RefineOptions o;
+    o.max_edge = edge;
+    o.max_new_faces = faces - m.faces.size();
+    refine_faces(m, opposite, [&](uint32_t f) {
+      const Face& t = m.faces[f];
+      return (m.vertices[t[0]].x + m.vertices[t[1]].x + m.vertices[t[2]].x) / 3 >= x_from;
+    }, o);
+  }
+  return m;
+}
+}  // namespace
+
+// Where a mesh is dense in one part, the exact sums cost that part's density
+// (each of its vertices visits thousands) while the mesh's average density
+// looks harmless: Auto counts what they would visit and takes the bounded
+// method, whose result ranks the vertices as the exact sums do.
+TEST(Saliency, AutoBoundsALocallyDenseMeshAndKeepsTheRanks) {
+  const TriangleMesh m = locally_dense_bunny(120000, 0.1);
+  const TriangleMesh bunny = load_mesh(test::shared_models_dir() / "bunny.obj");
+  EXPECT_GT(saliency_exact_neighbours(m), 2 * saliency_exact_neighbours(bunny));
+  EXPECT_TRUE(saliency_uses_proxy(m));
+  SaliencyOptions exact;
+  exact.method = SaliencyMethod::Exact;
+  const auto a = mesh_saliency(m, exact), b = mesh_saliency(m);
+  const double rho = spearman(a, b);
+  RecordProperty("spearman_rho", std::to_string(rho));
+  EXPECT_GE(rho, 0.99);
+}
+
+// Auto keeps the exact sums on the bunny and takes the bounded method on a
+// dense sphere; the window's share of the vertices follows the density, not the scale.
 TEST(Saliency, AutoTakesTheProxyOnDenseMeshesOnly) {
   const TriangleMesh bunny = load_mesh(test::shared_models_dir() / "bunny.obj");
   EXPECT_FALSE(saliency_uses_proxy(bunny));
   const TriangleMesh coarse = make_sphere(10, 60, 120), dense = make_sphere(10, 400, 800);
   EXPECT_FALSE(saliency_uses_proxy(coarse));
   EXPECT_TRUE(saliency_uses_proxy(dense));
-  // ~ n * pi R^2 / (4 pi r^2) with R = 2 * 12 * 0.003 * diagonal.
-  const double radius = 2 * 12 * 0.003 * dense.bbox().diagonal();
-  EXPECT_NEAR(saliency_exact_neighbours(dense), double(dense.vertices.size()) * radius * radius / (4 * 100.0),
-              0.05 * saliency_exact_neighbours(dense));
+  // The count around a sample of the vertices is the mean over all of them:
+  // every vertex within R = 2 * 12 * 0.003 * diagonal of every vertex, counted.
+  const double radius = 2 * 12 * 0.003 * coarse.bbox().diagonal();
+  double pairs = 0;
+  for (const Vec3d& a : coarse.vertices)
+    for (const Vec3d& b : coarse.vertices) pairs += norm(a - b) <= radius ? 1 : 0;
+  const double mean = pairs / double(coarse.vertices.size());
+  EXPECT_NEAR(saliency_exact_neighbours(coarse), mean, 0.1 * mean);
   SaliencyOptions o;
   o.method = SaliencyMethod::Exact;
   EXPECT_FALSE(saliency_uses_proxy(dense, o));
   o.method = SaliencyMethod::Proxy;
+  EXPECT_TRUE(saliency_uses_proxy(coarse, o));
+  o.method = SaliencyMethod::Bounded;
   EXPECT_TRUE(saliency_uses_proxy(coarse, o));
 }
 
