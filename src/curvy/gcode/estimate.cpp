@@ -73,6 +73,11 @@ double trapezoid_time_s(double length, double v0, double v, double v1, double a)
   return (peak - v0) / a + (peak - v1) / a;
 }
 
+bool ends_chain(const TimedMove& m) {
+  return m.feed_mm_s > 0 && std::isfinite(m.feed_mm_s) && !(norm(m.delta) > kMinMoveMm) &&
+         std::abs(m.e) > kMinMoveMm;
+}
+
 namespace {
 
 /// Plans and times `moves`; with `times` (one slot per move), each move's share.

@@ -33,6 +33,11 @@ double estimate_time_s(const std::vector<TimedMove>& moves, const KinematicLimit
 /// what a feature's share of the print time is made of.
 std::vector<double> estimate_move_times_s(const std::vector<TimedMove>& moves, const KinematicLimits& lim);
 
+/// Whether `m` is a filament-only move (a retraction or its undoing) that stops the
+/// head: the planner's chain of connected moves ends with it, so the moves after it
+/// are timed the same whether or not the moves before it are in the sequence.
+bool ends_chain(const TimedMove& m);
+
 /// Time in seconds of one move of `length` mm from speed v0 to v1 with cruise v and accel a.
 double trapezoid_time_s(double length, double v0, double v, double v1, double a);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 namespace curvy {
 
@@ -11,29 +12,37 @@ namespace {
 constexpr double kMinXyMm = 1e-9;
 
 template <class Move>
-std::vector<TimedMove> timed_moves_of(const std::vector<Move>& moves) {
+std::vector<TimedMove> timed_moves_of(const Move* moves, size_t n) {
   std::vector<TimedMove> out;
-  out.reserve(moves.size());
-  for (const Move& m : moves) out.push_back({m.to - m.from, m.e, m.feed_mm_s});
+  out.reserve(n);
+  for (size_t k = 0; k < n; ++k) out.push_back({moves[k].to - moves[k].from, moves[k].e, moves[k].feed_mm_s});
   return out;
 }
 
 bool extrudes(double e) { return e > 1e-9; }
 
-// The one definition of the totals; add_type(m, xy) books an extruding XY
-// move under its feature type.
-// add_time(m, t) books t seconds under the feature type of extruding move m: its own
-// time and that of the moves since the last extrusion (the travel into it).
-template <class Move, class AddType, class AddTime>
-GcodeStats accumulate(const std::vector<Move>& moves, size_t layers, double filament_diameter_mm,
-                      double density_g_cm3, const KinematicLimits& lim, AddType add_type, AddTime add_time) {
+/// The running totals of accumulate, carried from one piece of the moves to the next.
+struct Running {
   GcodeStats s;
-  s.layers = layers;
   bool prev_retracting = false;
-  double net_e = 0;
-  for (const Move& m : moves) {
-    net_e += m.e;
-    s.filament_mm = std::max(s.filament_mm, net_e);
+  double net_e = 0, pending = 0;
+};
+
+// The one definition of the totals, over one piece of the moves; add_type(m, xy)
+// books an extruding XY move under its feature type. add_time(m, t) books t
+// seconds under the feature type of extruding move m: its own time and that of
+// the moves since the last extrusion (the travel into it). A piece must end
+// where the estimator's chain does (after a filament-only move, see
+// estimate.hpp) or at the last move: then the pieces give every move the time
+// the whole sequence would, and the sums are the same additions in the same order.
+template <class Move, class AddType, class AddTime>
+void accumulate_piece(Running& r, const Move* moves, size_t n, const KinematicLimits& lim, AddType add_type,
+                      AddTime add_time) {
+  GcodeStats& s = r.s;
+  for (size_t k = 0; k < n; ++k) {
+    const Move& m = moves[k];
+    r.net_e += m.e;
+    s.filament_mm = std::max(s.filament_mm, r.net_e);
     const double xy = std::hypot(m.to.x - m.from.x, m.to.y - m.from.y);
     if (extrudes(m.e) && xy > kMinXyMm) {
       add_type(m, xy);
@@ -41,37 +50,44 @@ GcodeStats accumulate(const std::vector<Move>& moves, size_t layers, double fila
       s.travel_mm += xy;
     }
     const bool retracting = m.e < -1e-9;
-    if (retracting && !prev_retracting) ++s.retractions;
-    prev_retracting = retracting;
+    if (retracting && !r.prev_retracting) ++s.retractions;
+    r.prev_retracting = retracting;
   }
+  const std::vector<double> times = estimate_move_times_s(timed_moves_of(moves, n), lim);
+  for (size_t k = 0; k < n; ++k) {
+    s.print_time_s += times[k];
+    r.pending += times[k];
+    const Move& m = moves[k];
+    if (extrudes(m.e) && std::hypot(m.to.x - m.from.x, m.to.y - m.from.y) > kMinXyMm) {
+      add_time(m, r.pending);
+      r.pending = 0;
+    }
+  }
+}
+
+GcodeStats finish_totals(Running& r, size_t layers, double filament_diameter_mm, double density_g_cm3) {
+  GcodeStats s = std::move(r.s);
+  s.layers = layers;
   const double area_mm2 = kPi * filament_diameter_mm * filament_diameter_mm / 4;
   s.filament_cm3 = s.filament_mm * area_mm2 / 1000.0;
   s.filament_g = s.filament_cm3 * density_g_cm3;
-  const std::vector<double> times = estimate_move_times_s(timed_moves_of(moves), lim);
-  double pending = 0;
-  for (size_t k = 0; k < moves.size(); ++k) {
-    s.print_time_s += times[k];
-    pending += times[k];
-    const Move& m = moves[k];
-    if (extrudes(m.e) && std::hypot(m.to.x - m.from.x, m.to.y - m.from.y) > kMinXyMm) {
-      add_time(m, pending);
-      pending = 0;
-    }
-  }
   return s;
 }
 
 }  // namespace
 
-std::vector<TimedMove> timed_moves(const std::vector<GcodeMove>& moves) { return timed_moves_of(moves); }
+std::vector<TimedMove> timed_moves(const std::vector<GcodeMove>& moves) {
+  return timed_moves_of(moves.data(), moves.size());
+}
 
 GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
                             double filament_diameter_mm, double density_g_cm3,
                             const KinematicLimits& lim) {
   std::map<std::string, double> ext, fil, tim;
   std::map<std::string, BBox3d> box;
-  GcodeStats s = accumulate(
-      moves, layers, filament_diameter_mm, density_g_cm3, lim,
+  Running r;
+  accumulate_piece(
+      r, moves.data(), moves.size(), lim,
       [&](const GcodeMove& m, double xy) {
         ext[m.type] += xy;
         fil[m.type] += m.e;
@@ -79,6 +95,7 @@ GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
         box[m.type].add(m.to);
       },
       [&](const GcodeMove& m, double t) { tim[m.type] += t; });
+  GcodeStats s = finish_totals(r, layers, filament_diameter_mm, density_g_cm3);
   s.extrusion_mm_by_type = std::move(ext);
   s.filament_mm_by_type = std::move(fil);
   s.time_s_by_type = std::move(tim);
@@ -86,34 +103,75 @@ GcodeStats stats_from_moves(const std::vector<GcodeMove>& moves, size_t layers,
   return s;
 }
 
-GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::vector<std::string>& type_names,
-                            size_t layers, double filament_diameter_mm, double density_g_cm3,
-                            const KinematicLimits& lim) {
-  std::vector<double> ext(type_names.size(), 0), fil(type_names.size(), 0), tim(type_names.size(), 0);
-  std::vector<char> seen(type_names.size(), 0);
-  std::vector<BBox3d> box(type_names.size());
-  GcodeStats s = accumulate(
-      moves, layers, filament_diameter_mm, density_g_cm3, lim,
-      [&](const CompactMove& m, double xy) {
-        ext[m.type] += xy;
-        fil[m.type] += m.e;
-        seen[m.type] = 1;
-        box[m.type].add(m.from);
-        box[m.type].add(m.to);
-      },
-      [&](const CompactMove& m, double t) { tim[m.type] += t; });
+struct CompactMoveStats::State {
+  double filament_diameter_mm, density_g_cm3;
+  KinematicLimits lim;
+  Running r;
+  std::vector<CompactMove> open;  ///< the moves since the last chain break
+  std::vector<double> ext, fil, tim;
+  std::vector<char> seen;
+  std::vector<BBox3d> box;
+
+  void fold() {  // the open piece into the totals
+    accumulate_piece(
+        r, open.data(), open.size(), lim,
+        [&](const CompactMove& m, double xy) {
+          grow(m.type);
+          ext[m.type] += xy;
+          fil[m.type] += m.e;
+          seen[m.type] = 1;
+          box[m.type].add(m.from);
+          box[m.type].add(m.to);
+        },
+        [&](const CompactMove& m, double t) {
+          grow(m.type);
+          tim[m.type] += t;
+        });
+    open.clear();
+  }
+  void grow(std::uint32_t t) {
+    if (t < ext.size()) return;
+    ext.resize(t + 1, 0), fil.resize(t + 1, 0), tim.resize(t + 1, 0), seen.resize(t + 1, 0), box.resize(t + 1);
+  }
+};
+
+CompactMoveStats::CompactMoveStats(double filament_diameter_mm, double density_g_cm3, const KinematicLimits& lim)
+    : st_(std::make_unique<State>(State{filament_diameter_mm, density_g_cm3, lim, {}, {}, {}, {}, {}, {}, {}})) {}
+CompactMoveStats::~CompactMoveStats() = default;
+
+void CompactMoveStats::add(const CompactMove* moves, size_t n) {
+  for (size_t k = 0; k < n; ++k) {
+    const CompactMove& m = moves[k];
+    st_->open.push_back(m);
+    if (ends_chain(TimedMove{m.to - m.from, m.e, m.feed_mm_s})) st_->fold();
+  }
+}
+
+GcodeStats CompactMoveStats::finish(const std::vector<std::string>& type_names, size_t layers) {
+  State& z = *st_;
+  z.fold();
+  z.grow(type_names.empty() ? 0 : std::uint32_t(type_names.size() - 1));
+  GcodeStats s = finish_totals(z.r, layers, z.filament_diameter_mm, z.density_g_cm3);
   // The writer interns names, so each appears once in the table and the sums
   // are the same additions in the same order as in the GcodeMove version.
   for (size_t t = 0; t < type_names.size(); ++t) {
-    if (!seen[t]) continue;
-    s.extrusion_mm_by_type[type_names[t]] += ext[t];
-    s.filament_mm_by_type[type_names[t]] += fil[t];
-    s.time_s_by_type[type_names[t]] += tim[t];
+    if (!z.seen[t]) continue;
+    s.extrusion_mm_by_type[type_names[t]] += z.ext[t];
+    s.filament_mm_by_type[type_names[t]] += z.fil[t];
+    s.time_s_by_type[type_names[t]] += z.tim[t];
     BBox3d& b = s.extent_by_type[type_names[t]];
-    b.add(box[t].min);
-    b.add(box[t].max);
+    b.add(z.box[t].min);
+    b.add(z.box[t].max);
   }
   return s;
+}
+
+GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::vector<std::string>& type_names,
+                            size_t layers, double filament_diameter_mm, double density_g_cm3,
+                            const KinematicLimits& lim) {
+  CompactMoveStats acc(filament_diameter_mm, density_g_cm3, lim);
+  acc.add(moves.data(), moves.size());
+  return acc.finish(type_names, layers);
 }
 
 GcodeStats stats_from_parsed(const ParsedGcode& g, double filament_diameter_mm, double density_g_cm3,

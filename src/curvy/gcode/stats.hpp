@@ -4,6 +4,7 @@
 // so what the writer reports is what a reader finds in its output.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,26 @@ struct CompactMove {
 GcodeStats stats_from_moves(const std::vector<CompactMove>& moves, const std::vector<std::string>& type_names,
                             size_t layers, double filament_diameter_mm = 1.75, double density_g_cm3 = 1.24,
                             const KinematicLimits& lim = {});
+
+/// stats_from_moves for compact moves fed a piece at a time, so that a writer
+/// need not keep them all: the same sums in the same order, so the same figures
+/// to the last bit. It holds only the moves since the last one that ends the
+/// estimator's chain (ends_chain).
+class CompactMoveStats {
+ public:
+  CompactMoveStats(double filament_diameter_mm, double density_g_cm3, const KinematicLimits& lim);
+  ~CompactMoveStats();
+  CompactMoveStats(const CompactMoveStats&) = delete;
+  CompactMoveStats& operator=(const CompactMoveStats&) = delete;
+  /// The next moves, in order.
+  void add(const CompactMove* moves, size_t n);
+  /// The totals of every move added (`type_names[m.type]` is a move's feature type).
+  GcodeStats finish(const std::vector<std::string>& type_names, size_t layers);
+
+ private:
+  struct State;
+  std::unique_ptr<State> st_;
+};
 
 /// Updates `lim` by one machine-limits command of a file (M201 X/Y accelerations, M203 X/Y
 /// feedrates, M204 P/S/T/R accelerations, M205 X/Y jerk), as Marlin applies them; other

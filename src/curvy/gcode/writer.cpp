@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <optional>
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include "curvy/core/error.hpp"
 #include "curvy/core/version.hpp"
@@ -202,23 +200,39 @@ bool layer_printable(const LayerView& v) {
   return any;
 }
 
-/// Renders the body (everything but the header) and records every move it writes.
+/// The estimator's limits per the options.
+KinematicLimits limits_of(const GcodeOptions& o) {
+  KinematicLimits lim{o.max_accel_mm_s2, o.max_jerk_mm_s};
+  lim.max_feedrate_mm_s = o.max_feedrate_mm_s;
+  return lim;
+}
+
+/// Renders the body (everything but the header) and times its moves as it goes:
+/// the moves of each piece between layer changes are kept only until the piece
+/// is timed (for M73) and folded into the totals, not all to the end.
 class Writer {
  public:
-  explicit Writer(const GcodeOptions& o) : o_(o) {}
+  explicit Writer(const GcodeOptions& o)
+      : o_(o), lim_(limits_of(o)), totals_(o.filament_diameter_mm, o.filament_density_g_cm3, lim_) {}
 
   void start(const Placeholders& values);
   void layer(const LayerView& v, size_t n);
   void finish(const Placeholders& values);
+  /// After finish: the totals of every move.
+  GcodeStats stats(size_t layers) { return totals_.finish(type_names, layers); }
 
   std::string body;
-  std::vector<CompactMove> moves;
-  /// Where each layer starts: (index into moves, offset into body).
-  std::vector<std::pair<size_t, size_t>> layer_marks;
+  /// Where each layer starts (offset into body).
+  std::vector<size_t> layer_marks;
+  /// Estimated seconds of the moves before each layer mark, and after the last
+  /// (the estimator's rules per piece; the head stops for the Z move between them).
+  std::vector<double> piece_s;
   std::vector<std::string> type_names{std::string()};  ///< moves' type table; 0 = none yet
 
  private:
   void line(std::string_view s) { body.append(s); body += '\n'; }
+  void record(const CompactMove& m) { moves_.push_back(m), ++move_count_; }
+  void close_piece();
   void move(bool travel, std::optional<double> x, std::optional<double> y, std::optional<double> z,
             double e, double feed_mm_s);
   void travel_to(double x, double y, bool same_group, const PathGroup& g, double speed);
@@ -229,6 +243,10 @@ class Writer {
   std::uint32_t intern(const std::string& type);
 
   const GcodeOptions& o_;
+  KinematicLimits lim_;
+  std::vector<CompactMove> moves_;  ///< the moves since the last layer mark
+  size_t move_count_ = 0;
+  CompactMoveStats totals_;
   Vec3d pos_;
   double e_abs_ = 0;          ///< the E register as written (absolute mode)
   double f_written_ = -1;     ///< last F written (mm/min), -1 when unknown
@@ -277,7 +295,7 @@ void Writer::move(bool travel, std::optional<double> x, std::optional<double> y,
     reader_feed_ = f / 60.0;
   }
   s += '\n';
-  moves.push_back(CompactMove{pos_, to, e_written, reader_feed_, type_id_});
+  record(CompactMove{pos_, to, e_written, reader_feed_, type_id_});
   pos_ = to;
   e_abs_ = e_new_abs;
 }
@@ -295,7 +313,7 @@ void Writer::run_template(const std::string& text, const char* which) {
   st.absolute_e = !o_.relative_e;
   st.type = type_;
   ParsedGcode parsed = parse_gcode_text(text, which, st);
-  for (const GcodeMove& m : parsed.moves) moves.push_back(CompactMove{m.from, m.to, m.e, m.feed_mm_s, intern(m.type)});
+  for (const GcodeMove& m : parsed.moves) record(CompactMove{m.from, m.to, m.e, m.feed_mm_s, intern(m.type)});
   pos_ = parsed.end_state.pos;
   e_abs_ = parsed.end_state.e;
   reader_feed_ = parsed.end_state.feed_mm_s;
@@ -450,7 +468,8 @@ void Writer::path(const ExtrusionPath& p, size_t layer_index, size_t group, size
 void Writer::layer(const LayerView& v, size_t n) {
   const LayerToolpaths& l = *v.layer;
   layer_n_ = n;
-  layer_marks.push_back({moves.size(), body.size()});
+  close_piece();
+  layer_marks.push_back(body.size());
   line(";LAYER_CHANGE");
   line(";Z:" + shortest(round_to(l.print_z, kXyzScale)));
   line(";HEIGHT:" + shortest(l.height_mm));
@@ -480,20 +499,21 @@ void Writer::layer(const LayerView& v, size_t n) {
 
 void Writer::finish(const Placeholders& values) {
   // Retract before the end template so the nozzle does not ooze while it parks.
-  if (!retracted_ && o_.retract_length_mm > 0 && !moves.empty()) {
+  if (!retracted_ && o_.retract_length_mm > 0 && move_count_ > 0) {
     move(false, {}, {}, {}, -o_.retract_length_mm, o_.retract_speed_mm_s);
     retracted_ = true;
   }
   run_template(expand_template(o_.end_template, "end_template", values), "end_template");
+  close_piece();
 }
 
-/// Estimated seconds of moves[a, b) (the estimator's rules; the sum over the
-/// pieces between layer changes, where the head stops for the Z move, is the total).
-double time_of(const std::vector<CompactMove>& moves, size_t a, size_t b, const KinematicLimits& lim) {
+void Writer::close_piece() {
   std::vector<TimedMove> t;
-  t.reserve(b - a);
-  for (size_t i = a; i < b; ++i) t.push_back({moves[i].to - moves[i].from, moves[i].e, moves[i].feed_mm_s});
-  return estimate_time_s(t, lim);
+  t.reserve(moves_.size());
+  for (const CompactMove& m : moves_) t.push_back({m.to - m.from, m.e, m.feed_mm_s});
+  piece_s.push_back(estimate_time_s(t, lim_));
+  totals_.add(moves_.data(), moves_.size());
+  moves_.clear();
 }
 
 std::string m73(double done_s, double total_s) {
@@ -540,23 +560,29 @@ GcodeStats write_gcode(std::ostream& out, const std::vector<LayerToolpaths>& lay
   return write_gcode(out, layers.size(), [&](size_t i) { return LayerView{&layers[i], nullptr}; }, opt, settings_dump);
 }
 
-GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
-                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
-  std::string text;
-  const GcodeStats stats = write_gcode(text, layer_count, layer, opt, settings_dump);
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out)
-    throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");
-  return stats;
-}
+namespace {
 
-GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
-                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
+/// A G-code as rendered, in pieces: the header (with the limits and the first
+/// M73), the body with the M73 line due at each of its layer marks, the tail.
+struct Rendered {
+  std::string head, body, last, tail;
+  std::vector<size_t> marks;
+  std::vector<std::string> m73;  ///< one per mark
+  GcodeStats stats;
+  size_t size() const {
+    size_t n = head.size() + body.size() + last.size() + tail.size();
+    for (const auto& m : m73) n += m.size();
+    return n;
+  }
+};
+
+Rendered render(size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
+                const std::vector<std::pair<std::string, std::string>>& settings_dump) {
   check_options(opt);
   std::vector<size_t> printed;       // indices of the layers with something to print
   std::vector<double> printed_h;     // and their heights
-  // About one move and 30 bytes of text per path point (plus travels): reserving
-  // avoids re-copying the growing buffers.
+  // About 30 bytes of text per path point (plus travels): reserving avoids
+  // re-copying the growing body.
   size_t points = 0;
   for (size_t i = 0; i < layer_count; ++i) {
     const LayerView v = layer(i);
@@ -579,32 +605,17 @@ GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource&
       {"printer_name", opt.printer_name},
   };
   Writer w(opt);
-  w.moves.reserve(points + 1024);
   w.body.reserve(32 * points + 4096);
   w.start(values);
   for (size_t n = 0; n < printed.size(); ++n) w.layer(layer(printed[n]), n);
   w.finish(values);
 
-  // The totals and the M73 progress both estimate the time of the moves: side by side,
-  // and the progress per layer in parallel (summed in order afterwards, as before).
-  KinematicLimits lim{opt.max_accel_mm_s2, opt.max_jerk_mm_s};
-  lim.max_feedrate_mm_s = opt.max_feedrate_mm_s;
-  GcodeStats stats;
-  std::vector<double> chunk_s(w.layer_marks.size() + 1, 0.0);  // the moves before each mark, and after the last
-  tbb::parallel_invoke(
-      [&] {
-        stats = stats_from_moves(w.moves, w.type_names, printed.size(), opt.filament_diameter_mm,
-                                 opt.filament_density_g_cm3, lim);
-      },
-      [&] {
-        tbb::parallel_for(size_t(0), chunk_s.size(), [&](size_t k) {
-          const size_t a = k == 0 ? 0 : w.layer_marks[k - 1].first;
-          const size_t b = k < w.layer_marks.size() ? w.layer_marks[k].first : w.moves.size();
-          chunk_s[k] = time_of(w.moves, a, b, lim);
-        });
-      });
+  Rendered r;
+  r.stats = w.stats(printed.size());
+  const GcodeStats& stats = r.stats;
   const double layer_h = printed.empty() ? 0 : printed_h[std::min<size_t>(1, printed.size() - 1)];
-  std::string head = std::string("; generated by Curvy ") + kVersion + " (" + comment_safe(opt.printer_name) + ")\n";
+  std::string& head = r.head;
+  head = std::string("; generated by Curvy ") + kVersion + " (" + comment_safe(opt.printer_name) + ")\n";
   head += ";FLAVOR:Marlin\n";
   head += ";TIME:" + std::to_string(std::llround(stats.print_time_s)) + '\n';
   head += ";Filament used: "; append_fixed(head, stats.filament_mm / 1000.0, 5); head += "m\n";
@@ -613,33 +624,60 @@ GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource&
   head += totals_block(stats);
   head += '\n';
   // M73 progress from the time of the moves before each layer change.
+  const std::vector<double>& piece_s = w.piece_s;  // one per mark, and the piece after the last
   std::vector<double> done_s;
   double total_s = 0;
   for (size_t k = 0; k < w.layer_marks.size(); ++k) {
-    total_s += chunk_s[k];
+    total_s += piece_s[k];
     done_s.push_back(total_s);
   }
-  total_s += chunk_s.back();
-  // Straight into one string of the final size (the body's pieces between M73 lines).
-  std::string tail = totals_block(stats);
-  for (const auto& [key, value] : settings_dump) tail += "; " + comment_safe(key) + " = " + comment_safe(value) + '\n';
-  text.clear();
-  text.reserve(head.size() + 512 + w.body.size() + 24 * (w.layer_marks.size() + 2) + tail.size());
-  text += head;
-  if (opt.emit_limits) text += limits_block(opt);
-  text += m73(0, total_s);
+  total_s += piece_s.back();
+  if (opt.emit_limits) head += limits_block(opt);
+  head += m73(0, total_s);
+  for (size_t k = 0; k < w.layer_marks.size(); ++k) r.m73.push_back(m73(done_s[k], total_s));
+  r.last = m73(total_s, total_s) + '\n';
+  r.tail = totals_block(stats);
+  for (const auto& [key, value] : settings_dump) r.tail += "; " + comment_safe(key) + " = " + comment_safe(value) + '\n';
+  r.marks = std::move(w.layer_marks);
+  r.body = std::move(w.body);
+  return r;
+}
+
+/// The pieces of `r` in file order, each to put(std::string_view).
+template <class Put>
+void emit(const Rendered& r, Put&& put) {
+  const std::string_view body = r.body;
+  put(std::string_view(r.head));
   size_t pos = 0;
-  for (size_t k = 0; k < w.layer_marks.size(); ++k) {
-    const size_t at = w.layer_marks[k].second;
-    text.append(w.body, pos, at - pos);
-    text += m73(done_s[k], total_s);
-    pos = at;
+  for (size_t k = 0; k < r.marks.size(); ++k) {
+    put(body.substr(pos, r.marks[k] - pos));
+    put(std::string_view(r.m73[k]));
+    pos = r.marks[k];
   }
-  text.append(w.body, pos, std::string::npos);
-  text += m73(total_s, total_s);
-  text += '\n';
-  text += tail;
-  return stats;
+  put(body.substr(pos));
+  put(std::string_view(r.last));
+  put(std::string_view(r.tail));
+}
+
+}  // namespace
+
+GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
+  // Straight from the pieces to the stream: no copy of the whole text.
+  const Rendered r = render(layer_count, layer, opt, settings_dump);
+  emit(r, [&](std::string_view p) { out.write(p.data(), static_cast<std::streamsize>(p.size())); });
+  if (!out)
+    throw Error(ErrorKind::Io, "writing G-code failed (disk full or stream closed); check the output location");
+  return r.stats;
+}
+
+GcodeStats write_gcode(std::string& text, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
+                       const std::vector<std::pair<std::string, std::string>>& settings_dump) {
+  const Rendered r = render(layer_count, layer, opt, settings_dump);
+  text.clear();
+  text.reserve(r.size());
+  emit(r, [&](std::string_view p) { text.append(p); });
+  return r.stats;
 }
 
 }  // namespace curvy

@@ -83,7 +83,9 @@ struct LayerView {
 };
 /// The layers one at a time, by index (the pointers stay valid while the writer runs).
 using LayerSource = std::function<LayerView(size_t index)>;
-/// The same for `layer_count` layers from `layer` (each is asked for twice).
+/// The same for `layer_count` layers from `layer` (each is asked for twice). The text is
+/// held once (the header, written first, needs the totals of every move) and goes to
+/// `out` in pieces, never copied whole; the moves are kept one layer at a time.
 GcodeStats write_gcode(std::ostream& out, size_t layer_count, const LayerSource& layer, const GcodeOptions& opt,
                        const std::vector<std::pair<std::string, std::string>>& settings_dump = {});
 /// The same into `text` (replaced), without a stream's copy.

@@ -483,15 +483,27 @@ void Session::run_support_pattern(const Progress& progress) {
   put(Step::SupportPattern, std::move(r));
 }
 
-GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
-                               const Settings& settings) {
-  // Support first on each layer (after a skirt, which opens it), then the object: the
-  // writer reads both in that order, neither merged nor copied.
-  auto layer = [&](size_t i) {
+namespace {
+// Support first on each layer (after a skirt, which opens it), then the object: the
+// writer reads both in that order, neither merged nor copied.
+LayerSource session_layers(const ObjectPaths& object, const SupportPaths& paths) {
+  return [&object, &paths](size_t i) {
     const std::vector<PathGroup>* support = i < paths.groups.size() && paths.groups[i] ? paths.groups[i].get() : nullptr;
     return LayerView{&object.layers[i], support};
   };
-  return write_gcode(text, object.layers.size(), layer, gcode_options(settings), settings_values(settings));
+}
+}  // namespace
+
+GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings) {
+  return write_gcode(text, object.layers.size(), session_layers(object, paths), gcode_options(settings),
+                     settings_values(settings));
+}
+
+GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings) {
+  return write_gcode(out, object.layers.size(), session_layers(object, paths), gcode_options(settings),
+                     settings_values(settings));
 }
 
 void Session::run_gcode(const Progress& progress) {

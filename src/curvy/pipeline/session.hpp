@@ -206,6 +206,9 @@ class Session {
 /// (support after a skirt, before the object), written per `settings`.
 GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings);
+/// The same, streamed to `out` (the CLI: no copy of the whole text).
+GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings);
 
 /// Which steps a change of `key` stales directly (a bit per Step), given the
 /// old and new settings; the steps after them follow by dependency. Exposed for tests.

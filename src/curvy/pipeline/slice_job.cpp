@@ -145,39 +145,46 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
   check_output_folder(out_gcode);  // fail before minutes of work, not after
   SliceJobResult r;
   progress("load", 0);
-  // The same steps as the Studio's: one session, every step once.
-  Session session(load_model(in, settings, r), settings);
-  session.keep_incremental_state(false);  // one run: no memory for strokes to come
-  session.set_debug_layers(job.debug_layers);
-  session.ensure(Step::GCode, progress);
-  report_prepared(session, r);
-  const auto sliced = session.sliced();
-  add_timings(r.timings, sliced->timings);
-  r.slicing = sliced->slices.report;
-  for (const auto& m : sliced->messages) r.messages.push_back(m);
-  add_timings(r.timings, session.object_toolpaths()->timings);
-  add_timings(r.timings, session.support_regions()->timings);
-  const auto support = session.support_paths();
+  std::shared_ptr<const ObjectPaths> object;
+  std::shared_ptr<const SupportPaths> support;
+  {
+    // The same steps as the Studio's: one session, every step once, up to the
+    // paths. The session goes at the end of this block, and with it the meshes,
+    // slices and support regions: the G-code needs only the paths.
+    Session session(load_model(in, settings, r), settings);
+    session.keep_incremental_state(false);  // one run: no memory for strokes to come
+    session.set_debug_layers(job.debug_layers);
+    session.ensure(Step::SupportPattern, progress);
+    report_prepared(session, r);
+    const auto sliced = session.sliced();
+    add_timings(r.timings, sliced->timings);
+    r.slicing = sliced->slices.report;
+    for (const auto& m : sliced->messages) r.messages.push_back(m);
+    object = session.object_toolpaths();
+    add_timings(r.timings, object->timings);
+    add_timings(r.timings, session.support_regions()->timings);
+    support = session.support_paths();
+  }
   add_timings(r.timings, support->timings);
   if (support->mode == SupportMode::Curvy) {
     r.curvy = support->curvy;
     r.curvy_debug = support->debug;
     r.has_curvy = true;
   }
-  const auto gcode = session.gcode();
-  check_on_bed(gcode->stats, settings.printer);
-  StageTimings g = gcode->timings;
   {
-    ScopedStage t(g, "write");
-    write_file_atomically(out_gcode, [&](std::ostream& out) { out << gcode->text; });
+    // Streamed into the temporary file (the text is never copied whole); the
+    // rename waits until the extrusions are known to be on the bed.
+    ScopedStage t(r.timings, "gcode");
+    progress("gcode", 0);
+    write_file_atomically(out_gcode, [&](std::ostream& out) {
+      r.gcode = write_session_gcode(out, *object, *support, settings);
+      check_on_bed(r.gcode, settings.printer);
+    });
+    progress("gcode", 1);
   }
-  // One "gcode" stage, as before the session: making the text and writing it.
-  if (g.stages.size() == 2 && g.stages[0].first == "gcode") g.stages = {{"gcode", g.total()}};
-  add_timings(r.timings, g);
   // The object's toolpaths and the support regions run side by side (Session::ensure):
   // the job's time is its wall clock, not the stages' sum.
   r.timings.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  r.gcode = gcode->stats;
   return r;
 }
 
