@@ -1,7 +1,5 @@
 // curvy: command-line front end. Arguments -> Settings -> pipeline; no
 // algorithms here. Exit codes: 0 ok, 1 bad input or settings, 2 internal error.
-#include <malloc.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -44,17 +42,6 @@ int main(int argc, char** argv) {
       add_saliency_command(app),
       add_render_command(app),
   };
-  // The slicer's big buffers (a layer's fields and grids, the G-code text and its
-  // moves, Clipper's edge tables) are made and freed over and over; above glibc's
-  // mmap threshold each one is mapped afresh and faulted in page by page (4.5% of the
-  // bunny's samples were the kernel's page faults). Keep freed memory in the process
-  // and grow the heap in big steps instead (as curvy-studio does for Mesa). 32 MiB is
-  // the largest threshold glibc accepts on 64-bit (mallopt returns 0 above it); setting
-  // any of these also stops glibc's own adjusting of the threshold, so it is set too.
-  // A few per cent on the bunny (2.71 -> 2.66 s median of 10 alternating runs).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  mallopt(M_TOP_PAD, 64 << 20);
   curvy::reserve_standard_fds();    // no file opened later becomes a closed stdout
   curvy::install_signal_cleanup();  // a signal while writing removes the temporary files
   try {
