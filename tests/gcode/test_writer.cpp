@@ -1,7 +1,9 @@
 // The writer, checked by reading its output back and comparing meaning.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <set>
 
 #include "curvy/core/error.hpp"
@@ -409,4 +411,48 @@ TEST(GcodeWriter, MachineLimitsFromThePrinterSettings) {
 }
 
 }  // namespace
+// The stream writer sends the text in pieces, the string writer builds it whole:
+// the same bytes and the same totals.
+TEST(GcodeWriter, StreamAndStringGiveTheSameText) {
+  const auto layers = sample_layers(5, true);
+  const LayerSource source = [&](size_t i) { return LayerView{&layers[i], nullptr}; };
+  GcodeOptions opt;
+  opt.emit_limits = true;
+  std::ostringstream out;
+  const GcodeStats a = write_gcode(out, layers.size(), source, opt, {{"layer_height", "0.2"}});
+  std::string text;
+  const GcodeStats b = write_gcode(text, layers.size(), source, opt, {{"layer_height", "0.2"}});
+  EXPECT_EQ(out.str(), text);
+  EXPECT_EQ(a.print_time_s, b.print_time_s);
+  EXPECT_EQ(a.filament_mm, b.filament_mm);
+  EXPECT_NE(text.find("M73 P100 R0"), std::string::npos);
+}
+
+// The totals of moves fed a piece at a time are those of all the moves at once,
+// to the last bit, wherever the pieces are cut: the estimator's chains are kept whole.
+TEST(GcodeStats, MovesInPiecesGiveTheSameTotalsAsAllAtOnce) {
+  const auto w = write_and_parse(sample_layers(4, true), GcodeOptions{});
+  std::vector<CompactMove> moves;
+  std::vector<std::string> names{std::string()};
+  for (const GcodeMove& m : w.parsed.moves) {
+    auto at = std::find(names.begin(), names.end(), m.type);
+    if (at == names.end()) at = names.insert(names.end(), m.type);
+    moves.push_back({m.from, m.to, m.e, m.feed_mm_s, std::uint32_t(at - names.begin())});
+  }
+  ASSERT_GT(moves.size(), 100u);
+  const KinematicLimits lim{};
+  const GcodeStats whole = stats_from_moves(w.parsed.moves, 4, 1.75, 1.24, lim);
+  for (size_t piece : {size_t(1), size_t(7), size_t(64), moves.size()}) {
+    CompactMoveStats acc(1.75, 1.24, lim);
+    for (size_t a = 0; a < moves.size(); a += piece) acc.add(moves.data() + a, std::min(piece, moves.size() - a));
+    const GcodeStats s = acc.finish(names, 4);
+    EXPECT_EQ(s.print_time_s, whole.print_time_s) << piece;
+    EXPECT_EQ(s.filament_mm, whole.filament_mm) << piece;
+    EXPECT_EQ(s.travel_mm, whole.travel_mm) << piece;
+    EXPECT_EQ(s.retractions, whole.retractions) << piece;
+    EXPECT_EQ(s.time_s_by_type, whole.time_s_by_type) << piece;
+    EXPECT_EQ(s.extrusion_mm_by_type, whole.extrusion_mm_by_type) << piece;
+  }
+}
+
 }  // namespace curvy
