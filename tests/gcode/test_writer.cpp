@@ -431,7 +431,7 @@ TEST(GcodeWriter, StreamAndStringGiveTheSameText) {
 // The totals of moves fed a piece at a time are those of all the moves at once,
 // to the last bit, wherever the pieces are cut: the estimator's chains are kept whole.
 TEST(GcodeStats, MovesInPiecesGiveTheSameTotalsAsAllAtOnce) {
-  const auto w = write_and_parse(sample_layers(4, true), GcodeOptions{});
+  const auto w = write_and_parse(sample_layers(12, true), GcodeOptions{});
   std::vector<CompactMove> moves;
   std::vector<std::string> names{std::string()};
   for (const GcodeMove& m : w.parsed.moves) {
@@ -439,13 +439,13 @@ TEST(GcodeStats, MovesInPiecesGiveTheSameTotalsAsAllAtOnce) {
     if (at == names.end()) at = names.insert(names.end(), m.type);
     moves.push_back({m.from, m.to, m.e, m.feed_mm_s, std::uint32_t(at - names.begin())});
   }
-  ASSERT_GT(moves.size(), 100u);
+  ASSERT_GT(moves.size(), 150u);
   const KinematicLimits lim{};
-  const GcodeStats whole = stats_from_moves(w.parsed.moves, 4, 1.75, 1.24, lim);
+  const GcodeStats whole = stats_from_moves(w.parsed.moves, 12, 1.75, 1.24, lim);
   for (size_t piece : {size_t(1), size_t(7), size_t(64), moves.size()}) {
     CompactMoveStats acc(1.75, 1.24, lim);
     for (size_t a = 0; a < moves.size(); a += piece) acc.add(moves.data() + a, std::min(piece, moves.size() - a));
-    const GcodeStats s = acc.finish(names, 4);
+    const GcodeStats s = acc.finish(names, 12);
     EXPECT_EQ(s.print_time_s, whole.print_time_s) << piece;
     EXPECT_EQ(s.filament_mm, whole.filament_mm) << piece;
     EXPECT_EQ(s.travel_mm, whole.travel_mm) << piece;
