@@ -2,8 +2,9 @@
 // A pipeline session: the named steps from a loaded model to G-code, each
 // caching its result, invalidated by setting key (PrusaSlicer's print steps,
 // Print.hpp posSlice ... posSupportMaterial and PrintApply.cpp; STYLE.md
-// habit 4). The CLI runs every step once through it (run_slice_job); the
-// Studio keeps one and re-runs only what a change made stale.
+// habit 4). The CLI runs every step once through it up to the support pattern
+// and streams the G-code itself (run_slice_job); the Studio keeps one and
+// re-runs only what a change made stale.
 //
 //   Place -> Orient -> Slice -> ObjectToolpaths ---------------> GCode
 //                            \-> SupportRegions -> SupportPattern -^
