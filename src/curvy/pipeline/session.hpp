@@ -2,8 +2,9 @@
 // A pipeline session: the named steps from a loaded model to G-code, each
 // caching its result, invalidated by setting key (PrusaSlicer's print steps,
 // Print.hpp posSlice ... posSupportMaterial and PrintApply.cpp; STYLE.md
-// habit 4). The CLI runs every step once through it (run_slice_job); the
-// Studio keeps one and re-runs only what a change made stale.
+// habit 4). The CLI runs every step once through it up to the support pattern
+// and streams the G-code itself (run_slice_job); the Studio keeps one and
+// re-runs only what a change made stale.
 //
 //   Place -> Orient -> Slice -> ObjectToolpaths ---------------> GCode
 //                            \-> SupportRegions -> SupportPattern -^
@@ -205,6 +206,9 @@ class Session {
 /// The G-code step's writing into `text`: `paths` merged into `object` layer by layer
 /// (support after a skirt, before the object), written per `settings`.
 GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
+                               const Settings& settings);
+/// The same, streamed to `out` (the CLI: no copy of the whole text).
+GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings);
 
 /// Which steps a change of `key` stales directly (a bit per Step), given the
