@@ -263,6 +263,8 @@ class CurvyRun {
     out->prep = p;
     out->cached = cached;
     if (above) out->above = lines_now_[i + 1];
+    // Without a cache nothing reads the carry of layer i+1 again once layer i has it.
+    if (!keep_ && i + 1 < n_) lines_now_[i + 1].reset();
     place_layer(su_, *p, out->above.get(), want_debug_[i] != 0, *out);
     ++placed_;
     if (keep_ && kKeepFields) fields_[i] = p->f;  // else freed once the layer is joined
@@ -288,7 +290,7 @@ class CurvyRun {
     if (!r || !r->join) return;
     progress_.check();
     Timer tm(t_connect);
-    made_[r->i] = join_layer(su_, *r, want_debug_[r->i] != 0);
+    made_[r->i] = join_layer(su_, *r, want_debug_[r->i] != 0, keep_);
     ++joined_;
   }
 

@@ -171,7 +171,7 @@ std::shared_ptr<const CurvyLayerDebug> layer_debug(const Setup& su, Placed& r, c
 
 }  // namespace
 
-std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug) {
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug, bool keep_lines) {
   const CurvyOptions& opt = su.opt;
   const SupportLayer& L = su.support.layers[r.i];
   const LayerFields& p = *r.prep->f;
@@ -219,6 +219,11 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   if (want_debug && p.g.size() != 0) state->debug = layer_debug(su, r, lines, cin, j.cr);
   state->groups = std::move(groups);
   state->rep = r.rep;
+  if (!keep_lines) {  // no later run compares them: only the paths are kept
+    state->lines.reset();
+    state->carry.reset();
+    state->above.reset();
+  }
   return state;
 }
 

@@ -119,7 +119,8 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
 void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out);
 
 /// Phase 3: the lines minus the interface, joined, one group per island in
-/// nearest-neighbour order, interface and thin parts appended.
-std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug);
+/// nearest-neighbour order, interface and thin parts appended. The state keeps the lines
+/// (for a cache's later runs) only with `keep_lines`.
+std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool want_debug, bool keep_lines);
 
 }  // namespace curvy::curvy_phase
