@@ -194,6 +194,36 @@ TEST(QualityField, PlanarFaceSelectsTheWholeBoxSide) {
   EXPECT_THROW(q.fill_planar_face(999, 1.0f), Error);
 }
 
+// A flat roof of long thin triangles, its corners half a micrometre off the plane (as a
+// rounded CAD export): each sliver's normal tilts by up to ~1.4 deg, past the 0.5 deg a
+// seed-to-neighbour normal test allows, so that test stopped at the clicked sliver. The
+// whole roof is one planar face, from any seed on it, and none of the walls joins it.
+TEST(QualityField, PlanarFaceCoversARoofOfThinTrianglesAndStopsAtTheWalls) {
+  const TriangleMesh house = test::make_sliver_roof_house(1500, 3, 5e-4);
+  TriangleMesh checked = house;
+  ASSERT_TRUE(validate_and_repair(checked, "house").closed());
+  std::vector<uint32_t> roof;
+  for (size_t f = 0; f < house.faces.size(); ++f)
+    if (std::all_of(house.faces[f].begin(), house.faces[f].end(), [&](uint32_t v) { return house.vertices[v].z > 29; }))
+      roof.push_back(uint32_t(f));
+  ASSERT_EQ(roof.size(), 3000u);
+  double max_tilt_deg = 0;
+  for (uint32_t f : roof) max_tilt_deg = std::max(max_tilt_deg, rad_to_deg(std::acos(normalized(house.face_normal(f)).z)));
+  EXPECT_GT(max_tilt_deg, 0.5) << "the roof's slivers must be noisier than the angle tolerance";
+  QualityField q(house);
+  for (const uint32_t seed : {roof.front(), roof[roof.size() / 2 + 1], roof.back()}) {
+    EXPECT_EQ(q.planar_face(seed), roof) << "seed " << seed;
+  }
+  // Filling it sets the roof's corners (the walls' top row) and nothing below.
+  EXPECT_EQ(q.fill_planar_face(roof[17], 1.0f), 2 * 1501u);
+  for (size_t v = 0; v < house.vertices.size(); ++v)
+    ASSERT_EQ(q.value(v), house.vertices[v].z > 29 ? 1.0f : 0.0f) << "vertex " << v;
+  // A wall is a planar face of its own, and the floor too.
+  const size_t wall = face_facing(house, {0, -1, 0});
+  EXPECT_EQ(q.planar_face(wall).size(), 2u * 1500 * 3);
+  EXPECT_EQ(q.planar_face(face_facing(house, {0, 0, -1})).size(), 3000u);
+}
+
 // A GUI thread highlights a selection while a worker reads the same field:
 // const queries must not race (they did when the topology was a lazily filled
 // mutable cache). Both threads start on a fresh field, at the same moment, and

@@ -102,6 +102,43 @@ TriangleMesh make_box(double sx, double sy, double sz, Vec3d o) {
   return m;
 }
 
+TriangleMesh make_sliver_roof_house(int n, int rows, double jitter_mm) {
+  constexpr double kW = 60, kD = 40, kH = 30;
+  TriangleMesh m;
+  uint64_t state = 7;
+  auto jitter = [&] {  // a small LCG: the same house on every platform
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return jitter_mm * (double(state >> 11) / double(1ull << 53) * 2 - 1);
+  };
+  const uint32_t un = uint32_t(n), per_level = 2 * (un + 1);
+  // Level r: the south edge (y = 0) then the north edge (y = kD), x from 0 to kW.
+  for (int r = 0; r <= rows; ++r)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i <= n; ++i)
+        m.vertices.push_back({kW * i / n, side * kD, kH * r / rows + (r == rows ? jitter() : 0.0)});
+  auto s = [&](int r, uint32_t i) { return uint32_t(r) * per_level + i; };
+  auto nn = [&](int r, uint32_t i) { return uint32_t(r) * per_level + un + 1 + i; };
+  for (int r = 0; r < rows; ++r) {
+    for (uint32_t i = 0; i < un; ++i) {
+      m.faces.push_back({s(r, i), s(r, i + 1), s(r + 1, i + 1)});  // south wall, facing -y
+      m.faces.push_back({s(r, i), s(r + 1, i + 1), s(r + 1, i)});
+      m.faces.push_back({nn(r, i + 1), nn(r, i), nn(r + 1, i)});  // north wall, facing +y
+      m.faces.push_back({nn(r, i + 1), nn(r + 1, i), nn(r + 1, i + 1)});
+    }
+    m.faces.push_back({nn(r, 0), s(r, 0), s(r + 1, 0)});  // west, facing -x
+    m.faces.push_back({nn(r, 0), s(r + 1, 0), nn(r + 1, 0)});
+    m.faces.push_back({s(r, un), nn(r, un), nn(r + 1, un)});  // east, facing +x
+    m.faces.push_back({s(r, un), nn(r + 1, un), s(r + 1, un)});
+  }
+  for (uint32_t i = 0; i < un; ++i) {
+    m.faces.push_back({s(rows, i), s(rows, i + 1), nn(rows, i + 1)});  // the roof, facing +z
+    m.faces.push_back({s(rows, i), nn(rows, i + 1), nn(rows, i)});
+    m.faces.push_back({s(0, i), nn(0, i + 1), s(0, i + 1)});  // the floor, facing -z
+    m.faces.push_back({s(0, i), nn(0, i), nn(0, i + 1)});
+  }
+  return m;
+}
+
 TriangleMesh make_cylinder(double r, double h, int n, double cx, double cy) {
   TriangleMesh m;
   for (int k = 0; k < 2; ++k)

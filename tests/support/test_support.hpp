@@ -59,6 +59,10 @@ TriangleMesh make_box(double sx, double sy, double sz, Vec3d origin = {0, 0, 0})
 TriangleMesh make_cylinder(double r, double h, int n, double cx = 0, double cy = 0);
 /// Concatenates meshes (no welding).
 TriangleMesh merge(const std::vector<TriangleMesh>& parts);
+/// A 60 x 40 x 30 mm house as a CAD export gives it: the walls a grid of n x rows quads, the
+/// flat roof and floor each a strip of 2n triangles 60/n mm wide spanning the 40 mm depth,
+/// the roof's corners up to `jitter_mm` off its plane (rounded coordinates), pseudo-random.
+TriangleMesh make_sliver_roof_house(int n, int rows, double jitter_mm);
 /// The T shape of the support issue: a 10x10x20 post with a 40x10x5 bar on top.
 TriangleMesh make_t_shape();
 

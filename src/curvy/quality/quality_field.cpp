@@ -8,6 +8,7 @@
 
 #include "curvy/core/error.hpp"
 #include "curvy/mesh/refine.hpp"
+#include "curvy/quality/detail/planar_region.hpp"
 
 namespace curvy {
 
@@ -440,17 +441,10 @@ size_t QualityField::brush(const BrushStroke& s) {
   return commit("brush", idx, vals);
 }
 
-std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, double plane_tol) const {
+std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg) const {
   check_face(seed);
   const Vec3d n0 = unit_normal_[seed];
   const double cos_max = std::cos(deg_to_rad(std::clamp(max_angle_deg, 0.0, 180.0)));
-  const Vec3d p0 = mesh_.vertices[mesh_.faces[seed][0]];
-  auto in_plane = [&](size_t f) {
-    if (plane_tol < 0) return true;
-    for (uint32_t v : mesh_.faces[f])
-      if (std::abs(dot(mesh_.vertices[v] - p0, n0)) > plane_tol) return false;
-    return true;
-  };
   std::vector<char> seen(mesh_.faces.size(), 0);
   std::vector<uint32_t> out{uint32_t(seed)}, stack{uint32_t(seed)};
   seen[seed] = 1;
@@ -462,7 +456,7 @@ std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, dou
       seen[g] = 1;
       // "Differs by less than the threshold", compared with the seed (not the
       // neighbour), so a slowly curving surface does not leak everywhere.
-      if (dot(unit_normal_[g], n0) < cos_max || !in_plane(g)) return;
+      if (dot(unit_normal_[g], n0) < cos_max) return;
       out.push_back(g);
       stack.push_back(g);
     });
@@ -472,13 +466,12 @@ std::vector<uint32_t> QualityField::flood(size_t seed, double max_angle_deg, dou
 }
 
 std::vector<uint32_t> QualityField::faces_by_angle(size_t seed, double max_angle_deg) const {
-  return flood(seed, max_angle_deg, -1);
+  return flood(seed, max_angle_deg);
 }
 
 std::vector<uint32_t> QualityField::planar_face(size_t seed) const {
-  // Planar within 0.5 degrees and 1e-4 of the model size off the seed's plane.
-  constexpr double kPlanarAngleDeg = 0.5, kPlanarDistRel = 1e-4;
-  return flood(seed, kPlanarAngleDeg, kPlanarDistRel * std::max(mesh_.bbox().diagonal(), 1e-12));
+  check_face(seed);
+  return detail::planar_region(mesh_, topo_, uint32_t(seed));
 }
 
 namespace {

@@ -121,7 +121,9 @@ class QualityField {
   /// Flood fill over edge-adjacent faces whose normal is within max_angle_deg
   /// of the seed face's normal; sets their vertices to value.
   size_t fill_by_angle(size_t seed_face, double max_angle_deg, float value);
-  /// The whole planar face the seed belongs to (normal within 0.5 deg and in the seed's plane).
+  /// The whole planar face the seed belongs to: corners within 1e-4 of the model's size of its
+  /// plane, normals within 0.5 deg where a face is large enough to have a reliable one
+  /// (detail/planar_region.hpp; thin triangles of a CAD export included).
   size_t fill_planar_face(size_t seed_face, float value);
   size_t invert();              ///< Q -> 1 - Q
   size_t reset_to_baseline();   ///< Q -> baseline (saliency)
@@ -184,7 +186,7 @@ class QualityField {
   /// Writes new values for `idx`, recording the change; returns how many changed.
   size_t commit(const std::string& name, const std::vector<uint32_t>& idx, const std::vector<float>& vals);
   void push(Edit e);
-  std::vector<uint32_t> flood(size_t seed_face, double max_angle_deg, double plane_tol) const;
+  std::vector<uint32_t> flood(size_t seed_face, double max_angle_deg) const;
   void check_face(size_t f) const;
   /// The faces that may meet the stroke's sphere (or the circle's cylinder), ascending: a
   /// superset from the BVH plus every face made since it was built, so a dab costs what
