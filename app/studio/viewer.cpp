@@ -33,6 +33,11 @@ void main() {
 // (circle brush) the cylinder around the view ray through its centre.
 // CLIP is defined in the variant used with the layer cut: `discard` turns off
 // early depth testing in llvmpipe, so the uncut model is drawn without it.
+// The cut is capped as PrusaSlicer caps its clipping plane: the model is closed, so
+// where the cut opens it the eye sees back faces, and each such fragment is drawn as
+// the point where its view ray crossed into the kept side, on the cut plane (its colour
+// hatched grey, its depth that point's): the section reads as a section, not as the
+// inside of a solid body.
 const char* kMeshFs = R"(
 in vec3 v_world;
 in vec3 v_normal;
@@ -43,10 +48,32 @@ uniform vec4 u_plane;
 uniform vec4 u_brush;
 uniform vec4 u_brush_axis;  // w = 1: circle brush, xyz its axis (unit)
 uniform vec3 u_brush_color;  // the tool's: what a stroke will do
+uniform mat4 u_mvp;
 out vec4 frag;
 void main() {
 #ifdef CLIP
   if (v_world.z > u_clip_z || dot(u_plane.xyz, v_world) < u_plane.w) discard;
+  gl_FragDepth = gl_FragCoord.z;
+  if (!gl_FrontFacing) {
+    vec3 dir = v_world - u_eye;  // t = 1 at this fragment
+    float t = -1.0;
+    vec3 cn = vec3(0.0, 0.0, 1.0);
+    if (u_eye.z > u_clip_z && dir.z < 0.0) t = (u_clip_z - u_eye.z) / dir.z;
+    float de = dot(u_plane.xyz, u_eye) - u_plane.w, dd = dot(u_plane.xyz, dir);
+    if (de < 0.0 && dd > 0.0 && -de / dd > t) {
+      t = -de / dd;
+      cn = u_plane.xyz;
+    }
+    if (t > 0.0 && t < 1.0) {
+      vec3 p = u_eye + t * dir;
+      vec4 c = u_mvp * vec4(p, 1.0);
+      gl_FragDepth = clamp(0.5 * c.z / c.w + 0.5, 0.0, 1.0);
+      float lit = 0.6 + 0.4 * abs(dot(cn, normalize(dir)));
+      float hatch = fract((p.x + p.y + p.z) * 0.5) < 0.5 ? 1.0 : 0.9;  // 1 mm bands
+      frag = vec4(vec3(0.80, 0.80, 0.78) * lit * hatch, 1.0);
+      return;
+    }
+  }
 #endif
   vec3 n = normalize(v_normal);
   vec3 l = normalize(u_eye - v_world);
