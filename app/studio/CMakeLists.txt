@@ -3,6 +3,15 @@
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# The desktop's file chooser (GTK 3, Debian's libgtk-3-dev) where the build finds it;
+# without it the built-in ImGui dialog is the only one.
+pkg_check_modules(GTK3 QUIET IMPORTED_TARGET gtk+-3.0)
+if(GTK3_FOUND)
+  set(CURVY_STUDIO_NATIVE_DIALOG native_dialog_gtk.cpp)
+else()
+  message(STATUS "curvy-studio: GTK 3 not found (libgtk-3-dev): built-in file dialog only")
+  set(CURVY_STUDIO_NATIVE_DIALOG native_dialog_none.cpp)
+endif()
 set(IMGUI_BACKEND_DIR /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
     "Dear ImGui backend sources (Debian libimgui-dev)")
 find_path(IMGUI_BACKEND_INCLUDE imgui_impl_glfw.h PATHS /usr/include/imgui/backends REQUIRED)
@@ -40,6 +49,7 @@ add_executable(curvy-studio
   viewer.cpp
   layer_view.cpp
   file_dialog.cpp
+  ${CURVY_STUDIO_NATIVE_DIALOG}
   script.cpp
   script_orient.cpp
   orient_panel.cpp
@@ -50,3 +60,6 @@ target_link_libraries(curvy-studio PRIVATE curvy_studio_core curvy_imgui_backend
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 # ImGui's headers are not ours to warn about.
 target_include_directories(curvy-studio SYSTEM PRIVATE /usr/include/imgui)
+if(GTK3_FOUND)
+  target_link_libraries(curvy-studio PRIVATE PkgConfig::GTK3)
+endif()

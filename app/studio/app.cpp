@@ -76,6 +76,7 @@ int App::run(const StudioOptions& opt) {
     glfwTerminate();
     return 1;
   }
+  glfwSetWindowSizeLimits(window_, kMinWidth, kMinHeight, GLFW_DONT_CARE, GLFW_DONT_CARE);
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(window_, this);
@@ -102,6 +103,12 @@ int App::run(const StudioOptions& opt) {
       set_setting(o.substr(0, eq), o.substr(eq + 1));
     }
     if (!opt.script.empty()) script_ = std::make_unique<ScriptRunner>(opt.script);
+    // The desktop's file dialog, except in scripted runs (no user to answer it, and a
+    // test must never wait on one) unless CURVY_STUDIO_FILE_DIALOG=native asks for it;
+    // CURVY_STUDIO_FILE_DIALOG=builtin keeps the built-in one everywhere.
+    const char* fd = std::getenv("CURVY_STUDIO_FILE_DIALOG");
+    const std::string fd_mode = fd ? fd : "";
+    dialog_.set_native(fd_mode == "native" || (fd_mode != "builtin" && !script_));
     if (!opt.model.empty()) open(opt.model);
   } catch (const std::exception& e) {
     if (!opt.script.empty()) {
@@ -166,6 +173,11 @@ void App::frame() {
   const double dt = t - last_frame_time_;
   last_frame_time_ = t;
   if (dt > 0) smoothed_fps_ = smoothed_fps_ == 0 ? 1 / dt : 0.95 * smoothed_fps_ + 0.05 / dt;
+  {
+    int ww = 0, wh = 0;
+    glfwGetWindowSize(window_, &ww, &wh);
+    panel_w_ = std::min(kPanelMaxWidth, std::max(kPanelMinWidth, kPanelShare * ww));
+  }
 
   if (!dropped_.empty()) {
     const std::string p = dropped_.front();
@@ -206,7 +218,7 @@ void App::frame() {
   DrawOptions d;
   int win_w = 0, win_h = 0;
   glfwGetWindowSize(window_, &win_w, &win_h);
-  d.viewport_x = int(std::lround(kPanelWidth * (win_w > 0 ? double(w) / win_w : 1.0)));
+  d.viewport_x = int(std::lround(panel_w_ * (win_w > 0 ? double(w) / win_w : 1.0)));
   d.show_model = show_model_;
   d.show_paths = show_paths_;
   d.max_layer = layer_;
@@ -425,9 +437,9 @@ void App::set_saliency_scale(SaliencyScale s, float gamma) {
 std::optional<RayHit> App::pick_at(double x, double y, Vec3d& dir) const {
   int w = 0, h = 0;
   glfwGetWindowSize(window_, &w, &h);
-  if (!doc_.has_model() || w <= 0 || h <= 0 || x < kPanelWidth || y < 0) return std::nullopt;
+  if (!doc_.has_model() || w <= 0 || h <= 0 || x < panel_w_ || y < 0) return std::nullopt;
   Vec3d o;
-  cam_.ray(x - kPanelWidth, y, w - kPanelWidth, h, o, dir);
+  cam_.ray(x - panel_w_, y, w - panel_w_, h, o, dir);
   double t_min = 0;  // the brush reaches the surface behind the clipping plane only
   if (cut_ > 0) {
     Vec3d n;
@@ -493,14 +505,17 @@ void App::handle_input() {
   // A script's synthetic pointer stands in for the mouse (measure_strokes, drags).
   const bool synthetic = pointer_.has_value();
   const double mx = synthetic ? pointer_->x : io.MousePos.x, my = synthetic ? pointer_->y : io.MousePos.y;
-  const bool over_ui = synthetic ? mx < kPanelWidth : io.WantCaptureMouse;
+  const bool over_ui = synthetic ? mx < panel_w_ : io.WantCaptureMouse;
   const bool down0 = synthetic ? pointer_->down : ImGui::IsMouseDown(0);
   const bool clicked0 = synthetic ? pointer_->down && !pointer_was_down_ : ImGui::IsMouseClicked(0);
   const bool other_down = !synthetic && (ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2));
   pointer_was_down_ = synthetic && pointer_->down;
 
   cursor_hit_ = false;
-  if (script_ && !script_input_ && !synthetic) return;  // a scripted run has no user at the mouse
+  if (script_ && !script_input_ && !synthetic) {  // a scripted run has no user at the mouse
+    update_fill_preview();  // nothing hovered: no preview
+    return;
+  }
   if (!over_ui) {
     Vec3d d;
     if (const auto hit = pick_at(mx, my, d)) {
@@ -658,6 +673,7 @@ void App::write_stats(const fs::path& path) const {
                       {mode, figures(p->stats)},
                       {"zigzag", figures(p->baseline)},
                       {"view_seconds", p->view_seconds},
+                      {"gcode_seconds", p->gcode_seconds},
                       {"seconds", p->seconds}};
   write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
@@ -725,7 +741,7 @@ void App::fps_frame(double frame_s) {
     int w = 0, h = 0;
     glfwGetWindowSize(window_, &w, &h);
     const double a = (t - fps_start_) * 3.0, r = 0.12 * std::min(w, h);
-    const double vw = w - kPanelWidth;
+    const double vw = w - panel_w_;
     const double x = 0.5 * vw + r * std::cos(a), y = 0.5 * h + r * std::sin(a);
     Vec3d o, d;
     cam_.ray(x, y, vw, h, o, d);

@@ -64,8 +64,20 @@ struct FpsReport {
 
 class App {
  public:
-  /// Width of the tools panel on the left; the 3D view is the rest of the window.
-  static constexpr double kPanelWidth = 340;
+  /// Width of the tools panel on the left at most; in a narrow window it takes at most
+  /// kPanelShare of it (panel_width()). The 3D view is the rest of the window.
+  static constexpr double kPanelMaxWidth = 340, kPanelMinWidth = 260, kPanelShare = 0.5;
+  /// The smallest window the panel and the 3D view still fit in.
+  static constexpr int kMinWidth = 560, kMinHeight = 360;
+  double panel_width() const { return panel_w_; }
+  /// The tools panel as drawn last frame: how far its content reaches past its width
+  /// (0: nothing cut off on the right) and how far it scrolls down.
+  struct PanelMetrics {
+    double width = 0, overflow_x = 0, scroll_max_y = 0, scroll_y = 0;
+  };
+  const PanelMetrics& panel_metrics() const { return panel_metrics_; }
+  /// Scrolls the tools panel to this fraction of its height (scripts; the wheel does it too).
+  void scroll_panel(double fraction) { panel_scroll_to_ = std::clamp(fraction, 0.0, 1.0); }
   static constexpr double kMaxFps = 60, kIdleFps = 30, kBusyFps = 15;
   App();
   ~App();
@@ -156,7 +168,8 @@ class App {
   void show_layer_view(bool on, const LayerOverlays& overlays);
   bool layer_view_open() const { return layer_view_; }
   /// Opens these sections of the tools panel ("Display", "Brush", "Orientation", "Model",
-  /// "Supports", "Layers and stats", "Log") and closes the others.
+  /// "Supports", "Layers and stats", "Log"; inside Supports "support settings" and
+  /// "print settings") and closes the others.
   void open_panels(std::vector<std::string> names) { open_sections_ = std::move(names); }
   /// The layer view waits for the current layer's fields (asked for or being computed).
   bool layer_view_pending() const;
@@ -203,6 +216,14 @@ class App {
   bool error_dialog_open() const { return error_popup_ || error_shown_; }
   /// Closes it as its OK button does.
   void dismiss_error_dialog() { dismiss_error_ = true; }
+  /// Opens the file dialog for `purpose`, with the folder and file name to offer (as the
+  /// menus do: the folder last used, the model's name with the purpose's extension).
+  void ask_file(DialogPurpose purpose);
+  const FileDialog& file_dialog() const { return dialog_; }
+  /// The line above the layer slider when the supports shown are older than the design.
+  std::string supports_status() const;
+  /// File > Open recent, newest first.
+  const std::vector<std::filesystem::path>& recent_files() const { return recent_; }
   /// Lets mouse and keyboard act during a script (off by default: a script has no user).
   void allow_input(bool on) { script_input_ = on; }
 
@@ -222,6 +243,7 @@ class App {
   void draw_tools_panel();
   void draw_settings_section(const char* prefix);
   bool header(const char* name, bool default_open = false);
+  bool tree(const char* name);
   void draw_layers_and_stats();
   void draw_stats_table(const SupportPreview& p);
   void draw_orientation_section();
@@ -254,8 +276,6 @@ class App {
   /// Open recent survives the run: recent.txt beside the autosave.
   void load_recent();
   void save_recent() const;
-  /// Opens the file dialog for `purpose`, with the folder and file name to offer.
-  void ask_file(DialogPurpose purpose);
   void draw_notice();
   void draw_advice();
   void update_title();
@@ -344,6 +364,9 @@ class App {
   uint64_t orient_tex_version_ = 0;
   int orient_n_ = 4;  ///< poses listed
   std::vector<std::string> open_sections_;  ///< to open on the next frame (scripts)
+  double panel_w_ = kPanelMaxWidth;
+  PanelMetrics panel_metrics_;
+  double panel_scroll_to_ = -1;  ///< a script's scroll_panel, for the next frame
   std::string exported_;                     ///< "exported NAME ..." after Export
   const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds
   bool ghost_on_ = true;

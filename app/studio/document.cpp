@@ -624,6 +624,20 @@ void Document::start_generate() {
     stats.contact = support_contact(regions->support, pattern->groups, mesh, *q);
     stats.paths = support_path_figures(pattern->groups);
     stats.ready = true;
+    const double gcode_seconds = now_s() - t0;
+    // The G-code can be exported now, as `curvy slice` would have written it; the
+    // baseline's figures follow.
+    post([=](Document& d) {
+      if (!d.preview_ || d.preview_->id != id) return;
+      SupportPreview& v = *d.preview_;
+      v.gcode = gcode;
+      v.stats = stats;
+      v.filament_g = gcode->stats.filament_g;
+      v.print_time_s = gcode->stats.print_time_s;
+      v.support_filament_mm = stats.print.support_filament_mm;
+      v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
+      v.gcode_seconds = gcode_seconds;
+    });
 
     // 3. The baseline zigzag over the same regions (kept while they and the settings stay:
     //    after a stroke only its contact on the new Q is measured again).
@@ -666,6 +680,7 @@ void Document::start_generate() {
       v.support_filament_mm = stats.print.support_filament_mm;
       v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
       v.step_runs = runs;
+      v.gcode_seconds = gcode_seconds;
       v.seconds = seconds;
       for (const auto& m : p->messages) d.log_.push_back(m);
     };

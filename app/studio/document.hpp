@@ -74,6 +74,7 @@ struct SupportPreview {
   PatternStats stats;     ///< this generation's pattern
   PatternStats baseline;  ///< the plain zigzag over the same regions (the paper's baseline)
   double view_seconds = 0;          ///< wall time until the paths could be shown
+  double gcode_seconds = 0;         ///< until the G-code could be exported (0: not yet)
   double seconds = 0;               ///< wall time of the job
   std::vector<std::string> messages;
   /// The Session's run counters (Session::runs) after this generation: which steps it re-ran.

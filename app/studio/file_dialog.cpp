@@ -1,5 +1,7 @@
 #include "file_dialog.hpp"
 
+#include "native_dialog.hpp"
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -57,8 +59,20 @@ void FileDialog::list(const fs::path& dir) {
   std::sort(files_.begin(), files_.end());
 }
 
+bool FileDialog::draw_native(fs::path& chosen) {
+  visible_ = false;
+  NativeDialogRequest r{title_, ext_, save_, dir_, {}};
+  if (save_ && !path_text_.empty() && path_text_.back() != '/') r.file_name = fs::path(path_text_).filename().string();
+  const auto got = run_native_dialog(r);
+  if (!got) return false;
+  chosen = *got;
+  last_dir_ = got->parent_path();
+  return true;
+}
+
 bool FileDialog::draw(fs::path& chosen) {
   if (!visible_) return false;
+  if (native_ && native_dialog_available()) return draw_native(chosen);
   if (popup_pending_) {
     ImGui::OpenPopup(title_.c_str());
     popup_pending_ = false;
@@ -68,7 +82,13 @@ bool FileDialog::draw(fs::path& chosen) {
   if (ImGui::BeginPopupModal(title_.c_str(), nullptr)) {
     ImGui::TextUnformatted(dir_.string().c_str());
     ImGui::SetNextItemWidth(-1);
-    const bool enter = ImGui::InputText("##path", &path_text_, ImGuiInputTextFlags_EnterReturnsTrue);
+    // The path field has the keyboard when the dialog opens and after Enter went to a
+    // folder, all of it selected as in a location bar: a path or a name typed replaces it
+    // (a name is taken in the folder shown), Enter takes what is offered.
+    if (ImGui::IsWindowAppearing() || refocus_) ImGui::SetKeyboardFocusHere();
+    refocus_ = false;
+    const bool enter = ImGui::InputText("##path", &path_text_,
+                                        ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
     ImGui::BeginChild("listing", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.6f), true);
     fs::path go;
     if (dir_.has_parent_path() && dir_ != dir_.root_path() && ImGui::Selectable("[..]")) go = dir_.parent_path();
@@ -101,6 +121,7 @@ bool FileDialog::draw(fs::path& chosen) {
         list(p);
         path_text_ = (dir_ / "").string();
         done = false;
+        refocus_ = true;
       } else if (!save_ && !fs::exists(p, ec)) {
         error_ = "no such file: " + p.string();
         done = false;

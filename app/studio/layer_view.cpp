@@ -71,7 +71,7 @@ void draw_paths(ImDrawList* dl, const Frame& f, const LayerPaths& l, ImU32 col, 
 void App::draw_layer_view() {
   if (!layer_view_) return;
   const ImVec2 disp = ImGui::GetIO().DisplaySize;
-  const float w = std::min(560.0f, disp.x - float(kPanelWidth) - 20), h = std::min(600.0f, disp.y - 40);
+  const float w = std::min(560.0f, disp.x - float(panel_w_) - 20), h = std::min(600.0f, disp.y - 40);
   ImGui::SetNextWindowPos(ImVec2(disp.x - w - 10, ImGui::GetFrameHeight() + 8), ImGuiCond_Appearing);
   ImGui::SetNextWindowSize(ImVec2(w, h), ImGuiCond_Appearing);
   bool open = true;

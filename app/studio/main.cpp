@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
         const int n = std::sscanf(v.c_str(), "%d%*[:xX]%d%c", &w, &h, &extra);
         const bool ok = (n == 1 && v.find_first_not_of("0123456789") == std::string::npos) || n == 2;
         if (!ok) return "expected WIDTH:HEIGHT (e.g. 1280:800) or WIDTH";
-        if (w < 320 || w > 8192 || (n == 2 && (h < 200 || h > 8192)))
-          return "width 320..8192, height 200..8192 pixels";
+        if (w < curvy::studio::App::kMinWidth || w > 8192 ||
+            (n == 2 && (h < curvy::studio::App::kMinHeight || h > 8192)))
+          return "width " + std::to_string(curvy::studio::App::kMinWidth) + "..8192, height " +
+                 std::to_string(curvy::studio::App::kMinHeight) + "..8192 pixels (the panel and the view must fit)";
         return "";
       });
   CLI11_PARSE(cli, argc, argv);

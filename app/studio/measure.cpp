@@ -27,7 +27,7 @@ StrokeMeasure::StrokeMeasure(App& app, int n, std::filesystem::path out, double 
   // evenly spaced through the list cover the model from top to bottom.
   std::vector<std::pair<double, double>> candidates;
   for (double y = 40; y < h - 10; y += kGridPx)
-    for (double x = App::kPanelWidth + 10; x < w - 10 - kDragFrames * kDragStepPx; x += kGridPx)
+    for (double x = app.panel_width() + 10; x < w - 10 - kDragFrames * kDragStepPx; x += kGridPx)
       if (app.hits_model(x, y) && app.hits_model(x + kDragFrames * kDragStepPx, y)) candidates.emplace_back(x, y);
   if (candidates.empty()) throw Error(ErrorKind::BadInput, "measure_strokes: the model is not in view (fit the view)");
   for (int k = 0; k < n; ++k) starts_.push_back(candidates[(size_t(k) * candidates.size() + candidates.size() / 2) / size_t(n)]);

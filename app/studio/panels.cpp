@@ -24,6 +24,20 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+/// SameLine when an item `w` wide still fits on the line, else the item starts a new line:
+/// a narrow panel wraps its rows of buttons instead of cutting them off.
+void same_line_fits(float w) {
+  const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + w <= right) ImGui::SameLine();
+}
+/// Widths of a checkbox or radio button and of a button with this label.
+float toggle_w(const char* label) {
+  return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label, nullptr, true).x;
+}
+float button_w(const char* label) {
+  return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x;
+}
+
 void tooltip(const SettingInfo& i) {
   if (!ImGui::IsItemHovered()) return;
   std::string t = i.key + "\n" + i.doc;
@@ -32,10 +46,16 @@ void tooltip(const SettingInfo& i) {
   ImGui::SetTooltip("%s", t.c_str());
 }
 
+/// A setting's name in the panel: the key without its section, and its unit.
 std::string label_of(const SettingInfo& i) {
   std::string name = i.key.substr(i.key.find('.') + 1);
-  if (!i.unit.empty()) name += " (" + i.unit + ")";
-  return name + "##" + i.key;
+  std::replace(name.begin(), name.end(), '_', ' ');  // words a narrow column can wrap
+  if (i.unit.empty()) return name;
+  const std::string suffix = " " + i.unit;  // "overhang angle deg" -> "overhang angle (deg)"
+  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+    name.resize(name.size() - suffix.size());
+  name += " (" + i.unit + ")";
+  return name;
 }
 }  // namespace
 
@@ -93,7 +113,7 @@ void App::step_layer(int delta) {
 void App::draw_help() {
   if (!help_open_) return;
   ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_Appearing);
-  ImGui::SetNextWindowPos(ImVec2(float(kPanelWidth) + 20, 40), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(float(panel_w_) + 20, 40), ImGuiCond_Appearing);
   if (ImGui::Begin("Mouse and keys", &help_open_, ImGuiWindowFlags_AlwaysAutoResize)) {
     const char* rows[][2] = {
         {"left drag", "paint / erase / smooth (Brush tool), else orbit"},
@@ -188,12 +208,19 @@ void App::draw_menu() {
 
 void App::draw_settings_section(const char* prefix) {
   Settings s = doc_.settings();
+  // Two columns: the field, then the setting's name wrapped in what is left, so a long
+  // name takes two lines in a narrow panel instead of running off its edge.
+  if (!ImGui::BeginTable(prefix, 2, ImGuiTableFlags_SizingFixedFit)) return;
+  ImGui::TableSetupColumn("field", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("0000000000000").x);
+  ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthStretch);
   for (const SettingInfo& i : settings_schema()) {
     if (i.key.rfind(prefix, 0) != 0) continue;
-    const std::string label = label_of(i), text = i.get(s);
+    const std::string label = "##" + i.key, text = i.get(s);
     std::string next;
     bool changed = false;
-    ImGui::SetNextItemWidth(110);
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::SetNextItemWidth(-FLT_MIN);
     switch (i.type) {
       case SettingType::Number: {
         double v = std::atof(text.c_str());
@@ -229,7 +256,6 @@ void App::draw_settings_section(const char* prefix) {
       case SettingType::Vec3: {
         double v[3] = {0, 0, 0};
         std::sscanf(text.c_str(), "[%lf, %lf, %lf]", &v[0], &v[1], &v[2]);
-        ImGui::SetNextItemWidth(180);
         ImGui::InputScalarN(label.c_str(), ImGuiDataType_Double, v, 3, nullptr, nullptr, "%.3g");
         if (ImGui::IsItemDeactivatedAfterEdit())
           next = "[" + fmt("%.10g", v[0]) + "," + fmt("%.10g", v[1]) + "," + fmt("%.10g", v[2]) + "]", changed = true;
@@ -237,8 +263,12 @@ void App::draw_settings_section(const char* prefix) {
       }
     }
     tooltip(i);
+    ImGui::TableSetColumnIndex(1);
+    ImGui::TextWrapped("%s", label_of(i).c_str());
+    tooltip(i);
     if (changed) guarded([&] { set_setting(i.key, next); });
   }
+  ImGui::EndTable();
 }
 
 bool App::header(const char* name, bool default_open) {
@@ -248,11 +278,24 @@ bool App::header(const char* name, bool default_open) {
   return ImGui::CollapsingHeader(name, default_open ? ImGuiTreeNodeFlags_DefaultOpen : 0);
 }
 
+bool App::tree(const char* name) {
+  if (!open_sections_.empty())  // as header(): "support settings", "print settings"
+    ImGui::SetNextItemOpen(std::find(open_sections_.begin(), open_sections_.end(), name) != open_sections_.end());
+  return ImGui::TreeNode(name);
+}
+
 void App::draw_tools_panel() {
   const float top = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y - top), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(float(panel_w_), ImGui::GetIO().DisplaySize.y - top), ImGuiCond_Always);
   ImGui::Begin("Curvy Studio", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (panel_scroll_to_ >= 0) {
+    ImGui::SetScrollY(float(panel_scroll_to_) * ImGui::GetScrollMaxY());
+    panel_scroll_to_ = -1;
+  }
+  // Sliders and fields leave room for the longest short label beside them, whatever the
+  // panel's width (and with the scrollbar a small window gives it).
+  ImGui::PushItemWidth(-(ImGui::CalcTextSize("clipping plane").x + ImGui::GetStyle().ItemInnerSpacing.x + 2));
   if (!doc_.has_model()) {
     ImGui::TextWrapped("Open a model (File > Open, Ctrl+O) or drop a file onto the window.");
   } else {
@@ -272,9 +315,9 @@ void App::draw_tools_panel() {
         colors_dirty_ = true;
     }
     ImGui::Checkbox("model", &show_model_);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("supports"));
     ImGui::Checkbox("supports", &show_paths_);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("object paths"));
     ImGui::Checkbox("object paths", &show_object_paths_);
     ImGui::Checkbox("cut the model at the layer", &clip_to_layer_);
     float cut = float(cut_);
@@ -286,14 +329,14 @@ void App::draw_tools_panel() {
   if (header("Brush", true)) {
     int t = int(tool_);
     ImGui::RadioButton("orbit", &t, 0);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("paint"));
     ImGui::RadioButton("paint", &t, 1);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("erase"));
     ImGui::RadioButton("erase", &t, 2);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("smooth"));
     ImGui::RadioButton("smooth", &t, 3);
     ImGui::RadioButton("fill by angle", &t, 4);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("planar face"));
     ImGui::RadioButton("planar face", &t, 5);
     tool_ = Tool(t);
     if (tool_ == Tool::Fill) ImGui::SliderFloat("max angle", &fill_angle_deg_, 1.0f, 90.0f, "%.0f deg");
@@ -304,22 +347,22 @@ void App::draw_tools_panel() {
     int shape = int(b.shape);
     ImGui::RadioButton("sphere", &shape, 0);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("paints every face within the radius of the cursor, hidden or not");
-    ImGui::SameLine();
+    same_line_fits(toggle_w("circle (visible faces)"));
     ImGui::RadioButton("circle (visible faces)", &shape, 1);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("paints the faces within the radius of the view ray that face the camera and are\n"
                         "not hidden behind other parts of the model (as PrusaSlicer's circle brush)");
     b.shape = BrushShape(shape);
     ImGui::Checkbox("on overhangs only", &b.overhangs_only);
-    ImGui::SameLine();
+    same_line_fits(toggle_w("refine coarse faces"));
     ImGui::Checkbox("refine coarse faces", &b.refine);
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("split long triangles under the brush's rim to radius/3, so a stroke on a CAD face\n"
                         "changes Q there only (the mesh stays closed; undo removes the new faces)");
-    if (ImGui::Button("Undo") ) doc_.undo();
-    ImGui::SameLine();
+    if (ImGui::Button("Undo")) doc_.undo();
+    same_line_fits(button_w("Redo"));
     if (ImGui::Button("Redo")) doc_.redo();
-    ImGui::SameLine();
+    same_line_fits(button_w("Reset to saliency"));
     if (ImGui::Button("Reset to saliency")) reset_to_saliency();
     ImGui::TextDisabled(tool_ == Tool::Fill || tool_ == Tool::Planar ? "click a face to fill it with the value"
                                                                       : "left drag paints, Alt+wheel: radius");
@@ -352,11 +395,11 @@ void App::draw_tools_panel() {
       ImGui::TextWrapped("%s", exported_.c_str());
       ImGui::PopStyleColor();
     }
-    if (ImGui::TreeNode("support settings")) {
+    if (tree("support settings")) {
       draw_settings_section("support.");
       ImGui::TreePop();
     }
-    if (ImGui::TreeNode("print settings")) {
+    if (tree("print settings")) {
       draw_settings_section("print.layer_height");
       draw_settings_section("print.first_layer_height");
       ImGui::TreePop();
@@ -368,6 +411,8 @@ void App::draw_tools_panel() {
     for (size_t k = log.size() > 40 ? log.size() - 40 : 0; k < log.size(); ++k) ImGui::TextWrapped("%s", log[k].c_str());
   }
   if (doc_.preview()) open_sections_.clear();  // "Layers and stats" shows only with a preview
+  ImGui::PopItemWidth();
+  panel_metrics_ = {panel_w_, ImGui::GetScrollMaxX(), ImGui::GetScrollMaxY(), ImGui::GetScrollY()};
   ImGui::End();
 }
 
@@ -432,20 +477,22 @@ void App::draw_stats_table(const SupportPreview& p) {
     ImGui::TextDisabled("writing the G-code and the figures ...");
     return;
   }
-  if (!ImGui::BeginTable("stats", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) return;
-  ImGui::TableSetupColumn("");
-  ImGui::TableSetupColumn(name);
-  ImGui::TableSetupColumn("zigzag (baseline)");
+  // Fixed shares of the panel's width, whatever the contents: the labels wrap in theirs.
+  if (!ImGui::BeginTable("stats", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchSame)) return;
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthStretch, 2.0f);
+  ImGui::TableSetupColumn(name, ImGuiTableColumnFlags_WidthStretch, 1.0f);
+  ImGui::TableSetupColumn("zigzag", ImGuiTableColumnFlags_WidthStretch, 1.0f);  // the baseline
   ImGui::TableHeadersRow();
   auto row = [&](const char* label, const char* tip, const char* f, double a, double b) {
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
-    ImGui::TextUnformatted(label);
+    ImGui::TextWrapped("%s", label);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
     ImGui::TableSetColumnIndex(1);
     ImGui::Text(f, a);
     ImGui::TableSetColumnIndex(2);
-    ImGui::Text(f, b);
+    if (p.baseline.ready) ImGui::Text(f, b);
+    else ImGui::TextDisabled("...");  // the baseline's zigzag is still being made
   };
   const PatternStats &c = p.stats, &z = p.baseline;
   row("support (m)", "filament for the support and its interface, metres", "%.2f",
@@ -469,14 +516,18 @@ void App::draw_stats_table(const SupportPreview& p) {
   ImGui::EndTable();
 }
 
+std::string App::supports_status() const {
+  if (!doc_.preview() || !doc_.preview_stale()) return "";
+  return auto_generate_ ? "regenerating after the change ..." : "changed since generated: press Generate";
+}
+
 void App::draw_layers_and_stats() {
   const SupportPreview* p = doc_.preview();
   if (!p || p->layers.empty()) return;
   if (header("Layers and stats", true)) {
-    if (doc_.preview_stale() && auto_generate_)
-      ImGui::TextDisabled("regenerating after the change ...");
-    else if (doc_.preview_stale())
-      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "changed since generated: press Generate");
+    const std::string status = supports_status();
+    if (!status.empty() && auto_generate_) ImGui::TextDisabled("%s", status.c_str());
+    else if (!status.empty()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%s", status.c_str());
     const int top = int(p->layers.size()) - 1;
     int l = layer_ < 0 ? top : layer_;
     ImGui::SetNextItemWidth(-60);
@@ -485,10 +536,12 @@ void App::draw_layers_and_stats() {
       layer_changed_ = ImGui::GetTime();
     }
     ImGui::Text("z = %.2f mm (Up/Down keys)", p->layers[size_t(l)].z_mm);
-    ImGui::SameLine();
-    if (ImGui::SmallButton(layer_view_ ? "hide 2D (L)" : "2D view (L)")) show_layer_view(!layer_view_, overlays_);
+    const char* lv = layer_view_ ? "hide 2D (L)" : "2D view (L)";
+    same_line_fits(button_w(lv));
+    if (ImGui::SmallButton(lv)) show_layer_view(!layer_view_, overlays_);
     draw_stats_table(*p);
-    ImGui::Text("paths shown after %.2f s, all done in %.1f s", p->view_seconds, p->seconds);
+    ImGui::TextWrapped("paths shown after %.2f s, G-code after %.1f s, all done in %.1f s", p->view_seconds,
+                       p->gcode_seconds, p->seconds);
   }
 }
 
@@ -529,7 +582,7 @@ void App::draw_job_window() {
   if (!doc_.busy()) return;
   const JobStatus s = doc_.status();
   const ImVec2 disp = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f + float(kPanelWidth) / 2, disp.y - 90), ImGuiCond_Always, ImVec2(0.5f, 0));
+  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f + float(panel_w_) / 2, disp.y - 90), ImGuiCond_Always, ImVec2(0.5f, 0));
   ImGui::SetNextWindowSize(ImVec2(420, 0), ImGuiCond_Always);
   ImGui::Begin("Working", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::Text("%s: %s (%.1f s)", job_name(s.kind), s.stage.c_str(), s.seconds);

@@ -1,5 +1,6 @@
 #include "script.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdlib>
@@ -26,7 +27,8 @@ const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",      
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
                           "dismiss_error", "quit", "close_window", "unsaved", "ui_state", "cancel",
-                          "measure_strokes", "wait_file", "wait_seconds", "auto_generate", "scale_offer", "brush", "pointer",
+                          "measure_strokes", "wait_file", "wait_seconds", "wait_idle", "auto_generate", "scale_offer",
+                          "brush", "pointer", "file_dialog",
                           // stable poses (script_orient.cpp)
                           "orient_candidates", "pick_candidate", "place_on_face"};
 
@@ -290,6 +292,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     if (arg.contains("pitch_deg")) c.pitch = deg_to_rad(arg["pitch_deg"].get<double>());
     if (arg.contains("zoom")) c.zoom(arg["zoom"].get<double>());
     if (arg.contains("cut")) app.set_cut(arg["cut"].get<double>());
+    if (arg.contains("panel_scroll")) app.scroll_panel(arg["panel_scroll"].get<double>());
   } else if (name == "stats") {
     if (!arg.is_object() || !arg.contains("out")) throw Error(ErrorKind::BadInput, "stats takes {\"out\": PATH.json}");
     app.write_stats(path_arg(arg["out"], "stats.out", base));
@@ -411,6 +414,8 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
     const auto [w, h] = app.window_size();
     json offers = json::array();
     for (const auto& [label, scale] : d.advice().scale_offers) offers.push_back({{"label", label}, {"scale", scale}});
+    json recent = json::array();
+    for (const fs::path& r : app.recent_files()) recent.push_back(r.string());
     const json j = {{"title", app.title()},
                     {"modified", d.modified()},
                     {"notice", app.notice()},
@@ -427,8 +432,30 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
                     {"model", d.model_path().string()},
                     {"scale", d.settings().model.scale},
                     {"up", d.settings().model.up},
-                    {"rotate_deg", d.settings().model.rotate_deg}};
+                    {"rotate_deg", d.settings().model.rotate_deg},
+                    {"file_dialog", {{"visible", app.file_dialog().visible()},
+                                     {"native", app.file_dialog().native()},
+                                     {"title", app.file_dialog().title()},
+                                     {"folder", app.file_dialog().folder().string()},
+                                     {"path", app.file_dialog().path_text()}}},
+                    {"recent", recent},
+                    {"supports_status", app.supports_status()},
+                    {"panel", {{"width", app.panel_metrics().width},
+                               {"overflow_x", app.panel_metrics().overflow_x},
+                               {"scroll_max_y", app.panel_metrics().scroll_max_y},
+                               {"scroll_y", app.panel_metrics().scroll_y}}}};
     write_file_atomically(path_arg(arg["out"], "ui_state.out", base), [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  } else if (name == "wait_idle") {
+    wait_ = Wait::Job;  // until a job the user started (an Open from a dialog) has ended
+  } else if (name == "file_dialog") {
+    // {"for": "open" | "save_quality" | "save_project" | "export_gcode"}: the file dialog
+    // as the File menu opens it (then driven with the keyboard and mouse, e.g. xdotool).
+    const std::string f = arg.is_object() ? arg.value("for", std::string()) : std::string();
+    if (f == "open") app.ask_file(kOpen);
+    else if (f == "save_quality") app.ask_file(kSaveQuality);
+    else if (f == "save_project") app.ask_file(kSaveProject);
+    else if (f == "export_gcode") app.ask_file(kExportGcode);
+    else throw Error(ErrorKind::BadInput, "file_dialog takes {\"for\": \"open\" | \"save_quality\" | \"save_project\" | \"export_gcode\"}");
   } else if (name == "cancel") {
     app.cancel_job();  // the Working window's Cancel button
     wait_ = Wait::Job;
@@ -452,9 +479,17 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
     if (arg.value("release", false)) app.set_pointer(std::nullopt);
     else app.set_pointer(App::Pointer{arg.value("x", 0.0), arg.value("y", 0.0), arg.value("down", false)});
   } else if (name == "brush") {
-    // {"radius": MM, "value": Q, "strength": S}: the tools panel's paint brush.
-    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "brush takes {\"radius\": MM, \"value\": Q, \"strength\": S}");
-    app.set_brush(Tool::Paint, arg.value("radius", 3.0f), arg.value("value", 1.0f), arg.value("strength", 0.6f));
+    // {"tool": "paint", "radius": MM, "value": Q, "strength": S}: the tools panel's brush
+    // (tool: orbit, paint, erase, smooth, fill, planar), for the pointer to use.
+    if (!arg.is_object())
+      throw Error(ErrorKind::BadInput, "brush takes {\"tool\": \"paint\", \"radius\": MM, \"value\": Q, \"strength\": S}");
+    const std::string tool = arg.value("tool", std::string("paint"));
+    const char* names[] = {"orbit", "paint", "erase", "smooth", "fill", "planar"};
+    const auto it = std::find(std::begin(names), std::end(names), tool);
+    if (it == std::end(names))
+      throw Error(ErrorKind::BadInput, "brush: tool is orbit, paint, erase, smooth, fill or planar, not '" + tool + "'");
+    app.set_brush(Tool(it - std::begin(names)), arg.value("radius", 3.0f), arg.value("value", 1.0f),
+                  arg.value("strength", 0.6f));
   } else if (name == "auto_generate") {
     app.set_auto_generate(arg.is_boolean() ? arg.get<bool>() : true);
   } else if (name == "scale_offer") {

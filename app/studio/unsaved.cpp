@@ -114,7 +114,7 @@ void App::draw_notice() {
   const double left = notice_until_ - glfwGetTime();
   if (left <= 0 || notice_.empty()) return;
   const ImVec2 disp = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2((disp.x + float(kPanelWidth)) / 2, ImGui::GetFrameHeight() + 12), ImGuiCond_Always,
+  ImGui::SetNextWindowPos(ImVec2((disp.x + float(panel_w_)) / 2, ImGui::GetFrameHeight() + 12), ImGuiCond_Always,
                           ImVec2(0.5f, 0));
   ImGui::SetNextWindowBgAlpha(0.85f * float(std::min(1.0, left)));  // fades in its last second
   ImGui::Begin("##notice", nullptr,

@@ -24,3 +24,13 @@ target_compile_definitions(studio_trust_tests PRIVATE CURVY_STUDIO_PATH="$<TARGE
 add_dependencies(studio_trust_tests curvy-studio)
 add_test(NAME studio_trust_tests COMMAND studio_trust_tests)
 set_tests_properties(studio_trust_tests PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)
+
+# What the window shows: the planar fill on thin triangles, the capped cut, colours, the
+# panel in a small window, and the built-in file dialog driven with the keyboard.
+add_executable(studio_view_tests test_studio_view.cpp)
+target_link_libraries(studio_view_tests PRIVATE curvy_test_support curvy_io PkgConfig::STB_STUDIO_TEST
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(studio_view_tests PRIVATE CURVY_STUDIO_PATH="$<TARGET_FILE:curvy-studio>")
+add_dependencies(studio_view_tests curvy-studio)
+add_test(NAME studio_view_tests COMMAND studio_view_tests)
+set_tests_properties(studio_view_tests PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)
