@@ -143,8 +143,9 @@ int App::run(const StudioOptions& opt) {
     frame();
     // Without vsync (Xvfb, some drivers) the loop would spin at thousands of frames a
     // second and take the cores the worker generates on: full rate while the user drags
-    // or a measurement runs, less while a job runs or nothing moves. Input, and the
-    // worker's results (Document's wake), end the wait at once.
+    // or a measurement runs, less while nothing moves, and least while a job runs: a
+    // frame drawn by software OpenGL takes the worker's cores, and the progress bar needs
+    // few. Input, and the worker's results (Document's wake), end the wait at once.
     const bool live = drag_ != Drag::None || fps_until_ >= 0 || pointer_.has_value() || !screenshot_path_.empty();
     const double fps = live ? kMaxFps : doc_.busy() ? kBusyFps : kIdleFps;
     const double left = 1.0 / fps - (glfwGetTime() - start);

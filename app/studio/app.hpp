@@ -78,7 +78,7 @@ class App {
   const PanelMetrics& panel_metrics() const { return panel_metrics_; }
   /// Scrolls the tools panel to this fraction of its height (scripts; the wheel does it too).
   void scroll_panel(double fraction) { panel_scroll_to_ = std::clamp(fraction, 0.0, 1.0); }
-  static constexpr double kMaxFps = 60, kIdleFps = 30, kBusyFps = 15;
+  static constexpr double kMaxFps = 60, kIdleFps = 30, kBusyFps = 5;
   App();
   ~App();
   /// Opens the window and runs until it is closed; returns the exit code

@@ -40,9 +40,11 @@ int main(int argc, char** argv) {
   // Mesa's software rasteriser (llvmpipe) allocates and frees its vertex buffers
   // on every draw; with glibc's default trim threshold each frame hands those pages
   // back to the kernel and faults them in again, which doubled the frame time on
-  // the bunny. Keep freed memory in the process instead.
+  // the bunny. Keep freed memory in the process instead, and grow the heap in big
+  // steps, as the CLI does for the pipeline's buffers (the same Session runs here).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   curvy::install_signal_cleanup();
   curvy::studio::App app;
   return app.run(opt);
