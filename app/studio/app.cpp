@@ -24,8 +24,23 @@ namespace curvy::studio {
 
 void drop_callback(GLFWwindow* w, int count, const char** paths) {
   auto* app = static_cast<App*>(glfwGetWindowUserPointer(w));
+  app->mark_event();
   for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
 }
+
+namespace {
+/// An event a frame must answer: the frame wait ends (other X events, such as the ones
+/// the software swap sends back under Xvfb, do not).
+void mark_event(GLFWwindow* w) { static_cast<App*>(glfwGetWindowUserPointer(w))->mark_event(); }
+void on_cursor(GLFWwindow* w, double, double) { mark_event(w); }
+void on_button(GLFWwindow* w, int, int, int) { mark_event(w); }
+void on_scroll(GLFWwindow* w, double, double) { mark_event(w); }
+void on_key(GLFWwindow* w, int, int, int, int) { mark_event(w); }
+void on_char(GLFWwindow* w, unsigned) { mark_event(w); }
+void on_flag(GLFWwindow* w, int) { mark_event(w); }
+void on_size(GLFWwindow* w, int, int) { mark_event(w); }
+void on_refresh(GLFWwindow* w) { mark_event(w); }
+}  // namespace
 
 void close_callback(GLFWwindow* w) {
   // The window stays until the unsaved-changes question is answered (request_quit).
@@ -82,7 +97,20 @@ int App::run(const StudioOptions& opt) {
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
   glfwSetWindowCloseCallback(window_, close_callback);
-  doc_.set_wake([] { glfwPostEmptyEvent(); });  // thread-safe: the worker ends the frame wait
+  // ImGui's backend (installed below) chains to these.
+  glfwSetCursorPosCallback(window_, on_cursor);
+  glfwSetMouseButtonCallback(window_, on_button);
+  glfwSetScrollCallback(window_, on_scroll);
+  glfwSetKeyCallback(window_, on_key);
+  glfwSetCharCallback(window_, on_char);
+  glfwSetWindowFocusCallback(window_, on_flag);
+  glfwSetCursorEnterCallback(window_, on_flag);
+  glfwSetFramebufferSizeCallback(window_, on_size);
+  glfwSetWindowRefreshCallback(window_, on_refresh);
+  doc_.set_wake([this] {  // thread-safe: the worker ends the frame wait
+    woken_ = true;
+    glfwPostEmptyEvent();
+  });
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
@@ -141,6 +169,7 @@ int App::run(const StudioOptions& opt) {
   while (!quit_ && !glfwWindowShouldClose(window_)) {
     const double start = glfwGetTime();
     frame();
+    event_ = false;  // what came before this frame's poll, it answered
     // Without vsync (Xvfb, some drivers) the loop would spin at thousands of frames a
     // second and take the cores the worker generates on: full rate while the user drags
     // or a measurement runs, less while nothing moves, and least while a job runs: a
@@ -148,14 +177,15 @@ int App::run(const StudioOptions& opt) {
     // few. Input, and the worker's results (Document's wake), end the wait at once.
     const bool live = drag_ != Drag::None || fps_until_ >= 0 || pointer_.has_value() || !screenshot_path_.empty();
     const double fps = live ? kMaxFps : doc_.busy() ? kBusyFps : kIdleFps;
-    const double left = 1.0 / fps - (glfwGetTime() - start);
-    if (left > 0) glfwWaitEventsTimeout(left);
+    const double deadline = start + 1.0 / fps;
+    for (double left = deadline - glfwGetTime(); left > 0 && !event_ && !woken_; left = deadline - glfwGetTime())
+      glfwWaitEventsTimeout(left);
     if (script_ && script_->finished()) {
       code = script_->exit_code();
       quit_ = true;
     }
   }
-  if (doc_.busy()) doc_.cancel();
+  doc_.stop();  // no worker may wake a window that is gone
   if (autosaver_ && !offer_restore_) autosaver_->remove();  // a clean exit leaves nothing to restore
   autosaver_.reset();
   release_layer_image();
@@ -169,6 +199,7 @@ int App::run(const StudioOptions& opt) {
 }
 
 void App::frame() {
+  woken_ = false;  // a result posted from here on wakes the next wait; poll_document takes the ones before
   glfwPollEvents();
   const double t = glfwGetTime();
   const double dt = t - last_frame_time_;

@@ -3,6 +3,7 @@
 // and keyboard input, and the actions that both the menus and scripts
 // (--script) perform. Everything the library does goes through Document.
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <filesystem>
 #include <functional>
@@ -224,6 +225,8 @@ class App {
   std::string supports_status() const;
   /// File > Open recent, newest first.
   const std::vector<std::filesystem::path>& recent_files() const { return recent_; }
+  /// Input arrived (the GLFW callbacks): the frame wait ends.
+  void mark_event() { event_ = true; }
   /// Lets mouse and keyboard act during a script (off by default: a script has no user).
   void allow_input(bool on) { script_input_ = on; }
 
@@ -296,6 +299,8 @@ class App {
   std::string renderer_;
   bool quit_ = false;
   bool script_input_ = false;
+  std::atomic<bool> event_{false};  ///< input since the last frame (mark_event)
+  std::atomic<bool> woken_{false};  ///< the worker posted since this frame began
 
   // what the viewer holds
   uint64_t shown_geometry_ = ~uint64_t(0), shown_quality_ = ~uint64_t(0);

@@ -71,7 +71,9 @@ Document::Document() {
   settings_.support.mode = SupportMode::Curvy;
 }
 
-Document::~Document() {
+Document::~Document() { stop(); }
+
+void Document::stop() {
   if (cancel_) cancel_->cancel();
   if (worker_.joinable()) worker_.join();
 }

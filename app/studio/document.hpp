@@ -108,6 +108,9 @@ class Document {
  public:
   Document();
   ~Document();  ///< cancels and joins a running job
+  /// Cancels a running job and waits for its thread (before the window that its wake
+  /// callback posts to goes away).
+  void stop();
   Document(const Document&) = delete;
   Document& operator=(const Document&) = delete;
 
