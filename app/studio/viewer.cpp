@@ -34,10 +34,10 @@ void main() {
 // CLIP is defined in the variant used with the layer cut: `discard` turns off
 // early depth testing in llvmpipe, so the uncut model is drawn without it.
 // The cut is capped as PrusaSlicer caps its clipping plane: the model is closed, so
-// where the cut opens it the eye sees back faces, and each such fragment is drawn as
-// the point where its view ray crossed into the kept side, on the cut plane (its colour
-// hatched grey, its depth that point's): the section reads as a section, not as the
-// inside of a solid body.
+// where the cut opens it the nearest surface left is a back face, and that fragment is
+// drawn as the cap, shaded and hatched as the point where its view ray crossed the cut
+// plane (a light grey). It keeps its own depth, so a front face nearer than it (the
+// model's side below the cut) still hides it: only the section shows as cap.
 const char* kMeshFs = R"(
 in vec3 v_world;
 in vec3 v_normal;
@@ -48,12 +48,10 @@ uniform vec4 u_plane;
 uniform vec4 u_brush;
 uniform vec4 u_brush_axis;  // w = 1: circle brush, xyz its axis (unit)
 uniform vec3 u_brush_color;  // the tool's: what a stroke will do
-uniform mat4 u_mvp;
 out vec4 frag;
 void main() {
 #ifdef CLIP
   if (v_world.z > u_clip_z || dot(u_plane.xyz, v_world) < u_plane.w) discard;
-  gl_FragDepth = gl_FragCoord.z;
   if (!gl_FrontFacing) {
     vec3 dir = v_world - u_eye;  // t = 1 at this fragment
     float t = -1.0;
@@ -66,8 +64,6 @@ void main() {
     }
     if (t > 0.0 && t < 1.0) {
       vec3 p = u_eye + t * dir;
-      vec4 c = u_mvp * vec4(p, 1.0);
-      gl_FragDepth = clamp(0.5 * c.z / c.w + 0.5, 0.0, 1.0);
       float lit = 0.6 + 0.4 * abs(dot(cn, normalize(dir)));
       float hatch = fract((p.x + p.y + p.z) * 0.5) < 0.5 ? 1.0 : 0.9;  // 1 mm bands
       frag = vec4(vec3(0.80, 0.80, 0.78) * lit * hatch, 1.0);
