@@ -204,7 +204,11 @@ void App::frame() {
   const double t = glfwGetTime();
   const double dt = t - last_frame_time_;
   last_frame_time_ = t;
-  if (dt > 0) smoothed_fps_ = smoothed_fps_ == 0 ? 1 / dt : 0.95 * smoothed_fps_ + 0.05 / dt;
+  // The menu bar's rate: frames drawn in the last second (a first short frame gave a
+  // running average seeded at thousands).
+  frame_times_.push_back(t);
+  while (t - frame_times_.front() > 1.0) frame_times_.pop_front();
+  smoothed_fps_ = double(frame_times_.size()) / std::max(1.0 / kMaxFps, std::min(1.0, t - frame_times_.front() + dt));
   {
     int ww = 0, wh = 0;
     glfwGetWindowSize(window_, &ww, &wh);

@@ -4,6 +4,7 @@
 // (--script) perform. Everything the library does goes through Document.
 #include <algorithm>
 #include <atomic>
+#include <deque>
 #include <array>
 #include <filesystem>
 #include <functional>
@@ -450,6 +451,7 @@ class App {
   bool fps_painting_ = false;
   std::optional<FpsReport> fps_done_;
   double last_frame_time_ = 0, smoothed_fps_ = 0;
+  std::deque<double> frame_times_;  ///< when the frames of the last second began
 
   friend void drop_callback(GLFWwindow*, int, const char**);
   friend void close_callback(GLFWwindow*);
