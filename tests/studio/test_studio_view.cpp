@@ -185,6 +185,51 @@ TEST_F(StudioViewSession, StatusLineSaysRegeneratingWhileAutoRegenerationRuns) {
   EXPECT_EQ(read_json(dir_ / "regenerated.json").value("supports_status", std::string("?")), "");
 }
 
+// Regeneration after each change never blocks painting: the next stroke is dragged with
+// the window's pointer while the last one's supports are being made, it paints, and the
+// supports drawn at the end are those of the last stroke.
+TEST(StudioLiveFeedback, NextStrokePaintsWhileTheLastRegenerates) {
+  SKIP_WITHOUT_XVFB();
+  const fs::path dir = test::temp_dir("studio_overlap");
+  auto state = [&](const char* name) { return json{{"ui_state", {{"out", (dir / name).string()}}}}; };
+  auto at = [](double x, bool down) { return json{{"pointer", {{"x", x}, {"y", 400}, {"down", down}}}}; };
+  const json script = json::array({
+      json{{"set", {{"model.scale", 40}, {"model.up", "y"}}}},
+      json{{"open", model("bunny.obj").string()}},
+      json{{"view", {{"fit", true}}}},
+      json{{"generate", json::object()}},
+      json{{"auto_generate", true}},
+      // The pointer hovers first: the window draws at its full rate from here on, so the
+      // second stroke begins a few frames (tens of ms) after the first one's mouse-up.
+      json{{"brush", {{"tool", "paint"}, {"radius", 4}, {"value", 0.0}}}},
+      at(790, false),
+      json{{"paint", {{"points", {{0.1, 0.1, 0.0}, {0.12, 0.1, 0.0}}}, {"radius", 4}, {"value", 1.0}}}},
+      state("first.json"),
+      at(790, true),
+      at(800, true),
+      state("mid_stroke.json"),
+      at(810, true),
+      at(820, true),
+      at(820, false),
+      state("second.json"),
+      json{{"pointer", {{"release", true}}}},
+      json{{"wait_idle", json::object()}},
+      json{{"wait_frames", 3}},
+      state("final.json"),
+  });
+  const test::CliResult r = run_studio(write_script(dir, script));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json first = read_json(dir / "first.json"), mid = read_json(dir / "mid_stroke.json"),
+             second = read_json(dir / "second.json"), last = read_json(dir / "final.json");
+  EXPECT_TRUE(first.value("job_running", false)) << "the first stroke's regeneration runs: " << first;
+  EXPECT_TRUE(mid.value("stroke_open", false)) << mid;
+  EXPECT_TRUE(mid.value("job_running", false)) << "the second stroke is dragged while it runs: " << mid;
+  EXPECT_GT(mid.value("quality_version", 0), first.value("quality_version", 0)) << "and it paints at once";
+  EXPECT_GE(second.value("quality_version", 0), mid.value("quality_version", 0));
+  EXPECT_FALSE(last.value("job_running", true));
+  EXPECT_EQ(last.value("drawn_quality", 0), last.value("quality_version", 1)) << "the last stroke's supports: " << last;
+}
+
 // A small window: every section of the panel open, the fill tool's angle shown, the
 // supports generated. Nothing reaches past the panel's right edge, and it scrolls to its end.
 TEST(StudioSmallWindow, PanelFitsItsWidthAndScrolls) {
