@@ -44,6 +44,7 @@ target_link_libraries(curvy_studio_core PUBLIC curvy_pipeline curvy_orient curvy
 add_executable(curvy-studio
   main.cpp
   app.cpp
+  event_callbacks.cpp
   panels.cpp
   camera.cpp
   viewer.cpp

@@ -28,20 +28,6 @@ void drop_callback(GLFWwindow* w, int count, const char** paths) {
   for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
 }
 
-namespace {
-/// An event a frame must answer: the frame wait ends (other X events, such as the ones
-/// the software swap sends back under Xvfb, do not).
-void mark_event(GLFWwindow* w) { static_cast<App*>(glfwGetWindowUserPointer(w))->mark_event(); }
-void on_cursor(GLFWwindow* w, double, double) { mark_event(w); }
-void on_button(GLFWwindow* w, int, int, int) { mark_event(w); }
-void on_scroll(GLFWwindow* w, double, double) { mark_event(w); }
-void on_key(GLFWwindow* w, int, int, int, int) { mark_event(w); }
-void on_char(GLFWwindow* w, unsigned) { mark_event(w); }
-void on_flag(GLFWwindow* w, int) { mark_event(w); }
-void on_size(GLFWwindow* w, int, int) { mark_event(w); }
-void on_refresh(GLFWwindow* w) { mark_event(w); }
-}  // namespace
-
 void close_callback(GLFWwindow* w) {
   // The window stays until the unsaved-changes question is answered (request_quit).
   glfwSetWindowShouldClose(w, GLFW_FALSE);
@@ -97,16 +83,7 @@ int App::run(const StudioOptions& opt) {
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
   glfwSetWindowCloseCallback(window_, close_callback);
-  // ImGui's backend (installed below) chains to these.
-  glfwSetCursorPosCallback(window_, on_cursor);
-  glfwSetMouseButtonCallback(window_, on_button);
-  glfwSetScrollCallback(window_, on_scroll);
-  glfwSetKeyCallback(window_, on_key);
-  glfwSetCharCallback(window_, on_char);
-  glfwSetWindowFocusCallback(window_, on_flag);
-  glfwSetCursorEnterCallback(window_, on_flag);
-  glfwSetFramebufferSizeCallback(window_, on_size);
-  glfwSetWindowRefreshCallback(window_, on_refresh);
+  install_event_callbacks(window_);  // before ImGui's backend, which chains to them
   doc_.set_wake([this] {  // thread-safe: the worker ends the frame wait
     woken_ = true;
     glfwPostEmptyEvent();

@@ -27,6 +27,8 @@ struct ImVec2;
 namespace curvy::studio {
 
 class ScriptRunner;
+/// Installs the GLFW callbacks that mark input for the window's App (event_callbacks.cpp).
+void install_event_callbacks(GLFWwindow* w);
 
 /// Command-line start-up options.
 struct StudioOptions {
