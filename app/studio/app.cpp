@@ -24,6 +24,7 @@ namespace curvy::studio {
 
 void drop_callback(GLFWwindow* w, int count, const char** paths) {
   auto* app = static_cast<App*>(glfwGetWindowUserPointer(w));
+  app->mark_event();
   for (int i = 0; i < count; ++i) app->dropped_.emplace_back(paths[i]);
 }
 
@@ -76,12 +77,17 @@ int App::run(const StudioOptions& opt) {
     glfwTerminate();
     return 1;
   }
+  glfwSetWindowSizeLimits(window_, kMinWidth, kMinHeight, GLFW_DONT_CARE, GLFW_DONT_CARE);
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(window_, this);
   glfwSetDropCallback(window_, drop_callback);
   glfwSetWindowCloseCallback(window_, close_callback);
-  doc_.set_wake([] { glfwPostEmptyEvent(); });  // thread-safe: the worker ends the frame wait
+  install_event_callbacks(window_);  // before ImGui's backend, which chains to them
+  doc_.set_wake([this] {  // thread-safe: the worker ends the frame wait
+    woken_ = true;
+    glfwPostEmptyEvent();
+  });
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write no imgui.ini
@@ -102,6 +108,12 @@ int App::run(const StudioOptions& opt) {
       set_setting(o.substr(0, eq), o.substr(eq + 1));
     }
     if (!opt.script.empty()) script_ = std::make_unique<ScriptRunner>(opt.script);
+    // The desktop's file dialog, except in scripted runs (no user to answer it, and a
+    // test must never wait on one) unless CURVY_STUDIO_FILE_DIALOG=native asks for it;
+    // CURVY_STUDIO_FILE_DIALOG=builtin keeps the built-in one everywhere.
+    const char* fd = std::getenv("CURVY_STUDIO_FILE_DIALOG");
+    const std::string fd_mode = fd ? fd : "";
+    dialog_.set_native(fd_mode == "native" || (fd_mode != "builtin" && !script_));
     if (!opt.model.empty()) open(opt.model);
   } catch (const std::exception& e) {
     if (!opt.script.empty()) {
@@ -134,20 +146,23 @@ int App::run(const StudioOptions& opt) {
   while (!quit_ && !glfwWindowShouldClose(window_)) {
     const double start = glfwGetTime();
     frame();
+    event_ = false;  // what came before this frame's poll, it answered
     // Without vsync (Xvfb, some drivers) the loop would spin at thousands of frames a
     // second and take the cores the worker generates on: full rate while the user drags
-    // or a measurement runs, less while a job runs or nothing moves. Input, and the
-    // worker's results (Document's wake), end the wait at once.
+    // or a measurement runs, less while nothing moves, and least while a job runs: a
+    // frame drawn by software OpenGL takes the worker's cores, and the progress bar needs
+    // few. Input, and the worker's results (Document's wake), end the wait at once.
     const bool live = drag_ != Drag::None || fps_until_ >= 0 || pointer_.has_value() || !screenshot_path_.empty();
     const double fps = live ? kMaxFps : doc_.busy() ? kBusyFps : kIdleFps;
-    const double left = 1.0 / fps - (glfwGetTime() - start);
-    if (left > 0) glfwWaitEventsTimeout(left);
+    const double deadline = start + 1.0 / fps;
+    for (double left = deadline - glfwGetTime(); left > 0 && !event_ && !woken_; left = deadline - glfwGetTime())
+      glfwWaitEventsTimeout(left);
     if (script_ && script_->finished()) {
       code = script_->exit_code();
       quit_ = true;
     }
   }
-  if (doc_.busy()) doc_.cancel();
+  doc_.stop();  // no worker may wake a window that is gone
   if (autosaver_ && !offer_restore_) autosaver_->remove();  // a clean exit leaves nothing to restore
   autosaver_.reset();
   release_layer_image();
@@ -161,11 +176,21 @@ int App::run(const StudioOptions& opt) {
 }
 
 void App::frame() {
+  woken_ = false;  // a result posted from here on wakes the next wait; poll_document takes the ones before
   glfwPollEvents();
   const double t = glfwGetTime();
   const double dt = t - last_frame_time_;
   last_frame_time_ = t;
-  if (dt > 0) smoothed_fps_ = smoothed_fps_ == 0 ? 1 / dt : 0.95 * smoothed_fps_ + 0.05 / dt;
+  // The menu bar's rate: frames drawn in the last second (a first short frame gave a
+  // running average seeded at thousands).
+  frame_times_.push_back(t);
+  while (t - frame_times_.front() > 1.0) frame_times_.pop_front();
+  smoothed_fps_ = double(frame_times_.size()) / std::max(1.0 / kMaxFps, std::min(1.0, t - frame_times_.front() + dt));
+  {
+    int ww = 0, wh = 0;
+    glfwGetWindowSize(window_, &ww, &wh);
+    panel_w_ = std::min(kPanelMaxWidth, std::max(kPanelMinWidth, kPanelShare * ww));
+  }
 
   if (!dropped_.empty()) {
     const std::string p = dropped_.front();
@@ -206,7 +231,7 @@ void App::frame() {
   DrawOptions d;
   int win_w = 0, win_h = 0;
   glfwGetWindowSize(window_, &win_w, &win_h);
-  d.viewport_x = int(std::lround(kPanelWidth * (win_w > 0 ? double(w) / win_w : 1.0)));
+  d.viewport_x = int(std::lround(panel_w_ * (win_w > 0 ? double(w) / win_w : 1.0)));
   d.show_model = show_model_;
   d.show_paths = show_paths_;
   d.max_layer = layer_;
@@ -425,9 +450,9 @@ void App::set_saliency_scale(SaliencyScale s, float gamma) {
 std::optional<RayHit> App::pick_at(double x, double y, Vec3d& dir) const {
   int w = 0, h = 0;
   glfwGetWindowSize(window_, &w, &h);
-  if (!doc_.has_model() || w <= 0 || h <= 0 || x < kPanelWidth || y < 0) return std::nullopt;
+  if (!doc_.has_model() || w <= 0 || h <= 0 || x < panel_w_ || y < 0) return std::nullopt;
   Vec3d o;
-  cam_.ray(x - kPanelWidth, y, w - kPanelWidth, h, o, dir);
+  cam_.ray(x - panel_w_, y, w - panel_w_, h, o, dir);
   double t_min = 0;  // the brush reaches the surface behind the clipping plane only
   if (cut_ > 0) {
     Vec3d n;
@@ -493,14 +518,17 @@ void App::handle_input() {
   // A script's synthetic pointer stands in for the mouse (measure_strokes, drags).
   const bool synthetic = pointer_.has_value();
   const double mx = synthetic ? pointer_->x : io.MousePos.x, my = synthetic ? pointer_->y : io.MousePos.y;
-  const bool over_ui = synthetic ? mx < kPanelWidth : io.WantCaptureMouse;
+  const bool over_ui = synthetic ? mx < panel_w_ : io.WantCaptureMouse;
   const bool down0 = synthetic ? pointer_->down : ImGui::IsMouseDown(0);
   const bool clicked0 = synthetic ? pointer_->down && !pointer_was_down_ : ImGui::IsMouseClicked(0);
   const bool other_down = !synthetic && (ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2));
   pointer_was_down_ = synthetic && pointer_->down;
 
   cursor_hit_ = false;
-  if (script_ && !script_input_ && !synthetic) return;  // a scripted run has no user at the mouse
+  if (script_ && !script_input_ && !synthetic) {  // a scripted run has no user at the mouse
+    update_fill_preview();  // nothing hovered: no preview
+    return;
+  }
   if (!over_ui) {
     Vec3d d;
     if (const auto hit = pick_at(mx, my, d)) {
@@ -658,6 +686,7 @@ void App::write_stats(const fs::path& path) const {
                       {mode, figures(p->stats)},
                       {"zigzag", figures(p->baseline)},
                       {"view_seconds", p->view_seconds},
+                      {"gcode_seconds", p->gcode_seconds},
                       {"seconds", p->seconds}};
   write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
@@ -725,7 +754,7 @@ void App::fps_frame(double frame_s) {
     int w = 0, h = 0;
     glfwGetWindowSize(window_, &w, &h);
     const double a = (t - fps_start_) * 3.0, r = 0.12 * std::min(w, h);
-    const double vw = w - kPanelWidth;
+    const double vw = w - panel_w_;
     const double x = 0.5 * vw + r * std::cos(a), y = 0.5 * h + r * std::sin(a);
     Vec3d o, d;
     cam_.ray(x, y, vw, h, o, d);

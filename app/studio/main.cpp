@@ -23,8 +23,10 @@ int main(int argc, char** argv) {
         const int n = std::sscanf(v.c_str(), "%d%*[:xX]%d%c", &w, &h, &extra);
         const bool ok = (n == 1 && v.find_first_not_of("0123456789") == std::string::npos) || n == 2;
         if (!ok) return "expected WIDTH:HEIGHT (e.g. 1280:800) or WIDTH";
-        if (w < 320 || w > 8192 || (n == 2 && (h < 200 || h > 8192)))
-          return "width 320..8192, height 200..8192 pixels";
+        if (w < curvy::studio::App::kMinWidth || w > 8192 ||
+            (n == 2 && (h < curvy::studio::App::kMinHeight || h > 8192)))
+          return "width " + std::to_string(curvy::studio::App::kMinWidth) + "..8192, height " +
+                 std::to_string(curvy::studio::App::kMinHeight) + "..8192 pixels (the panel and the view must fit)";
         return "";
       });
   CLI11_PARSE(cli, argc, argv);
@@ -38,9 +40,11 @@ int main(int argc, char** argv) {
   // Mesa's software rasteriser (llvmpipe) allocates and frees its vertex buffers
   // on every draw; with glibc's default trim threshold each frame hands those pages
   // back to the kernel and faults them in again, which doubled the frame time on
-  // the bunny. Keep freed memory in the process instead.
+  // the bunny. Keep freed memory in the process instead, and grow the heap in big
+  // steps, as the CLI does for the pipeline's buffers (the same Session runs here).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   curvy::install_signal_cleanup();
   curvy::studio::App app;
   return app.run(opt);

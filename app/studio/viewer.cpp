@@ -33,6 +33,11 @@ void main() {
 // (circle brush) the cylinder around the view ray through its centre.
 // CLIP is defined in the variant used with the layer cut: `discard` turns off
 // early depth testing in llvmpipe, so the uncut model is drawn without it.
+// The cut is capped as PrusaSlicer caps its clipping plane: the model is closed, so
+// where the cut opens it the nearest surface left is a back face, and that fragment is
+// drawn as the cap, shaded and hatched as the point where its view ray crossed the cut
+// plane (a light grey). It keeps its own depth, so a front face nearer than it (the
+// model's side below the cut) still hides it: only the section shows as cap.
 const char* kMeshFs = R"(
 in vec3 v_world;
 in vec3 v_normal;
@@ -47,6 +52,24 @@ out vec4 frag;
 void main() {
 #ifdef CLIP
   if (v_world.z > u_clip_z || dot(u_plane.xyz, v_world) < u_plane.w) discard;
+  if (!gl_FrontFacing) {
+    vec3 dir = v_world - u_eye;  // t = 1 at this fragment
+    float t = -1.0;
+    vec3 cn = vec3(0.0, 0.0, 1.0);
+    if (u_eye.z > u_clip_z && dir.z < 0.0) t = (u_clip_z - u_eye.z) / dir.z;
+    float de = dot(u_plane.xyz, u_eye) - u_plane.w, dd = dot(u_plane.xyz, dir);
+    if (de < 0.0 && dd > 0.0 && -de / dd > t) {
+      t = -de / dd;
+      cn = u_plane.xyz;
+    }
+    if (t > 0.0 && t < 1.0) {
+      vec3 p = u_eye + t * dir;
+      float lit = 0.6 + 0.4 * abs(dot(cn, normalize(dir)));
+      float hatch = fract((p.x + p.y + p.z) * 0.5) < 0.5 ? 1.0 : 0.9;  // 1 mm bands
+      frag = vec4(vec3(0.80, 0.80, 0.78) * lit * hatch, 1.0);
+      return;
+    }
+  }
 #endif
   vec3 n = normalize(v_normal);
   vec3 l = normalize(u_eye - v_world);
