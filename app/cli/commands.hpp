@@ -14,5 +14,6 @@ Command add_preview_command(CLI::App& app);
 Command add_orient_command(CLI::App& app);
 Command add_saliency_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_inject_command(CLI::App& app);
 
 }  // namespace curvy::cli

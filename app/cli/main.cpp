@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
       add_orient_command(app),
       add_saliency_command(app),
       add_render_command(app),
+      add_inject_command(app),
   };
   // The slicer's big buffers (a layer's fields and grids, the G-code text and its
   // moves, Clipper's edge tables) are made and freed over and over; above glibc's

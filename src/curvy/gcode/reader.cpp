@@ -395,6 +395,8 @@ void Parser::emit(const Vec3d& to, double e) {
   m.width_mm = width_;
   m.height_mm = height_;
   m.line = line_no_;
+  m.e_register = st_.e;
+  m.absolute_e = st_.absolute_e;
   if (m.extrudes()) {
     if (markers_) {
       if (layer_ >= 0 && std::isnan(layer_z_)) layer_z_ = to.z;

@@ -27,6 +27,8 @@ struct GcodeMove {
   double width_mm = 0;    ///< last ;WIDTH: seen (0 if none)
   double height_mm = 0;   ///< last ;HEIGHT: seen
   size_t line = 0;        ///< 1-based source line
+  double e_register = 0;  ///< the E register after the move (the absolute E position)
+  bool absolute_e = true; ///< M82 (true) / M83 when the move was read
   bool extrudes() const { return e > 1e-9; }
   double xy_length() const { return std::hypot(to.x - from.x, to.y - from.y); }
 };

@@ -449,33 +449,44 @@ void Session::run_support_regions(const Progress& progress) {
   put(Step::SupportRegions, std::move(r));
 }
 
+SupportPaths make_support_paths(const std::vector<LayerToolpaths>& object, const SupportResult& regions,
+                                const TriangleMesh& mesh, const std::vector<float>& quality, const Settings& settings,
+                                const Progress& progress, const std::vector<size_t>& debug_layers, CurvyCache* cache) {
+  SupportPaths r;
+  r.mode = settings.support.mode;
+  r.groups.resize(object.size());
+  if (r.mode == SupportMode::Zigzag) {
+    ScopedStage t(r.timings, "support_pattern");
+    auto groups = zigzag_support(regions, zigzag_options(settings), progress);
+    for (size_t i = 0; i < groups.size() && i < r.groups.size(); ++i)
+      if (!groups[i].empty()) r.groups[i] = std::make_shared<const std::vector<PathGroup>>(std::move(groups[i]));
+  } else if (r.mode == SupportMode::Curvy) {
+    // Exact areas now; the estimate from the mesh (run_slice) saw them before slicing.
+    check_curvy_work(estimate_curvy_work(regions, settings, quality), settings);
+    ScopedStage t(r.timings, "support_pattern");
+    CurvyOptions copt = curvy_options(settings);
+    copt.debug_layers = debug_layers;
+    CurvySupport c = generate_curvy_support(object, regions, mesh, quality, copt, progress, cache);
+    for (size_t i = 0; i < c.groups.size() && i < r.groups.size(); ++i) r.groups[i] = std::move(c.groups[i]);
+    r.curvy = std::move(c.report);
+    r.debug = std::move(c.debug);
+    r.layers_placed = c.layers_placed;
+  }
+  return r;
+}
+
 void Session::run_support_pattern(const Progress& progress) {
   const auto sliced = get<SlicedModel>(Step::Slice);
   const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
   const auto regions = get<SupportRegions>(Step::SupportRegions);
-  auto r = std::make_shared<SupportPaths>();
-  r->mode = settings_.support.mode;
-  r->groups.resize(object->layers.size());
+  StageTimings qt;
   std::shared_ptr<const std::vector<float>> q;
-  if (r->mode == SupportMode::Curvy) q = quality_for_steps(r->timings);
-  if (r->mode == SupportMode::Zigzag) {
-    ScopedStage t(r->timings, "support_pattern");
-    auto groups = zigzag_support(regions->support, zigzag_options(settings_), progress);
-    for (size_t i = 0; i < groups.size() && i < r->groups.size(); ++i)
-      if (!groups[i].empty()) r->groups[i] = std::make_shared<const std::vector<PathGroup>>(std::move(groups[i]));
-  } else if (r->mode == SupportMode::Curvy) {
-    // Exact areas now; the estimate from the mesh (run_slice) saw them before slicing.
-    check_curvy_work(estimate_curvy_work(regions->support, settings_, *q), settings_);
-    ScopedStage t(r->timings, "support_pattern");
-    CurvyOptions copt = curvy_options(settings_);
-    copt.debug_layers = debug_layers_;
-    CurvySupport c = generate_curvy_support(object->layers, regions->support, sliced->mesh, *q, copt, progress,
-                                            incremental_ ? &curvy_cache_ : nullptr);
-    for (size_t i = 0; i < c.groups.size() && i < r->groups.size(); ++i) r->groups[i] = std::move(c.groups[i]);
-    r->curvy = std::move(c.report);
-    r->debug = std::move(c.debug);
-    r->layers_placed = c.layers_placed;
-  }
+  if (settings_.support.mode == SupportMode::Curvy) q = quality_for_steps(qt);
+  static const std::vector<float> kNone;
+  auto r = std::make_shared<SupportPaths>(make_support_paths(object->layers, regions->support, sliced->mesh,
+                                                             q ? *q : kNone, settings_, progress, debug_layers_,
+                                                             incremental_ ? &curvy_cache_ : nullptr));
+  r->timings.stages.insert(r->timings.stages.begin(), qt.stages.begin(), qt.stages.end());
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pattern_q_ = q;

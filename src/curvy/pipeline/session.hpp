@@ -202,6 +202,14 @@ class Session {
   std::array<std::shared_ptr<const void>, kSteps> results_;
 };
 
+/// The SupportPattern step on its own: the support's paths (support.mode zigzag or curvy;
+/// none: no paths) for the support regions `regions` of the object layers `object`, with
+/// Q per vertex of `mesh` (curvy). `curvy inject` calls it on another slicer's layers.
+SupportPaths make_support_paths(const std::vector<LayerToolpaths>& object, const SupportResult& regions,
+                                const TriangleMesh& mesh, const std::vector<float>& quality, const Settings& settings,
+                                const Progress& progress = {}, const std::vector<size_t>& debug_layers = {},
+                                CurvyCache* cache = nullptr);
+
 /// The G-code step's writing into `text`: `paths` merged into `object` layer by layer
 /// (support after a skirt, before the object), written per `settings`.
 GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, const SupportPaths& paths,
