@@ -82,10 +82,11 @@ void expect_spliced_cleanly(const Injected& r) {
   size_t support_moves = 0;
   for (const auto& m : b.moves) {
     if (is_support(m)) {
-      if (m.extrudes()) support_e += m.e, ++support_moves;
+      if (m.extrudes() && m.xy_length() > 0) support_e += m.e, ++support_moves;
       // 3. Support is printed at its layer's Z.
-      if (m.extrudes() && m.layer >= 0 && size_t(m.layer) < b.layer_z.size())
+      if (m.extrudes() && m.layer >= 0 && size_t(m.layer) < b.layer_z.size()) {
         EXPECT_NEAR(m.to.z, b.layer_z[size_t(m.layer)], 1e-6) << "line " << m.line;
+      }
       continue;
     }
     ours.push_back(&m);
@@ -215,9 +216,9 @@ TEST(Inject, OwnGcodeRelativeEZHopAndFirmwareRetraction) {
   const Injected plain = inject(own.without);
   expect_spliced_cleanly(plain);
   const std::string fw = std::regex_replace(
-      std::regex_replace(own.without, std::regex("\nG1 E-0\\.8 F2100\n"), "\nG10\nG1 F2100\n"),
-      std::regex("\nG1 E0\\.8 F2100\n"), "\nG11\nG1 F2100\n");
-  ASSERT_NE(fw, own.without);
+      std::regex_replace(own.without, std::regex("\nG1 E-0\\.80* F2100\n"), "\nG10\nG1 F2100\n"),
+      std::regex("\nG1 E0\\.80* F2100\n"), "\nG11\nG1 F2100\n");
+  ASSERT_TRUE(fw != own.without) << "no retraction to replace";
   const Injected r = inject(fw);
   expect_spliced_cleanly(r);
   // Our blocks retract the same way, and never with E moves.

@@ -66,6 +66,37 @@ int firmware_retraction(std::string_view l) {
   return l[2] == '0' ? 1 : 2;
 }
 
+/// A line the reader gives no move for that changes what a block must restore.
+struct LineEvent {
+  enum Kind { Retract, Recover, Feed } kind;
+  size_t line = 0;  ///< 1-based
+  double value = 0; ///< Feed: mm/s
+};
+
+/// "G1 F600" (a feed rate and nothing else): the feed in mm/s, else a negative value.
+double feed_only(std::string_view l) {
+  const size_t c = l.find(';');
+  if (c != std::string_view::npos) l = l.substr(0, c);
+  l = trim_left(l);
+  if (l.size() < 3 || (l[0] != 'G' && l[0] != 'g') || (l[1] != '0' && l[1] != '1') || (l[2] != ' ' && l[2] != '\t'))
+    return -1;
+  l = trim_left(l.substr(2));
+  if (l.empty() || (l[0] != 'F' && l[0] != 'f')) return -1;
+  const std::string word(l.substr(1));
+  char* end = nullptr;
+  const double f = std::strtod(word.c_str(), &end);
+  if (end == word.c_str()) return -1;
+  for (const char* p = end; *p; ++p)
+    if (*p != ' ' && *p != '\t') return -1;
+  return f / 60;
+}
+
+bool is_marker_line(std::string_view l) {
+  if (l.empty() || l[0] != ';') return false;
+  const std::string_view t = trim_left(l.substr(1));
+  return t == "LAYER_CHANGE" || t == "CHANGE_LAYER" || starts_with(t, "LAYER:") || starts_with(t, "layer ");
+}
+
 std::optional<TotalsKind> totals_kind(std::string_view l) {
   if (starts_with(l, "M73 ") || l == "M73") return TotalsKind::M73;
   if (starts_with(l, ";TIME_ELAPSED:")) return TotalsKind::CuraTimeElapsed;
@@ -95,9 +126,10 @@ bool is_support_type(const std::string& t) { return t == "Support material" || t
 /// Collects the layers from the reader's moves.
 class Collector : public GcodeSink {
  public:
-  Collector(TheirGcode& g, const OutlineOptions& opt, std::vector<size_t> type_lines,
-            std::vector<std::pair<size_t, bool>> fw_events)
-      : g_(g), opt_(opt), type_lines_(std::move(type_lines)), fw_(std::move(fw_events)) {}
+  Collector(TheirGcode& g, const OutlineOptions& opt, std::vector<size_t> type_lines, std::vector<size_t> marker_lines,
+            std::vector<LineEvent> events)
+      : g_(g), opt_(opt), type_lines_(std::move(type_lines)), marker_lines_(std::move(marker_lines)),
+        fw_(std::move(events)) {}
 
   void start(const GcodeFacts& facts) override { markers_ = facts.layer_markers; }
   void key_value(std::string_view k, std::string_view v) override { g_.config[std::string(k)] = std::string(v); }
@@ -152,15 +184,15 @@ class Collector : public GcodeSink {
  private:
   struct Chain {
     geo::Path pts;
-    bool external = false;  ///< holds an External perimeter move (not only Overhang perimeter)
+    int kind = 0;  ///< 1: an external perimeter, 2: an inner one, 0: overhang pieces only (yet)
     double length_mm = 0;
     size_t first_line = 0, last_line = 0;
     double width_mm = 0;
   };
 
   void apply_fw_events(size_t line) {
-    while (fw_at_ < fw_.size() && fw_[fw_at_].first < line) {
-      retracted_ = fw_[fw_at_].second;
+    while (fw_at_ < fw_.size() && fw_[fw_at_].line < line) {
+      if (fw_[fw_at_].kind != LineEvent::Feed) retracted_ = fw_[fw_at_].kind == LineEvent::Retract;
       ++fw_at_;
     }
   }
@@ -180,25 +212,38 @@ class Collector : public GcodeSink {
   }
 
   /// The first extrusion of a layer: where the support block goes and the machine there.
+  /// Before the feature comment that opens it when there is one after the layer change;
+  /// else right after the last move before it (and after the layer change's comments).
   void on_extrusion(const GcodeMove& m) {
     TheirLayer& l = g_.layers[size_t(m.layer)];
     if (l.extrudes) return;
     l.extrudes = true;
-    // The last feature comment between the previous extrusion and this one.
+    auto mk = std::lower_bound(marker_lines_.begin(), marker_lines_.end(), m.line);
+    const size_t marker = mk == marker_lines_.begin() ? 0 : *(mk - 1);
+    const size_t floor = std::max(marker, last_extrusion_line_);
     auto it = std::lower_bound(type_lines_.begin(), type_lines_.end(), m.line);
-    std::optional<size_t> type_line;
-    if (it != type_lines_.begin() && *(it - 1) > last_extrusion_line_) type_line = *(it - 1);
-    const size_t at = type_line ? *type_line : m.line;  // 1-based
+    size_t at = 0;  // 1-based: the block goes before this line
+    if (it != type_lines_.begin() && *(it - 1) > floor) {
+      at = *(it - 1);
+    } else {
+      at = last_extrusion_line_ + 1;
+      for (const auto& [line, s] : since_extrusion_) at = std::max(at, line + 1);
+      if (at <= marker) at = marker + 1;
+      while (at < m.line && !g_.line(at - 1).empty() && g_.line(at - 1)[0] == ';') ++at;  // ;Z:, ;HEIGHT:
+      if (it != type_lines_.begin()) l.type_line = std::string(g_.line(*(it - 1) - 1));
+    }
     l.insert_line = at - 1;
     MachineState st = extruded_after_;
     size_t last = last_extrusion_line_;  // the line of the last move before `at`
     for (const auto& [line, s] : since_extrusion_)
       if (line < at) st = s, last = line;
-    // Firmware retraction between that move and the insertion point.
-    for (const auto& [line, retract] : fw_)
-      if (line > last && line < at) st.retracted = retract;
+    // Firmware retraction and feed-only lines between that move and the insertion point.
+    for (const LineEvent& e : fw_) {
+      if (e.line <= last || e.line >= at) continue;
+      if (e.kind == LineEvent::Feed) st.feed_mm_s = e.value;
+      else st.retracted = e.kind == LineEvent::Retract;
+    }
     l.state = st;
-    if (!type_line && it != type_lines_.begin()) l.type_line = std::string(g_.line(*(it - 1) - 1));
   }
 
   // ---- the object's paths (f and the perimeters) and the outline chains ----
@@ -206,19 +251,23 @@ class Collector : public GcodeSink {
   void path_move(const GcodeMove& m, bool xy) {
     const bool ext = m.extrudes() && xy;
     const geo::Point a = geo::to_point({m.from.x, m.from.y}), b = geo::to_point({m.to.x, m.to.y});
-    // Outline chains.
-    if (ext && is_outline_type(m.type)) {
-      if (!chain_.pts.empty() && geo::dist2(chain_.pts.back(), a) > 4) finish_chain();
+    // Outline chains: continuous perimeter moves. An overhang piece belongs to the loop it
+    // continues; a loop of inner perimeters (with or without overhang pieces) is no outline.
+    const bool perimeter = ext && (is_outline_type(m.type) || m.type == "Perimeter");
+    if (perimeter) {
+      const int kind = m.type == "External perimeter" ? 1 : m.type == "Perimeter" ? 2 : 0;
+      if (!chain_.pts.empty() && (geo::dist2(chain_.pts.back(), a) > 4 || (kind && chain_.kind && kind != chain_.kind)))
+        finish_chain();
       if (chain_.pts.empty()) {
         chain_.pts.push_back(a);
         chain_.first_line = m.line;
       }
       chain_.pts.push_back(b);
       chain_.length_mm += m.xy_length();
-      chain_.external = chain_.external || m.type == "External perimeter";
+      if (kind) chain_.kind = kind;
       chain_.last_line = m.line;
-      if (m.width_mm > 0) chain_.width_mm = m.width_mm;
-      if (m.type == "External perimeter" && m.width_mm > 0 && widths.size() < 100000) widths.push_back(m.width_mm);
+      if (m.width_mm > 0 && kind != 2) chain_.width_mm = m.width_mm;
+      if (kind == 1 && m.width_mm > 0 && widths.size() < 100000) widths.push_back(m.width_mm);
     } else if (xy || ext) {
       finish_chain();
     }
@@ -255,10 +304,13 @@ class Collector : public GcodeSink {
     }
     const double w = chain_.width_mm > 0 ? chain_.width_mm : g_.external_width_mm;
     const double gap = std::sqrt(geo::dist2(chain_.pts.front(), chain_.pts.back())) / geo::kUnitsPerMm;
-    if (gap <= opt_.close_widths * w && chain_.pts.size() >= 3) {
-      (chain_.external ? rings_ : overhang_rings_).push_back(std::move(chain_.pts));
-    } else if (chain_.length_mm > opt_.max_open_mm && chain_.length_mm > 4 * gap) {
-      // A long perimeter that does not come back to its start: no outline to close.
+    const bool closed = gap <= opt_.close_widths * w && chain_.pts.size() >= 3;
+    if (chain_.kind == 1 && closed) {
+      rings_.push_back(std::move(chain_.pts));
+    } else if (chain_.kind == 0 && closed) {
+      overhang_rings_.push_back(std::move(chain_.pts));
+    } else if (chain_.kind == 1 && chain_.length_mm > opt_.max_open_mm) {
+      // A long external perimeter that does not come back to its start: no outline to close.
       char msg[400];
       std::snprintf(msg, sizeof msg,
                     "%s: layer %zu: the external perimeter of lines %zu-%zu does not close (%.2f mm long, its ends "
@@ -286,7 +338,8 @@ class Collector : public GcodeSink {
   TheirGcode& g_;
   const OutlineOptions& opt_;
   std::vector<size_t> type_lines_;                 // 1-based
-  std::vector<std::pair<size_t, bool>> fw_;        // 1-based line, retract?
+  std::vector<size_t> marker_lines_;               // 1-based
+  std::vector<LineEvent> fw_;                      // 1-based, in line order
   size_t fw_at_ = 0;
   bool markers_ = false;
   size_t moves_ = 0;
@@ -318,7 +371,8 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
   // Lines, feature comments, firmware retraction, totals.
   g.line_starts.reserve(g.text.size() / 24 + 2);
   std::vector<size_t> type_lines;
-  std::vector<std::pair<size_t, bool>> fw;
+  std::vector<LineEvent> fw;
+  std::vector<size_t> markers;
   for (size_t a = 0; a < g.text.size();) {
     const size_t nl = g.text.find('\n', a);
     const size_t b = nl == std::string::npos ? g.text.size() : nl + 1;
@@ -331,17 +385,20 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
     if (l.empty()) continue;
     if (l[0] == ';') {
       if (is_type_line(l)) type_lines.push_back(i + 1);
+      else if (is_marker_line(l)) markers.push_back(i + 1);
       else if (auto k = totals_kind(l)) g.totals.push_back({i, *k});
     } else if (const int r = firmware_retraction(l)) {
-      fw.push_back({i + 1, r == 1});
+      fw.push_back({r == 1 ? LineEvent::Retract : LineEvent::Recover, i + 1, 0});
       g.firmware_retraction = true;
+    } else if (const double f = feed_only(l); f > 0) {
+      fw.push_back({LineEvent::Feed, i + 1, f});
     } else if (l[0] == 'M' && totals_kind(l)) {
       g.totals.push_back({i, TotalsKind::M73});
     }
   }
   g.slicer = detect_slicer(g);
   // Widths before the moves: the config's, refined by the ;WIDTH: comments afterwards.
-  Collector c(g, opt, std::move(type_lines), std::move(fw));
+  Collector c(g, opt, std::move(type_lines), std::move(markers), std::move(fw));
   stream_gcode_text(g.text, c, source);
   if (c.moves() == 0)
     throw Error(ErrorKind::BadInput, "'" + source + "' is not G-code: it has no G0/G1 moves");
