@@ -184,6 +184,9 @@ class Collector : public GcodeSink {
  private:
   struct Chain {
     geo::Path pts;
+    std::vector<uint8_t> drawn;  ///< per point: the move to it extruded
+    geo::Path pending;       ///< points of moves without extrusion that may continue the loop
+    double pending_mm = 0;
     int kind = 0;  ///< 1: an external perimeter, 2: an inner one, 0: overhang pieces only (yet)
     double length_mm = 0;
     size_t first_line = 0, last_line = 0;
@@ -256,20 +259,40 @@ class Collector : public GcodeSink {
     const bool perimeter = ext && (is_outline_type(m.type) || m.type == "Perimeter");
     if (perimeter) {
       const int kind = m.type == "External perimeter" ? 1 : m.type == "Perimeter" ? 2 : 0;
+      if (!chain_.pending.empty() && geo::dist2(chain_.pending.back(), a) <= 4) {
+        chain_.pts.insert(chain_.pts.end(), chain_.pending.begin(), chain_.pending.end());
+        chain_.drawn.insert(chain_.drawn.end(), chain_.pending.size(), 0);
+        chain_.length_mm += chain_.pending_mm;
+      }
+      chain_.pending.clear();
+      chain_.pending_mm = 0;
       if (!chain_.pts.empty() && (geo::dist2(chain_.pts.back(), a) > 4 || (kind && chain_.kind && kind != chain_.kind)))
         finish_chain();
       if (chain_.pts.empty()) {
         chain_.pts.push_back(a);
+        chain_.drawn.push_back(0);
         chain_.first_line = m.line;
       }
       chain_.pts.push_back(b);
+      chain_.drawn.push_back(1);
       chain_.length_mm += m.xy_length();
       if (kind) chain_.kind = kind;
       chain_.last_line = m.line;
       if (m.width_mm > 0 && kind != 2) chain_.width_mm = m.width_mm;
       if (kind == 1 && m.width_mm > 0 && widths.size() < 100000) widths.push_back(m.width_mm);
+    } else if (xy && !ext && !chain_.pts.empty() && is_outline_type(m.type) && chain_.kind != 2 &&
+               geo::dist2(chain_.pending.empty() ? chain_.pts.back() : chain_.pending.back(), a) <= 4 &&
+               m.xy_length() <= opt_.close_widths * (chain_.width_mm > 0 ? chain_.width_mm : g_.external_width_mm)) {
+      // A short move without extrusion inside the wall (Cura skips tiny pieces): part of the
+      // loop if the wall goes on from its end, else (a wipe, a travel away) dropped.
+      chain_.pending.push_back(b);
+      chain_.pending_mm += m.xy_length();
     } else if (xy || ext) {
       finish_chain();
+    }
+    if (ext && !is_outline_type(m.type)) {  // what the hollow test looks for
+      others_.push_back(b);
+      others_.push_back({(a.X + b.X) / 2, (a.Y + b.Y) / 2});
     }
     // Object paths by role.
     const std::optional<ExtrusionRole> role = ext ? object_role(m.type) : std::nullopt;
@@ -298,41 +321,120 @@ class Collector : public GcodeSink {
   }
 
   void finish_chain() {
-    if (chain_.pts.size() < 2 || current_ >= g_.layers.size()) {
+    if (chain_.pts.size() < 2 || current_ >= g_.layers.size() || chain_.kind == 2) {
       chain_ = Chain{};
       return;
     }
     const double w = chain_.width_mm > 0 ? chain_.width_mm : g_.external_width_mm;
-    const double gap = std::sqrt(geo::dist2(chain_.pts.front(), chain_.pts.back())) / geo::kUnitsPerMm;
-    const bool closed = gap <= opt_.close_widths * w && chain_.pts.size() >= 3;
-    if (chain_.kind == 1 && closed) {
-      rings_.push_back(std::move(chain_.pts));
-    } else if (chain_.kind == 0 && closed) {
-      overhang_rings_.push_back(std::move(chain_.pts));
-    } else if (chain_.kind == 1 && chain_.length_mm > opt_.max_open_mm) {
+    const double near = opt_.close_widths * w;
+    const geo::Path& p = chain_.pts;
+    // Loops: a piece that stops back where it started (one wall can run on into the next
+    // after a short travel: CuraEngine's two walls of a thin ring), then what is left.
+    size_t start = 0;
+    double run = 0;
+    for (size_t i = 1; i < p.size(); ++i) {
+      run += std::sqrt(geo::dist2(p[i - 1], p[i])) / geo::kUnitsPerMm;
+      // Cut where the wall stops (a travel follows) back near its start.
+      if (i + 1 < p.size() && !chain_.drawn[i + 1] && chain_.drawn[i] && run > 3 * near && i - start >= 3 &&
+          std::sqrt(geo::dist2(p[start], p[i])) / geo::kUnitsPerMm <= near) {
+        add_ring(geo::Path(p.begin() + ptrdiff_t(start), p.begin() + ptrdiff_t(i) + 1));
+        start = i + 1;
+        while (start + 1 < p.size() && !chain_.drawn[start + 1]) ++start;  // the travel to the next wall
+        i = start;
+        run = 0;
+      }
+    }
+    const double gap = std::sqrt(geo::dist2(p[start], p.back())) / geo::kUnitsPerMm;
+    // The rest closes when its ends are within a few widths, or (a long loop its slicer cut
+    // short at the seam) within a hundredth of its length, up to close_long_mm.
+    const double tol = std::max(near, std::min(opt_.close_long_mm, 0.01 * run));
+    if (gap <= tol && p.size() - start >= 3) {
+      add_ring(geo::Path(p.begin() + ptrdiff_t(start), p.end()));
+    } else if (chain_.kind == 1 && run > opt_.max_open_mm) {
       // A long external perimeter that does not come back to its start: no outline to close.
       char msg[400];
       std::snprintf(msg, sizeof msg,
                     "%s: layer %zu: the external perimeter of lines %zu-%zu does not close (%.2f mm long, its ends "
                     "%.2f mm apart), so the object's outline on this layer cannot be rebuilt; slice with closed "
                     "external perimeters (PrusaSlicer: perimeter_generator = classic; no thin walls / spiral vase)",
-                    g_.source.c_str(), current_, chain_.first_line, chain_.last_line, chain_.length_mm, gap);
+                    g_.source.c_str(), current_, chain_.first_line, chain_.last_line, run, gap);
       throw Error(ErrorKind::BadInput, msg);
     }
     chain_ = Chain{};
   }
 
+  void add_ring(geo::Path ring) { (chain_.kind == 1 ? rings_ : overhang_rings_).push_back(std::move(ring)); }
+
+  /// The layer's slice from its external perimeter loops. Loops nest: one inside an even
+  /// number of others bounds material, inside an odd number a hole. A bounding loop with no
+  /// second wall inside it and nothing else printed inside it (though it has room) is a thin wall
+  /// printed as one bead (PrusaSlicer's Arachne, a thin ring): the slice is the bead itself,
+  /// not the area it encloses.
   void finish_outline(TheirLayer& l) {
-    geo::ExPolygons out = geo::union_ex(rings_, ClipperLib::pftEvenOdd);
-    for (geo::Path& r : overhang_rings_) {  // an island printed all over air has overhang perimeters only
-      if (r.empty() || geo::contains(out, r.front())) continue;
-      out = geo::union_ex(out, geo::union_ex(geo::Paths{r}, ClipperLib::pftNonZero));
+    const double w = g_.external_width_mm;
+    // Loops of overhang pieces only: an island or hole printed all over air, unless they run
+    // along an external loop (then they are an inner perimeter over air).
+    if (!overhang_rings_.empty()) {
+      geo::ExPolygons along;
+      for (const geo::Path& o : rings_) {
+        const geo::ExPolygons loop = geo::union_ex(geo::Paths{o}, ClipperLib::pftNonZero);
+        const geo::ExPolygons band = geo::difference_ex(geo::offset_ex(loop, 1.6 * w), geo::offset_ex(loop, -1.6 * w));
+        along.insert(along.end(), band.begin(), band.end());
+      }
+      for (geo::Path& r : overhang_rings_) {
+        bool inner = !along.empty();
+        for (size_t k = 0; k < r.size() && inner; k += std::max<size_t>(1, r.size() / 16))
+          inner = geo::contains(along, r[k]);
+        if (!inner) rings_.push_back(std::move(r));
+      }
+      overhang_rings_.clear();
+    }
+    if (rings_.empty()) {
+      others_.clear();
+      return;
+    }
+    const size_t n = rings_.size();
+    std::vector<int> depth(n, 0);
+    // has_wall: a loop inside it that takes up most of it (the other wall of a ring; an
+    // island inside a thin ring, the umbrella's shaft inside its rim, does not count).
+    std::vector<char> has_wall(n, 0);
+    std::vector<double> area(n);
+    for (size_t i = 0; i < n; ++i) area[i] = std::abs(ClipperLib::Area(rings_[i]));
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+        if (i != j && ClipperLib::PointInPolygon(rings_[i].front(), rings_[j]) != 0) {
+          ++depth[i];
+          if (area[i] > 0.5 * area[j]) has_wall[j] = 1;
+        }
+    geo::Paths solid;
+    geo::ExPolygons beads;
+    for (size_t i = 0; i < n; ++i) {
+      if (depth[i] % 2 == 0 && !has_wall[i] && hollow(rings_[i], w)) {
+        const geo::ExPolygons loop = geo::union_ex(geo::Paths{rings_[i]}, ClipperLib::pftNonZero);
+        const geo::ExPolygons bead = geo::difference_ex(geo::offset_ex(loop, w / 2), geo::offset_ex(loop, -w / 2));
+        beads.insert(beads.end(), bead.begin(), bead.end());
+      } else {
+        solid.push_back(std::move(rings_[i]));
+      }
     }
     rings_.clear();
-    overhang_rings_.clear();
-    if (out.empty()) return;
     // The external perimeter's centreline runs half a width inside the slice.
-    l.outline = geo::simplify(geo::offset_ex(out, g_.external_width_mm / 2), opt_.simplify_mm);
+    geo::ExPolygons out = geo::offset_ex(geo::union_ex(solid, ClipperLib::pftEvenOdd), w / 2);
+    if (!beads.empty()) out = geo::union_ex(out, beads);
+    l.outline = geo::simplify(out, opt_.simplify_mm);
+    others_.clear();
+  }
+
+  /// Whether nothing of the layer but external perimeters is printed inside `ring`
+  /// (its inside shrunk by a quarter width: the next perimeter runs about a width inside).
+  bool hollow(const geo::Path& ring, double w) const {
+    const geo::ExPolygons inner =
+        geo::offset_ex(geo::union_ex(geo::Paths{ring}, ClipperLib::pftNonZero), -0.25 * w);
+    if (inner.empty()) return false;
+    const geo::BBox2 b = geo::bbox(inner);
+    for (const geo::Point& q : others_)
+      if (q.X >= b.min_x && q.X <= b.max_x && q.Y >= b.min_y && q.Y <= b.max_y && geo::contains(inner, q)) return false;
+    return true;
   }
 
   TheirGcode& g_;
@@ -350,6 +452,7 @@ class Collector : public GcodeSink {
   std::vector<std::pair<size_t, MachineState>> since_extrusion_;
   Chain chain_;
   geo::Paths rings_, overhang_rings_;
+  geo::Path others_;  ///< end points of the layer's other extrusions (not external perimeters)
   std::optional<ExtrusionPath> path_;
 };
 

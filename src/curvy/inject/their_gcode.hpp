@@ -84,6 +84,9 @@ struct OutlineOptions {
   /// A chain of external perimeter moves is a closed loop when its ends are at most this
   /// many extrusion widths apart (PrusaSlicer stops a loop short of its start by its seam gap).
   double close_widths = 3.0;
+  /// A long loop (100 mm and more) is also closed when its ends are 1% of its length apart,
+  /// up to this (CuraEngine ends some outer walls a millimetre or two short of their start).
+  double close_long_mm = 2.0;
   /// Open chains shorter than this are dropped (a wipe, a thin tip); longer ones are an error.
   double max_open_mm = 3.0;
   double simplify_mm = 0.01;          ///< Douglas-Peucker on the rebuilt rings
