@@ -184,6 +184,26 @@ TEST(TheirGcode, OutlineMatchesOurSlice) {
   }
 }
 
+TEST(TheirGcode, PeerOutlinesMatchOurSlice) {
+  // PrusaSlicer's (overhang perimeters, Arachne) and CuraEngine's outlines of the U, which
+  // both centre on the bed as we do: the slice of the same mesh, layer by layer, within a
+  // tenth of a square millimetre per millimetre of outline (the beads' rounding).
+  for (const char* file : {"prusa_u_off.gcode", "cura_u_off.gcode"}) {
+    const TheirGcode g = read_their_gcode(fixture(file), file);
+    SliceJobResult jr;
+    const Settings s = settings_for(g);
+    const TriangleMesh placed = load_placed_mesh(test::shared_models_dir() / "u_overhang.obj", s, jr);
+    const SliceResult sr = slice_mesh(placed, slice_options(s));
+    ASSERT_EQ(sr.layers.size(), g.layers.size()) << file;
+    for (size_t i = 0; i < g.layers.size(); ++i) {
+      const auto& ours = sr.layers[i].regions;
+      const double x = geo::area_mm2(geo::difference_ex(ours, g.layers[i].outline)) +
+                       geo::area_mm2(geo::difference_ex(g.layers[i].outline, ours));
+      EXPECT_LT(x, 0.1 * geo::length_mm(geo::to_paths(ours).front(), true) + 0.5) << file << " layer " << i;
+    }
+  }
+}
+
 TEST(Inject, PrusaSlicerStripsBackAndKeepsTheirMoves) {
   const Injected r = inject(fixture("prusa_u_off.gcode"));
   expect_spliced_cleanly(r);
