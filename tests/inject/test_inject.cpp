@@ -106,6 +106,8 @@ void expect_spliced_cleanly(const Injected& r) {
   EXPECT_GT(support_moves, 0u);
   EXPECT_NEAR(support_e, r.report.support_filament_mm, 1e-3 * (1 + support_e));
   EXPECT_EQ(b.layer_z.size(), a.layer_z.size());
+  // 4. No support where their object is printed (the outline holds every wall).
+  EXPECT_LT(analyze_gcode_text(r.out).total.inside_object_mm, 0.5);
 }
 
 double comment_number(const std::string& text, const std::string& prefix) {

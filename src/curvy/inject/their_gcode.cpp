@@ -432,7 +432,10 @@ class Collector : public GcodeSink {
     for (size_t i = 0; i < n; ++i) {
       if (depth[i] % 2 == 0 && !has_wall[i] && hollow(rings_[i], w)) {
         const geo::ExPolygons loop = geo::union_ex(geo::Paths{rings_[i]}, ClipperLib::pftNonZero);
-        const geo::ExPolygons bead = geo::difference_ex(geo::offset_ex(loop, w / 2), geo::offset_ex(loop, -w / 2));
+        // Inside the bead: the loop shrunk by half a width, without the slivers a loop around
+        // a wall of two widths leaves (eroded by a width, grown back by half).
+        const geo::ExPolygons hollow_part = geo::offset_ex(geo::offset_ex(loop, -w), w / 2);
+        const geo::ExPolygons bead = geo::difference_ex(geo::offset_ex(loop, w / 2), hollow_part);
         beads.insert(beads.end(), bead.begin(), bead.end());
       } else {
         solid.push_back(std::move(rings_[i]));
