@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/core/timer.hpp"
 #include "curvy/inject/inject.hpp"
 
 namespace curvy::cli {
@@ -28,7 +29,11 @@ int run_inject(const InjectArgs& a) {
                                         "gives Q from the model's own quality or its saliency)");
   const Progress progress = make_progress(a.quiet);
   progress("read", 0);
-  const TheirGcode g = read_their_gcode_file(a.gcode);
+  StageTimings read_t;
+  const TheirGcode g = [&] {
+    ScopedStage t(read_t, "read");
+    return read_their_gcode_file(a.gcode);
+  }();
   progress("read", 1);
   // Their settings first, the user's on top of them.
   SettingsArgs sources = a.settings;
@@ -36,7 +41,8 @@ int run_inject(const InjectArgs& a) {
   sources.overrides.insert(sources.overrides.begin(), theirs.begin(), theirs.end());
   const Settings s = load_settings(sources);
   std::string text;
-  const InjectReport r = inject_support(g, s, InjectInput{a.quality, a.model}, text, progress);
+  InjectReport r = inject_support(g, s, InjectInput{a.quality, a.model}, text, progress);
+  r.timings.stages.insert(r.timings.stages.begin(), read_t.stages.begin(), read_t.stages.end());
   write_file_atomically(a.out, [&](std::ostream& o) { o.write(text.data(), std::streamsize(text.size())); });
   io.commit();
   if (!a.quiet) {

@@ -365,6 +365,46 @@ class Collector : public GcodeSink {
 
   void add_ring(geo::Path ring) { (chain_.kind == 1 ? rings_ : overhang_rings_).push_back(std::move(ring)); }
 
+  /// Loops of overhang pieces only: an island or hole printed all over air, unless they run
+  /// along an external loop or along another such loop around them (then they are an inner
+  /// perimeter over air: PrusaSlicer types every perimeter over air so). The kept ones join rings_.
+  void keep_overhang_loops(double w) {
+    if (overhang_rings_.empty()) return;
+    auto band = [&](const geo::Path& o) {
+      const geo::ExPolygons loop = geo::union_ex(geo::Paths{o}, ClipperLib::pftNonZero);
+      return geo::difference_ex(geo::offset_ex(loop, 1.6 * w), geo::offset_ex(loop, -1.6 * w));
+    };
+    auto runs_along = [&](const geo::Path& r, const geo::ExPolygons& b) {
+      if (b.empty()) return false;
+      for (size_t k = 0; k < r.size(); k += std::max<size_t>(1, r.size() / 16))
+        if (!geo::contains(b, r[k])) return false;
+      return true;
+    };
+    geo::ExPolygons along;
+    for (const geo::Path& o : rings_) {
+      const geo::ExPolygons b = band(o);
+      along.insert(along.end(), b.begin(), b.end());
+    }
+    // Outermost first, so an inner perimeter is tested against the loops around it.
+    std::sort(overhang_rings_.begin(), overhang_rings_.end(),
+              [](const geo::Path& a, const geo::Path& b) { return std::abs(ClipperLib::Area(a)) > std::abs(ClipperLib::Area(b)); });
+    std::vector<geo::ExPolygons> kept_bands;
+    std::vector<const geo::Path*> kept;
+    geo::Paths keep;
+    for (size_t i = 0; i < overhang_rings_.size(); ++i) {
+      const geo::Path& r = overhang_rings_[i];
+      bool inner = runs_along(r, along);
+      for (size_t j = 0; j < kept.size() && !inner; ++j)
+        inner = ClipperLib::PointInPolygon(r.front(), *kept[j]) != 0 && runs_along(r, kept_bands[j]);
+      if (inner) continue;
+      kept.push_back(&r);
+      kept_bands.push_back(band(r));
+    }
+    for (const geo::Path* r : kept) keep.push_back(*r);
+    overhang_rings_.clear();
+    for (geo::Path& r : keep) rings_.push_back(std::move(r));
+  }
+
   /// The layer's slice from its external perimeter loops. Loops nest: one inside an even
   /// number of others bounds material, inside an odd number a hole. A bounding loop with no
   /// second wall inside it and nothing else printed inside it (though it has room) is a thin wall
@@ -372,44 +412,7 @@ class Collector : public GcodeSink {
   /// not the area it encloses.
   void finish_outline(TheirLayer& l) {
     const double w = g_.external_width_mm;
-    // Loops of overhang pieces only: an island or hole printed all over air, unless they run
-    // along an external loop or along another such loop around them (then they are an inner
-    // perimeter over air: PrusaSlicer types every perimeter over air so).
-    if (!overhang_rings_.empty()) {
-      auto band = [&](const geo::Path& o) {
-        const geo::ExPolygons loop = geo::union_ex(geo::Paths{o}, ClipperLib::pftNonZero);
-        return geo::difference_ex(geo::offset_ex(loop, 1.6 * w), geo::offset_ex(loop, -1.6 * w));
-      };
-      auto runs_along = [&](const geo::Path& r, const geo::ExPolygons& b) {
-        if (b.empty()) return false;
-        for (size_t k = 0; k < r.size(); k += std::max<size_t>(1, r.size() / 16))
-          if (!geo::contains(b, r[k])) return false;
-        return true;
-      };
-      geo::ExPolygons along;
-      for (const geo::Path& o : rings_) {
-        const geo::ExPolygons b = band(o);
-        along.insert(along.end(), b.begin(), b.end());
-      }
-      // Outermost first, so an inner perimeter is tested against the loops around it.
-      std::sort(overhang_rings_.begin(), overhang_rings_.end(),
-                [](const geo::Path& a, const geo::Path& b) { return std::abs(ClipperLib::Area(a)) > std::abs(ClipperLib::Area(b)); });
-      std::vector<geo::ExPolygons> kept_bands;
-      std::vector<const geo::Path*> kept;
-      geo::Paths keep;
-      for (size_t i = 0; i < overhang_rings_.size(); ++i) {
-        const geo::Path& r = overhang_rings_[i];
-        bool inner = runs_along(r, along);
-        for (size_t j = 0; j < kept.size() && !inner; ++j)
-          inner = ClipperLib::PointInPolygon(r.front(), *kept[j]) != 0 && runs_along(r, kept_bands[j]);
-        if (inner) continue;
-        kept.push_back(&r);
-        kept_bands.push_back(band(r));
-      }
-      for (const geo::Path* r : kept) keep.push_back(*r);
-      overhang_rings_.clear();
-      for (geo::Path& r : keep) rings_.push_back(std::move(r));
-    }
+    keep_overhang_loops(w);
     if (rings_.empty()) {
       others_.clear();
       return;
