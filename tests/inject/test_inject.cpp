@@ -15,6 +15,7 @@
 #include "curvy/inject/inject.hpp"
 #include "curvy/inject/totals.hpp"
 #include "curvy/io/mesh_io.hpp"
+#include "curvy/mesh/mesh.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/settings/profiles.hpp"
@@ -237,6 +238,19 @@ TEST(Inject, OwnGcodeRelativeEZHopAndFirmwareRetraction) {
   OwnPair own = own_gcode(t_shape_stl(), {"print.z_hop=0.4", "print.relative_e=true"});
   const Injected plain = inject(own.without);
   expect_spliced_cleanly(plain);
+  // M73 progress: still from 0 to 100, never backwards, the minutes left include the support.
+  {
+    const std::regex m73("\nM73 P([0-9]+) R([0-9]+)");
+    std::vector<std::pair<int, int>> pr;
+    for (auto it = std::sregex_iterator(plain.out.begin(), plain.out.end(), m73); it != std::sregex_iterator(); ++it)
+      pr.emplace_back(std::stoi((*it)[1]), std::stoi((*it)[2]));
+    ASSERT_GT(pr.size(), 2u);
+    EXPECT_EQ(pr.front().first, 0);
+    EXPECT_EQ(pr.back(), std::make_pair(100, 0));
+    for (size_t i = 1; i < pr.size(); ++i) EXPECT_GE(pr[i].first, pr[i - 1].first);
+    const double theirs_s = comment_number(own.without, ";TIME:");
+    EXPECT_NEAR(pr.front().second, (theirs_s + plain.report.support_time_s) / 60, 1.0);
+  }
   const std::string fw = std::regex_replace(
       std::regex_replace(own.without, std::regex("\nG1 E-0\\.80* F2100\n"), "\nG10\nG1 F2100\n"),
       std::regex("\nG1 E0\\.80* F2100\n"), "\nG11\nG1 F2100\n");
@@ -306,6 +320,32 @@ TEST(Inject, WithinFivePercentOfCurvySlice) {
   EXPECT_NEAR(a.total.support_filament_mm, b.total.support_filament_mm, 0.05 * b.total.support_filament_mm);
   EXPECT_NEAR(double(a.total.support_paths), double(b.total.support_paths), 0.05 * double(b.total.support_paths) + 2);
   EXPECT_NEAR(a.total.inside_object_mm, b.total.inside_object_mm, 0.05 * b.total.support_length_mm + 1);
+}
+
+TEST(Inject, QualityFileAndModelGiveTheDensity) {
+  // Q = 1 everywhere from a quality file in bed coordinates asks for the narrowest pitch
+  // (d_min), so more support than Q uniform 0; a model's saliency (Q between) lies between.
+  const std::string theirs = fixture("prusa_u_off.gcode");
+  const TheirGcode g = read_their_gcode(theirs, "prusa_u_off.gcode");
+  const Settings s = settings_for(g);
+  SliceJobResult jr;
+  TriangleMesh placed = load_placed_mesh(test::shared_models_dir() / "u_overhang.obj", s, jr);
+  placed.quality.assign(placed.vertices.size(), 1.0f);
+  const fs::path dir = test::temp_dir("inject-q");
+  write_ply(placed, dir / "q1.ply");
+  std::string o0, o1, os;
+  const InjectReport r0 = inject_support(g, s, {}, o0);
+  const InjectReport r1 = inject_support(g, s, {dir / "q1.ply", {}}, o1);
+  const InjectReport rs = inject_support(g, s, {{}, test::shared_models_dir() / "u_overhang.obj"}, os);
+  EXPECT_EQ(r0.quality_source, "uniform");
+  EXPECT_EQ(r1.quality_source.rfind("file ", 0), 0u) << r1.quality_source;
+  EXPECT_TRUE(r1.messages.empty()) << r1.messages.front();  // bed coordinates: not moved
+  EXPECT_EQ(rs.quality_source.rfind("saliency of ", 0), 0u) << rs.quality_source;
+  ASSERT_FALSE(rs.messages.empty());  // the model file is not on the bed: moved onto the print
+  EXPECT_NE(rs.messages.front().find("moved"), std::string::npos) << rs.messages.front();
+  EXPECT_GT(r1.support_filament_mm, 1.3 * r0.support_filament_mm);
+  EXPECT_GE(rs.support_filament_mm, r0.support_filament_mm);
+  EXPECT_LE(rs.support_filament_mm, r1.support_filament_mm);
 }
 
 TEST(InjectErrors, NotGcode) {
