@@ -7,13 +7,14 @@
 #include "curvy/core/error.hpp"
 #include "curvy/core/timer.hpp"
 #include "curvy/inject/inject.hpp"
+#include "curvy/inject/replace.hpp"
 
 namespace curvy::cli {
 
 namespace {
 struct InjectArgs {
   std::string gcode, out, quality, model;
-  bool quiet = false;
+  bool quiet = false, replace = false;
   SettingsArgs settings;
 };
 
@@ -30,9 +31,16 @@ int run_inject(const InjectArgs& a) {
   const Progress progress = make_progress(a.quiet);
   progress("read", 0);
   StageTimings read_t;
+  size_t removed = 0;
   const TheirGcode g = [&] {
     ScopedStage t(read_t, "read");
-    return read_their_gcode_file(a.gcode);
+    std::string text = read_gcode_file_text(a.gcode);
+    if (a.replace) {
+      RemovedSupport rs = remove_their_support(text, a.gcode);
+      removed = rs.sections;
+      text = std::move(rs.text);
+    }
+    return read_their_gcode(std::move(text), a.gcode);
   }();
   progress("read", 1);
   // Their settings first, the user's on top of them.
@@ -46,6 +54,7 @@ int run_inject(const InjectArgs& a) {
   write_file_atomically(a.out, [&](std::ostream& o) { o.write(text.data(), std::streamsize(text.size())); });
   io.commit();
   if (!a.quiet) {
+    if (a.replace) print_note("--replace: took out " + std::to_string(removed) + " sections of their support");
     for (const auto& m : r.messages) print_note(m);
     std::printf("%s: %s G-code, %zu layers; support on %zu layers (%zu paths), %.2f m of filament, about %s more "
                 "printing%s\n",
@@ -71,6 +80,8 @@ Command add_inject_command(CLI::App& app) {
                   "PLY with per-vertex quality in bed coordinates (the model as placed on their plate); default: Q "
                   "uniform (quality.uniform_value)");
   cmd->add_option("--model", a->model, "the model (bed coordinates): Q from its own per-vertex quality, else its saliency");
+  cmd->add_flag("--replace", a->replace,
+                "the G-code has supports of its own: take them out (their E kept by G92) and put ours in");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress or summary");
   add_settings_args(cmd, a->settings);
   return {cmd, [a] { return run_inject(*a); }};

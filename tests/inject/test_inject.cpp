@@ -13,6 +13,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/gcode/reader.hpp"
 #include "curvy/inject/inject.hpp"
+#include "curvy/inject/replace.hpp"
 #include "curvy/inject/totals.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/mesh.hpp"
@@ -346,6 +347,40 @@ TEST(Inject, QualityFileAndModelGiveTheDensity) {
   EXPECT_GT(r1.support_filament_mm, 1.3 * r0.support_filament_mm);
   EXPECT_GE(rs.support_filament_mm, r0.support_filament_mm);
   EXPECT_LE(rs.support_filament_mm, r1.support_filament_mm);
+}
+
+TEST(Inject, ReplaceTakesTheirSupportOutAndKeepsTheirObject) {
+  // PrusaSlicer's and CuraEngine's U with their own supports: --replace takes them out and
+  // puts ours in; their object's moves are the same moves (positions, filament, feed).
+  for (const char* file : {"prusa_u.gcode", "cura_u.gcode"}) {
+    const std::string theirs =
+        test::read_file(fs::path(CURVY_INJECT_TEST_DATA) / ".." / ".." / "analysis" / "data" / file);
+    ASSERT_FALSE(theirs.empty()) << file;
+    const RemovedSupport rs = remove_their_support(theirs, file);
+    EXPECT_GT(rs.sections, 0u) << file;
+    const TheirGcode g = read_their_gcode(rs.text, file);  // would throw if support were left
+    std::string out;
+    const InjectReport rep = inject_support(g, settings_for(g), {}, out);
+    EXPECT_GT(rep.support_layers, 0u) << file;
+    // Stripped of every marked block, no support extrudes any more.
+    for (const GcodeMove& m : parse_gcode_text(strip_injected(out)).moves)
+      ASSERT_FALSE(m.extrudes() && m.xy_length() > 0 && is_support(m)) << file << " line " << m.line;
+    const ParsedGcode a = parse_gcode_text(theirs), b = parse_gcode_text(out);
+    std::vector<const GcodeMove*> p, q;
+    for (const auto& m : a.moves)
+      if (!is_support(m) && m.extrudes() && m.xy_length() > 0) p.push_back(&m);
+    for (const auto& m : b.moves)
+      if (!is_support(m) && m.extrudes() && m.xy_length() > 0) q.push_back(&m);
+    ASSERT_EQ(p.size(), q.size()) << file;
+    for (size_t i = 0; i < p.size(); ++i) {
+      ASSERT_NEAR(p[i]->from.x, q[i]->from.x, 1e-9) << file << " their line " << p[i]->line;
+      ASSERT_NEAR(p[i]->from.y, q[i]->from.y, 1e-9) << file << " their line " << p[i]->line;
+      ASSERT_NEAR(p[i]->from.z, q[i]->from.z, 1e-9) << file << " their line " << p[i]->line;
+      ASSERT_NEAR(p[i]->e, q[i]->e, 1e-9) << file << " their line " << p[i]->line;
+      ASSERT_EQ(p[i]->feed_mm_s, q[i]->feed_mm_s) << file << " their line " << p[i]->line;
+    }
+    EXPECT_LT(analyze_gcode_text(out).total.inside_object_mm, 0.5) << file;
+  }
 }
 
 TEST(InjectErrors, NotGcode) {

@@ -9,6 +9,7 @@
 
 #include "curvy/core/error.hpp"
 #include "curvy/gcode/reader.hpp"
+#include "curvy/inject/detail/gcode_lines.hpp"
 
 namespace curvy {
 
@@ -27,12 +28,7 @@ const char* their_slicer_name(TheirSlicer s) {
 
 namespace {
 
-bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
-
-std::string_view trim_left(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  return s;
-}
+using namespace inject_detail;
 
 TheirSlicer detect_slicer(const TheirGcode& g) {
   const size_t n = std::min<size_t>(g.line_count(), 40);
@@ -50,52 +46,12 @@ TheirSlicer detect_slicer(const TheirGcode& g) {
   return TheirSlicer::Unknown;
 }
 
-/// A feature comment line (;TYPE:, ; FEATURE:, Simplify3D's ; feature).
-bool is_type_line(std::string_view l) {
-  if (!starts_with(l, ";")) return false;
-  const std::string_view t = trim_left(l.substr(1));
-  return starts_with(t, "TYPE:") || starts_with(t, "FEATURE:") || starts_with(t, "feature ");
-}
-
-/// G10 (retract) / G11 (recover): 1 / 2; 0 otherwise.
-int firmware_retraction(std::string_view l) {
-  l = trim_left(l);
-  if (l.size() < 3 || (l[0] != 'G' && l[0] != 'g') || l[1] != '1') return 0;
-  if (l[2] != '0' && l[2] != '1') return 0;
-  if (l.size() > 3 && std::isdigit(static_cast<unsigned char>(l[3]))) return 0;
-  return l[2] == '0' ? 1 : 2;
-}
-
 /// A line the reader gives no move for that changes what a block must restore.
 struct LineEvent {
-  enum Kind { Retract, Recover, Feed } kind;
+  enum Kind { Retract, Recover, Feed, SetE } kind;
   size_t line = 0;  ///< 1-based
-  double value = 0; ///< Feed: mm/s
+  double value = 0; ///< Feed: mm/s; SetE: the E register (G92)
 };
-
-/// "G1 F600" (a feed rate and nothing else): the feed in mm/s, else a negative value.
-double feed_only(std::string_view l) {
-  const size_t c = l.find(';');
-  if (c != std::string_view::npos) l = l.substr(0, c);
-  l = trim_left(l);
-  if (l.size() < 3 || (l[0] != 'G' && l[0] != 'g') || (l[1] != '0' && l[1] != '1') || (l[2] != ' ' && l[2] != '\t'))
-    return -1;
-  l = trim_left(l.substr(2));
-  if (l.empty() || (l[0] != 'F' && l[0] != 'f')) return -1;
-  const std::string word(l.substr(1));
-  char* end = nullptr;
-  const double f = std::strtod(word.c_str(), &end);
-  if (end == word.c_str()) return -1;
-  for (const char* p = end; *p; ++p)
-    if (*p != ' ' && *p != '\t') return -1;
-  return f / 60;
-}
-
-bool is_marker_line(std::string_view l) {
-  if (l.empty() || l[0] != ';') return false;
-  const std::string_view t = trim_left(l.substr(1));
-  return t == "LAYER_CHANGE" || t == "CHANGE_LAYER" || starts_with(t, "LAYER:") || starts_with(t, "layer ");
-}
 
 std::optional<TotalsKind> totals_kind(std::string_view l) {
   if (starts_with(l, "M73 ") || l == "M73") return TotalsKind::M73;
@@ -195,7 +151,8 @@ class Collector : public GcodeSink {
 
   void apply_fw_events(size_t line) {
     while (fw_at_ < fw_.size() && fw_[fw_at_].line < line) {
-      if (fw_[fw_at_].kind != LineEvent::Feed) retracted_ = fw_[fw_at_].kind == LineEvent::Retract;
+      if (fw_[fw_at_].kind == LineEvent::Retract || fw_[fw_at_].kind == LineEvent::Recover)
+        retracted_ = fw_[fw_at_].kind == LineEvent::Retract;
       ++fw_at_;
     }
   }
@@ -240,10 +197,11 @@ class Collector : public GcodeSink {
     size_t last = last_extrusion_line_;  // the line of the last move before `at`
     for (const auto& [line, s] : since_extrusion_)
       if (line < at) st = s, last = line;
-    // Firmware retraction and feed-only lines between that move and the insertion point.
+    // Firmware retraction, feed-only and G92 lines between that move and the insertion point.
     for (const LineEvent& e : fw_) {
       if (e.line <= last || e.line >= at) continue;
       if (e.kind == LineEvent::Feed) st.feed_mm_s = e.value;
+      else if (e.kind == LineEvent::SetE) st.e_register = e.value;
       else st.retracted = e.kind == LineEvent::Retract;
     }
     l.state = st;
@@ -522,6 +480,8 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
       g.firmware_retraction = true;
     } else if (const double f = feed_only(l); f > 0) {
       fw.push_back({LineEvent::Feed, i + 1, f});
+    } else if (double e = 0; g92_e(l, e)) {
+      fw.push_back({LineEvent::SetE, i + 1, e});
     } else if (l[0] == 'M' && totals_kind(l)) {
       g.totals.push_back({i, TotalsKind::M73});
     }
@@ -542,7 +502,8 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
                                          std::to_string(g.first_support_line) + " and " +
                                          std::to_string(g.support_moves - 1) +
                                          " more support moves); slice it again with supports off "
-                                         "(PrusaSlicer: support_material = 0; Cura: support_enable = false)");
+                                         "(PrusaSlicer: support_material = 0; Cura: support_enable = false), or "
+                                         "give --replace to take them out");
   bool any_outline = false;
   for (const TheirLayer& l : g.layers) any_outline = any_outline || !l.outline.empty();
   if (!any_outline)
@@ -575,13 +536,17 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
   return g;
 }
 
-TheirGcode read_their_gcode_file(const std::string& path, const OutlineOptions& opt, bool allow_support) {
+std::string read_gcode_file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorKind::Io, "cannot open '" + path + "'; check the path and its permissions");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (!in && !in.eof()) throw Error(ErrorKind::Io, "cannot read '" + path + "'");
-  return read_their_gcode(std::move(ss).str(), path, opt, allow_support);
+  return std::move(ss).str();
+}
+
+TheirGcode read_their_gcode_file(const std::string& path, const OutlineOptions& opt, bool allow_support) {
+  return read_their_gcode(read_gcode_file_text(path), path, opt, allow_support);
 }
 
 }  // namespace curvy

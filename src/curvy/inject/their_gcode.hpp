@@ -94,9 +94,12 @@ struct OutlineOptions {
 
 /// Reads `text` (the file `source`). Throws Error(BadInput) naming the file and the line:
 /// not G-code (no moves), no layer comments, no external perimeter roles, their support
-/// present (unless `allow_support`), a layer whose outline cannot be closed.
+/// present (unless `allow_support`; replace.hpp takes it out), a layer whose outline cannot
+/// be closed.
 TheirGcode read_their_gcode(std::string text, const std::string& source, const OutlineOptions& opt = {},
                             bool allow_support = false);
+/// A file's whole content (Error(Io) when it cannot be read).
+std::string read_gcode_file_text(const std::string& path);
 /// The same from a file (Error(Io) when it cannot be read).
 TheirGcode read_their_gcode_file(const std::string& path, const OutlineOptions& opt = {}, bool allow_support = false);
 
