@@ -263,7 +263,7 @@ class Collector : public GcodeSink {
       path_.emplace();
       path_->role = *role;
       path_->width_mm = m.width_mm > 0 ? m.width_mm : 0.45;
-      path_->height_mm = m.height_mm > 0 ? m.height_mm : 0.2;
+      path_->height_mm = m.height_mm;  // 0 without ;HEIGHT: (Cura): the layer's height, set later
       path_->points = {a, b};
     }
   }
@@ -531,6 +531,9 @@ TheirGcode read_their_gcode(std::string text, const std::string& source, const O
       }
     if (!(l.height_mm > 0)) l.height_mm = std::max(1e-3, l.print_z - below);
     l.object.height_mm = l.height_mm;
+    for (auto& grp : l.object.groups)
+      for (auto& p : grp.paths)
+        if (!(p.height_mm > 0)) p.height_mm = l.height_mm;
     below = l.print_z;
   }
   return g;
