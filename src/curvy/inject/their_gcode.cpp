@@ -211,6 +211,12 @@ class Collector : public GcodeSink {
 
   void path_move(const GcodeMove& m, bool xy) {
     const bool ext = m.extrudes() && xy;
+    // Integer coordinates (micrometres) keep headroom up to a kilometre; no printer is larger.
+    constexpr double kMaxMm = 1e6;
+    if (!(std::abs(m.to.x) < kMaxMm && std::abs(m.to.y) < kMaxMm))
+      throw Error(ErrorKind::BadInput, g_.source + ":" + std::to_string(m.line) + ": a move to X" +
+                                           std::to_string(m.to.x) + " Y" + std::to_string(m.to.y) +
+                                           " lies beyond any bed; fix or regenerate the G-code");
     const geo::Point a = geo::to_point({m.from.x, m.from.y}), b = geo::to_point({m.to.x, m.to.y});
     // Outline chains: continuous perimeter moves. An overhang piece belongs to the loop it
     // continues; a loop of inner perimeters (with or without overhang pieces) is no outline.
