@@ -380,6 +380,10 @@ TEST(Inject, ReplaceTakesTheirSupportOutAndKeepsTheirObject) {
       ASSERT_EQ(p[i]->feed_mm_s, q[i]->feed_mm_s) << file << " their line " << p[i]->line;
     }
     EXPECT_LT(analyze_gcode_text(out).total.inside_object_mm, 0.5) << file;
+    // The same support as on the file sliced without supports (their support-only layers,
+    // emptied, are no object layers).
+    const Injected off = inject(fixture(std::string(file).starts_with("prusa") ? "prusa_u_off.gcode" : "cura_u_off.gcode"));
+    EXPECT_NEAR(rep.support_filament_mm, off.report.support_filament_mm, 0.05 * off.report.support_filament_mm) << file;
   }
 }
 

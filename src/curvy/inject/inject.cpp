@@ -36,13 +36,23 @@ std::string num(double v) {
   return b;
 }
 
-/// Their layers as the slicer's layers: the same Z and heights, the outline as the slice.
-std::vector<SliceLayer> their_slices(const TheirGcode& g) {
+/// The layers that print anything (a layer of their support only, taken out by --replace,
+/// prints nothing and is no object layer).
+std::vector<size_t> printed_layers(const TheirGcode& g) {
+  std::vector<size_t> keep;
+  for (const TheirLayer& l : g.layers)
+    if (l.extrudes) keep.push_back(l.index);
+  return keep;
+}
+
+/// Those layers as the slicer's layers: the same Z and heights, the outline as the slice.
+std::vector<SliceLayer> their_slices(const TheirGcode& g, const std::vector<size_t>& keep) {
   std::vector<SliceLayer> out;
-  out.reserve(g.layers.size());
-  for (const TheirLayer& l : g.layers) {
+  out.reserve(keep.size());
+  for (size_t k = 0; k < keep.size(); ++k) {
+    const TheirLayer& l = g.layers[keep[k]];
     SliceLayer s;
-    s.index = l.index;
+    s.index = k;
     s.print_z = l.print_z;
     s.bottom_z = l.print_z - l.height_mm;
     s.slice_z = 0.5 * (s.bottom_z + s.print_z);
@@ -204,10 +214,11 @@ InjectReport inject_support(const TheirGcode& g, const Settings& settings_in, co
   rep.has_curvy = s.support.mode == SupportMode::Curvy;
 
   // The support regions of their layers: the same algorithm as `curvy slice` (Sec. 3.4).
+  const std::vector<size_t> keep = printed_layers(g);
   SupportResult regions;
   {
     ScopedStage t(rep.timings, "support_regions");
-    regions = generate_support_regions(their_slices(g), support_options(s), progress);
+    regions = generate_support_regions(their_slices(g, keep), support_options(s), progress);
   }
   QualityMesh qm;
   {
@@ -216,8 +227,11 @@ InjectReport inject_support(const TheirGcode& g, const Settings& settings_in, co
     rep.quality_source = qm.source;
   }
   std::vector<LayerToolpaths> object;
-  object.reserve(g.layers.size());
-  for (const TheirLayer& l : g.layers) object.push_back(l.object);
+  object.reserve(keep.size());
+  for (size_t k = 0; k < keep.size(); ++k) {
+    object.push_back(g.layers[keep[k]].object);
+    object.back().index = k;
+  }
   SupportPaths paths = make_support_paths(object, regions, qm.mesh, qm.q, s, progress);
   for (const auto& st : paths.timings.stages) rep.timings.stages.push_back(st);
   rep.curvy = std::move(paths.curvy);
@@ -229,25 +243,20 @@ InjectReport inject_support(const TheirGcode& g, const Settings& settings_in, co
   KinematicLimits lim{go.max_accel_mm_s2, go.max_jerk_mm_s};
   lim.max_feedrate_mm_s = go.max_feedrate_mm_s;
   std::vector<InsertedBlock> blocks;
-  bool first = true;
-  for (size_t i = 0; i < g.layers.size(); ++i) {
-    const TheirLayer& l = g.layers[i];
-    const bool printed = l.extrudes;
-    if (i < paths.groups.size() && paths.groups[i] && !paths.groups[i]->empty() && printed) {
-      InsertedBlock b;
-      b.line = l.insert_line;
-      const BlockResult r = write_support_block(b.text, l, first, *paths.groups[i], bo, lim);
-      if (r.paths > 0) {
-        b.filament_mm = r.filament_mm;
-        b.time_s = r.time_s;
-        rep.support_paths += r.paths;
-        rep.support_filament_mm += r.filament_mm;
-        rep.support_time_s += r.time_s;
-        ++rep.support_layers;
-        blocks.push_back(std::move(b));
-      }
-    }
-    if (printed) first = false;
+  for (size_t k = 0; k < keep.size(); ++k) {
+    const TheirLayer& l = g.layers[keep[k]];
+    if (k >= paths.groups.size() || !paths.groups[k] || paths.groups[k]->empty()) continue;
+    InsertedBlock b;
+    b.line = l.insert_line;
+    const BlockResult r = write_support_block(b.text, l, k == 0, *paths.groups[k], bo, lim);
+    if (r.paths == 0) continue;
+    b.filament_mm = r.filament_mm;
+    b.time_s = r.time_s;
+    rep.support_paths += r.paths;
+    rep.support_filament_mm += r.filament_mm;
+    rep.support_time_s += r.time_s;
+    ++rep.support_layers;
+    blocks.push_back(std::move(b));
   }
   TotalsUpdate tu;
   tu.filament_diameter_mm = go.filament_diameter_mm;
