@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
       add_orient_command(app),
       add_saliency_command(app),
       add_render_command(app),
+      add_inject_command(app),
   };
   curvy::reserve_standard_fds();    // no file opened later becomes a closed stdout
   curvy::install_signal_cleanup();  // a signal while writing removes the temporary files
