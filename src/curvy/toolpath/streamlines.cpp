@@ -118,8 +118,8 @@ Vec2d tangent_at(const std::vector<Vec2d>& pts, size_t k) {
 class Placer {
  public:
   Placer(const BidirectionalField& B, const SpacingField& sp, const std::vector<uint8_t>& domain,
-         const StreamlineOptions& opt, StreamlineStats& st)
-      : B_(B), sp_(sp), dom_(domain), opt_(opt), st_(st), g_(B.grid()),
+         const StreamlineOptions& opt, StreamlineStats& st, const std::vector<uint8_t>* short_fill)
+      : B_(B), sp_(sp), dom_(domain), opt_(opt), st_(st), short_fill_(short_fill), g_(B.grid()),
         index_(g_, std::max(opt.d_max_mm, 4 * g_.cell)) {}
 
   bool in_domain(const Vec2d& p) const {
@@ -199,7 +199,7 @@ class Placer {
 
   bool short_ok(const Vec2d& p) const {
     int ix, iy;
-    return opt_.short_fill_cells && g_.locate(p, ix, iy) && (*opt_.short_fill_cells)[g_.index(ix, iy)];
+    return short_fill_ && g_.locate(p, ix, iy) && (*short_fill_)[g_.index(ix, iy)];
   }
 
   bool seed_ok(const Vec2d& p) const {
@@ -513,6 +513,7 @@ class Placer {
   const std::vector<uint8_t>& dom_;
   const StreamlineOptions& opt_;
   StreamlineStats& st_;
+  const std::vector<uint8_t>* short_fill_;  // StreamlineInput::short_fill_cells
   const geo::RasterGrid& g_;
   PointIndex index_;
   std::vector<Streamline> lines_;
@@ -522,19 +523,20 @@ class Placer {
 }  // namespace
 
 std::vector<Streamline> place_streamlines_seeded(const BidirectionalField& B, const SpacingField& spacing,
-                                                 const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
-                                                 const std::vector<Vec2d>& boundary_seeds,
+                                                 const std::vector<uint8_t>& domain, StreamlineInput in,
                                                  const StreamlineOptions& opt, StreamlineStats* stats) {
   StreamlineStats local;
   StreamlineStats& st = stats ? *stats : local;
-  Placer placer(B, spacing, domain, opt, st);
-  return placer.run(std::move(carried), boundary_seeds);
+  Placer placer(B, spacing, domain, opt, st, in.short_fill_cells);
+  return placer.run(std::move(in.carried), in.boundary_seeds);
 }
 
 std::vector<Streamline> place_streamlines(const BidirectionalField& B, const SpacingField& spacing,
                                           const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
                                           const StreamlineOptions& opt, StreamlineStats* stats) {
-  return place_streamlines_seeded(B, spacing, domain, std::move(carried), {}, opt, stats);
+  StreamlineInput in;
+  in.carried = std::move(carried);
+  return place_streamlines_seeded(B, spacing, domain, std::move(in), opt, stats);
 }
 
 std::vector<float> distance_to_lines(const geo::RasterGrid& g, const std::vector<Streamline>& lines, double radius_mm) {

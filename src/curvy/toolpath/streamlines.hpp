@@ -62,10 +62,7 @@ struct StreamlineOptions {
   /// thin band of the object overhangs the rim of the support (the canopy's rim
   /// over a column), no line of min_length_mm fits between the lines already
   /// there, and the perimeter above would span the gap unsupported.
-  double min_fill_length_mm = 1.0;
-  /// Cells (of the field's grid) where a gap-filling line may be as short as
-  /// min_fill_length_mm: under the object, away from the domain's rim. Null: nowhere.
-  const std::vector<uint8_t>* short_fill_cells = nullptr;
+  double min_fill_length_mm = 1.0;  ///< in StreamlineInput::short_fill_cells only
   double max_length_mm = 2000.0;
   bool gap_fill = true;
   /// Laplacian smoothing at the junction of a carried line and its elongation:
@@ -95,11 +92,21 @@ std::vector<Streamline> place_streamlines(const BidirectionalField& B, const Spa
                                           const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
                                           const StreamlineOptions& opt, StreamlineStats* stats = nullptr);
 
-/// The same, with seed points on the boundary of E^i tried (in order) after the
-/// carried lines and their offsets and before the grid (the paper's first seed).
+/// What one layer's placement reads besides the field, the spacing and the domain.
+struct StreamlineInput {
+  std::vector<Streamline> carried;    ///< the lines of the layer above trimmed to C^i
+  /// Seed points on the boundary of E^i, tried (in order) after the carried lines and their
+  /// offsets and before the grid (the paper's first seed).
+  std::vector<Vec2d> boundary_seeds;
+  /// Cells (of the field's grid) where a gap-filling line may be as short as
+  /// StreamlineOptions::min_fill_length_mm: under the object, away from the domain's rim.
+  /// Null: nowhere.
+  const std::vector<uint8_t>* short_fill_cells = nullptr;
+};
+
+/// The same, with the carried lines, the boundary seeds and the short-fill cells of `in`.
 std::vector<Streamline> place_streamlines_seeded(const BidirectionalField& B, const SpacingField& spacing,
-                                                 const std::vector<uint8_t>& domain, std::vector<Streamline> carried,
-                                                 const std::vector<Vec2d>& boundary_seeds,
+                                                 const std::vector<uint8_t>& domain, StreamlineInput in,
                                                  const StreamlineOptions& opt, StreamlineStats* stats = nullptr);
 
 /// Distance (mm) from every grid cell centre to the nearest streamline point,

@@ -94,9 +94,11 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_
   StreamlineStats st;
   // Under the object, short gap-filling lines are kept (unless they run along the rim):
   // where a thin band of the object overhangs the support's rim, they carry its perimeter.
-  StreamlineOptions sopt = su.sopt;
-  sopt.short_fill_cells = &p.in_e;
-  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, carried_lines(p, carry), p.seeds, sopt, &st);
+  StreamlineInput in;
+  in.carried = carried_lines(p, carry);
+  in.boundary_seeds = p.seeds;
+  in.short_fill_cells = &p.in_e;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), su.sopt, &st);
   Lines trimmed = trimmed_lines(su, p, sl, out.rep);
   if (su.opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
     out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, carry, su.gopt, trimmed);
