@@ -8,16 +8,16 @@
 //   bench_saliency_model MODEL [--runs N] [--exact] [--cell SIGMAS] [--target SIGMAS]
 //     --cell, --target: the bounded method's proxy_cell_sigmas and target_cell_sigmas
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <numeric>
 #include <string>
 #include <vector>
 
+#include "median_time.hpp"
+#include "curvy/core/rank_correlation.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/saliency/saliency.hpp"
@@ -26,50 +26,8 @@ namespace {
 
 using namespace curvy;
 
-struct Timing {
-  double wall = 0, cpu = 0;
-};
-
-template <class Fn>
-Timing median_time(int runs, Fn&& fn) {
-  std::vector<double> wall, cpu;
-  for (int i = 0; i < runs; ++i) {
-    const std::clock_t c0 = std::clock();
-    const auto t0 = std::chrono::steady_clock::now();
-    fn();
-    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
-
-/// Spearman's rank correlation (ties get their mean rank).
-double spearman(const std::vector<float>& a, const std::vector<float>& b) {
-  auto ranks = [](const std::vector<float>& x) {
-    std::vector<size_t> idx(x.size());
-    std::iota(idx.begin(), idx.end(), size_t(0));
-    std::sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return x[i] < x[j]; });
-    std::vector<double> r(x.size());
-    for (size_t i = 0; i < idx.size();) {
-      size_t j = i;
-      while (j < idx.size() && x[idx[j]] == x[idx[i]]) ++j;
-      for (size_t k = i; k < j; ++k) r[idx[k]] = 0.5 * double(i + j - 1);
-      i = j;
-    }
-    return r;
-  };
-  const auto ra = ranks(a), rb = ranks(b);
-  const double mean = 0.5 * double(a.size() - 1);
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sab += (ra[i] - mean) * (rb[i] - mean);
-    saa += (ra[i] - mean) * (ra[i] - mean);
-    sbb += (rb[i] - mean) * (rb[i] - mean);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 1.0;
-}
+using curvy::bench::median_time;
+using curvy::bench::Timing;
 
 }  // namespace
 
@@ -111,7 +69,7 @@ int main(int argc, char** argv) {
   old.method = by_area > 2000 ? SaliencyMethod::Proxy : SaliencyMethod::Exact;
   const Timing to = median_time(runs, [&] { before = mesh_saliency(m, old); });
   std::printf("  before (%s)  %.3f s wall, %.3f s CPU; rho(bounded, before) = %.4f\n",
-              old.method == SaliencyMethod::Proxy ? "proxy" : "exact", to.wall, to.cpu, spearman(bounded, before));
+              old.method == SaliencyMethod::Proxy ? "proxy" : "exact", to.wall, to.cpu, spearman_rho(bounded, before));
   if (exact) {
     // The exact sums take long on dense meshes: kept beside the model (MODEL.exact) for the next run.
     const std::string cache = std::string(argv[1]) + ".exact";
@@ -132,8 +90,8 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("  exact            %.3f s wall, %.3f s CPU%s; rho(bounded, exact) = %.4f, rho(before, exact) = %.4f\n",
-                te.wall, te.cpu, te.wall == 0 ? " (kept from a run before)" : "", spearman(bounded, reference),
-                spearman(before, reference));
+                te.wall, te.cpu, te.wall == 0 ? " (kept from a run before)" : "", spearman_rho(bounded, reference),
+                spearman_rho(before, reference));
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "curvy/core/rank_correlation.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
@@ -118,83 +119,39 @@ TEST(Saliency, BunnyPeaksAreConcentrated) {
 
 namespace {
 
-/// Spearman's rank correlation (ties get their mean rank).
-double spearman(const std::vector<float>& a, const std::vector<float>& b) {
-  auto ranks = [](const std::vector<float>& x) {
-    std::vector<size_t> idx(x.size());
-    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    std::sort(idx.begin(), idx.end(), [&](size_t i, size_t j) { return x[i] < x[j]; });
-    std::vector<double> r(x.size());
-    for (size_t i = 0; i < idx.size();) {
-      size_t j = i;
-      while (j < idx.size() && x[idx[j]] == x[idx[i]]) ++j;
-      for (size_t k = i; k < j; ++k) r[idx[k]] = 0.5 * double(i + j - 1);
-      i = j;
-    }
-    return r;
-  };
-  const auto ra = ranks(a), rb = ranks(b);
-  const double n = double(ra.size()), mean = (n - 1) / 2;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < ra.size(); ++i) {
-    sab += (ra[i] - mean) * (rb[i] - mean);
-    saa += (ra[i] - mean) * (ra[i] - mean);
-    sbb += (rb[i] - mean) * (rb[i] - mean);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : (saa == sbb ? 1.0 : 0.0);
-}
-
-class SaliencyProxy : public ::testing::TestWithParam<test::ModelCase> {};
-class SaliencyBounded : public ::testing::TestWithParam<test::ModelCase> {};
+class SaliencyApproximations : public ::testing::TestWithParam<test::ModelCase> {};
 
 }  // namespace
 
-// The proxy (cell clusters per sigma, for dense meshes) ranks the vertices as
-// the exact sums do, on every shared model, with the proxy forced on even where
-// Auto would not pick it.
-TEST_P(SaliencyProxy, RanksVerticesAsTheExactSumsDo) {
+// The proxy (cell clusters per sigma, for dense meshes) and the bounded method (clustered
+// sums, evaluated once per cell of vertices and carried to each by the gradient) rank the
+// vertices about as the unbounded exact sums do, on every shared model, each forced on even
+// where Auto would keep the exact sums (CAD meshes of a few long triangles, where ranks of
+// nearly flat saliency move most, are the least close). The exact sums are computed once.
+TEST_P(SaliencyApproximations, RankVerticesAsTheExactSumsDo) {
   TriangleMesh m = load_mesh(GetParam().path());
   validate_and_repair(m, GetParam().file);
-  SaliencyOptions exact, proxy;
+  SaliencyOptions exact;
   exact.method = SaliencyMethod::Exact;
-  proxy.method = SaliencyMethod::Proxy;
-  const auto a = mesh_saliency(m, exact), b = mesh_saliency(m, proxy);
-  ASSERT_EQ(a.size(), b.size());
-  for (float x : b) {
-    ASSERT_GE(x, 0.0f);
-    ASSERT_LE(x, 1.0f);
+  const auto a = mesh_saliency(m, exact);
+  const std::pair<SaliencyMethod, const char*> methods[] = {{SaliencyMethod::Proxy, "proxy"},
+                                                             {SaliencyMethod::Bounded, "bounded"}};
+  for (const auto& [method, name] : methods) {
+    SaliencyOptions o;
+    o.method = method;
+    const auto b = mesh_saliency(m, o);
+    ASSERT_EQ(a.size(), b.size()) << name;
+    for (float x : b) {
+      ASSERT_GE(x, 0.0f) << name;
+      ASSERT_LE(x, 1.0f) << name;
+    }
+    const double rho = spearman_rho(a, b);
+    RecordProperty(std::string(name) + "_spearman_rho", std::to_string(rho));
+    EXPECT_GE(rho, 0.95) << GetParam().file << " " << name;
   }
-  const double rho = spearman(a, b);
-  RecordProperty("spearman_rho", std::to_string(rho));
-  EXPECT_GE(rho, 0.95) << GetParam().file;
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyProxy, ::testing::ValuesIn(test::shared_model_suite()),
-                         test::model_case_name);
-
-// The bounded method (clustered sums, evaluated once per cell of vertices and
-// carried to each by the gradient) ranks the vertices about as the unbounded
-// exact sums do on every shared model, with the method forced even where Auto
-// keeps the exact sums (CAD meshes of a few long triangles, where ranks of
-// nearly flat saliency move most, are the least close).
-TEST_P(SaliencyBounded, RanksVerticesAsTheExactSumsDo) {
-  TriangleMesh m = load_mesh(GetParam().path());
-  validate_and_repair(m, GetParam().file);
-  SaliencyOptions exact, bounded;
-  exact.method = SaliencyMethod::Exact;
-  bounded.method = SaliencyMethod::Bounded;
-  const auto a = mesh_saliency(m, exact), b = mesh_saliency(m, bounded);
-  ASSERT_EQ(a.size(), b.size());
-  for (float x : b) {
-    ASSERT_GE(x, 0.0f);
-    ASSERT_LE(x, 1.0f);
-  }
-  const double rho = spearman(a, b);
-  RecordProperty("spearman_rho", std::to_string(rho));
-  EXPECT_GE(rho, 0.95) << GetParam().file;
-}
-
-INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyBounded, ::testing::ValuesIn(test::shared_model_suite()),
+INSTANTIATE_TEST_SUITE_P(SharedModels, SaliencyApproximations, ::testing::ValuesIn(test::shared_model_suite()),
                          test::model_case_name);
 
 namespace {
@@ -231,7 +188,7 @@ TEST(Saliency, AutoBoundsALocallyDenseMeshAndKeepsTheRanks) {
   SaliencyOptions exact;
   exact.method = SaliencyMethod::Exact;
   const auto a = mesh_saliency(m, exact), b = mesh_saliency(m);
-  const double rho = spearman(a, b);
+  const double rho = spearman_rho(a, b);
   RecordProperty("spearman_rho", std::to_string(rho));
   EXPECT_GE(rho, 0.99);
 }
