@@ -4,43 +4,21 @@
 // shared machine the wall clock includes waiting for the cores).
 // Usage: bench_orient_saliency [MODELS_DIR] [RUNS=3]
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "median_time.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/saliency/saliency.hpp"
 
-namespace {
-
-struct Timing {
-  double wall = 0, cpu = 0;
-};
-
-/// Median wall and CPU time of `runs` calls of fn (each median on its own).
-template <class Fn>
-Timing median_time(int runs, Fn&& fn) {
-  std::vector<double> wall, cpu;
-  for (int i = 0; i < runs; ++i) {
-    const std::clock_t c0 = std::clock();  // all threads of the process
-    const auto t0 = std::chrono::steady_clock::now();
-    fn();
-    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
-
-}  // namespace
+using curvy::bench::median_time;
+using curvy::bench::Timing;
 
 int main(int argc, char** argv) {
   using namespace curvy;
