@@ -17,6 +17,10 @@ namespace curvy::test {
 
 inline bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
+/// In a test body: skips the test when xvfb-run is not installed.
+#define CURVY_SKIP_WITHOUT_XVFB() \
+  if (!::curvy::test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)"
+
 /// As run_command, again once when Xvfb could not start (another test, or another
 /// user's, took the display xvfb-run -a had picked).
 inline CliResult run_shell(const std::string& cmd) {

@@ -94,7 +94,7 @@ class StudioSession : public ::testing::Test {
     result_ = run_studio(write_script(dir_, script));
   }
   void SetUp() override {
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    CURVY_SKIP_WITHOUT_XVFB();
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static fs::path model() { return test::shared_models_dir() / "bunny.obj"; }
@@ -312,7 +312,7 @@ class CoarseStudioSession : public ::testing::Test {
     result_ = run_studio(write_script(dir_, script));
   }
   void SetUp() override {
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    CURVY_SKIP_WITHOUT_XVFB();
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static fs::path model() { return test::shared_models_dir() / "castle.stl"; }
@@ -520,7 +520,7 @@ class StudioRobustness : public ::testing::Test {
     restored_ = run_studio(write_script(dir_ / "second", restore), env);
   }
   void SetUp() override {
-    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    CURVY_SKIP_WITHOUT_XVFB();
   }
   static constexpr double kCircleMm = 2;
   static inline fs::path dir_, state_;
@@ -587,7 +587,7 @@ TEST_F(StudioRobustness, AutosaveOfACrashedSessionIsOfferedAndRestored) {
 }
 
 TEST(StudioScript, FailingActionIsNamedAndExitIsNonZero) {
-  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+  CURVY_SKIP_WITHOUT_XVFB();
   const fs::path dir = test::temp_dir("studio_fail");
   std::ofstream(dir / "bad.stl") << "solid x\n facet normal 0 0 1\n outer loop\n vertex 0 0\n";
   const json script = json::array({json{{"open", (dir / "bad.stl").string()}}});

@@ -82,7 +82,7 @@ class StudioOrientSession : public ::testing::Test {
     result_ = test::run_studio(dir_ / "script.json");
   }
   void SetUp() override {
-    if (!test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)";
+    CURVY_SKIP_WITHOUT_XVFB();
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static fs::path idler_path() { return test::shared_models_dir() / "extruder_idler.obj"; }

@@ -25,8 +25,6 @@ using test::write_script;
 
 fs::path model(const char* name) { return test::shared_models_dir() / name; }
 
-#define SKIP_WITHOUT_XVFB() \
-  if (!test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)"
 
 // A stroke, autosaved; then the next stroke begins (the mouse held down on the model)
 // and the app gets `kill -9` mid-stroke. The state folder is copied for each restart,
@@ -71,7 +69,7 @@ class CrashRecovery : public ::testing::Test {
     plain_ = restart("plain", "");
     with_model_ = restart("model", "\"" + model("castle.stl").string() + "\"");
   }
-  void SetUp() override { SKIP_WITHOUT_XVFB(); }
+  void SetUp() override { CURVY_SKIP_WITHOUT_XVFB(); }
   static inline fs::path dir_;
   static inline test::CliResult crashed_, plain_, with_model_;
   static inline uintmax_t autosave_bytes_ = 0;
@@ -137,7 +135,7 @@ class TrustSession : public ::testing::Test {
     result_ = run_studio(write_script(dir_, script), "", "--size 1100:720");
   }
   void SetUp() override {
-    SKIP_WITHOUT_XVFB();
+    CURVY_SKIP_WITHOUT_XVFB();
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static json state(const char* name) { return read_json(dir_ / name); }
@@ -214,7 +212,7 @@ namespace {
 // pixel changes colour.
 constexpr int kDragY = 500, kDragX0 = 590, kDragX1 = 990;
 TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed";
   const fs::path dir = test::temp_dir("studio_drag");
   const json script = json::array({
@@ -296,7 +294,7 @@ namespace {
 // measure_strokes through the window's input path with regeneration on: every
 // stroke's new support layers are drawn, and the figures are written.
 TEST(StudioLiveFeedback, MeasureStrokesWritesTheFigures) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   const fs::path dir = test::temp_dir("studio_strokes");
   const json script = json::array({
       json{{"set", {{"model.scale", 25}, {"model.up", "y"}, {"print.layer_height", 0.3},

@@ -26,8 +26,6 @@ using test::write_script;
 
 fs::path model(const char* name) { return test::shared_models_dir() / name; }
 
-#define SKIP_WITHOUT_XVFB() \
-  if (!test::have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed (scripts/install-deps installs xvfb)"
 
 /// Pixels of `img` in the 3D view (right of the panel) for which `pred(r, g, b)` holds.
 size_t count_pixels(const test::Png& img, int panel_w, const std::function<bool(int, int, int)>& pred) {
@@ -52,7 +50,7 @@ size_t changed_pixels(const test::Png& a, const test::Png& b) {
 // off the plane: the planar-face tool, hovered and clicked with the window's pointer,
 // previews and then fills the whole roof, and nothing below it.
 TEST(StudioFill, PlanarFaceFillsAWholeRoofOfThinTriangles) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   const fs::path dir = test::temp_dir("studio_planar");
   write_stl(test::make_sliver_roof_house(1500, 3, 5e-4), dir / "house.stl");
   const json script = json::array({
@@ -135,7 +133,7 @@ class StudioViewSession : public ::testing::Test {
     result_ = run_studio(write_script(dir_, script));
   }
   void SetUp() override {
-    SKIP_WITHOUT_XVFB();
+    CURVY_SKIP_WITHOUT_XVFB();
     ASSERT_EQ(result_.code, 0) << result_.out;
   }
   static inline fs::path dir_;
@@ -189,7 +187,7 @@ TEST_F(StudioViewSession, StatusLineSaysRegeneratingWhileAutoRegenerationRuns) {
 // the window's pointer while the last one's supports are being made, it paints, and the
 // supports drawn at the end are those of the last stroke.
 TEST(StudioLiveFeedback, NextStrokePaintsWhileTheLastRegenerates) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   const fs::path dir = test::temp_dir("studio_overlap");
   auto state = [&](const char* name) { return json{{"ui_state", {{"out", (dir / name).string()}}}}; };
   auto at = [](double x, bool down) { return json{{"pointer", {{"x", x}, {"y", 400}, {"down", down}}}}; };
@@ -233,7 +231,7 @@ TEST(StudioLiveFeedback, NextStrokePaintsWhileTheLastRegenerates) {
 // A small window: every section of the panel open, the fill tool's angle shown, the
 // supports generated. Nothing reaches past the panel's right edge, and it scrolls to its end.
 TEST(StudioSmallWindow, PanelFitsItsWidthAndScrolls) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   const fs::path dir = test::temp_dir("studio_small");
   const json all = {"Display", "Brush", "Orientation", "Model", "Supports", "support settings",
                     "print settings", "Layers and stats", "Log"};
@@ -272,7 +270,7 @@ TEST(StudioSmallWindow, PanelFitsItsWidthAndScrolls) {
 // Enter goes there, a file name and Enter opens it. A second run offers the recent files
 // and opens in the last folder.
 TEST(StudioFileDialog, KeyboardDrivenDialogOffersNamesAndRemembersFolders) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed";
   const fs::path dir = test::temp_dir("studio_dialog");
   const fs::path a = dir / "first", b = dir / "second", state = dir / "state";
@@ -353,7 +351,7 @@ TEST(StudioFileDialog, KeyboardDrivenDialogOffersNamesAndRemembersFolders) {
 // Where the build has GTK 3, CURVY_STUDIO_FILE_DIALOG=native shows its file chooser
 // (tests otherwise never get it): Ctrl+L, a path typed and Enter open the model.
 TEST(StudioFileDialog, NativeGtkChooserOpensTheTypedFile) {
-  SKIP_WITHOUT_XVFB();
+  CURVY_SKIP_WITHOUT_XVFB();
   if (std::system("command -v xdotool >/dev/null 2>&1") != 0) GTEST_SKIP() << "xdotool is not installed";
   if (std::system(("ldd \"" + std::string(CURVY_STUDIO_PATH) + "\" | grep -q libgtk-3").c_str()) != 0)
     GTEST_SKIP() << "built without GTK 3 (libgtk-3-dev): the built-in dialog only";
