@@ -115,6 +115,7 @@ class CurvyRun {
   }
 
   size_t placed() const { return placed_.load(); }
+  bool wants_debug(size_t i) const { return want_debug_[i] != 0; }
   size_t joined() const { return joined_.load(); }
   double seconds(const std::atomic<int64_t>& t) const { return double(t.load()) * 1e-9; }
   std::atomic<int64_t> t_fields{0}, t_lines{0}, t_connect{0};
@@ -371,15 +372,12 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
   }
   CurvyRun run(layers, support, mesh, quality, opt, progress, cache, order);
   std::shared_ptr<CurvyCache::State> state = run.run();
-  std::vector<uint8_t> want_debug(n, 0);
-  for (size_t i : opt.debug_layers)
-    if (i < n) want_debug[i] = 1;
   for (size_t i : order) {
     const auto& ls = state->layers[i];
     CURVY_ASSERT(ls && ls->groups, "every support layer has a result after a completed run (made or cached)");
     result.groups[i] = ls->groups;
     result.report.layers.push_back(ls->rep);
-    if (ls->debug && want_debug[i]) result.debug.push_back(*ls->debug);
+    if (ls->debug && run.wants_debug(i)) result.debug.push_back(*ls->debug);
   }
   result.layers_placed = run.placed();
   result.layers_joined = run.joined();
