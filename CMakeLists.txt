@@ -25,6 +25,7 @@ pkg_check_modules(EXPAT REQUIRED IMPORTED_TARGET expat)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 # Common compile flags for every Curvy target.

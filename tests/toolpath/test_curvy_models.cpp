@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "../integration/gcode_invariants.hpp"
+#include "curvy/analysis/support_analysis.hpp"
 #include "curvy/gcode/reader.hpp"
 #include "curvy/gcode/writer.hpp"
 #include "curvy/pipeline/options.hpp"
@@ -317,3 +318,38 @@ TEST(CurvyConnectorRatio, ZeroJoinsMoreLinesWithMoreMaterial) {
   EXPECT_GT(joined.curvy.total().connectors_straight + joined.curvy.total().connectors_boundary,
             apart.curvy.total().connectors_straight + apart.curvy.total().connectors_boundary);
 }
+
+// Issue 17: the stripes placement (the default) prints its support as a zigzag does, in few
+// long paths, read back from the G-code as `curvy analyze` reads it: paths per support
+// layer within 2.5x the baseline zigzag's at the same d_max and Q = 0 (the streamlines
+// placement joined as it was, support.connector_ratio_outside = 0.5: 2-26x on the shared
+// models), and at most 5% of the support's length in paths shorter than 3 mm. (A guard,
+// not yet the issue's 1.5x and 2%.)
+class CurvyFragmentation : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
+  const curvy::test::ModelCase mc = GetParam();
+  const auto dir = curvy::test::temp_dir("curvy-frag");
+  auto figures = [&](SupportMode mode, const std::string& placement) {
+    Settings s = curvy_settings(mc);
+    s.support.mode = mode;
+    s.support.placement = placement;
+    run_slice_job(mc.path(), s, dir / "out.gcode");
+    return support_fragmentation(analyze_gcode_file(dir / "out.gcode"));
+  };
+  const SupportFragmentation stripes = figures(SupportMode::Curvy, "stripes");
+  const SupportFragmentation zigzag = figures(SupportMode::Zigzag, "stripes");
+  std::filesystem::remove_all(dir);
+  ASSERT_GT(zigzag.paths_per_layer, 0);
+  RecordProperty("paths_per_layer_stripes", std::to_string(stripes.paths_per_layer));
+  RecordProperty("paths_per_layer_zigzag", std::to_string(zigzag.paths_per_layer));
+  EXPECT_LE(stripes.paths_per_layer, 2.5 * zigzag.paths_per_layer)
+      << "stripes " << stripes.paths_per_layer << " paths per layer, zigzag " << zigzag.paths_per_layer;
+  EXPECT_LE(stripes.short_length_fraction, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
+                         ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
+                                           curvy::test::ModelCase{"teapot.stl", 30, UpAxis::Z},
+                                           curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
+                         curvy::test::model_case_name);

@@ -122,6 +122,7 @@ CurvyOptions curvy_options(const Settings& s) {
   o.infill_angle_deg = s.print.infill_angle_deg;
   o.representation = s.support.field == "paper" ? FieldRepresentation::Paper : FieldRepresentation::DoubledAngle;
   o.join = s.support.join == "paper" ? JoinMethod::Paper : JoinMethod::Global;
+  o.placement = s.support.placement == "streamlines" ? CurvyPlacement::Streamlines : CurvyPlacement::Stripes;
   o.gap_fill = s.support.gap_fill;
   o.connectors_clear_perimeters = s.support.clear_perimeters;
   o.connector_max_ratio_outside = s.support.connector_ratio_outside;

@@ -108,8 +108,9 @@ struct SupportSettings {
   double transition_width = 3.0;
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
   /// curvy: away from the object, connectors at most this many times the shorter line (0: always)
-  double connector_ratio_outside = 0.5;
+  double connector_ratio_outside = 0;
   std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
+  std::string placement = "stripes";  ///< curvy lines: stripes (level sets of a phase field) | streamlines (traced, the paper's)
   std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
   bool clear_perimeters = true;     ///< curvy: connectors never run along the carried perimeters
   bool gap_fill = true;             ///< curvy: seed into every gap wider than d_sep (d_max a hard limit)

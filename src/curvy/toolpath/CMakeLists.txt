@@ -10,6 +10,7 @@ add_library(curvy_toolpath STATIC
   curvy_zigzag.cpp
   curvy/layer_fields.cpp
   curvy/place_layer.cpp
+  curvy/stripes.cpp
   curvy/join_layer.cpp
   curvy/incremental.cpp
   curvy/chains.cpp
@@ -19,7 +20,7 @@ add_library(curvy_toolpath STATIC
   detail/grazing_cut.cpp
   detail/layer_parts.cpp
 )
-target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb)
+target_link_libraries(curvy_toolpath PUBLIC curvy_support curvy_path curvy_mesh curvy_geometry curvy_flags PRIVATE TBB::tbb Eigen3::Eigen)
 # The pattern's inner loops (distance stamping, field sampling) take square roots by the
 # million: without errno (never read here) GCC inlines and vectorises them. Results are
 # unchanged (IEEE square root either way).

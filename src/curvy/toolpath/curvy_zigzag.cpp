@@ -12,6 +12,7 @@
 #include "curvy/core/assert.hpp"
 #include "curvy/toolpath/curvy/incremental.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/curvy/stripes.hpp"
 #include "curvy/toolpath/density.hpp"
 
 namespace curvy {
@@ -94,8 +95,9 @@ class CurvyRun {
            const std::vector<float>& quality, const CurvyOptions& opt, const Progress& progress,
            const CurvyCache* cache, std::vector<size_t> order)
       : layers_(layers), support_(support), opt_(opt), progress_(progress), keep_(cache != nullptr),
-        n_(std::min(layers.size(), support.layers.size())), order_(std::move(order)), su_(make_setup(support, opt)),
+        n_(std::min(layers.size(), support.layers.size())), order_(std::move(order)),
         qv_(quality.size() == mesh.vertices.size() ? quality : std::vector<float>(mesh.vertices.size(), 0.0f)),
+        su_(make_setup(support, opt, qv_.empty() ? 0.0 : double(*std::max_element(qv_.begin(), qv_.end())))),
         qslabs_(mesh, qv_, slabs()) {
     slab_of_.assign(n_, 0);
     for (size_t k = 0; k < order_.size(); ++k) slab_of_[order_[k]] = k;
@@ -104,6 +106,7 @@ class CurvyRun {
       if (i < n_) want_debug_[i] = 1;
     old_ = cache && cache->state ? cache->state.get() : nullptr;
     if (old_ && !same_inputs(*old_, order_, mesh, qv_, n_)) old_ = nullptr;  // not the same inputs: from scratch
+    if (old_ && old_->phase_h != su_.phase_h) old_ = nullptr;  // another lattice: no phase carries over
     find_touched(mesh);
     start_state(mesh);
   }
@@ -160,6 +163,7 @@ class CurvyRun {
     state_->vertices = mesh.vertices.size();
     state_->faces = mesh.faces.size();
     state_->debug_layers = opt_.debug_layers;
+    state_->phase_h = su_.phase_h;
     state_->layers.resize(n_);
     state_->fields.resize(n_);
     state_->density.resize(n_);
@@ -265,13 +269,19 @@ class CurvyRun {
     out->cached = cached;
     if (above) out->above = lines_now_[i + 1];
     // Without a cache nothing reads the carry of layer i+1 again once layer i has it.
-    if (!keep_ && i + 1 < n_) lines_now_[i + 1].reset();
-    place_layer(su_, *p, out->above.get(), want_debug_[i] != 0, *out);
+    const std::shared_ptr<const PhaseField> above_phase = above ? phase_now_[i + 1] : nullptr;
+    if (!keep_ && i + 1 < n_) {
+      lines_now_[i + 1].reset();
+      phase_now_[i + 1].reset();
+    }
+    place_layer(su_, *p, out->above.get(), above_phase.get(), want_debug_[i] != 0, *out);
+    phase_now_[i] = out->phase;
     ++placed_;
     if (keep_ && kKeepFields) fields_[i] = p->f;  // else freed once the layer is joined
     out->shared = std::make_shared<const Lines>(std::move(out->lines));
     out->carry = carry_of(*p->f, out->shared);
-    carry_changed_ = !cached || !cached->lines || *cached->lines != *out->shared;
+    carry_changed_ = !cached || !cached->lines || *cached->lines != *out->shared ||
+                     !(cached->phase ? out->phase && *cached->phase == *out->phase : !out->phase);
     // The same lines make the same paths only if the layer above's carry, which the
     // grazing cut after joining leaves alone, is the one they were cut against (lines_now_
     // holds a new pointer whenever a layer's carry changes).
@@ -298,8 +308,12 @@ class CurvyRun {
   void run_pipeline() {
     // Serial state of the carry-over: the lines each layer leaves for the one below, as of this run.
     lines_now_.assign(n_, nullptr);
+    phase_now_.assign(n_, nullptr);
     for (size_t i : order_)
-      if (state_->layers[i]) lines_now_[i] = state_->layers[i]->carry ? state_->layers[i]->carry : state_->layers[i]->lines;
+      if (state_->layers[i]) {
+        lines_now_[i] = state_->layers[i]->carry ? state_->layers[i]->carry : state_->layers[i]->lines;
+        phase_now_[i] = state_->layers[i]->phase;
+      }
     made_.assign(n_, nullptr);
     fields_.assign(n_, nullptr);
     density_.assign(n_, nullptr);
@@ -335,8 +349,8 @@ class CurvyRun {
   const bool keep_;  // a cache will keep this run's state
   const size_t n_;
   const std::vector<size_t> order_;  // the support layers, bottom up
-  const Setup su_;
   const std::vector<float> qv_;
+  const Setup su_;
   const QualitySlabs qslabs_;
   std::vector<size_t> slab_of_;
   std::vector<uint8_t> want_debug_, touched_;
@@ -345,6 +359,7 @@ class CurvyRun {
   std::shared_ptr<CurvyCache::State> state_;
   // The pipeline's state: each entry is written once per layer, by one stage.
   std::vector<std::shared_ptr<const Lines>> lines_now_;
+  std::vector<std::shared_ptr<const PhaseField>> phase_now_;  // the same, the stripes placement's phase fields
   std::vector<std::shared_ptr<const LayerState>> made_;
   std::vector<std::shared_ptr<const LayerFields>> fields_;
   std::vector<std::shared_ptr<const std::vector<float>>> density_;

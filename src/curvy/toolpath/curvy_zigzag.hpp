@@ -35,6 +35,12 @@
 
 namespace curvy {
 
+/// How the curvy lines of a layer are made (Sec. 3.4.2). Stripes: the level sets of one
+/// phase field per layer, carried in C^i (toolpath/curvy/stripes.hpp; the default: lines
+/// run boundary to boundary and join as a zigzag's). Streamlines: the paper's evenly spaced
+/// streamlines, traced, the lines carried in C^i.
+enum class CurvyPlacement { Stripes, Streamlines };
+
 struct CurvyOptions {
   ZigzagOptions print;               ///< d_max, width, speeds, interface (shared with the zigzag)
   double d_min_ratio = 0.3;          ///< d_min = ratio · d_max (paper: 0.3)
@@ -46,6 +52,7 @@ struct CurvyOptions {
   double infill_angle_deg = 90;      ///< f where no object line is above (alternates by 90° per layer)
   FieldRepresentation representation = FieldRepresentation::DoubledAngle;
   JoinMethod join = JoinMethod::Global;
+  CurvyPlacement placement = CurvyPlacement::Stripes;
   bool gap_fill = true;
   /// No connector runs along a perimeter of the object layers this layer carries
   /// (ConnectInput::keep_clear): the perimeters then cross support at steep angles only.
@@ -57,7 +64,7 @@ struct CurvyOptions {
   double grazing_min_angle_deg = 30;
   /// A connector away from the object above joins two lines only when it is at most this
   /// many times as long as the shorter of them (ConnectOptions::carry_only_max_ratio). 0: always.
-  double connector_max_ratio_outside = 0.5;
+  double connector_max_ratio_outside = 0;
   std::vector<size_t> debug_layers;  ///< layers whose fields and lines are kept for pictures
   bool operator==(const CurvyOptions&) const = default;
 };

@@ -313,7 +313,8 @@ class Placer {
       // A gap wider than d_sep (with 10% slack: Jobard–Lefer lines drift a
       // little apart after seeding), and never wider than d_max, is filled;
       // plus a quarter cell for measuring on the grid of points.
-      half[i] = float(0.5 * std::min(1.1 * sp_.d_sep(g_.center(i)), opt_.d_max_mm) + 0.25 * g_.cell);
+      half[i] = float(0.5 * std::min(opt_.fill_gap_ratio * sp_.d_sep(g_.center(i)), opt_.fill_gap_max_ratio * opt_.d_max_mm) +
+                      0.25 * g_.cell);
       const float ex = std::min(dist_of(dist[i]), float(radius)) - half[i];
       if (ex > 0) heap.push({ex, i});
     }
@@ -470,7 +471,7 @@ class Placer {
       Streamline c = std::move(carried[k]);
       c.seed = SeedKind::Carried;
       const size_t old = c.pts.size();
-      elongate(c, base + int(k));
+      if (opt_.fixed_tag == 0 || c.tag != opt_.fixed_tag) elongate(c, base + int(k));
       const int id = int(lines_.size());
       for (size_t j = 0; j < c.pts.size(); ++j)
         if (j < c.front_new || j >= c.front_new + old) index_.add(c.pts[j], id, tangent_at(c.pts, j));
@@ -479,7 +480,7 @@ class Placer {
       st_.stops[int(c.stop_back)]++;
       st_.carried++;
       lines_.push_back(std::move(c));
-      queue_.push_back(size_t(id));
+      if (opt_.seed_beside_carried) queue_.push_back(size_t(id));
     }
     drain();
     for (const Vec2d& s : boundary_seeds) {
@@ -490,7 +491,7 @@ class Placer {
     // Only where the distance raster says no line is within d_sep (or beyond
     // its reach) can a grid seed be valid: the exact test runs there only.
     update_dist();
-    for (int y = step / 2; y < g_.ny; y += step)
+    for (int y = step / 2; opt_.grid_seeds && y < g_.ny; y += step)
       for (int x = step / 2; x < g_.nx; x += step) {
         const size_t c = g_.index(x, y);
         if (!dom_[c]) continue;
@@ -502,7 +503,7 @@ class Placer {
         }
       }
     if (opt_.gap_fill) gap_fill();
-    heal_tracks();
+    if (opt_.heal_tracks) heal_tracks();
     st_.lines = lines_.size();
     return std::move(lines_);
   }

@@ -46,6 +46,7 @@ struct Streamline {
   size_t carried_points = 0; ///< for a carried line: its points [front_new, front_new + carried) came from above
   size_t front_new = 0;      ///< points prepended at the front by elongation
   int order = 0;             ///< creation order
+  uint8_t tag = 0;           ///< the caller's mark on a carried line, kept (new lines: 0)
   double length_mm() const;
 };
 
@@ -65,6 +66,18 @@ struct StreamlineOptions {
   double min_fill_length_mm = 1.0;  ///< in StreamlineInput::short_fill_cells only
   double max_length_mm = 2000.0;
   bool gap_fill = true;
+  /// Carried lines seed new lines d_sep beside them (Jobard–Lefer); the stripes placement
+  /// turns this off: its level sets are already spaced, and only their gaps want lines.
+  bool seed_beside_carried = true;
+  bool grid_seeds = true;
+  /// Lines that stopped head-on at another line are joined to it (heal_tracks). The
+  /// stripes placement turns it off: it keeps track of which points are its level sets.
+  bool heal_tracks = true;
+  /// Carried lines with this tag (non-zero) are kept as they are, not elongated (the
+  /// stripes placement's level sets: the layer below makes them again from its phase).
+  uint8_t fixed_tag = 0;
+  /// Gap filling seeds into gaps wider than min(fill_gap_ratio·d_sep, fill_gap_max_ratio·d_max).
+  double fill_gap_ratio = 1.1, fill_gap_max_ratio = 1.0;  ///< seeds on a regular grid over S^i (the paper's, so no component is skipped)
   /// Laplacian smoothing at the junction of a carried line and its elongation:
   /// this many new points next to the junction, a few passes.
   int junction_smooth_points = 4;

@@ -14,6 +14,7 @@ struct CurvyCache::State {
   std::vector<size_t> order;         // the support layers, bottom up
   size_t vertices = 0, faces = 0;
   std::vector<size_t> debug_layers;
+  double phase_h = 0;                // the stripes placement's lattice
   std::vector<std::shared_ptr<const curvy_phase::LayerState>> layers;   // per layer index
   std::vector<std::shared_ptr<const curvy_phase::LayerFields>> fields;  // per layer index
   std::vector<std::shared_ptr<const std::vector<float>>> density;       // D^i per layer index, for the fields' grid

@@ -180,6 +180,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   state->lines = r.shared;
   state->carry = r.carry;
   state->above = r.above;
+  if (keep_lines) state->phase = r.phase;
   if (!p.inner.empty()) detail::measure_gaps(p.g, p.in_e, p.e_area, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
   const Lines* joined = r.shared.get();
   Lines outside_interface;

@@ -1,8 +1,11 @@
 // Phase 1 of the curvy pattern (layer_state.hpp): the Q-independent fields of a support
 // layer, and the setup every phase reads.
+#include <algorithm>
+
 #include "curvy/core/vec.hpp"
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/curvy/stripes.hpp"
 #include "curvy/toolpath/detail/layer_parts.hpp"
 
 namespace curvy::curvy_phase {
@@ -46,12 +49,13 @@ Lines object_perimeters(const LayerToolpaths& layer) {
   return out;
 }
 
-Setup make_setup(const SupportResult& support, const CurvyOptions& opt) {
-  Setup su{support, opt, 0, 0, 0, 0, 0, {}, {}, {}, {}};
+Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double max_q) {
+  Setup su{support, opt, 0, 0, 0, 0, 0, 0, {}, {}, {}, {}};
   su.w = opt.print.width_mm;
   su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
   su.d_min = curvy_d_min(opt);
+  su.phase_h = phase_lattice_mm(su.d_min + (1 - std::clamp(max_q, 0.0, 1.0)) * (su.d_max - su.d_min));
   su.gap = support.top_gap_layers;
   su.fopt.transition_width_mm = opt.transition_width_mm;
   su.fopt.representation = opt.representation;

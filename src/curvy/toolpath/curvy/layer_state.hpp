@@ -18,6 +18,7 @@
 namespace curvy::curvy_phase {
 
 using Lines = std::vector<std::vector<Vec2d>>;
+struct PhaseField;  // stripes.hpp
 
 // Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
 // shortest piece under the object kept after trimming: longer than a bead is
@@ -70,6 +71,7 @@ struct LayerState {
   std::shared_ptr<const Lines> carry;  // what the layer below carries: those lines and the thin parts' centrelines
   std::shared_ptr<const Lines> above;  // the carry of layer i+1 the paths were cut against (join_layer's grazing cut)
   std::shared_ptr<const std::vector<PathGroup>> groups;
+  std::shared_ptr<const PhaseField> phase;  // what the layer below carries (stripes placement)
   CurvyLayerReport rep;
   std::shared_ptr<const CurvyLayerDebug> debug;
 };
@@ -85,6 +87,7 @@ struct Placed {
   // below then holds up a little more than this one prints, never less.)
   std::shared_ptr<const Lines> carry;
   std::shared_ptr<const Lines> above;  // the carry of S^{i+1} (what the grazing cut must leave resting on this layer)
+  std::shared_ptr<const PhaseField> phase;  // the layer's phase field (stripes placement)
   std::vector<Streamline> streamlines; // before trimming (debug)
   CurvyLayerReport rep;
   bool join = false;                   // false: keep the cached paths
@@ -96,6 +99,8 @@ struct Setup {
   const SupportResult& support;
   const CurvyOptions& opt;
   double w = 0, d_max = 0, d_min = 0;
+  /// The stripes placement's lattice (phase_lattice_mm of the smallest d_sep the run's Q asks for).
+  double phase_h = 0;
   /// Centreline distance at which a support bead touches a perimeter bead (and a little
   /// more): the grazing cut's and the keep-clear test's contact radius.
   double contact_r = 0;
@@ -107,7 +112,8 @@ struct Setup {
   size_t t_layer(size_t i) const { return i + 1 + size_t(gap); }
 };
 
-Setup make_setup(const SupportResult& support, const CurvyOptions& opt);
+/// `max_q`: the largest Q of the run (what the smallest d_sep, and so the lattice, follows).
+Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double max_q = 1.0);
 
 /// Phase 1: the Q-independent fields of support layer i; f from `fill_lines`, the object's
 /// lines on the layer it carries.
@@ -116,7 +122,10 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
 /// Phase 2: the streamlines of one layer. `carry` holds the lines of S^{i+1} (null when
 /// layer i+1 has no support); they are carried into C^i, elongated, then new lines and
 /// gap filling follow; all trimmed to S^i into out.lines.
-void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out);
+/// Stripes placement: `above_phase` is the phase field of S^{i+1} (null: none), and the
+/// lines are the level set of this layer's (stripes.hpp) instead.
+void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const PhaseField* above_phase, bool want_debug,
+                 Placed& out);
 
 /// Phase 3: the lines minus the interface, joined, one group per island in
 /// nearest-neighbour order, interface and thin parts appended. The state keeps the lines

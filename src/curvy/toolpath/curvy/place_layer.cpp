@@ -1,9 +1,11 @@
 // Phase 2 of the curvy pattern (layer_state.hpp): one layer's streamlines (Sec. 3.4.2),
 // carried from the layer above, elongated, new ones, gap filling; trimmed to S^i.
 #include <algorithm>
+#include <iterator>
 
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/curvy/stripes.hpp"
 
 namespace curvy::curvy_phase {
 
@@ -84,21 +86,80 @@ void fill_bare_islands(const Setup& su, const LayerFields& p, Lines& trimmed, Cu
   }
 }
 
+// The stripes placement's lines: the level set of the layer's phase field, carried into
+// the streamline placer with the lines the layer above placed as streamlines (in C^i);
+// the placer keeps the level sets as they are, elongates the carried lines along B^i and
+// seeds new lines where they leave gaps (where
+// psi is near zero: the field turns faster than lines d_sep apart can follow, as at a
+// perimeter parallel to the lines inside). Those new lines are carried down as lines.
+constexpr uint8_t kLevelSetTag = 1;
+std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const PhaseField* above_phase, Placed& out,
+                                     StreamlineStats& st) {
+  const LayerFields& p = *pr.f;
+  std::shared_ptr<PhaseField> ph = solve_phase(su, pr, above_phase, su.phase_h);
+  StreamlineInput in;
+  for (auto& l : phase_lines(*ph)) {
+    Streamline s;
+    s.pts = std::move(l);
+    s.tag = kLevelSetTag;
+    in.carried.push_back(std::move(s));
+  }
+  const Lines no_extras;
+  auto carried = carried_lines(p, above_phase ? &above_phase->extras : &no_extras);
+  std::move(carried.begin(), carried.end(), std::back_inserter(in.carried));
+  in.short_fill_cells = &p.in_e;
+  SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
+  StreamlineOptions so = su.sopt;
+  so.seed_beside_carried = false;
+  so.grid_seeds = false;
+  so.heal_tracks = false;
+  so.fixed_tag = kLevelSetTag;
+  so.fill_test_ratio = so.d_test_ratio;
+  // Gaps are filled only where wider than 1.2·d_sep (and 1.2·d_max): the level sets are
+  // spaced a little under d_sep (kStripeDensity), and filling every gap a hair over d_sep
+  // put a line between most pairs of them (measured: +40-70% material on the shared
+  // models at Q = 0, against +2-30% at 1.2).
+  so.fill_gap_ratio = so.fill_gap_max_ratio = 1.2;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
+  // What the layer below carries as lines: the new lines (the level sets it makes again
+  // from the phase it carries; they are not elongated, so nothing of them is lost).
+  Lines extras;
+  for (const auto& s : sl)
+    if (s.tag != kLevelSetTag) extras.push_back(s.pts);
+  ph->extras = to_lines(geo::intersection_polylines(to_paths(extras), p.inner));
+  // The one-line paths of the parts too thin for a line are carried too (as CurvyRun's
+  // carry_of carries them with the streamlines).
+  for (const auto& isl : p.thin_of)
+    for (const ExtrusionPath& e : isl) {
+      std::vector<Vec2d> v;
+      for (const geo::Point& q : e.points) v.push_back(geo::to_vec(q));
+      if (v.size() >= 2) ph->extras.push_back(std::move(v));
+    }
+  out.phase = std::move(ph);
+  return sl;
+}
+
 }  // namespace
 
-void place_layer(const Setup& su, const Prep& pr, const Lines* carry, bool want_debug, Placed& out) {
+void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const PhaseField* above_phase, bool want_debug,
+                 Placed& out) {
   const LayerFields& p = *pr.f;
   out.rep.index = p.i;
   if (p.inner.empty()) return;
-  SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
   StreamlineStats st;
-  // Under the object, short gap-filling lines are kept (unless they run along the rim):
-  // where a thin band of the object overhangs the support's rim, they carry its perimeter.
-  StreamlineInput in;
-  in.carried = carried_lines(p, carry);
-  in.boundary_seeds = p.seeds;
-  in.short_fill_cells = &p.in_e;
-  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), su.sopt, &st);
+  std::vector<Streamline> sl;
+  if (su.opt.placement == CurvyPlacement::Stripes) {
+    sl = stripe_lines(su, pr, above_phase, out, st);
+  } else {
+    SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
+    // Under the object, short gap-filling lines are kept (unless they run along the rim):
+    // where a thin band of the object overhangs the support's rim, they carry its perimeter.
+    StreamlineInput in;
+    in.carried = carried_lines(p, carry);
+    in.boundary_seeds = p.seeds;
+    in.short_fill_cells = &p.in_e;
+    sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), su.sopt, &st);
+  }
   Lines trimmed = trimmed_lines(su, p, sl, out.rep);
   if (su.opt.grazing_min_angle_deg > 0 && !pr.perimeters.empty()) {
     out.rep.grazing_cut = detail::cut_grazing(pr.perimeters, carry, su.gopt, trimmed);

@@ -1,0 +1,374 @@
+// Phase 2, stripes placement (stripes.hpp): the phase field of a layer and its level set.
+#include "curvy/toolpath/curvy/stripes.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace curvy::curvy_phase {
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+// Inverse power iterations for an island with no carried node (its smallest eigenvector).
+constexpr int kInverseIterations = 6;
+// Below this share of the node's |psi| (relative to its island), the phase is noise (a zero
+// of psi: where lines are born or end); no line is drawn through such a cell.
+constexpr float kMinAmplitude = 0.02f;
+// The level sets are made this much denser than d_sep asks: where the field turns, the
+// least-squares phase stretches a little (its gradient falls short of 2π/d_sep), and a
+// gap over d_max would want a gap-filling line (place_layer). 1.06: measured on the shared
+// models at Q = 0 against 1.0 and 1.1 (material 1.02-1.30x the zigzag's, 1.21-1.72 at 1.0
+// with the gaps filled, 1.08-1.43 at 1.1).
+constexpr double kStripeDensity = 1.06;
+// Shift of the connection Laplacian: makes it definite on islands with no carried node.
+constexpr double kShift = 1e-6;
+
+Vec2d across(float ang) { return {std::cos(double(ang)), std::sin(double(ang))}; }
+
+float wrap_half_turn(double a) {
+  a = std::fmod(a, std::numbers::pi);
+  if (a < 0) a += std::numbers::pi;
+  return float(a >= std::numbers::pi ? 0.0 : a);
+}
+
+// The 2x2 map from node a's value to node b's expected one along the edge a -> b
+// (b - a = step): rotation by the phase gained, then a conjugation where b's sheet is the
+// opposite of a's.
+struct EdgeMap {
+  double c = 1, s = 0;
+  bool flip = false;
+  // M·(x, y)
+  Vec2d apply(double x, double y) const {
+    const double rx = c * x - s * y, ry = s * x + c * y;
+    return flip ? Vec2d{rx, -ry} : Vec2d{rx, ry};
+  }
+  // Mᵀ·(x, y)
+  Vec2d apply_t(double x, double y) const {
+    if (flip) y = -y;
+    return {c * x + s * y, -s * x + c * y};
+  }
+};
+
+EdgeMap edge_map(float ang_a, float ang_b, double freq_a, double freq_b, const Vec2d& step) {
+  const Vec2d ua = across(ang_a), ub0 = across(ang_b);
+  EdgeMap m;
+  m.flip = dot(ua, ub0) < 0;
+  Vec2d u = ua + (m.flip ? ub0 * -1.0 : ub0);
+  const double n = norm(u);
+  u = n > 1e-12 ? u * (1.0 / n) : ua;
+  const double w = kTwoPi * 0.5 * (freq_a + freq_b) * dot(u, step);
+  m.c = std::cos(w);
+  m.s = std::sin(w);
+  return m;
+}
+
+struct Lattice {
+  PhaseField ph;
+  std::vector<uint8_t> fixed;  // keeps the value of the layer above
+  std::vector<float> freq;     // 1 / d_sep
+};
+
+Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, double h) {
+  const LayerFields& f = *pr.f;
+  Lattice L;
+  PhaseField& ph = L.ph;
+  ph.h = h;
+  const geo::ExPolygons dom = geo::offset_ex(f.inner, 1.01 * h);
+  const geo::BBox2 bb = geo::bbox(dom);
+  ph.ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - 1;
+  ph.iy0 = int(std::floor(geo::unscaled(bb.min_y) / h)) - 1;
+  ph.nx = int(std::ceil(geo::unscaled(bb.max_x) / h)) + 2 - ph.ix0;
+  ph.ny = int(std::ceil(geo::unscaled(bb.max_y) / h)) + 2 - ph.iy0;
+  geo::RasterGrid g;  // cell centres on the nodes
+  g.cell = h;
+  g.x0 = (ph.ix0 - 0.5) * h;
+  g.y0 = (ph.iy0 - 0.5) * h;
+  g.nx = ph.nx;
+  g.ny = ph.ny;
+  ph.set = geo::rasterize(g, dom);
+  const std::vector<uint8_t> in_e = geo::rasterize(g, su.support.layers[f.i].E);
+  ph.psi.assign(ph.size(), {0.0f, 0.0f});
+  ph.amp.assign(ph.size(), 0.0f);
+  ph.ang.assign(ph.size(), 0.0f);
+  L.fixed.assign(ph.size(), 0);
+  L.freq.assign(ph.size(), 0.0f);
+  const SpacingField sp{&f.g, pr.D.get(), su.d_min, su.d_max};
+  for (int y = 0; y < ph.ny; ++y)
+    for (int x = 0; x < ph.nx; ++x) {
+      const size_t k = ph.index(x, y);
+      if (!ph.set[k]) continue;
+      const Vec2d q = ph.at(x, y);
+      L.freq[k] = float(kStripeDensity / sp.d_sep(q));
+      if (above && !in_e[k]) {
+        const int ax = ph.ix0 + x - above->ix0, ay = ph.iy0 + y - above->iy0;
+        if (ax >= 0 && ay >= 0 && ax < above->nx && ay < above->ny && above->set[above->index(ax, ay)]) {
+          const size_t a = above->index(ax, ay);
+          L.fixed[k] = 1;
+          ph.psi[k] = above->psi[a];
+          ph.amp[k] = above->amp[a];
+          ph.ang[k] = above->ang[a];
+          continue;
+        }
+      }
+      const Vec2d d = f.B.direction(q);
+      ph.ang[k] = wrap_half_turn(std::atan2(d.y, d.x) + 0.5 * std::numbers::pi);
+    }
+  return L;
+}
+
+// The free nodes solved: min Σ_edges |psi_b - M_ab psi_a|² with the fixed nodes as boundary
+// values; islands of free nodes that touch no fixed node take the smallest eigenvector.
+void solve_free(Lattice& L, PhaseStats& st) {
+  PhaseField& ph = L.ph;
+  std::vector<int> var(ph.size(), -1);
+  int n = 0;
+  for (size_t k = 0; k < ph.size(); ++k)
+    if (ph.set[k] && !L.fixed[k]) var[k] = n++;
+  st.free = size_t(n);
+  if (n == 0) return;
+  // Islands of free nodes (4-neighbours), and whether each touches a fixed node.
+  std::vector<int> comp(size_t(n), -1);
+  std::vector<uint8_t> anchored;
+  {
+    std::vector<size_t> stack;
+    for (size_t k0 = 0; k0 < ph.size(); ++k0) {
+      if (var[k0] < 0 || comp[size_t(var[k0])] >= 0) continue;
+      const int c = int(anchored.size());
+      anchored.push_back(0);
+      comp[size_t(var[k0])] = c;
+      stack.push_back(k0);
+      while (!stack.empty()) {
+        const size_t k = stack.back();
+        stack.pop_back();
+        const int x = int(k % size_t(ph.nx)), y = int(k / size_t(ph.nx));
+        const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+        for (const auto& q : nb) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
+          const size_t m = ph.index(q[0], q[1]);
+          if (!ph.set[m]) continue;
+          if (L.fixed[m]) { anchored[size_t(c)] = 1; continue; }
+          if (comp[size_t(var[m])] < 0) { comp[size_t(var[m])] = c; stack.push_back(m); }
+        }
+      }
+    }
+  }
+  st.free_components = anchored.size();
+  std::vector<Eigen::Triplet<double>> T;
+  T.reserve(size_t(n) * 20);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
+  auto block = [&](int r, int c, double m00, double m01, double m10, double m11) {
+    T.emplace_back(2 * r, 2 * c, m00); T.emplace_back(2 * r, 2 * c + 1, m01);
+    T.emplace_back(2 * r + 1, 2 * c, m10); T.emplace_back(2 * r + 1, 2 * c + 1, m11);
+  };
+  for (int i = 0; i < n; ++i) block(i, i, kShift, 0, 0, kShift);
+  for (int y = 0; y < ph.ny; ++y)
+    for (int x = 0; x < ph.nx; ++x) {
+      const size_t a = ph.index(x, y);
+      if (!ph.set[a]) continue;
+      for (int dir = 0; dir < 2; ++dir) {
+        const int bx = x + (dir == 0), by = y + (dir == 1);
+        if (bx >= ph.nx || by >= ph.ny) continue;
+        const size_t bn = ph.index(bx, by);
+        if (!ph.set[bn] || (var[a] < 0 && var[bn] < 0)) continue;
+        const Vec2d step{dir == 0 ? ph.h : 0.0, dir == 1 ? ph.h : 0.0};
+        const EdgeMap M = edge_map(ph.ang[a], ph.ang[bn], L.freq[a], L.freq[bn], step);
+        // M as a matrix: columns are M·e_x and M·e_y.
+        const Vec2d m0 = M.apply(1, 0), m1 = M.apply(0, 1);
+        const int va = var[a], vb = var[bn];
+        if (va >= 0) block(va, va, 1, 0, 0, 1);
+        if (vb >= 0) block(vb, vb, 1, 0, 0, 1);
+        if (va >= 0 && vb >= 0) {
+          block(vb, va, -m0.x, -m1.x, -m0.y, -m1.y);  // -M
+          block(va, vb, -m0.x, -m0.y, -m1.x, -m1.y);  // -Mᵀ
+        } else if (va >= 0) {  // b fixed: gradient term Mᵀ psi_b
+          const Vec2d r = M.apply_t(ph.psi[bn].real(), ph.psi[bn].imag());
+          b[2 * va] += r.x; b[2 * va + 1] += r.y;
+        } else {  // a fixed: M psi_a
+          const Vec2d r = M.apply(ph.psi[a].real(), ph.psi[a].imag());
+          b[2 * vb] += r.x; b[2 * vb + 1] += r.y;
+        }
+      }
+    }
+  Eigen::SparseMatrix<double> A(2 * n, 2 * n);
+  A.setFromTriplets(T.begin(), T.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return;  // left unset below: no lines there
+  const bool any_free_island = std::any_of(anchored.begin(), anchored.end(), [](uint8_t v) { return !v; });
+  Eigen::VectorXd rhs = b, sol;
+  if (any_free_island) {
+    // The start of the inverse iterations: the phase integrated along a breadth-first tree
+    // of each island (exact where the field allows lines d_sep apart). A random start
+    // converges slowly where an island is two halves joined by a narrow neck (two nearly
+    // equal eigenvalues), and leaves a seam of mismatched phase between them.
+    std::vector<uint8_t> seen(size_t(n), 0);
+    std::vector<size_t> queue;
+    for (size_t k0 = 0; k0 < ph.size(); ++k0) {
+      if (var[k0] < 0 || anchored[size_t(comp[size_t(var[k0])])] || seen[size_t(var[k0])]) continue;
+      seen[size_t(var[k0])] = 1;
+      rhs[2 * var[k0]] = 1;
+      rhs[2 * var[k0] + 1] = 0;
+      queue.assign(1, k0);
+      for (size_t qi = 0; qi < queue.size(); ++qi) {
+        const size_t a = queue[qi];
+        const int x = int(a % size_t(ph.nx)), y = int(a / size_t(ph.nx));
+        const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+        for (const auto& q : nb) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
+          const size_t m = ph.index(q[0], q[1]);
+          if (var[m] < 0 || seen[size_t(var[m])]) continue;
+          seen[size_t(var[m])] = 1;
+          const Vec2d step = ph.at(q[0], q[1]) - ph.at(x, y);
+          const EdgeMap M = edge_map(ph.ang[a], ph.ang[m], L.freq[a], L.freq[m], step);
+          const Vec2d v = M.apply(rhs[2 * var[a]], rhs[2 * var[a] + 1]);
+          rhs[2 * var[m]] = v.x;
+          rhs[2 * var[m] + 1] = v.y;
+          queue.push_back(m);
+        }
+      }
+    }
+  }
+  std::vector<double> rms(anchored.size(), 1.0);
+  for (int it = 0; it < (any_free_island ? kInverseIterations : 1); ++it) {
+    sol = ldlt.solve(rhs);
+    if (!any_free_island) break;
+    std::fill(rms.begin(), rms.end(), 0.0);
+    std::vector<size_t> cnt(anchored.size(), 0);
+    for (int i = 0; i < n; ++i) {
+      const size_t c = size_t(comp[size_t(i)]);
+      rms[c] += sol[2 * i] * sol[2 * i] + sol[2 * i + 1] * sol[2 * i + 1];
+      cnt[c]++;
+    }
+    for (size_t c = 0; c < rms.size(); ++c) rms[c] = anchored[c] ? 1.0 : std::sqrt(rms[c] / double(std::max<size_t>(1, cnt[c])));
+    for (int i = 0; i < n; ++i)
+      if (!anchored[size_t(comp[size_t(i)])]) {
+        const double s = rms[size_t(comp[size_t(i)])] > 0 ? 1.0 / rms[size_t(comp[size_t(i)])] : 0.0;
+        rhs[2 * i] = sol[2 * i] * s;
+        rhs[2 * i + 1] = sol[2 * i + 1] * s;
+      }
+  }
+  for (size_t k = 0; k < ph.size(); ++k) {
+    if (var[k] < 0) continue;
+    const int i = var[k];
+    const double s = rms[size_t(comp[size_t(i)])] > 0 ? 1.0 / rms[size_t(comp[size_t(i)])] : 0.0;
+    const double re = sol[2 * i] * s, im = sol[2 * i + 1] * s, a = std::hypot(re, im);
+    ph.amp[k] = float(std::min(a, 1.0));
+    ph.psi[k] = a > 1e-12 ? std::complex<float>(float(re / a), float(im / a)) : std::complex<float>(0.0f, 0.0f);
+  }
+}
+
+}  // namespace
+
+double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 5.0, 0.1, 0.4); }
+
+std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h,
+                                              PhaseStats* stats) {
+  Lattice L = make_lattice(su, pr, above, h);
+  PhaseStats st;
+  for (size_t k = 0; k < L.ph.size(); ++k) {
+    st.nodes += L.ph.set[k];
+    st.fixed += L.fixed[k];
+  }
+  solve_free(L, st);
+  if (stats) *stats = st;
+  return std::make_shared<PhaseField>(std::move(L.ph));
+}
+
+namespace {
+
+// Where the phase crosses 0 (mod 2π) along the lattice edge a -> b, as t in [0, 1), or -1.
+double edge_crossing(const PhaseField& ph, size_t a, size_t b) {
+  if (!ph.set[a] || !ph.set[b] || ph.amp[a] < kMinAmplitude || ph.amp[b] < kMinAmplitude) return -1;
+  std::complex<float> zb = ph.psi[b];
+  if (dot(across(ph.ang[a]), across(ph.ang[b])) < 0) zb = std::conj(zb);
+  double ta = std::arg(std::complex<double>(ph.psi[a]));
+  if (ta == 0) ta = 1e-9;
+  const double dt = std::arg(std::complex<double>(zb) * std::conj(std::complex<double>(ph.psi[a])));
+  if (dt == 0) return -1;
+  for (int k = -1; k <= 1; ++k) {
+    const double t = (kTwoPi * k - ta) / dt;
+    if (t >= 0 && t < 1) return t;
+  }
+  return -1;
+}
+
+}  // namespace
+
+Lines phase_lines(const PhaseField& ph) {
+  // Edge ids: 2·node for the edge to the right, 2·node + 1 for the edge up.
+  const size_t ne = 2 * ph.size();
+  std::vector<float> t(ne, -1.0f);
+  for (int y = 0; y < ph.ny; ++y)
+    for (int x = 0; x < ph.nx; ++x) {
+      const size_t a = ph.index(x, y);
+      if (x + 1 < ph.nx) t[2 * a] = float(edge_crossing(ph, a, ph.index(x + 1, y)));
+      if (y + 1 < ph.ny) t[2 * a + 1] = float(edge_crossing(ph, a, ph.index(x, y + 1)));
+    }
+  auto point = [&](size_t e) {
+    const size_t a = e / 2;
+    const int x = int(a % size_t(ph.nx)), y = int(a / size_t(ph.nx));
+    const Vec2d p = ph.at(x, y), q = (e % 2 == 0) ? ph.at(x + 1, y) : ph.at(x, y + 1);
+    return p + (q - p) * double(t[e]);
+  };
+  // Per cell, its crossings joined in pairs: segments between edge ids.
+  std::vector<std::array<int64_t, 2>> link(ne, {-1, -1});
+  auto add_link = [&](size_t e, size_t f) {
+    auto& le = link[e];
+    (le[0] < 0 ? le[0] : le[1]) = int64_t(f);
+    auto& lf = link[f];
+    (lf[0] < 0 ? lf[0] : lf[1]) = int64_t(e);
+  };
+  for (int y = 0; y + 1 < ph.ny; ++y)
+    for (int x = 0; x + 1 < ph.nx; ++x) {
+      const size_t c0 = ph.index(x, y);
+      // Counter-clockwise: bottom, right, top, left.
+      const size_t es[4] = {2 * c0, 2 * ph.index(x + 1, y) + 1, 2 * ph.index(x, y + 1), 2 * c0 + 1};
+      size_t hit[4];
+      int nh = 0;
+      for (size_t e : es)
+        if (t[e] >= 0) hit[nh++] = e;
+      if (nh == 2) {
+        add_link(hit[0], hit[1]);
+      } else if (nh == 4) {  // a saddle: the pairing with the shorter segments
+        const double d01 = norm(point(hit[0]) - point(hit[1])) + norm(point(hit[2]) - point(hit[3]));
+        const double d12 = norm(point(hit[1]) - point(hit[2])) + norm(point(hit[3]) - point(hit[0]));
+        if (d01 <= d12) { add_link(hit[0], hit[1]); add_link(hit[2], hit[3]); }
+        else { add_link(hit[1], hit[2]); add_link(hit[3], hit[0]); }
+      }
+    }
+  // Chains: open ones from their ends first, then the loops.
+  Lines out;
+  std::vector<uint8_t> used(ne, 0);
+  auto walk = [&](size_t e0) {
+    std::vector<Vec2d> l{point(e0)};
+    used[e0] = 1;
+    int64_t prev = -1, cur = int64_t(e0);
+    for (;;) {
+      const auto& lk = link[size_t(cur)];
+      int64_t nxt = lk[0] != prev ? lk[0] : lk[1];
+      if (lk[0] == lk[1]) nxt = prev == lk[0] ? -1 : lk[0];
+      if (nxt < 0) break;
+      if (used[size_t(nxt)]) {
+        if (size_t(nxt) == e0) l.push_back(l.front());
+        break;
+      }
+      used[size_t(nxt)] = 1;
+      l.push_back(point(size_t(nxt)));
+      prev = cur;
+      cur = nxt;
+    }
+    if (l.size() >= 2) out.push_back(std::move(l));
+  };
+  for (size_t e = 0; e < ne; ++e)
+    if (t[e] >= 0 && !used[e] && (link[e][0] < 0) != (link[e][1] < 0)) walk(e);
+  for (size_t e = 0; e < ne; ++e)
+    if (t[e] >= 0 && !used[e] && link[e][0] >= 0) walk(e);
+  return out;
+}
+
+}  // namespace curvy::curvy_phase
