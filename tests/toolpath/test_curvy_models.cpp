@@ -323,8 +323,9 @@ TEST(CurvyConnectorRatio, ZeroJoinsMoreLinesWithMoreMaterial) {
 // long paths, read back from the G-code as `curvy analyze` reads it: paths per support
 // layer within 2.5x the baseline zigzag's at the same d_max and Q = 0 (the streamlines
 // placement joined as it was, support.connector_ratio_outside = 0.5: 2-26x on the shared
-// models), and at most 5% of the support's length in paths shorter than 3 mm. (A guard,
-// not yet the 1.5x and 2%.)
+// models), and at most 3% of the support's length in paths shorter than 3 mm. (A guard,
+// not yet the 1.5x and 2%.) At the settings: the model at its own scale,
+// 0.2 mm layers, d_max 2, no interface.
 class CurvyFragmentation : public ::testing::TestWithParam<curvy::test::ModelCase> {};
 
 TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
@@ -332,6 +333,11 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
   const auto dir = curvy::test::temp_dir("curvy-frag");
   auto figures = [&](SupportMode mode, const std::string& placement) {
     Settings s = curvy_settings(mc);
+    s.model.scale = mc.scale;
+    s.print.layer_height = 0.2;
+    s.print.first_layer_height = 0.2;
+    s.support.d_max = 2.0;
+    s.support.interface_layers = 0;
     s.support.mode = mode;
     s.support.placement = placement;
     run_slice_job(mc.path(), s, dir / "out.gcode");
@@ -345,7 +351,7 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
   RecordProperty("paths_per_layer_zigzag", std::to_string(zigzag.paths_per_layer));
   EXPECT_LE(stripes.paths_per_layer, 2.5 * zigzag.paths_per_layer)
       << "stripes " << stripes.paths_per_layer << " paths per layer, zigzag " << zigzag.paths_per_layer;
-  EXPECT_LE(stripes.short_length_fraction, 0.05);
+  EXPECT_LE(stripes.short_length_fraction, 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,

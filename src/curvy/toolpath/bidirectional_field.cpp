@@ -233,7 +233,7 @@ BidirectionalField::BidirectionalField(const geo::RasterGrid& g, const geo::ExPo
       } else if (!c_field[0].empty()) {
         a = geo::sample_bilinear(cg, c_field[0], c);
         b = geo::sample_bilinear(cg, c_field[1], c);
-        const int ss = sb.nearest(c, dist);
+        const int ss = opt.s_normal_band ? sb.nearest(c, dist) : -1;
         if (ss >= 0) lerp_vec(a, b, s_vec[size_t(ss)], std::clamp(dist / tw_s, 0.0, 1.0));
       }
       a_[i] = float(a);
@@ -262,7 +262,7 @@ BidirectionalField::BidirectionalField(const geo::RasterGrid& g, const geo::ExPo
       const double ca = geo::sample_bilinear(cg, c_field[0], c), cb = geo::sample_bilinear(cg, c_field[1], c);
       a = ca;
       if (rep_ == FieldRepresentation::DoubledAngle) b = cb;
-      const int ss = sb.nearest(c, dist);
+      const int ss = opt.s_normal_band ? sb.nearest(c, dist) : -1;
       if (ss >= 0) lerp_dir(a, b, theta(normal_of(s_segs[size_t(ss)])), std::clamp(dist / tw_s, 0.0, 1.0));
     }
     a_[i] = float(a);

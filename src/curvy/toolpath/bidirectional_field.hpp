@@ -29,6 +29,11 @@ enum class FieldRepresentation { Paper, DoubledAngle };
 struct FieldOptions {
   double transition_width_mm = 3.0;  ///< the band between ∂E^i and O^i (support.transition_width)
   FieldRepresentation representation = FieldRepresentation::DoubledAngle;
+  /// In C^i, a narrow band along ∂S^i where the lines turn to its normals (so streamlines
+  /// traced along the rim leave it). The stripes placement turns it off: its lines reach the
+  /// rim at any angle and are joined along it, and a band that turns the field faster than
+  /// lines d_sep apart can follow is where the level set breaks up.
+  bool s_normal_band = true;
   bool operator==(const FieldOptions&) const = default;
 };
 

@@ -59,6 +59,7 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double m
   su.gap = support.top_gap_layers;
   su.fopt.transition_width_mm = opt.transition_width_mm;
   su.fopt.representation = opt.representation;
+  su.fopt.s_normal_band = opt.placement == CurvyPlacement::Streamlines;
   su.sopt = curvy_streamline_options(opt);
   su.copt = curvy_connect_options(opt);
   su.copt.keep_clear_radius_mm = su.contact_r;

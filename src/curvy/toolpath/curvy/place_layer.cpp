@@ -126,7 +126,17 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   Lines extras;
   for (const auto& s : sl)
     if (s.tag != kLevelSetTag) extras.push_back(s.pts);
-  ph->extras = to_lines(geo::intersection_polylines(to_paths(extras), p.inner));
+  // Pieces shorter than a carried piece may be are not carried (the trim to S^i cuts a line
+  // that weaves along the rim into crumbs, and each crumb, elongated, was cut again: on the
+  // armadillo their number doubled layer by layer). And however the lines come out, the
+  // carried ones can never be longer than lines d_min apart filling S^i twice over.
+  double budget = 2 * geo::area_mm2(p.inner) / std::max(su.d_min, 1e-3), carried_mm = 0;
+  for (auto& l : to_lines(geo::intersection_polylines(to_paths(extras), p.inner))) {
+    const double len = polyline_length(l);
+    if (len < kMinCarriedMm || carried_mm + len > budget) continue;
+    carried_mm += len;
+    ph->extras.push_back(std::move(l));
+  }
   // The one-line paths of the parts too thin for a line are carried too (as CurvyRun's
   // carry_of carries them with the streamlines).
   for (const auto& isl : p.thin_of)
