@@ -19,7 +19,11 @@ namespace {
 // kSmoothClearRatio contact radii of a perimeter of the object layers this one carries (the
 // crossings stay as placed).
 constexpr double kSmoothStepMm = 0.2;
-constexpr int kSmoothPasses = 4;
+// 16 passes (a reach of about 0.8 mm): measured on the 17 shared models with the stripes
+// placement against 4, 12 and 30, the support's print time 3-9% below 4 passes' (the printer
+// slows less for the lattice-scale wiggles of the level sets), crossings unchanged; 30 gains
+// 1-2% more and starts to pull lines off the perimeters (mushroom 4.8 -> 5.2% unsupported).
+constexpr int kSmoothPasses = 16;
 constexpr double kSmoothClearRatio = 2.0;
 void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm) {
   if (pts.size() < 3 || p.g.size() == 0) return;
