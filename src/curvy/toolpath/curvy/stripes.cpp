@@ -122,46 +122,53 @@ Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, d
   return L;
 }
 
-// The free nodes solved: min Σ_edges |psi_b - M_ab psi_a|² with the fixed nodes as boundary
-// values; islands of free nodes that touch no fixed node take the smallest eigenvector.
-void solve_free(Lattice& L, PhaseStats& st) {
-  PhaseField& ph = L.ph;
-  std::vector<int> var(ph.size(), -1);
+// The free nodes: their unknowns (var: node -> index, -1 for fixed or unset nodes) and their
+// islands (4-neighbours), with whether each island touches a fixed node.
+struct FreeNodes {
+  std::vector<int> var, comp;
+  std::vector<uint8_t> anchored;  // per island
   int n = 0;
+};
+
+FreeNodes free_nodes(const Lattice& L) {
+  const PhaseField& ph = L.ph;
+  FreeNodes fr;
+  fr.var.assign(ph.size(), -1);
   for (size_t k = 0; k < ph.size(); ++k)
-    if (ph.set[k] && !L.fixed[k]) var[k] = n++;
-  st.free = size_t(n);
-  if (n == 0) return;
-  // Islands of free nodes (4-neighbours), and whether each touches a fixed node.
-  std::vector<int> comp(size_t(n), -1);
-  std::vector<uint8_t> anchored;
-  {
-    std::vector<size_t> stack;
-    for (size_t k0 = 0; k0 < ph.size(); ++k0) {
-      if (var[k0] < 0 || comp[size_t(var[k0])] >= 0) continue;
-      const int c = int(anchored.size());
-      anchored.push_back(0);
-      comp[size_t(var[k0])] = c;
-      stack.push_back(k0);
-      while (!stack.empty()) {
-        const size_t k = stack.back();
-        stack.pop_back();
-        const int x = int(k % size_t(ph.nx)), y = int(k / size_t(ph.nx));
-        const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
-        for (const auto& q : nb) {
-          if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
-          const size_t m = ph.index(q[0], q[1]);
-          if (!ph.set[m]) continue;
-          if (L.fixed[m]) { anchored[size_t(c)] = 1; continue; }
-          if (comp[size_t(var[m])] < 0) { comp[size_t(var[m])] = c; stack.push_back(m); }
-        }
+    if (ph.set[k] && !L.fixed[k]) fr.var[k] = fr.n++;
+  fr.comp.assign(size_t(fr.n), -1);
+  std::vector<size_t> stack;
+  for (size_t k0 = 0; k0 < ph.size(); ++k0) {
+    if (fr.var[k0] < 0 || fr.comp[size_t(fr.var[k0])] >= 0) continue;
+    const int c = int(fr.anchored.size());
+    fr.anchored.push_back(0);
+    fr.comp[size_t(fr.var[k0])] = c;
+    stack.push_back(k0);
+    while (!stack.empty()) {
+      const size_t k = stack.back();
+      stack.pop_back();
+      const int x = int(k % size_t(ph.nx)), y = int(k / size_t(ph.nx));
+      const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
+        const size_t m = ph.index(q[0], q[1]);
+        if (!ph.set[m]) continue;
+        if (L.fixed[m]) { fr.anchored[size_t(c)] = 1; continue; }
+        if (fr.comp[size_t(fr.var[m])] < 0) { fr.comp[size_t(fr.var[m])] = c; stack.push_back(m); }
       }
     }
   }
-  st.free_components = anchored.size();
+  return fr;
+}
+
+// The normal equations of min Σ_edges |psi_b - M_ab psi_a|² over the free nodes, the fixed
+// ones as boundary values (their terms in b), shifted by kShift.
+void assemble(const Lattice& L, const FreeNodes& fr, Eigen::SparseMatrix<double>& A, Eigen::VectorXd& b) {
+  const PhaseField& ph = L.ph;
+  const int n = fr.n;
   std::vector<Eigen::Triplet<double>> T;
   T.reserve(size_t(n) * 20);
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
+  b = Eigen::VectorXd::Zero(2 * n);
   auto block = [&](int r, int c, double m00, double m01, double m10, double m11) {
     T.emplace_back(2 * r, 2 * c, m00); T.emplace_back(2 * r, 2 * c + 1, m01);
     T.emplace_back(2 * r + 1, 2 * c, m10); T.emplace_back(2 * r + 1, 2 * c + 1, m11);
@@ -175,12 +182,12 @@ void solve_free(Lattice& L, PhaseStats& st) {
         const int bx = x + (dir == 0), by = y + (dir == 1);
         if (bx >= ph.nx || by >= ph.ny) continue;
         const size_t bn = ph.index(bx, by);
-        if (!ph.set[bn] || (var[a] < 0 && var[bn] < 0)) continue;
+        const int va = fr.var[a], vb = fr.var[bn];
+        if (!ph.set[bn] || (va < 0 && vb < 0)) continue;
         const Vec2d step{dir == 0 ? ph.h : 0.0, dir == 1 ? ph.h : 0.0};
         const EdgeMap M = edge_map(ph.ang[a], ph.ang[bn], L.freq[a], L.freq[bn], step);
         // M as a matrix: columns are M·e_x and M·e_y.
         const Vec2d m0 = M.apply(1, 0), m1 = M.apply(0, 1);
-        const int va = var[a], vb = var[bn];
         if (va >= 0) block(va, va, 1, 0, 0, 1);
         if (vb >= 0) block(vb, vb, 1, 0, 0, 1);
         if (va >= 0 && vb >= 0) {
@@ -195,67 +202,94 @@ void solve_free(Lattice& L, PhaseStats& st) {
         }
       }
     }
-  Eigen::SparseMatrix<double> A(2 * n, 2 * n);
+  A.resize(2 * n, 2 * n);
   A.setFromTriplets(T.begin(), T.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-  if (ldlt.info() != Eigen::Success) return;  // left unset below: no lines there
-  const bool any_free_island = std::any_of(anchored.begin(), anchored.end(), [](uint8_t v) { return !v; });
-  Eigen::VectorXd rhs = b, sol;
-  if (any_free_island) {
-    // The start of the inverse iterations: the phase integrated along a breadth-first tree
-    // of each island (exact where the field allows lines d_sep apart). A random start
-    // converges slowly where an island is two halves joined by a narrow neck (two nearly
-    // equal eigenvalues), and leaves a seam of mismatched phase between them.
-    std::vector<uint8_t> seen(size_t(n), 0);
-    std::vector<size_t> queue;
-    for (size_t k0 = 0; k0 < ph.size(); ++k0) {
-      if (var[k0] < 0 || anchored[size_t(comp[size_t(var[k0])])] || seen[size_t(var[k0])]) continue;
-      seen[size_t(var[k0])] = 1;
-      rhs[2 * var[k0]] = 1;
-      rhs[2 * var[k0] + 1] = 0;
-      queue.assign(1, k0);
-      for (size_t qi = 0; qi < queue.size(); ++qi) {
-        const size_t a = queue[qi];
-        const int x = int(a % size_t(ph.nx)), y = int(a / size_t(ph.nx));
-        const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-        for (const auto& q : nb) {
-          if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
-          const size_t m = ph.index(q[0], q[1]);
-          if (var[m] < 0 || seen[size_t(var[m])]) continue;
-          seen[size_t(var[m])] = 1;
-          const Vec2d step = ph.at(q[0], q[1]) - ph.at(x, y);
-          const EdgeMap M = edge_map(ph.ang[a], ph.ang[m], L.freq[a], L.freq[m], step);
-          const Vec2d v = M.apply(rhs[2 * var[a]], rhs[2 * var[a] + 1]);
-          rhs[2 * var[m]] = v.x;
-          rhs[2 * var[m] + 1] = v.y;
-          queue.push_back(m);
-        }
+}
+
+// The start of the inverse iterations on the islands with no fixed node: the phase
+// integrated along a breadth-first tree of each (exact where the field allows lines d_sep
+// apart). A random start converges slowly where an island is two halves joined by a narrow
+// neck (two nearly equal eigenvalues), and leaves a seam of mismatched phase between them.
+void tree_start(const Lattice& L, const FreeNodes& fr, Eigen::VectorXd& rhs) {
+  const PhaseField& ph = L.ph;
+  std::vector<uint8_t> seen(size_t(fr.n), 0);
+  std::vector<size_t> queue;
+  for (size_t k0 = 0; k0 < ph.size(); ++k0) {
+    if (fr.var[k0] < 0 || fr.anchored[size_t(fr.comp[size_t(fr.var[k0])])] || seen[size_t(fr.var[k0])]) continue;
+    seen[size_t(fr.var[k0])] = 1;
+    rhs[2 * fr.var[k0]] = 1;
+    rhs[2 * fr.var[k0] + 1] = 0;
+    queue.assign(1, k0);
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      const size_t a = queue[qi];
+      const int x = int(a % size_t(ph.nx)), y = int(a / size_t(ph.nx));
+      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
+        const size_t m = ph.index(q[0], q[1]);
+        if (fr.var[m] < 0 || seen[size_t(fr.var[m])]) continue;
+        seen[size_t(fr.var[m])] = 1;
+        const Vec2d step = ph.at(q[0], q[1]) - ph.at(x, y);
+        const EdgeMap M = edge_map(ph.ang[a], ph.ang[m], L.freq[a], L.freq[m], step);
+        const Vec2d v = M.apply(rhs[2 * fr.var[a]], rhs[2 * fr.var[a] + 1]);
+        rhs[2 * fr.var[m]] = v.x;
+        rhs[2 * fr.var[m] + 1] = v.y;
+        queue.push_back(m);
       }
     }
   }
-  std::vector<double> rms(anchored.size(), 1.0);
+}
+
+// The RMS |psi| per island of the solution (1 for anchored islands: their scale is the fixed
+// nodes').
+std::vector<double> island_rms(const FreeNodes& fr, const Eigen::VectorXd& sol) {
+  std::vector<double> rms(fr.anchored.size(), 0.0);
+  std::vector<size_t> cnt(fr.anchored.size(), 0);
+  for (int i = 0; i < fr.n; ++i) {
+    const size_t c = size_t(fr.comp[size_t(i)]);
+    rms[c] += sol[2 * i] * sol[2 * i] + sol[2 * i + 1] * sol[2 * i + 1];
+    cnt[c]++;
+  }
+  for (size_t c = 0; c < rms.size(); ++c)
+    rms[c] = fr.anchored[c] ? 1.0 : std::sqrt(rms[c] / double(std::max<size_t>(1, cnt[c])));
+  return rms;
+}
+
+// The free nodes solved: the least-squares values with the fixed nodes as boundary values;
+// islands of free nodes that touch no fixed node take the smallest eigenvector (inverse
+// iterations, each island scaled to unit RMS).
+void solve_free(Lattice& L, PhaseStats& st) {
+  PhaseField& ph = L.ph;
+  const FreeNodes fr = free_nodes(L);
+  st.free = size_t(fr.n);
+  if (fr.n == 0) return;
+  st.free_components = fr.anchored.size();
+  Eigen::SparseMatrix<double> A;
+  Eigen::VectorXd b;
+  assemble(L, fr, A, b);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return;  // left unset below: no lines there
+  const bool any_free_island = std::any_of(fr.anchored.begin(), fr.anchored.end(), [](uint8_t v) { return !v; });
+  Eigen::VectorXd rhs = b, sol;
+  if (any_free_island) tree_start(L, fr, rhs);
+  std::vector<double> rms(fr.anchored.size(), 1.0);
   for (int it = 0; it < (any_free_island ? kInverseIterations : 1); ++it) {
     sol = ldlt.solve(rhs);
     if (!any_free_island) break;
-    std::fill(rms.begin(), rms.end(), 0.0);
-    std::vector<size_t> cnt(anchored.size(), 0);
-    for (int i = 0; i < n; ++i) {
-      const size_t c = size_t(comp[size_t(i)]);
-      rms[c] += sol[2 * i] * sol[2 * i] + sol[2 * i + 1] * sol[2 * i + 1];
-      cnt[c]++;
+    rms = island_rms(fr, sol);
+    for (int i = 0; i < fr.n; ++i) {
+      const size_t c = size_t(fr.comp[size_t(i)]);
+      if (fr.anchored[c]) continue;
+      const double s = rms[c] > 0 ? 1.0 / rms[c] : 0.0;
+      rhs[2 * i] = sol[2 * i] * s;
+      rhs[2 * i + 1] = sol[2 * i + 1] * s;
     }
-    for (size_t c = 0; c < rms.size(); ++c) rms[c] = anchored[c] ? 1.0 : std::sqrt(rms[c] / double(std::max<size_t>(1, cnt[c])));
-    for (int i = 0; i < n; ++i)
-      if (!anchored[size_t(comp[size_t(i)])]) {
-        const double s = rms[size_t(comp[size_t(i)])] > 0 ? 1.0 / rms[size_t(comp[size_t(i)])] : 0.0;
-        rhs[2 * i] = sol[2 * i] * s;
-        rhs[2 * i + 1] = sol[2 * i + 1] * s;
-      }
   }
   for (size_t k = 0; k < ph.size(); ++k) {
-    if (var[k] < 0) continue;
-    const int i = var[k];
-    const double s = rms[size_t(comp[size_t(i)])] > 0 ? 1.0 / rms[size_t(comp[size_t(i)])] : 0.0;
+    if (fr.var[k] < 0) continue;
+    const int i = fr.var[k];
+    const double rc = rms[size_t(fr.comp[size_t(i)])];
+    const double s = rc > 0 ? 1.0 / rc : 0.0;
     const double re = sol[2 * i] * s, im = sol[2 * i + 1] * s, a = std::hypot(re, im);
     ph.amp[k] = float(std::min(a, 1.0));
     ph.psi[k] = a > 1e-12 ? std::complex<float>(float(re / a), float(im / a)) : std::complex<float>(0.0f, 0.0f);
