@@ -6,7 +6,7 @@
 // The Studio's view after a stroke: before, it waited for the G-code and read it
 // back (pattern + G-code + parse); now it builds the paths from the pattern's
 // snapshot (pattern + conversion) and writes the G-code afterwards. Both are timed.
-//   build/bin/bench_session [STROKES] [MODEL:SCALE:UP]
+//   build/bin/bench_session [STROKES] [MODEL:SCALE:UP] [stripes|streamlines]
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   s.model.up = up;
   s.print.layer_height = 0.2;
   s.support.mode = SupportMode::Curvy;
+  if (argc > 3) s.support.placement = argv[3];  // stripes (default) or streamlines
   try {
     SliceJobResult job;
     Session session(load_model(SliceJobInput{fs::path(CURVY_SHARED_MODELS_DIR) / file, {}}, s, job), s);

@@ -97,8 +97,8 @@ TEST(CurvyStripes, NoLineThroughAZero) {
 }
 
 TEST(CurvyStripes, LatticeFollowsTheSmallestSpacing) {
-  EXPECT_DOUBLE_EQ(phase_lattice_mm(2.0), 0.4);   // d_max 2 at Q = 0: five nodes per period
-  EXPECT_DOUBLE_EQ(phase_lattice_mm(0.6), 0.12);  // d_min 0.6 at Q = 1
+  EXPECT_DOUBLE_EQ(phase_lattice_mm(2.0), 0.4);   // d_max 2 at Q = 0: five nodes per period (the cap)
+  EXPECT_DOUBLE_EQ(phase_lattice_mm(0.6), 0.2);   // d_min 0.6 at Q = 1: three nodes per period
   EXPECT_DOUBLE_EQ(phase_lattice_mm(0.2), 0.1);   // never finer than 0.1 mm
   EXPECT_DOUBLE_EQ(phase_lattice_mm(5.0), 0.4);   // never coarser than 0.4 mm
 }

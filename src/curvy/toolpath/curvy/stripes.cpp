@@ -298,7 +298,7 @@ void solve_free(Lattice& L, PhaseStats& st) {
 
 }  // namespace
 
-double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 5.0, 0.1, 0.4); }
+double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 3.0, 0.1, 0.4); }
 
 std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h,
                                               PhaseStats* stats) {

@@ -52,8 +52,11 @@ struct PhaseStats {
   size_t nodes = 0, fixed = 0, free = 0, free_components = 0;
 };
 
-/// The lattice spacing for lines at least `d_sep_min` apart: five nodes per period, within
-/// [0.1, 0.4] mm.
+/// The lattice spacing for lines at least `d_sep_min` apart: three nodes per period, within
+/// [0.1, 0.4] mm. (The phase is read off an edge from the angle between its two values, exact
+/// for a wave of up to half a turn per edge: three nodes per period are enough. Five, at
+/// Q = 1 painted somewhere, made a Studio stroke on the bunny 1.05 s and the cache 1.1 GB;
+/// three: 0.66 s and 620 MB, every test and the Q = 0 goldens unchanged.)
 double phase_lattice_mm(double d_sep_min);
 
 /// The phase field of support layer i: nodes of `above` outside E^i keep its values, the
