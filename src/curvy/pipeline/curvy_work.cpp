@@ -7,6 +7,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/mesh/raycast.hpp"
+#include "curvy/toolpath/streamlines.hpp"
 
 namespace curvy {
 
@@ -17,7 +18,7 @@ CurvyWorkEstimate finish(double area_mm2, size_t layers, const Settings& setting
   CurvyWorkEstimate w;
   if (!quality.empty()) w.max_q = std::clamp(double(*std::max_element(quality.begin(), quality.end())), 0.0, 1.0);
   const double d_max = settings.support.d_max, d_min = settings.support.d_min_ratio * d_max;
-  w.d_sep_mm = d_min + (1 - w.max_q) * (d_max - d_min);
+  w.d_sep_mm = d_sep_of(w.max_q, d_min, d_max);
   const double step = std::min(0.2, d_min / 4);
   w.area_mm2 = area_mm2;
   w.layers = layers;

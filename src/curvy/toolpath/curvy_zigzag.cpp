@@ -220,14 +220,10 @@ class CurvyRun {
   // What the layer below carries: the layer's lines and the thin parts' one-line paths
   // (append_thin_support): the support below must hold them up as it holds the lines.
   static std::shared_ptr<const Lines> carry_of(const LayerFields& f, const std::shared_ptr<const Lines>& lines) {
-    if (std::none_of(f.thin_of.begin(), f.thin_of.end(), [](const auto& t) { return !t.empty(); })) return lines;
+    Lines thin = thin_centrelines(f);
+    if (thin.empty()) return lines;
     Lines down = *lines;
-    for (const auto& isl : f.thin_of)
-      for (const ExtrusionPath& e : isl) {
-        std::vector<Vec2d> v;
-        for (const geo::Point& q : e.points) v.push_back(geo::to_vec(q));
-        if (v.size() >= 2) down.push_back(std::move(v));
-      }
+    std::move(thin.begin(), thin.end(), std::back_inserter(down));
     return std::make_shared<const Lines>(std::move(down));
   }
 

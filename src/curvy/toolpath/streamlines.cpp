@@ -14,7 +14,7 @@ double Streamline::length_mm() const { return polyline_length(pts); }
 
 double SpacingField::d_sep(const Vec2d& p) const {
   const double d = D && grid && grid->size() ? std::clamp(double(geo::sample_bilinear(*grid, *D, p)), 0.0, 1.0) : 0.0;
-  return d_min + (1 - d) * (d_max - d_min);  // eq. 3
+  return d_sep_of(d, d_min, d_max);
 }
 
 namespace {

@@ -90,6 +90,9 @@ struct StreamlineStats {
   size_t stops[kStopReasons] = {};  ///< by StopReason, over both ends of every line
 };
 
+/// Eq. 3: d_sep = d_min + (1 − D)(d_max − d_min).
+inline double d_sep_of(double D, double d_min, double d_max) { return d_min + (1 - D) * (d_max - d_min); }
+
 /// The spacing field: d_sep from D on the grid.
 struct SpacingField {
   const geo::RasterGrid* grid = nullptr;

@@ -49,13 +49,24 @@ Lines object_perimeters(const LayerToolpaths& layer) {
   return out;
 }
 
+Lines thin_centrelines(const LayerFields& f) {
+  Lines out;
+  for (const auto& isl : f.thin_of)
+    for (const ExtrusionPath& e : isl) {
+      std::vector<Vec2d> v;
+      for (const geo::Point& q : e.points) v.push_back(geo::to_vec(q));
+      if (v.size() >= 2) out.push_back(std::move(v));
+    }
+  return out;
+}
+
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double max_q) {
   Setup su{support, opt, 0, 0, 0, 0, 0, 0, {}, {}, {}, {}};
   su.w = opt.print.width_mm;
   su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
   su.d_min = curvy_d_min(opt);
-  su.phase_h = phase_lattice_mm(su.d_min + (1 - std::clamp(max_q, 0.0, 1.0)) * (su.d_max - su.d_min));
+  su.phase_h = phase_lattice_mm(d_sep_of(std::clamp(max_q, 0.0, 1.0), su.d_min, su.d_max));
   su.gap = support.top_gap_layers;
   su.fopt.transition_width_mm = opt.transition_width_mm;
   su.fopt.representation = opt.representation;

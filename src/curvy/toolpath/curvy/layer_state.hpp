@@ -113,6 +113,10 @@ struct Setup {
 };
 
 /// `max_q`: the largest Q of the run (what the smallest d_sep, and so the lattice, follows).
+/// The centrelines of f's one-line paths of the parts too thin for a line: carried to the
+/// layer below as the lines are (the support below must hold them up too).
+Lines thin_centrelines(const LayerFields& f);
+
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double max_q = 1.0);
 
 /// Phase 1: the Q-independent fields of support layer i; f from `fill_lines`, the object's

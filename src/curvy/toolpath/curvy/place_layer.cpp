@@ -104,8 +104,7 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
     s.tag = kLevelSetTag;
     in.carried.push_back(std::move(s));
   }
-  const Lines no_extras;
-  auto carried = carried_lines(p, above_phase ? &above_phase->extras : &no_extras);
+  auto carried = carried_lines(p, above_phase ? &above_phase->extras : nullptr);
   std::move(carried.begin(), carried.end(), std::back_inserter(in.carried));
   in.short_fill_cells = &p.in_e;
   SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
@@ -139,12 +138,8 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   }
   // The one-line paths of the parts too thin for a line are carried too (as CurvyRun's
   // carry_of carries them with the streamlines).
-  for (const auto& isl : p.thin_of)
-    for (const ExtrusionPath& e : isl) {
-      std::vector<Vec2d> v;
-      for (const geo::Point& q : e.points) v.push_back(geo::to_vec(q));
-      if (v.size() >= 2) ph->extras.push_back(std::move(v));
-    }
+  Lines thin = thin_centrelines(p);
+  std::move(thin.begin(), thin.end(), std::back_inserter(ph->extras));
   out.phase = std::move(ph);
   return sl;
 }

@@ -37,6 +37,20 @@ float wrap_half_turn(double a) {
   return float(a >= std::numbers::pi ? 0.0 : a);
 }
 
+// Whether two nodes' sheets are opposite (their across vectors more than a quarter turn
+// apart): a value is read conjugated from one into the other.
+bool opposite_sheets(float ang_a, float ang_b) { return dot(across(ang_a), across(ang_b)) < 0; }
+
+// Calls f(x, y, m) for the 4-neighbours (x, y) = node m of node k on the lattice, in the
+// order +x, -x, +y, -y.
+template <class F>
+void for_each_neighbour(const PhaseField& ph, size_t k, F f) {
+  const int x = int(k % size_t(ph.nx)), y = int(k / size_t(ph.nx));
+  const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+  for (const auto& q : nb)
+    if (q[0] >= 0 && q[1] >= 0 && q[0] < ph.nx && q[1] < ph.ny) f(q[0], q[1], ph.index(q[0], q[1]));
+}
+
 // The 2x2 map from node a's value to node b's expected one along the edge a -> b
 // (b - a = step): rotation by the phase gained, then a conjugation where b's sheet is the
 // opposite of a's.
@@ -58,7 +72,7 @@ struct EdgeMap {
 EdgeMap edge_map(float ang_a, float ang_b, double freq_a, double freq_b, const Vec2d& step) {
   const Vec2d ua = across(ang_a), ub0 = across(ang_b);
   EdgeMap m;
-  m.flip = dot(ua, ub0) < 0;
+  m.flip = opposite_sheets(ang_a, ang_b);
   Vec2d u = ua + (m.flip ? ub0 * -1.0 : ub0);
   const double n = norm(u);
   u = n > 1e-12 ? u * (1.0 / n) : ua;
@@ -147,15 +161,11 @@ FreeNodes free_nodes(const Lattice& L) {
     while (!stack.empty()) {
       const size_t k = stack.back();
       stack.pop_back();
-      const int x = int(k % size_t(ph.nx)), y = int(k / size_t(ph.nx));
-      const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
-      for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
-        const size_t m = ph.index(q[0], q[1]);
-        if (!ph.set[m]) continue;
-        if (L.fixed[m]) { fr.anchored[size_t(c)] = 1; continue; }
+      for_each_neighbour(ph, k, [&](int, int, size_t m) {
+        if (!ph.set[m]) return;
+        if (L.fixed[m]) { fr.anchored[size_t(c)] = 1; return; }
         if (fr.comp[size_t(fr.var[m])] < 0) { fr.comp[size_t(fr.var[m])] = c; stack.push_back(m); }
-      }
+      });
     }
   }
   return fr;
@@ -222,20 +232,16 @@ void tree_start(const Lattice& L, const FreeNodes& fr, Eigen::VectorXd& rhs) {
     queue.assign(1, k0);
     for (size_t qi = 0; qi < queue.size(); ++qi) {
       const size_t a = queue[qi];
-      const int x = int(a % size_t(ph.nx)), y = int(a / size_t(ph.nx));
-      const int nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-      for (const auto& q : nb) {
-        if (q[0] < 0 || q[1] < 0 || q[0] >= ph.nx || q[1] >= ph.ny) continue;
-        const size_t m = ph.index(q[0], q[1]);
-        if (fr.var[m] < 0 || seen[size_t(fr.var[m])]) continue;
+      const Vec2d pa = ph.at(int(a % size_t(ph.nx)), int(a / size_t(ph.nx)));
+      for_each_neighbour(ph, a, [&](int mx, int my, size_t m) {
+        if (fr.var[m] < 0 || seen[size_t(fr.var[m])]) return;
         seen[size_t(fr.var[m])] = 1;
-        const Vec2d step = ph.at(q[0], q[1]) - ph.at(x, y);
-        const EdgeMap M = edge_map(ph.ang[a], ph.ang[m], L.freq[a], L.freq[m], step);
+        const EdgeMap M = edge_map(ph.ang[a], ph.ang[m], L.freq[a], L.freq[m], ph.at(mx, my) - pa);
         const Vec2d v = M.apply(rhs[2 * fr.var[a]], rhs[2 * fr.var[a] + 1]);
         rhs[2 * fr.var[m]] = v.x;
         rhs[2 * fr.var[m] + 1] = v.y;
         queue.push_back(m);
-      }
+      });
     }
   }
 }
@@ -258,12 +264,10 @@ std::vector<double> island_rms(const FreeNodes& fr, const Eigen::VectorXd& sol) 
 // The free nodes solved: the least-squares values with the fixed nodes as boundary values;
 // islands of free nodes that touch no fixed node take the smallest eigenvector (inverse
 // iterations, each island scaled to unit RMS).
-void solve_free(Lattice& L, PhaseStats& st) {
+void solve_free(Lattice& L) {
   PhaseField& ph = L.ph;
   const FreeNodes fr = free_nodes(L);
-  st.free = size_t(fr.n);
   if (fr.n == 0) return;
-  st.free_components = fr.anchored.size();
   Eigen::SparseMatrix<double> A;
   Eigen::VectorXd b;
   assemble(L, fr, A, b);
@@ -300,16 +304,9 @@ void solve_free(Lattice& L, PhaseStats& st) {
 
 double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 3.0, 0.1, 0.4); }
 
-std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h,
-                                              PhaseStats* stats) {
+std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h) {
   Lattice L = make_lattice(su, pr, above, h);
-  PhaseStats st;
-  for (size_t k = 0; k < L.ph.size(); ++k) {
-    st.nodes += L.ph.set[k];
-    st.fixed += L.fixed[k];
-  }
-  solve_free(L, st);
-  if (stats) *stats = st;
+  solve_free(L);
   return std::make_shared<PhaseField>(std::move(L.ph));
 }
 
@@ -319,7 +316,7 @@ namespace {
 double edge_crossing(const PhaseField& ph, size_t a, size_t b) {
   if (!ph.set[a] || !ph.set[b] || ph.amp[a] < kMinAmplitude || ph.amp[b] < kMinAmplitude) return -1;
   std::complex<float> zb = ph.psi[b];
-  if (dot(across(ph.ang[a]), across(ph.ang[b])) < 0) zb = std::conj(zb);
+  if (opposite_sheets(ph.ang[a], ph.ang[b])) zb = std::conj(zb);
   double ta = std::arg(std::complex<double>(ph.psi[a]));
   if (ta == 0) ta = 1e-9;
   const double dt = std::arg(std::complex<double>(zb) * std::conj(std::complex<double>(ph.psi[a])));

@@ -47,11 +47,6 @@ struct PhaseField {
   bool operator==(const PhaseField&) const = default;
 };
 
-/// Figures of one solve.
-struct PhaseStats {
-  size_t nodes = 0, fixed = 0, free = 0, free_components = 0;
-};
-
 /// The lattice spacing for lines at least `d_sep_min` apart: three nodes per period, within
 /// [0.1, 0.4] mm. (The phase is read off an edge from the angle between its two values, exact
 /// for a wave of up to half a turn per edge: three nodes per period are enough. Five, at
@@ -61,8 +56,7 @@ double phase_lattice_mm(double d_sep_min);
 
 /// The phase field of support layer i: nodes of `above` outside E^i keep its values, the
 /// others are solved over S^i's line domain (grown by a node, so lines reach its rim).
-std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h,
-                                              PhaseStats* stats = nullptr);
+std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h);
 
 /// The level set phase = 0 as polylines (mm), open where they leave the domain or meet a
 /// zero of psi, closed loops repeating their first point.
