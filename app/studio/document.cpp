@@ -66,6 +66,19 @@ const char* job_name(JobKind k) {
 
 bool preemptible(JobKind k) { return k == JobKind::LayerView || k == JobKind::OrientPreview; }
 
+// A generation's G-code and the figures read off it, into the preview (when the G-code is
+// ready, and again with the baseline when the job is done).
+void set_gcode(SupportPreview& v, const std::shared_ptr<const GcodeOutput>& gcode, const PatternStats& stats,
+               double gcode_seconds) {
+  v.gcode = gcode;
+  v.stats = stats;
+  v.filament_g = gcode->stats.filament_g;
+  v.print_time_s = gcode->stats.print_time_s;
+  v.support_filament_mm = stats.print.support_filament_mm;
+  v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
+  v.gcode_seconds = gcode_seconds;
+}
+
 Document::Document() {
   // The Studio is for designing supports: supports are on (curvy), as `curvy slice --supports`.
   settings_.support.mode = SupportMode::Curvy;
@@ -630,15 +643,7 @@ void Document::start_generate() {
     // The G-code can be exported now, as `curvy slice` would have written it; the
     // baseline's figures follow.
     post([=](Document& d) {
-      if (!d.preview_ || d.preview_->id != id) return;
-      SupportPreview& v = *d.preview_;
-      v.gcode = gcode;
-      v.stats = stats;
-      v.filament_g = gcode->stats.filament_g;
-      v.print_time_s = gcode->stats.print_time_s;
-      v.support_filament_mm = stats.print.support_filament_mm;
-      v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
-      v.gcode_seconds = gcode_seconds;
+      if (d.preview_ && d.preview_->id == id) set_gcode(*d.preview_, gcode, stats, gcode_seconds);
     });
 
     // 3. The baseline zigzag over the same regions (kept while they and the settings stay:
@@ -674,15 +679,9 @@ void Document::start_generate() {
       d.log_.push_back(msg);
       if (!d.preview_ || d.preview_->id != id) return;  // replaced meanwhile (a new placement)
       SupportPreview& v = *d.preview_;
-      v.gcode = gcode;
-      v.stats = stats;
+      set_gcode(v, gcode, stats, gcode_seconds);
       v.baseline = baseline;
-      v.filament_g = gcode->stats.filament_g;
-      v.print_time_s = gcode->stats.print_time_s;
-      v.support_filament_mm = stats.print.support_filament_mm;
-      v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
       v.step_runs = runs;
-      v.gcode_seconds = gcode_seconds;
       v.seconds = seconds;
       for (const auto& m : p->messages) d.log_.push_back(m);
     };
