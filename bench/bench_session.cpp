@@ -18,6 +18,7 @@
 
 #include "curvy/analysis/layer_paths.hpp"
 #include "curvy/gcode/reader.hpp"
+#include "curvy/settings/schema.hpp"
 #include "curvy/pipeline/session.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 
@@ -53,10 +54,10 @@ int main(int argc, char** argv) {
   std::getline(spec, up, ':');
   Settings s;
   s.model.scale = std::stod(scale);
-  s.model.up = up;
+  apply_setting(s, "model.up", up);
   s.print.layer_height = 0.2;
   s.support.mode = SupportMode::Curvy;
-  if (argc > 3) s.support.placement = argv[3];  // stripes (default) or streamlines
+  if (argc > 3) apply_setting(s, "support.placement", argv[3]);  // stripes (default) or streamlines
   try {
     SliceJobResult job;
     Session session(load_model(SliceJobInput{fs::path(CURVY_SHARED_MODELS_DIR) / file, {}}, s, job), s);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "curvy/pipeline/slice_job.hpp"
+#include "curvy/settings/schema.hpp"
 
 #ifndef CURVY_SHARED_MODELS_DIR
 #define CURVY_SHARED_MODELS_DIR "../shared/models"
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
     std::getline(ss, up, ':');
     curvy::Settings s;
     s.model.scale = std::stod(scale);
-    s.model.up = up;
+    curvy::apply_setting(s, "model.up", up);
     std::map<std::string, std::vector<double>> t;
     curvy::SliceJobResult last;
     try {

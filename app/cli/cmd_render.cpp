@@ -41,7 +41,7 @@ int run_render(const RenderArgs& a) {
   const SliceJobInput in{a.model, a.quality};
   TriangleMesh mesh = load_placed_mesh(in, s, job);  // matches a.quality before placement
   const QualitySource q = placed_quality(mesh, in, s);
-  if (s.orient.mode == "auto")  // the same orientation `curvy slice` would apply
+  if (s.orient.mode == OrientMode::Auto)  // the same orientation `curvy slice` would apply
     job.messages.push_back(orient_message(orient_placed_mesh(mesh, q.values, s)));
   std::vector<char> green;
   if (a.overhangs) green = faces_needing_support(mesh, s.support.overhang_angle_deg);

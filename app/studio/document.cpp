@@ -537,7 +537,7 @@ void Document::start_generate() {
                                                    "' is still running; wait for it or press Cancel");
   Settings s = settings_;
   if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
-  s.quality.source = "file";  // the painted Q is the truth
+  s.quality.source = QualitySourceKind::File;  // the painted Q is the truth
   validate_settings(s);       // a bad combination is reported before any work
   // Q per vertex of the model file's mesh, which is the session's model (same indexing).
   auto q = std::make_shared<std::vector<float>>(field_->values());
@@ -555,11 +555,11 @@ void Document::start_generate() {
   run_job(JobKind::Generate, [=, this](const Progress& progress) mutable -> Apply {
     const double t0 = now_s();
     std::optional<OrientOutcome> o;
-    if (s.orient.mode == "auto") {  // orient here, so the view shows what is sliced
+    if (s.orient.mode == OrientMode::Auto) {  // orient here, so the view shows what is sliced
       o = orient_step(*placed, *q, s, progress);
       s.model.rotate_deg = o->rotate_deg;
     }
-    s.orient.mode = "none";  // the rotation is in model.rotate_deg
+    s.orient.mode = OrientMode::None;  // the rotation is in model.rotate_deg
     if (!engine->session) {
       engine->session = std::make_unique<Session>(SessionModel{std::move(*model), ""}, s);
       engine->quality_version = qv;

@@ -48,7 +48,7 @@ void Document::check_placement(const std::string& placement_error) {
   if (fits(kPlainSizeMm / largest)) advice_.scale_offers.emplace_back(line, scale * kPlainSizeMm / largest);
   std::string ext = model_path_.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  advice_.offer_y_up = settings_.model.up == "z" && (ext == ".obj" || ext == ".ply");
+  advice_.offer_y_up = settings_.model.up == ModelUp::Z && (ext == ".obj" || ext == ".ply");
 }
 
 std::optional<uint32_t> Document::face_near(const Vec3d& p, double max_mm) const {

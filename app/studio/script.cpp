@@ -14,6 +14,7 @@
 #include "measure.hpp"
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/settings/schema.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -431,7 +432,7 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
                     {"stroke_open", d.stroke_open()},
                     {"model", d.model_path().string()},
                     {"scale", d.settings().model.scale},
-                    {"up", d.settings().model.up},
+                    {"up", setting_text(d.settings(), "model.up")},
                     {"rotate_deg", d.settings().model.rotate_deg},
                     {"file_dialog", {{"visible", app.file_dialog().visible()},
                                      {"native", app.file_dialog().native()},

@@ -66,9 +66,9 @@ std::string hex(uint64_t h) {
 Settings golden_settings(const test::ModelCase& m) {
   Settings s;
   s.model.scale = m.scale;
-  s.model.up = m.up == UpAxis::Y ? "y" : "z";
+  s.model.up = m.up == UpAxis::Y ? ModelUp::Y : ModelUp::Z;
   s.support.mode = SupportMode::Curvy;
-  s.quality.source = "uniform";
+  s.quality.source = QualitySourceKind::Uniform;
   s.quality.uniform_value = 0.0;
   return s;
 }

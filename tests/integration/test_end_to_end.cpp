@@ -25,7 +25,7 @@ namespace {
 Settings settings_for(const curvy::test::ModelCase& mc) {
   Settings s;
   s.model.scale = mc.scale;
-  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.model.up = mc.up == UpAxis::Y ? ModelUp::Y : ModelUp::Z;
   s.print.skirt_loops = 1;  // exercise the skirt too
   return s;
 }

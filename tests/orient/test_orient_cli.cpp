@@ -39,7 +39,7 @@ TEST(OrientCli, ReportHoldsTheObjectiveAtItsAngles) {
   // Recompute the objective from the library at the reported angles.
   Settings s;
   s.model.scale = 50;
-  s.model.up = "y";
+  s.model.up = ModelUp::Y;
   s.orient.omega = 0.5;
   SliceJobResult job;
   const TriangleMesh m = load_placed_mesh(model("cactus.obj"), s, job);

@@ -31,7 +31,7 @@ Settings bunny_settings() {
   s.print.layer_height = 0.3;
   s.print.first_layer_height = 0.3;
   s.support.mode = SupportMode::Curvy;
-  s.quality.source = "uniform";
+  s.quality.source = QualitySourceKind::Uniform;
   return s;
 }
 
@@ -154,7 +154,7 @@ TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
   base.print.layer_height = 0.3;
   base.print.first_layer_height = 0.3;
   base.support.mode = SupportMode::Curvy;
-  base.quality.source = "uniform";
+  base.quality.source = QualitySourceKind::Uniform;
   base.quality.uniform_value = 0.5;
   Session session(model, base);
   session.ensure(Step::GCode);

@@ -58,7 +58,7 @@ Settings oriented_settings() {
   Settings s;
   s.model.scale = 2;
   s.model.rotate_deg = {0, 0, 30};
-  s.orient.mode = "auto";
+  s.orient.mode = OrientMode::Auto;
   s.orient.omega = 1;  // cost from Q only: the orientation has to read it
   return s;
 }
@@ -93,7 +93,7 @@ TEST(PrepareModel, OrientationUsesTheFileQuality) {
   const fs::path model = write_t_soup(dir);
   write_quality_file(loaded(model), dir / "q.ply");
   Settings upright_settings = oriented_settings();
-  upright_settings.orient.mode = "none";
+  upright_settings.orient.mode = OrientMode::None;
   SliceJobResult a, b;
   const PreparedModel upright = prepare_model({model, dir / "q.ply"}, upright_settings, a);
   const PreparedModel oriented = prepare_model({model, dir / "q.ply"}, oriented_settings(), b);
@@ -115,7 +115,7 @@ TEST(PrepareModel, QualityFileOfAnotherMeshIsRefusedBeforePlacement) {
   const fs::path model = write_t_soup(dir);
   // The placed mesh (build coordinates) has the model's vertices but not at the model's positions.
   Settings s = oriented_settings();
-  s.orient.mode = "none";
+  s.orient.mode = OrientMode::None;
   SliceJobResult job;
   TriangleMesh placed = load_placed_mesh(model, s, job);
   placed.quality.assign(placed.vertices.size(), 0.5f);
@@ -129,7 +129,7 @@ TEST(PrepareModel, QualityFileOfAnotherMeshIsRefusedBeforePlacement) {
     EXPECT_NE(std::string(e.what()).find("same position"), std::string::npos) << e.what();
   }
   // With quality.source=saliency the file is not read, and the job says so.
-  s.quality.source = "saliency";
+  s.quality.source = QualitySourceKind::Saliency;
   SliceJobResult ok;
   const PreparedModel p = prepare_model({model, dir / "placed.ply"}, s, ok);
   EXPECT_TRUE(p.quality.empty());  // nothing uses Q here and saliency is not computed for nothing

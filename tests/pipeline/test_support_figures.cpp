@@ -30,7 +30,7 @@ Settings bunny_settings(SupportMode mode) {
   s.print.layer_height = 0.3;
   s.print.first_layer_height = 0.3;
   s.support.mode = mode;
-  s.quality.source = "uniform";
+  s.quality.source = QualitySourceKind::Uniform;
   return s;
 }
 

@@ -363,15 +363,15 @@ TEST(QualityIo, ProjectRoundTrip) {
   p.model = dir / "models" / "part.stl";
   p.quality = {0.0f, 0.5f, 1.0f, 0.25f};
   p.settings.orient.omega = 0.3;
-  p.settings.orient.mode = "auto";
-  p.settings.quality.source = "file";
+  p.settings.orient.mode = OrientMode::Auto;
+  p.settings.quality.source = QualitySourceKind::File;
   save_project(dir / "p.curvy.json", p);
   const Project back = load_project(dir / "p.curvy.json");
   EXPECT_EQ(std::filesystem::weakly_canonical(back.model), std::filesystem::weakly_canonical(p.model));
   EXPECT_EQ(back.quality, p.quality);
   EXPECT_DOUBLE_EQ(back.settings.orient.omega, 0.3);
-  EXPECT_EQ(back.settings.orient.mode, "auto");
-  EXPECT_EQ(back.settings.quality.source, "file");
+  EXPECT_EQ(back.settings.orient.mode, OrientMode::Auto);
+  EXPECT_EQ(back.settings.quality.source, QualitySourceKind::File);
   // The model is stored relative to the project, so the folder can move.
   std::ifstream in(dir / "p.curvy.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -401,16 +401,16 @@ TEST(QualityIo, BadProjectFilesSayWhatIsWrong) {
 TEST(QualitySource, FollowsTheSetting) {
   TriangleMesh m = make_grid(6);
   QualitySettings s;
-  s.source = "uniform";
+  s.source = QualitySourceKind::Uniform;
   s.uniform_value = 0.7;
   const auto u = resolve_quality(m, s);
   EXPECT_EQ(u.source, "uniform");
   for (float x : u.values) EXPECT_FLOAT_EQ(x, 0.7f);
-  s.source = "file";
+  s.source = QualitySourceKind::File;
   EXPECT_THROW(resolve_quality(m, s), Error);  // no quality anywhere
   m.quality.assign(m.vertices.size(), 0.4f);
   EXPECT_EQ(resolve_quality(m, s).values, m.quality);
-  s.source = "auto";
+  s.source = QualitySourceKind::Auto;
   EXPECT_EQ(resolve_quality(m, s).source, "file");
   m.quality.clear();
   EXPECT_EQ(resolve_quality(m, s).source, "saliency");

@@ -56,6 +56,38 @@ TEST(Settings, EveryKeyRoundTripsThroughItsTextForm) {
   EXPECT_EQ(settings_values(j), settings_values(d));
 }
 
+// Every choice is its own enum value: each text reads back as itself (a missing or doubled
+// name in an enum_choice table would read back as another choice or as "?"), and the
+// typed fields the algorithms compare take the value the text names.
+TEST(Settings, EveryChoiceIsItsOwnValue) {
+  size_t choices = 0;
+  for (const auto& info : settings_schema()) {
+    if (info.type != SettingType::Choice) continue;
+    for (const auto& c : info.choices) {
+      Settings s;
+      apply_setting(s, info.key, c);
+      EXPECT_EQ(setting_text(s, info.key), c) << info.key;
+      ++choices;
+    }
+  }
+  EXPECT_GE(choices, 20u);
+  Settings s;
+  apply_override(s, "quality.source=uniform");
+  apply_override(s, "orient.mode=auto");
+  apply_override(s, "orient.method=both");
+  apply_override(s, "support.placement=streamlines");
+  apply_override(s, "support.join=paper");
+  apply_override(s, "support.field=paper");
+  EXPECT_EQ(s.quality.source, QualitySourceKind::Uniform);
+  EXPECT_EQ(s.orient.mode, OrientMode::Auto);
+  EXPECT_EQ(s.orient.method, OrientSearch::Both);
+  EXPECT_EQ(s.support.placement, SupportPlacement::Streamlines);
+  EXPECT_EQ(s.support.join, SupportJoin::Paper);
+  EXPECT_EQ(s.support.field, SupportField::Paper);
+  EXPECT_NE(error_of([&] { apply_override(s, "orient.method=sometimes"); }).find("anneal, global, both"), std::string::npos);
+  EXPECT_THROW(setting_text(s, "orient.nothing"), Error);
+}
+
 TEST(Settings, OverridesAssignTypedValues) {
   Settings s;
   apply_override(s, "print.layer_height=0.1");
@@ -64,7 +96,7 @@ TEST(Settings, OverridesAssignTypedValues) {
   apply_override(s, "print.avoid_crossing_perimeters=false");
   apply_override(s, "print.perimeters=3");
   EXPECT_DOUBLE_EQ(s.print.layer_height, 0.1);
-  EXPECT_EQ(s.model.up, "y");
+  EXPECT_EQ(s.model.up, ModelUp::Y);
   EXPECT_DOUBLE_EQ(s.model.rotate_deg[1], 90.5);
   EXPECT_DOUBLE_EQ(s.model.rotate_deg[2], -10);
   EXPECT_FALSE(s.print.avoid_crossing_perimeters);

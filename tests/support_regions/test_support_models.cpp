@@ -23,7 +23,7 @@ constexpr double kAreaTol = 0.01;  // mm^2: Clipper rounding left over from an e
 Settings settings_for(const curvy::test::ModelCase& mc) {
   Settings s;
   s.model.scale = mc.scale;
-  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.model.up = mc.up == UpAxis::Y ? ModelUp::Y : ModelUp::Z;
   s.support.mode = SupportMode::Zigzag;
   return s;
 }
@@ -136,7 +136,7 @@ TEST(SupportEndToEnd, TShapeZigzag) {
   write_stl(curvy::test::make_t_shape(), dir / "t.stl");
   Settings s;
   s.support.mode = SupportMode::Zigzag;
-  s.model.up = "z";
+  s.model.up = ModelUp::Z;
   const SupportRun r = run(dir / "t.stl", s);
   check_support_moves(r, "Support material");
   // The contact expansion runs on in front of the post (issue 7): on the layer

@@ -33,12 +33,12 @@ namespace {
 Settings curvy_settings(const curvy::test::ModelCase& mc) {
   Settings s;
   s.model.scale = mc.scale * (mc.file == "u_overhang.obj" ? 1.0 : 0.6);
-  s.model.up = mc.up == UpAxis::Y ? "y" : "z";
+  s.model.up = mc.up == UpAxis::Y ? ModelUp::Y : ModelUp::Z;
   s.print.skirt_loops = 1;
   s.print.layer_height = 0.3;
   s.print.first_layer_height = 0.3;
   s.support.mode = SupportMode::Curvy;
-  s.quality.source = "uniform";
+  s.quality.source = QualitySourceKind::Uniform;
   s.quality.uniform_value = 0.0;
   return s;
 }
@@ -331,7 +331,7 @@ class CurvyFragmentation : public ::testing::TestWithParam<curvy::test::ModelCas
 TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
   const curvy::test::ModelCase mc = GetParam();
   const auto dir = curvy::test::temp_dir("curvy-frag");
-  auto figures = [&](SupportMode mode, const std::string& placement) {
+  auto figures = [&](SupportMode mode, SupportPlacement placement) {
     Settings s = curvy_settings(mc);
     s.model.scale = mc.scale;
     s.print.layer_height = 0.2;
@@ -343,8 +343,8 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
     run_slice_job(mc.path(), s, dir / "out.gcode");
     return support_fragmentation(analyze_gcode_file(dir / "out.gcode"));
   };
-  const SupportFragmentation stripes = figures(SupportMode::Curvy, "stripes");
-  const SupportFragmentation zigzag = figures(SupportMode::Zigzag, "stripes");
+  const SupportFragmentation stripes = figures(SupportMode::Curvy, SupportPlacement::Stripes);
+  const SupportFragmentation zigzag = figures(SupportMode::Zigzag, SupportPlacement::Stripes);
   std::filesystem::remove_all(dir);
   ASSERT_GT(zigzag.paths_per_layer, 0);
   RecordProperty("paths_per_layer_stripes", std::to_string(stripes.paths_per_layer));

@@ -119,7 +119,7 @@ QualityMesh quality_mesh(const TheirGcode& g, const Settings& s, const InjectInp
     m.source = "file " + path.string();
   } else {
     QualitySettings qs = s.quality;
-    qs.source = "saliency";
+    qs.source = QualitySourceKind::Saliency;
     m.q = resolve_quality(m.mesh, qs).values;
     m.source = "saliency of " + path.string();
   }

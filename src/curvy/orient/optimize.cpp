@@ -247,8 +247,8 @@ OrientOptions orient_options(const Settings& s) {
   o.omega = s.orient.omega;
   o.p = s.orient.p;
   o.overhang_angle_deg = s.support.overhang_angle_deg;
-  o.method = s.orient.method == "global" ? OrientMethod::Global
-             : s.orient.method == "both" ? OrientMethod::Both
+  o.method = s.orient.method == OrientSearch::Global ? OrientMethod::Global
+             : s.orient.method == OrientSearch::Both ? OrientMethod::Both
                                          : OrientMethod::Anneal;
   o.iterations = s.orient.iterations;
   o.seed = uint64_t(s.orient.seed);

@@ -5,7 +5,7 @@ namespace curvy {
 PlacementOptions placement_options(const Settings& s) {
   PlacementOptions o;
   o.scale = s.model.scale;
-  o.up = s.model.up == "y" ? UpAxis::Y : UpAxis::Z;
+  o.up = s.model.up == ModelUp::Y ? UpAxis::Y : UpAxis::Z;
   o.rotate_deg = s.model.rotate_deg;
   o.bed_x_mm = s.printer.bed_x;
   o.bed_y_mm = s.printer.bed_y;
@@ -120,9 +120,9 @@ CurvyOptions curvy_options(const Settings& s) {
   o.transition_width_mm = s.support.transition_width;
   o.min_length_mm = s.support.min_path_length;
   o.infill_angle_deg = s.print.infill_angle_deg;
-  o.representation = s.support.field == "paper" ? FieldRepresentation::Paper : FieldRepresentation::DoubledAngle;
-  o.join = s.support.join == "paper" ? JoinMethod::Paper : JoinMethod::Global;
-  o.placement = s.support.placement == "streamlines" ? CurvyPlacement::Streamlines : CurvyPlacement::Stripes;
+  o.representation = s.support.field == SupportField::Paper ? FieldRepresentation::Paper : FieldRepresentation::DoubledAngle;
+  o.join = s.support.join == SupportJoin::Paper ? JoinMethod::Paper : JoinMethod::Global;
+  o.placement = s.support.placement == SupportPlacement::Streamlines ? CurvyPlacement::Streamlines : CurvyPlacement::Stripes;
   o.gap_fill = s.support.gap_fill;
   o.connectors_clear_perimeters = s.support.clear_perimeters;
   o.connector_max_ratio_outside = s.support.connector_ratio_outside;

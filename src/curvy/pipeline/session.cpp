@@ -97,8 +97,8 @@ const KeyRule kKeyRules[] = {
 };
 
 // Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4).
-bool uses_quality(const Settings& s) { return s.orient.mode == "auto" || s.support.mode == SupportMode::Curvy; }
-bool quality_file_used(const Settings& s) { return s.quality.source == "auto" || s.quality.source == "file"; }
+bool uses_quality(const Settings& s) { return s.orient.mode == OrientMode::Auto || s.support.mode == SupportMode::Curvy; }
+bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
 
 }  // namespace
 
@@ -122,7 +122,7 @@ unsigned steps_reading_key(const std::string& key, const Settings& before, const
   unsigned steps = bit(Step::GCode) | (best ? best->steps : 0u);
   if (steps & kOrientIfAuto) {
     steps &= ~kOrientIfAuto;
-    if (before.orient.mode == "auto" || after.orient.mode == "auto") steps |= bit(Step::Orient);
+    if (before.orient.mode == OrientMode::Auto || after.orient.mode == OrientMode::Auto) steps |= bit(Step::Orient);
   }
   if (key == "support.mode") {
     // Regions are the same for every pattern; they exist only when there is support.
@@ -154,7 +154,7 @@ void Session::set_quality(std::vector<float> quality, bool reorient) {
                                          " vertices; give one Q per vertex of the model");
   if (quality.empty()) painted_.reset();
   else painted_ = std::make_shared<const std::vector<float>>(std::move(quality));
-  if (reorient && settings_.orient.mode == "auto") invalidate(Step::Orient);
+  if (reorient && settings_.orient.mode == OrientMode::Auto) invalidate(Step::Orient);
   // Only the curvy pattern reads Q; its cache makes the next run incremental.
   if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern, true);
 }
@@ -353,7 +353,7 @@ void Session::run_place(const Progress&) {
     r->placement = place_for_settings(r->mesh, settings_);
   }
   // Q when a step reads it, or whenever it is cheap; saliency is not computed for nothing.
-  const bool cheap = settings_.quality.source == "uniform" ||
+  const bool cheap = settings_.quality.source == QualitySourceKind::Uniform ||
                      (quality_file_used(settings_) && !r->mesh.quality.empty() &&
                       r->mesh.quality.size() == r->mesh.vertices.size());
   if (uses_quality(settings_) || cheap) {
@@ -370,14 +370,14 @@ void Session::run_orient(const Progress& progress) {
   const auto placed = get<PlacedModel>(Step::Place);
   auto r = std::make_shared<OrientedModel>();
   r->mesh = placed->mesh;
-  if (settings_.orient.mode == "auto") {  // paper Sec. 3.3: orient before slicing
+  if (settings_.orient.mode == OrientMode::Auto) {  // paper Sec. 3.3: orient before slicing
     const auto q = quality_for_steps(r->timings);
     ScopedStage t(r->timings, "orient");
     // Rotates and re-places the vertices in place: Q stays aligned with them.
     r->orient = orient_placed_mesh(r->mesh, *q, settings_, progress);
     r->optimised = true;
     r->message = orient_message(r->orient) + ", quality from " +
-                 (painted_ ? std::string("painting") : placed->quality_source.empty() ? settings_.quality.source
+                 (painted_ ? std::string("painting") : placed->quality_source.empty() ? setting_text(settings_, "quality.source")
                                                                                       : placed->quality_source);
   }
   put(Step::Orient, std::move(r));

@@ -19,7 +19,7 @@
 namespace curvy {
 
 namespace {
-bool quality_file_used(const Settings& s) { return s.quality.source == "auto" || s.quality.source == "file"; }
+bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
 
 // Appends a step's stage timings to the job's.
 void add_timings(StageTimings& to, const StageTimings& from) {
@@ -51,7 +51,7 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
       m.quality_file = in.quality.string();
     } else {
       r.messages.push_back("quality: " + in.quality.string() + " not used because quality.source=" +
-                           settings.quality.source);
+                           setting_text(settings, "quality.source"));
     }
   }
   return m;
@@ -61,7 +61,7 @@ PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings)
   PlacementOptions place = placement_options(settings);
   // With orientation to come, the size is checked after it (the optimiser
   // takes the best orientation that fits): here only scale, turn and drop.
-  if (settings.orient.mode == "auto") place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
+  if (settings.orient.mode == OrientMode::Auto) place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
   return place_on_bed(mesh, place);
 }
 

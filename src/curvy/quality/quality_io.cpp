@@ -156,11 +156,11 @@ std::vector<float> load_quality_for(const TriangleMesh& mesh, const fs::path& qu
 QualitySource resolve_quality(const TriangleMesh& mesh, const QualitySettings& s, const fs::path& quality_file) {
   const size_t n = mesh.vertices.size();
   const bool own = mesh.quality.size() == n && n > 0;
-  if (s.source == "uniform") return {std::vector<float>(n, float(s.uniform_value)), "uniform"};
-  if (s.source == "saliency") return {mesh_saliency(mesh), "saliency"};
+  if (s.source == QualitySourceKind::Uniform) return {std::vector<float>(n, float(s.uniform_value)), "uniform"};
+  if (s.source == QualitySourceKind::Saliency) return {mesh_saliency(mesh), "saliency"};
   if (!quality_file.empty()) return {load_quality_for(mesh, quality_file), "file " + quality_file.string()};
   if (own) return {mesh.quality, "file"};
-  if (s.source == "file")
+  if (s.source == QualitySourceKind::File)
     throw Error(ErrorKind::BadInput,
                 "quality.source=file but the model has no per-vertex quality; pass a quality PLY "
                 "(--quality) or use --set quality.source=saliency");

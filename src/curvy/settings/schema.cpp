@@ -134,21 +134,6 @@ SettingInfo text(std::string key, std::string doc, Acc acc, bool multiline = fal
   return i;
 }
 
-template <class Acc>
-SettingInfo choice(std::string key, std::vector<std::string> choices, std::string doc, Acc acc) {
-  SettingInfo i{std::move(key), SettingType::Choice, "", std::move(doc), 1, 0, std::move(choices), {}, {}};
-  i.get = [acc](const Settings& s) { Settings c = s; return acc(c); };
-  i.set = [acc, i](Settings& s, const std::string& v) {
-    const std::string t = unquote(v);
-    for (const auto& c : i.choices)
-      if (c == t) { acc(s) = t; return; }
-    std::string all;
-    for (const auto& c : i.choices) all += (all.empty() ? "" : ", ") + c;
-    bad(i.key, quoted(t) + " is not one of: " + all);
-  };
-  return i;
-}
-
 // A choice stored as an enum: names[k] is the text of value k.
 template <class E, class Acc>
 SettingInfo enum_choice(std::string key, std::vector<std::pair<std::string, E>> names, std::string doc, Acc acc) {
@@ -263,7 +248,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(boolean("print.relative_e", "relative extrusion (M83); false: absolute (M82)", F(print.relative_e)));
   // model
   v.push_back(number("model.scale", "", 1e-6, 1e6, "uniform scale applied to the file's coordinates (file units -> mm)", F(model.scale)));
-  v.push_back(choice("model.up", {"z", "y"}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
+  v.push_back(enum_choice<ModelUp>("model.up", {{"z", ModelUp::Z}, {"y", ModelUp::Y}}, "the file's up axis: z, or y for +Y-up graphics models", F(model.up)));
   v.push_back(number("model.max_triangles", "", 1, 4e9, "mesh files with more triangles are refused before they are unpacked (a 3MF whose declared model data could hold more, too); --max-triangles", F(model.max_triangles)));
   v.push_back(vec3("model.rotate_deg", "deg", "extra rotation about X, then Y, then Z, after the up axis", F(model.rotate_deg)));
   // support
@@ -282,9 +267,9 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("support.d_min_ratio", "", 0.05, 1, "curvy: d_min = ratio * d_max, the pitch where Q = 1; d_sep = d_min + (1 - D)(d_max - d_min) (paper 0.3)", F(support.d_min_ratio)));
   v.push_back(number("support.transition_width", "mm", 0, 20, "curvy: width of the band inside the object's outline where lines turn from crossing the outline at 90 deg to crossing the infill at 90 deg", F(support.transition_width)));
   v.push_back(number("support.min_path_length", "mm", 0, 50, "curvy: streamlines shorter than this are dropped (too short to print)", F(support.min_path_length)));
-  v.push_back(choice("support.field", {"doubled_angle", "paper"}, "curvy: line-field representation: doubled_angle (cos 2t, sin 2t; default, measured smoother) or paper (angle to the infill axis)", F(support.field)));
-  v.push_back(choice("support.placement", {"stripes", "streamlines"}, "curvy: how the lines are made: stripes (level sets of one phase field per layer across B; lines run boundary to boundary and join as a zigzag's; default) or streamlines (traced and spaced as the paper's Sec. 3.4.2, carried line by line)", F(support.placement)));
-  v.push_back(choice("support.join", {"global", "paper"}, "curvy: joining streamlines: global (shortest connectors first, no cycles; fewer paths) or paper (closest-end walk from the shortest line)", F(support.join)));
+  v.push_back(enum_choice<SupportField>("support.field", {{"doubled_angle", SupportField::DoubledAngle}, {"paper", SupportField::Paper}}, "curvy: line-field representation: doubled_angle (cos 2t, sin 2t; default, measured smoother) or paper (angle to the infill axis)", F(support.field)));
+  v.push_back(enum_choice<SupportPlacement>("support.placement", {{"stripes", SupportPlacement::Stripes}, {"streamlines", SupportPlacement::Streamlines}}, "curvy: how the lines are made: stripes (level sets of one phase field per layer across B; lines run boundary to boundary and join as a zigzag's; default) or streamlines (traced and spaced as the paper's Sec. 3.4.2, carried line by line)", F(support.placement)));
+  v.push_back(enum_choice<SupportJoin>("support.join", {{"global", SupportJoin::Global}, {"paper", SupportJoin::Paper}}, "curvy: joining streamlines: global (shortest connectors first, no cycles; fewer paths) or paper (closest-end walk from the shortest line)", F(support.join)));
   v.push_back(boolean("support.clear_perimeters", "curvy: no connector runs along a perimeter of the object layer it carries (crossings stay steep; those line ends stay open)", F(support.clear_perimeters)));
   v.push_back(number("support.connector_ratio_outside", "", 0, 100, "curvy: away from the object, a connector joins two lines only when at most this many times as long as the shorter line (less material, more separate short lines); 0 joins them always (sturdier walls of support)", F(support.connector_ratio_outside)));
   v.push_back(boolean("support.gap_fill", "curvy: seed lines into every gap wider than d_sep so no gap under the object exceeds d_max", F(support.gap_fill)));
@@ -294,11 +279,11 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("support.interface_speed", "mm/s", 1, 1000, "support interface printing speed", F(support.interface_speed)));
   v.push_back(number("support.max_work", "points", 1e4, 1e12, "curvy: the most streamline points the pattern may trace, estimated before it runs (support area / narrowest line pitch / step, over the layers); a larger job is refused at once instead of running for hours", F(support.max_work)));
   // quality (Sec. 3.2)
-  v.push_back(choice("quality.source", {"auto", "file", "saliency", "uniform"}, "where the quality field Q comes from: auto = the file's per-vertex quality if any, else mesh saliency", F(quality.source)));
+  v.push_back(enum_choice<QualitySourceKind>("quality.source", {{"auto", QualitySourceKind::Auto}, {"file", QualitySourceKind::File}, {"saliency", QualitySourceKind::Saliency}, {"uniform", QualitySourceKind::Uniform}}, "where the quality field Q comes from: auto = the file's per-vertex quality if any, else mesh saliency", F(quality.source)));
   v.push_back(number("quality.uniform_value", "", 0, 1, "Q everywhere when quality.source = uniform", F(quality.uniform_value)));
   // orientation (Sec. 3.3)
-  v.push_back(choice("orient.mode", {"none", "auto"}, "auto: choose the build orientation before slicing (eq. 1-2)", F(orient.mode)));
-  v.push_back(choice("orient.method", {"anneal", "global", "both"}, "anneal: simulated annealing (the paper); global: deterministic sphere search + refinement; both: best of the two", F(orient.method)));
+  v.push_back(enum_choice<OrientMode>("orient.mode", {{"none", OrientMode::None}, {"auto", OrientMode::Auto}}, "auto: choose the build orientation before slicing (eq. 1-2)", F(orient.mode)));
+  v.push_back(enum_choice<OrientSearch>("orient.method", {{"anneal", OrientSearch::Anneal}, {"global", OrientSearch::Global}, {"both", OrientSearch::Both}}, "anneal: simulated annealing (the paper); global: deterministic sphere search + refinement; both: best of the two", F(orient.method)));
   v.push_back(number("orient.omega", "", 0, 1, "omega in eq. 1: 0 minimises support area, 1 keeps supports off high-quality faces", F(orient.omega)));
   v.push_back(number("orient.p", "", 0.01, 100, "penalty p in eq. 1 (quality enters as q^(1/p))", F(orient.p)));
   v.push_back(integer("orient.iterations", "", 1, 10000000, "simulated-annealing evaluations of the objective", F(orient.iterations)));
@@ -324,6 +309,12 @@ std::vector<SettingInfo> build_schema() {
 const std::vector<SettingInfo>& settings_schema() {
   static const std::vector<SettingInfo> schema = build_schema();
   return schema;
+}
+
+std::string setting_text(const Settings& s, const std::string& key) {
+  const SettingInfo* i = find_setting(key);
+  if (!i) throw Error(ErrorKind::BadSettings, "unknown setting '" + key + "'");
+  return i->get(s);
 }
 
 const SettingInfo* find_setting(const std::string& key) {

@@ -34,6 +34,9 @@ const SettingInfo* find_setting(const std::string& key);
 /// out-of-range values (with the allowed range).
 void apply_override(Settings& s, const std::string& assignment);
 void apply_setting(Settings& s, const std::string& key, const std::string& value);
+/// The key's current value in its text form ("y", "uniform", 0.2), as apply_setting reads it.
+/// Throws Error(BadSettings) for an unknown key.
+std::string setting_text(const Settings& s, const std::string& key);
 
 /// Loads a JSON file of nested sections ({"print": {"layer_height": 0.1}}) or
 /// flat keys ({"print.layer_height": 0.1}) on top of `s`. Throws naming the file and key.

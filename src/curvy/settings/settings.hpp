@@ -73,9 +73,12 @@ struct PrintSettings {
   bool relative_e = true;           ///< M83
 };
 
+/// The file's up axis (model.up): +Z, or +Y for graphics models.
+enum class ModelUp { Z, Y };
+
 struct ModelSettings {
   double scale = 1.0;
-  std::string up = "z";             ///< "z" or "y"
+  ModelUp up = ModelUp::Z;          ///< z | y
   std::array<double, 3> rotate_deg{0, 0, 0};
   /// Files with more triangles are refused before they are unpacked (MeshReadOptions).
   double max_triangles = 20e6;
@@ -85,6 +88,12 @@ struct ModelSettings {
 /// PrusaSlicer and Cura); turning supports on (`curvy slice --supports`, the
 /// Studio) gives Curvy, the product's pattern; Zigzag is the paper's baseline.
 enum class SupportMode { None, Zigzag, Curvy };
+/// Curvy's line-field representation (support.field): (cos 2t, sin 2t), or the paper's angle.
+enum class SupportField { DoubledAngle, Paper };
+/// How curvy's lines are made (support.placement): level sets of a phase field, or traced.
+enum class SupportPlacement { Stripes, Streamlines };
+/// How curvy's lines are joined (support.join): shortest first, or the paper's walk.
+enum class SupportJoin { Global, Paper };
 
 struct SupportSettings {
   SupportMode mode = SupportMode::None;
@@ -109,9 +118,9 @@ struct SupportSettings {
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
   /// curvy: away from the object, connectors at most this many times the shorter line (0: always)
   double connector_ratio_outside = 0;
-  std::string field = "doubled_angle";  ///< curvy field representation: doubled_angle | paper
-  std::string placement = "stripes";  ///< curvy lines: stripes (level sets of a phase field) | streamlines (traced, the paper's)
-  std::string join = "global";      ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
+  SupportField field = SupportField::DoubledAngle;  ///< curvy field representation: doubled_angle | paper
+  SupportPlacement placement = SupportPlacement::Stripes;  ///< curvy lines: stripes (level sets of a phase field) | streamlines (traced, the paper's)
+  SupportJoin join = SupportJoin::Global;  ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
   bool clear_perimeters = true;     ///< curvy: connectors never run along the carried perimeters
   bool gap_fill = true;             ///< curvy: seed into every gap wider than d_sep (d_max a hard limit)
   double zigzag_angle_deg = 0;      ///< baseline zigzag direction (0 = along X)
@@ -123,8 +132,16 @@ struct SupportSettings {
   double max_work = 5e7;
 };
 
+/// Where Q comes from (quality.source).
+enum class QualitySourceKind {
+  Auto,      ///< the file's per-vertex quality if any, else mesh saliency
+  File,      ///< the file's (or --quality's) per-vertex quality
+  Saliency,  ///< mesh saliency
+  Uniform    ///< quality.uniform_value everywhere
+};
+
 struct QualitySettings {
-  std::string source = "auto";      ///< auto (file's quality, else saliency) | file | saliency | uniform
+  QualitySourceKind source = QualitySourceKind::Auto;  ///< auto | file | saliency | uniform
   double uniform_value = 0.0;       ///< Q when source = uniform
 };
 
@@ -134,9 +151,15 @@ enum class OrientObjectiveKind {
   Paper   ///< eq. 1-2 alone over all (alpha, beta), as in the paper (Sec. 3.3)
 };
 
+/// Whether the build orientation is chosen before slicing (orient.mode).
+enum class OrientMode { None, Auto };
+/// The orientation search (orient.method): the paper's annealing (Sec. 3.3), a deterministic
+/// sphere search with refinement, or the better of the two.
+enum class OrientSearch { Anneal, Global, Both };
+
 struct OrientSettings {
-  std::string mode = "none";        ///< none | auto (optimise before slicing)
-  std::string method = "anneal";    ///< anneal (paper, Sec. 3.3) | global (deterministic) | both
+  OrientMode mode = OrientMode::None;       ///< none | auto (optimise before slicing)
+  OrientSearch method = OrientSearch::Anneal;  ///< anneal (paper, Sec. 3.3) | global (deterministic) | both
   double omega = 1.0;               ///< eq. 1 weight: 0 = support area only, 1 = quality only
   double p = 1.0;                   ///< eq. 1 penalty exponent (q^(1/p))
   int iterations = 4000;            ///< simulated-annealing objective evaluations
