@@ -14,6 +14,7 @@
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/orient_report.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"
 
@@ -50,7 +51,7 @@ int run_orient(const OrientArgs& a) {
   if (!a.report.empty()) io.add_output(a.report, "--report");
   if (!a.out.empty()) io.add_output(a.out, "-o");
   const Settings s = load_settings(a.settings);
-  if (a.candidates > 0 && s.orient.objective != OrientObjectiveKind::Print)
+  if (a.candidates > 0 && s.orient.objective != OrientGoal::Print)
     throw Error(ErrorKind::BadInput, "--candidates lists stable poses: it needs orient.objective=print");
   if (a.json && a.candidates == 0) throw Error(ErrorKind::BadInput, "--json prints the --candidates list: give --candidates N");
   const std::string ext = lower_extension(a.out);

@@ -9,6 +9,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/render/render.hpp"

@@ -14,6 +14,7 @@
 #include "curvy/mesh/validate.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "curvy/pipeline/support_figures.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"

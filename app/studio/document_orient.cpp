@@ -7,6 +7,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/orient/stable_poses.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "document.hpp"
 #include "rotation.hpp"
 
@@ -38,7 +39,7 @@ void Document::start_orient_candidates(size_t n, bool apply_best) {
   if (n == 0) throw Error(ErrorKind::BadInput, "stable poses: ask for at least one");
   Settings s = settings_;
   // The list is of stable poses, which only the print objective has.
-  s.orient.objective = OrientObjectiveKind::Print;
+  s.orient.objective = OrientGoal::Print;
   auto placed = std::make_shared<TriangleMesh>(placed_);
   auto q = std::make_shared<std::vector<float>>(field_->values());
   const std::filesystem::path model = model_path_;

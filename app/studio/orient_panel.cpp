@@ -59,7 +59,7 @@ bool App::place_on_face_at(const Vec3d& file_point) {
 }
 
 void App::optimise_from_ui() {
-  if (doc_.settings().orient.objective == OrientObjectiveKind::Paper) optimize_orientation();
+  if (doc_.settings().orient.objective == OrientGoal::Paper) optimize_orientation();
   else orient_candidates(size_t(orient_n_), true);
 }
 

@@ -10,6 +10,7 @@
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/mesh/validate.hpp"
 #include "curvy/orient/orient.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "curvy/saliency/saliency.hpp"
 #include "test_support.hpp"
 
@@ -226,7 +227,7 @@ TEST(Orient, PlacedMeshSupportAreaIsTheCostAtOmegaZero) {
   double total = 0;
   for (size_t f = 0; f < m.faces.size(); ++f) total += m.face_area(f);
   Settings s;
-  s.orient.objective = OrientObjectiveKind::Paper;
+  s.orient.objective = OrientGoal::Paper;
   s.orient.omega = 0;
   const OrientResult r = orient_placed_mesh(m, {}, s);
   EXPECT_NEAR(overhang_area_mm2(m, 45) / total, r.cost, 1e-9);

@@ -7,4 +7,4 @@ add_library(curvy_orient STATIC
   pose_terms.cpp
   stable_search.cpp
 )
-target_link_libraries(curvy_orient PUBLIC curvy_mesh curvy_settings PRIVATE TBB::tbb)
+target_link_libraries(curvy_orient PUBLIC curvy_mesh PRIVATE TBB::tbb)

@@ -242,34 +242,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-OrientOptions orient_options(const Settings& s) {
-  OrientOptions o;
-  o.omega = s.orient.omega;
-  o.p = s.orient.p;
-  o.overhang_angle_deg = s.support.overhang_angle_deg;
-  o.method = s.orient.method == OrientSearch::Global ? OrientMethod::Global
-             : s.orient.method == OrientSearch::Both ? OrientMethod::Both
-                                         : OrientMethod::Anneal;
-  o.iterations = s.orient.iterations;
-  o.seed = uint64_t(s.orient.seed);
-  o.objective = s.orient.objective;
-  o.weights = {s.orient.quality_weight, s.orient.support_volume_weight, s.orient.support_contact_weight,
-               s.orient.bed_contact_weight, s.orient.height_weight, s.orient.upright_weight};
-  o.min_margin = s.orient.min_margin;
-  o.min_tip_angle_deg = s.orient.min_tip_angle_deg;
-  o.min_bed_contact_mm2 = s.orient.min_bed_contact_mm2;
-  o.first_layer_mm = s.print.first_layer_height;
-  o.snap_deg = s.orient.snap_deg;
-  return o;
-}
-
 namespace {
 
-/// The note of a pose outside the limits, for the user.
-std::string unstable_note(const OrientCandidate& c) {
-  return "no pose is stable within the limits (the best " + c.refused +
-         "); took the best pose: it needs a brim or supports to stay put";
-}
 
 /// The print objective: the best stable pose (orientation_candidates).
 OrientResult optimize_print_objective(const TriangleMesh& mesh, const std::vector<float>& quality,
@@ -289,7 +263,7 @@ OrientResult optimize_print_objective(const TriangleMesh& mesh, const std::vecto
     r.chosen = r.candidates.front();
     r.alpha = r.chosen.alpha, r.beta = r.chosen.beta, r.cost = r.chosen.score;
     r.stable = r.chosen.within_limits;
-    if (!r.stable) r.note = unstable_note(r.chosen);
+    if (!r.stable) r.note = orient_unstable_note(r.chosen);
   } else {
     r.note = "the mesh spans no volume: no resting pose; left as placed";
   }
@@ -298,6 +272,11 @@ OrientResult optimize_print_objective(const TriangleMesh& mesh, const std::vecto
 }
 
 }  // namespace
+
+std::string orient_unstable_note(const OrientCandidate& c) {
+  return "no pose is stable within the limits (the best " + c.refused +
+         "); took the best pose: it needs a brim or supports to stay put";
+}
 
 OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<float>& quality,
                                   const OrientOptions& opt, const Progress& progress) {
@@ -340,71 +319,6 @@ OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<fl
   r.evaluations = f.evals;
   r.seconds = seconds_since(t0);
   progress("orient", 1);
-  return r;
-}
-
-OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& quality, const Settings& s,
-                                const Progress& progress) {
-  OrientResult r = optimize_orientation(mesh, quality, orient_options(s), progress);
-  // Whether the model turned by (alpha, beta) fits the bed and the height (placement only translates).
-  auto fits = [&](double a, double b) {
-    BBox3d box;
-    for (const Vec3d& v : mesh.vertices) box.add(orient_rotate(a, b, v));
-    const Vec3d size = box.size();
-    return size.x <= s.printer.bed_x && size.y <= s.printer.bed_y && size.z <= s.printer.max_z;
-  };
-  if (r.print_objective && !fits(r.alpha, r.beta)) {
-    // The best candidate that fits; the grid below only when none does.
-    for (const OrientCandidate& c : r.candidates)
-      if (fits(c.alpha, c.beta)) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "the best pose (score %.4f) does not fit the build volume; took the best "
-                      "orientation that fits (a stable pose, score %.4f)", r.cost, c.score);
-        r.note = buf;
-        r.chosen = c;
-        r.alpha = c.alpha, r.beta = c.beta, r.cost = c.score, r.stable = c.within_limits;
-        if (!r.stable) r.note += "; " + unstable_note(c);
-        break;
-      }
-  }
-  if (!fits(r.alpha, r.beta)) {
-    r.print_objective = false;  // the grid scores eq. 1-2
-    const OrientOptions oo = orient_options(s);
-    const OrientObjective obj(mesh, quality, oo.omega, oo.p, oo.overhang_angle_deg);
-    double best = std::numeric_limits<double>::infinity(), ba = 0, bb = 0;
-    for (int bdeg = 0; bdeg <= 180; bdeg += 5)
-      for (int adeg = -180; adeg < 180; adeg += 5) {
-        const double a = deg_to_rad(adeg), b = deg_to_rad(bdeg);
-        const double c = obj(a, b);
-        ++r.evaluations;
-        if (c < best && fits(a, b)) { best = c; ba = a; bb = b; }
-        if (bdeg == 0 || bdeg == 180) break;  // alpha only spins about the build direction there
-      }
-    if (!std::isfinite(best)) {
-      char buf[240];
-      std::snprintf(buf, sizeof buf,
-                    "no orientation of the model fits the build volume (bed %.0f x %.0f mm, height %.0f mm); "
-                    "scale it down with --set model.scale=... or check the file's units",
-                    s.printer.bed_x, s.printer.bed_y, s.printer.max_z);
-      throw Error(ErrorKind::BadInput, buf);
-    }
-    {
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "the optimum (cost %.5f) does not fit the build volume; took the best orientation that fits "
-                    "(cost %.5f, 5 deg grid)", r.cost, best);
-      r.note = buf;
-      r.alpha = ba;
-      r.beta = bb;
-      r.cost = best;
-    }
-  }
-  orient_rotate_mesh(mesh, r.alpha, r.beta);
-  PlacementOptions place;  // already scaled and turned: only drop and centre
-  place.bed_x_mm = s.printer.bed_x;
-  place.bed_y_mm = s.printer.bed_y;
-  place.max_z_mm = s.printer.max_z;
-  place_on_bed(mesh, place);
   return r;
 }
 

@@ -16,9 +16,14 @@
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/mesh/topology.hpp"
 #include "curvy/orient/stable_poses.hpp"
-#include "curvy/settings/settings.hpp"
 
 namespace curvy {
+
+/// What the optimiser minimises.
+enum class OrientObjectiveKind {
+  Print,  ///< stable poses on hull facets: quality (eq. 1-2), support volume and contact, bed contact, height
+  Paper   ///< eq. 1-2 alone over all (alpha, beta), as in the paper (Sec. 3.3)
+};
 
 enum class OrientMethod {
   Anneal,  ///< simulated annealing, as in the paper (plus the resting-face directions)
@@ -48,9 +53,6 @@ struct OrientOptions {
   int threshold_clusters = 32;      ///< heaviest normal clusters whose threshold circles are intersected
   int refine_starts = 6;            ///< global stage: best candidates refined by pattern search
 };
-
-/// The optimiser's options from settings (orient.*, support.overhang_angle_deg).
-OrientOptions orient_options(const Settings& s);
 
 /// d = R^T e_z: the model direction that ends up pointing +Z.
 Vec3d orient_up_direction(double alpha, double beta);
@@ -166,13 +168,9 @@ struct OrientResult {
 OrientResult optimize_orientation(const TriangleMesh& mesh, const std::vector<float>& quality,
                                   const OrientOptions& opt, const Progress& progress = {});
 
-/// For the pipeline (orient.mode = auto): optimises the placed mesh, rotates
-/// it and drops and centres it again on the bed (scale 1, up z). When the
-/// optimum does not fit the build volume, the lowest-cost orientation on a 5°
-/// grid of (alpha, beta) that fits is taken instead and `note` says so; throws
-/// Error(BadInput) only when no orientation fits.
-OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& quality, const Settings& s,
-                                const Progress& progress = {});
+/// The note for a pose outside the stability limits, for the user.
+std::string orient_unstable_note(const OrientCandidate& c);
+
 
 /// "orient: rotated alpha=12.0 beta=90.0 deg (cost 0.1234 -> 0.0123)".
 std::string orient_message(const OrientResult& r);

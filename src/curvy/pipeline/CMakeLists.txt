@@ -2,6 +2,7 @@
 add_library(curvy_pipeline STATIC
   options.cpp
   orient_report.cpp
+  orient_step.cpp
   slice_job.cpp
   session.cpp
   curvy_work.cpp

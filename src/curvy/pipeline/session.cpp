@@ -10,6 +10,7 @@
 #include "curvy/core/error.hpp"
 #include "curvy/pipeline/curvy_work.hpp"
 #include "curvy/pipeline/options.hpp"
+#include "curvy/pipeline/orient_step.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/print/object_print.hpp"
 #include "curvy/quality/quality_io.hpp"

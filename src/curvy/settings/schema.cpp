@@ -288,7 +288,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(number("orient.p", "", 0.01, 100, "penalty p in eq. 1 (quality enters as q^(1/p))", F(orient.p)));
   v.push_back(integer("orient.iterations", "", 1, 10000000, "simulated-annealing evaluations of the objective", F(orient.iterations)));
   v.push_back(integer("orient.seed", "", 0, 2147483647, "random seed for simulated annealing (same seed, same result)", F(orient.seed)));
-  v.push_back(enum_choice<OrientObjectiveKind>("orient.objective", {{"print", OrientObjectiveKind::Print}, {"paper", OrientObjectiveKind::Paper}}, "print: only stable poses on the convex hull's facets, scored by quality (eq. 1-2), support volume, support contact, bed contact and height; paper: eq. 1-2 alone over all angles (orient.method)", F(orient.objective)));
+  v.push_back(enum_choice<OrientGoal>("orient.objective", {{"print", OrientGoal::Print}, {"paper", OrientGoal::Paper}}, "print: only stable poses on the convex hull's facets, scored by quality (eq. 1-2), support volume, support contact, bed contact and height; paper: eq. 1-2 alone over all angles (orient.method)", F(orient.objective)));
   v.push_back(number("orient.quality_weight", "", 0, 1000, "print objective: weight of eq. 1-2 (support on high-quality surface, with omega and p)", F(orient.quality_weight)));
   v.push_back(number("orient.support_volume_weight", "", 0, 1000, "print objective: weight of the support volume over the part volume (material, time)", F(orient.support_volume_weight)));
   v.push_back(number("orient.support_contact_weight", "", 0, 1000, "print objective: weight of the support contact (overhangs plus landings on the part) over the part surface", F(orient.support_contact_weight)));

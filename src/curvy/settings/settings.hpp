@@ -146,7 +146,7 @@ struct QualitySettings {
 };
 
 /// What the build orientation minimises (orient.objective).
-enum class OrientObjectiveKind {
+enum class OrientGoal {
   Print,  ///< stable poses on hull facets: quality (eq. 1-2), support volume and contact, bed contact, height
   Paper   ///< eq. 1-2 alone over all (alpha, beta), as in the paper (Sec. 3.3)
 };
@@ -164,7 +164,7 @@ struct OrientSettings {
   double p = 1.0;                   ///< eq. 1 penalty exponent (q^(1/p))
   int iterations = 4000;            ///< simulated-annealing objective evaluations
   int seed = 1;                     ///< random seed (reproducible)
-  OrientObjectiveKind objective = OrientObjectiveKind::Print;  ///< print | paper
+  OrientGoal objective = OrientGoal::Print;  ///< print | paper
   double quality_weight = 1.0;      ///< print objective: eq. 1-2 term
   double support_volume_weight = 1.0;   ///< support volume / part volume
   double support_contact_weight = 0.5;  ///< support contact / part surface
