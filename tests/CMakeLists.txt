@@ -3,9 +3,9 @@ include(GoogleTest)
 
 # Shared test support: paths to test models, the G-code reader checks, mesh builders.
 add_library(curvy_test_support STATIC
-  support/test_support.cpp
+  common/test_support.cpp
 )
-target_include_directories(curvy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(curvy_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(curvy_test_support PUBLIC curvy_flags curvy_mesh curvy_gcode GTest::gtest)
 target_compile_definitions(curvy_test_support PUBLIC
   CURVY_SHARED_MODELS_DIR="${CMAKE_SOURCE_DIR}/../shared/models"
@@ -29,7 +29,7 @@ add_subdirectory(slicing)
 add_subdirectory(path)
 add_subdirectory(print)
 add_subdirectory(gcode)
-add_subdirectory(support_regions)
+add_subdirectory(support)
 add_subdirectory(toolpath)
 add_subdirectory(analysis)
 add_subdirectory(integration)

@@ -2,13 +2,11 @@
 // Colours of per-vertex values in the 3D view and its legend: a blue -> cyan ->
 // green -> yellow -> red ramp for Q in [0, 1], and the saliency display scale
 // (gamma or percentile) that makes mid-level saliency visible, not only its peaks.
-#include <array>
-#include <cstdint>
 #include <vector>
 
-namespace curvy::studio {
+#include "curvy/core/image.hpp"
 
-using Rgb = std::array<uint8_t, 3>;
+namespace curvy::studio {
 
 /// The ramp at t in [0, 1] (clamped).
 Rgb ramp(float t);

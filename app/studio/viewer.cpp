@@ -157,11 +157,6 @@ void add_line(std::vector<LineVertex>& out, Vec3d a, Vec3d b, Rgb c, uint8_t alp
 
 }  // namespace
 
-Rgb feature_color(const std::string& type) {
-  const curvy::Rgb c = feature_colour(type);  // the CLI preview's table (analysis/preview.hpp)
-  return {c.r, c.g, c.b};
-}
-
 void Viewer::release() {
   if (!mesh_program_) return;
   const GLuint buffers[] = {mesh_vbo_, color_vbo_, mesh_ebo_, bed_vbo_, path_vbo_, ghost_vbo_, ghost_ebo_};
@@ -282,7 +277,7 @@ void Viewer::set_paths(const std::vector<LayerPaths>& support, const std::vector
   auto add = [&](const LayerPaths& l) {
     for (const LayerPath& p : l.paths) {
       if (p.role == PathRole::Other) continue;
-      const Rgb c = feature_color(p.type);
+      const Rgb c = feature_colour(p.type);  // the CLI preview's table (analysis/preview.hpp)
       for (uint32_t k = p.first_segment; k < p.first_segment + p.segment_count; ++k) {
         const PathSegment& s = l.segments[k];
         add_line(v, {s.a.x, s.a.y, l.z_mm}, {s.b.x, s.b.y, l.z_mm}, c);

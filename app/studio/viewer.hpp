@@ -75,8 +75,5 @@ class Viewer {
   void draw(const Camera& cam, int width, int height, double scene_radius, const DrawOptions& opt) const;
 };
 
-/// PrusaSlicer's preview colour of a feature type ("Support material" green, ...): the
-/// CLI preview's feature_colour as a Studio colour.
-Rgb feature_color(const std::string& type);
 
 }  // namespace curvy::studio

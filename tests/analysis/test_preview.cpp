@@ -63,9 +63,9 @@ TEST(Preview, PngRoundTripWithTextBand) {
   const auto [px, py] = img.pixel_of({10, 0});
   const unsigned char* p = data + (size_t(py) * size_t(w) + size_t(px)) * 3;
   const Rgb c = feature_colour("External perimeter");
-  EXPECT_EQ(p[0], c.r);
-  EXPECT_EQ(p[1], c.g);
-  EXPECT_EQ(p[2], c.b);
+  EXPECT_EQ(p[0], c[0]);
+  EXPECT_EQ(p[1], c[1]);
+  EXPECT_EQ(p[2], c[2]);
   // The title text puts light pixels in the band.
   bool light = false;
   for (int y = 0; y < img.top_px && !light; ++y)
@@ -92,7 +92,7 @@ TEST(Preview, BelowAndTravelAreFaint) {
   const Rgb bg = img.at(0, 0);
   EXPECT_NE(below, bg);
   EXPECT_NE(below, feature_colour("Support material"));  // faint, not full colour
-  EXPECT_GT(below.g, below.r);                           // but greenish
+  EXPECT_GT(below[1], below[0]);                           // but greenish
   const auto [tx, ty] = img.pixel_of({10, 5});
   EXPECT_NE(img.at(tx, ty), bg);
   o.below = o.travel = false;

@@ -23,9 +23,6 @@ using test::read_json;
 using test::run_studio;
 using test::write_script;
 
-fs::path model(const char* name) { return test::shared_models_dir() / name; }
-
-
 // A stroke, autosaved; then the next stroke begins (the mouse held down on the model)
 // and the app gets `kill -9` mid-stroke. The state folder is copied for each restart,
 // since a restart that restores and exits cleanly removes the autosave.
@@ -37,7 +34,7 @@ class CrashRecovery : public ::testing::Test {
     const fs::path state = dir_ / "state";
     fs::create_directories(state);
     const json crash = json::array({
-        json{{"open", model("bunny_lowpoly.stl").string()}},
+        json{{"open", test::shared_model("bunny_lowpoly.stl").string()}},
         json{{"paint", {{"points", {{30, 0, 60}, {35, 0, 70}}}, {"radius", 30}, {"value", 1.0}}}},
         json{{"save_quality", (dir_ / "painted.ply").string()}},
         json{{"wait_autosave", json::object()}},
@@ -67,7 +64,7 @@ class CrashRecovery : public ::testing::Test {
                         "CURVY_STUDIO_STATE_DIR=\"" + (dir_ / ("state_" + tag)).string() + "\"", args);
     };
     plain_ = restart("plain", "");
-    with_model_ = restart("model", "\"" + model("castle.stl").string() + "\"");
+    with_model_ = restart("model", "\"" + test::shared_model("castle.stl").string() + "\"");
   }
   void SetUp() override { CURVY_SKIP_WITHOUT_XVFB(); }
   static inline fs::path dir_;
@@ -103,7 +100,7 @@ class TrustSession : public ::testing::Test {
     auto state = [&](const char* name) { return json{{"ui_state", {{"out", (dir_ / name).string()}}}}; };
     const json paint = json{{"paint", {{"points", {{0, 0, 0}}}, {"radius", 1e4}, {"value", 1.0}}}};
     const json script = json::array({
-        json{{"open", model("bunny.obj").string()}},  // as it comes: 1.5 mm, no units
+        json{{"open", test::shared_model("bunny.obj").string()}},  // as it comes: 1.5 mm, no units
         state("tiny.json"),
         json{{"scale_offer", 1}},                      // inches
         json{{"scale_offer", "y_up"}},
@@ -114,7 +111,7 @@ class TrustSession : public ::testing::Test {
         json{{"screenshot", (dir_ / "unsaved.png").string()}},
         json{{"unsaved", {{"answer", "cancel"}}}},
         state("quit_cancelled.json"),
-        json{{"open", model("castle.stl").string()}},
+        json{{"open", test::shared_model("castle.stl").string()}},
         state("open_asked.json"),
         json{{"unsaved", {{"answer", "save"}, {"path", (dir_ / "bunny_project.json").string()}}}},
         state("castle.json"),
@@ -217,7 +214,7 @@ TEST(StudioPainting, FastDragPaintsABandWithoutGaps) {
   const fs::path dir = test::temp_dir("studio_drag");
   const json script = json::array({
       json{{"set", {{"model.scale", 40}, {"model.up", "y"}}}},
-      json{{"open", model("bunny.obj").string()}},
+      json{{"open", test::shared_model("bunny.obj").string()}},
       json{{"paint", {{"points", {{0, 0, 0}}}, {"radius", 1e5}, {"value", 0.0}}}},
       json{{"view", {{"fit", true}}}},
       json{{"brush", {{"radius", 1.0}, {"value", 1.0}, {"strength", 0.6}}}},  // 1 mm: about 7 px here
@@ -299,7 +296,7 @@ TEST(StudioLiveFeedback, MeasureStrokesWritesTheFigures) {
   const json script = json::array({
       json{{"set", {{"model.scale", 25}, {"model.up", "y"}, {"print.layer_height", 0.3},
                     {"print.first_layer_height", 0.3}}}},
-      json{{"open", model("bunny.obj").string()}},
+      json{{"open", test::shared_model("bunny.obj").string()}},
       json{{"view", {{"fit", true}}}},
       json{{"generate", json::object()}},
       json{{"measure_strokes", {{"n", 4}, {"out", (dir / "strokes.json").string()}}}},

@@ -24,9 +24,6 @@ using test::read_json;
 using test::run_studio;
 using test::write_script;
 
-fs::path model(const char* name) { return test::shared_models_dir() / name; }
-
-
 /// Pixels of `img` in the 3D view (right of the panel) for which `pred(r, g, b)` holds.
 size_t count_pixels(const test::Png& img, int panel_w, const std::function<bool(int, int, int)>& pred) {
   size_t n = 0;
@@ -103,7 +100,7 @@ class StudioViewSession : public ::testing::Test {
     const json script = json::array({
         json{{"set", {{"model.scale", 25}, {"model.up", "y"}, {"print.layer_height", 0.3},
                       {"print.first_layer_height", 0.3}}}},
-        json{{"open", model("bunny.obj").string()}},
+        json{{"open", test::shared_model("bunny.obj").string()}},
         json{{"view", {{"fit", true}, {"yaw_deg", -60}, {"pitch_deg", 35}}}},
         json{{"generate", json::object()}},
         shot("uncut.png"),
@@ -193,7 +190,7 @@ TEST(StudioLiveFeedback, NextStrokePaintsWhileTheLastRegenerates) {
   auto at = [](double x, bool down) { return json{{"pointer", {{"x", x}, {"y", 400}, {"down", down}}}}; };
   const json script = json::array({
       json{{"set", {{"model.scale", 40}, {"model.up", "y"}}}},
-      json{{"open", model("bunny.obj").string()}},
+      json{{"open", test::shared_model("bunny.obj").string()}},
       json{{"view", {{"fit", true}}}},
       json{{"generate", json::object()}},
       json{{"auto_generate", true}},
@@ -238,7 +235,7 @@ TEST(StudioSmallWindow, PanelFitsItsWidthAndScrolls) {
   const json script = json::array({
       json{{"set", {{"model.scale", 25}, {"model.up", "y"}, {"print.layer_height", 0.3},
                     {"print.first_layer_height", 0.3}}}},
-      json{{"open", model("bunny.obj").string()}},
+      json{{"open", test::shared_model("bunny.obj").string()}},
       json{{"generate", json::object()}},
       json{{"brush", {{"tool", "fill"}}}},
       json{{"view", {{"panel", all}}}},
@@ -277,8 +274,8 @@ TEST(StudioFileDialog, KeyboardDrivenDialogOffersNamesAndRemembersFolders) {
   fs::create_directories(a);
   fs::create_directories(b);
   fs::create_directories(state);
-  fs::copy_file(model("bunny_lowpoly.stl"), a / "lowpoly.stl");
-  fs::copy_file(model("castle.stl"), b / "tower.stl");
+  fs::copy_file(test::shared_model("bunny_lowpoly.stl"), a / "lowpoly.stl");
+  fs::copy_file(test::shared_model("castle.stl"), b / "tower.stl");
   auto st = [&](const char* name) { return json{{"ui_state", {{"out", (dir / name).string()}}}}; };
   auto go = [&](const char* name) { return json{{"wait_file", (dir / name).string()}}; };
   const json first = json::array({
@@ -356,7 +353,7 @@ TEST(StudioFileDialog, NativeGtkChooserOpensTheTypedFile) {
   if (std::system(("ldd \"" + std::string(CURVY_STUDIO_PATH) + "\" | grep -q libgtk-3").c_str()) != 0)
     GTEST_SKIP() << "built without GTK 3 (libgtk-3-dev): the built-in dialog only";
   const fs::path dir = test::temp_dir("studio_gtk");
-  fs::copy_file(model("castle.stl"), dir / "tower.stl");
+  fs::copy_file(test::shared_model("castle.stl"), dir / "tower.stl");
   const json script = json::array({
       json{{"file_dialog", {{"for", "open"}}}},
       json{{"wait_frames", 3}},

@@ -149,7 +149,7 @@ double dist_to_segment(Vec2d p, Vec2d a, Vec2d b) {
 void blend(PreviewImage& img, int x, int y, Rgb c, double a) {
   if (x < 0 || y < 0 || x >= img.width || y >= img.height || a <= 0) return;
   uint8_t* p = &img.rgb[(size_t(y) * size_t(img.width) + size_t(x)) * 3];
-  const uint8_t src[3] = {c.r, c.g, c.b};
+  const uint8_t src[3] = {c[0], c[1], c[2]};
   for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(std::lround(p[k] * (1 - a) + src[k] * a));
 }
 
@@ -244,11 +244,6 @@ std::pair<int, int> PreviewImage::pixel_of(Vec2d mm) const {
           top_px + static_cast<int>(std::floor((y1_mm - mm.y) * px_per_mm))};
 }
 
-Rgb PreviewImage::at(int col, int row) const {
-  const uint8_t* p = &rgb[(size_t(row) * size_t(width) + size_t(col)) * 3];
-  return {p[0], p[1], p[2]};
-}
-
 PreviewLayer read_preview_layer(const std::filesystem::path& gcode, const PreviewOptions& opt) {
   PreviewSink sink(opt);
   stream_gcode_file(gcode, sink);
@@ -289,9 +284,9 @@ PreviewImage render_layer(const PreviewLayer& in, const PreviewOptions& opt) {
   img.height = img.top_px + std::max(1, static_cast<int>(std::ceil(h_mm * img.px_per_mm)));
   img.rgb.resize(size_t(img.width) * size_t(img.height) * 3);
   for (size_t i = 0; i < img.rgb.size(); i += 3) {
-    img.rgb[i] = kBackground.r;
-    img.rgb[i + 1] = kBackground.g;
-    img.rgb[i + 2] = kBackground.b;
+    img.rgb[i] = kBackground[0];
+    img.rgb[i + 1] = kBackground[1];
+    img.rgb[i + 2] = kBackground[2];
   }
   auto px = [&img](Vec2d p) {
     return Vec2d{(p.x - img.x0_mm) * img.px_per_mm, img.top_px + (img.y1_mm - p.y) * img.px_per_mm};
@@ -321,7 +316,7 @@ std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt) 
   std::snprintf(buf, sizeof buf,
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%dpx\" viewBox=\"0 %.3f %.3f %.3f\">\n"
                 "<rect x=\"0\" y=\"%.3f\" width=\"%.3f\" height=\"%.3f\" fill=\"rgb(%d,%d,%d)\"/>\n",
-                opt.width_px, -band, w, h + band, -band, w, h + band, kBackground.r, kBackground.g, kBackground.b);
+                opt.width_px, -band, w, h + band, -band, w, h + band, kBackground[0], kBackground[1], kBackground[2]);
   out += buf;
   out += "<g fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
   for (const Stroke& s : sc.strokes) {
@@ -329,14 +324,14 @@ std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt) 
     std::snprintf(buf, sizeof buf,
                   "<line x1=\"%.4f\" y1=\"%.4f\" x2=\"%.4f\" y2=\"%.4f\" stroke=\"rgb(%d,%d,%d)\" "
                   "stroke-opacity=\"%.2f\" stroke-width=\"%.4f\"/>\n",
-                  s.a.x - x0, y1 - s.a.y, s.b.x - x0, y1 - s.b.y, s.colour.r, s.colour.g, s.colour.b, s.alpha, sw);
+                  s.a.x - x0, y1 - s.a.y, s.b.x - x0, y1 - s.b.y, s.colour[0], s.colour[1], s.colour[2], s.alpha, sw);
     out += buf;
   }
   out += "</g>\n";
   if (opt.text) {
     std::snprintf(buf, sizeof buf,
                   "<text x=\"1\" y=\"%.3f\" font-size=\"2.2\" font-family=\"sans-serif\" fill=\"rgb(%d,%d,%d)\">%s</text>\n",
-                  -band + 2.5, kText.r, kText.g, kText.b, title_of(sc, opt).c_str());
+                  -band + 2.5, kText[0], kText[1], kText[2], title_of(sc, opt).c_str());
     out += buf;
     for (size_t i = 0; i < sc.legend.size(); ++i) {
       const Rgb c = swatch_colour(sc.legend[i]);
@@ -344,7 +339,7 @@ std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt) 
       std::snprintf(buf, sizeof buf,
                     "<rect x=\"1\" y=\"%.3f\" width=\"2\" height=\"2\" fill=\"rgb(%d,%d,%d)\"/>"
                     "<text x=\"4\" y=\"%.3f\" font-size=\"2\" font-family=\"sans-serif\" fill=\"rgb(%d,%d,%d)\">%s</text>\n",
-                    y, c.r, c.g, c.b, y + 1.8, kText.r, kText.g, kText.b, sc.legend[i].c_str());
+                    y, c[0], c[1], c[2], y + 1.8, kText[0], kText[1], kText[2], sc.legend[i].c_str());
       out += buf;
     }
   }
@@ -352,8 +347,5 @@ std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt) 
   return out;
 }
 
-void write_png(const PreviewImage& img, const std::filesystem::path& path) {
-  write_png_rgb(path, img.width, img.height, img.rgb);
-}
 
 }  // namespace curvy

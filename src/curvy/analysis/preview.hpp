@@ -8,16 +8,12 @@
 #include <vector>
 
 #include "curvy/analysis/layer_paths.hpp"
+#include "curvy/core/image.hpp"
 #include "curvy/core/vec.hpp"
 #include "curvy/gcode/reader.hpp"
 
 namespace curvy {
 
-/// An 8-bit colour.
-struct Rgb {
-  uint8_t r = 0, g = 0, b = 0;
-  bool operator==(const Rgb&) const = default;
-};
 
 /// PrusaSlicer's preview colour of a feature type (normalised names); grey if unknown.
 Rgb feature_colour(const std::string& type);
@@ -34,15 +30,12 @@ struct PreviewOptions {
 };
 
 /// An RGB image and where millimetres land in it (y up in mm, down in pixels).
-struct PreviewImage {
-  int width = 0, height = 0;
-  std::vector<uint8_t> rgb;  ///< row-major, 3 bytes per pixel
+struct PreviewImage : Image {
   double px_per_mm = 1, x0_mm = 0, y1_mm = 0;  ///< pixel column = (x − x0)·s, row = top + (y1 − y)·s
   int top_px = 0;                              ///< height of the text band above the drawing
   double z_mm = 0;
   /// Pixel (column, row) whose centre is nearest to the point (mm).
   std::pair<int, int> pixel_of(Vec2d mm) const;
-  Rgb at(int col, int row) const;
 };
 
 /// What the picture of layer opt.layer needs, and no more: its paths, the support of
@@ -76,7 +69,5 @@ PreviewImage render_layer(const PreviewLayer& in, const PreviewOptions& opt = {}
 std::string render_layer_svg(const ParsedGcode& g, const PreviewOptions& opt = {});
 std::string render_layer_svg(const PreviewLayer& in, const PreviewOptions& opt = {});
 
-/// Writes a PNG; throws Error(Io) when it cannot.
-void write_png(const PreviewImage& img, const std::filesystem::path& path);
 
 }  // namespace curvy

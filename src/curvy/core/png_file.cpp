@@ -1,5 +1,7 @@
 #include "curvy/core/png_file.hpp"
 
+#include "curvy/core/image.hpp"
+
 #include <stb/stb_image_write.h>
 
 #include <string>
@@ -20,5 +22,7 @@ void write_png_rgb(const std::filesystem::path& path, int width, int height, con
     throw Error(ErrorKind::Internal, "'" + path.string() + "': PNG encoding failed");
   write_file_atomically(path, [&](std::ostream& out) { out.write(png.data(), std::streamsize(png.size())); }, true);
 }
+
+void write_png(const Image& img, const std::filesystem::path& path) { write_png_rgb(path, img.width, img.height, img.rgb); }
 
 }  // namespace curvy

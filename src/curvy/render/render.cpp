@@ -36,8 +36,8 @@ Camera camera_for(RenderView v) {
   return {f, r, cross(r, f)};
 }
 
-std::array<uint8_t, 3> lerp(const std::array<uint8_t, 3>& a, const std::array<uint8_t, 3>& b, double t) {
-  std::array<uint8_t, 3> c{};
+Rgb lerp(const Rgb& a, const Rgb& b, double t) {
+  Rgb c{};
   for (size_t i = 0; i < 3; ++i) c[i] = uint8_t(std::lround(a[i] + (b[i] - a[i]) * t));
   return c;
 }
@@ -104,9 +104,9 @@ RenderView parse_render_view(const std::string& name) {
   throw Error(ErrorKind::BadInput, "view '" + name + "': use front, side, top, bottom or iso");
 }
 
-std::array<uint8_t, 3> quality_colour(float q) {
+Rgb quality_colour(float q) {
   // The paper's figures: blue = low quality, grey = neutral, red = high.
-  constexpr std::array<uint8_t, 3> kLow = {40, 80, 220}, kMid = {190, 190, 190}, kHigh = {220, 40, 30};
+  constexpr Rgb kLow = {40, 80, 220}, kMid = {190, 190, 190}, kHigh = {220, 40, 30};
   const double t = std::isfinite(q) ? std::clamp(double(q), 0.0, 1.0) : 0.0;
   return t < 0.5 ? lerp(kLow, kMid, 2 * t) : lerp(kMid, kHigh, 2 * t - 1);
 }
@@ -163,7 +163,5 @@ Image render_mesh(const TriangleMesh& mesh, const std::vector<float>& quality, c
   }
   return img;
 }
-
-void write_png(const Image& img, const std::filesystem::path& path) { write_png_rgb(path, img.width, img.height, img.rgb); }
 
 }  // namespace curvy

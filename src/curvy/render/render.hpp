@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "curvy/core/image.hpp"
 #include "curvy/mesh/mesh.hpp"
 
 namespace curvy {
@@ -26,16 +27,6 @@ enum class RenderView {
 /// Parses "front" | "side" | "top" | "bottom" | "iso"; throws Error(BadInput) otherwise.
 RenderView parse_render_view(const std::string& name);
 
-/// An RGB picture, rows from the top.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<uint8_t> rgb;  ///< 3 bytes per pixel
-  std::array<uint8_t, 3> at(int x, int y) const {
-    const size_t i = 3 * (size_t(y) * size_t(width) + size_t(x));
-    return {rgb[i], rgb[i + 1], rgb[i + 2]};
-  }
-};
-
 /// Options of render_mesh; defaults make a 800 x 600 iso view.
 struct RenderOptions {
   int width = 800;                            ///< pixels
@@ -44,13 +35,13 @@ struct RenderOptions {
   double margin = 0.05;                       ///< free border, fraction of the image on each side
   bool smooth = true;                         ///< Gouraud (flat across creases) or flat shading
   double crease_deg = 40;                     ///< smooth shading only within this angle of the vertex normal
-  std::array<uint8_t, 3> background = {255, 255, 255};
+  Rgb background = {255, 255, 255};
 };
 
 /// Q in [0, 1] as blue (0) -> grey (0.5) -> red (1), linearly in between.
-std::array<uint8_t, 3> quality_colour(float q);
+Rgb quality_colour(float q);
 /// The colour of faces that need support (green, as in the paper's Fig. 3).
-inline constexpr std::array<uint8_t, 3> kOverhangColour = {40, 185, 60};
+inline constexpr Rgb kOverhangColour = {40, 185, 60};
 
 /// Renders the mesh. `quality`: per vertex in [0, 1], or empty (all grey);
 /// `highlight`: per face, non-zero = paint kOverhangColour, or empty. Lit
@@ -60,6 +51,5 @@ Image render_mesh(const TriangleMesh& mesh, const std::vector<float>& quality, c
                   const RenderOptions& opt = {});
 
 /// Writes the image as PNG (atomically). Throws Error(Io) naming the file.
-void write_png(const Image& img, const std::filesystem::path& path);
 
 }  // namespace curvy

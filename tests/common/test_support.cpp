@@ -17,6 +17,7 @@ fs::path shared_models_dir() {
   if (const char* env = std::getenv("CURVY_SHARED_MODELS")) return env;
   return CURVY_SHARED_MODELS_DIR;
 }
+fs::path shared_model(const std::string& file) { return shared_models_dir() / file; }
 fs::path data_dir() { return CURVY_DATA_DIR; }
 fs::path cli_path() { return CURVY_CLI_PATH; }
 

@@ -15,6 +15,8 @@ namespace curvy::test {
 
 /// ../shared/models (override with the CURVY_SHARED_MODELS environment variable).
 std::filesystem::path shared_models_dir();
+/// One shared model's file: shared_models_dir() / file.
+std::filesystem::path shared_model(const std::string& file);
 /// The repository's data/ folder.
 std::filesystem::path data_dir();
 /// build/bin/curvy.
