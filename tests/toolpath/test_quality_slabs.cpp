@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "curvy/core/error.hpp"
 #include "curvy/toolpath/density.hpp"
@@ -67,6 +68,29 @@ TEST(QualitySlabs, LinearAcrossADownwardFaceNearestBeyondIt) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Internal) << e.what();
   }
+}
+
+// It keeps what it samples: the mesh and Q it was made from may go (a Studio stroke replaces
+// Q while the pattern still reads the slabs), and the faces a change marks are the mesh's.
+TEST(QualitySlabs, OutlivesItsInputs) {
+  std::optional<QualitySlabs> slabs;
+  {
+    TriangleMesh m;
+    add_down_square(m, 0, 10);
+    add_down_square(m, 0, 5);
+    std::vector<float> q = {0, 1, 1, 0, 1, 1, 1, 1};
+    slabs.emplace(m, q, std::vector<std::pair<double, double>>{{4.8, 5.2}, {9.8, 10.2}});
+    q.assign(q.size(), 0.5f);
+    m.vertices.clear();
+  }
+  const geo::RasterGrid g = grid();
+  const std::vector<float> d = slabs->density(1, g);
+  EXPECT_NEAR(at(g, d, 1.25, 5.25), 0.125, 0.03);
+  EXPECT_NEAR(at(g, d, 8.75, 5.25), 0.875, 0.03);
+  for (double x : {1.25, 8.75}) EXPECT_NEAR(at(g, slabs->density(0, g), x, 5.25), 1.0, 1e-6);
+  // Faces 2 and 3 (the lower square) lie in slab 0 only.
+  EXPECT_EQ(slabs->slabs_with_faces({0, 0, 1, 0}), (std::vector<uint8_t>{1, 0}));
+  EXPECT_EQ(slabs->slabs_with_faces({1, 0, 0, 0}), (std::vector<uint8_t>{0, 1}));
 }
 
 TEST(QualitySlabs, UpwardFacesDoNotCountAndOverlapsTakeTheHighestQ) {

@@ -9,10 +9,7 @@ namespace curvy {
 
 namespace {
 
-struct QPoint {
-  Vec3d p;
-  float q;
-};
+using QPoint = QualitySlabs::Corner;
 
 // Sutherland-Hodgman against z >= lo (keep_above) or z <= hi.
 std::vector<QPoint> clip_z(const std::vector<QPoint>& in, double z, bool keep_above) {
@@ -77,7 +74,7 @@ void raster_triangle(const geo::RasterGrid& g, const QPoint& a, const QPoint& b,
 
 QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& quality,
                            const std::vector<std::pair<double, double>>& slabs)
-    : mesh_(mesh), q_(quality), slabs_(slabs), faces_(slabs.size()) {
+    : slabs_(slabs), faces_(slabs.size()) {
   if (slabs.empty() || quality.size() != mesh.vertices.size()) return;
   uniform_ = std::all_of(quality.begin(), quality.end(), [&](float v) { return v == quality.front(); });
   uniform_value_ = quality.empty() ? 0.f : std::clamp(quality.front(), 0.0f, 1.0f);
@@ -97,16 +94,26 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
     const double zmin = std::min({mesh.vertices[fc[0]].z, mesh.vertices[fc[1]].z, mesh.vertices[fc[2]].z});
     const double zmax = std::max({mesh.vertices[fc[0]].z, mesh.vertices[fc[1]].z, mesh.vertices[fc[2]].z});
     size_t k = size_t(std::lower_bound(lo.begin(), lo.end(), zmin - widest) - lo.begin());
+    bool kept = false;
     for (; k < slabs.size() && slabs[k].first <= zmax; ++k)
-      if (slabs[k].second >= zmin) faces_[k].push_back(uint32_t(f));
+      if (slabs[k].second >= zmin) {
+        if (!kept) {
+          std::array<Corner, 3> t;
+          for (size_t c = 0; c < 3; ++c) t[c] = {mesh.vertices[fc[c]], std::clamp(quality[fc[c]], 0.0f, 1.0f)};
+          tris_.push_back(t);
+          tri_face_.push_back(uint32_t(f));
+          kept = true;
+        }
+        faces_[k].push_back(uint32_t(tris_.size() - 1));
+      }
   }
 }
 
 std::vector<uint8_t> QualitySlabs::slabs_with_faces(const std::vector<uint8_t>& face_marked) const {
   std::vector<uint8_t> out(faces_.size(), 0);
   for (size_t k = 0; k < faces_.size(); ++k)
-    for (uint32_t f : faces_[k])
-      if (f < face_marked.size() && face_marked[f]) { out[k] = 1; break; }
+    for (uint32_t t : faces_[k])
+      if (const uint32_t f = tri_face_[t]; f < face_marked.size() && face_marked[f]) { out[k] = 1; break; }
   return out;
 }
 
@@ -116,10 +123,8 @@ std::vector<float> QualitySlabs::density(size_t k, const geo::RasterGrid& g, std
   std::vector<uint8_t> known(g.size(), 0);
   if (k < faces_.size()) {
     const auto [zlo, zhi] = slabs_[k];
-    for (uint32_t f : faces_[k]) {
-      const auto& fc = mesh_.faces[f];
-      std::vector<QPoint> poly;
-      for (int c = 0; c < 3; ++c) poly.push_back({mesh_.vertices[fc[c]], std::clamp(q_[fc[c]], 0.0f, 1.0f)});
+    for (uint32_t tri : faces_[k]) {
+      std::vector<QPoint> poly(tris_[tri].begin(), tris_[tri].end());
       poly = clip_z(clip_z(poly, zlo, true), zhi, false);
       for (size_t t = 1; t + 1 < poly.size(); ++t) raster_triangle(g, poly[0], poly[t], poly[t + 1], d, known);
       if (poly.size() == 2) raster_triangle(g, poly[0], poly[1], poly[1], d, known);

@@ -21,6 +21,7 @@
 //   the rim of E^i outside T^{i+1}) D takes the value of the nearest sample:
 //   nearest-neighbour extension. It keeps a dense patch dense right up to the
 //   support's edge and never invents a value between two far samples.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -29,13 +30,20 @@
 
 namespace curvy {
 
-/// Faces of a mesh bucketed by the z-slabs they meet, for D^i of many layers.
+/// Faces of a mesh bucketed by the z-slabs they meet, for D^i of many layers. It keeps its
+/// own copy of the down/side faces it samples (corners and Q), so it outlives its inputs.
 class QualitySlabs {
  public:
   /// slabs[k] = {z_lo, z_hi}, bottom up (sorted by z_lo: an internal error otherwise); faces
   /// are listed per slab they touch (down/side faces only).
   QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& quality,
                const std::vector<std::pair<double, double>>& slabs);
+  /// A sampled corner: position and Q (clamped to [0, 1]).
+  struct Corner {
+    Vec3d p;
+    float q = 0.f;
+  };
+
   /// D over grid `g` for slab k: Q of the sampled surface where there is one,
   /// the nearest sample's elsewhere; all zero when the slab holds no face.
   /// `sampled` (optional) receives 1 for the cells covered by the slab's surface.
@@ -48,10 +56,10 @@ class QualitySlabs {
   std::vector<uint8_t> slabs_with_faces(const std::vector<uint8_t>& face_marked) const;
 
  private:
-  const TriangleMesh& mesh_;
-  const std::vector<float>& q_;
+  std::vector<std::array<Corner, 3>> tris_;  ///< the down/side faces, in mesh order
+  std::vector<uint32_t> tri_face_;           ///< per tris_ entry: its face in the mesh
   std::vector<std::pair<double, double>> slabs_;
-  std::vector<std::vector<uint32_t>> faces_;
+  std::vector<std::vector<uint32_t>> faces_;  ///< per slab: indices into tris_
   bool uniform_ = false;      ///< every vertex has the same Q: D is that value everywhere
   float uniform_value_ = 0.f;
 };
