@@ -6,6 +6,7 @@
 #include <iterator>
 #include <numeric>
 
+#include "curvy/geometry/arc_length.hpp"
 #include "curvy/toolpath/curvy/connect_parts.hpp"
 
 namespace curvy::connect_detail {
@@ -60,11 +61,8 @@ std::vector<Vec2d> arc_points(const Ring& r, double s1, double s2) {
   auto at = [&](double s) {
     s = std::fmod(s, L);
     if (s < 0) s += L;
-    const size_t k = size_t(std::upper_bound(r.cum.begin(), r.cum.end(), s) - r.cum.begin()) - 1;
-    const size_t k1 = (k + 1) % r.pts.size();
-    const double seg = r.cum[k + 1] - r.cum[k];
-    const double t = seg > 0 ? (s - r.cum[k]) / seg : 0;
-    return std::pair<Vec2d, size_t>{r.pts[k] + (r.pts[k1] - r.pts[k]) * t, k};
+    const geo::ArcPoint p = geo::point_at_arc(r.pts, r.cum, s);
+    return std::pair<Vec2d, size_t>{p.point, p.edge};
   };
   double e = s2;
   if (e < s1) e += L;
@@ -126,8 +124,7 @@ void Candidates::index_rings() {
       Ring r;
       for (const auto& p : path) r.pts.push_back(geo::to_vec(p));
       if (r.pts.size() < 2) return;
-      r.cum.push_back(0);
-      for (size_t k = 0; k < r.pts.size(); ++k) r.cum.push_back(r.cum.back() + norm(r.pts[(k + 1) % r.pts.size()] - r.pts[k]));
+      r.cum = geo::cumulative_lengths(r.pts, true);
       for (size_t k = 0; k < r.pts.size(); ++k) {
         ring_segs_.push_back({r.pts[k], r.pts[(k + 1) % r.pts.size()]});
         seg_ring_.push_back({rings_.size(), k});

@@ -6,21 +6,9 @@
 #include <memory>
 #include <utility>
 
+#include "curvy/geometry/arc_length.hpp"
 
 namespace curvy::detail {
-
-namespace {
-
-/// The point of polyline l at arc length s (cum: its vertices' arc lengths).
-Vec2d point_at(const std::vector<Vec2d>& l, const std::vector<double>& cum, double s) {
-  const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());
-  if (k == 0) return l.front();
-  if (k >= l.size()) return l.back();
-  const double seg = cum[k] - cum[k - 1];
-  return seg > 0 ? l[k - 1] + (l[k] - l[k - 1]) * ((s - cum[k - 1]) / seg) : l[k];
-}
-
-}  // namespace
 
 size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::vector<Vec2d>>* above,
                    const GrazingCutOptions& opt, std::vector<std::vector<Vec2d>>& lines) {
@@ -63,7 +51,7 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
   constexpr double kStepMm = 0.05;
   auto cut_piece = [&](const std::vector<Vec2d>& l, const std::vector<double>& cum, double s0, double s1,
                        std::vector<std::pair<double, double>>& into) {
-    auto at = [&](double s) { return point_at(l, cum, s); };
+    auto at = [&](double s) { return geo::point_at_arc(l, cum, s).point; };
     if (!above || above->empty()) {
       into.push_back({s0, s1});
       return;
@@ -84,8 +72,7 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
   for (auto& l : lines) {
     ts.clear();
     cut.clear();
-    std::vector<double> cum(l.size(), 0);
-    for (size_t k = 1; k < l.size(); ++k) cum[k] = cum[k - 1] + norm(l[k] - l[k - 1]);
+    const std::vector<double> cum = geo::cumulative_lengths(l);
     for (size_t k = 1; k < l.size(); ++k) {
       const Vec2d a = l[k - 1], b = l[k];
       const double len = cum[k] - cum[k - 1];
@@ -107,7 +94,7 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
     std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) {
       return x.perim != y.perim ? x.perim < y.perim : x.s0 < y.s0;
     });
-    auto at = [&](double s) { return point_at(l, cum, s); };
+    auto at = [&](double s) { return geo::point_at_arc(l, cum, s).point; };
     for (size_t a = 0; a < ts.size();) {
       double e = ts[a].s1;
       size_t b = a;
