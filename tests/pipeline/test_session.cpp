@@ -145,7 +145,7 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
 
 // Every key of the schema, changed on a session that has run: the steps it
 // re-runs give the G-code of a session that starts from the new settings, so
-// the invalidation table misses no reader of the key.
+// comparing the steps' options misses no reader of the key.
 TEST(Session, EveryKeyChangeGivesTheFromScratchGcode) {
   // PrusaSlicer's U overhang at 0.6 (6 mm): support under the arm, beside the wall and on the object.
   const SessionModel model = test::shared_session_model("u_overhang.obj");
@@ -275,6 +275,42 @@ TEST(Session, GcodeOnlyChangeKeepsTheCurvyCache) {
     EXPECT_LT(session.support_paths()->layers_placed, support_layers) << change << ": the cache was lost";
   }
   EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, q)), "");
+}
+
+// A curvy cache checks the options it was made with: handed to a run under other options
+// (its holder forgot to clear it), it is not reused, and the run is the from-scratch one.
+TEST(Session, CurvyCacheMadeUnderOtherOptionsIsNotReused) {
+  const SessionModel model = test::bunny_lowpoly_model();
+  const Settings s = bunny_settings();
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  const auto& object = session.object_toolpaths()->layers;
+  const auto& regions = session.support_regions()->support;
+  const TriangleMesh& built = session.sliced()->mesh;
+  const std::vector<float> q(built.vertices.size(), 0.0f);
+  CurvyCache cache;
+  const SupportPaths first = make_support_paths(object, regions, built, q, s, {}, {}, &cache);
+  ASSERT_TRUE(cache.state);
+  const size_t layers = first.curvy.layers.size();
+  ASSERT_GT(layers, 0u);
+  // The same inputs: nothing to place again.
+  EXPECT_EQ(make_support_paths(object, regions, built, q, s, {}, {}, &cache).layers_placed, 0u);
+  Settings other = s;
+  apply_override(other, "support.transition_width=1.5");  // the field, not the lattice nor Q
+  const SupportPaths reused = make_support_paths(object, regions, built, q, other, {}, {}, &cache);
+  const SupportPaths fresh = make_support_paths(object, regions, built, q, other);
+  EXPECT_EQ(reused.layers_placed, layers);
+  ASSERT_EQ(reused.groups.size(), fresh.groups.size());
+  for (size_t i = 0; i < fresh.groups.size(); ++i) {
+    ASSERT_EQ(bool(reused.groups[i]), bool(fresh.groups[i])) << i;
+    if (!fresh.groups[i]) continue;
+    ASSERT_EQ(reused.groups[i]->size(), fresh.groups[i]->size()) << i;
+    for (size_t g = 0; g < fresh.groups[i]->size(); ++g) {
+      const auto &a = (*reused.groups[i])[g].paths, &b = (*fresh.groups[i])[g].paths;
+      ASSERT_EQ(a.size(), b.size()) << i;
+      for (size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].points, b[k].points) << "layer " << i << " path " << k;
+    }
+  }
 }
 
 // The Studio's refinement under the brush gives the session a new mesh of the

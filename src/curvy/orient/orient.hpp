@@ -52,6 +52,7 @@ struct OrientOptions {
   int resting_faces = 256;          ///< directions that put the largest flat faces down
   int threshold_clusters = 32;      ///< heaviest normal clusters whose threshold circles are intersected
   int refine_starts = 6;            ///< global stage: best candidates refined by pattern search
+  bool operator==(const OrientOptions&) const = default;
 };
 
 /// d = R^T e_z: the model direction that ends up pointing +Z.

@@ -80,6 +80,7 @@ struct PrintWeights {
   /// meant to stand as it was modelled, which no other term sees (a cow on its
   /// back needs less support than on its feet).
   double upright = 1.2;
+  bool operator==(const PrintWeights&) const = default;
 };
 
 /// The terms of any pose of one mesh; precomputes what does not depend on

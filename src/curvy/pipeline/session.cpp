@@ -52,51 +52,6 @@ unsigned with_dependencies(Step s) {
   return m;
 }
 
-// The invalidation table: which steps read a setting key. The longest
-// matching prefix wins ("print.travel_speed" over "print."). Every key also
-// reaches the G-code, whose footer lists all settings. Keep it next to
-// options.cpp, the one mapping from keys to each stage's options: a key read
-// there by a stage's options belongs to that stage here.
-struct KeyRule {
-  const char* prefix;
-  unsigned steps;
-};
-constexpr unsigned kOrientIfAuto = 1u << 31;  // Orient, when orient.mode is auto before or after
-const KeyRule kKeyRules[] = {
-    {"model.", bit(Step::Place)},                  // placement_options
-    {"printer.bed_x", bit(Step::Place)},           // placement (centre, fit) and orientation's fit
-    {"printer.bed_y", bit(Step::Place)},
-    {"printer.max_z", bit(Step::Place)},
-    {"printer.", 0},                               // gcode_options only
-    {"filament.", 0},                              // gcode_options only
-    {"quality.", bit(Step::Place)},                // Q per quality.source, resolved after placement
-    {"orient.mode", bit(Step::Place)},             // placement checks the size only without orientation
-    {"orient.", kOrientIfAuto},                    // orient_options
-    {"print.layer_height", bit(Step::Slice)},      // slice_options
-    {"print.first_layer_height", bit(Step::Slice)},
-    {"print.", bit(Step::ObjectToolpaths)},        // print_options (infill_angle_deg, first_layer_speed: also
-                                                   // the support pattern's, which follows the object paths)
-    {"print.perimeters", bit(Step::ObjectToolpaths) | bit(Step::SupportRegions)},  // support_options too
-    {"print.external_perimeter_width", bit(Step::ObjectToolpaths) | bit(Step::SupportRegions)},
-    {"print.travel_speed", 0},                     // gcode_options only
-    {"print.retract_length", 0},
-    {"print.retract_speed", 0},
-    {"print.retract_before_travel", 0},
-    {"print.z_hop", 0},
-    {"print.avoid_crossing_perimeters", 0},
-    {"print.relative_e", 0},
-    {"support.", bit(Step::SupportPattern)},       // zigzag_options, curvy_options
-    {"support.overhang_angle_deg", bit(Step::SupportRegions) | kOrientIfAuto},  // support_ and orient_options
-    {"support.z_gap", bit(Step::SupportRegions)},  // support_options
-    {"support.bottom_z_gap", bit(Step::SupportRegions)},
-    {"support.xy_gap", bit(Step::SupportRegions)},
-    {"support.xy_gap_overhang", bit(Step::SupportRegions)},
-    {"support.contact_expansion", bit(Step::SupportRegions)},
-    {"support.build_plate_only", bit(Step::SupportRegions)},
-    {"support.min_area", bit(Step::SupportRegions)},
-    {"support.interface_layers", bit(Step::SupportRegions)},
-};
-
 // Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4).
 bool uses_quality(const Settings& s) { return s.orient.mode == OrientMode::Auto || s.support.mode == SupportMode::Curvy; }
 bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
@@ -109,27 +64,28 @@ const char* step_name(Step s) {
   return names[size_t(s)];
 }
 
-unsigned steps_reading_key(const std::string& key, const Settings& before, const Settings& after) {
-  const KeyRule* best = nullptr;
-  size_t best_len = 0;
-  for (const KeyRule& r : kKeyRules) {
-    const std::string p = r.prefix;
-    const bool match = p.back() == '.' ? key.compare(0, p.size(), p) == 0 : key == p;
-    if (match && p.size() > best_len) {
-      best = &r;
-      best_len = p.size();
-    }
-  }
-  unsigned steps = bit(Step::GCode) | (best ? best->steps : 0u);
-  if (steps & kOrientIfAuto) {
-    steps &= ~kOrientIfAuto;
-    if (before.orient.mode == OrientMode::Auto || after.orient.mode == OrientMode::Auto) steps |= bit(Step::Orient);
-  }
-  if (key == "support.mode") {
-    // Regions are the same for every pattern; they exist only when there is support.
-    const bool was = before.support.mode != SupportMode::None, is = after.support.mode != SupportMode::None;
-    steps |= was != is ? bit(Step::SupportRegions) : bit(Step::SupportPattern);
-  }
+unsigned steps_reading(const Settings& a, const Settings& b) {
+  unsigned steps = 0;
+  auto stale_if = [&](bool changed, Step st) {
+    if (changed) steps |= bit(st);
+  };
+  const bool orients = a.orient.mode == OrientMode::Auto || b.orient.mode == OrientMode::Auto;
+  // Place resolves Q after placing (quality.*).
+  stale_if(place_step_options(a) != place_step_options(b) || a.quality != b.quality, Step::Place);
+  // Orient fits its optimum to the build volume (orient_placed_mesh).
+  stale_if(orients && (orient_options(a) != orient_options(b) || a.printer.bed_x != b.printer.bed_x ||
+                       a.printer.bed_y != b.printer.bed_y || a.printer.max_z != b.printer.max_z),
+           Step::Orient);
+  stale_if(slice_options(a) != slice_options(b), Step::Slice);
+  stale_if(print_options(a) != print_options(b), Step::ObjectToolpaths);
+  // Regions are the same for every pattern; they exist only when there is support.
+  const bool had = a.support.mode != SupportMode::None, has = b.support.mode != SupportMode::None;
+  stale_if(had != has || support_options(a) != support_options(b), Step::SupportRegions);
+  stale_if(a.support.mode != b.support.mode || zigzag_options(a) != zigzag_options(b) ||
+               curvy_options(a) != curvy_options(b),
+           Step::SupportPattern);
+  // The G-code: its options, and its footer lists every setting.
+  stale_if(steps != 0 || gcode_options(a) != gcode_options(b) || settings_values(a) != settings_values(b), Step::GCode);
   return steps;
 }
 
@@ -139,10 +95,7 @@ Session::Session(SessionModel model, const Settings& settings) : model_(std::mov
 
 void Session::set_settings(const Settings& s) {
   validate_settings(s);
-  const auto before = settings_values(settings_), after = settings_values(s);
-  unsigned stale = 0;
-  for (size_t k = 0; k < after.size(); ++k)
-    if (k >= before.size() || before[k] != after[k]) stale |= steps_reading_key(after[k].first, settings_, s);
+  const unsigned stale = steps_reading(settings_, s);
   settings_ = s;
   for (size_t t = 0; t < kSteps; ++t)
     if (stale & (1u << t)) invalidate(Step(t));

@@ -219,8 +219,9 @@ GcodeStats write_session_gcode(std::string& text, const ObjectPaths& object, con
 GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, const SupportPaths& paths,
                                const Settings& settings);
 
-/// Which steps a change of `key` stales directly (a bit per Step), given the
-/// old and new settings; the steps after them follow by dependency. Exposed for tests.
-unsigned steps_reading_key(const std::string& key, const Settings& before, const Settings& after);
+/// Which steps going from settings `a` to `b` stales directly (a bit per Step): those whose
+/// options (options.hpp, orient_step.hpp) differ; the steps after them follow by
+/// dependency. Exposed for tests.
+unsigned steps_reading(const Settings& a, const Settings& b);
 
 }  // namespace curvy

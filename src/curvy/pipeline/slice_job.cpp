@@ -57,12 +57,16 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
   return m;
 }
 
-PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings) {
+PlacementOptions place_step_options(const Settings& settings) {
   PlacementOptions place = placement_options(settings);
   // With orientation to come, the size is checked after it (the optimiser
   // takes the best orientation that fits): here only scale, turn and drop.
   if (settings.orient.mode == OrientMode::Auto) place.bed_x_mm = place.bed_y_mm = place.max_z_mm = 1e9;
-  return place_on_bed(mesh, place);
+  return place;
+}
+
+PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings) {
+  return place_on_bed(mesh, place_step_options(settings));
 }
 
 TriangleMesh load_placed_mesh(const SliceJobInput& in, const Settings& settings, SliceJobResult& r) {

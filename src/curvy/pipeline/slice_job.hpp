@@ -67,6 +67,9 @@ SessionModel load_model(const SliceJobInput& in, const Settings& settings, Slice
 /// Scales, turns, drops and centres `mesh` per `settings` (model.*, the bed);
 /// with orient.mode=auto the size is checked only after orientation.
 PlacementResult place_for_settings(TriangleMesh& mesh, const Settings& settings);
+/// The placement place_for_settings applies: placement_options, with the size left to the
+/// orientation's fit when orient.mode is auto.
+PlacementOptions place_step_options(const Settings& settings);
 
 /// Loads, repairs and places the model per `settings` (build coordinates, mm). A quality
 /// file is matched on the loaded, repaired mesh, before placement, and kept in

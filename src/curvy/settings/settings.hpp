@@ -143,6 +143,7 @@ enum class QualitySourceKind {
 struct QualitySettings {
   QualitySourceKind source = QualitySourceKind::Auto;  ///< auto | file | saliency | uniform
   double uniform_value = 0.0;       ///< Q when source = uniform
+  bool operator==(const QualitySettings&) const = default;
 };
 
 /// What the build orientation minimises (orient.objective).

@@ -105,7 +105,7 @@ class CurvyRun {
     for (size_t i : opt.debug_layers)
       if (i < n_) want_debug_[i] = 1;
     old_ = cache && cache->state ? cache->state.get() : nullptr;
-    if (old_ && !same_inputs(*old_, order_, mesh, qv_, n_)) old_ = nullptr;  // not the same inputs: from scratch
+    if (old_ && !same_inputs(*old_, order_, mesh, qv_, n_, opt)) old_ = nullptr;  // not the same inputs: from scratch
     if (old_ && old_->phase_h != su_.phase_h) old_ = nullptr;  // another lattice: no phase carries over
     find_touched(mesh);
     start_state(mesh);
@@ -164,6 +164,7 @@ class CurvyRun {
     state_->faces = mesh.faces.size();
     state_->debug_layers = opt_.debug_layers;
     state_->phase_h = su_.phase_h;
+    state_->opt = cached_options(opt_);
     state_->layers.resize(n_);
     state_->fields.resize(n_);
     state_->density.resize(n_);

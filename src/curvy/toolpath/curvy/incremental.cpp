@@ -31,10 +31,16 @@ bool is_uniform(const std::vector<float>& q) {
   return std::all_of(q.begin(), q.end(), [&](float v) { return v == q.front(); });
 }
 
+CurvyOptions cached_options(const CurvyOptions& opt) {
+  CurvyOptions o = opt;
+  o.debug_layers.clear();
+  return o;
+}
+
 bool same_inputs(const CurvyCache::State& old, const std::vector<size_t>& order, const TriangleMesh& mesh,
-                 const std::vector<float>& q, size_t n) {
+                 const std::vector<float>& q, size_t n, const CurvyOptions& opt) {
   return old.order == order && old.vertices == mesh.vertices.size() && old.faces == mesh.faces.size() &&
-         old.q.size() == q.size() && old.layers.size() == n;
+         old.q.size() == q.size() && old.layers.size() == n && old.opt == cached_options(opt);
 }
 
 }  // namespace curvy::curvy_phase

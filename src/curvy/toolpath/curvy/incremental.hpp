@@ -15,6 +15,7 @@ struct CurvyCache::State {
   size_t vertices = 0, faces = 0;
   std::vector<size_t> debug_layers;
   double phase_h = 0;                // the stripes placement's lattice
+  CurvyOptions opt;                  // the options the layers were made with (debug_layers empty)
   std::vector<std::shared_ptr<const curvy_phase::LayerState>> layers;   // per layer index
   std::vector<std::shared_ptr<const curvy_phase::LayerFields>> fields;  // per layer index
   std::vector<std::shared_ptr<const std::vector<float>>> density;       // D^i per layer index, for the fields' grid
@@ -32,9 +33,13 @@ std::vector<uint8_t> layers_touched(const TriangleMesh& mesh, const std::vector<
 bool is_uniform(const std::vector<float>& q);
 
 /// Whether `old` was made on the same inputs as a run over `order` (bottom up) on `mesh`
-/// with `q` (sizes only: whoever holds the cache clears it when the geometry changes).
+/// with `q` and `opt` (the options compared whole but for the debug layers, which only
+/// choose what is kept for pictures; the geometry by sizes only: whoever holds the cache
+/// clears it when the geometry changes).
 bool same_inputs(const CurvyCache::State& old, const std::vector<size_t>& order, const TriangleMesh& mesh,
-                 const std::vector<float>& q, size_t n);
+                 const std::vector<float>& q, size_t n, const CurvyOptions& opt);
+/// `opt` as a cache keeps it: without its debug layers.
+CurvyOptions cached_options(const CurvyOptions& opt);
 
 }  // namespace curvy_phase
 }  // namespace curvy
