@@ -3,11 +3,8 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
-#include "curvy/core/timer.hpp"
 #include "curvy/inject/inject.hpp"
-#include "curvy/inject/replace.hpp"
 
 namespace curvy::cli {
 
@@ -29,32 +26,18 @@ int run_inject(const InjectArgs& a) {
     throw Error(ErrorKind::BadSettings, "give --quality or --model, not both (--quality is a painted Q; --model "
                                         "gives Q from the model's own quality or its saliency)");
   const Progress progress = make_progress(a.quiet);
-  progress("read", 0);
-  StageTimings read_t;
-  size_t removed = 0;
-  const TheirGcode g = [&] {
-    ScopedStage t(read_t, "read");
-    std::string text = read_gcode_file_text(a.gcode);
-    if (a.replace) {
-      RemovedSupport rs = remove_their_support(text, a.gcode);
-      removed = rs.sections;
-      text = std::move(rs.text);
-    }
-    return read_their_gcode(std::move(text), a.gcode);
-  }();
-  progress("read", 1);
-  // Their settings first, the user's on top of them.
-  SettingsArgs sources = a.settings;
-  const std::vector<std::string> theirs = their_settings(g);
-  sources.overrides.insert(sources.overrides.begin(), theirs.begin(), theirs.end());
-  const Settings s = load_settings(sources);
-  std::string text;
-  InjectReport r = inject_support(g, s, InjectInput{a.quality, a.model}, text, progress);
-  r.timings.stages.insert(r.timings.stages.begin(), read_t.stages.begin(), read_t.stages.end());
-  write_file_atomically(a.out, [&](std::ostream& o) { o.write(text.data(), std::streamsize(text.size())); });
+  // Their config first, then the user's profiles, files and --set.
+  auto settings_for = [&](const TheirGcode& g) {
+    SettingsArgs sources = a.settings;
+    const std::vector<std::string> theirs = their_settings(g);
+    sources.overrides.insert(sources.overrides.begin(), theirs.begin(), theirs.end());
+    return load_settings(sources);
+  };
+  const InjectReport r = inject_gcode_file(a.gcode, a.out, a.replace, settings_for, InjectInput{a.quality, a.model},
+                                           progress);
   io.commit();
   if (!a.quiet) {
-    if (a.replace) print_note("--replace: took out " + std::to_string(removed) + " sections of their support");
+    if (a.replace) print_note("--replace: took out " + std::to_string(r.removed_sections) + " sections of their support");
     for (const auto& m : r.messages) print_note(m);
     std::printf("%s: %s G-code, %zu layers; support on %zu layers (%zu paths), %.2f m of filament, about %s more "
                 "printing%s\n",

@@ -32,6 +32,7 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 add_library(curvy_studio_core STATIC
   document.cpp
   document_orient.cpp
+  document_inject.cpp
   document_advice.cpp
   autosave.cpp
   rotation.cpp
@@ -39,7 +40,7 @@ add_library(curvy_studio_core STATIC
 )
 target_include_directories(curvy_studio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(curvy_studio_core PUBLIC curvy_pipeline curvy_orient curvy_render curvy_saliency curvy_quality
-  curvy_analysis curvy_flags Threads::Threads)
+  curvy_analysis curvy_inject curvy_flags Threads::Threads)
 
 add_executable(curvy-studio
   main.cpp

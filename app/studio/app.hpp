@@ -40,7 +40,8 @@ struct StudioOptions {
 
 enum class ViewMode { Quality, Saliency, NeedsSupport, Plain };
 /// What the file dialog was opened for.
-enum DialogPurpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode };
+/// kInjectTheirs picks the other slicer's G-code, then kInjectOut the file to write.
+enum DialogPurpose { kOpen = 1, kSaveQuality, kSaveProject, kExportGcode, kInjectTheirs, kInjectOut };
 /// What waits for the answer to "save your changes?".
 enum class PendingAction { None, Quit, Open };
 enum class UnsavedAnswer { Save, Discard, Cancel };
@@ -149,6 +150,10 @@ class App {
   void save_quality(const std::filesystem::path& p);
   void save_project(const std::filesystem::path& p);
   void export_gcode(const std::filesystem::path& p);
+  /// Adds the painted model's supports to another slicer's G-code (File > Inject into G-code).
+  void inject_gcode(const std::filesystem::path& theirs, const std::filesystem::path& out) {
+    doc_.start_inject(theirs, out);
+  }
   void optimize_orientation();
   /// model.rotate_deg by hand (degrees about X, then Y, then Z); one undo step.
   void rotate(const std::array<double, 3>& deg) { doc_.set_rotation(deg); }
@@ -376,6 +381,7 @@ class App {
   PanelMetrics panel_metrics_;
   double panel_scroll_to_ = -1;  ///< a script's scroll_panel, for the next frame
   std::string exported_;                     ///< "exported NAME ..." after Export
+  std::filesystem::path inject_theirs_;      ///< the G-code kInjectTheirs chose, for kInjectOut
   const TriangleMesh* shown_ghost_ = nullptr;   ///< the ω preview's mesh the viewer holds
   bool ghost_on_ = true;
   bool help_open_ = false;  ///< Help > Mouse and keys

@@ -60,6 +60,7 @@ const char* job_name(JobKind k) {
     case JobKind::Generate: return "generate supports";
     case JobKind::LayerView: return "layer view";
     case JobKind::OrientPreview: return "orientation preview";
+    case JobKind::Inject: return "inject into G-code";
     case JobKind::None: break;
   }
   return "none";

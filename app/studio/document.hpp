@@ -34,7 +34,7 @@
 namespace curvy::studio {
 
 /// The long operations; one runs at a time.
-enum class JobKind { None, Open, Orient, Generate, LayerView, OrientPreview };
+enum class JobKind { None, Open, Orient, Generate, LayerView, OrientPreview, Inject };
 /// Jobs that only show something (the layer view's fields, the ω preview): another
 /// job cancels them instead of waiting for them.
 bool preemptible(JobKind k);
@@ -145,6 +145,10 @@ class Document {
   Project project_snapshot() const;
   /// Writes the last generated G-code to `path` (atomic). Throws when there is none.
   void export_gcode(const std::filesystem::path& path) const;
+  /// Starts adding the painted model's supports to another slicer's G-code `theirs`
+  /// (sliced with supports off), written to `out` (atomic), as `curvy inject` does
+  /// (document_inject.cpp). Throws at once for no model or `out` being `theirs`.
+  void start_inject(const std::filesystem::path& theirs, const std::filesystem::path& out);
 
   // --- geometry (build coordinates, mm) ---
   const TriangleMesh& placed_mesh() const { return placed_; }

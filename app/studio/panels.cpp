@@ -97,6 +97,13 @@ void App::ask_file(DialogPurpose purpose) {
       dialog_.open("Save project", {".json"}, true, project_path_.empty() ? offer(".json") : project_path_);
       break;
     case kExportGcode: dialog_.open("Export G-code", {".gcode"}, true, offer(".gcode")); break;
+    case kInjectTheirs: dialog_.open("Inject: their G-code (sliced with supports off)", {".gcode"}, false, dir); break;
+    case kInjectOut: {
+      const fs::path t = inject_theirs_;
+      dialog_.open("Inject: write the G-code with Curvy's supports", {".gcode"}, true,
+                   t.parent_path() / (t.stem().string() + "_curvy.gcode"));
+      break;
+    }
   }
   dialog_.purpose = purpose;
 }
@@ -163,6 +170,8 @@ void App::draw_menu() {
       ask_file(kSaveProject);
     if (ImGui::MenuItem("Export G-code...", "Ctrl+E", false, doc_.preview() != nullptr))
       ask_file(kExportGcode);
+    if (ImGui::MenuItem("Inject into another slicer's G-code...", nullptr, false, model))
+      ask_file(kInjectTheirs);
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request_quit();
     ImGui::EndMenu();
@@ -385,6 +394,12 @@ void App::draw_tools_panel() {
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip(pv && pv->gcode ? "write the generated G-code to a file"
                                         : "generate supports first; the G-code is written when it finishes");
+    ImGui::EndDisabled();
+    ImGui::BeginDisabled(!doc_.has_model() || !doc_.can_start(JobKind::Inject));
+    if (ImGui::Button("Inject into slicer G-code...", ImVec2(-1, 0))) ask_file(kInjectTheirs);
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("add these supports to G-code from PrusaSlicer, OrcaSlicer, SuperSlicer or Cura\n"
+                        "(sliced there with supports off): your slicer's profile, Curvy's supports");
     ImGui::EndDisabled();
     ImGui::Checkbox("regenerate after each change", &auto_generate_);
     if (ImGui::IsItemHovered())
@@ -627,6 +642,11 @@ void App::draw_dialogs() {
           if (save_then_continue_) continue_pending();  // saved: go on with the quit or open
           break;
         case kExportGcode: export_gcode(chosen); break;
+        case kInjectTheirs:
+          inject_theirs_ = chosen;
+          ask_file(kInjectOut);
+          break;
+        case kInjectOut: inject_gcode(inject_theirs_, chosen); break;
         default: break;
       }
     });

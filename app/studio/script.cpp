@@ -23,7 +23,7 @@ namespace curvy::studio {
 
 namespace {
 const char* kActions[] = {"open",   "set",    "paint", "undo",     "redo",         "reset_to_saliency",
-                          "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode",
+                          "save_quality", "save_project", "optimize_orientation", "generate", "export_gcode", "inject_gcode",
                           "screenshot", "layer", "measure_fps", "view", "wait_frames", "input",
                           "stats", "rotate", "lay_flat", "orient_preview", "apply_orient_preview", "layer_view",
                           "restore", "wait_autosave", "crash", "expect_error",
@@ -251,6 +251,12 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     wait_ = arg.is_object() && !arg.value("wait", true) ? Wait::None : Wait::Job;
   } else if (name == "export_gcode") {
     app.export_gcode(path_arg(arg, name, base));
+  } else if (name == "inject_gcode") {
+    // {"gcode": THEIRS, "out": OUT}: File > Inject into another slicer's G-code.
+    if (!arg.is_object()) throw Error(ErrorKind::BadInput, "inject_gcode takes {\"gcode\": their G-code, \"out\": the file to write}");
+    app.inject_gcode(path_arg(arg.value("gcode", json()), "inject_gcode's gcode", base),
+                     path_arg(arg.value("out", json()), "inject_gcode's out", base));
+    wait_ = Wait::Job;
   } else if (name == "screenshot") {
     app.request_screenshot(path_arg(arg, name, base));
     wait_ = Wait::Screenshot;
@@ -459,7 +465,8 @@ bool ScriptRunner::start_window_action(App& app, const std::string& name, const 
     else if (f == "save_quality") app.ask_file(kSaveQuality);
     else if (f == "save_project") app.ask_file(kSaveProject);
     else if (f == "export_gcode") app.ask_file(kExportGcode);
-    else throw Error(ErrorKind::BadInput, "file_dialog takes {\"for\": \"open\" | \"save_quality\" | \"save_project\" | \"export_gcode\"}");
+    else if (f == "inject") app.ask_file(kInjectTheirs);
+    else throw Error(ErrorKind::BadInput, "file_dialog takes {\"for\": \"open\" | \"save_quality\" | \"save_project\" | \"export_gcode\" | \"inject\"}");
   } else if (name == "cancel") {
     app.cancel_job();  // the Working window's Cancel button
     wait_ = Wait::Job;

@@ -2,7 +2,8 @@
 pkg_check_modules(STB_STUDIO_TEST REQUIRED IMPORTED_TARGET stb)
 curvy_add_test(studio_document_tests
   SOURCES test_document.cpp
-  LIBS curvy_studio_core curvy_io)
+  LIBS curvy_studio_core curvy_io curvy_inject)
+target_compile_definitions(studio_document_tests PRIVATE CURVY_INJECT_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/inject/data")
 # One ctest entry for the whole binary: its tests share one scripted session
 # (SetUpTestSuite), which per-test discovery would start once per test.
 add_executable(studio_tests test_studio.cpp test_studio_orient.cpp)

@@ -9,17 +9,23 @@
 #include <iterator>
 #include <thread>
 
+#include <unistd.h>
+
 #include "curvy/gcode/reader.hpp"
+#include "curvy/inject/inject.hpp"
 #include "curvy/io/mesh_io.hpp"
 #include "curvy/mesh/placement.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/options.hpp"
+#include "curvy/settings/schema.hpp"
 #include "document.hpp"
 #include "rotation.hpp"
 #include "test_support.hpp"
 
 namespace curvy::studio {
 namespace {
+
+namespace fs = std::filesystem;
 
 /// Waits for the running job like the UI loop does; returns its error ("" on success).
 std::string finish(Document& d) {
@@ -47,6 +53,55 @@ TEST(StudioRotation, ComposedRotationPlacesAsTheOptimiserRotates) {
       for (size_t v = 0; v < a.vertices.size(); ++v)
         ASSERT_LT(norm(a.vertices[v] - b.vertices[v]), 1e-6) << "vertex " << v << " alpha " << alpha;
     }
+}
+
+// File > Inject into another slicer's G-code: the painted model's support added to
+// PrusaSlicer's G-code of the same part (sliced there with supports off). Their moves are
+// all still there, in order, and the painted Q reaches the support: Q = 1 everywhere prints
+// denser support than the same injection at Q = 0.
+TEST(StudioDocument, InjectsThePaintedSupportIntoTheirGcode) {
+  const fs::path theirs = fs::path(CURVY_INJECT_TEST_DATA) / "prusa_u_off.gcode";
+  const fs::path dir = fs::temp_directory_path() / ("curvy_doc_inject_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Document d;
+  EXPECT_THROW(d.start_inject(theirs, dir / "out.gcode"), Error);  // no model yet
+  d.start_open(test::shared_model("u_overhang.obj"));
+  ASSERT_EQ(finish(d), "");
+  EXPECT_THROW(d.start_inject(theirs, theirs), Error);  // would overwrite theirs
+  d.begin_stroke();
+  d.dab(d.placed_mesh().bbox().center(), 1e4, 1.0f, 1.0, BrushMode::Paint);
+  d.end_stroke();
+  ASSERT_TRUE(std::all_of(d.quality().begin(), d.quality().end(), [](float q) { return q > 0.99f; }));
+  const fs::path out = dir / "out.gcode";
+  d.start_inject(theirs, out);
+  ASSERT_EQ(finish(d), "");
+  ASSERT_TRUE(fs::exists(out));
+  const std::string text = test::read_file(out);
+  const std::string their_text = test::read_file(theirs);
+  EXPECT_NE(text.find(kInjectBegin), std::string::npos);
+  const ParsedGcode a = parse_gcode_text(their_text), b = parse_gcode_text(strip_injected(text));
+  ASSERT_EQ(a.moves.size(), b.moves.size());
+  for (size_t k = 0; k < a.moves.size(); ++k) ASSERT_LT(norm(a.moves[k].to - b.moves[k].to), 1e-3) << "move " << k;
+  EXPECT_NE(std::find_if(d.log().begin(), d.log().end(),
+                         [](const std::string& l) { return l.rfind("injected into prusa_u_off.gcode", 0) == 0; }),
+            d.log().end());
+  // The same G-code at Q = 0, as `curvy inject` without --quality makes it.
+  const fs::path flat = dir / "flat.gcode";
+  auto settings_for = [&](const TheirGcode& g) {
+    Settings s = d.settings();
+    s.support.mode = SupportMode::Curvy;
+    for (const std::string& o : their_settings(g)) apply_override(s, o);
+    return s;
+  };
+  inject_gcode_file(theirs, flat, false, settings_for, InjectInput{});
+  auto support_mm = [](const std::string& g) {
+    double e = 0;
+    for (const GcodeMove& m : parse_gcode_text(g).moves)
+      if (m.extrudes() && m.type.rfind("Support", 0) == 0) e += m.e;
+    return e;
+  };
+  EXPECT_GT(support_mm(text), 1.3 * support_mm(test::read_file(flat)));
+  fs::remove_all(dir);
 }
 
 TEST(StudioDocument, OpenPaintUndoGenerateExport) {

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstring>
 
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
+#include "curvy/inject/replace.hpp"
 #include "curvy/inject/support_block.hpp"
 #include "curvy/inject/totals.hpp"
 #include "curvy/io/mesh_io.hpp"
@@ -84,7 +86,7 @@ struct QualityMesh {
 
 QualityMesh quality_mesh(const TheirGcode& g, const Settings& s, const InjectInput& in, InjectReport& rep) {
   QualityMesh m;
-  if (in.quality.empty() && in.model.empty()) {
+  if (in.quality.empty() && in.model.empty() && !in.mesh) {
     m.mesh.vertices = {{0, 0, -1}, {1, 0, -1}, {0, 1, -1}};
     m.mesh.faces = {{0, 1, 2}};
     m.q.assign(3, float(s.quality.uniform_value));
@@ -92,9 +94,9 @@ QualityMesh quality_mesh(const TheirGcode& g, const Settings& s, const InjectInp
     return m;
   }
   const bool file = !in.quality.empty();
-  const std::filesystem::path path = file ? in.quality : in.model;
-  m.mesh = load_mesh(path);
-  if (file && m.mesh.quality.size() != m.mesh.vertices.size())
+  const std::filesystem::path path = in.mesh ? std::filesystem::path(in.mesh_name) : file ? in.quality : in.model;
+  m.mesh = in.mesh ? *in.mesh : load_mesh(path);
+  if ((file || in.mesh) && m.mesh.quality.size() != m.mesh.vertices.size())
     throw Error(ErrorKind::BadInput, "'" + path.string() + "' has no per-vertex quality; give a PLY with a "
                                      "`quality` property (from `curvy saliency` or the Studio), or use --model");
   // Bed coordinates are expected (their plate export); a mesh elsewhere is moved onto the
@@ -116,7 +118,7 @@ QualityMesh quality_mesh(const TheirGcode& g, const Settings& s, const InjectInp
                            " mm; is it the same model at the same scale?");
   if (!m.mesh.quality.empty() && m.mesh.quality.size() == m.mesh.vertices.size()) {
     m.q = m.mesh.quality;
-    m.source = "file " + path.string();
+    m.source = in.mesh ? in.mesh_name : "file " + path.string();
   } else {
     QualitySettings qs = s.quality;
     qs.source = QualitySourceKind::Saliency;
@@ -281,6 +283,31 @@ std::string strip_injected(std::string_view text) {
     a = b;
   }
   return out;
+}
+
+InjectReport inject_gcode_file(const std::filesystem::path& theirs, const std::filesystem::path& out, bool replace,
+                               const std::function<Settings(const TheirGcode&)>& settings_for,
+                               const InjectInput& in, const Progress& progress) {
+  progress("read", 0);
+  StageTimings read_t;
+  size_t removed = 0;
+  const TheirGcode g = [&] {
+    ScopedStage t(read_t, "read");
+    std::string text = read_gcode_file_text(theirs);
+    if (replace) {
+      RemovedSupport rs = remove_their_support(text, theirs.string());
+      removed = rs.sections;
+      text = std::move(rs.text);
+    }
+    return read_their_gcode(std::move(text), theirs.string());
+  }();
+  progress("read", 1);
+  std::string text;
+  InjectReport r = inject_support(g, settings_for(g), in, text, progress);
+  r.removed_sections = removed;
+  r.timings.stages.insert(r.timings.stages.begin(), read_t.stages.begin(), read_t.stages.end());
+  write_file_atomically(out, [&](std::ostream& o) { o.write(text.data(), std::streamsize(text.size())); });
+  return r;
 }
 
 }  // namespace curvy
