@@ -31,6 +31,8 @@ target_link_libraries(curvy_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::GL
 # colours) in a library, so tests can link them.
 add_library(curvy_studio_core STATIC
   document.cpp
+  document_generate.cpp
+  document_quality.cpp
   document_orient.cpp
   document_inject.cpp
   document_advice.cpp

@@ -1,10 +1,9 @@
 #include "document.hpp"
+#include "document_jobs.hpp"
 
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
 
 #include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
@@ -15,7 +14,6 @@
 #include "curvy/orient/orient.hpp"
 #include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/orient_step.hpp"
-#include "curvy/pipeline/support_figures.hpp"
 #include "curvy/pipeline/slice_job.hpp"
 #include "curvy/quality/quality_io.hpp"
 #include "curvy/saliency/saliency.hpp"
@@ -26,28 +24,22 @@ namespace fs = std::filesystem;
 
 namespace curvy::studio {
 
-namespace {
 double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
-/// What an orientation step found, folded into the settings' rotation.
-struct OrientOutcome {
-  std::array<double, 3> rotate_deg{};
-  double before = 0, after = 0;
-  std::string message;
-};
 
 OrientOutcome orient_step(TriangleMesh placed, const std::vector<float>& q, const Settings& s,
                           const Progress& progress) {
   const OrientResult r = orient_placed_mesh(placed, q, s, progress);
   return {compose_orientation(s.model.rotate_deg, r.alpha, r.beta), r.cost_initial, r.cost, orient_message(r)};
+}
+
+namespace {
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
 }
 
 const std::vector<float> kEmpty;
@@ -67,19 +59,6 @@ const char* job_name(JobKind k) {
 }
 
 bool preemptible(JobKind k) { return k == JobKind::LayerView || k == JobKind::OrientPreview; }
-
-// A generation's G-code and the figures read off it, into the preview (when the G-code is
-// ready, and again with the baseline when the job is done).
-void set_gcode(SupportPreview& v, const std::shared_ptr<const GcodeOutput>& gcode, const PatternStats& stats,
-               double gcode_seconds) {
-  v.gcode = gcode;
-  v.stats = stats;
-  v.filament_g = gcode->stats.filament_g;
-  v.print_time_s = gcode->stats.print_time_s;
-  v.support_filament_mm = stats.print.support_filament_mm;
-  v.object_filament_mm = gcode->stats.filament_mm - stats.print.support_filament_mm;
-  v.gcode_seconds = gcode_seconds;
-}
 
 Document::Document() {
   // The Studio is for designing supports: supports are on (curvy), as `curvy slice --supports`.
@@ -299,396 +278,6 @@ std::vector<char> Document::faces_needing_support() const {
 }
 
 const std::vector<float>& Document::quality() const { return field_ ? field_->values() : kEmpty; }
-
-void Document::begin_stroke() {
-  if (!field_ || stroke_open_) return;
-  field_->begin_group("paint stroke");
-  stroke_open_ = true;
-  stroke_faces_added_ = 0;
-  stroke_refine_s_ = 0;
-  stroke_limit_logged_ = false;
-}
-
-void Document::dab(const Vec3d& file_center, double radius_mm, float value, double strength, BrushMode mode) {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  BrushStroke s;
-  s.center = file_center;
-  s.radius = radius_mm / mm_per_unit();  // the field lives in the file's units
-  s.value = value;
-  s.strength = strength;
-  s.mode = mode;
-  s.falloff = brush_.falloff;
-  // Directions of the build (view, +Z) in the file's coordinates, where the field lives.
-  if (brush_.shape == BrushShape::Circle && to_file_) {
-    s.shape = BrushShape::Circle;
-    s.view_dir = normalized(to_file_->apply_linear(brush_.view_dir));
-    s.visible_only = brush_.visible_only;
-  }
-  if (brush_.overhangs_only) {
-    OverhangFilter o;
-    o.up = to_file_ ? normalized(to_file_->apply_linear({0, 0, 1})) : Vec3d{0, 0, 1};
-    o.phi_t_rad = deg_to_rad(settings_.support.overhang_angle_deg);
-    o.bed_level = std::numeric_limits<double>::infinity();
-    for (const Vec3d& v : file_.vertices) o.bed_level = std::min(o.bed_level, dot(v, o.up));
-    o.bed_tol = kOnBedTolMm / mm_per_unit();
-    s.overhangs_only = o;
-  }
-  // Coarse faces under the rim are split to radius / 3 first (refine.hpp), so the
-  // stroke changes Q where it is and nowhere else.
-  if (brush_.refine) s.refine_edge = s.radius * brush_.refine_per_radius;
-  const size_t changed = field_->brush(s);
-  const RefineReport& r = field_->last_refinement();
-  stroke_faces_added_ += r.faces_added;
-  stroke_refine_s_ += r.seconds;
-  if (!r.limit_message.empty() && !stroke_limit_logged_) {
-    log_.push_back("refinement: " + r.limit_message);
-    stroke_limit_logged_ = true;
-  }
-  const bool refined = field_->mesh_version() != mesh_version_;
-  sync_mesh();
-  if (changed > 0 || refined) bump_quality();
-}
-
-void Document::end_stroke() {
-  if (!field_ || !stroke_open_) return;
-  field_->end_group();
-  stroke_open_ = false;
-  if (caster_stale_) rebuild_caster();
-  if (stroke_faces_added_ > 0) {
-    char line[200];
-    std::snprintf(line, sizeof line, "refined %zu faces under the stroke in %.1f ms (the mesh has %zu faces)",
-                  stroke_faces_added_, 1e3 * stroke_refine_s_, file_.faces.size());
-    log_.push_back(line);
-  }
-}
-
-void Document::fill_by_angle(uint32_t face, double max_angle_deg, float value) {
-  end_stroke();
-  // Same faces as the file mesh (placement moves vertices only), and angles survive placement.
-  if (field_ && field_->fill_by_angle(face, max_angle_deg, value) > 0) bump_quality();
-}
-
-void Document::fill_planar(uint32_t face, float value) {
-  end_stroke();
-  if (field_ && field_->fill_planar_face(face, value) > 0) bump_quality();
-}
-
-bool Document::undo() {
-  end_stroke();
-  if (!field_) return false;
-  // One timeline: a rotation recorded after every stroke still on Q's stack goes first
-  // (or when Q has nothing left, e.g. its oldest steps were dropped by the history limit).
-  if (!rot_undo_.empty() && (rot_undo_.back().q_depth >= field_->undo_depth() || !field_->can_undo())) {
-    rot_redo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
-    apply_rotation(rot_undo_.back().rotate_deg);
-    rot_undo_.pop_back();
-    return true;
-  }
-  in_history_ = true;
-  const bool done = field_->undo();
-  if (done) {
-    sync_mesh();  // the stroke's refinement goes with it (placed under the current rotation)
-    bump_quality();
-  }
-  in_history_ = false;
-  return done;
-}
-
-bool Document::redo() {
-  end_stroke();
-  if (!field_) return false;
-  if (!rot_redo_.empty() && (rot_redo_.back().q_depth <= field_->undo_depth() || !field_->can_redo())) {
-    rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
-    apply_rotation(rot_redo_.back().rotate_deg);
-    rot_redo_.pop_back();
-    return true;
-  }
-  in_history_ = true;
-  const bool done = field_->redo();
-  if (done) {
-    sync_mesh();
-    bump_quality();
-  }
-  in_history_ = false;
-  return done;
-}
-
-void Document::reset_to_saliency() {
-  end_stroke();
-  if (field_ && field_->reset_to_baseline() > 0) bump_quality();
-}
-
-void Document::start_orient() {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  const Settings s = settings_;
-  auto placed = std::make_shared<TriangleMesh>(placed_);
-  auto q = std::make_shared<std::vector<float>>(field_->values());
-  run_job(JobKind::Orient, [s, placed, q](const Progress& progress) -> Apply {
-    const OrientOutcome o = orient_step(*placed, *q, s, progress);
-    return [o](Document& d) {
-      d.push_rotation_undo();
-      d.settings_.model.rotate_deg = o.rotate_deg;
-      d.orient_before_ = o.before;
-      d.orient_after_ = o.after;
-      d.log_.push_back(o.message);
-      d.replace();
-    };
-  });
-}
-
-void Document::push_rotation_undo() {
-  if (!field_) return;
-  rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
-  rot_redo_.clear();
-}
-
-void Document::apply_rotation(const std::array<double, 3>& rotate_deg) {
-  settings_.model.rotate_deg = rotate_deg;
-  orient_before_ = orient_after_ = -1;
-  orient_preview_.reset();
-  replace();
-}
-
-void Document::set_rotation(const std::array<double, 3>& rotate_deg) {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  for (double a : rotate_deg)
-    if (!std::isfinite(a)) throw Error(ErrorKind::BadInput, "rotation: the angles must be finite numbers of degrees");
-  if (rotate_deg == settings_.model.rotate_deg) return;
-  end_stroke();
-  push_rotation_undo();
-  apply_rotation(rotate_deg);
-}
-
-void Document::lay_flat(uint32_t face) {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  if (face >= placed_.faces.size())
-    throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " is not on the model");
-  const Vec3d n = placed_.face_normal(face);
-  if (!(norm(n) > 0)) throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " has no area");
-  // The up direction of the optimiser's rotation (Sec. 3.3) opposite the face's normal:
-  // the face then points down and placement drops the model onto it.
-  double alpha = 0, beta = 0;
-  orient_angles_from_up(n * -1.0, alpha, beta);
-  set_rotation(compose_orientation(settings_.model.rotate_deg, alpha, beta));
-}
-
-void Document::start_orient_preview(double omega) {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  if (!(omega >= 0 && omega <= 1)) throw Error(ErrorKind::BadInput, "orientation preview: omega is in [0, 1]");
-  Settings s = settings_;
-  s.orient.omega = omega;
-  auto placed = std::make_shared<TriangleMesh>(placed_);
-  auto q = std::make_shared<std::vector<float>>(field_->values());
-  const uint64_t gv = geometry_version_;
-  run_job(JobKind::OrientPreview, [s, placed, q, omega, gv](const Progress& progress) -> Apply {
-    const OrientOutcome o = orient_step(*placed, *q, s, progress);
-    // The candidate placed as Apply would place it, for the view's ghost.
-    Settings placed_s = s;
-    placed_s.model.rotate_deg = o.rotate_deg;
-    return [o, omega, gv, placed_s](Document& d) {
-      if (d.geometry_version_ != gv) return;  // turned meanwhile: this optimum is of another placement
-      auto mesh = std::make_shared<TriangleMesh>(d.file_);
-      mesh->quality.clear();
-      try {
-        place_on_bed(*mesh, placement_options(placed_s));
-      } catch (const Error&) {
-        mesh.reset();  // does not fit the bed: no ghost (Apply reports it)
-      }
-      OrientPreview p{omega, o.rotate_deg, o.before, o.after, nullptr, {}};
-      if (mesh) {
-        p.normals.assign(mesh->vertices.size(), Vec3d{});
-        for (size_t f = 0; f < mesh->faces.size(); ++f)
-          for (uint32_t v : mesh->faces[f]) p.normals[v] += mesh->face_normal(f);
-        for (Vec3d& n : p.normals) n = norm(n) > 0 ? n * (1.0 / norm(n)) : Vec3d{0, 0, 1};
-        p.mesh = std::move(mesh);
-      }
-      d.orient_preview_ = std::move(p);
-    };
-  });
-}
-
-void Document::apply_orient_preview() {
-  if (!orient_preview_) throw Error(ErrorKind::BadInput, "no orientation preview to apply");
-  const OrientPreview p = *orient_preview_;
-  settings_.orient.omega = p.omega;
-  set_rotation(p.rotate_deg);
-  orient_before_ = p.before;
-  orient_after_ = p.after;
-}
-
-void Document::start_layer_view(size_t layer) {
-  if (!preview_ || preview_->mode != SupportMode::Curvy || !engine_->session) return;
-  const std::shared_ptr<Engine> engine = engine_;
-  const uint64_t id = preview_->id;
-  run_job(JobKind::LayerView, [engine, layer, id](const Progress& progress) -> Apply {
-    // Only the layer newly asked for runs again (Session::set_debug_layers).
-    engine->session->set_debug_layers({layer});
-    engine->session->ensure(Step::SupportPattern, progress);
-    std::shared_ptr<const CurvyLayerDebug> debug;
-    for (const CurvyLayerDebug& l : engine->session->support_paths()->debug)
-      if (l.index == layer) debug = std::make_shared<const CurvyLayerDebug>(l);
-    return [debug, id](Document& d) {
-      if (d.preview_ && d.preview_->id == id) d.layer_debug_ = debug;
-    };
-  });
-}
-
-void Document::start_generate() {
-  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
-  if (!can_start(JobKind::Generate)) throw Error(ErrorKind::BadInput, std::string("'") + job_name(status().kind) +
-                                                   "' is still running; wait for it or press Cancel");
-  Settings s = settings_;
-  if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
-  s.quality.source = QualitySourceKind::File;  // the painted Q is the truth
-  validate_settings(s);       // a bad combination is reported before any work
-  // Q per vertex of the model file's mesh, which is the session's model (same indexing).
-  auto q = std::make_shared<std::vector<float>>(field_->values());
-  auto placed = std::make_shared<TriangleMesh>(placed_);
-  std::shared_ptr<TriangleMesh> model;  // for a new session, or the refined mesh for the kept one
-  const uint64_t mv = field_->mesh_version();
-  const bool new_mesh = engine_->session && engine_->mesh_version != mv;
-  if (!engine_->session || new_mesh) {
-    model = std::make_shared<TriangleMesh>(file_);
-    model->quality = *q;
-  }
-  const std::shared_ptr<Engine> engine = engine_;
-  const uint64_t qv = quality_version_;
-  const uint64_t id = ++preview_serial_;
-  run_job(JobKind::Generate, [=, this](const Progress& progress) mutable -> Apply {
-    const double t0 = now_s();
-    std::optional<OrientOutcome> o;
-    if (s.orient.mode == OrientMode::Auto) {  // orient here, so the view shows what is sliced
-      o = orient_step(*placed, *q, s, progress);
-      s.model.rotate_deg = o->rotate_deg;
-    }
-    s.orient.mode = OrientMode::None;  // the rotation is in model.rotate_deg
-    if (!engine->session) {
-      engine->session = std::make_unique<Session>(SessionModel{std::move(*model), ""}, s);
-      engine->quality_version = qv;
-      engine->mesh_version = mv;
-    } else {
-      engine->session->set_settings(s);  // stales only the steps reading a changed key
-    }
-    Session& session = *engine->session;
-    if (new_mesh) {  // refined (or undone): the slices stay, the pattern re-runs
-      session.set_model_mesh(std::move(*model), *q);
-      engine->mesh_version = mv;
-      engine->quality_version = qv;
-    } else if (engine->quality_version != qv) {
-      session.set_quality(*q);  // a stroke: the support pattern only
-      engine->quality_version = qv;
-    }
-    // 1. The paths, shown as soon as the pattern is done: straight from the Session's
-    //    snapshots, without writing the G-code and reading it back.
-    session.ensure(Step::SupportPattern, progress);
-    const double t_pattern = now_s();
-    progress("preview", 0);
-    const GcodeOptions go = gcode_options(s);
-    const auto object = session.object_toolpaths();
-    const auto pattern = session.support_paths();
-    const auto regions = session.support_regions();
-    if (engine->view_object != object) {  // the object's paths change with geometry and print settings only
-      auto layers = std::make_shared<std::vector<LayerPaths>>(object->layers.size());
-      for (size_t i = 0; i < object->layers.size(); ++i) {
-        LayerPaths& l = (*layers)[i];
-        l.layer = int(i);
-        l.z_mm = object->layers[i].print_z;
-        l.height_mm = object->layers[i].height_mm;
-        append_layer_paths(l, object->layers[i].groups, go.filament_diameter_mm);
-      }
-      engine->object_layers = std::move(layers);
-      engine->view_object = object;
-    }
-    auto p = std::make_shared<SupportPreview>();
-    p->id = id;
-    p->quality_version = qv;
-    p->mode = s.support.mode;
-    p->object_layers = engine->object_layers;
-    p->regions = regions;
-    p->layers.resize(object->layers.size());
-    for (size_t i = 0; i < object->layers.size(); ++i) {
-      LayerPaths& l = p->layers[i];
-      l.layer = int(i);
-      l.z_mm = object->layers[i].print_z;
-      l.height_mm = object->layers[i].height_mm;
-      if (i < pattern->groups.size() && pattern->groups[i]) append_layer_paths(l, *pattern->groups[i], go.filament_diameter_mm);
-    }
-    p->messages = session.sliced()->messages;
-    p->view_seconds = now_s() - t0;
-    const double t_view = now_s();
-    post([p, o, qv](Document& d) {
-      if (o) {
-        d.settings_.model.rotate_deg = o->rotate_deg;
-        d.orient_before_ = o->before;
-        d.orient_after_ = o->after;
-        d.log_.push_back(o->message);
-        d.replace();
-      }
-      d.preview_ = std::make_unique<SupportPreview>(*p);
-      d.preview_stale_ = d.quality_version_ != qv;
-      d.layer_debug_.reset();
-    });
-    generate_yields_ = true;  // from here on only the G-code and figures run: a newer design preempts them
-
-    // 2. The G-code (Export) and its figures.
-    session.ensure(Step::GCode, progress);
-    const double t_gcode = now_s();
-    const auto gcode = session.gcode();
-    const auto sliced = session.sliced();
-    const TriangleMesh& mesh = sliced->mesh;
-    PatternStats stats;
-    stats.print = print_figures(gcode->stats, go);
-    stats.contact = support_contact(regions->support, pattern->groups, mesh, *q);
-    stats.paths = support_path_figures(pattern->groups);
-    stats.ready = true;
-    const double gcode_seconds = now_s() - t0;
-    // The G-code can be exported now, as `curvy slice` would have written it; the
-    // baseline's figures follow.
-    post([=](Document& d) {
-      if (d.preview_ && d.preview_->id == id) set_gcode(*d.preview_, gcode, stats, gcode_seconds);
-    });
-
-    // 3. The baseline zigzag over the same regions (kept while they and the settings stay:
-    //    after a stroke only its contact on the new Q is measured again).
-    progress("baseline zigzag", 0);
-    PatternStats baseline = stats;
-    if (s.support.mode != SupportMode::Zigzag) {
-      const auto values = settings_values(s);
-      if (engine->baseline_regions != regions || engine->baseline_object != object ||
-          engine->baseline_settings != values) {
-        engine->baseline = zigzag_baseline(s, *object, *regions, progress);
-        engine->baseline_regions = regions;
-        engine->baseline_object = object;
-        engine->baseline_settings = values;
-      }
-      baseline.print = print_figures(engine->baseline.stats, go);
-      baseline.contact = support_contact(regions->support, engine->baseline.paths->groups, mesh, *q);
-      baseline.paths = support_path_figures(engine->baseline.paths->groups);
-    }
-    std::array<size_t, kSteps> runs{};
-    for (size_t k = 0; k < kSteps; ++k) runs[k] = session.runs(Step(k));
-    char line[200];
-    std::snprintf(line, sizeof line,
-                  "support pattern: %zu layers placed; paths shown after %.2f s (pipeline %.2f s), G-code %.2f s, "
-                  "figures and baseline %.2f s",
-                  pattern->layers_placed, p->view_seconds, t_pattern - t0, t_gcode - t_view, now_s() - t_gcode);
-    const std::string message = line;
-    const double seconds = now_s() - t0;
-    return [=](Document& d) {
-      d.log_.push_back(message);
-      char msg[160];
-      std::snprintf(msg, sizeof msg, "generated %zu layers in %.2f s", p->layers.size(), seconds);
-      d.log_.push_back(msg);
-      if (!d.preview_ || d.preview_->id != id) return;  // replaced meanwhile (a new placement)
-      SupportPreview& v = *d.preview_;
-      set_gcode(v, gcode, stats, gcode_seconds);
-      v.baseline = baseline;
-      v.step_runs = runs;
-      v.seconds = seconds;
-      for (const auto& m : p->messages) d.log_.push_back(m);
-    };
-  });
-}
 
 void Document::run_job(JobKind kind, std::function<Apply(const Progress&)> work) {
   const bool yielding = kind == JobKind::Generate && generate_yields_;

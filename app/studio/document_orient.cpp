@@ -1,14 +1,16 @@
-// The Document's stable poses: the candidates the Orientation section shows as
-// thumbnails, and "Place on face". Both turn the model through model.rotate_deg,
-// one undo step each, in the same timeline as the strokes.
+// The Document's orientation: Optimise (and its ω preview), the stable poses the
+// Orientation section shows as thumbnails, "Place on face" and the rotation by hand. Each
+// turns the model through model.rotate_deg, one undo step, in the same timeline as the strokes.
 #include <algorithm>
 #include <cmath>
 
 #include "curvy/core/error.hpp"
 #include "curvy/mesh/overhang.hpp"
 #include "curvy/orient/stable_poses.hpp"
+#include "curvy/pipeline/options.hpp"
 #include "curvy/pipeline/orient_step.hpp"
 #include "document.hpp"
+#include "document_jobs.hpp"
 #include "rotation.hpp"
 
 namespace curvy::studio {
@@ -105,6 +107,104 @@ bool Document::place_on_face(uint32_t face, const Vec3d& build_point) {
   log_.push_back(snapped ? "place on face: resting on the hull facet under the click (a stable pose)"
                          : "place on face: the clicked face points down");
   return snapped;
+}
+
+void Document::start_orient() {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  const Settings s = settings_;
+  auto placed = std::make_shared<TriangleMesh>(placed_);
+  auto q = std::make_shared<std::vector<float>>(field_->values());
+  run_job(JobKind::Orient, [s, placed, q](const Progress& progress) -> Apply {
+    const OrientOutcome o = orient_step(*placed, *q, s, progress);
+    return [o](Document& d) {
+      d.push_rotation_undo();
+      d.settings_.model.rotate_deg = o.rotate_deg;
+      d.orient_before_ = o.before;
+      d.orient_after_ = o.after;
+      d.log_.push_back(o.message);
+      d.replace();
+    };
+  });
+}
+
+void Document::push_rotation_undo() {
+  if (!field_) return;
+  rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
+  rot_redo_.clear();
+}
+
+void Document::apply_rotation(const std::array<double, 3>& rotate_deg) {
+  settings_.model.rotate_deg = rotate_deg;
+  orient_before_ = orient_after_ = -1;
+  orient_preview_.reset();
+  replace();
+}
+
+void Document::set_rotation(const std::array<double, 3>& rotate_deg) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  for (double a : rotate_deg)
+    if (!std::isfinite(a)) throw Error(ErrorKind::BadInput, "rotation: the angles must be finite numbers of degrees");
+  if (rotate_deg == settings_.model.rotate_deg) return;
+  end_stroke();
+  push_rotation_undo();
+  apply_rotation(rotate_deg);
+}
+
+void Document::lay_flat(uint32_t face) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  if (face >= placed_.faces.size())
+    throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " is not on the model");
+  const Vec3d n = placed_.face_normal(face);
+  if (!(norm(n) > 0)) throw Error(ErrorKind::BadInput, "lay flat: face " + std::to_string(face) + " has no area");
+  // The up direction of the optimiser's rotation (Sec. 3.3) opposite the face's normal:
+  // the face then points down and placement drops the model onto it.
+  double alpha = 0, beta = 0;
+  orient_angles_from_up(n * -1.0, alpha, beta);
+  set_rotation(compose_orientation(settings_.model.rotate_deg, alpha, beta));
+}
+
+void Document::start_orient_preview(double omega) {
+  if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open one first (File > Open)");
+  if (!(omega >= 0 && omega <= 1)) throw Error(ErrorKind::BadInput, "orientation preview: omega is in [0, 1]");
+  Settings s = settings_;
+  s.orient.omega = omega;
+  auto placed = std::make_shared<TriangleMesh>(placed_);
+  auto q = std::make_shared<std::vector<float>>(field_->values());
+  const uint64_t gv = geometry_version_;
+  run_job(JobKind::OrientPreview, [s, placed, q, omega, gv](const Progress& progress) -> Apply {
+    const OrientOutcome o = orient_step(*placed, *q, s, progress);
+    // The candidate placed as Apply would place it, for the view's ghost.
+    Settings placed_s = s;
+    placed_s.model.rotate_deg = o.rotate_deg;
+    return [o, omega, gv, placed_s](Document& d) {
+      if (d.geometry_version_ != gv) return;  // turned meanwhile: this optimum is of another placement
+      auto mesh = std::make_shared<TriangleMesh>(d.file_);
+      mesh->quality.clear();
+      try {
+        place_on_bed(*mesh, placement_options(placed_s));
+      } catch (const Error&) {
+        mesh.reset();  // does not fit the bed: no ghost (Apply reports it)
+      }
+      OrientPreview p{omega, o.rotate_deg, o.before, o.after, nullptr, {}};
+      if (mesh) {
+        p.normals.assign(mesh->vertices.size(), Vec3d{});
+        for (size_t f = 0; f < mesh->faces.size(); ++f)
+          for (uint32_t v : mesh->faces[f]) p.normals[v] += mesh->face_normal(f);
+        for (Vec3d& n : p.normals) n = norm(n) > 0 ? n * (1.0 / norm(n)) : Vec3d{0, 0, 1};
+        p.mesh = std::move(mesh);
+      }
+      d.orient_preview_ = std::move(p);
+    };
+  });
+}
+
+void Document::apply_orient_preview() {
+  if (!orient_preview_) throw Error(ErrorKind::BadInput, "no orientation preview to apply");
+  const OrientPreview p = *orient_preview_;
+  settings_.orient.omega = p.omega;
+  set_rotation(p.rotate_deg);
+  orient_before_ = p.before;
+  orient_after_ = p.after;
 }
 
 }  // namespace curvy::studio

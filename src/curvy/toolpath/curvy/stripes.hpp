@@ -1,5 +1,5 @@
 #pragma once
-// Phase 2, stripes placement (issue 17): one layer's curvy lines as the level sets of a
+// Phase 2, stripes placement: one layer's curvy lines as the level sets of a
 // phase field instead of traced streamlines.
 //
 // Why: streamlines placed as Jobard & Lefer do (Sec. 3.4.2) stop wherever they come within
