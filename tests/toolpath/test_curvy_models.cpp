@@ -359,3 +359,44 @@ INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
                                            curvy::test::ModelCase{"teapot.stl", 30, UpAxis::Z},
                                            curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
                          curvy::test::model_case_name);
+
+// support.strict_d_max: the second gap fill under the object leaves less of E^i farther
+// than d_max/2 from every line (at most half of it, measured: 3-8x less on the shared
+// models), for more material, and keeps what the pattern promises: nothing inside the
+// object, the perimeters crossed steeply.
+class CurvyStrictDMax : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+
+TEST_P(CurvyStrictDMax, CoversTheObjectWithinHalfDMax) {
+  const curvy::test::ModelCase mc = GetParam();
+  const auto dir = curvy::test::temp_dir("curvy-strict");
+  struct Run {
+    double uncovered = 0, under = 0, support_mm = 0, inside = 0, steep = 0;
+  };
+  auto run = [&](bool strict) {
+    Settings s = curvy_settings(mc);
+    s.model.scale = mc.scale;
+    s.print.layer_height = 0.2;
+    s.print.first_layer_height = 0.2;
+    s.support.d_max = 2.0;
+    s.support.interface_layers = 0;
+    s.support.strict_d_max = strict;
+    const SliceJobResult r = run_slice_job(mc.path(), s, dir / "out.gcode");
+    const SupportAnalysis a = analyze_gcode_file(dir / "out.gcode");
+    double e = 0, u = 0;
+    for (const auto& l : r.curvy.layers) e += l.e_area_mm2, u += l.uncovered_mm2;
+    return Run{u, e, a.total.support_length_mm, a.total.inside_object_mm, a.total.angles_perimeter.at_least_30_fraction};
+  };
+  const Run plain = run(false), strict = run(true);
+  std::filesystem::remove_all(dir);
+  ASSERT_GT(plain.under, 0);
+  ASSERT_GT(plain.uncovered, 0) << "nothing to cover on this model";
+  EXPECT_LE(strict.uncovered, 0.5 * plain.uncovered) << plain.uncovered << " -> " << strict.uncovered << " mm2";
+  EXPECT_GT(strict.support_mm, plain.support_mm);
+  EXPECT_EQ(strict.inside, 0.0);
+  EXPECT_GE(strict.steep, 0.95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, CurvyStrictDMax,
+                         ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
+                                           curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
+                         curvy::test::model_case_name);

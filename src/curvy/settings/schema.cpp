@@ -273,6 +273,7 @@ std::vector<SettingInfo> build_schema() {
   v.push_back(boolean("support.clear_perimeters", "curvy: no connector runs along a perimeter of the object layer it carries (crossings stay steep; those line ends stay open)", F(support.clear_perimeters)));
   v.push_back(number("support.connector_ratio_outside", "", 0, 100, "curvy: away from the object, a connector joins two lines only when at most this many times as long as the shorter line (less material, more separate short lines); 0 joins them always (sturdier walls of support)", F(support.connector_ratio_outside)));
   v.push_back(boolean("support.gap_fill", "curvy: seed lines into every gap wider than d_sep so no gap under the object exceeds d_max", F(support.gap_fill)));
+  v.push_back(boolean("support.strict_d_max", "curvy: after the lines are trimmed and cut, fill again under the object wherever it is farther than d_max/2 from every line (the widest gap there nearer d_max; measured at Q = 0: E farther than d_max/2 from a line 2-19% -> 0.1-5%, support material 1.11 -> 1.26x the zigzag's, median over the shared models)", F(support.strict_d_max)));
   v.push_back(number("support.zigzag_angle_deg", "deg", -360, 360, "direction of the baseline zigzag lines (0 = along X)", F(support.zigzag_angle_deg)));
   v.push_back(number("support.width", "mm", 0.1, 3, "support line width", F(support.width)));
   v.push_back(number("support.speed", "mm/s", 1, 1000, "support printing speed", F(support.speed)));

@@ -309,7 +309,7 @@ class Placer {
     std::priority_queue<Item> heap;
     std::vector<float> half(g_.size(), 0.f);
     for (size_t i = 0; i < g_.size(); ++i) {
-      if (!dom_[i]) continue;
+      if (!dom_[i] || (!opt_.fill_everywhere && !(short_fill_ && (*short_fill_)[i]))) continue;
       // A gap wider than d_sep (with 10% slack: Jobard–Lefer lines drift a
       // little apart after seeding), and never wider than d_max, is filled;
       // plus a quarter cell for measuring on the grid of points.

@@ -77,7 +77,9 @@ struct StreamlineOptions {
   /// stripes placement's level sets: the layer below makes them again from its phase).
   uint8_t fixed_tag = 0;
   /// Gap filling seeds into gaps wider than min(fill_gap_ratio·d_sep, fill_gap_max_ratio·d_max).
-  double fill_gap_ratio = 1.1, fill_gap_max_ratio = 1.0;  ///< seeds on a regular grid over S^i (the paper's, so no component is skipped)
+  double fill_gap_ratio = 1.1, fill_gap_max_ratio = 1.0;
+  /// False: gap filling seeds only in StreamlineInput::short_fill_cells (under the object).
+  bool fill_everywhere = true;  ///< seeds on a regular grid over S^i (the paper's, so no component is skipped)
   /// Laplacian smoothing at the junction of a carried line and its elongation:
   /// this many new points next to the junction, a few passes.
   int junction_smooth_points = 4;

@@ -144,6 +144,39 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   return sl;
 }
 
+// d_max as a hard limit under the object. Eq. 3's spacing is what the lines aim at, but
+// lines that fan apart, stop d_test short of a neighbour or lose a piece to the grazing
+// cut leave wider gaps (measured at Q = 0 on the shared models: 2-19% of E^i farther than
+// d_max/2 from every line). A second pass of the placer's gap filling, with the layer's
+// final lines held as they are, seeds lines where E^i (and only there) is farther than
+// d_max/2 from them. Returns the new lines, trimmed as the others.
+constexpr uint8_t kFinalTag = 2;
+Lines cover_gaps(const Setup& su, const Prep& pr, const Lines& lines, CurvyLayerReport& rep) {
+  const LayerFields& p = *pr.f;
+  if (std::find(p.in_e.begin(), p.in_e.end(), uint8_t(1)) == p.in_e.end()) return {};
+  StreamlineInput in;
+  for (const auto& l : lines) {
+    Streamline s;
+    s.pts = l;
+    s.tag = kFinalTag;
+    in.carried.push_back(std::move(s));
+  }
+  in.short_fill_cells = &p.in_e;
+  SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
+  StreamlineOptions so = su.sopt;
+  so.seed_beside_carried = false;
+  so.grid_seeds = false;
+  so.heal_tracks = false;
+  so.fixed_tag = kFinalTag;
+  so.fill_everywhere = false;
+  so.fill_gap_ratio = so.fill_gap_max_ratio = 1.0;
+  StreamlineStats st;
+  std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
+  std::erase_if(sl, [](const Streamline& s) { return s.tag == kFinalTag; });
+  rep.gap_fill_lines += sl.size();
+  return trimmed_lines(su, p, sl, rep);
+}
+
 }  // namespace
 
 void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const PhaseField* above_phase, bool want_debug,
@@ -172,6 +205,15 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const Phas
       out.rep.line_length_mm = 0;
       for (const auto& l : trimmed) out.rep.line_length_mm += polyline_length(l);
     }
+  }
+  if (su.opt.strict_d_max) {
+    Lines cover = cover_gaps(su, pr, trimmed, out.rep);
+    if (!cover.empty() && out.phase) {  // the layer below carries them as the other new lines
+      auto ph = std::make_shared<PhaseField>(*out.phase);
+      ph->extras.insert(ph->extras.end(), cover.begin(), cover.end());
+      out.phase = std::move(ph);
+    }
+    std::move(cover.begin(), cover.end(), std::back_inserter(trimmed));
   }
   fill_bare_islands(su, p, trimmed, out.rep);
   out.rep.lines = trimmed.size();
