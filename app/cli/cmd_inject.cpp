@@ -26,7 +26,8 @@ int run_inject(const InjectArgs& a) {
     throw Error(ErrorKind::BadSettings, "give --quality or --model, not both (--quality is a painted Q; --model "
                                         "gives Q from the model's own quality or its saliency)");
   const Progress progress = make_progress(a.quiet);
-  // Their config first, then the user's profiles, files and --set.
+  // Their config as the first overrides: the user's profiles and files come before it
+  // (load_settings applies every override last), only --set wins over it.
   auto settings_for = [&](const TheirGcode& g) {
     SettingsArgs sources = a.settings;
     const std::vector<std::string> theirs = their_settings(g);

@@ -3,6 +3,7 @@
 // (inject/inject.hpp), so a user keeps the slicer profile they trust.
 #include <cstdio>
 
+#include "curvy/core/atomic_file.hpp"
 #include "curvy/core/error.hpp"
 #include "curvy/inject/inject.hpp"
 #include "curvy/settings/schema.hpp"
@@ -13,6 +14,7 @@ namespace curvy::studio {
 void Document::start_inject(const std::filesystem::path& theirs, const std::filesystem::path& out) {
   if (!field_) throw Error(ErrorKind::BadInput, "no model is open; open the model their G-code prints first (File > Open)");
   if (theirs.empty() || out.empty()) throw Error(ErrorKind::BadInput, "inject: choose their G-code and the file to write");
+  check_output_path(out, "the injected G-code");  // before the work, not after it
   std::error_code ec;
   if (std::filesystem::equivalent(theirs, out, ec))
     throw Error(ErrorKind::BadInput, "inject: the output would overwrite their G-code '" + theirs.string() +
@@ -25,11 +27,14 @@ void Document::start_inject(const std::filesystem::path& theirs, const std::file
   if (s.support.mode == SupportMode::None) s.support.mode = SupportMode::Curvy;
   validate_settings(s);
   run_job(JobKind::Inject, [s, model, theirs, out](const Progress& progress) -> Apply {
-    // Their config (widths, speeds, retraction, layer heights) over the Studio's settings:
-    // what their slicer prints with wins; the support's own choices stay the Studio's.
+    // Their config over the Studio's settings, as `curvy inject` applies it: what their
+    // slicer prints with wins (layer heights, widths and speeds, the support's line width
+    // and speeds too, retraction, travel, filament); the pattern's own settings (mode,
+    // d_max, density, gaps, angles) stay the Studio's. Checked as the CLI checks them.
     auto settings_for = [&](const TheirGcode& g) {
       Settings t = s;
       for (const std::string& o : their_settings(g)) apply_override(t, o);
+      validate_settings(t);
       return t;
     };
     InjectInput in;

@@ -119,6 +119,7 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
   const Case cases[] = {
       {"support.d_min_ratio=0.5", bit(Step::SupportPattern) | bit(Step::GCode)},
       {"support.z_gap=0.3", bit(Step::SupportRegions) | bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"support.max_work=6e7", bit(Step::SupportPattern) | bit(Step::GCode)},  // the pattern's budget, checked first
       {"support.mode=zigzag", bit(Step::SupportPattern) | bit(Step::GCode)},
       {"support.mode=curvy", bit(Step::SupportPattern) | bit(Step::GCode)},
       {"print.travel_speed=120", bit(Step::GCode)},

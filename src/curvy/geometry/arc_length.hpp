@@ -30,8 +30,10 @@ struct ArcPoint {
 };
 
 /// The point at arc length s (clamped to the ends) of pts with lengths cum from
-/// cumulative_lengths (open or closed: cum has one entry more on a ring).
+/// cumulative_lengths (open or closed: cum has one entry more on a ring). A single point is
+/// its own every point (edge 0); pts must not be empty.
 inline ArcPoint point_at_arc(const std::vector<Vec2d>& pts, const std::vector<double>& cum, double s) {
+  if (pts.size() < 2) return {pts.front(), 0};
   const size_t k = size_t(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin());  // first vertex beyond s
   if (k == 0) return {pts.front(), 0};
   if (k >= cum.size()) return {cum.size() > pts.size() ? pts.front() : pts.back(), cum.size() - 2};

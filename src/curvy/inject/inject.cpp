@@ -96,7 +96,10 @@ QualityMesh quality_mesh(const TheirGcode& g, const Settings& s, const InjectInp
   const bool file = !in.quality.empty();
   const std::filesystem::path path = in.mesh ? std::filesystem::path(in.mesh_name) : file ? in.quality : in.model;
   m.mesh = in.mesh ? *in.mesh : load_mesh(path);
-  if ((file || in.mesh) && m.mesh.quality.size() != m.mesh.vertices.size())
+  if (in.mesh && m.mesh.quality.size() != m.mesh.vertices.size())
+    throw Error(ErrorKind::Internal, "inject: " + in.mesh_name + " has " + std::to_string(m.mesh.quality.size()) +
+                                         " quality values for " + std::to_string(m.mesh.vertices.size()) + " vertices");
+  if (file && m.mesh.quality.size() != m.mesh.vertices.size())
     throw Error(ErrorKind::BadInput, "'" + path.string() + "' has no per-vertex quality; give a PLY with a "
                                      "`quality` property (from `curvy saliency` or the Studio), or use --model");
   // Bed coordinates are expected (their plate export); a mesh elsewhere is moved onto the

@@ -81,8 +81,9 @@ unsigned steps_reading(const Settings& a, const Settings& b) {
   // Regions are the same for every pattern; they exist only when there is support.
   const bool had = a.support.mode != SupportMode::None, has = b.support.mode != SupportMode::None;
   stale_if(had != has || support_options(a) != support_options(b), Step::SupportRegions);
+  // support.max_work is the curvy pattern's budget, checked before it runs (check_curvy_work).
   stale_if(a.support.mode != b.support.mode || zigzag_options(a) != zigzag_options(b) ||
-               curvy_options(a) != curvy_options(b),
+               curvy_options(a) != curvy_options(b) || a.support.max_work != b.support.max_work,
            Step::SupportPattern);
   // The G-code: its options, and its footer lists every setting.
   stale_if(steps != 0 || gcode_options(a) != gcode_options(b) || settings_values(a) != settings_values(b), Step::GCode);

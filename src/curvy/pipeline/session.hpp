@@ -10,8 +10,9 @@
 //                            \-> SupportRegions -> SupportPattern -^
 //                                  (ObjectToolpaths -^ : f, Sec. 3.4.1)
 //
-// - set_settings compares old and new key by key; each changed key stales the
-//   steps that read it (the table in session.cpp) and everything after them.
+// - set_settings compares what each step reads of the old and the new settings (its
+//   options, steps_reading in session.cpp) and stales the steps that differ and
+//   everything after them.
 // - set_quality (a paint stroke) stales only the support pattern, which then
 //   recomputes only the layers the change reaches (curvy_zigzag.hpp).
 // - set_rotation (the manual rotation, applied after orientation) stales from

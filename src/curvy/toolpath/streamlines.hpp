@@ -69,7 +69,7 @@ struct StreamlineOptions {
   /// Carried lines seed new lines d_sep beside them (Jobard–Lefer); the stripes placement
   /// turns this off: its level sets are already spaced, and only their gaps want lines.
   bool seed_beside_carried = true;
-  bool grid_seeds = true;
+  bool grid_seeds = true;  ///< seeds on a regular grid over S^i (the paper's, so no component is skipped)
   /// Lines that stopped head-on at another line are joined to it (heal_tracks). The
   /// stripes placement turns it off: it keeps track of which points are its level sets.
   bool heal_tracks = true;
@@ -79,7 +79,7 @@ struct StreamlineOptions {
   /// Gap filling seeds into gaps wider than min(fill_gap_ratio·d_sep, fill_gap_max_ratio·d_max).
   double fill_gap_ratio = 1.1, fill_gap_max_ratio = 1.0;
   /// False: gap filling seeds only in StreamlineInput::short_fill_cells (under the object).
-  bool fill_everywhere = true;  ///< seeds on a regular grid over S^i (the paper's, so no component is skipped)
+  bool fill_everywhere = true;
   /// Laplacian smoothing at the junction of a carried line and its elongation:
   /// this many new points next to the junction, a few passes.
   int junction_smooth_points = 4;

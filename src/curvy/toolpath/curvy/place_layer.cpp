@@ -169,7 +169,8 @@ Lines cover_gaps(const Setup& su, const Prep& pr, const Lines& lines, CurvyLayer
   so.heal_tracks = false;
   so.fixed_tag = kFinalTag;
   so.fill_everywhere = false;
-  so.fill_gap_ratio = so.fill_gap_max_ratio = 1.0;
+  so.fill_gap_ratio = 1e9;  // the gap is measured against d_max alone, whatever d_sep is
+  so.fill_gap_max_ratio = 1.0;
   StreamlineStats st;
   std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
   std::erase_if(sl, [](const Streamline& s) { return s.tag == kFinalTag; });
@@ -218,7 +219,7 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const Phas
   fill_bare_islands(su, p, trimmed, out.rep);
   out.rep.lines = trimmed.size();
   out.rep.carried = st.carried;
-  out.rep.gap_fill_lines = st.gap_fill_lines;
+  out.rep.gap_fill_lines += st.gap_fill_lines;  // cover_gaps counted its own
   out.rep.dropped_short += st.dropped_short;
   out.rep.dropped_length_mm += st.dropped_length_mm;
   out.rep.healed = st.healed;
