@@ -127,6 +127,9 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
       {"print.infill_density=0.3", bit(Step::ObjectToolpaths) | bit(Step::SupportPattern) | bit(Step::GCode)},
       {"print.layer_height=0.25", from(Step::Slice)},
       {"orient.omega=0.5", bit(Step::GCode)},  // orient.mode=none: nothing reads it but the footer
+      {"quality.uniform_value=0.25", from(Step::Place)},  // the bunny's Q is uniform: Q changes
+      {"quality.source=saliency", from(Step::Place)},
+      {"quality.uniform_value=0.5", bit(Step::GCode)},  // not read with Q from saliency
       {"model.rotate_deg=[0,0,10]", from(Step::Place)},
   };
   for (const Case& c : cases) {

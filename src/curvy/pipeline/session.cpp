@@ -70,8 +70,11 @@ unsigned steps_reading(const Settings& a, const Settings& b) {
     if (changed) steps |= bit(st);
   };
   const bool orients = a.orient.mode == OrientMode::Auto || b.orient.mode == OrientMode::Auto;
-  // Place resolves Q after placing (quality.*).
-  stale_if(place_step_options(a) != place_step_options(b) || a.quality != b.quality, Step::Place);
+  // Place resolves Q after placing (resolve_quality: quality.source, and uniform_value
+  // only when the source is uniform).
+  const bool same_q = a.quality.source == b.quality.source &&
+                      (a.quality.source != QualitySourceKind::Uniform || a.quality.uniform_value == b.quality.uniform_value);
+  stale_if(place_step_options(a) != place_step_options(b) || !same_q, Step::Place);
   // Orient fits its optimum to the build volume (orient_placed_mesh).
   stale_if(orients && (orient_options(a) != orient_options(b) || a.printer.bed_x != b.printer.bed_x ||
                        a.printer.bed_y != b.printer.bed_y || a.printer.max_z != b.printer.max_z),
