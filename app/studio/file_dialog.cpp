@@ -25,6 +25,7 @@ void FileDialog::open(const std::string& title, std::vector<std::string> extensi
   ext_ = std::move(extensions);
   save_ = save;
   visible_ = popup_pending_ = true;
+  enter_armed_ = false;
   error_.clear();
   std::error_code ec;
   // The folder of the last file chosen, as desktop dialogs remember it.
@@ -87,8 +88,12 @@ bool FileDialog::draw(fs::path& chosen) {
     // (a name is taken in the folder shown), Enter takes what is offered.
     if (ImGui::IsWindowAppearing() || refocus_) ImGui::SetKeyboardFocusHere();
     refocus_ = false;
-    const bool enter = ImGui::InputText("##path", &path_text_,
-                                        ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    if (!ImGui::IsKeyDown(ImGui::GetKeyIndex(ImGuiKey_Enter)) && !ImGui::IsKeyDown(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter)))
+      enter_armed_ = true;
+    const bool typed_enter = ImGui::InputText("##path", &path_text_,
+                                              ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+    const bool enter = typed_enter && enter_armed_;
+    if (typed_enter && !enter_armed_) refocus_ = true;  // Enter let go of the field: it keeps the keyboard
     ImGui::BeginChild("listing", ImVec2(0, -ImGui::GetFrameHeightWithSpacing() * 1.6f), true);
     fs::path go;
     if (dir_.has_parent_path() && dir_ != dir_.root_path() && ImGui::Selectable("[..]")) go = dir_.parent_path();

@@ -37,6 +37,9 @@ class FileDialog {
   /// The desktop's dialog, on the frame after open(); true when a file was chosen.
   bool draw_native(std::filesystem::path& chosen);
   bool save_ = false, visible_ = false, popup_pending_ = false, native_ = false, refocus_ = false;
+  /// Enter counts only once it has been up since the dialog opened: the Enter that closed
+  /// the dialog before (Inject's two in a row), held a moment, must not confirm this one.
+  bool enter_armed_ = false;
   std::filesystem::path dir_, last_dir_;
   std::string path_text_, error_;
   std::vector<std::filesystem::path> dirs_, files_;
