@@ -2,6 +2,7 @@
 // The one mapping from user settings to each stage's typed options.
 #include "curvy/gcode/writer.hpp"
 #include "curvy/mesh/placement.hpp"
+#include "curvy/orient/orient.hpp"
 #include "curvy/print/object_print.hpp"
 #include "curvy/settings/settings.hpp"
 #include "curvy/slicing/slicer.hpp"
@@ -21,5 +22,7 @@ SupportOptions support_options(const Settings& s);
 ZigzagOptions zigzag_options(const Settings& s);
 /// The curvy zigzag (support.*, with the zigzag's line settings and print.infill_angle_deg as f's fallback).
 CurvyOptions curvy_options(const Settings& s);
+/// The orientation optimiser (orient.*, support.overhang_angle_deg, print.first_layer_height).
+OrientOptions orient_options(const Settings& s);
 
 }  // namespace curvy

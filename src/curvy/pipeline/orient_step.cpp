@@ -1,4 +1,4 @@
-// The orientation step: settings to OrientOptions, and the bed fit (orient_step.hpp).
+// The orientation step: the optimum fitted to the build volume (orient_step.hpp).
 #include "curvy/pipeline/orient_step.hpp"
 
 #include <cmath>
@@ -8,29 +8,9 @@
 #include "curvy/core/error.hpp"
 #include "curvy/core/vec.hpp"
 #include "curvy/mesh/placement.hpp"
+#include "curvy/pipeline/options.hpp"
 
 namespace curvy {
-
-OrientOptions orient_options(const Settings& s) {
-  OrientOptions o;
-  o.omega = s.orient.omega;
-  o.p = s.orient.p;
-  o.overhang_angle_deg = s.support.overhang_angle_deg;
-  o.method = s.orient.method == OrientSearch::Global ? OrientMethod::Global
-             : s.orient.method == OrientSearch::Both ? OrientMethod::Both
-                                         : OrientMethod::Anneal;
-  o.iterations = s.orient.iterations;
-  o.seed = uint64_t(s.orient.seed);
-  o.objective = s.orient.objective == OrientGoal::Paper ? OrientObjectiveKind::Paper : OrientObjectiveKind::Print;
-  o.weights = {s.orient.quality_weight, s.orient.support_volume_weight, s.orient.support_contact_weight,
-               s.orient.bed_contact_weight, s.orient.height_weight, s.orient.upright_weight};
-  o.min_margin = s.orient.min_margin;
-  o.min_tip_angle_deg = s.orient.min_tip_angle_deg;
-  o.min_bed_contact_mm2 = s.orient.min_bed_contact_mm2;
-  o.first_layer_mm = s.print.first_layer_height;
-  o.snap_deg = s.orient.snap_deg;
-  return o;
-}
 
 OrientResult orient_placed_mesh(TriangleMesh& mesh, const std::vector<float>& quality, const Settings& s,
                                 const Progress& progress) {

@@ -1,15 +1,12 @@
 #pragma once
-// The orientation step of the pipeline (paper Sec. 3.3): the optimiser's options from the
-// settings, and the optimum made to fit the printer's build volume.
+// The orientation step of the pipeline (paper Sec. 3.3): the optimum made to fit the
+// printer's build volume (the optimiser's options from settings: options.hpp).
 #include "curvy/core/progress.hpp"
 #include "curvy/mesh/mesh.hpp"
 #include "curvy/orient/orient.hpp"
 #include "curvy/settings/settings.hpp"
 
 namespace curvy {
-
-/// The optimiser's options from settings (orient.*, support.overhang_angle_deg).
-OrientOptions orient_options(const Settings& s);
 
 /// For the pipeline (orient.mode = auto): optimises the placed mesh, rotates
 /// it and drops and centres it again on the bed (scale 1, up z). When the

@@ -221,7 +221,7 @@ GcodeStats write_session_gcode(std::ostream& out, const ObjectPaths& object, con
                                const Settings& settings);
 
 /// Which steps going from settings `a` to `b` stales directly (a bit per Step): those whose
-/// options (options.hpp, orient_step.hpp) differ; the steps after them follow by
+/// options (options.hpp) differ; the steps after them follow by
 /// dependency. Exposed for tests.
 unsigned steps_reading(const Settings& a, const Settings& b);
 
