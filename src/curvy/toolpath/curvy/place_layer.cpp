@@ -93,26 +93,40 @@ void fill_bare_islands(const Setup& su, const LayerFields& p, Lines& trimmed, Cu
 // psi is near zero: the field turns faster than lines d_sep apart can follow, as at a
 // perimeter parallel to the lines inside). Those new lines are carried down as lines.
 constexpr uint8_t kLevelSetTag = 1;
-std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const PhaseField* above_phase, Placed& out,
-                                     StreamlineStats& st) {
-  const LayerFields& p = *pr.f;
-  std::shared_ptr<PhaseField> ph = solve_phase(su, pr, above_phase, su.phase_h);
-  StreamlineInput in;
-  for (auto& l : phase_lines(*ph)) {
+
+// Lines the placer must keep as they are (tag them, fixed_tag_options) and only fill gaps between.
+void add_fixed(StreamlineInput& in, Lines lines, uint8_t tag) {
+  for (auto& l : lines) {
     Streamline s;
     s.pts = std::move(l);
-    s.tag = kLevelSetTag;
+    s.tag = tag;
     in.carried.push_back(std::move(s));
   }
+}
+
+// The placer as a gap filler around lines it keeps (those tagged `tag`): no seeds beside
+// carried lines, no grid seeds, no healing.
+StreamlineOptions fixed_tag_options(const StreamlineOptions& base, uint8_t tag) {
+  StreamlineOptions so = base;
+  so.seed_beside_carried = false;
+  so.grid_seeds = false;
+  so.heal_tracks = false;
+  so.fixed_tag = tag;
+  return so;
+}
+
+// The lines, and in `ph` the phase field the layer below carries (its extras filled).
+std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const PhaseField* above_phase,
+                                     std::shared_ptr<PhaseField>& ph, StreamlineStats& st) {
+  const LayerFields& p = *pr.f;
+  ph = solve_phase(su, pr, above_phase, su.phase_h);
+  StreamlineInput in;
+  add_fixed(in, phase_lines(*ph), kLevelSetTag);
   auto carried = carried_lines(p, above_phase ? &above_phase->extras : nullptr);
   std::move(carried.begin(), carried.end(), std::back_inserter(in.carried));
   in.short_fill_cells = &p.in_e;
   SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
-  StreamlineOptions so = su.sopt;
-  so.seed_beside_carried = false;
-  so.grid_seeds = false;
-  so.heal_tracks = false;
-  so.fixed_tag = kLevelSetTag;
+  StreamlineOptions so = fixed_tag_options(su.sopt, kLevelSetTag);
   so.fill_test_ratio = so.d_test_ratio;
   // Gaps are filled only where wider than 1.2·d_sep (and 1.2·d_max): the level sets are
   // spaced a little under d_sep (kStripeDensity), and filling every gap a hair over d_sep
@@ -140,7 +154,6 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   // carry_of carries them with the streamlines).
   Lines thin = thin_centrelines(p);
   std::move(thin.begin(), thin.end(), std::back_inserter(ph->extras));
-  out.phase = std::move(ph);
   return sl;
 }
 
@@ -155,21 +168,13 @@ Lines cover_gaps(const Setup& su, const Prep& pr, const Lines& lines, CurvyLayer
   const LayerFields& p = *pr.f;
   if (std::find(p.in_e.begin(), p.in_e.end(), uint8_t(1)) == p.in_e.end()) return {};
   StreamlineInput in;
-  for (const auto& l : lines) {
-    Streamline s;
-    s.pts = l;
-    s.tag = kFinalTag;
-    in.carried.push_back(std::move(s));
-  }
+  add_fixed(in, lines, kFinalTag);
   in.short_fill_cells = &p.in_e;
   SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
-  StreamlineOptions so = su.sopt;
-  so.seed_beside_carried = false;
-  so.grid_seeds = false;
-  so.heal_tracks = false;
-  so.fixed_tag = kFinalTag;
+  StreamlineOptions so = fixed_tag_options(su.sopt, kFinalTag);
   so.fill_everywhere = false;
-  so.fill_gap_ratio = 1e9;  // the gap is measured against d_max alone, whatever d_sep is
+  // Against d_max alone, whatever d_sep is: min(1e9·d_sep, 1·d_max).
+  so.fill_gap_ratio = 1e9;
   so.fill_gap_max_ratio = 1.0;
   StreamlineStats st;
   std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
@@ -187,8 +192,9 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const Phas
   if (p.inner.empty()) return;
   StreamlineStats st;
   std::vector<Streamline> sl;
+  std::shared_ptr<PhaseField> phase;  // stripes: what the layer below carries
   if (su.opt.placement == CurvyPlacement::Stripes) {
-    sl = stripe_lines(su, pr, above_phase, out, st);
+    sl = stripe_lines(su, pr, above_phase, phase, st);
   } else {
     SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
     // Under the object, short gap-filling lines are kept (unless they run along the rim):
@@ -209,13 +215,10 @@ void place_layer(const Setup& su, const Prep& pr, const Lines* carry, const Phas
   }
   if (su.opt.strict_d_max) {
     Lines cover = cover_gaps(su, pr, trimmed, out.rep);
-    if (!cover.empty() && out.phase) {  // the layer below carries them as the other new lines
-      auto ph = std::make_shared<PhaseField>(*out.phase);
-      ph->extras.insert(ph->extras.end(), cover.begin(), cover.end());
-      out.phase = std::move(ph);
-    }
+    if (phase) phase->extras.insert(phase->extras.end(), cover.begin(), cover.end());  // carried as the other new lines
     std::move(cover.begin(), cover.end(), std::back_inserter(trimmed));
   }
+  out.phase = std::move(phase);
   fill_bare_islands(su, p, trimmed, out.rep);
   out.rep.lines = trimmed.size();
   out.rep.carried = st.carried;
