@@ -43,6 +43,18 @@ Settings curvy_settings(const curvy::test::ModelCase& mc) {
   return s;
 }
 
+// Issue 17's settings: the model at its own scale, 0.2 mm layers, d_max 2, no interface,
+// uniform Q = 0 (curvy_settings otherwise).
+Settings issue17_settings(const curvy::test::ModelCase& mc) {
+  Settings s = curvy_settings(mc);
+  s.model.scale = mc.scale;
+  s.print.layer_height = 0.2;
+  s.print.first_layer_height = 0.2;
+  s.support.d_max = 2.0;
+  s.support.interface_layers = 0;
+  return s;
+}
+
 struct CurvyRun {
   Settings settings;
   SliceJobResult result;
@@ -332,12 +344,7 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
   const curvy::test::ModelCase mc = GetParam();
   const auto dir = curvy::test::temp_dir("curvy-frag");
   auto figures = [&](SupportMode mode, SupportPlacement placement) {
-    Settings s = curvy_settings(mc);
-    s.model.scale = mc.scale;
-    s.print.layer_height = 0.2;
-    s.print.first_layer_height = 0.2;
-    s.support.d_max = 2.0;
-    s.support.interface_layers = 0;
+    Settings s = issue17_settings(mc);
     s.support.mode = mode;
     s.support.placement = placement;
     run_slice_job(mc.path(), s, dir / "out.gcode");
@@ -373,12 +380,7 @@ TEST_P(CurvyStrictDMax, CoversTheObjectWithinHalfDMax) {
     double uncovered = 0, under = 0, support_mm = 0, inside = 0, steep = 0;
   };
   auto run = [&](bool strict) {
-    Settings s = curvy_settings(mc);
-    s.model.scale = mc.scale;
-    s.print.layer_height = 0.2;
-    s.print.first_layer_height = 0.2;
-    s.support.d_max = 2.0;
-    s.support.interface_layers = 0;
+    Settings s = issue17_settings(mc);
     s.support.strict_d_max = strict;
     const SliceJobResult r = run_slice_job(mc.path(), s, dir / "out.gcode");
     const SupportAnalysis a = analyze_gcode_file(dir / "out.gcode");
