@@ -48,7 +48,7 @@ Vec3d point_arg(const json& p) {
 }
 
 /// A JSON value in the settings' text form (as after --set key=).
-std::string setting_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+std::string json_setting_text(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 }  // namespace
 
 ScriptRunner::ScriptRunner(const fs::path& script) : file_(script) {
@@ -197,7 +197,7 @@ void ScriptRunner::start(App& app, const std::string& name, const json& arg) {
     wait_ = app.unsaved_dialog_open() ? Wait::None : Wait::Job;
   } else if (name == "set") {
     if (!arg.is_object()) throw Error(ErrorKind::BadInput, "set takes {\"section.key\": value, ...}");
-    for (const auto& [key, value] : arg.items()) app.set_setting(key, setting_text(value));
+    for (const auto& [key, value] : arg.items()) app.set_setting(key, json_setting_text(value));
   } else if (name == "paint") {
     if (!arg.is_object() || !arg.contains("points") || !arg["points"].is_array())
       throw Error(ErrorKind::BadInput, "paint takes {\"points\": [[x, y, z], ...], \"radius\": R, \"value\": V}");
