@@ -1,6 +1,7 @@
-// The stripes placement's level set (toolpath/curvy/stripes.hpp) on hand-made phase
-// fields: where the lines go, that they run from rim to rim, and that the sign flips of a
-// line field (the node's sheet) make no line of their own.
+// The stripes placement's lines (toolpath/curvy/stripes.hpp), the zero set of Re psi, on
+// hand-made phase fields: where the lines go, that they run from rim to rim, that the sign
+// flips of a line field (the node's sheet) make no line of their own, and that where psi
+// has a zero, two lines meet in a hairpin instead of ending.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,14 +41,17 @@ double length(const std::vector<Vec2d>& l) {
 
 }  // namespace
 
-// A plane wave of period d across y: one straight line per period, at phase 0, each from
-// the left rim of the lattice to the right one.
+// The phase of a plane wave whose lines (phase π/2 + kπ) lie at y = 0.5 + k·d.
+double wave_phase(Vec2d p, double d) { return std::numbers::pi * (p.y - 0.5) / d + std::numbers::pi / 2; }
+
+// A plane wave turning by π per d across y: one straight line per d, each from the left
+// rim of the lattice to the right one.
 TEST(CurvyStripes, PlaneWaveGivesParallelLinesFromRimToRim) {
   const double h = 0.4, d = 2.0;
   const int nx = 51, ny = 41;  // 20 x 16 mm
-  const PhaseField ph = field(nx, ny, h, [&](Vec2d p) { return 2 * std::numbers::pi * (p.y - 0.5) / d; });
+  const PhaseField ph = field(nx, ny, h, [&](Vec2d p) { return wave_phase(p, d); });
   const Lines lines = phase_lines(ph);
-  // Phase 0 at y = 0.5 + k·2 inside [0, 16]: 0.5, 2.5, ..., 14.5.
+  // Lines at y = 0.5 + k·2 inside [0, 16]: 0.5, 2.5, ..., 14.5.
   ASSERT_EQ(lines.size(), 8u);
   std::vector<double> ys;
   for (const auto& l : lines) {
@@ -65,7 +69,7 @@ TEST(CurvyStripes, PlaneWaveGivesParallelLinesFromRimToRim) {
 // the phase counts the other way): the same lines, and none along the seam.
 TEST(CurvyStripes, OppositeSheetMakesNoSeamLine) {
   const double h = 0.4, d = 2.0;
-  const auto wave = [&](Vec2d p) { return 2 * std::numbers::pi * (p.y - 0.5) / d; };
+  const auto wave = [&](Vec2d p) { return wave_phase(p, d); };
   PhaseField ph = field(51, 41, h, wave);
   // The sheets as stored angles (mod π): 0.77 on the left, 2.37 on the right, more than a
   // quarter turn apart, so the right half is read conjugated, as it is stored.
@@ -86,14 +90,31 @@ TEST(CurvyStripes, OppositeSheetMakesNoSeamLine) {
   EXPECT_NEAR(total, 8 * 20.0, 1e-3) << "the eight lines, unbroken by the seam";
 }
 
-// Where psi is near zero (its amplitude below the threshold), no line is drawn: lines end
-// there, as at a zero of the field.
-TEST(CurvyStripes, NoLineThroughAZero) {
-  PhaseField ph = field(51, 41, 0.4, [](Vec2d p) { return 2 * std::numbers::pi * (p.y - 0.5) / 2.0; });
-  for (int y = 0; y < ph.ny; ++y)
-    for (int x = 20; x <= 30; ++x) ph.amp[ph.index(x, y)] = 0.0f;
-  for (const auto& l : phase_lines(ph))
-    for (const Vec2d& p : l) EXPECT_FALSE(p.x > 8.0 + 1e-6 && p.x < 12.0 - 1e-6) << "a line through the zero at x " << p.x;
+// A zero of psi (a dislocation: the wave with a phase that winds once around (10.2, 8.1)):
+// one side has two lines more than the other, and they meet in a hairpin whose tip is at
+// the zero. No line ends inside the lattice.
+TEST(CurvyStripes, ZeroOfPsiMakesAHairpinNotTwoEnds) {
+  const double h = 0.4, d = 2.0;
+  const Vec2d z{10.2, 8.1};
+  const PhaseField ph = field(51, 41, h, [&](Vec2d p) { return wave_phase(p, d) + std::atan2(p.y - z.y, p.x - z.x); });
+  const Lines lines = phase_lines(ph);
+  auto on_rim = [](const Vec2d& p) { return p.x < 1e-6 || p.x > 20 - 1e-6 || p.y < 1e-6 || p.y > 16 - 1e-6; };
+  int hairpins = 0;
+  for (const auto& l : lines) {
+    ASSERT_GE(l.size(), 2u);
+    const bool closed = norm(l.front() - l.back()) < 1e-9;
+    if (!closed) {
+      EXPECT_TRUE(on_rim(l.front())) << "a line ends inside at " << l.front().x << ", " << l.front().y;
+      EXPECT_TRUE(on_rim(l.back())) << "a line ends inside at " << l.back().x << ", " << l.back().y;
+    }
+    // A hairpin: both ends on the same side rim, and it reaches round the zero.
+    if (!closed && std::abs(l.front().x - l.back().x) < 1e-6) {
+      double reach = l.front().x < 10 ? -1e9 : 1e9;
+      for (const Vec2d& p : l) reach = l.front().x < 10 ? std::max(reach, p.x) : std::min(reach, p.x);
+      if (std::abs(reach - z.x) < 2.0) ++hairpins;
+    }
+  }
+  EXPECT_EQ(hairpins, 1) << "the two extra lines of one side meet around the zero";
 }
 
 TEST(CurvyStripes, LatticeFollowsTheSmallestSpacing) {

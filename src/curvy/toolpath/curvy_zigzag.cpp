@@ -1,5 +1,6 @@
 #include "curvy/toolpath/curvy_zigzag.hpp"
 
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
@@ -84,6 +85,8 @@ struct Timer {
 // Whether the Q-independent fields of every layer are kept in the cache (memory for time:
 // an incremental run then recomputes only D^i, the streamlines and the joining).
 constexpr bool kKeepFields = true;
+// Without a cache, prepare_stack keeps the fields of this many topmost layers for the pipeline.
+constexpr size_t kKeptAhead = 16;
 
 // One run of the pattern over the support layers (top down), as three stages of a TBB
 // pipeline: `prepare` (fields and D^i, parallel), `place` (streamlines, serial in order:
@@ -172,6 +175,7 @@ class CurvyRun {
     state_->layers = old_->layers;
     state_->fields = old_->fields;
     state_->density = old_->density;
+    state_->stack = old_->stack;
     for (size_t i : order_)  // pictures no longer asked for are not kept
       if (state_->layers[i] && state_->layers[i]->debug && !want_debug_[i]) {
         auto st = std::make_shared<LayerState>(*state_->layers[i]);
@@ -180,21 +184,19 @@ class CurvyRun {
       }
   }
 
-  // Stage 1 (parallel): the layer's fields (cached or made), D^i and the perimeters above.
-  std::shared_ptr<const Prep> prepare(size_t i) {
+  // The layer's fields: cached, made by prepare_stack, or made now.
+  std::shared_ptr<const LayerFields> fields(size_t i) {
+    if (state_->fields[i]) return state_->fields[i];
+    if (!pre_fields_.empty() && pre_fields_[i]) return std::move(pre_fields_[i]);
+    const size_t t = su_.t_layer(i);
+    // f: the object's own lines on the layer this one carries.
+    return layer_fields(su_, i, t < layers_.size() ? object_fill_lines(layers_[t]) : std::vector<geo::Path>{});
+  }
+
+  // The layer's fields and D^i.
+  std::shared_ptr<Prep> fields_and_density(size_t i) {
     auto pr = std::make_shared<Prep>();
-    if (stopping_.load()) {
-      pr->run = false;
-      return pr;
-    }
-    progress_.check();
-    Timer tm(t_fields);
-    pr->f = state_->fields[i];
-    if (!pr->f) {
-      const size_t t = su_.t_layer(i);
-      // f: the object's own lines on the layer this one carries.
-      pr->f = layer_fields(su_, i, t < layers_.size() ? object_fill_lines(layers_[t]) : std::vector<geo::Path>{});
-    }
+    pr->f = fields(i);
     if (!pr->f->inner.empty()) {
       // D^i reads only the layer's slab of Q: unchanged unless the layer is touched, and
       // the fields' grid is the cached one whenever D is.
@@ -205,16 +207,36 @@ class CurvyRun {
         pr->D = std::make_shared<const std::vector<float>>(qslabs_.density(slab_of_[i], pr->f->g));
       if (keep_ && kKeepFields) density_[i] = pr->D;
     }
+    return pr;
+  }
+
+  // The perimeters of the object layers the support layer carries.
+  void add_perimeters(Prep& pr) {
+    const size_t i = pr.f->i;
     // `layers` holds the object's paths only while the pattern is made (the support is
     // inserted afterwards).
-    if (!pr->f->inner.empty() && (opt_.grazing_min_angle_deg > 0 || opt_.connectors_clear_perimeters)) {
+    if (!pr.f->inner.empty() && (opt_.grazing_min_angle_deg > 0 || opt_.connectors_clear_perimeters)) {
       Lines perims;
       for (size_t t = i + 1; t <= su_.t_layer(i) && t < layers_.size(); ++t) {
         auto v = object_perimeters(layers_[t]);
         std::move(v.begin(), v.end(), std::back_inserter(perims));
       }
-      pr->perimeters = geo::PolylineSegments(std::move(perims));
+      pr.perimeters = geo::PolylineSegments(std::move(perims));
     }
+  }
+
+  // Stage 1 (parallel): the layer's fields, D^i and the perimeters above.
+  std::shared_ptr<const Prep> prepare(size_t i) {
+    if (stopping_.load()) {
+      auto pr = std::make_shared<Prep>();
+      pr->run = false;
+      return pr;
+    }
+    progress_.check();
+    Timer tm(t_fields);
+    std::shared_ptr<Prep> pr = fields_and_density(i);
+    add_perimeters(*pr);
+    pr->stack = state_->stack;
     return pr;
   }
 
@@ -302,6 +324,39 @@ class CurvyRun {
     ++joined_;
   }
 
+  // The stripes placement's lookahead (StackPhase): which layer owns each node of the stack,
+  // from every layer's S, made first (in parallel).
+  void prepare_stack() {
+    if (opt_.placement != CurvyPlacement::Stripes) return;
+    // The stack reads the layers' geometry and B only, which a cache keeps as they were.
+    if (old_ && old_->stack) {
+      state_->stack = old_->stack;
+      return;
+    }
+    geo::BBox2 bb = geo::bbox(support_.layers[order_.front()].S);
+    for (size_t i : order_) {
+      const geo::BBox2 b = geo::bbox(support_.layers[i].S);
+      bb.min_x = std::min(bb.min_x, b.min_x);
+      bb.min_y = std::min(bb.min_y, b.min_y);
+      bb.max_x = std::max(bb.max_x, b.max_x);
+      bb.max_y = std::max(bb.max_y, b.max_y);
+    }
+    auto stack = std::make_shared<StackPhase>(bb, su_.phase_h, kLookaheadLayers, lookahead_mm(su_));
+    Timer tm(t_fields);
+    // Each layer's fields: kept for the pipeline where a cache will hold them anyway (and
+    // for the topmost layers, which it places first), else made again there (holding every
+    // layer's fields at once cost 0.5 GB on the armadillo x80).
+    pre_fields_.assign(n_, nullptr);
+    tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
+      progress_.check();
+      const size_t i = order_[k];
+      std::shared_ptr<const LayerFields> f = fields(i);
+      stack->add_layer(su_.phase_h, *f);
+      if (keep_ || k + kKeptAhead > top_) pre_fields_[i] = std::move(f);
+    });
+    state_->stack = stack;
+  }
+
   void run_pipeline() {
     // Serial state of the carry-over: the lines each layer leaves for the one below, as of this run.
     lines_now_.assign(n_, nullptr);
@@ -314,6 +369,7 @@ class CurvyRun {
     made_.assign(n_, nullptr);
     fields_.assign(n_, nullptr);
     density_.assign(n_, nullptr);
+    prepare_stack();
     size_t next = top_ + 1;  // input: top down
     to_run_ = top_ + 1 - (old_ ? lowest_ : 0);
     caller_ = std::this_thread::get_id();
@@ -358,6 +414,7 @@ class CurvyRun {
   std::vector<std::shared_ptr<const Lines>> lines_now_;
   std::vector<std::shared_ptr<const PhaseField>> phase_now_;  // the same, the stripes placement's phase fields
   std::vector<std::shared_ptr<const LayerState>> made_;
+  std::vector<std::shared_ptr<const LayerFields>> pre_fields_;  // prepare_stack's, taken by fields()
   std::vector<std::shared_ptr<const LayerFields>> fields_;
   std::vector<std::shared_ptr<const std::vector<float>>> density_;
   bool carry_changed_ = false;         // the lines of the layer above came out different from the cache's

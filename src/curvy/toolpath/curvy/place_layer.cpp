@@ -119,7 +119,7 @@ StreamlineOptions fixed_tag_options(const StreamlineOptions& base, uint8_t tag) 
 std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const PhaseField* above_phase,
                                      std::shared_ptr<PhaseField>& ph, StreamlineStats& st) {
   const LayerFields& p = *pr.f;
-  ph = solve_phase(su, pr, above_phase, su.phase_h);
+  ph = solve_phase(su, pr, above_phase, pr.stack.get(), su.phase_h);
   StreamlineInput in;
   add_fixed(in, phase_lines(*ph), kLevelSetTag);
   auto carried = carried_lines(p, above_phase ? &above_phase->extras : nullptr);
@@ -131,8 +131,14 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   // Gaps are filled only where wider than 1.2·d_sep (and 1.2·d_max): the level sets are
   // spaced a little under d_sep (kStripeDensity), and filling every gap a hair over d_sep
   // put a line between most pairs of them (measured: +40-70% material on the shared
-  // models at Q = 0, against +2-30% at 1.2).
+  // models at Q = 0, against +2-30% at 1.2). And only under the object (E^i), where a gap
+  // leaves a perimeter or infill line unsupported: elsewhere a filling line is a piece with
+  // two ends of its own (measured at Q = 0 on the shared models: paths per layer a median
+  // 1.78x the zigzag's with the fill everywhere, 1.70x under the object only). With no fill
+  // at all, 31% of the anchor's contact perimeter was farther than d_max/2 from a line,
+  // where the field turns a right angle at the rim of its plate.
   so.fill_gap_ratio = so.fill_gap_max_ratio = 1.2;
+  so.fill_everywhere = false;
   std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
   // What the layer below carries as lines: the new lines (the level sets it makes again
   // from the phase it carries; they are not elongated, so nothing of them is lost).

@@ -17,9 +17,6 @@ namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
 // Inverse power iterations for an island with no carried node (its smallest eigenvector).
 constexpr int kInverseIterations = 6;
-// Below this share of the node's |psi| (relative to its island), the phase is noise (a zero
-// of psi: where lines are born or end); no line is drawn through such a cell.
-constexpr float kMinAmplitude = 0.02f;
 // The level sets are made this much denser than d_sep asks: where the field turns, the
 // least-squares phase stretches a little (its gradient falls short of 2π/d_sep), and a
 // gap over d_max would want a gap-filling line (place_layer). 1.06: measured on the shared
@@ -84,21 +81,27 @@ EdgeMap edge_map(float ang_a, float ang_b, double freq_a, double freq_b, const V
 
 struct Lattice {
   PhaseField ph;
+  std::vector<uint8_t> look;   // a lookahead node (add_lookahead): solved, then dropped
   std::vector<uint8_t> fixed;  // keeps the value of the layer above
   std::vector<float> freq;     // 1 / d_sep
 };
 
-Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, double h) {
-  const LayerFields& f = *pr.f;
+// The nodes of a layer's lattice: those of its line domain grown by a node, so lines reach its rim.
+geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h) { return geo::offset_ex(inner, 1.01 * h); }
+
+// The layer's own nodes: its line domain on the lattice, with B^i's across angle and
+// 1/d_sep at each (no carry-over).
+Lattice layer_nodes(const LayerFields& f, double h, double margin_mm = 0) {
   Lattice L;
   PhaseField& ph = L.ph;
   ph.h = h;
-  const geo::ExPolygons dom = geo::offset_ex(f.inner, 1.01 * h);
+  const geo::ExPolygons dom = line_domain(f.inner, h);
   const geo::BBox2 bb = geo::bbox(dom);
-  ph.ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - 1;
-  ph.iy0 = int(std::floor(geo::unscaled(bb.min_y) / h)) - 1;
-  ph.nx = int(std::ceil(geo::unscaled(bb.max_x) / h)) + 2 - ph.ix0;
-  ph.ny = int(std::ceil(geo::unscaled(bb.max_y) / h)) + 2 - ph.iy0;
+  const int m = int(std::ceil(margin_mm / h));
+  ph.ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - 1 - m;
+  ph.iy0 = int(std::floor(geo::unscaled(bb.min_y) / h)) - 1 - m;
+  ph.nx = int(std::ceil(geo::unscaled(bb.max_x) / h)) + 2 + m - ph.ix0;
+  ph.ny = int(std::ceil(geo::unscaled(bb.max_y) / h)) + 2 + m - ph.iy0;
   geo::RasterGrid g;  // cell centres on the nodes
   g.cell = h;
   g.x0 = (ph.ix0 - 0.5) * h;
@@ -106,19 +109,75 @@ Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, d
   g.nx = ph.nx;
   g.ny = ph.ny;
   ph.set = geo::rasterize(g, dom);
-  const std::vector<uint8_t> in_e = geo::rasterize(g, su.support.layers[f.i].E);
   ph.psi.assign(ph.size(), {0.0f, 0.0f});
   ph.amp.assign(ph.size(), 0.0f);
   ph.ang.assign(ph.size(), 0.0f);
   L.fixed.assign(ph.size(), 0);
   L.freq.assign(ph.size(), 0.0f);
-  const SpacingField sp{&f.g, pr.D.get(), su.d_min, su.d_max};
   for (int y = 0; y < ph.ny; ++y)
     for (int x = 0; x < ph.nx; ++x) {
       const size_t k = ph.index(x, y);
       if (!ph.set[k]) continue;
-      const Vec2d q = ph.at(x, y);
-      L.freq[k] = float(kStripeDensity / sp.d_sep(q));
+      const Vec2d d = f.B.direction(ph.at(x, y));
+      ph.ang[k] = wrap_half_turn(std::atan2(d.y, d.x) + 0.5 * std::numbers::pi);
+    }
+  return L;
+}
+
+// Two lines per period (phase_lines): the phase turns by π per d_sep.
+float stripe_freq(const SpacingField& sp, const Vec2d& q) { return float(0.5 * kStripeDensity / sp.d_sep(q)); }
+
+// The lookahead (StackPhase): the nodes of the layers just below that they will own, within
+// reach of this layer's domain, join the solve as free nodes with their owners' B and this
+// layer's d_sep; they are dropped after it (L.look).
+void add_lookahead(Lattice& L, const StackPhase& st, const SpacingField& spacing, size_t i) {
+  PhaseField& ph = L.ph;
+  L.look.assign(ph.size(), 0);
+  std::vector<int> dist(ph.size(), -1);
+  std::vector<size_t> queue;
+  // From the free nodes: the lookahead serves their solve (a layer that carries all its
+  // nodes solves nothing, and reads none).
+  for (size_t k = 0; k < ph.size(); ++k)
+    if (ph.set[k] && !L.fixed[k]) { dist[k] = 0; queue.push_back(k); }
+  const int reach = int(std::ceil(st.reach_mm / ph.h));
+  const int32_t lo = int32_t(i) - int32_t(st.layers);
+  for (size_t qi = 0; qi < queue.size(); ++qi) {
+    const size_t k = queue[qi];
+    if (dist[k] >= reach) continue;
+    for_each_neighbour(ph, k, [&](int x, int y, size_t m) {
+      if (dist[m] >= 0) return;
+      const int sx = ph.ix0 + x - st.ix0, sy = ph.iy0 + y - st.iy0;
+      if (sx < 0 || sy < 0 || sx >= st.nx || sy >= st.ny) return;
+      const size_t a = size_t(sy) * size_t(st.nx) + size_t(sx);
+      const int32_t ow = st.owner[a];
+      if (ow < lo || ow >= int32_t(i)) return;
+      dist[m] = dist[k] + 1;
+      L.look[m] = 1;
+      ph.set[m] = 1;
+      ph.ang[m] = st.ang[a];
+      L.freq[m] = stripe_freq(spacing, ph.at(x, y));
+      queue.push_back(m);
+    });
+  }
+}
+
+Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackPhase* stack, double h) {
+  const LayerFields& f = *pr.f;
+  Lattice L = layer_nodes(f, h, stack ? stack->reach_mm : 0.0);
+  PhaseField& ph = L.ph;
+  const SpacingField spacing{&f.g, pr.D.get(), su.d_min, su.d_max};
+  geo::RasterGrid g;
+  g.cell = h;
+  g.x0 = (ph.ix0 - 0.5) * h;
+  g.y0 = (ph.iy0 - 0.5) * h;
+  g.nx = ph.nx;
+  g.ny = ph.ny;
+  const std::vector<uint8_t> in_e = geo::rasterize(g, su.support.layers[f.i].E);
+  for (int y = 0; y < ph.ny; ++y)
+    for (int x = 0; x < ph.nx; ++x) {
+      const size_t k = ph.index(x, y);
+      if (!ph.set[k]) continue;
+      L.freq[k] = stripe_freq(spacing, ph.at(x, y));
       if (above && !in_e[k]) {
         const int ax = ph.ix0 + x - above->ix0, ay = ph.iy0 + y - above->iy0;
         if (ax >= 0 && ay >= 0 && ax < above->nx && ay < above->ny && above->set[above->index(ax, ay)]) {
@@ -130,9 +189,8 @@ Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, d
           continue;
         }
       }
-      const Vec2d d = f.B.direction(q);
-      ph.ang[k] = wrap_half_turn(std::atan2(d.y, d.x) + 0.5 * std::numbers::pi);
     }
+  if (stack) add_lookahead(L, *stack, spacing, f.i);
   return L;
 }
 
@@ -246,8 +304,7 @@ void tree_start(const Lattice& L, const FreeNodes& fr, Eigen::VectorXd& rhs) {
   }
 }
 
-// The RMS |psi| per island of the solution (1 for anchored islands: their scale is the fixed
-// nodes').
+// The RMS |psi| per island of the solution.
 std::vector<double> island_rms(const FreeNodes& fr, const Eigen::VectorXd& sol) {
   std::vector<double> rms(fr.anchored.size(), 0.0);
   std::vector<size_t> cnt(fr.anchored.size(), 0);
@@ -257,7 +314,7 @@ std::vector<double> island_rms(const FreeNodes& fr, const Eigen::VectorXd& sol) 
     cnt[c]++;
   }
   for (size_t c = 0; c < rms.size(); ++c)
-    rms[c] = fr.anchored[c] ? 1.0 : std::sqrt(rms[c] / double(std::max<size_t>(1, cnt[c])));
+    rms[c] = std::sqrt(rms[c] / double(std::max<size_t>(1, cnt[c])));
   return rms;
 }
 
@@ -277,16 +334,31 @@ void solve_free(Lattice& L) {
   Eigen::VectorXd rhs = b, sol;
   if (any_free_island) tree_start(L, fr, rhs);
   std::vector<double> rms(fr.anchored.size(), 1.0);
-  for (int it = 0; it < (any_free_island ? kInverseIterations : 1); ++it) {
+  for (int it = 0; it < kInverseIterations; ++it) {
     sol = ldlt.solve(rhs);
-    if (!any_free_island) break;
     rms = island_rms(fr, sol);
+    if (it + 1 == kInverseIterations) break;
+    // Anchored islands: the boundary term plus the last solution at unit RMS, weighted by
+    // its Rayleigh quotient (for an eigenvector v, A⁻¹(λ v) = v: the iteration keeps the
+    // smallest eigenvector's full amplitude, which the solve A x = b alone does not).
+    std::vector<double> lam(fr.anchored.size(), 0.0), den(fr.anchored.size(), 0.0);
+    const Eigen::VectorXd Ax = A * sol;
+    for (int i = 0; i < 2 * fr.n; ++i) {
+      const size_t c = size_t(fr.comp[size_t(i / 2)]);
+      lam[c] += sol[i] * Ax[i];
+      den[c] += sol[i] * sol[i];
+    }
+    for (size_t c = 0; c < lam.size(); ++c) lam[c] = den[c] > 0 ? lam[c] / den[c] : 0.0;
     for (int i = 0; i < fr.n; ++i) {
       const size_t c = size_t(fr.comp[size_t(i)]);
-      if (fr.anchored[c]) continue;
       const double s = rms[c] > 0 ? 1.0 / rms[c] : 0.0;
-      rhs[2 * i] = sol[2 * i] * s;
-      rhs[2 * i + 1] = sol[2 * i + 1] * s;
+      if (fr.anchored[c]) {
+        rhs[2 * i] = b[2 * i] + lam[c] * sol[2 * i] * s;
+        rhs[2 * i + 1] = b[2 * i + 1] + lam[c] * sol[2 * i + 1] * s;
+      } else {
+        rhs[2 * i] = sol[2 * i] * s;
+        rhs[2 * i + 1] = sol[2 * i + 1] * s;
+      }
     }
   }
   for (size_t k = 0; k < ph.size(); ++k) {
@@ -304,28 +376,71 @@ void solve_free(Lattice& L) {
 
 double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 3.0, 0.1, 0.4); }
 
-std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h) {
-  Lattice L = make_lattice(su, pr, above, h);
+StackPhase::StackPhase(const geo::BBox2& bb, double h, size_t n_below, double reach)
+    : layers(n_below), reach_mm(reach) {
+  const int m = 3;  // the line domains reach past S by a node
+  ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - m;
+  iy0 = int(std::floor(geo::unscaled(bb.min_y) / h)) - m;
+  nx = int(std::ceil(geo::unscaled(bb.max_x) / h)) + m + 1 - ix0;
+  ny = int(std::ceil(geo::unscaled(bb.max_y) / h)) + m + 1 - iy0;
+  owner.assign(size_t(nx) * size_t(ny), -1);
+  ang.assign(owner.size(), 0.0f);
+  h_ = h;
+}
+
+void StackPhase::add_layer(double h, const LayerFields& f) {
+  if (f.inner.empty()) return;
+  const Lattice L = layer_nodes(f, h);
+  const PhaseField& lp = L.ph;
+  const int32_t i = int32_t(f.i);
+  const std::lock_guard<std::mutex> lock(m_);
+  for (int y = 0; y < lp.ny; ++y)
+    for (int x = 0; x < lp.nx; ++x) {
+      const size_t k = lp.index(x, y);
+      const int sx = lp.ix0 + x - ix0, sy = lp.iy0 + y - iy0;
+      if (!lp.set[k] || sx < 0 || sy < 0 || sx >= nx || sy >= ny) continue;
+      const size_t a = size_t(sy) * size_t(nx) + size_t(sx);
+      if (owner[a] >= i) continue;
+      owner[a] = i;
+      ang[a] = lp.ang[k];
+    }
+}
+
+std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
+                                        const StackPhase* stack, double h) {
+  Lattice L = make_lattice(su, pr, above, stack, h);
   solve_free(L);
+  if (!L.look.empty())
+    for (size_t k = 0; k < L.ph.size(); ++k)
+      if (L.look[k]) { L.ph.set[k] = 0; L.ph.psi[k] = {0.0f, 0.0f}; L.ph.amp[k] = 0; }
   return std::make_shared<PhaseField>(std::move(L.ph));
 }
 
 namespace {
 
-// Where the phase crosses 0 (mod 2π) along the lattice edge a -> b, as t in [0, 1), or -1.
+// Where Re psi changes sign along the lattice edge a -> b, as t in [0, 1), or -1. Re psi is
+// the same on both sheets (a conjugation keeps it), so the sign test is consistent across
+// the field's seams, and the zero set of a function on the lattice has no end inside its
+// domain: marching squares join every crossing of a cell to another. Where the phase turns
+// by less than a half turn along the edge, the crossing lies where it passes ±π/2 (exact for
+// a plane wave); elsewhere (near a zero of psi) where Re psi, interpolated, is 0.
 double edge_crossing(const PhaseField& ph, size_t a, size_t b) {
-  if (!ph.set[a] || !ph.set[b] || ph.amp[a] < kMinAmplitude || ph.amp[b] < kMinAmplitude) return -1;
+  if (!ph.set[a] || !ph.set[b]) return -1;
+  const double fa = ph.psi[a].real(), fb = ph.psi[b].real();
+  if ((fa >= 0) == (fb >= 0)) return -1;
   std::complex<float> zb = ph.psi[b];
   if (opposite_sheets(ph.ang[a], ph.ang[b])) zb = std::conj(zb);
-  double ta = std::arg(std::complex<double>(ph.psi[a]));
-  if (ta == 0) ta = 1e-9;
+  const double ta = std::arg(std::complex<double>(ph.psi[a]));
   const double dt = std::arg(std::complex<double>(zb) * std::conj(std::complex<double>(ph.psi[a])));
-  if (dt == 0) return -1;
-  for (int k = -1; k <= 1; ++k) {
-    const double t = (kTwoPi * k - ta) / dt;
-    if (t >= 0 && t < 1) return t;
-  }
-  return -1;
+  int n = 0;
+  double hit = -1;
+  if (dt != 0)
+    for (int k = -2; k <= 2; ++k) {
+      const double t = (std::numbers::pi * (k + 0.5) - ta) / dt;
+      if (t >= 0 && t < 1) { ++n; hit = t; }
+    }
+  if (n == 1) return hit;
+  return std::clamp(fa / (fa - fb), 0.0, 0.999999);
 }
 
 }  // namespace

@@ -12,20 +12,32 @@
 // are.
 //
 // The field: a unit complex value psi per node of a lattice on the bed, whose phase grows
-// by 2π per d_sep across the lines of B^i (the stripe patterns of Knöppel, Crane, Pinkall
+// by π per d_sep across the lines of B^i (the stripe patterns of Knöppel, Crane, Pinkall
 // and Schröder, "Stripe Patterns on Surfaces", 2015, on a grid; B^i is a line field, so
 // the phase flips sign across the seams of its angle, their "branched covering"). The
-// lines are the level set phase = 0. The spacing follows D^i (eq. for d_sep); where lines
-// must be born (the spacing or the field's turning asks for more lines than fit), psi has
-// a zero and lines end there, as the streamlines end at d_test.
+// lines are the zero set of Re psi: two per period, d_sep apart. Where lines must be born
+// (the spacing or the field's turning asks for more lines than fit), psi has a zero; the
+// zero set of Re psi passes through it, and the two lines that one side has more than the
+// other meet there in a hairpin. So no line ends inside S^i, not even where lines are born:
+// the pattern is the paper's zigzag of continuous curves (Fig. 1, 9), with U-turns where
+// it fans out. (The level set phase = 0, one line per period, ends at each zero of psi:
+// measured at Q = 0 on the shared models, 1.2-10x the zigzag's paths per layer.)
 //
 // The carry-over (Sec. 3.4): in C^i the nodes keep the phase of S^{i+1}, so the lines there
 // are those of the layer above, and the free nodes (E^i, and S^i new below S^{i+1}) are
 // solved with those as boundary values: lines carried from above continue into E^i without
-// a junction (no Laplacian smoothing of junctions is needed, none are made).
+// a junction (no Laplacian smoothing of junctions is needed, none are made). Two things
+// keep the layer-by-layer solve from fanning the lines apart where S grows a sliver per
+// layer (under a slope or an arch): the free nodes are solved with the nodes the next
+// layers below will add (StackPhase, the lookahead), and by inverse iteration rather than
+// as a boundary-value problem alone, whose solution in a turning field decays to 0 a few
+// mm from its boundary (no lines there).
 #include <complex>
 #include <memory>
+#include <mutex>
 #include <vector>
+
+#include "curvy/geometry/polygon.hpp"
 
 #include "curvy/toolpath/curvy/layer_state.hpp"
 
@@ -47,6 +59,40 @@ struct PhaseField {
   bool operator==(const PhaseField&) const = default;
 };
 
+/// Which layer first holds each node of the stack, top down (its owner), with that layer's
+/// B there: the lookahead of the layer-by-layer solve. A layer's free nodes are solved
+/// together with the nodes the next `layers` layers below will add within `reach_mm` of its
+/// domain, so that where S grows a sliver per layer, lines are born where the region will
+/// need them instead of only once the gap is wide (a sliver alone never pays for a new
+/// line: the phase stretches instead, and the lines fan out). The lookahead nodes take their
+/// owner's B and this layer's d_sep (D^i extended): the stack reads no Q, so a stroke in
+/// the Studio reaches the same layers as without it, and a cache keeps the stack. (Their
+/// owner's B, not B^i continued outward from the rim: measured at Q = 0 on the shared
+/// models, the continued field made up to 1.6x the paths per layer, gazebo and mushroom.)
+///
+/// The depth and the reach: measured at Q = 0 on seven of the shared models (anchor,
+/// armadillo, bunny, gazebo, mushroom, spot, umbrella), 10 layers or 2 mm fan out under the
+/// gazebo's arches and the mushroom's cap (5.7x and 2.5x the zigzag's paths per layer,
+/// against 4.5x and 1.9x at 50 layers and 4 mm); 6 mm gave nothing more.
+inline constexpr size_t kLookaheadLayers = 50;
+inline double lookahead_mm(const Setup& su) { return std::min(2.0 * su.d_max, 10.0 * su.phase_h); }
+
+class StackPhase {
+ public:
+  StackPhase(const geo::BBox2& bb, double h, size_t layers, double reach_mm);
+  /// A layer's line domain and B (as the layer's own lattice has them). Thread-safe.
+  void add_layer(double h, const LayerFields& f);
+  int ix0 = 0, iy0 = 0, nx = 0, ny = 0;
+  std::vector<int32_t> owner;  ///< per node, -1: none
+  std::vector<float> ang;      ///< per node, the owner's across angle
+  size_t layers = 0;
+  double reach_mm = 0;
+
+ private:
+  double h_ = 0;
+  std::mutex m_;
+};
+
 /// The lattice spacing for lines at least `d_sep_min` apart: three nodes per period, within
 /// [0.1, 0.4] mm. (The phase is read off an edge from the angle between its two values, exact
 /// for a wave of up to half a turn per edge: three nodes per period are enough. Five, at
@@ -56,7 +102,8 @@ double phase_lattice_mm(double d_sep_min);
 
 /// The phase field of support layer i: nodes of `above` outside E^i keep its values, the
 /// others are solved over S^i's line domain (grown by a node, so lines reach its rim).
-std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above, double h);
+std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
+                                        const StackPhase* stack, double h);
 
 /// The level set phase = 0 as polylines (mm), open where they leave the domain or meet a
 /// zero of psi, closed loops repeating their first point.
