@@ -343,15 +343,20 @@ class CurvyRun {
     }
     auto stack = std::make_shared<StackPhase>(bb, su_.phase_h, kLookaheadLayers, lookahead_mm(su_));
     Timer tm(t_fields);
-    // Each layer's fields: kept for the pipeline where a cache will hold them anyway (and
-    // for the topmost layers, which it places first), else made again there (holding every
-    // layer's fields at once cost 0.5 GB on the armadillo x80).
+    tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
+      progress_.check();
+      stack->add_domain(support_.layers[order_[k]].S, su_.w, order_[k]);
+    });
+    // The fields of the layers that own a node: kept for the pipeline where a cache will
+    // hold them anyway (and for the topmost layers, which it places first), else made again
+    // there (holding every layer's fields at once cost 0.5 GB on the armadillo x80).
     pre_fields_.assign(n_, nullptr);
     tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
       progress_.check();
       const size_t i = order_[k];
+      if (!stack->owns_any(i)) return;
       std::shared_ptr<const LayerFields> f = fields(i);
-      stack->add_layer(su_.phase_h, *f);
+      stack->add_field(*f);
       if (keep_ || k + kKeptAhead > top_) pre_fields_[i] = std::move(f);
     });
     state_->stack = stack;

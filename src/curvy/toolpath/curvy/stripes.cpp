@@ -91,11 +91,11 @@ geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h) { return geo
 
 // The layer's own nodes: its line domain on the lattice, with B^i's across angle and
 // 1/d_sep at each (no carry-over).
-Lattice layer_nodes(const LayerFields& f, double h, double margin_mm = 0) {
+Lattice layer_nodes(const geo::ExPolygons& inner, double h, double margin_mm = 0) {
   Lattice L;
   PhaseField& ph = L.ph;
   ph.h = h;
-  const geo::ExPolygons dom = line_domain(f.inner, h);
+  const geo::ExPolygons dom = line_domain(inner, h);
   const geo::BBox2 bb = geo::bbox(dom);
   const int m = int(std::ceil(margin_mm / h));
   ph.ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - 1 - m;
@@ -114,14 +114,13 @@ Lattice layer_nodes(const LayerFields& f, double h, double margin_mm = 0) {
   ph.ang.assign(ph.size(), 0.0f);
   L.fixed.assign(ph.size(), 0);
   L.freq.assign(ph.size(), 0.0f);
-  for (int y = 0; y < ph.ny; ++y)
-    for (int x = 0; x < ph.nx; ++x) {
-      const size_t k = ph.index(x, y);
-      if (!ph.set[k]) continue;
-      const Vec2d d = f.B.direction(ph.at(x, y));
-      ph.ang[k] = wrap_half_turn(std::atan2(d.y, d.x) + 0.5 * std::numbers::pi);
-    }
   return L;
+}
+
+// B's across angle at q, as the lattice stores it: [0, π).
+float across_angle(const BidirectionalField& B, const Vec2d& q) {
+  const Vec2d d = B.direction(q);
+  return wrap_half_turn(std::atan2(d.y, d.x) + 0.5 * std::numbers::pi);
 }
 
 // Two lines per period (phase_lines): the phase turns by π per d_sep.
@@ -163,7 +162,7 @@ void add_lookahead(Lattice& L, const StackPhase& st, const SpacingField& spacing
 
 Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackPhase* stack, double h) {
   const LayerFields& f = *pr.f;
-  Lattice L = layer_nodes(f, h, stack ? stack->reach_mm : 0.0);
+  Lattice L = layer_nodes(f.inner, h, stack ? stack->reach_mm : 0.0);
   PhaseField& ph = L.ph;
   const SpacingField spacing{&f.g, pr.D.get(), su.d_min, su.d_max};
   geo::RasterGrid g;
@@ -189,6 +188,7 @@ Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, c
           continue;
         }
       }
+      ph.ang[k] = across_angle(f.B, ph.at(x, y));
     }
   if (stack) add_lookahead(L, *stack, spacing, f.i);
   return L;
@@ -388,21 +388,37 @@ StackPhase::StackPhase(const geo::BBox2& bb, double h, size_t n_below, double re
   h_ = h;
 }
 
-void StackPhase::add_layer(double h, const LayerFields& f) {
-  if (f.inner.empty()) return;
-  const Lattice L = layer_nodes(f, h);
-  const PhaseField& lp = L.ph;
-  const int32_t i = int32_t(f.i);
+geo::RasterGrid StackPhase::grid() const {
+  geo::RasterGrid g;  // cell centres on the nodes
+  g.cell = h_;
+  g.x0 = (ix0 - 0.5) * h_;
+  g.y0 = (iy0 - 0.5) * h_;
+  g.nx = nx;
+  g.ny = ny;
+  return g;
+}
+
+void StackPhase::add_domain(const geo::ExPolygons& S, double w, size_t i) {
+  if (S.empty()) return;
+  const geo::ExPolygons inner = geo::offset_ex(S, -w / 2);  // as layer_fields makes it
+  if (inner.empty()) return;
+  const std::vector<uint8_t> set = geo::rasterize(grid(), line_domain(inner, h_));
   const std::lock_guard<std::mutex> lock(m_);
-  for (int y = 0; y < lp.ny; ++y)
-    for (int x = 0; x < lp.nx; ++x) {
-      const size_t k = lp.index(x, y);
-      const int sx = lp.ix0 + x - ix0, sy = lp.iy0 + y - iy0;
-      if (!lp.set[k] || sx < 0 || sy < 0 || sx >= nx || sy >= ny) continue;
-      const size_t a = size_t(sy) * size_t(nx) + size_t(sx);
-      if (owner[a] >= i) continue;
-      owner[a] = i;
-      ang[a] = lp.ang[k];
+  for (size_t k = 0; k < set.size(); ++k)
+    if (set[k] && owner[k] < int32_t(i)) owner[k] = int32_t(i);
+}
+
+bool StackPhase::owns_any(size_t i) const {
+  return std::find(owner.begin(), owner.end(), int32_t(i)) != owner.end();
+}
+
+void StackPhase::add_field(const LayerFields& f) {
+  const geo::RasterGrid g = grid();
+  const int32_t i = int32_t(f.i);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const size_t k = g.index(x, y);
+      if (owner[k] == i) ang[k] = across_angle(f.B, Vec2d{(ix0 + x) * h_, (iy0 + y) * h_});
     }
 }
 

@@ -80,8 +80,13 @@ inline double lookahead_mm(const Setup& su) { return std::min(2.0 * su.d_max, 10
 class StackPhase {
  public:
   StackPhase(const geo::BBox2& bb, double h, size_t layers, double reach_mm);
-  /// A layer's line domain and B (as the layer's own lattice has them). Thread-safe.
-  void add_layer(double h, const LayerFields& f);
+  /// First pass: support layer i's line domain (as its lattice has it, from S^i and the
+  /// support line width w). Thread-safe.
+  void add_domain(const geo::ExPolygons& S, double w, size_t i);
+  /// Whether layer i owns a node (after every add_domain).
+  bool owns_any(size_t i) const;
+  /// Second pass: B's across angle at the nodes layer f.i owns. Thread-safe across layers.
+  void add_field(const LayerFields& f);
   int ix0 = 0, iy0 = 0, nx = 0, ny = 0;
   std::vector<int32_t> owner;  ///< per node, -1: none
   std::vector<float> ang;      ///< per node, the owner's across angle
@@ -89,6 +94,7 @@ class StackPhase {
   double reach_mm = 0;
 
  private:
+  geo::RasterGrid grid() const;
   double h_ = 0;
   std::mutex m_;
 };
