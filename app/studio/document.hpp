@@ -339,6 +339,7 @@ class Document {
     size_t q_depth = 0;
   };
   std::vector<RotationStep> rot_undo_, rot_redo_;
+  bool history_step(bool back);  ///< undo (back) or redo
   bool in_history_ = false;  ///< undo/redo running: Q changes keep the rotation redo steps
   std::vector<std::string> log_;
   /// The pipeline session of the open model; created by the first generation,

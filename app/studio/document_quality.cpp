@@ -78,45 +78,36 @@ void Document::fill_planar(uint32_t face, float value) {
   if (field_ && field_->fill_planar_face(face, value) > 0) bump_quality();
 }
 
-bool Document::undo() {
+// One step along the one timeline of strokes and rotations, back (undo) or forward (redo).
+// A rotation recorded after every stroke still on Q's stack goes first going back, and last
+// going forward (or whenever Q has no step left that way, e.g. its oldest steps were dropped
+// by the history limit).
+bool Document::history_step(bool back) {
   end_stroke();
   if (!field_) return false;
-  // One timeline: a rotation recorded after every stroke still on Q's stack goes first
-  // (or when Q has nothing left, e.g. its oldest steps were dropped by the history limit).
-  if (!rot_undo_.empty() && (rot_undo_.back().q_depth >= field_->undo_depth() || !field_->can_undo())) {
-    rot_redo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
-    apply_rotation(rot_undo_.back().rotate_deg);
-    rot_undo_.pop_back();
+  std::vector<RotationStep>& from = back ? rot_undo_ : rot_redo_;
+  std::vector<RotationStep>& to = back ? rot_redo_ : rot_undo_;
+  const size_t depth = field_->undo_depth();
+  const bool q_can = back ? field_->can_undo() : field_->can_redo();
+  if (!from.empty() && (!q_can || (back ? from.back().q_depth >= depth : from.back().q_depth <= depth))) {
+    to.push_back({settings_.model.rotate_deg, depth});
+    apply_rotation(from.back().rotate_deg);
+    from.pop_back();
     return true;
   }
   in_history_ = true;
-  const bool done = field_->undo();
+  const bool done = back ? field_->undo() : field_->redo();
   if (done) {
-    sync_mesh();  // the stroke's refinement goes with it (placed under the current rotation)
+    sync_mesh();  // a stroke's refinement goes and comes with it (placed under the current rotation)
     bump_quality();
   }
   in_history_ = false;
   return done;
 }
 
-bool Document::redo() {
-  end_stroke();
-  if (!field_) return false;
-  if (!rot_redo_.empty() && (rot_redo_.back().q_depth <= field_->undo_depth() || !field_->can_redo())) {
-    rot_undo_.push_back({settings_.model.rotate_deg, field_->undo_depth()});
-    apply_rotation(rot_redo_.back().rotate_deg);
-    rot_redo_.pop_back();
-    return true;
-  }
-  in_history_ = true;
-  const bool done = field_->redo();
-  if (done) {
-    sync_mesh();
-    bump_quality();
-  }
-  in_history_ = false;
-  return done;
-}
+bool Document::undo() { return history_step(true); }
+
+bool Document::redo() { return history_step(false); }
 
 void Document::reset_to_saliency() {
   end_stroke();
