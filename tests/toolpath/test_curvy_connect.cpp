@@ -90,7 +90,7 @@ TEST(CurvyConnectPrimitives, BoundaryAndStraightConnectors) {
 
 // Connectors keep clear of the perimeters above (ConnectOptions::keep_clear): a
 // perimeter 0.2 mm inside the bottom edge, which the lines cross at 90 degrees,
-// gets no connector along it (those ends stay open; the top ones still join), nor
+// gets no connector along it (a pair of those ends joins through a V instead), nor
 // where a line meets it at a shallow angle (a parallel contact either way; the
 // pattern's grazing cut takes such a line's piece too).
 TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
@@ -117,9 +117,26 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   EXPECT_GT(along_bottom(free), 0u) << "without keep_clear the bottom ends join along the edge";
   EXPECT_EQ(along_bottom(clear), 0u) << "no connector runs along the crossed perimeter";
   EXPECT_GT(clear.kept_clear, 0u);
-  EXPECT_EQ(clear.connectors.size(), 2u) << "the top ends still join (straight, away from the perimeter)";
-  for (const auto& c : clear.connectors)
-    for (const auto& q : c) EXPECT_NEAR(q.y, 8.0, 1e-6);
+  // The top ends join straight, away from the perimeter; a pair of bottom ends joins through
+  // a V whose halves leave the perimeter at 45° (its apex 1 mm up, between the lines): a
+  // zigzag of all four lines, and nothing runs along the perimeter.
+  ASSERT_EQ(clear.connectors.size(), 3u);
+  size_t top = 0, vee = 0;
+  for (const auto& c : clear.connectors) {
+    bool at_top = true;
+    for (const auto& q : c) at_top = at_top && std::abs(q.y - 8.0) < 1e-6;
+    top += at_top;
+    if (at_top) continue;
+    ASSERT_EQ(c.size(), 3u) << "the bottom connector is a V";
+    EXPECT_NEAR(c.front().y, 0.0, 1e-6);
+    EXPECT_NEAR(c.back().y, 0.0, 1e-6);
+    EXPECT_NEAR(c[1].y, 1.0, 1e-6) << "its apex 1 mm back along the lines";
+    for (size_t k = 1; k < c.size(); ++k)
+      EXPECT_GE(geo::acute_angle_deg(c[k] - c[k - 1], Vec2d{1, 0}), 30.0) << "a half leaves the perimeter steeply";
+    ++vee;
+  }
+  EXPECT_EQ(top, 2u);
+  EXPECT_EQ(vee, 1u);
   // A perimeter that runs along the edge where one line bends along it (meets it at a
   // shallow angle): the connector along it is refused too.
   // (Their other ends lie 10 mm apart on the top edge, too far to join: the bottom

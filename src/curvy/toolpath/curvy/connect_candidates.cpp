@@ -112,6 +112,7 @@ Candidates::Candidates(const std::vector<std::vector<Vec2d>>& lines, const geo::
     }
   add_boundary_candidates();
   add_straight_candidates();
+  add_v_candidates();
   drop_over_other_ends();
   drop_along_keep_clear();
   hold_back_costly();
@@ -215,21 +216,6 @@ void Candidates::add_straight_candidates() {
   }
   std::vector<uint8_t> end_inside(2 * n_);
   for (size_t e = 0; e < 2 * n_; ++e) end_inside[e] = geo::contains(domain_, geo::to_point(end_pt(e)));
-  auto crosses_a_line = [&](const Vec2d& p, const Vec2d& q) {
-    bool hit = false;
-    line_grid_->visit(p, q, 1e-6, [&](uint32_t id) { return hit = segments_cross(p, q, line_segs_[id].a, line_segs_[id].b); });
-    return hit;
-  };
-  auto crosses_a_ring = [&](const Vec2d& p, const Vec2d& q, bool& touches) {
-    bool hit = false;
-    ring_grid_->visit(p, q, 1e-6, [&](uint32_t id) {
-      const Seg& s = ring_segs_[id];
-      if (segments_cross(p, q, s.a, s.b)) return hit = true;
-      if (geo::segment_distance(s.a, s.a, p, q) < 1e-6 || geo::segment_distance(s.b, s.b, p, q) < 1e-6) touches = true;
-      return false;
-    });
-    return hit;
-  };
   for (size_t e = 0; e < 2 * n_; ++e) {
     const Vec2d p = end_pt(e);
     auto [bx, by] = bk(p);
@@ -248,6 +234,63 @@ void Candidates::add_straight_candidates() {
           if ((touches || !end_inside[e] || !end_inside[f]) && !geo::contains(domain_, geo::to_point(mid))) continue;
           cands.push_back({len, e, f, {p, q}, false});
         }
+  }
+}
+
+bool Candidates::crosses_a_line(const Vec2d& p, const Vec2d& q) const {
+  bool hit = false;
+  line_grid_->visit(p, q, 1e-6, [&](uint32_t id) { return hit = segments_cross(p, q, line_segs_[id].a, line_segs_[id].b); });
+  return hit;
+}
+
+bool Candidates::crosses_a_ring(const Vec2d& p, const Vec2d& q, bool& touches) const {
+  bool hit = false;
+  ring_grid_->visit(p, q, 1e-6, [&](uint32_t id) {
+    const Seg& s = ring_segs_[id];
+    if (segments_cross(p, q, s.a, s.b)) return hit = true;
+    if (geo::segment_distance(s.a, s.a, p, q) < 1e-6 || geo::segment_distance(s.b, s.b, p, q) < 1e-6) touches = true;
+    return false;
+  });
+  return hit;
+}
+
+// The point `mm` along line e/2 from its end e (its other end if the line is shorter).
+Vec2d Candidates::back_along(size_t e, double mm) const {
+  const auto& l = lines_[e / 2];
+  const bool front = e % 2 == 0;
+  double left = mm;
+  for (size_t k = 1; k < l.size(); ++k) {
+    const Vec2d a = front ? l[k - 1] : l[l.size() - k], b = front ? l[k] : l[l.size() - k - 1];
+    const double d = norm(b - a);
+    if (d >= left && d > 0) return a + (b - a) * (left / d);
+    left -= d;
+  }
+  return front ? l.back() : l.front();
+}
+
+// V connectors: where a boundary candidate runs along a kept-clear perimeter (the rim of S
+// under an arch or a slope, on every layer down its column), the two ends are joined through
+// a point between their lines kV_BackMm back from the rim instead, so each half leaves the
+// perimeter at a steep angle (45° for lines 2 mm apart). Without them, lines beside such a
+// rim joined only in pairs at their far ends (the gazebo: 4.5x the zigzag's paths per layer).
+// The V replaces nothing: it is one more candidate, tested as the straight ones are.
+constexpr double kVBackMm = 1.0;
+void Candidates::add_v_candidates() {
+  if (!in_.keep_clear || in_.keep_clear->empty()) return;
+  const size_t n = cands.size();
+  for (size_t k = 0; k < n; ++k) {
+    const Candidate& c = cands[k];
+    if (!c.boundary || !runs_along_keep_clear(c)) continue;
+    const Vec2d a = end_pt(c.e1), b = end_pt(c.e2);
+    const Vec2d apex = (back_along(c.e1, kVBackMm) + back_along(c.e2, kVBackMm)) * 0.5;
+    if (norm(apex - a) < 1e-6 || norm(apex - b) < 1e-6) continue;
+    bool touches = false;
+    if (crosses_a_line(a, apex) || crosses_a_line(apex, b) || crosses_a_ring(a, apex, touches) ||
+        crosses_a_ring(apex, b, touches) || !geo::contains(domain_, geo::to_point(apex)))
+      continue;
+    Candidate v{norm(apex - a) + norm(b - apex), c.e1, c.e2, {a, apex, b}, false};
+    if (v.length > opt_.straight_max_mm * 2 || runs_along_keep_clear(v)) continue;
+    cands.push_back(std::move(v));
   }
 }
 
@@ -276,30 +319,34 @@ void Candidates::drop_over_other_ends() {
   cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
 }
 
-// Connectors along the carried perimeters (ConnectInput::keep_clear).
-void Candidates::drop_along_keep_clear() {
-  if (!in_.keep_clear || in_.keep_clear->empty()) return;
+// Whether a connector runs along a carried perimeter (ConnectInput::keep_clear).
+bool Candidates::runs_along_keep_clear(const Candidate& c) const {
+  if (!in_.keep_clear || in_.keep_clear->empty()) return false;
   const auto& ks = in_.keep_clear->segments;
   const geo::SegmentGrid& grid = in_.keep_clear->grid;
   const double r = opt_.keep_clear_radius_mm;
-  auto runs_along = [&](const Candidate& c) {
-    for (size_t k = 1; k < c.pts.size(); ++k) {
-      const Vec2d a = c.pts[k - 1], b = c.pts[k];
-      const double len = norm(b - a);
-      if (len < 1e-9) continue;
-      bool hit = false;
-      grid.visit(a, b, r, [&](uint32_t id) {
-        const auto& s = ks[id];
-        if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt_.keep_clear_min_angle_deg) return false;
-        const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
-        return hit = iv && (iv->t1 - iv->t0) * len > opt_.keep_clear_contact_mm;
-      });
-      if (hit) return true;
-    }
-    return false;
-  };
+  for (size_t k = 1; k < c.pts.size(); ++k) {
+    const Vec2d a = c.pts[k - 1], b = c.pts[k];
+    const double len = norm(b - a);
+    if (len < 1e-9) continue;
+    bool hit = false;
+    grid.visit(a, b, r, [&](uint32_t id) {
+      const auto& s = ks[id];
+      if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt_.keep_clear_min_angle_deg) return false;
+      const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
+      return hit = iv && (iv->t1 - iv->t0) * len > opt_.keep_clear_contact_mm;
+    });
+    if (hit) return true;
+  }
+  return false;
+}
+
+// Connectors along the carried perimeters (ConnectInput::keep_clear).
+void Candidates::drop_along_keep_clear() {
+  if (!in_.keep_clear || in_.keep_clear->empty()) return;
   const size_t before = cands.size();
-  cands.erase(std::remove_if(cands.begin(), cands.end(), runs_along), cands.end());
+  cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return runs_along_keep_clear(c); }),
+              cands.end());
   kept_clear = before - cands.size();
 }
 

@@ -81,8 +81,13 @@ class Candidates {
   void find_ends_on_rings();
   void add_boundary_candidates();
   void add_straight_candidates();
+  void add_v_candidates();
   void drop_over_other_ends();
   void drop_along_keep_clear();
+  bool runs_along_keep_clear(const Candidate& c) const;
+  bool crosses_a_line(const Vec2d& p, const Vec2d& q) const;
+  bool crosses_a_ring(const Vec2d& p, const Vec2d& q, bool& touches) const;
+  Vec2d back_along(size_t e, double mm) const;
   void hold_back_costly();
   bool too_near_rim(const Vec2d& p) const;
   bool near_object(const Candidate& c) const;
