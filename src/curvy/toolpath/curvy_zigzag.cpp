@@ -324,8 +324,8 @@ class CurvyRun {
     ++joined_;
   }
 
-  // The stripes placement's lookahead (StackPhase): which layer owns each node of the stack,
-  // from every layer's S, made first (in parallel).
+  // The stripes placement's lookahead (StackOwners), made first (in parallel): which layer
+  // owns each node of the stack, from every layer's S, then B at the nodes each owns.
   void prepare_stack() {
     if (opt_.placement != CurvyPlacement::Stripes) return;
     // The stack reads the layers' geometry and B only, which a cache keeps as they were.
@@ -333,20 +333,20 @@ class CurvyRun {
       state_->stack = old_->stack;
       return;
     }
-    geo::BBox2 bb = geo::bbox(support_.layers[order_.front()].S);
+    geo::BBox2 bb;
     for (size_t i : order_) {
       const geo::BBox2 b = geo::bbox(support_.layers[i].S);
-      bb.min_x = std::min(bb.min_x, b.min_x);
-      bb.min_y = std::min(bb.min_y, b.min_y);
-      bb.max_x = std::max(bb.max_x, b.max_x);
-      bb.max_y = std::max(bb.max_y, b.max_y);
+      if (b.empty()) continue;
+      bb.add({b.min_x, b.min_y});
+      bb.add({b.max_x, b.max_y});
     }
-    auto stack = std::make_shared<StackPhase>(bb, su_.phase_h, kLookaheadLayers, lookahead_mm(su_));
+    auto stack = std::make_shared<StackOwners>(bb, su_.phase_h, kLookaheadLayers, lookahead_mm(su_));
     Timer tm(t_fields);
     tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
       progress_.check();
       stack->add_domain(support_.layers[order_[k]].S, su_.w, order_[k]);
     });
+    stack->index_owners(n_);
     // The fields of the layers that own a node: kept for the pipeline where a cache will
     // hold them anyway (and for the topmost layers, which it places first), else made again
     // there (holding every layer's fields at once cost 0.5 GB on the armadillo x80).

@@ -19,7 +19,7 @@ struct CurvyCache::State {
   std::vector<std::shared_ptr<const curvy_phase::LayerState>> layers;   // per layer index
   std::vector<std::shared_ptr<const curvy_phase::LayerFields>> fields;  // per layer index
   std::vector<std::shared_ptr<const std::vector<float>>> density;       // D^i per layer index, for the fields' grid
-  std::shared_ptr<const curvy_phase::StackPhase> stack;               // the stripes placement's lookahead (reads no Q)
+  std::shared_ptr<const curvy_phase::StackOwners> stack;               // the stripes placement's lookahead (reads no Q)
 };
 
 namespace curvy_phase {

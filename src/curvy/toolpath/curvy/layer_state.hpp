@@ -19,7 +19,7 @@ namespace curvy::curvy_phase {
 
 using Lines = std::vector<std::vector<Vec2d>>;
 struct PhaseField;  // stripes.hpp
-class StackPhase;   // stripes.hpp
+class StackOwners;   // stripes.hpp
 
 // Shortest gap-filling line kept (see StreamlineOptions::min_fill_length_mm) and
 // shortest piece under the object kept after trimming: longer than a bead is
@@ -64,8 +64,8 @@ struct Prep {
   /// at and the connectors keep clear of (made once, read by both stages).
   geo::PolylineSegments perimeters;
   bool run = true;  // false: the layer keeps its cached result (incremental runs)
-  /// The stack's phase field (stripes placement), shared by every layer of the run.
-  std::shared_ptr<const StackPhase> stack;
+  /// The stack's owners (stripes placement's lookahead), shared by every layer of the run.
+  std::shared_ptr<const StackOwners> stack;
 };
 
 // One layer's result, as kept in the cache.

@@ -15,10 +15,10 @@ namespace curvy::curvy_phase {
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
-// Inverse power iterations for an island with no carried node (its smallest eigenvector).
+// Inverse power iterations of each island's solve (towards its smallest eigenvector).
 constexpr int kInverseIterations = 6;
 // The level sets are made this much denser than d_sep asks: where the field turns, the
-// least-squares phase stretches a little (its gradient falls short of 2π/d_sep), and a
+// least-squares phase stretches a little (its gradient falls short of π/d_sep), and a
 // gap over d_max would want a gap-filling line (place_layer). 1.06: measured on the shared
 // models at Q = 0 against 1.0 and 1.1 (material 1.02-1.30x the zigzag's, 1.21-1.72 at 1.0
 // with the gaps filled, 1.08-1.43 at 1.1).
@@ -86,11 +86,22 @@ struct Lattice {
   std::vector<float> freq;     // 1 / d_sep
 };
 
+// The raster whose cell centres are the lattice nodes (ix0 + x, iy0 + y)·h.
+geo::RasterGrid node_grid(int ix0, int iy0, int nx, int ny, double h) {
+  geo::RasterGrid g;
+  g.cell = h;
+  g.x0 = (ix0 - 0.5) * h;
+  g.y0 = (iy0 - 0.5) * h;
+  g.nx = nx;
+  g.ny = ny;
+  return g;
+}
+
 // The nodes of a layer's lattice: those of its line domain grown by a node, so lines reach its rim.
 geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h) { return geo::offset_ex(inner, 1.01 * h); }
 
-// The layer's own nodes: its line domain on the lattice, with B^i's across angle and
-// 1/d_sep at each (no carry-over).
+// The layer's own lattice: its line domain's nodes set (grown by `margin_mm` for the
+// lookahead), every value still zero.
 Lattice layer_nodes(const geo::ExPolygons& inner, double h, double margin_mm = 0) {
   Lattice L;
   PhaseField& ph = L.ph;
@@ -102,13 +113,7 @@ Lattice layer_nodes(const geo::ExPolygons& inner, double h, double margin_mm = 0
   ph.iy0 = int(std::floor(geo::unscaled(bb.min_y) / h)) - 1 - m;
   ph.nx = int(std::ceil(geo::unscaled(bb.max_x) / h)) + 2 + m - ph.ix0;
   ph.ny = int(std::ceil(geo::unscaled(bb.max_y) / h)) + 2 + m - ph.iy0;
-  geo::RasterGrid g;  // cell centres on the nodes
-  g.cell = h;
-  g.x0 = (ph.ix0 - 0.5) * h;
-  g.y0 = (ph.iy0 - 0.5) * h;
-  g.nx = ph.nx;
-  g.ny = ph.ny;
-  ph.set = geo::rasterize(g, dom);
+  ph.set = geo::rasterize(node_grid(ph.ix0, ph.iy0, ph.nx, ph.ny, h), dom);
   ph.psi.assign(ph.size(), {0.0f, 0.0f});
   ph.amp.assign(ph.size(), 0.0f);
   ph.ang.assign(ph.size(), 0.0f);
@@ -126,10 +131,10 @@ float across_angle(const BidirectionalField& B, const Vec2d& q) {
 // Two lines per period (phase_lines): the phase turns by π per d_sep.
 float stripe_freq(const SpacingField& sp, const Vec2d& q) { return float(0.5 * kStripeDensity / sp.d_sep(q)); }
 
-// The lookahead (StackPhase): the nodes of the layers just below that they will own, within
+// The lookahead (StackOwners): the nodes of the layers just below that they will own, within
 // reach of this layer's domain, join the solve as free nodes with their owners' B and this
 // layer's d_sep; they are dropped after it (L.look).
-void add_lookahead(Lattice& L, const StackPhase& st, const SpacingField& spacing, size_t i) {
+void add_lookahead(Lattice& L, const StackOwners& st, const SpacingField& spacing, size_t i) {
   PhaseField& ph = L.ph;
   L.look.assign(ph.size(), 0);
   std::vector<int> dist(ph.size(), -1);
@@ -160,18 +165,13 @@ void add_lookahead(Lattice& L, const StackPhase& st, const SpacingField& spacing
   }
 }
 
-Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackPhase* stack, double h) {
+Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackOwners* stack, double h) {
   const LayerFields& f = *pr.f;
   Lattice L = layer_nodes(f.inner, h, stack ? stack->reach_mm : 0.0);
   PhaseField& ph = L.ph;
   const SpacingField spacing{&f.g, pr.D.get(), su.d_min, su.d_max};
-  geo::RasterGrid g;
-  g.cell = h;
-  g.x0 = (ph.ix0 - 0.5) * h;
-  g.y0 = (ph.iy0 - 0.5) * h;
-  g.nx = ph.nx;
-  g.ny = ph.ny;
-  const std::vector<uint8_t> in_e = geo::rasterize(g, su.support.layers[f.i].E);
+  const std::vector<uint8_t> in_e =
+      geo::rasterize(node_grid(ph.ix0, ph.iy0, ph.nx, ph.ny, h), su.support.layers[f.i].E);
   for (int y = 0; y < ph.ny; ++y)
     for (int x = 0; x < ph.nx; ++x) {
       const size_t k = ph.index(x, y);
@@ -376,7 +376,7 @@ void solve_free(Lattice& L) {
 
 double phase_lattice_mm(double d_sep_min) { return std::clamp(d_sep_min / 3.0, 0.1, 0.4); }
 
-StackPhase::StackPhase(const geo::BBox2& bb, double h, size_t n_below, double reach)
+StackOwners::StackOwners(const geo::BBox2& bb, double h, size_t n_below, double reach)
     : layers(n_below), reach_mm(reach) {
   const int m = 3;  // the line domains reach past S by a node
   ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - m;
@@ -388,17 +388,9 @@ StackPhase::StackPhase(const geo::BBox2& bb, double h, size_t n_below, double re
   h_ = h;
 }
 
-geo::RasterGrid StackPhase::grid() const {
-  geo::RasterGrid g;  // cell centres on the nodes
-  g.cell = h_;
-  g.x0 = (ix0 - 0.5) * h_;
-  g.y0 = (iy0 - 0.5) * h_;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
+geo::RasterGrid StackOwners::grid() const { return node_grid(ix0, iy0, nx, ny, h_); }
 
-void StackPhase::add_domain(const geo::ExPolygons& S, double w, size_t i) {
+void StackOwners::add_domain(const geo::ExPolygons& S, double w, size_t i) {
   if (S.empty()) return;
   const geo::ExPolygons inner = geo::offset_ex(S, -w / 2);  // as layer_fields makes it
   if (inner.empty()) return;
@@ -408,22 +400,30 @@ void StackPhase::add_domain(const geo::ExPolygons& S, double w, size_t i) {
     if (set[k] && owner[k] < int32_t(i)) owner[k] = int32_t(i);
 }
 
-bool StackPhase::owns_any(size_t i) const {
-  return std::find(owner.begin(), owner.end(), int32_t(i)) != owner.end();
+void StackOwners::index_owners(size_t n_layers) {
+  first_.assign(n_layers + 1, 0);
+  for (int32_t o : owner)
+    if (o >= 0 && size_t(o) < n_layers) ++first_[size_t(o) + 1];
+  for (size_t i = 0; i < n_layers; ++i) first_[i + 1] += first_[i];
+  nodes_.assign(first_.back(), 0);
+  std::vector<uint32_t> at(first_.begin(), first_.end() - 1);
+  for (size_t k = 0; k < owner.size(); ++k)
+    if (owner[k] >= 0 && size_t(owner[k]) < n_layers) nodes_[at[size_t(owner[k])]++] = uint32_t(k);
 }
 
-void StackPhase::add_field(const LayerFields& f) {
-  const geo::RasterGrid g = grid();
-  const int32_t i = int32_t(f.i);
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) {
-      const size_t k = g.index(x, y);
-      if (owner[k] == i) ang[k] = across_angle(f.B, Vec2d{(ix0 + x) * h_, (iy0 + y) * h_});
-    }
+bool StackOwners::owns_any(size_t i) const { return i + 1 < first_.size() && first_[i] != first_[i + 1]; }
+
+void StackOwners::add_field(const LayerFields& f) {
+  if (f.i + 1 >= first_.size()) return;
+  for (uint32_t j = first_[f.i]; j < first_[f.i + 1]; ++j) {
+    const uint32_t k = nodes_[j];
+    const int x = int(k % uint32_t(nx)), y = int(k / uint32_t(nx));
+    ang[k] = across_angle(f.B, Vec2d{(ix0 + x) * h_, (iy0 + y) * h_});
+  }
 }
 
 std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
-                                        const StackPhase* stack, double h) {
+                                        const StackOwners* stack, double h) {
   Lattice L = make_lattice(su, pr, above, stack, h);
   solve_free(L);
   if (!L.look.empty())

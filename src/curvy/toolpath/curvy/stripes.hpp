@@ -29,7 +29,7 @@
 // a junction (no Laplacian smoothing of junctions is needed, none are made). Two things
 // keep the layer-by-layer solve from fanning the lines apart where S grows a sliver per
 // layer (under a slope or an arch): the free nodes are solved with the nodes the next
-// layers below will add (StackPhase, the lookahead), and by inverse iteration rather than
+// layers below will add (StackOwners, the lookahead), and by inverse iteration rather than
 // as a boundary-value problem alone, whose solution in a turning field decays to 0 a few
 // mm from its boundary (no lines there).
 #include <complex>
@@ -77,13 +77,15 @@ struct PhaseField {
 inline constexpr size_t kLookaheadLayers = 50;
 inline double lookahead_mm(const Setup& su) { return std::min(2.0 * su.d_max, 10.0 * su.phase_h); }
 
-class StackPhase {
+class StackOwners {
  public:
-  StackPhase(const geo::BBox2& bb, double h, size_t layers, double reach_mm);
+  StackOwners(const geo::BBox2& bb, double h, size_t layers, double reach_mm);
   /// First pass: support layer i's line domain (as its lattice has it, from S^i and the
   /// support line width w). Thread-safe.
   void add_domain(const geo::ExPolygons& S, double w, size_t i);
-  /// Whether layer i owns a node (after every add_domain).
+  /// After every add_domain: each layer's owned nodes, for owns_any and add_field.
+  void index_owners(size_t n_layers);
+  /// Whether layer i owns a node.
   bool owns_any(size_t i) const;
   /// Second pass: B's across angle at the nodes layer f.i owns. Thread-safe across layers.
   void add_field(const LayerFields& f);
@@ -96,6 +98,7 @@ class StackPhase {
  private:
   geo::RasterGrid grid() const;
   double h_ = 0;
+  std::vector<uint32_t> first_, nodes_;  // layer i owns nodes_[first_[i], first_[i + 1])
   std::mutex m_;
 };
 
@@ -109,7 +112,7 @@ double phase_lattice_mm(double d_sep_min);
 /// The phase field of support layer i: nodes of `above` outside E^i keep its values, the
 /// others are solved over S^i's line domain (grown by a node, so lines reach its rim).
 std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
-                                        const StackPhase* stack, double h);
+                                        const StackOwners* stack, double h);
 
 /// The level set phase = 0 as polylines (mm), open where they leave the domain or meet a
 /// zero of psi, closed loops repeating their first point.
