@@ -549,5 +549,60 @@ TEST(SupportAnalysis, CornersAndTurning) {
   EXPECT_NEAR(j["support_turning_deg_per_mm"].get<double>(), 350.0 / a.total.support_length_mm, 1e-3);
 }
 
+
+// The widest gap under the object (issue 17): the largest circle free of support centred
+// on an object path over support. The files start with a first layer far away (the layer
+// on the bed carries no gaps), support on the second, the object over it on the third.
+GcodeBuilder gap_file() {
+  GcodeBuilder b;
+  b.layer(0.2).type("Skirt/Brim").width(0.45).path(-50, -50, -40, -50);
+  b.layer(0.4);
+  return b;
+}
+
+TEST(SupportAnalysis, WidestGapBetweenLinesThreeApart) {
+  // Lines at x = 1, 4, 7, 10: the object line's point x = 2.5 is 1.5 from both. Straight
+  // up and down its rays run between the lines and out (two open rays still enclose it).
+  GcodeBuilder b = gap_file();
+  support_lines(b, 1, 3, 4, -5, 5, 0.4);
+  b.layer(0.6).type("Internal infill").width(0.45).path(1, 0, 10, 0);
+  const SupportAnalysis a = analyze(b);
+  EXPECT_NEAR(a.total.widest_gap_mm, 3.0, 0.05);
+  ASSERT_EQ(a.per_layer.back().layer, 2);
+  EXPECT_NEAR(a.per_layer.back().widest_gap_mm, 3.0, 0.05);
+  EXPECT_NE(nlohmann::json::parse(support_analysis_json(a)).dump().find("widest_gap_mm"), std::string::npos);
+}
+
+TEST(SupportAnalysis, WidestGapLeavesOutWhatLiesBeyondTheSupport) {
+  // The object runs on 4 mm past the last line: out there, rays leave into the open, and
+  // an overhang the slicer left bare is the spans' business, not a gap in the support.
+  GcodeBuilder b = gap_file();
+  support_lines(b, 1, 2, 5, -5, 5, 0.4);  // x = 1 .. 9, 2 apart
+  b.layer(0.6).type("Internal infill").width(0.45).path(1, 0, 13, 0);
+  // Points every 0.2 mm: the one in the middle between two lines may be missed by 0.1.
+  EXPECT_NEAR(analyze(b).total.widest_gap_mm, 2.0, 0.2 + 1e-9);
+}
+
+TEST(SupportAnalysis, WidestGapTheObjectBelowCarriesWhereNearer) {
+  // Support at x = 1 and 4, and the object's own line at x = 2.5 in the layer below: it
+  // carries the points near it. Between x = 1 and its bead's edge at 2.275 the widest
+  // circle has 2·(2.275 − 1)/2 = 1.275 (and the same on the other side).
+  GcodeBuilder b = gap_file();
+  support_lines(b, 1, 3, 2, -5, 5, 0.4);
+  b.type("External perimeter").width(0.45).path(2.5, -5, 2.5, 5);
+  b.layer(0.6).type("Internal infill").width(0.45).path(1, 0, 4, 0);
+  EXPECT_NEAR(analyze(b).total.widest_gap_mm, 1.275, 0.15);
+}
+
+TEST(SupportAnalysis, WidestGapNotOnTheBedsLayer) {
+  // Carried by the first layer alone, an object layer's overhang could have no support.
+  GcodeBuilder b;
+  support_lines(b.layer(0.2), 1, 3, 4, -5, 5, 0.4);
+  b.layer(0.4).type("Internal infill").width(0.45).path(1, 0, 10, 0);
+  const SupportAnalysis a = analyze(b);
+  EXPECT_GT(a.total.spans.spans.count, 0u);
+  EXPECT_EQ(a.total.widest_gap_mm, 0.0);
+}
+
 }  // namespace
 }  // namespace curvy

@@ -72,6 +72,26 @@ TEST_P(SupportModels, Invariants) {
   EXPECT_LT(v.top_gap, kAreaTol) << "support inside the object within the top gap";
 }
 
+// The baseline zigzag keeps every gap under the object within d_max (its lines are d_max
+// apart and joined along the boundary), as `curvy analyze` measures it on the G-code
+// (issue 17's settings: 0.2 mm layers, d_max 2, no interface): the measure's own check,
+// as the curvy pattern is judged by it. Within 0.25 mm: the analysis samples the object
+// paths every 0.2 mm, and a line bends its spacing open a little where it turns.
+TEST_P(SupportModels, ZigzagWidestGapWithinDMax) {
+  Settings s = settings_for(GetParam());
+  s.support.d_max = 2.0;
+  s.support.interface_layers = 0;
+  const auto dir = curvy::test::temp_dir("support-gap");
+  run_slice_job(GetParam().path(), s, dir / "out.gcode");
+  SupportAnalysisOptions ao;
+  ao.d_max_mm = s.support.d_max;
+  const SupportAnalysis a = analyze_gcode_file(dir / "out.gcode", ao);
+  std::filesystem::remove_all(dir);
+  if (a.support_layers == 0) GTEST_SKIP() << "no support needed";
+  EXPECT_GT(a.total.widest_gap_mm, 0.0);
+  EXPECT_LE(a.total.widest_gap_mm, s.support.d_max + 0.25);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shared, SupportModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
                          curvy::test::model_case_name);
 

@@ -237,6 +237,20 @@ TEST_P(CurvyModels, EndToEnd) {
   EXPECT_EQ(bad_layers, 0u) << bad_layers << " of " << judged << " layers where less than 95% of the support above C^i"
                             << " lies over support; worst layer " << worst_layer << ": " << 100 * worst << "%";
   RecordProperty("stack_layers_judged", int(judged));
+
+  // The widest gap under the object: what --stats measures over E^i_free on the grid and
+  // what `curvy analyze` measures on the G-code's object paths agree (within two cells
+  // and the analysis's 0.2 mm pitch; both capped: --stats at d_max + 4 cells).
+  SupportAnalysisOptions ao;
+  ao.d_max_mm = s.support.d_max;
+  // The window from the object layer down to its contact layer: the top gap in whole
+  // layers and one more (at 0.3 mm layers that is beyond the default 0.45 mm).
+  ao.carry_window_mm = (gap_layers(s.support.z_gap, s.print.layer_height) + 1) * s.print.layer_height + 0.05;
+  const double stats_gap = r.result.curvy.total().max_gap_mm, cap = s.support.d_max + 4 * CurvyOptions{}.cell_mm;
+  const double g_gap = std::min(analyze_supports(r.gcode, ao).total.widest_gap_mm, cap);
+  EXPECT_NEAR(stats_gap, g_gap, 0.6) << "--stats and curvy analyze disagree on the widest gap";
+  RecordProperty("widest_gap_stats_um", int(1000 * stats_gap));
+  RecordProperty("widest_gap_analyze_um", int(1000 * g_gap));
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, CurvyModels, ::testing::ValuesIn(curvy::test::shared_model_suite()),
@@ -364,7 +378,7 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
 INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
                          ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
                                            curvy::test::ModelCase{"teapot.stl", 30, UpAxis::Z},
-                                           curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
+                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z}),
                          curvy::test::model_case_name);
 
 // support.strict_d_max: the second gap fill under the object leaves less of E^i farther
@@ -400,5 +414,5 @@ TEST_P(CurvyStrictDMax, CoversTheObjectWithinHalfDMax) {
 
 INSTANTIATE_TEST_SUITE_P(Shared, CurvyStrictDMax,
                          ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
-                                           curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
+                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z}),
                          curvy::test::model_case_name);

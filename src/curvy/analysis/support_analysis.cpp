@@ -146,6 +146,7 @@ struct LayerRaw {
   std::vector<double> spans, spacing, angles;
   std::vector<double> angles_perimeter, angles_infill;  ///< the same angles by the object path's part
   double contact_mm = 0;
+  double widest_gap_mm = 0;  ///< widest_gap_of
   UnsupportedLength perimeter, infill;  ///< sums; fraction set when summarised
   std::vector<int> carried_by;  ///< support layers whose contacts were measured
 };
@@ -258,10 +259,79 @@ void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, LayerRaw& raw)
   }
 }
 
+/// The widest gap under an object path: twice the largest distance from a point of it
+/// (every kGapStepMm) that neither rests on support nor on the object below, to what
+/// carries it: the nearest support centreline below, or the edge of the object's bead
+/// below where nearer. Points with no support within kGapReach·d_max, or not enclosed
+/// by support and object (a bridge, an overhang the slicer left bare, the support's rim),
+/// are not counted; the spans measure those. The figure `--stats` reports over E^i_free
+/// (which lies within S^i), here on the G-code.
+constexpr double kGapStepMm = 0.2, kGapReach = 2.0;
+constexpr int kGapRays = 8, kGapOpenRays = 2;
+
+/// Whether q lies within the support's footprint: all but kGapOpenRays of kGapRays rays
+/// from it meet a support or object-below bead within `reach` (two may run out between
+/// two parallel lines, both ways; at the rim of the support, or on an overhang no
+/// support was made for, half of them leave into the open).
+bool enclosed(Vec2d q, double reach, const std::vector<const RoleGrid*>& below, const RoleGrid* bg) {
+  int open = 0;
+  for (int k = 0; k < kGapRays; ++k) {
+    const double a = 2 * kPi * k / kGapRays;
+    const Vec2d end = q + Vec2d{std::cos(a), std::sin(a)} * reach;
+    bool hit = false;
+    auto test = [&](const RoleGrid& g) {
+      g.grid->visit(q, end, g.max_width / 2, [&](uint32_t id) {
+        const Run& r = g.runs[id];
+        hit = geo::segment_distance(q, end, r.a, r.b) <= r.width_mm / 2;
+        return hit;
+      });
+    };
+    for (const RoleGrid* g : below)
+      if (!hit) test(*g);
+    if (!hit && bg) test(*bg);
+    if (!hit && ++open > kGapOpenRays) return false;
+  }
+  return true;
+}
+void widest_gap_of(const LayerPaths& L, const LayerPath& p, const std::vector<double>& offset, const std::vector<Piece>& pieces,
+                   const std::vector<const RoleGrid*>& below, const RoleGrid* bg, double d_max, LayerRaw& raw) {
+  const double reach = kGapReach * d_max;
+  size_t pi = 0;
+  for (uint32_t k = 0; k < p.segment_count; ++k) {
+    const PathSegment& s = L.segments[p.first_segment + k];
+    const double len = offset[k + 1] - offset[k];
+    const int n = std::max(1, int(std::ceil(len / kGapStepMm)));
+    for (int m = 0; m < n; ++m) {
+      const double t = offset[k] + len * (m + 0.5) / n;
+      while (pi < pieces.size() && pieces[pi].e < t) ++pi;
+      if (pi < pieces.size() && pieces[pi].s <= t) continue;  // on a contact (support or object below)
+      const Vec2d q = s.a + (s.b - s.a) * ((m + 0.5) / n);
+      double best = reach;
+      for (const RoleGrid* g : below)
+        g->grid->visit(q, q, best, [&](uint32_t id) {
+          const Run& r = g->runs[id];
+          best = std::min(best, geo::segment_distance(q, q, r.a, r.b));
+        });
+      if (best >= reach) continue;
+      // The object below carries it where nearer: to its bead's edge (half a width out).
+      if (bg)
+        bg->grid->visit(q, q, best + bg->max_width / 2, [&](uint32_t id) {
+          const Run& r = bg->runs[id];
+          best = std::min(best, std::max(0.0, geo::segment_distance(q, q, r.a, r.b) - r.width_mm / 2));
+        });
+      if (2 * best > raw.widest_gap_mm && enclosed(q, reach, below, bg)) raw.widest_gap_mm = 2 * best;
+    }
+  }
+}
+
 /// Spans and crossings of object layer L over the support layers below it (the grids of
 /// their support runs; bg: the object runs of the object layer below, or null).
 void measure_carried(const LayerPaths& L, const std::vector<const RoleGrid*>& below, const RoleGrid* bg,
                      double d_max, double overlap, LayerRaw& raw) {
+  // Carried by the first layer alone, an object layer lies on the bed's own layer: what
+  // overhangs there no support could be made for (it would lie under the bed), so its
+  // gaps are not the support's.
+  const bool gaps = !(raw.carried_by.size() == 1 && raw.carried_by.front() == 0);
   std::vector<double> offset;
   std::vector<Contact> all, sup;
   for (const LayerPath& p : L.paths) {
@@ -277,7 +347,9 @@ void measure_carried(const LayerPaths& L, const std::vector<const RoleGrid*>& be
     if (bg) collect_contacts(L, p, offset, *bg, false, overlap, all);
     const size_t spans_before = raw.spans.size();
     const double contact_before = raw.contact_mm;
-    const double unsupported = spans_of(merge(all), offset.back(), p.closed, d_max, raw.spans);
+    const std::vector<Piece> pieces = merge(all);
+    const double unsupported = spans_of(pieces, offset.back(), p.closed, d_max, raw.spans);
+    if (!sup.empty() && gaps) widest_gap_of(L, p, offset, pieces, below, bg, d_max, raw);
     const size_t angles_before = raw.angles.size();
     crossings_of(sup, L, raw);
     const ObjectPart part = classify_object_part(p.type);
@@ -609,6 +681,7 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
     a.total.inside_object_mm += f.inside_object_mm;
     if (opt.keep_per_layer || opt.on_layer) {
       f.carried_by = raw.carried_by;
+      f.widest_gap_mm = raw.widest_gap_mm;
       f.spans = span_figures(raw.spans, raw.contact_mm, opt.d_max_mm, raw.perimeter, raw.infill);
       f.angles = angle_figures(raw.angles, opt.angle_bin_deg);
       f.angles_perimeter = angle_figures(raw.angles_perimeter, opt.angle_bin_deg);
@@ -624,6 +697,7 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
     pool(all_angles_perimeter, raw.angles_perimeter);
     pool(all_angles_infill, raw.angles_infill);
     all_contact += raw.contact_mm;
+    a.total.widest_gap_mm = std::max(a.total.widest_gap_mm, raw.widest_gap_mm);
     add_to(all_perimeter, raw.perimeter);
     add_to(all_infill, raw.infill);
   }

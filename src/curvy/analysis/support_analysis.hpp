@@ -128,6 +128,11 @@ struct SupportLayerFigures {
   AngleFigures angles;  ///< of this layer's object paths over the support below
   AngleFigures angles_perimeter, angles_infill;  ///< the same, perimeters (external + internal) and infill apart
   LengthSummary spacing;           ///< distance to the neighbouring support path, across
+  /// Widest gap under this layer's object paths (the whole file: the widest of any layer):
+  /// twice the largest distance from a point of an object path that rests on neither
+  /// support nor the object below, to the nearest support centreline below it (points
+  /// with none within 2·d_max are not under the support and not counted). 0: none.
+  double widest_gap_mm = 0;
 };
 
 /// The whole report.

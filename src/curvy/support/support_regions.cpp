@@ -267,6 +267,12 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     if (k + 1 + g < n) {
       s.T_above = P[k + 1 + g];
       s.E = intersection_near(s.S, s.T_above);
+      if (!s.E.empty()) {
+        // The slice T^{i+1} rests on (the top gap's highest, or S^i's own layer).
+        s.object_under = near_box(P[k + g], geo::bbox(s.E), kObjectUnderReachMm);
+        s.E_free = s.object_under.empty() ? s.E
+                                          : difference_near(s.E, geo::offset_ex(s.object_under, opt.min_printed_width_mm));
+      }
       s.C = difference_near(s.S, s.T_above);
     } else {
       s.C = s.S;

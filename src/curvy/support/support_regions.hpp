@@ -70,6 +70,9 @@ struct SupportOptions {
   bool operator==(const SupportOptions&) const = default;
 };
 
+/// How far around E^i SupportLayer::object_under reaches (beyond, a gap is bounded by support).
+inline constexpr double kObjectUnderReachMm = 5.0;
+
 /// The support regions of one layer (index = the object layer it is printed with).
 struct SupportLayer {
   size_t index = 0;
@@ -79,6 +82,13 @@ struct SupportLayer {
   geo::ExPolygons T_above;     ///< T^{i+1}: the object slice resting on S^i (first layer above the top gap)
   geo::ExPolygons C;           ///< C^i = S^i \ T^{i+1}
   geo::ExPolygons E;           ///< E^i = T^{i+1} ∩ S^i
+  /// E^i without what rests on the object's own slice right under T^{i+1} (within
+  /// min_printed_width_mm of it: the bead above sits on the bead below there): where the
+  /// object needs the support, the area over which the widest gap is measured.
+  geo::ExPolygons E_free;
+  /// The object's slice T^{i+1} rests on, near E^i (within kObjectUnderReachMm of its
+  /// box): what carries the object above where support does not, for the widest gap.
+  geo::ExPolygons object_under;
   geo::ExPolygons interface;   ///< the dense part of S^i (empty unless interface_layers > 0)
   geo::ExPolygons overhang;    ///< the part of object layer i that needs support (layer rule)
 };

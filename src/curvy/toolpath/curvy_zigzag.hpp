@@ -90,8 +90,12 @@ struct CurvyLayerReport {
   size_t zigzag_islands = 0;   ///< islands too small for a streamline, filled with the baseline zigzag
   double line_length_mm = 0, dropped_length_mm = 0;
   double e_area_mm2 = 0;       ///< E^i inside the line domain
-  double uncovered_mm2 = 0;    ///< the part of it farther than d_max/2 from every line (a gap wider than d_max)
-  double max_gap_mm = 0;       ///< twice the largest distance from E^i to a line
+  /// The widest gap, on the paths as printed (join_layer): over E^i_free (E^i but what
+  /// rests on the object's slice below), the distance to the nearer of a support path and
+  /// that slice. uncovered: the area farther than d_max/2 (a gap wider than d_max); max:
+  /// twice the largest distance, capped at d_max + 4 cells (`curvy analyze`'s widest gap).
+  double uncovered_mm2 = 0;
+  double max_gap_mm = 0;
   size_t healed = 0;           ///< lines joined head-on into one (streamlines.cpp, heal_tracks)
   size_t stops[kStopReasons] = {};
 };

@@ -185,7 +185,6 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   state->carry = r.carry;
   state->above = r.above;
   if (keep_lines) state->phase = r.phase;
-  if (!p.inner.empty()) detail::measure_gaps(p.g, p.in_e, p.e_area, *state->lines, su.d_max, opt.cell_mm, r.rep);  // here, off the serial stage
   const Lines* joined = r.shared.get();
   Lines outside_interface;
   geo::ExPolygons dense;
@@ -205,6 +204,25 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   cin.under_object = &p.in_e;
   cin.rim = &L.S;
   Joined j = join_and_cut(su, r, lines, cin, r.rep);
+  // The widest gap, on the paths as printed (connectors and the cut included: what
+  // `curvy analyze` measures on the G-code), over E^i_free, to the nearer of a support
+  // path and the object's slice below. Here, off the serial stage.
+  if (!p.inner.empty()) {
+    Lines printed = to_lines(j.paths);
+    for (const auto& t : p.thin_of)
+      for (const ExtrusionPath& e : t) printed.push_back(to_lines({e.points}).front());
+    // Where the object below is nearer than any support, it carries the layer above.
+    auto ring = [&](const geo::Path& loop) {
+      if (loop.empty()) return;
+      printed.push_back(to_lines({loop}).front());
+      printed.back().push_back(printed.back().front());
+    };
+    for (const auto& e : L.object_under) {
+      ring(e.contour);
+      for (const auto& h : e.holes) ring(h);
+    }
+    detail::measure_gaps(p.g, p.in_free, p.e_area, printed, su.d_max, opt.cell_mm, r.rep);
+  }
   geo::Point pos{0, 0};
   std::vector<uint8_t> used(j.paths.size(), 0);
   auto groups = std::make_shared<std::vector<PathGroup>>();

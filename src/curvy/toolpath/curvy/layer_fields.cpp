@@ -99,7 +99,11 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   p->g = geo::RasterGrid::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
   p->dom = geo::rasterize(p->g, p->inner);
   p->in_e = geo::rasterize(p->g, L.E);
-  for (size_t c = 0; c < p->in_e.size(); ++c) p->in_e[c] = p->in_e[c] && p->dom[c];
+  p->in_free = geo::rasterize(p->g, L.E_free);
+  for (size_t c = 0; c < p->in_e.size(); ++c) {
+    p->in_e[c] = p->in_e[c] && p->dom[c];
+    p->in_free[c] = p->in_free[c] && p->in_e[c];
+  }
   size_t ne = 0;
   for (uint8_t v : p->in_e) ne += v;
   p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid

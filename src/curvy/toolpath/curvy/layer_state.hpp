@@ -45,6 +45,7 @@ struct LayerFields {
   geo::ExPolygons C_inner;    // C^i ∩ inner: where lines from above are carried
   geo::RasterGrid g;
   std::vector<uint8_t> dom, in_e;
+  std::vector<uint8_t> in_free;  // E^i_free (SupportLayer::E_free) in the domain: where the widest gap is measured
   BidirectionalField B;
   std::vector<Vec2d> seeds;
   double e_area = 0;

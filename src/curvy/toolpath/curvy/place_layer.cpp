@@ -172,10 +172,10 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
 constexpr uint8_t kFinalTag = 2;
 Lines cover_gaps(const Setup& su, const Prep& pr, const Lines& lines, CurvyLayerReport& rep) {
   const LayerFields& p = *pr.f;
-  if (std::find(p.in_e.begin(), p.in_e.end(), uint8_t(1)) == p.in_e.end()) return {};
+  if (std::find(p.in_free.begin(), p.in_free.end(), uint8_t(1)) == p.in_free.end()) return {};
   StreamlineInput in;
   add_fixed(in, lines, kFinalTag);
-  in.short_fill_cells = &p.in_e;
+  in.short_fill_cells = &p.in_free;
   SpacingField sp{&p.g, pr.D.get(), su.d_min, su.d_max};
   StreamlineOptions so = fixed_tag_options(su.sopt, kFinalTag);
   so.fill_everywhere = false;

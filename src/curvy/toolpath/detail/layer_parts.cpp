@@ -1,6 +1,7 @@
 #include "curvy/toolpath/detail/layer_parts.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "curvy/toolpath/streamlines.hpp"
 
@@ -48,13 +49,24 @@ std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo
   return out;
 }
 
-// Gaps under the object, measured on the layer's lines as placed and trimmed: before
-// joining, so without the connectors and without what the grazing cut after joining
-// takes out (a few pieces along perimeters; the figures lean optimistic by that much).
-void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e, double e_area, const Lines& trimmed,
+// Gaps under the object, measured on the layer's paths as printed (join_layer: after the
+// joining and the grazing cut), over the cells given (E^i_free).
+void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e, double e_area, const Lines& lines,
                   double d_max, double cell_mm, CurvyLayerReport& rep) {
-  std::vector<Streamline> as_printed(trimmed.size());
-  for (size_t k = 0; k < trimmed.size(); ++k) as_printed[k].pts = trimmed[k];
+  // Resampled at half a cell: stamp() marks the distance from points (every other one),
+  // and the printed paths are simplified, with segments many cells long.
+  const double step = 0.5 * grid.cell;
+  std::vector<Streamline> as_printed(lines.size());
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const auto& l = lines[k];
+    auto& out = as_printed[k].pts;
+    for (size_t j = 0; j < l.size(); ++j) {
+      out.push_back(l[j]);
+      if (j + 1 == l.size()) break;
+      const int n = int(std::ceil(norm(l[j + 1] - l[j]) / step));
+      for (int m = 1; m < n; ++m) out.push_back(l[j] + (l[j + 1] - l[j]) * (double(m) / n));
+    }
+  }
   // Distances out to d_max/2 first (a quarter of the work of the full radius); then,
   // only around the cells under the object left farther than that, out to the full
   // radius, from the points that can reach them.
@@ -69,10 +81,23 @@ void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e,
   if (fx0 <= fx1) {
     fx0 -= full_r; fy0 -= full_r; fx1 += full_r; fy1 += full_r;
     std::vector<Streamline> reach(1);
-    for (const auto& l : trimmed) {
-      for (const Vec2d& q : l)
-        if (q.x >= fx0 && q.x <= fx1 && q.y >= fy0 && q.y <= fy1) reach.back().pts.push_back(q);
-      reach.emplace_back();
+    // Every segment whose box meets the window, whole (a long straight segment of a
+    // simplified path may pass through it with both ends outside).
+    auto meets = [&](Vec2d a, Vec2d b) {
+      return std::max(a.x, b.x) >= fx0 && std::min(a.x, b.x) <= fx1 && std::max(a.y, b.y) >= fy0 && std::min(a.y, b.y) <= fy1;
+    };
+    for (const auto& sl : as_printed) {
+      const auto& l = sl.pts;
+      if (l.size() == 1 && meets(l[0], l[0])) reach.back().pts.push_back(l[0]);
+      for (size_t k = 0; k + 1 < l.size(); ++k) {
+        if (!meets(l[k], l[k + 1])) {
+          if (!reach.back().pts.empty()) reach.emplace_back();
+          continue;
+        }
+        if (reach.back().pts.empty()) reach.back().pts.push_back(l[k]);
+        reach.back().pts.push_back(l[k + 1]);
+      }
+      if (!reach.back().pts.empty()) reach.emplace_back();
     }
     const auto far = distance_to_lines(grid, reach, full_r);
     for (size_t c = 0; c < dist.size(); ++c)

@@ -20,11 +20,11 @@ std::vector<Vec2d> boundary_seeds(const geo::ExPolygons& E, double pitch);
 // gives the same polygons, as shrunk islands never meet.
 std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo::ExPolygons& inner);
 
-// Gaps under the object, measured on the layer's lines as placed and trimmed: before
-// joining, so without the connectors and without what the grazing cut after joining
-// takes out (a few pieces along perimeters; the figures lean optimistic by that much).
-void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e, double e_area,
-                  const std::vector<std::vector<Vec2d>>& trimmed,
+// Gaps under the object: twice the largest distance from a cell of `cells` (E^i_free) to
+// the layer's paths as printed (join_layer measures after the joining and the grazing
+// cut), capped at d_max + 2 cells; and the area farther than d_max/2 from them.
+void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& cells, double e_area,
+                  const std::vector<std::vector<Vec2d>>& lines,
                   double d_max, double cell_mm, CurvyLayerReport& rep);
 
 }  // namespace curvy::detail
