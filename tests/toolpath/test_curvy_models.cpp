@@ -190,7 +190,8 @@ TEST_P(CurvyModels, EndToEnd) {
   // (layers where that length is under 5 mm are not judged). Layer i+1's
   // connectors are left out: the paper joins the lines afresh on every layer
   // ("we do not carry over the connecting paths", Sec. 3.4.3), so a connector
-  // is a short bridge between two line ends, not something carried.
+  // is a short bridge between two line ends, not something carried; and so are its
+  // teeth (gap_teeth.hpp), a V out over the gap below to where the object needs support.
   std::vector<const CurvyLayerDebug*> dbg(n, nullptr);
   for (const auto& d : r.result.curvy_debug)
     if (d.index < n) dbg[d.index] = &d;
@@ -209,8 +210,10 @@ TEST_P(CurvyModels, EndToEnd) {
     std::vector<Polyline> above;
     for (const auto& sg : base[i + 1]) above.push_back({sg.a, sg.b});
     std::vector<Polyline> cons;
-    if (dbg[i + 1])
+    if (dbg[i + 1]) {
       for (const auto& c : dbg[i + 1]->connectors) cons.push_back(c);
+      for (const auto& t : dbg[i + 1]->teeth) cons.push_back(t);
+    }
     const LineIndex con_idx(cons, 1.0);
     double len = 0, over = 0;
     for (const auto& piece : to_polylines(geo::intersection_polylines(to_paths(above), Cw)))
@@ -381,38 +384,54 @@ INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
                                            curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z}),
                          curvy::test::model_case_name);
 
-// support.strict_d_max: the second gap fill under the object leaves less of E^i farther
-// than d_max/2 from every line (at most half of it, measured: 3-8x less on the shared
-// models), for more material, and keeps what the pattern promises: nothing inside the
-// object, the perimeters crossed steeply.
-class CurvyStrictDMax : public ::testing::TestWithParam<curvy::test::ModelCase> {};
+// d_max a hard limit under the object (issue 17). Without the gap teeth a part of the
+// object's contact lies farther than d_max/2 from every support path (where lines end at
+// a wall, fan apart or miss a small pocket); with them none does, by --stats (within the
+// grid's quarter cell) and by `curvy analyze` on the G-code, and at no cost in paths:
+// a tooth is part of a path. What the pattern promises still holds: nothing inside the
+// object, the perimeters crossed steeply, and support.strict_d_max (a second gap fill
+// by new lines, the teeth off) still covers more than the plain pattern.
+class CurvyGapTeeth : public ::testing::TestWithParam<curvy::test::ModelCase> {};
 
-TEST_P(CurvyStrictDMax, CoversTheObjectWithinHalfDMax) {
+TEST_P(CurvyGapTeeth, NoGapUnderTheObjectWiderThanDMax) {
   const curvy::test::ModelCase mc = GetParam();
-  const auto dir = curvy::test::temp_dir("curvy-strict");
+  const auto dir = curvy::test::temp_dir("curvy-teeth");
   struct Run {
-    double uncovered = 0, under = 0, support_mm = 0, inside = 0, steep = 0;
+    double uncovered = 0, under = 0, max_gap = 0, widest = 0, support_mm = 0, inside = 0, steep = 0, paths = 0;
+    size_t teeth = 0;
   };
-  auto run = [&](bool strict) {
+  auto run = [&](bool teeth, bool strict) {
     Settings s = issue17_settings(mc);
+    s.support.gap_teeth = teeth;
     s.support.strict_d_max = strict;
     const SliceJobResult r = run_slice_job(mc.path(), s, dir / "out.gcode");
-    const SupportAnalysis a = analyze_gcode_file(dir / "out.gcode");
-    double e = 0, u = 0;
-    for (const auto& l : r.curvy.layers) e += l.e_area_mm2, u += l.uncovered_mm2;
-    return Run{u, e, a.total.support_length_mm, a.total.inside_object_mm, a.total.angles_perimeter.at_least_30_fraction};
+    SupportAnalysisOptions ao;
+    ao.d_max_mm = s.support.d_max;
+    const SupportAnalysis a = analyze_gcode_file(dir / "out.gcode", ao);
+    const CurvyLayerReport t = r.curvy.total();
+    return Run{t.uncovered_mm2, t.e_area_mm2, t.max_gap_mm, a.total.widest_gap_mm, a.total.support_length_mm,
+               a.total.inside_object_mm, a.total.angles_perimeter.at_least_30_fraction,
+               support_fragmentation(a).paths_per_layer, t.gap_teeth};
   };
-  const Run plain = run(false), strict = run(true);
+  const Run bare = run(false, false), teeth = run(true, false), strict = run(false, true);
   std::filesystem::remove_all(dir);
-  ASSERT_GT(plain.under, 0);
-  ASSERT_GT(plain.uncovered, 0) << "nothing to cover on this model";
-  EXPECT_LE(strict.uncovered, 0.5 * plain.uncovered) << plain.uncovered << " -> " << strict.uncovered << " mm2";
-  EXPECT_GT(strict.support_mm, plain.support_mm);
+  ASSERT_GT(bare.under, 0);
+  ASSERT_GT(bare.uncovered, 0) << "nothing to cover on this model";
+  EXPECT_GT(bare.max_gap, 2.2);
+  EXPECT_GT(teeth.teeth, 0u);
+  EXPECT_EQ(teeth.uncovered, 0.0);
+  EXPECT_LE(teeth.max_gap, 2.0 + 0.1) << "--stats";
+  EXPECT_LE(teeth.widest, 2.0 + 0.4) << "curvy analyze (object paths between the grid's cells, every 0.2 mm)";
+  EXPECT_LE(teeth.paths, bare.paths * 1.02 + 0.05) << "teeth are parts of paths";
+  EXPECT_GT(teeth.support_mm, bare.support_mm);
+  EXPECT_EQ(teeth.inside, 0.0);
+  EXPECT_GE(teeth.steep, 0.95);
+  EXPECT_LE(strict.uncovered, 0.5 * bare.uncovered) << bare.uncovered << " -> " << strict.uncovered << " mm2";
   EXPECT_EQ(strict.inside, 0.0);
-  EXPECT_GE(strict.steep, 0.95);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, CurvyStrictDMax,
+INSTANTIATE_TEST_SUITE_P(Shared, CurvyGapTeeth,
                          ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
-                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z}),
+                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z},
+                                           curvy::test::ModelCase{"mushroom.obj", 10, UpAxis::Y}),
                          curvy::test::model_case_name);

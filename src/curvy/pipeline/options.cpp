@@ -124,6 +124,7 @@ CurvyOptions curvy_options(const Settings& s) {
   o.join = s.support.join == SupportJoin::Paper ? JoinMethod::Paper : JoinMethod::Global;
   o.placement = s.support.placement == SupportPlacement::Streamlines ? CurvyPlacement::Streamlines : CurvyPlacement::Stripes;
   o.gap_fill = s.support.gap_fill;
+  o.gap_teeth = s.support.gap_teeth;
   o.strict_d_max = s.support.strict_d_max;
   o.connectors_clear_perimeters = s.support.clear_perimeters;
   o.connector_max_ratio_outside = s.support.connector_ratio_outside;

@@ -123,6 +123,7 @@ struct SupportSettings {
   SupportJoin join = SupportJoin::Global;  ///< curvy line joining: global (shortest first, no cycles) | paper (closest-end walk)
   bool clear_perimeters = true;     ///< curvy: connectors never run along the carried perimeters
   bool gap_fill = true;             ///< curvy: seed into every gap wider than d_sep (d_max a hard limit)
+  bool gap_teeth = true;           ///< curvy: teeth from the joined paths into every gap under the object wider than d_max
   bool strict_d_max = false;        ///< curvy: a second gap fill under the object wherever a line is farther than d_max/2
   double zigzag_angle_deg = 0;      ///< baseline zigzag direction (0 = along X)
   double width = 0.4;               ///< mm, support line width

@@ -12,6 +12,7 @@ add_library(curvy_toolpath STATIC
   curvy/place_layer.cpp
   curvy/stripes.cpp
   curvy/join_layer.cpp
+  curvy/gap_teeth.cpp
   curvy/incremental.cpp
   curvy/chains.cpp
   curvy/connect_candidates.cpp

@@ -41,6 +41,7 @@ CurvyLayerReport CurvyReport::total() const {
     t.e_area_mm2 += l.e_area_mm2; t.uncovered_mm2 += l.uncovered_mm2;
     t.max_gap_mm = std::max(t.max_gap_mm, l.max_gap_mm);
     t.healed += l.healed;
+    t.gap_teeth += l.gap_teeth;
     for (int k = 0; k < kStopReasons; ++k) t.stops[k] += l.stops[k];
   }
   return t;

@@ -57,6 +57,7 @@ struct CurvyOptions {
   /// Under the object, a second gap-filling pass over the layer's final lines wherever E^i
   /// is farther than d_max/2 from them (place_layer.cpp, cover_gaps): d_max a hard limit
   /// there, for more material.
+  bool gap_teeth = true;     ///< add_gap_teeth on the joined paths (gap_teeth.hpp)
   bool strict_d_max = false;
   /// No connector runs along a perimeter of the object layers this layer carries
   /// (ConnectInput::keep_clear): the perimeters then cross support at steep angles only.
@@ -97,6 +98,7 @@ struct CurvyLayerReport {
   double uncovered_mm2 = 0;
   double max_gap_mm = 0;
   size_t healed = 0;           ///< lines joined head-on into one (streamlines.cpp, heal_tracks)
+  size_t gap_teeth = 0;        ///< teeth grown into gaps wider than d_max (gap_teeth.hpp)
   size_t stops[kStopReasons] = {};
 };
 
@@ -118,6 +120,7 @@ struct CurvyLayerDebug {
   double keep_clear_radius_mm = 0;
   std::vector<std::vector<Vec2d>> printed_lines;  ///< the lines as joined: trimmed, short ones dropped
   std::vector<std::vector<Vec2d>> connectors;
+  std::vector<std::vector<Vec2d>> teeth;          ///< base → tip → base (gap_teeth.hpp)
 };
 
 /// The support of every layer from one run of the curvy pattern.

@@ -134,6 +134,11 @@ Picture build(const CurvyLayerDebug& d) {
     for (const auto& p : c) s.pts.push_back(p + Dp);
     pic.strokes.push_back(std::move(s));
   }
+  for (const auto& t : d.teeth) {  // gap teeth, blue
+    Stroke s{{}, {20, 90, 230}, 0.2, false};
+    for (const auto& p : t) s.pts.push_back(p + Dp);
+    pic.strokes.push_back(std::move(s));
+  }
   pic.y0 -= pic.ph + gapx;
   pic.pw = 2 * pic.pw + gapx;
   pic.ph = 2 * pic.ph + gapx;
@@ -153,7 +158,7 @@ std::string curvy_debug_svg(const CurvyLayerDebug& d) {
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << p.pw * 10 << "\" height=\"" << p.ph * 10
     << "\" viewBox=\"" << p.x0 << " " << -(p.y0 + p.ph) << " " << p.pw << " " << p.ph << "\">\n";
-  o << "<title>curvy layer " << d.index << ": regions | D and B | streamlines by creation | paths, connectors red</title>\n";
+  o << "<title>curvy layer " << d.index << ": regions | D and B | streamlines by creation | paths, connectors red, gap teeth blue</title>\n";
   o << "<rect x=\"" << p.x0 << "\" y=\"" << -(p.y0 + p.ph) << "\" width=\"" << p.pw << "\" height=\"" << p.ph
     << "\" fill=\"white\"/>\n<g transform=\"scale(1,-1)\">\n";
   for (const auto& c : p.cells)

@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "curvy/path/path_helpers.hpp"
+#include "curvy/toolpath/curvy/gap_teeth.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
 #include "curvy/toolpath/detail/layer_parts.hpp"
 
@@ -60,10 +61,30 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
 }
 
 // The joined paths of one layer as printed.
+// What bounds a gap under the object besides the joined paths: the one-line paths of the
+// parts too thin for a line, and the object's slice below (where nearer than any support,
+// it carries the layer above), as rings.
+Lines gap_carriers(const LayerFields& p, const SupportLayer& L) {
+  Lines out;
+  for (const auto& t : p.thin_of)
+    for (const ExtrusionPath& e : t) out.push_back(to_lines({e.points}).front());
+  auto ring = [&](const geo::Path& loop) {
+    if (loop.empty()) return;
+    out.push_back(to_lines({loop}).front());
+    out.back().push_back(out.back().front());
+  };
+  for (const auto& e : L.object_under) {
+    ring(e.contour);
+    for (const auto& h : e.holes) ring(h);
+  }
+  return out;
+}
+
 struct Joined {
   std::vector<geo::Path> paths;  // simplified; those from n_cut on are the uncut paths (below)
   size_t n_cut = 0;
   ConnectResult cr;              // its paths moved into `paths`; connectors kept for pictures
+  Lines teeth;                   // add_gap_teeth's, for pictures
 };
 
 // The lines joined, then the grazing cut again on the joined paths: the connectors along
@@ -72,7 +93,8 @@ struct Joined {
 // keep_clear_contact_mm). An island the cut leaves with nothing gets its paths uncut (a
 // small column top whose every line meets a perimeter side on still needs its support):
 // they follow the cut ones, from index n_cut on.
-Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const ConnectInput& cin, CurvyLayerReport& rep) {
+Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const ConnectInput& cin, const Lines& carriers,
+                    CurvyLayerReport& rep) {
   const LayerFields& p = *r.prep->f;
   Joined j;
   j.cr = connect_streamlines(lines, p.inner, su.copt, cin);
@@ -91,8 +113,24 @@ Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const 
   rep.connectors_kept_clear = cr.kept_clear;
   j.n_cut = cr.paths.size();
   std::move(uncut.begin(), uncut.end(), std::back_inserter(cr.paths));
+  for (auto& pl : cr.paths) smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
+  if (su.opt.gap_teeth && j.n_cut > 0 && !p.inner.empty()) {
+    // On the paths as printed (the cut ones), smoothed: a tooth's tip stays where it is put.
+    Lines printed(std::make_move_iterator(cr.paths.begin()), std::make_move_iterator(cr.paths.begin() + long(j.n_cut)));
+    GapTeethInput in;
+    in.grid = &p.g;
+    in.dom = &p.dom;
+    in.cells = &p.in_free;
+    in.field = &p.B;
+    in.perimeters = &r.prep->perimeters;
+    in.contact_mm = su.contact_r;
+    in.fixed = &carriers;
+    in.d_max = su.d_max;
+    in.w = su.w;
+    rep.gap_teeth += add_gap_teeth(in, printed, &j.teeth);
+    std::move(printed.begin(), printed.end(), cr.paths.begin());
+  }
   for (auto& pl : cr.paths) {
-    smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
     geo::Path gp;
     for (const auto& v : pl) {
       const geo::Point q = geo::to_point(v);
@@ -154,7 +192,7 @@ void append_nearest_first(const std::vector<geo::Path>& paths, const std::vector
 }
 
 std::shared_ptr<const CurvyLayerDebug> layer_debug(const Setup& su, Placed& r, const Lines& lines,
-                                                   const ConnectInput& cin, ConnectResult& cr) {
+                                                   const ConnectInput& cin, ConnectResult& cr, Lines& teeth) {
   const LayerFields& p = *r.prep->f;
   const SupportLayer& L = su.support.layers[r.i];
   auto d = std::make_shared<CurvyLayerDebug>();
@@ -170,6 +208,7 @@ std::shared_ptr<const CurvyLayerDebug> layer_debug(const Setup& su, Placed& r, c
   if (cin.keep_clear) d->keep_clear = cin.keep_clear->polylines;
   d->keep_clear_radius_mm = su.copt.keep_clear_radius_mm;
   d->connectors = std::move(cr.connectors);
+  d->teeth = std::move(teeth);
   return d;
 }
 
@@ -203,24 +242,14 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   cin.grid = &p.g;
   cin.under_object = &p.in_e;
   cin.rim = &L.S;
-  Joined j = join_and_cut(su, r, lines, cin, r.rep);
-  // The widest gap, on the paths as printed (connectors and the cut included: what
+  const Lines carriers = gap_carriers(p, L);
+  Joined j = join_and_cut(su, r, lines, cin, carriers, r.rep);
+  // The widest gap, on the paths as printed (connectors, teeth and the cut included: what
   // `curvy analyze` measures on the G-code), over E^i_free, to the nearer of a support
   // path and the object's slice below. Here, off the serial stage.
   if (!p.inner.empty()) {
     Lines printed = to_lines(j.paths);
-    for (const auto& t : p.thin_of)
-      for (const ExtrusionPath& e : t) printed.push_back(to_lines({e.points}).front());
-    // Where the object below is nearer than any support, it carries the layer above.
-    auto ring = [&](const geo::Path& loop) {
-      if (loop.empty()) return;
-      printed.push_back(to_lines({loop}).front());
-      printed.back().push_back(printed.back().front());
-    };
-    for (const auto& e : L.object_under) {
-      ring(e.contour);
-      for (const auto& h : e.holes) ring(h);
-    }
+    printed.insert(printed.end(), carriers.begin(), carriers.end());
     detail::measure_gaps(p.g, p.in_free, p.e_area, printed, su.d_max, opt.cell_mm, r.rep);
   }
   geo::Point pos{0, 0};
@@ -239,7 +268,7 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
     g.paths.insert(g.paths.end(), p.thin_of[isl].begin(), p.thin_of[isl].end());
     if (!g.paths.empty()) groups->push_back(std::move(g));
   }
-  if (want_debug && p.g.size() != 0) state->debug = layer_debug(su, r, lines, cin, j.cr);
+  if (want_debug && p.g.size() != 0) state->debug = layer_debug(su, r, lines, cin, j.cr, j.teeth);
   state->groups = std::move(groups);
   state->rep = r.rep;
   if (!keep_lines) {  // no later run compares them: only the paths are kept
