@@ -120,13 +120,21 @@ bool grow_tooth(const GapTeethInput& in, Lines& paths, Vec2d tip, std::vector<fl
   std::sort(near.begin(), near.end(), [](const Candidate& a, const Candidate& b) {
     return a.along != b.along ? a.along : a.key < b.key;
   });
-  // First a tooth that crosses the perimeters above steeply; failing that, one that runs
-  // along one (d_max is a hard limit; the steep crossings are a share, >= 95%).
-  for (const bool allow_grazing : {false, true}) {
+  // First a tooth that crosses the perimeters above steeply; then a shorter one, out to
+  // 3/4 and 1/2 of the way (the next round tries what it leaves from elsewhere); failing
+  // that, one that runs along a perimeter (d_max is a hard limit; the steep crossings are
+  // a share, >= 95%).
+  struct Try {
+    double reach;
+    bool allow_grazing;
+  };
+  for (const Try t : {Try{1.0, false}, Try{0.75, false}, Try{0.5, false}, Try{1.0, true}}) {
     int tried = 0;
     for (const Candidate& c : near) {
       if (tried++ == kCandidates) break;
-      if (try_tooth(in, paths[c.path], c.k, tip, base, allow_grazing, dist, r, teeth_out)) return true;
+      const Vec2d p = paths[c.path][c.k], to = p + (tip - p) * t.reach;
+      if (t.reach < 1 && norm(to - p) < base) continue;
+      if (try_tooth(in, paths[c.path], c.k, to, base, t.allow_grazing, dist, r, teeth_out)) return true;
     }
   }
   return false;
@@ -197,9 +205,10 @@ size_t add_gap_teeth(const GapTeethInput& in, Lines& paths, Lines* teeth_out) {
   const geo::RasterGrid& g = *in.grid;
   const std::vector<uint8_t>& cells = *in.cells;
   if (g.size() == 0 || std::find(cells.begin(), cells.end(), uint8_t(1)) == cells.end()) return 0;
-  // Covered: within d_max/2 of a path, less a quarter cell (a cell's centre stands for
-  // the cell: what lies between two centres may be that much farther).
-  const double half = 0.5 * in.d_max - 0.25 * g.cell, r = half + g.cell;
+  // Covered: within d_max/2 of a path, and a tenth of a cell (lines exactly d_max apart,
+  // as the zigzag's, leave a gap of d_max and take no teeth; a gap is measured on the
+  // cells' centres, to 0.02 mm on a 0.2 mm grid).
+  const double half = 0.5 * in.d_max + 0.1 * g.cell, r = half + g.cell;
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
   for (const auto& l : paths) stamp_polyline(g, dist, l, r);
   if (in.fixed)

@@ -17,12 +17,14 @@ namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
 // Inverse power iterations of each island's solve (towards its smallest eigenvector).
 constexpr int kInverseIterations = 6;
-// The level sets are made this much denser than d_sep asks: where the field turns, the
-// least-squares phase stretches a little (its gradient falls short of π/d_sep), and a
-// gap over d_max would want a gap-filling line (place_layer). 1.06: measured on the shared
-// models at Q = 0 against 1.0 and 1.1 (material 1.02-1.30x the zigzag's, 1.21-1.72 at 1.0
-// with the gaps filled, 1.08-1.43 at 1.1).
-constexpr double kStripeDensity = 1.06;
+// The level sets' density against d_sep. Where the field turns, the least-squares phase
+// stretches a little (its gradient falls short of π/d_sep) and leaves gaps over d_max;
+// denser stripes (1.06) kept most of them closed, at the cost of material everywhere.
+// Since the gap teeth close them where the object needs it (gap_teeth.hpp), 1.0: measured
+// at issue 17's settings on the 17 shared models against 1.03 and 1.06, support material
+// within 1.10x the zigzag's on 14 (1.06: 9), support time within 1.10x on 7 (1.06: 3),
+// total within 1.05x on 9 (1.06: 7); paths per layer up on gazebo, mushroom, umbrella.
+constexpr double kStripeDensity = 1.0;
 // Shift of the connection Laplacian: makes it definite on islands with no carried node.
 constexpr double kShift = 1e-6;
 
