@@ -1,9 +1,9 @@
 #pragma once
-// d_max as a hard limit under the object, closed on the joined paths (issue 17): where a
+// d_max as a hard limit under the object, closed on the joined paths: where a
 // part of E^i_free is still farther than d_max/2 from every support path (and from the
 // object's slice below), the nearest path grows a tooth into it, a narrow V out to the
 // gap's centre and back, so the gap closes without a new path (no travel, no loose end;
-// the issue's "boundary-following path with teeth"). The paper has no such step: its
+// a boundary-following path with teeth). The paper has no such step: its
 // spacing d_sep <= d_max is only what the streamlines aim at (Sec. 3.4.2).
 #include <cstddef>
 #include <vector>
@@ -38,7 +38,7 @@ struct GapTeethInput {
 /// long; of the path points in reach, those from which the tooth runs within
 /// kToothAlongFieldDeg of B^i come first, nearest first, then the others up to
 /// kToothMaxOffFieldDeg (a tooth farther off would cross the perimeters above at less
-/// than 30°, where issue 7's crossings are judged). A gap no tooth can reach is left (and
+/// than 30°, where the steep crossings are judged). A gap no tooth can reach is left (and
 /// counted by the widest gap).
 inline constexpr double kToothAlongFieldDeg = 30.0, kToothMaxOffFieldDeg = 55.0;
 /// `teeth` (optional) receives each tooth as the polyline base → tip → base.

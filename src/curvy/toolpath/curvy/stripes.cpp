@@ -20,10 +20,9 @@ constexpr int kInverseIterations = 6;
 // The level sets' density against d_sep. Where the field turns, the least-squares phase
 // stretches a little (its gradient falls short of π/d_sep) and leaves gaps over d_max;
 // denser stripes (1.06) kept most of them closed, at the cost of material everywhere.
-// Since the gap teeth close them where the object needs it (gap_teeth.hpp), 1.0: measured
-// at issue 17's settings on the 17 shared models against 1.03 and 1.06, support material
-// within 1.10x the zigzag's on 14 (1.06: 9), support time within 1.10x on 7 (1.06: 3),
-// total within 1.05x on 9 (1.06: 7); paths per layer up on gazebo, mushroom, umbrella.
+// Since the gap teeth close them where the object needs it (gap_teeth.hpp), 1.0: against
+// 1.03 and 1.06 on the shared models, less material and support time on most, more paths
+// on a few (docs/benchmarks.md).
 constexpr double kStripeDensity = 1.0;
 // Shift of the connection Laplacian: makes it definite on islands with no carried node.
 constexpr double kShift = 1e-6;
