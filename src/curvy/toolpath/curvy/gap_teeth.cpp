@@ -13,6 +13,8 @@ using Lines = std::vector<std::vector<Vec2d>>;
 
 // How many nearest path points a gap tries before it is given up.
 constexpr int kCandidates = 12;
+// A crossing at least this steep counts as steep (the share `curvy analyze` reports).
+constexpr double kSteepCrossingDeg = 30.0;
 
 // dist[c] = min(dist[c], distance from cell c's centre to a–b), for cells within r of it.
 void stamp_segment(const geo::RasterGrid& g, std::vector<float>& dist, Vec2d a, Vec2d b, double r) {
@@ -67,16 +69,12 @@ long base_index(const std::vector<Vec2d>& path, size_t k, double base_mm) {
 // Whether a–b passes within contact reach of a perimeter it crosses at less than 30°.
 bool grazes(const GapTeethInput& in, Vec2d a, Vec2d b) {
   if (!in.perimeters || in.perimeters->empty()) return false;
-  const Vec2d d = b - a;
-  const double len = norm(d);
-  if (len < 1e-9) return false;
+  if (norm(b - a) < 1e-9) return false;
   bool hit = false;
   in.perimeters->grid.visit(a, b, in.contact_mm, [&](uint32_t id) {
     const auto& s = in.perimeters->segments[id];
     if (geo::segment_distance(a, b, s.a, s.b) > in.contact_mm) return false;
-    const Vec2d e = s.b - s.a;
-    const double sn = std::abs(d.x * e.y - d.y * e.x) / (len * norm(e));
-    hit = sn < 0.5;  // sin 30°
+    hit = geo::acute_angle_deg(b - a, s.b - s.a) < kSteepCrossingDeg;  // the analyser's angle
     return hit;
   });
   return hit;
