@@ -16,23 +16,40 @@ constexpr int kCandidates = 12;
 // A crossing at least this steep counts as steep (the share `curvy analyze` reports).
 constexpr double kSteepCrossingDeg = 30.0;
 
-// dist[c] = min(dist[c], distance from cell c's centre to a–b), for cells within r of it.
+// dist[c] = min(dist[c], distance from cell c's centre to a–b), for cells within r of it
+// (the box around it; `dist` holds squared distances).
 void stamp_segment(const geo::RasterGrid& g, std::vector<float>& dist, Vec2d a, Vec2d b, double r) {
   const int x0 = std::max(0, int(std::floor((std::min(a.x, b.x) - r - g.x0) / g.cell)));
   const int x1 = std::min(g.nx - 1, int(std::floor((std::max(a.x, b.x) + r - g.x0) / g.cell)));
   const int y0 = std::max(0, int(std::floor((std::min(a.y, b.y) - r - g.y0) / g.cell)));
   const int y1 = std::min(g.ny - 1, int(std::floor((std::max(a.y, b.y) + r - g.y0) / g.cell)));
-  for (int y = y0; y <= y1; ++y)
+  const Vec2d d = b - a;
+  const double len2 = dot(d, d), inv = len2 > 1e-18 ? 1 / len2 : 0;
+  for (int y = y0; y <= y1; ++y) {
+    const double qy = g.y0 + (y + 0.5) * g.cell - a.y;
+    float* const row = dist.data() + size_t(y) * size_t(g.nx);
     for (int x = x0; x <= x1; ++x) {
-      const size_t c = g.index(x, y);
-      const Vec2d q = g.center(x, y);
-      dist[c] = std::min(dist[c], float(geo::segment_distance(q, q, a, b)));
+      const double qx = g.x0 + (x + 0.5) * g.cell - a.x;
+      const double t = std::clamp((qx * d.x + qy * d.y) * inv, 0.0, 1.0);
+      const double ex = qx - t * d.x, ey = qy - t * d.y;
+      row[x] = std::min(row[x], float(ex * ex + ey * ey));
     }
+  }
 }
 
-void stamp_polyline(const geo::RasterGrid& g, std::vector<float>& dist, const std::vector<Vec2d>& l, double r) {
-  if (l.size() == 1) stamp_segment(g, dist, l[0], l[0], r);
-  for (size_t k = 0; k + 1 < l.size(); ++k) stamp_segment(g, dist, l[k], l[k + 1], r);
+// A box: only what lies near the cells to cover is stamped.
+struct Box {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  bool meets(Vec2d a, Vec2d b) const {
+    return std::max(a.x, b.x) >= x0 && std::min(a.x, b.x) <= x1 && std::max(a.y, b.y) >= y0 && std::min(a.y, b.y) <= y1;
+  }
+};
+
+void stamp_polyline(const geo::RasterGrid& g, std::vector<float>& dist, const std::vector<Vec2d>& l, double r,
+                    const Box& box) {
+  if (l.size() == 1 && box.meets(l[0], l[0])) stamp_segment(g, dist, l[0], l[0], r);
+  for (size_t k = 0; k + 1 < l.size(); ++k)
+    if (box.meets(l[k], l[k + 1])) stamp_segment(g, dist, l[k], l[k + 1], r);
 }
 
 // Whether a–b runs inside the domain (sampled every half cell, the first cell's length
@@ -206,23 +223,30 @@ size_t add_gap_teeth(const GapTeethInput& in, Lines& paths, Lines* teeth_out) {
   // Covered: within d_max/2 of a path, and a tenth of a cell (lines exactly d_max apart,
   // as the zigzag's, leave a gap of d_max and take no teeth; a gap is measured on the
   // cells' centres, to 0.02 mm on a 0.2 mm grid).
-  const double half = 0.5 * in.d_max + 0.1 * g.cell, r = half + g.cell;
-  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());
-  for (const auto& l : paths) stamp_polyline(g, dist, l, r);
+  const double half = 0.5 * in.d_max + 0.1 * g.cell, half2 = half * half, r = half + g.cell;
+  Box box;
+  for (size_t c = 0; c < g.size(); ++c)
+    if (cells[c]) {
+      const Vec2d q = g.center(c);
+      box.x0 = std::min(box.x0, q.x - r); box.y0 = std::min(box.y0, q.y - r);
+      box.x1 = std::max(box.x1, q.x + r); box.y1 = std::max(box.y1, q.y + r);
+    }
+  std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());  // squared
+  for (const auto& l : paths) stamp_polyline(g, dist, l, r, box);
   if (in.fixed)
-    for (const auto& l : *in.fixed) stamp_polyline(g, dist, l, r);
+    for (const auto& l : *in.fixed) stamp_polyline(g, dist, l, r, box);
   std::vector<uint8_t> given_up(g.size(), 0), open(g.size(), 0);
   size_t teeth = 0;
   // Each round closes (part of) every gap left; a gap no tooth reaches is given up.
   for (int round = 0; round < 8; ++round) {
     bool any = false;
     for (size_t c = 0; c < g.size(); ++c) {
-      open[c] = cells[c] && !given_up[c] && double(dist[c]) > half;
+      open[c] = cells[c] && !given_up[c] && double(dist[c]) > half2;
       any = any || open[c];
     }
     if (!any) break;
     for (size_t c : gap_centres(g, open)) {
-      if (double(dist[c]) <= half) continue;  // closed by a tooth of this round
+      if (double(dist[c]) <= half2) continue;  // closed by a tooth of this round
       if (grow_tooth(in, paths, g.center(c), dist, r, teeth_out)) {
         ++teeth;
       } else {
