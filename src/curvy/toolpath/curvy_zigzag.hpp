@@ -93,7 +93,8 @@ struct CurvyLayerReport {
   double e_area_mm2 = 0;       ///< E^i inside the line domain
   /// The widest gap, on the paths as printed (join_layer): over E^i_free (E^i but what
   /// rests on the object's slice below), the distance to the nearer of a support path and
-  /// that slice. uncovered: the area farther than d_max/2 (a gap wider than d_max); max:
+  /// that slice. uncovered: the area farther than d_max/2 (a tenth of a cell of slack: a gap
+  /// wider than d_max; detail::kGapSlackCells); max:
   /// twice the largest distance, capped at d_max + 4 cells (`curvy analyze`'s widest gap).
   double uncovered_mm2 = 0;
   double max_gap_mm = 0;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "curvy/geometry/segment_grid.hpp"
+#include "curvy/toolpath/detail/layer_parts.hpp"
 
 namespace curvy::curvy_phase {
 namespace {
@@ -223,7 +224,7 @@ size_t add_gap_teeth(const GapTeethInput& in, Lines& paths, Lines* teeth_out) {
   // Covered: within d_max/2 of a path, and a tenth of a cell (lines exactly d_max apart,
   // as the zigzag's, leave a gap of d_max and take no teeth; a gap is measured on the
   // cells' centres, to 0.02 mm on a 0.2 mm grid).
-  const double half = 0.5 * in.d_max + 0.1 * g.cell, half2 = half * half, r = half + g.cell;
+  const double half = 0.5 * in.d_max + detail::kGapSlackCells * g.cell, half2 = half * half, r = half + g.cell;
   Box box;
   for (size_t c = 0; c < g.size(); ++c)
     if (cells[c]) {

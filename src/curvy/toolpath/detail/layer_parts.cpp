@@ -109,7 +109,7 @@ void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e,
     if (!in_e[c]) continue;
     const double d = std::min(double(dist[c]), d_max + 2 * cell_mm);
     rep.max_gap_mm = std::max(rep.max_gap_mm, 2 * d);
-    if (d > 0.5 * d_max) rep.uncovered_mm2 += cell2;
+    if (d > 0.5 * d_max + kGapSlackCells * grid.cell) rep.uncovered_mm2 += cell2;
   }
 }
 

@@ -20,9 +20,14 @@ std::vector<Vec2d> boundary_seeds(const geo::ExPolygons& E, double pitch);
 // gives the same polygons, as shrunk islands never meet.
 std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo::ExPolygons& inner);
 
+// A gap is wider than d_max when a cell's centre lies farther than d_max/2 plus this many
+// cells from every path (lines exactly d_max apart are not: measured on the centres, to a
+// tenth of a cell). The gap teeth close gaps to the same bound.
+inline constexpr double kGapSlackCells = 0.1;
+
 // Gaps under the object: twice the largest distance from a cell of `cells` (E^i_free) to
 // the layer's paths as printed (join_layer measures after the joining and the grazing
-// cut), capped at d_max + 2 cells; and the area farther than d_max/2 from them.
+// cut), capped at d_max + 2 cells; and the area farther than that bound from them.
 void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& cells, double e_area,
                   const std::vector<std::vector<Vec2d>>& lines,
                   double d_max, double cell_mm, CurvyLayerReport& rep);
