@@ -54,10 +54,10 @@ struct CurvyOptions {
   JoinMethod join = JoinMethod::Global;
   CurvyPlacement placement = CurvyPlacement::Stripes;
   bool gap_fill = true;
+  bool gap_teeth = true;     ///< add_gap_teeth on the joined paths (gap_teeth.hpp)
   /// Under the object, a second gap-filling pass over the layer's final lines wherever E^i
   /// is farther than d_max/2 from them (place_layer.cpp, cover_gaps): d_max a hard limit
-  /// there, for more material.
-  bool gap_teeth = true;     ///< add_gap_teeth on the joined paths (gap_teeth.hpp)
+  /// there, for more material and paths (gap_teeth does it without new paths).
   bool strict_d_max = false;
   /// No connector runs along a perimeter of the object layers this layer carries
   /// (ConnectInput::keep_clear): the perimeters then cross support at steep angles only.

@@ -270,7 +270,7 @@ Vec2d Candidates::back_along(size_t e, double mm) const {
 
 // V connectors: where a boundary candidate runs along a kept-clear perimeter (the rim of S
 // under an arch or a slope, on every layer down its column), the two ends are joined through
-// a point between their lines kV_BackMm back from the rim instead, so each half leaves the
+// a point between their lines kVBackMm back from the rim instead, so each half leaves the
 // perimeter at a steep angle (45° for lines 2 mm apart). Without them, lines beside such a
 // rim joined only in pairs at their far ends (the gazebo: 4.5x the zigzag's paths per layer).
 // The V replaces nothing: it is one more candidate, tested as the straight ones are.

@@ -38,16 +38,9 @@ void stamp_segment(const geo::RasterGrid& g, std::vector<float>& dist, Vec2d a, 
   }
 }
 
-// A box: only what lies near the cells to cover is stamped.
-struct Box {
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  bool meets(Vec2d a, Vec2d b) const {
-    return std::max(a.x, b.x) >= x0 && std::min(a.x, b.x) <= x1 && std::max(a.y, b.y) >= y0 && std::min(a.y, b.y) <= y1;
-  }
-};
-
+// Only what lies near the cells to cover (the window) is stamped.
 void stamp_polyline(const geo::RasterGrid& g, std::vector<float>& dist, const std::vector<Vec2d>& l, double r,
-                    const Box& box) {
+                    const detail::Window& box) {
   if (l.size() == 1 && box.meets(l[0], l[0])) stamp_segment(g, dist, l[0], l[0], r);
   for (size_t k = 0; k + 1 < l.size(); ++k)
     if (box.meets(l[k], l[k + 1])) stamp_segment(g, dist, l[k], l[k + 1], r);
@@ -104,8 +97,25 @@ struct Candidate {
   size_t path, k;
 };
 
+// The tooth from path point k out to `tip` and back to the point `base` mm along; false
+// when it leaves the domain (or grazes a perimeter, unless allowed).
 bool try_tooth(const GapTeethInput& in, std::vector<Vec2d>& path, size_t k, Vec2d tip, double base, bool allow_grazing,
-               std::vector<float>& dist, double r, Lines* teeth_out);
+               std::vector<float>& dist, double r, Lines* teeth_out) {
+  const long k2 = base_index(path, k, base);
+  if (k2 < 0) return false;
+  const Vec2d p = path[k], p2 = path[size_t(k2)];
+  if (!in_domain(in, p, tip) || !in_domain(in, p2, tip)) return false;
+  if (!allow_grazing && (grazes(in, p, tip) || grazes(in, tip, p2))) return false;
+  const size_t first = std::min(k, size_t(k2)), second = std::max(k, size_t(k2));
+  std::vector<Vec2d> out(path.begin(), path.begin() + long(first) + 1);
+  out.push_back(tip);
+  out.insert(out.end(), path.begin() + long(second), path.end());
+  path = std::move(out);
+  stamp_segment(*in.grid, dist, p, tip, r);
+  stamp_segment(*in.grid, dist, tip, p2, r);
+  if (teeth_out) teeth_out->push_back({p, tip, p2});
+  return true;
+}
 
 // A tooth from one of the path points nearest to `tip`; false when none fits.
 bool grow_tooth(const GapTeethInput& in, Lines& paths, Vec2d tip, std::vector<float>& dist, double r, Lines* teeth_out) {
@@ -156,28 +166,6 @@ bool grow_tooth(const GapTeethInput& in, Lines& paths, Vec2d tip, std::vector<fl
   return false;
 }
 
-// The tooth from path point k out to `tip` and back to the point `base` mm along; false
-// when it leaves the domain (or grazes a perimeter, unless allowed).
-bool try_tooth(const GapTeethInput& in, std::vector<Vec2d>& path, size_t k, Vec2d tip, double base, bool allow_grazing,
-               std::vector<float>& dist, double r, Lines* teeth_out) {
-  {
-    const long k2 = base_index(path, k, base);
-    if (k2 < 0) return false;
-    const Vec2d p = path[k], p2 = path[size_t(k2)];
-    if (!in_domain(in, p, tip) || !in_domain(in, p2, tip)) return false;
-    if (!allow_grazing && (grazes(in, p, tip) || grazes(in, tip, p2))) return false;
-    const size_t first = std::min(k, size_t(k2)), second = std::max(k, size_t(k2));
-    std::vector<Vec2d> out(path.begin(), path.begin() + long(first) + 1);
-    out.push_back(tip);
-    out.insert(out.end(), path.begin() + long(second), path.end());
-    path = std::move(out);
-    stamp_segment(*in.grid, dist, p, tip, r);
-    stamp_segment(*in.grid, dist, tip, p2, r);
-    if (teeth_out) teeth_out->push_back({p, tip, p2});
-    return true;
-  }
-}
-
 // The connected pieces (4-neighbour) of the cells left uncovered and not yet given up;
 // per piece, the cell nearest its centroid (a piece's own cell: a ring's centroid may
 // lie outside it).
@@ -225,13 +213,9 @@ size_t add_gap_teeth(const GapTeethInput& in, Lines& paths, Lines* teeth_out) {
   // as the zigzag's, leave a gap of d_max and take no teeth; a gap is measured on the
   // cells' centres, to 0.02 mm on a 0.2 mm grid).
   const double half = 0.5 * in.d_max + detail::kGapSlackCells * g.cell, half2 = half * half, r = half + g.cell;
-  Box box;
+  detail::Window box;
   for (size_t c = 0; c < g.size(); ++c)
-    if (cells[c]) {
-      const Vec2d q = g.center(c);
-      box.x0 = std::min(box.x0, q.x - r); box.y0 = std::min(box.y0, q.y - r);
-      box.x1 = std::max(box.x1, q.x + r); box.y1 = std::max(box.y1, q.y + r);
-    }
+    if (cells[c]) box.add(g.center(c), r);
   std::vector<float> dist(g.size(), std::numeric_limits<float>::infinity());  // squared
   for (const auto& l : paths) stamp_polyline(g, dist, l, r, box);
   if (in.fixed)

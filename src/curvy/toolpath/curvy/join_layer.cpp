@@ -60,7 +60,6 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
   pts = std::move(r);
 }
 
-// The joined paths of one layer as printed.
 // What bounds a gap under the object besides the joined paths: the one-line paths of the
 // parts too thin for a line, and the object's slice below (where nearer than any support,
 // it carries the layer above), as rings.
@@ -80,6 +79,7 @@ Lines gap_carriers(const LayerFields& p, const SupportLayer& L) {
   return out;
 }
 
+// The joined paths of one layer as printed.
 struct Joined {
   std::vector<geo::Path> paths;  // simplified; those from n_cut on are the uncut paths (below)
   size_t n_cut = 0;
@@ -242,15 +242,18 @@ std::shared_ptr<const LayerState> join_layer(const Setup& su, Placed& r, bool wa
   cin.grid = &p.g;
   cin.under_object = &p.in_e;
   cin.rim = &L.S;
-  const Lines carriers = gap_carriers(p, L);
+  // Gaps are measured and closed over E^i_free only: a layer without it needs neither.
+  const bool has_free = std::find(p.in_free.begin(), p.in_free.end(), uint8_t(1)) != p.in_free.end();
+  const Lines carriers = has_free ? gap_carriers(p, L) : Lines{};
   Joined j = join_and_cut(su, r, lines, cin, carriers, r.rep);
   // The widest gap, on the paths as printed (connectors, teeth and the cut included: what
   // `curvy analyze` measures on the G-code), over E^i_free, to the nearer of a support
   // path and the object's slice below. Here, off the serial stage.
-  if (!p.inner.empty()) {
+  if (!p.inner.empty()) r.rep.e_area_mm2 = p.e_area;
+  if (!p.inner.empty() && has_free) {
     Lines printed = to_lines(j.paths);
     printed.insert(printed.end(), carriers.begin(), carriers.end());
-    detail::measure_gaps(p.g, p.in_free, p.e_area, printed, su.d_max, opt.cell_mm, r.rep);
+    detail::measure_gaps(p.g, p.in_free, printed, su.d_max, opt.cell_mm, r.rep);
   }
   geo::Point pos{0, 0};
   std::vector<uint8_t> used(j.paths.size(), 0);

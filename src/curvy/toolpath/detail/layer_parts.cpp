@@ -51,7 +51,7 @@ std::vector<geo::ExPolygons> split_by_island(const geo::ExPolygons& S, const geo
 
 // Gaps under the object, measured on the layer's paths as printed (join_layer: after the
 // joining and the grazing cut), over the cells given (E^i_free).
-void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e, double e_area, const Lines& lines,
+void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& cells, const Lines& lines,
                   double d_max, double cell_mm, CurvyLayerReport& rep) {
   // Resampled at half a cell: stamp() marks the distance from points (every other one),
   // and the printed paths are simplified, with segments many cells long.
@@ -72,25 +72,17 @@ void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e,
   // radius, from the points that can reach them.
   const double near_r = 0.5 * d_max + 2 * cell_mm, full_r = d_max + 2 * cell_mm;
   auto dist = distance_to_lines(grid, as_printed, near_r);
-  double fx0 = 1e300, fy0 = 1e300, fx1 = -1e300, fy1 = -1e300;
-  for (size_t c = 0; c < dist.size(); ++c) {
-    if (!in_e[c] || double(dist[c]) < near_r) continue;
-    const Vec2d q = grid.center(c);
-    fx0 = std::min(fx0, q.x); fy0 = std::min(fy0, q.y); fx1 = std::max(fx1, q.x); fy1 = std::max(fy1, q.y);
-  }
-  if (fx0 <= fx1) {
-    fx0 -= full_r; fy0 -= full_r; fx1 += full_r; fy1 += full_r;
+  Window window;
+  for (size_t c = 0; c < dist.size(); ++c)
+    if (cells[c] && double(dist[c]) >= near_r) window.add(grid.center(c), full_r);
+  if (!window.empty()) {
     std::vector<Streamline> reach(1);
-    // Every segment whose box meets the window, whole (a long straight segment of a
-    // simplified path may pass through it with both ends outside).
-    auto meets = [&](Vec2d a, Vec2d b) {
-      return std::max(a.x, b.x) >= fx0 && std::min(a.x, b.x) <= fx1 && std::max(a.y, b.y) >= fy0 && std::min(a.y, b.y) <= fy1;
-    };
+    // Every segment whose box meets the window, whole.
     for (const auto& sl : as_printed) {
       const auto& l = sl.pts;
-      if (l.size() == 1 && meets(l[0], l[0])) reach.back().pts.push_back(l[0]);
+      if (l.size() == 1 && window.meets(l[0], l[0])) reach.back().pts.push_back(l[0]);
       for (size_t k = 0; k + 1 < l.size(); ++k) {
-        if (!meets(l[k], l[k + 1])) {
+        if (!window.meets(l[k], l[k + 1])) {
           if (!reach.back().pts.empty()) reach.emplace_back();
           continue;
         }
@@ -104,9 +96,8 @@ void measure_gaps(const geo::RasterGrid& grid, const std::vector<uint8_t>& in_e,
       if (double(dist[c]) >= near_r) dist[c] = far[c];
   }
   const double cell2 = grid.cell * grid.cell;
-  rep.e_area_mm2 = e_area;
   for (size_t c = 0; c < dist.size(); ++c) {
-    if (!in_e[c]) continue;
+    if (!cells[c]) continue;
     const double d = std::min(double(dist[c]), d_max + 2 * cell_mm);
     rep.max_gap_mm = std::max(rep.max_gap_mm, 2 * d);
     if (d > 0.5 * d_max + kGapSlackCells * grid.cell) rep.uncovered_mm2 += cell2;
