@@ -104,6 +104,11 @@ void add_fixed(StreamlineInput& in, Lines lines, uint8_t tag) {
   }
 }
 
+// The shortest gap-filling line of the stripes placement, in d_max (stripe_lines).
+// Measured at Q = 0 on the shared models against 1, 1.5 and no filling at all
+// (docs/benchmarks.md): 2.5 drops the stubs, keeps the long fills that join.
+constexpr double kMinFillDmax = 2.5;
+
 // The placer as a gap filler around lines it keeps (those tagged `tag`): no seeds beside
 // carried lines, no grid seeds, no healing.
 StreamlineOptions fixed_tag_options(const StreamlineOptions& base, uint8_t tag) {
@@ -139,6 +144,12 @@ std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const Phas
   // where the field turns a right angle at the rim of its plate.
   so.fill_gap_ratio = so.fill_gap_max_ratio = 1.2;
   so.fill_everywhere = false;
+  // And only lines of kMinFillDmax·d_max or longer. A shorter filling line is a piece with
+  // two ends inside S^i that no connector can join, carried down the whole column: a fin
+  // with a travel of its own on every layer (the gazebo: five such pieces under its roof,
+  // 13 paths per layer against the zigzag's 2). The gap it filled is closed by the gap
+  // teeth instead, which grow from a neighbour up to 1.5·d_max out (gap_teeth.hpp).
+  so.min_length_mm = so.min_fill_length_mm = std::max(so.min_length_mm, kMinFillDmax * su.d_max);
   std::vector<Streamline> sl = place_streamlines_seeded(p.B, sp, p.dom, std::move(in), so, &st);
   // What the layer below carries as lines: the new lines (the level sets it makes again
   // from the phase it carries; they are not elongated, so nothing of them is lost).
