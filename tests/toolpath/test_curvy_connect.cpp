@@ -9,6 +9,7 @@
 #include <string>
 
 #include "curvy/toolpath/curvy/chains.hpp"
+#include "curvy/toolpath/curvy/lone_stubs.hpp"
 #include "curvy_test_util.hpp"
 #include "test_support.hpp"
 
@@ -194,6 +195,25 @@ TEST(CurvyConnectPrimitives, StubsJoinThroughHeldBackConnectors) {
   EXPECT_EQ(connect_streamlines(stub, dom, opt, in).paths.size(), 2u);
 }
 
+// A closed line (a loop of the level set) is opened where it passes nearest to an end of
+// an open line, so the two print as one path; the loop is printed whole.
+TEST(CurvyConnectPrimitives, LoopOpensToJoinANearEnd) {
+  const auto dom = rect(0, 0, 30, 20);
+  // A square loop around (15, 10), 4 mm a side, and a line from the left edge that stops
+  // 1.5 mm short of its left side (an interior end).
+  const Polyline loop{{13, 8}, {17, 8}, {17, 12}, {13, 12}, {13, 8}};
+  const std::vector<Polyline> lines{{{0, 10}, {11.5, 10}}, loop};
+  const ConnectResult r = connect_streamlines(lines, dom, pipeline_connect_options(JoinMethod::Global));
+  check_connectors(lines, dom, r, "loop");
+  ASSERT_EQ(r.paths.size(), 1u) << "the line and the loop: one path";
+  ASSERT_EQ(r.connectors.size(), 1u);
+  EXPECT_NEAR(polyline_length(r.connectors[0]), 1.5, 1e-6) << "straight to the loop's nearest point (13, 10)";
+  EXPECT_NEAR(polyline_length(r.paths[0]), 11.5 + 1.5 + 16.0, 1e-6) << "the whole loop is printed";
+  // Farther than a straight connector reaches, the loop stays a path of its own.
+  const std::vector<Polyline> far{{{0, 10}, {9, 10}}, loop};
+  EXPECT_EQ(connect_streamlines(far, dom, pipeline_connect_options(JoinMethod::Global)).paths.size(), 2u);
+}
+
 // The chain assembly that the joining and the healing of tracks share: lines in the order
 // their ends are joined, each entered by the end its predecessor joined.
 TEST(CurvyConnectPrimitives, ChainsOfJoinedEnds) {
@@ -212,4 +232,42 @@ TEST(CurvyConnectPrimitives, ChainsOfJoinedEnds) {
   const auto c2 = detail::chains_of(3, mid);
   ASSERT_EQ(c2.size(), 1u);
   EXPECT_EQ(c2[0], (std::vector<size_t>{2, 0, 4})) << "line 1, line 0, line 2, each forward";
+}
+
+// Lone stubs (lone_stubs.hpp): top down, a support path shorter than a stub goes when it
+// carries neither the object (E^i) nor a path of the layer above, unless it is all its
+// island has.
+TEST(CurvyLoneStubs, DropOnlyWhatCarriesNothing) {
+  auto path = [](std::vector<Vec2d> pts) {
+    ExtrusionPath e;
+    e.role = ExtrusionRole::SupportMaterial;
+    for (const auto& p : pts) e.points.push_back(geo::to_point(p));
+    return e;
+  };
+  SupportResult sr;
+  sr.layers.resize(2);
+  sr.layers[1].E = rect(0, 0, 10, 10);  // the object rests on layer 1 over [0, 10]²
+  using Groups = std::vector<std::shared_ptr<const std::vector<PathGroup>>>;
+  Groups groups(2);
+  // Layer 1: a long line, a stub under the object, a stub far from it; and an island of
+  // one stub far from the object.
+  PathGroup top;
+  top.paths = {path({{0, 20}, {30, 20}}), path({{5, 5}, {7, 5}}), path({{20, 30}, {22, 30}})};
+  PathGroup lone_island;
+  lone_island.paths = {path({{50, 50}, {52, 50}})};
+  groups[1] = std::make_shared<const std::vector<PathGroup>>(std::vector<PathGroup>{top, lone_island});
+  // Layer 0: a long line; a stub under layer 1's kept stub, one under its dropped stub.
+  PathGroup below;
+  below.paths = {path({{0, 20}, {30, 20}}), path({{5, 5}, {7, 5}}), path({{20, 30}, {22, 30}})};
+  groups[0] = std::make_shared<const std::vector<PathGroup>>(std::vector<PathGroup>{below});
+  const std::vector<size_t> dropped = curvy_phase::drop_lone_stubs(sr, {3.0, 0.4}, groups);
+  ASSERT_EQ(dropped.size(), 2u);
+  EXPECT_EQ(dropped[1], 1u) << "only the stub that carries nothing";
+  EXPECT_EQ(dropped[0], 1u) << "the stub under the dropped one goes too; the one under the kept one stays";
+  ASSERT_EQ(groups[1]->size(), 2u) << "the lone island keeps its only path";
+  EXPECT_EQ((*groups[1])[0].paths.size(), 2u);
+  EXPECT_EQ((*groups[1])[1].paths.size(), 1u);
+  ASSERT_EQ(groups[0]->size(), 1u);
+  ASSERT_EQ((*groups[0])[0].paths.size(), 2u);
+  EXPECT_NEAR(geo::to_vec((*groups[0])[0].paths[1].points.front()).x, 5.0, 1e-6) << "the stub at x = 5 stays";
 }

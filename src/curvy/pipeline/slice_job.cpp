@@ -226,6 +226,7 @@ std::string slice_stats_json(const SliceJobResult& r) {
     c["carried"] = t.carried;
     c["gap_fill_lines"] = t.gap_fill_lines;
     c["gap_teeth"] = t.gap_teeth;
+    c["lone_stubs"] = t.lone_stubs;
     c["dropped_short"] = t.dropped_short;
     c["dropped_length_mm"] = t.dropped_length_mm;
     c["paths"] = t.paths;

@@ -13,6 +13,7 @@ add_library(curvy_toolpath STATIC
   curvy/stripes.cpp
   curvy/join_layer.cpp
   curvy/gap_teeth.cpp
+  curvy/lone_stubs.cpp
   curvy/incremental.cpp
   curvy/chains.cpp
   curvy/connect_candidates.cpp

@@ -14,12 +14,71 @@ bool segments_cross(const Vec2d& a, const Vec2d& b, const Vec2d& c, const Vec2d&
   return ((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps));
 }
 
-ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines, const geo::ExPolygons& domain,
+namespace {
+
+// A closed line (a loop of the level set, around a pair of the phase's zeros or an island)
+// has its two ends at one point that no connector may reach from elsewhere: it would print
+// as a path of its own. Each loop is opened instead where it passes nearest to an end of
+// an open line within `reach`, so that end can join it with a straight connector; the loop
+// is then printed whole from there, and the path goes on.
+std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vector<Vec2d>>& lines, double reach) {
+  auto closed = [](const std::vector<Vec2d>& l) { return l.size() >= 4 && norm(l.front() - l.back()) < 1e-9; };
+  if (std::none_of(lines.begin(), lines.end(), closed)) return lines;
+  // The ends of the open lines, bucketed at `reach`.
+  std::vector<Vec2d> ends;
+  for (const auto& l : lines)
+    if (!closed(l) && l.size() >= 2) { ends.push_back(l.front()); ends.push_back(l.back()); }
+  std::vector<std::vector<Vec2d>> out = lines;
+  if (ends.empty()) return out;
+  Vec2d lo = ends.front(), hi = ends.front();
+  for (const Vec2d& e : ends) { lo = {std::min(lo.x, e.x), std::min(lo.y, e.y)}; hi = {std::max(hi.x, e.x), std::max(hi.y, e.y)}; }
+  const int nx = int((hi.x - lo.x) / reach) + 1, ny = int((hi.y - lo.y) / reach) + 1;
+  std::vector<std::vector<uint32_t>> bucket(size_t(nx) * size_t(ny));
+  auto bx = [&](double x) { return std::clamp(int((x - lo.x) / reach), 0, nx - 1); };
+  auto by = [&](double y) { return std::clamp(int((y - lo.y) / reach), 0, ny - 1); };
+  for (size_t k = 0; k < ends.size(); ++k) bucket[size_t(by(ends[k].y)) * size_t(nx) + size_t(bx(ends[k].x))].push_back(uint32_t(k));
+  for (auto& l : out) {
+    if (!closed(l)) continue;
+    double best = reach;
+    size_t seg = 0;
+    Vec2d at{};
+    for (size_t k = 1; k < l.size(); ++k) {
+      const Vec2d a = l[k - 1], b = l[k];
+      if (std::max(a.x, b.x) < lo.x - reach || std::min(a.x, b.x) > hi.x + reach || std::max(a.y, b.y) < lo.y - reach ||
+          std::min(a.y, b.y) > hi.y + reach)
+        continue;
+      for (int y = by(std::min(a.y, b.y) - reach); y <= by(std::max(a.y, b.y) + reach); ++y)
+        for (int x = bx(std::min(a.x, b.x) - reach); x <= bx(std::max(a.x, b.x) + reach); ++x)
+          for (uint32_t id : bucket[size_t(y) * size_t(nx) + size_t(x)]) {
+            const Vec2d p = ends[id], ab = b - a;
+            const double l2 = dot(ab, ab);
+            const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+            const Vec2d q = a + ab * t;
+            const double d = norm(p - q);
+            if (d < best) { best = d; seg = k; at = q; }
+          }
+    }
+    if (seg == 0) continue;
+    // Rotate: start at `at` (on segment seg-1 -> seg), round the loop, back to `at`.
+    std::vector<Vec2d> r{at};
+    for (size_t k = seg; k < l.size(); ++k) r.push_back(l[k]);
+    for (size_t k = 1; k < seg; ++k) r.push_back(l[k]);
+    r.push_back(at);
+    r.erase(std::unique(r.begin(), r.end(), [](const Vec2d& u, const Vec2d& v) { return norm(u - v) < 1e-9; }), r.end());
+    if (r.size() >= 4) l = std::move(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines_in, const geo::ExPolygons& domain,
                                   const ConnectOptions& opt, const ConnectInput& in) {
   using namespace connect_detail;
   ConnectResult out;
-  const size_t n = lines.size();
+  const size_t n = lines_in.size();
   if (n == 0) return out;
+  const std::vector<std::vector<Vec2d>> lines = open_loops_near_ends(lines_in, opt.straight_max_mm);
   const Candidates c(lines, domain, opt, in);
   out.kept_clear = c.kept_clear;
   const std::vector<long> partner = select_joins(c, n, opt.method, opt);

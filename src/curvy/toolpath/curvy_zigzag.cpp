@@ -13,6 +13,7 @@
 #include "curvy/core/assert.hpp"
 #include "curvy/toolpath/curvy/incremental.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
+#include "curvy/toolpath/curvy/lone_stubs.hpp"
 #include "curvy/toolpath/curvy/stripes.hpp"
 #include "curvy/toolpath/density.hpp"
 
@@ -42,6 +43,7 @@ CurvyLayerReport CurvyReport::total() const {
     t.max_gap_mm = std::max(t.max_gap_mm, l.max_gap_mm);
     t.healed += l.healed;
     t.gap_teeth += l.gap_teeth;
+    t.lone_stubs += l.lone_stubs;
     for (int k = 0; k < kStopReasons; ++k) t.stops[k] += l.stops[k];
   }
   return t;
@@ -410,6 +412,11 @@ class CurvyRun {
   const std::vector<size_t> order_;  // the support layers, bottom up
   const std::vector<float> qv_;
   const Setup su_;
+
+ public:
+  const Setup& setup() const { return su_; }
+
+ private:
   const QualitySlabs qslabs_;
   std::vector<size_t> slab_of_;
   std::vector<uint8_t> want_debug_, touched_;
@@ -451,7 +458,16 @@ CurvySupport generate_curvy_support(const std::vector<LayerToolpaths>& layers, c
     const auto& ls = state->layers[i];
     CURVY_ASSERT(ls && ls->groups, "every support layer has a result after a completed run (made or cached)");
     result.groups[i] = ls->groups;
+  }
+  // Last, top down over the final paths: the stubs that carry nothing (lone_stubs.hpp).
+  std::vector<size_t> lone(n, 0);
+  if (opt.drop_lone_stubs)
+    lone = curvy_phase::drop_lone_stubs(support, {run.setup().copt.stub_mm, run.setup().w}, result.groups);
+  for (size_t i : order) {
+    const auto& ls = state->layers[i];
     result.report.layers.push_back(ls->rep);
+    result.report.layers.back().lone_stubs = lone[i];
+    result.report.layers.back().paths -= std::min(lone[i], ls->rep.paths);
     if (ls->debug && run.wants_debug(i)) result.debug.push_back(*ls->debug);
   }
   result.layers_placed = run.placed();

@@ -55,6 +55,7 @@ struct CurvyOptions {
   CurvyPlacement placement = CurvyPlacement::Stripes;
   bool gap_fill = true;
   bool gap_teeth = true;     ///< add_gap_teeth on the joined paths (gap_teeth.hpp)
+  bool drop_lone_stubs = true;  ///< drop the stubs that carry nothing (lone_stubs.hpp)
   /// Under the object, a second gap-filling pass over the layer's final lines wherever E^i
   /// is farther than d_max/2 from them (place_layer.cpp, cover_gaps): d_max a hard limit
   /// there, for more material and paths (gap_teeth does it without new paths).
@@ -100,6 +101,7 @@ struct CurvyLayerReport {
   double max_gap_mm = 0;
   size_t healed = 0;           ///< lines joined head-on into one (streamlines.cpp, heal_tracks)
   size_t gap_teeth = 0;        ///< teeth grown into gaps wider than d_max (gap_teeth.hpp)
+  size_t lone_stubs = 0;       ///< stubs that carried nothing, dropped (lone_stubs.hpp; not in `paths`)
   size_t stops[kStopReasons] = {};
 };
 

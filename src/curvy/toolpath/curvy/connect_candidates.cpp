@@ -309,6 +309,9 @@ void Candidates::drop_over_other_ends() {
           for (size_t e : eb[size_t(y) * size_t(nx) + size_t(x)]) {
             if (e == c.e1 || e == c.e2) continue;
             const Vec2d p = end_pt(e), ab = b - a;
+            // A loop's other end, where the loop was opened (open_loops_near_ends).
+            if ((e / 2 == c.e1 / 2 && norm(p - end_pt(c.e1)) < 1e-9) || (e / 2 == c.e2 / 2 && norm(p - end_pt(c.e2)) < 1e-9))
+              continue;
             const double l2 = dot(ab, ab);
             const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
             if (norm(p - (a + ab * t)) < kEndClearMm) return false;
