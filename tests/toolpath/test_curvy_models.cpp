@@ -352,13 +352,13 @@ TEST(CurvyConnectorRatio, ZeroJoinsMoreLinesWithMoreMaterial) {
             apart.curvy.total().connectors_straight + apart.curvy.total().connectors_boundary);
 }
 
-// Issue 17: the stripes placement (the default) prints its support as a zigzag does, in few
-// long paths, read back from the G-code as `curvy analyze` reads it: paths per support
-// layer within 2.5x the baseline zigzag's at the same d_max and Q = 0 (the streamlines
-// placement joined as it was, support.connector_ratio_outside = 0.5: 2-26x on the shared
-// models), and at most 3% of the support's length in paths shorter than 3 mm. (A guard,
-// not yet the issue's 1.5x and 2%.) At the issue's settings: the model at its own scale,
-// 0.2 mm layers, d_max 2, no interface.
+// The stripes placement (the default) prints its support as a zigzag does, in few long
+// paths, read back from the G-code as `curvy analyze` reads it: paths per support layer
+// within 1.5x the baseline zigzag's at the same d_max and Q = 0 (the streamlines placement
+// joined as it was, support.connector_ratio_outside = 0.5: 2-26x on the shared models), and
+// at most 2% of the support's length in paths shorter than 3 mm, on the models that meet
+// it today (docs/benchmarks.md has all of them). At the issue-17 settings: the model at its
+// own scale, 0.2 mm layers, d_max 2, no interface.
 class CurvyFragmentation : public ::testing::TestWithParam<curvy::test::ModelCase> {};
 
 TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
@@ -377,15 +377,17 @@ TEST_P(CurvyFragmentation, StripesJoinLikeAZigzag) {
   ASSERT_GT(zigzag.paths_per_layer, 0);
   RecordProperty("paths_per_layer_stripes", std::to_string(stripes.paths_per_layer));
   RecordProperty("paths_per_layer_zigzag", std::to_string(zigzag.paths_per_layer));
-  EXPECT_LE(stripes.paths_per_layer, 2.5 * zigzag.paths_per_layer)
+  EXPECT_LE(stripes.paths_per_layer, 1.5 * zigzag.paths_per_layer)
       << "stripes " << stripes.paths_per_layer << " paths per layer, zigzag " << zigzag.paths_per_layer;
-  EXPECT_LE(stripes.short_length_fraction, 0.03);
+  EXPECT_LE(stripes.short_length_fraction, 0.02);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
                          ::testing::Values(curvy::test::ModelCase{"castle.stl", 1, UpAxis::Z},
                                            curvy::test::ModelCase{"teapot.stl", 30, UpAxis::Z},
-                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z}),
+                                           curvy::test::ModelCase{"u_overhang.obj", 1, UpAxis::Z},
+                                           curvy::test::ModelCase{"spot.obj", 35, UpAxis::Y},
+                                           curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
                          curvy::test::model_case_name);
 
 // d_max a hard limit under the object (issue 17). Without the gap teeth a part of the

@@ -105,6 +105,62 @@ class Selection {
     }
   }
 
+  // Swaps that join one more pair of ends (one path fewer), after the greedy selection: the
+  // alternating paths of matching theory, under the rule that no cycle closes. From a free
+  // end u, along a candidate c1 to an end w:
+  // - w joined, by a connector m to x: m gives way to c1, and x takes a candidate c2 to a
+  //   free end y (where a fork or a hairpin leaves an odd number of ends between two free
+  //   ones along the rim, this shifts the zigzag's parity by one);
+  // - w free but on u's own path (c1 would close it into a loop): a connector m of that
+  //   path gives way, and one of its ends takes a candidate c2 to a free end y of another
+  //   path (two paths whose ends lie side by side become one).
+  // Each swap keeps every rule of ok(): one connector per end, no cycle, no crossing.
+  void augment() {
+    const size_t n_ends = used_.size();
+    std::vector<std::vector<size_t>> by_end(n_ends);
+    for (size_t ci = 0; ci < c_.n_main; ++ci) {
+      by_end[c_.cands[ci].e1].push_back(ci);
+      by_end[c_.cands[ci].e2].push_back(ci);
+    }
+    auto other = [&](size_t ci, size_t e) { return c_.cands[ci].e1 == e ? c_.cands[ci].e2 : c_.cands[ci].e1; };
+    // A candidate from x (an end m frees) to a free end y other than u and w, that makes the
+    // swap valid.
+    auto try_from = [&](size_t u, size_t w, size_t c1, size_t m, size_t x) {
+      for (size_t c2 : by_end[x]) {
+        const size_t y = other(c2, x);
+        if (c2 == m || c2 == c1 || partner[y] >= 0 || y == u || y == w) continue;
+        if (!swap_ok(m, c1, c2)) continue;
+        swap(m, c1, c2);
+        return true;
+      }
+      return false;
+    };
+    for (int round = 0; round < kAugmentRounds; ++round) {
+      bool swapped = false;
+      for (size_t u = 0; u < n_ends; ++u) {
+        if (partner[u] >= 0) continue;
+        for (size_t c1 : by_end[u]) {
+          const size_t w = other(c1, u);
+          bool done = false;
+          if (partner[w] >= 0) {
+            const size_t m = size_t(partner[w]);
+            done = try_from(u, w, c1, m, other(m, w));
+          } else if (dsu_.find(u / 2) == dsu_.find(w / 2)) {
+            // The connectors of u's path, walked from u.
+            for (size_t e = u ^ 1; partner[e] >= 0 && !done;) {
+              const size_t m = size_t(partner[e]);
+              const size_t f = other(m, e);
+              done = try_from(u, w, c1, m, e) || try_from(u, w, c1, m, f);
+              e = f ^ 1;
+            }
+          }
+          if (done) { swapped = true; break; }
+        }
+      }
+      if (!swapped) break;
+    }
+  }
+
   // The held-back connectors, shortest first, for paths still shorter than a stub.
   void stubs(const ConnectOptions& opt) {
     for (size_t ci = c_.n_main; ci < c_.cands.size(); ++ci) {
@@ -118,6 +174,72 @@ class Selection {
   std::vector<long> partner;
 
  private:
+  static constexpr int kAugmentRounds = 3;
+
+  // The taken connectors, as candidate indices (partner holds each twice).
+  std::vector<size_t> taken_list() const {
+    std::vector<size_t> t;
+    for (size_t e = 0; e < partner.size(); ++e)
+      if (partner[e] >= 0 && c_.cands[size_t(partner[e])].e1 == e) t.push_back(size_t(partner[e]));
+    return t;
+  }
+
+  static bool boxes_apart(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b) {
+    auto lo_hi = [](const std::vector<Vec2d>& v) {
+      Vec2d lo = v.front(), hi = v.front();
+      for (const Vec2d& p : v) { lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)}; hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)}; }
+      return std::pair<Vec2d, Vec2d>{lo, hi};
+    };
+    const auto [alo, ahi] = lo_hi(a);
+    const auto [blo, bhi] = lo_hi(b);
+    return ahi.x < blo.x || bhi.x < alo.x || ahi.y < blo.y || bhi.y < alo.y;
+  }
+
+  static bool polylines_cross(const std::vector<Vec2d>& a, const std::vector<Vec2d>& b) {
+    if (boxes_apart(a, b)) return false;
+    for (size_t i = 1; i < a.size(); ++i)
+      for (size_t j = 1; j < b.size(); ++j)
+        if (segments_cross(a[i - 1], a[i], b[j - 1], b[j])) return true;
+    return false;
+  }
+
+  // Whether taking c1 and c2 in place of m closes no cycle and crosses nothing.
+  bool swap_ok(size_t m, size_t c1, size_t c2) const {
+    const Candidate& k1 = c_.cands[c1];
+    const Candidate& k2 = c_.cands[c2];
+    const std::vector<size_t> taken = taken_list();
+    Dsu d(c_.line_len.size());
+    for (size_t t : taken)
+      if (t != m) d.unite(c_.cands[t].e1 / 2, c_.cands[t].e2 / 2);
+    if (!d.unite(k1.e1 / 2, k1.e2 / 2) || !d.unite(k2.e1 / 2, k2.e2 / 2)) return false;
+    if (polylines_cross(k1.pts, k2.pts)) return false;
+    for (size_t t : taken)
+      if (t != m && (polylines_cross(c_.cands[t].pts, k1.pts) || polylines_cross(c_.cands[t].pts, k2.pts))) return false;
+    return true;
+  }
+
+  void swap(size_t m, size_t c1, size_t c2) {
+    const Candidate& km = c_.cands[m];
+    partner[km.e1] = partner[km.e2] = -1;
+    used_[km.e1] = used_[km.e2] = 0;
+    for (size_t ci : {c1, c2}) {
+      const Candidate& k = c_.cands[ci];
+      partner[k.e1] = partner[k.e2] = long(ci);
+      used_[k.e1] = used_[k.e2] = 1;
+    }
+    // The union-find, the path lengths and the crossing index, rebuilt without m.
+    dsu_ = Dsu(c_.line_len.size());
+    comp_len_ = c_.line_len;
+    taken_ = SegIndex(c_.x0, c_.y0, c_.x1, c_.y1, c_.cell);
+    for (size_t t : taken_list()) {
+      const Candidate& k = c_.cands[t];
+      const double joined = comp_len_[dsu_.find(k.e1 / 2)] + comp_len_[dsu_.find(k.e2 / 2)] + k.length;
+      dsu_.unite(k.e1 / 2, k.e2 / 2);
+      comp_len_[dsu_.find(k.e1 / 2)] = joined;
+      for (size_t q = 1; q < k.pts.size(); ++q) taken_.add(k.pts[q - 1], k.pts[q]);
+    }
+  }
+
   std::vector<uint8_t> used_;
   Dsu dsu_;
   std::vector<double> comp_len_;  // per DSU root: the length of its path so far
@@ -130,6 +252,7 @@ std::vector<long> select_once(const Candidates& c, size_t n, JoinMethod method, 
     s.global();
   else
     s.walk();
+  s.augment();
   s.stubs(opt);
   return std::move(s.partner);
 }
