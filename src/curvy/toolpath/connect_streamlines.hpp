@@ -37,7 +37,12 @@ struct ConnectOptions {
   JoinMethod method = JoinMethod::Global;
   double straight_max_mm = 3.0;   ///< a straight connector is at most this long
   double boundary_max_mm = 6.0;   ///< a boundary-following connector is at most this long
-  double on_boundary_mm = 0.02;   ///< an end this close to the domain boundary lies on it
+  /// An end this close to the domain boundary lies on it. A quarter of a bead: the lines as
+  /// trimmed to the domain end up to 0.08 mm off its boundary (measured on the shared
+  /// models: most between 0.02 and 0.08 mm), and at 0.02 such ends took straight connectors
+  /// only, which the boundary's turns refuse (Q = 0, paths per layer: umbrella 10.1 -> 5.6,
+  /// mushroom 6.9 -> 5.8, bunny 7.3 -> 6.0; 0.2 mm gains almost nothing more).
+  double on_boundary_mm = 0.1;
   /// ConnectInput::keep_clear: a connector piece within keep_clear_radius_mm of one of its
   /// paths, for more than keep_clear_contact_mm and at less than keep_clear_min_angle_deg
   /// to it, is no candidate.
