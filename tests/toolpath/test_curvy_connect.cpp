@@ -138,6 +138,13 @@ TEST(CurvyConnectPrimitives, ConnectorsKeepClearOfCrossedPerimeters) {
   }
   EXPECT_EQ(top, 2u);
   EXPECT_EQ(vee, 1u);
+  // The same lines ending 0.05 mm outside the edge (within on_boundary_mm: on it, as the
+  // trim leaves ends): the V's halves start outside, and still make the V.
+  std::vector<Polyline> outside = crossing;
+  for (auto& l : outside) l.front().y = -0.05;
+  const ConnectResult out_clear = connect_streamlines(outside, dom, opt, in);
+  EXPECT_EQ(out_clear.paths.size(), 1u) << "a zigzag of all four lines, through a V at the bottom";
+  EXPECT_EQ(along_bottom(out_clear), 0u) << "and nothing runs along the perimeter";
   // A perimeter that runs along the edge where one line bends along it (meets it at a
   // shallow angle): the connector along it is refused too.
   // (Their other ends lie 10 mm apart on the top edge, too far to join: the bottom

@@ -229,7 +229,7 @@ void Candidates::add_straight_candidates() {
           if (len > r || len < 1e-6) continue;
           if (crosses_a_line(p, q)) continue;
           bool touches = false;
-          if (crosses_a_ring(p, q, touches)) continue;
+          if (crosses_a_ring(on_[e].ring >= 0 ? off_rim(p, q) : p, on_[f].ring >= 0 ? off_rim(q, p) : q, touches)) continue;
           const Vec2d mid = (p + q) * 0.5;
           if ((touches || !end_inside[e] || !end_inside[f]) && !geo::contains(domain_, geo::to_point(mid))) continue;
           cands.push_back({len, e, f, {p, q}, false});
@@ -252,6 +252,13 @@ bool Candidates::crosses_a_ring(const Vec2d& p, const Vec2d& q, bool& touches) c
     return false;
   });
   return hit;
+}
+
+// The point on p -> q a little more than on_boundary_mm from p (p itself if the segment is
+// too short): where a connector from an end on the boundary is surely inside.
+Vec2d Candidates::off_rim(const Vec2d& p, const Vec2d& q) const {
+  const double len = norm(q - p), d = 1.5 * opt_.on_boundary_mm;
+  return len > 2 * d ? p + (q - p) * (d / len) : p;
 }
 
 // The point `mm` along line e/2 from its end e (its other end if the line is shorter).
@@ -280,16 +287,20 @@ void Candidates::add_v_candidates() {
   const size_t n = cands.size();
   for (size_t k = 0; k < n; ++k) {
     const Candidate& c = cands[k];
-    if (!c.boundary || !runs_along_keep_clear(c)) continue;
+    if (!c.boundary || !runs_along_keep_clear(c, opt_.keep_clear_contact_mm)) continue;
     const Vec2d a = end_pt(c.e1), b = end_pt(c.e2);
     const Vec2d apex = (back_along(c.e1, kVBackMm) + back_along(c.e2, kVBackMm)) * 0.5;
     if (norm(apex - a) < 1e-6 || norm(apex - b) < 1e-6) continue;
     bool touches = false;
-    if (crosses_a_line(a, apex) || crosses_a_line(apex, b) || crosses_a_ring(a, apex, touches) ||
-        crosses_a_ring(apex, b, touches) || !geo::contains(domain_, geo::to_point(apex)))
+    // The ends lie on the boundary, within on_boundary_mm either side of it: the ring test
+    // starts a little way in, or every V from an end just outside would cross it.
+    if (crosses_a_line(a, apex) || crosses_a_line(apex, b) || crosses_a_ring(off_rim(a, apex), apex, touches) ||
+        crosses_a_ring(apex, off_rim(b, apex), touches) || !geo::contains(domain_, geo::to_point(apex)))
       continue;
     Candidate v{norm(apex - a) + norm(b - apex), c.e1, c.e2, {a, apex, b}, false};
-    if (v.length > opt_.straight_max_mm * 2 || runs_along_keep_clear(v)) continue;
+    // A V meets the perimeter it keeps clear of steeply or not at all: no contact at under
+    // keep_clear_min_angle_deg, however short (the perimeter crossings stay steep).
+    if (v.length > opt_.straight_max_mm * 2 || runs_along_keep_clear(v, 0.0)) continue;
     cands.push_back(std::move(v));
   }
 }
@@ -323,7 +334,7 @@ void Candidates::drop_over_other_ends() {
 }
 
 // Whether a connector runs along a carried perimeter (ConnectInput::keep_clear).
-bool Candidates::runs_along_keep_clear(const Candidate& c) const {
+bool Candidates::runs_along_keep_clear(const Candidate& c, double contact_mm) const {
   if (!in_.keep_clear || in_.keep_clear->empty()) return false;
   const auto& ks = in_.keep_clear->segments;
   const geo::SegmentGrid& grid = in_.keep_clear->grid;
@@ -337,7 +348,7 @@ bool Candidates::runs_along_keep_clear(const Candidate& c) const {
       const auto& s = ks[id];
       if (geo::acute_angle_deg(b - a, s.b - s.a) >= opt_.keep_clear_min_angle_deg) return false;
       const auto iv = geo::capsule_interval(a, b, s.a, s.b, r);
-      return hit = iv && (iv->t1 - iv->t0) * len > opt_.keep_clear_contact_mm;
+      return hit = iv && (iv->t1 - iv->t0) * len > contact_mm;
     });
     if (hit) return true;
   }
@@ -348,7 +359,7 @@ bool Candidates::runs_along_keep_clear(const Candidate& c) const {
 void Candidates::drop_along_keep_clear() {
   if (!in_.keep_clear || in_.keep_clear->empty()) return;
   const size_t before = cands.size();
-  cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return runs_along_keep_clear(c); }),
+  cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return runs_along_keep_clear(c, opt_.keep_clear_contact_mm); }),
               cands.end());
   kept_clear = before - cands.size();
 }

@@ -84,10 +84,11 @@ class Candidates {
   void add_v_candidates();
   void drop_over_other_ends();
   void drop_along_keep_clear();
-  bool runs_along_keep_clear(const Candidate& c) const;
+  bool runs_along_keep_clear(const Candidate& c, double contact_mm) const;
   bool crosses_a_line(const Vec2d& p, const Vec2d& q) const;
   bool crosses_a_ring(const Vec2d& p, const Vec2d& q, bool& touches) const;
   Vec2d back_along(size_t e, double mm) const;
+  Vec2d off_rim(const Vec2d& p, const Vec2d& q) const;
   void hold_back_costly();
   bool too_near_rim(const Vec2d& p) const;
   bool near_object(const Candidate& c) const;
