@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "curvy/geometry/bucket_grid.hpp"
+
 namespace curvy {
 
 namespace {
@@ -24,49 +26,40 @@ void add_segments(const geo::ExPolygons& es, std::vector<Seg>& out) {
   }
 }
 
-// Buckets of segments for "nearest segment within r" queries.
+// Segments for "nearest segment within r" queries: a geo::BucketGrid of r cells listing each
+// segment in every cell of its box.
 class SegBuckets {
  public:
-  SegBuckets(const std::vector<Seg>& segs, const geo::RasterGrid& g, double r) : segs_(segs), r_(r) {
-    x0_ = g.x0; y0_ = g.y0;
-    nx_ = std::max(1, int(std::ceil(g.nx * g.cell / r)) + 1);
-    ny_ = std::max(1, int(std::ceil(g.ny * g.cell / r)) + 1);
-    b_.resize(size_t(nx_) * size_t(ny_));
+  SegBuckets(const std::vector<Seg>& segs, const geo::RasterGrid& g, double r)
+      : segs_(segs), r_(r),
+        b_({g.x0, g.y0}, r, int(std::ceil(g.nx * g.cell / r)) + 1, int(std::ceil(g.ny * g.cell / r)) + 1) {
     for (uint32_t s = 0; s < segs.size(); ++s) {
       const auto& sg = segs[s];
-      int x0 = bx(std::min(sg.a.x, sg.b.x)), x1 = bx(std::max(sg.a.x, sg.b.x));
-      int y0 = by(std::min(sg.a.y, sg.b.y)), y1 = by(std::max(sg.a.y, sg.b.y));
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) b_[size_t(y) * size_t(nx_) + size_t(x)].push_back(s);
+      b_.add(s, {std::min(sg.a.x, sg.b.x), std::min(sg.a.y, sg.b.y)}, {std::max(sg.a.x, sg.b.x), std::max(sg.a.y, sg.b.y)});
     }
   }
   // Nearest segment to p within r: its index (or -1) and distance.
   int nearest(const Vec2d& p, double& dist) const {
     int best = -1;
     double bd = r_ * r_;
-    const int cx = bx(p.x), cy = by(p.y);
-    for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y)
-      for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x)
-        for (uint32_t s : b_[size_t(y) * size_t(nx_) + size_t(x)]) {
-          const Seg& sg = segs_[s];
-          const Vec2d ab = sg.b - sg.a;
-          const double l2 = dot(ab, ab);
-          const double t = l2 > 0 ? std::clamp(dot(p - sg.a, ab) / l2, 0.0, 1.0) : 0.0;
-          const Vec2d q = sg.a + ab * t;
-          const double d2 = dot(p - q, p - q);
-          if (d2 < bd) { bd = d2; best = int(s); }
-        }
+    const int cx = b_.cx(p.x), cy = b_.cy(p.y);
+    b_.visit_cells(cx - 1, cx + 1, cy - 1, cy + 1, [&](uint32_t s) {
+      const Seg& sg = segs_[s];
+      const Vec2d ab = sg.b - sg.a;
+      const double l2 = dot(ab, ab);
+      const double t = l2 > 0 ? std::clamp(dot(p - sg.a, ab) / l2, 0.0, 1.0) : 0.0;
+      const Vec2d q = sg.a + ab * t;
+      const double d2 = dot(p - q, p - q);
+      if (d2 < bd) { bd = d2; best = int(s); }
+    });
     dist = std::sqrt(bd);
     return best;
   }
 
  private:
-  int bx(double x) const { return std::clamp(int((x - x0_) / r_), 0, nx_ - 1); }
-  int by(double y) const { return std::clamp(int((y - y0_) / r_), 0, ny_ - 1); }
   const std::vector<Seg>& segs_;
-  double r_, x0_ = 0, y0_ = 0;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<uint32_t>> b_;
+  double r_;
+  geo::BucketGrid<> b_;
 };
 
 // Width of the band of ∂S^i normals in C^i (mm).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "curvy/geometry/bucket_grid.hpp"
 #include "curvy/toolpath/curvy/chains.hpp"
 #include "curvy/toolpath/curvy/connect_parts.hpp"
 
@@ -32,11 +33,8 @@ std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vect
   if (ends.empty()) return out;
   Vec2d lo = ends.front(), hi = ends.front();
   for (const Vec2d& e : ends) { lo = {std::min(lo.x, e.x), std::min(lo.y, e.y)}; hi = {std::max(hi.x, e.x), std::max(hi.y, e.y)}; }
-  const int nx = int((hi.x - lo.x) / reach) + 1, ny = int((hi.y - lo.y) / reach) + 1;
-  std::vector<std::vector<uint32_t>> bucket(size_t(nx) * size_t(ny));
-  auto bx = [&](double x) { return std::clamp(int((x - lo.x) / reach), 0, nx - 1); };
-  auto by = [&](double y) { return std::clamp(int((y - lo.y) / reach), 0, ny - 1); };
-  for (size_t k = 0; k < ends.size(); ++k) bucket[size_t(by(ends[k].y)) * size_t(nx) + size_t(bx(ends[k].x))].push_back(uint32_t(k));
+  geo::BucketGrid<> bucket(lo, hi, reach);
+  for (size_t k = 0; k < ends.size(); ++k) bucket.add(uint32_t(k), ends[k]);
   for (auto& l : out) {
     if (!closed(l)) continue;
     double best = reach;
@@ -47,16 +45,15 @@ std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vect
       if (std::max(a.x, b.x) < lo.x - reach || std::min(a.x, b.x) > hi.x + reach || std::max(a.y, b.y) < lo.y - reach ||
           std::min(a.y, b.y) > hi.y + reach)
         continue;
-      for (int y = by(std::min(a.y, b.y) - reach); y <= by(std::max(a.y, b.y) + reach); ++y)
-        for (int x = bx(std::min(a.x, b.x) - reach); x <= bx(std::max(a.x, b.x) + reach); ++x)
-          for (uint32_t id : bucket[size_t(y) * size_t(nx) + size_t(x)]) {
-            const Vec2d p = ends[id], ab = b - a;
-            const double l2 = dot(ab, ab);
-            const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-            const Vec2d q = a + ab * t;
-            const double d = norm(p - q);
-            if (d < best) { best = d; seg = k; at = q; }
-          }
+      bucket.visit({std::min(a.x, b.x) - reach, std::min(a.y, b.y) - reach},
+                   {std::max(a.x, b.x) + reach, std::max(a.y, b.y) + reach}, [&](uint32_t id) {
+                     const Vec2d p = ends[id], ab = b - a;
+                     const double l2 = dot(ab, ab);
+                     const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+                     const Vec2d q = a + ab * t;
+                     const double d = norm(p - q);
+                     if (d < best) { best = d; seg = k; at = q; }
+                   });
     }
     if (seg == 0) continue;
     // Rotate: start at `at` (on segment seg-1 -> seg), round the loop, back to `at`.

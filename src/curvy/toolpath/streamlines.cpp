@@ -6,6 +6,7 @@
 #include <limits>
 #include <queue>
 
+#include "curvy/geometry/bucket_grid.hpp"
 #include "curvy/toolpath/curvy/chains.hpp"
 
 namespace curvy {
@@ -19,40 +20,29 @@ double SpacingField::d_sep(const Vec2d& p) const {
 
 namespace {
 
-// Uniform buckets of streamline points for the distance tests (Jobard & Lefer's grid).
+// Uniform buckets of streamline points for the distance tests (Jobard & Lefer's grid),
+// the points kept in the buckets (a geo::BucketGrid of entries: the tracing's hot loop).
 class PointIndex {
  public:
-  PointIndex(const geo::RasterGrid& g, double cell) : cs_(cell) {
-    x0_ = g.x0; y0_ = g.y0;
-    nx_ = std::max(1, int(std::ceil(g.nx * g.cell / cell)) + 1);
-    ny_ = std::max(1, int(std::ceil(g.ny * g.cell / cell)) + 1);
-    b_.resize(size_t(nx_) * size_t(ny_));
-  }
-  void add(const Vec2d& p, int line, Vec2d tangent = {}) { b_[bucket(p)].push_back({p, line, tangent}); }
+  PointIndex(const geo::RasterGrid& g, double cell)
+      : rcell_(cell), b_({g.x0, g.y0}, cell, int(std::ceil(g.nx * g.cell / cell)) + 1, int(std::ceil(g.ny * g.cell / cell)) + 1) {}
+  void add(const Vec2d& p, int line, Vec2d tangent = {}) { b_.add({p, line, tangent}, p); }
   // The tangent at the nearest point within r (false if none).
   bool nearest_tangent(const Vec2d& p, double r, Vec2d& t) const {
     double best = r * r;
     bool found = false;
-    const int rr = int(std::ceil(r / cs_));
-    const int cx = bx(p.x), cy = by(p.y);
-    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
-      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
-        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)]) {
-          const double d2 = dot(e.p - p, e.p - p);
-          if (d2 < best && dot(e.t, e.t) > 0) { best = d2; t = e.t; found = true; }
-        }
+    visit_ring(p, r, [&](const Entry& e) {
+      const double d2 = dot(e.p - p, e.p - p);
+      if (d2 < best && dot(e.t, e.t) > 0) { best = d2; t = e.t; found = true; }
+    });
     return found;
   }
   // Whether a point of a line other than `a` and `b` lies within r of p.
   bool any_within_except(const Vec2d& p, double r, int a, int b) const {
     const double r2 = r * r;
-    const int rr = int(std::ceil(r / cs_));
-    const int cx = bx(p.x), cy = by(p.y);
-    for (int y = std::max(0, cy - rr); y <= std::min(ny_ - 1, cy + rr); ++y)
-      for (int x = std::max(0, cx - rr); x <= std::min(nx_ - 1, cx + rr); ++x)
-        for (const auto& e : b_[size_t(y) * size_t(nx_) + size_t(x)])
-          if (e.line != a && e.line != b && dot(e.p - p, e.p - p) < r2) return true;
-    return false;
+    bool hit = false;
+    visit_ring(p, r, [&](const Entry& e) { return hit = e.line != a && e.line != b && dot(e.p - p, e.p - p) < r2; });
+    return hit;
   }
   // Whether a point of a line other than `exclude` lies within r of p.
   bool any_within(const Vec2d& p, double r, int exclude) const { return any_within_except(p, r, exclude, exclude); }
@@ -63,12 +53,15 @@ class PointIndex {
     int line;
     Vec2d t;  // unit tangent of the line there
   };
-  int bx(double x) const { return std::clamp(int((x - x0_) / cs_), 0, nx_ - 1); }
-  int by(double y) const { return std::clamp(int((y - y0_) / cs_), 0, ny_ - 1); }
-  size_t bucket(const Vec2d& p) const { return size_t(by(p.y)) * size_t(nx_) + size_t(bx(p.x)); }
-  double cs_, x0_ = 0, y0_ = 0;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<Entry>> b_;
+  // The cells within ceil(r / cell) of p's.
+  template <class F>
+  void visit_ring(const Vec2d& p, double r, F&& f) const {
+    const int rr = int(std::ceil(r / rcell_));
+    const int cx = b_.cx(p.x), cy = b_.cy(p.y);
+    b_.visit_cells(cx - rr, cx + rr, cy - rr, cy + rr, std::forward<F>(f));
+  }
+  double rcell_;
+  geo::BucketGrid<Entry> b_;
 };
 
 // Lowers d2 (squared mm, per cell) to the squared distance to the points of `pts`
@@ -377,34 +370,26 @@ class Placer {
     std::vector<Join> joins;
     // Ends in buckets of d_max.
     const double cs = opt_.d_max_mm;
-    std::vector<std::vector<size_t>> bk(size_t(std::max(1, int(g_.nx * g_.cell / cs) + 2)) *
-                                        size_t(std::max(1, int(g_.ny * g_.cell / cs) + 2)));
-    const int bnx = std::max(1, int(g_.nx * g_.cell / cs) + 2), bny = std::max(1, int(g_.ny * g_.cell / cs) + 2);
-    auto bx = [&](double x) { return std::clamp(int((x - g_.x0) / cs), 0, bnx - 1); };
-    auto by = [&](double y) { return std::clamp(int((y - g_.y0) / cs), 0, bny - 1); };
-    for (size_t e = 0; e < 2 * n; ++e) {
-      if (lines_[e / 2].pts.size() < 2) continue;
-      const Vec2d p = end_pt(e);
-      bk[size_t(by(p.y)) * size_t(bnx) + size_t(bx(p.x))].push_back(e);
-    }
+    geo::BucketGrid<> bk({g_.x0, g_.y0}, cs, int(g_.nx * g_.cell / cs) + 2, int(g_.ny * g_.cell / cs) + 2);
+    for (size_t e = 0; e < 2 * n; ++e)
+      if (lines_[e / 2].pts.size() >= 2) bk.add(uint32_t(e), end_pt(e));
     for (size_t e = 0; e < 2 * n; ++e) {
       if (lines_[e / 2].pts.size() < 2) continue;
       const StopReason why = e % 2 ? lines_[e / 2].stop_back : lines_[e / 2].stop_front;
       if (why != StopReason::TooClose) continue;
       const Vec2d p = end_pt(e), oe = out_dir(e);
       const double r = sp_.d_sep(p);
-      for (int y = by(p.y - r); y <= by(p.y + r); ++y)
-        for (int x = bx(p.x - r); x <= bx(p.x + r); ++x)
-          for (size_t f : bk[size_t(y) * size_t(bnx) + size_t(x)]) {
-            if (f / 2 == e / 2 || f < e) continue;
-            const Vec2d q = end_pt(f);
-            const Vec2d gap = q - p;
-            const double d = norm(gap);
-            if (d > r || d < 1e-6) continue;
-            const Vec2d u = gap * (1 / d), of = out_dir(f);
-            if (dot(oe, u) < cos_tol || dot(of, u * -1.0) < cos_tol) continue;
-            joins.push_back({d, e, f});
-          }
+      bk.visit({p.x - r, p.y - r}, {p.x + r, p.y + r}, [&](uint32_t id) {
+        const size_t f = id;
+        if (f / 2 == e / 2 || f < e) return;
+        const Vec2d q = end_pt(f);
+        const Vec2d gap = q - p;
+        const double d = norm(gap);
+        if (d > r || d < 1e-6) return;
+        const Vec2d u = gap * (1 / d), of = out_dir(f);
+        if (dot(oe, u) < cos_tol || dot(of, u * -1.0) < cos_tol) return;
+        joins.push_back({d, e, f});
+      });
     }
     if (joins.empty()) return;
     std::sort(joins.begin(), joins.end(), [](const Join& a, const Join& b) { return a.d < b.d; });

@@ -11,33 +11,19 @@
 
 namespace curvy::connect_detail {
 
-SegIndex::SegIndex(double x0, double y0, double x1, double y1, double cell) : x0_(x0), y0_(y0), cs_(cell) {
-  nx_ = std::max(1, int((x1 - x0) / cell) + 1);
-  ny_ = std::max(1, int((y1 - y0) / cell) + 1);
-  b_.resize(size_t(nx_) * size_t(ny_));
-}
-
 void SegIndex::add(const Vec2d& a, const Vec2d& b) {
   const uint32_t id = uint32_t(segs_.size());
   segs_.push_back({a, b});
-  const int x0 = bx(std::min(a.x, b.x)), x1 = bx(std::max(a.x, b.x));
-  const int y0 = by(std::min(a.y, b.y)), y1 = by(std::max(a.y, b.y));
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) b_[size_t(y) * size_t(nx_) + size_t(x)].push_back(id);
+  grid_.add(id, {std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)});
 }
 
 bool SegIndex::crosses(const Vec2d& a, const Vec2d& b) const {
-  const int x0 = bx(std::min(a.x, b.x)), x1 = bx(std::max(a.x, b.x));
-  const int y0 = by(std::min(a.y, b.y)), y1 = by(std::max(a.y, b.y));
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x)
-      for (uint32_t s : b_[size_t(y) * size_t(nx_) + size_t(x)])
-        if (segments_cross(a, b, segs_[s].a, segs_[s].b)) return true;
-  return false;
+  bool hit = false;
+  grid_.visit({std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}, [&](uint32_t s) {
+    return hit = segments_cross(a, b, segs_[s].a, segs_[s].b);
+  });
+  return hit;
 }
-
-int SegIndex::bx(double x) const { return std::clamp(int((x - x0_) / cs_), 0, nx_ - 1); }
-int SegIndex::by(double y) const { return std::clamp(int((y - y0_) / cs_), 0, ny_ - 1); }
 
 namespace {
 
@@ -205,35 +191,27 @@ void Candidates::add_boundary_candidates() {
 // that crosses none of its edges lies in it.
 void Candidates::add_straight_candidates() {
   const double r = opt_.straight_max_mm;
-  const int nx = std::max(1, int((x1 - x0) / r) + 1), ny = std::max(1, int((y1 - y0) / r) + 1);
-  std::vector<std::vector<size_t>> buckets(size_t(nx) * size_t(ny));
-  auto bk = [&](const Vec2d& p) {
-    return std::pair<int, int>{std::clamp(int((p.x - x0) / r), 0, nx - 1), std::clamp(int((p.y - y0) / r), 0, ny - 1)};
-  };
-  for (size_t e = 0; e < 2 * n_; ++e) {
-    auto [bx, by] = bk(end_pt(e));
-    buckets[size_t(by) * size_t(nx) + size_t(bx)].push_back(e);
-  }
+  geo::BucketGrid<> buckets({x0, y0}, {x1, y1}, r);
+  for (size_t e = 0; e < 2 * n_; ++e) buckets.add(uint32_t(e), end_pt(e));
   std::vector<uint8_t> end_inside(2 * n_);
   for (size_t e = 0; e < 2 * n_; ++e) end_inside[e] = geo::contains(domain_, geo::to_point(end_pt(e)));
   for (size_t e = 0; e < 2 * n_; ++e) {
     const Vec2d p = end_pt(e);
-    auto [bx, by] = bk(p);
-    for (int y = std::max(0, by - 1); y <= std::min(ny - 1, by + 1); ++y)
-      for (int x = std::max(0, bx - 1); x <= std::min(nx - 1, bx + 1); ++x)
-        for (size_t f : buckets[size_t(y) * size_t(nx) + size_t(x)]) {
-          if (f <= e || f / 2 == e / 2) continue;
-          if (on_[e].ring >= 0 && on_[f].ring >= 0) continue;  // both on the boundary: follow it
-          const Vec2d q = end_pt(f);
-          const double len = norm(q - p);
-          if (len > r || len < 1e-6) continue;
-          if (crosses_a_line(p, q)) continue;
-          bool touches = false;
-          if (crosses_a_ring(on_[e].ring >= 0 ? off_rim(p, q) : p, on_[f].ring >= 0 ? off_rim(q, p) : q, touches)) continue;
-          const Vec2d mid = (p + q) * 0.5;
-          if ((touches || !end_inside[e] || !end_inside[f]) && !geo::contains(domain_, geo::to_point(mid))) continue;
-          cands.push_back({len, e, f, {p, q}, false});
-        }
+    const int bx = buckets.cx(p.x), by = buckets.cy(p.y);
+    buckets.visit_cells(bx - 1, bx + 1, by - 1, by + 1, [&](uint32_t id) {
+      const size_t f = id;
+      if (f <= e || f / 2 == e / 2) return;
+      if (on_[e].ring >= 0 && on_[f].ring >= 0) return;  // both on the boundary: follow it
+      const Vec2d q = end_pt(f);
+      const double len = norm(q - p);
+      if (len > r || len < 1e-6) return;
+      if (crosses_a_line(p, q)) return;
+      bool touches = false;
+      if (crosses_a_ring(on_[e].ring >= 0 ? off_rim(p, q) : p, on_[f].ring >= 0 ? off_rim(q, p) : q, touches)) return;
+      const Vec2d mid = (p + q) * 0.5;
+      if ((touches || !end_inside[e] || !end_inside[f]) && !geo::contains(domain_, geo::to_point(mid))) return;
+      cands.push_back({len, e, f, {p, q}, false});
+    });
   }
 }
 
@@ -306,29 +284,27 @@ void Candidates::add_v_candidates() {
 }
 
 void Candidates::drop_over_other_ends() {
-  const double ec = 1.0;
-  const int nx = std::max(1, int((x1 - x0) / ec) + 1), ny = std::max(1, int((y1 - y0) / ec) + 1);
-  std::vector<std::vector<size_t>> eb(size_t(nx) * size_t(ny));
-  auto cx = [&](double x) { return std::clamp(int((x - x0) / ec), 0, nx - 1); };
-  auto cy = [&](double y) { return std::clamp(int((y - y0) / ec), 0, ny - 1); };
-  for (size_t e = 0; e < 2 * n_; ++e) eb[size_t(cy(end_pt(e).y)) * size_t(nx) + size_t(cx(end_pt(e).x))].push_back(e);
+  geo::BucketGrid<> eb({x0, y0}, {x1, y1}, 1.0);
+  for (size_t e = 0; e < 2 * n_; ++e) eb.add(uint32_t(e), end_pt(e));
   auto clear = [&](const Candidate& c) {
-    for (size_t k = 1; k < c.pts.size(); ++k) {
+    bool over = false;
+    for (size_t k = 1; k < c.pts.size() && !over; ++k) {
       const Vec2d a = c.pts[k - 1], b = c.pts[k];
-      for (int y = cy(std::min(a.y, b.y) - kEndClearMm); y <= cy(std::max(a.y, b.y) + kEndClearMm); ++y)
-        for (int x = cx(std::min(a.x, b.x) - kEndClearMm); x <= cx(std::max(a.x, b.x) + kEndClearMm); ++x)
-          for (size_t e : eb[size_t(y) * size_t(nx) + size_t(x)]) {
-            if (e == c.e1 || e == c.e2) continue;
-            const Vec2d p = end_pt(e), ab = b - a;
-            // A loop's other end, where the loop was opened (open_loops_near_ends).
-            if ((e / 2 == c.e1 / 2 && norm(p - end_pt(c.e1)) < 1e-9) || (e / 2 == c.e2 / 2 && norm(p - end_pt(c.e2)) < 1e-9))
-              continue;
-            const double l2 = dot(ab, ab);
-            const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-            if (norm(p - (a + ab * t)) < kEndClearMm) return false;
-          }
+      const Vec2d lo{std::min(a.x, b.x) - kEndClearMm, std::min(a.y, b.y) - kEndClearMm};
+      const Vec2d hi{std::max(a.x, b.x) + kEndClearMm, std::max(a.y, b.y) + kEndClearMm};
+      eb.visit(lo, hi, [&](uint32_t id) {
+        const size_t e = id;
+        if (e == c.e1 || e == c.e2) return false;
+        const Vec2d p = end_pt(e), ab = b - a;
+        // A loop's other end, where the loop was opened (open_loops_near_ends).
+        if ((e / 2 == c.e1 / 2 && norm(p - end_pt(c.e1)) < 1e-9) || (e / 2 == c.e2 / 2 && norm(p - end_pt(c.e2)) < 1e-9))
+          return false;
+        const double l2 = dot(ab, ab);
+        const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+        return over = norm(p - (a + ab * t)) < kEndClearMm;
+      });
     }
-    return true;
+    return !over;
   };
   cands.erase(std::remove_if(cands.begin(), cands.end(), [&](const Candidate& c) { return !clear(c); }), cands.end());
 }

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "curvy/geometry/bucket_grid.hpp"
 #include "curvy/geometry/segment_grid.hpp"
 #include "curvy/toolpath/connect_streamlines.hpp"
 
@@ -21,28 +22,22 @@ struct Seg {
   Vec2d a, b;
 };
 
-// Buckets of segments that grow as connectors are accepted.
+// Segments that grow as connectors are accepted (a geo::BucketGrid of their boxes).
 class SegIndex {
  public:
-  SegIndex(double x0, double y0, double x1, double y1, double cell);
+  SegIndex(double x0, double y0, double x1, double y1, double cell) : grid_({x0, y0}, {x1, y1}, cell) {}
   void add(const Vec2d& a, const Vec2d& b);
   // Calls f(id) for the segments in the buckets within r of p.
   template <class F>
   void visit_near(const Vec2d& p, double r, F f) const {
-    for (int y = by(p.y - r); y <= by(p.y + r); ++y)
-      for (int x = bx(p.x - r); x <= bx(p.x + r); ++x)
-        for (uint32_t s : b_[size_t(y) * size_t(nx_) + size_t(x)]) f(s);
+    grid_.visit({p.x - r, p.y - r}, {p.x + r, p.y + r}, f);
   }
   const Seg& seg(uint32_t id) const { return segs_[id]; }
   bool crosses(const Vec2d& a, const Vec2d& b) const;
 
  private:
-  int bx(double x) const;
-  int by(double y) const;
-  double x0_, y0_, cs_;
-  int nx_ = 1, ny_ = 1;
+  geo::BucketGrid<> grid_;
   std::vector<Seg> segs_;
-  std::vector<std::vector<uint32_t>> b_;
 };
 
 struct Ring {

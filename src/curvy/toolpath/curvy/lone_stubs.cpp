@@ -2,59 +2,59 @@
 #include "curvy/toolpath/curvy/lone_stubs.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <utility>
 
+#include "curvy/geometry/bucket_grid.hpp"
 #include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy::curvy_phase {
 
 namespace {
 
-struct Box {
-  Vec2d lo, hi;
-  bool near(const Box& o, double r) const {
-    return lo.x - r <= o.hi.x && o.lo.x - r <= hi.x && lo.y - r <= o.hi.y && o.lo.y - r <= hi.y;
-  }
-};
-
-Box box_of(const std::vector<Vec2d>& pts) {
-  Box b{pts.front(), pts.front()};
-  for (const Vec2d& p : pts) {
-    b.lo = {std::min(b.lo.x, p.x), std::min(b.lo.y, p.y)};
-    b.hi = {std::max(b.hi.x, p.x), std::max(b.hi.y, p.y)};
-  }
-  return b;
-}
-
-// A layer's paths in mm, with their boxes: what the layer below may rest on.
-struct Polylines {
-  std::vector<std::vector<Vec2d>> pts;
-  std::vector<Box> boxes;
-  void add(const ExtrusionPath& e) {
-    if (e.points.empty()) return;
-    std::vector<Vec2d> v;
-    v.reserve(e.points.size() + 1);
-    for (const auto& p : e.points) v.push_back(geo::to_vec(p));
-    if (e.closed) v.push_back(v.front());
-    boxes.push_back(box_of(v));
-    pts.push_back(std::move(v));
-  }
-};
-
-bool rests_under(const std::vector<Vec2d>& stub, const Box& b, const Polylines& above, double r) {
-  for (size_t k = 0; k < above.pts.size(); ++k) {
-    if (!b.near(above.boxes[k], r)) continue;
-    const auto& a = above.pts[k];
-    if (a.size() == 1) {
-      for (size_t j = 1; j < stub.size(); ++j)
-        if (geo::segment_distance(stub[j - 1], stub[j], a[0], a[0]) < r) return true;
-      continue;
+// The support paths of a layer as segments (mm) in a bucket grid: what the layer below may
+// rest on.
+class Above {
+ public:
+  explicit Above(const std::vector<PathGroup>* groups) {
+    if (!groups) return;
+    Vec2d lo{1e300, 1e300}, hi{-1e300, -1e300};
+    for (const PathGroup& g : *groups)
+      for (const ExtrusionPath& e : g.paths) {
+        std::vector<Vec2d> v;
+        for (const auto& p : e.points) v.push_back(geo::to_vec(p));
+        if (e.closed && !v.empty()) v.push_back(v.front());
+        if (v.size() == 1) v.push_back(v.front());
+        for (size_t k = 1; k < v.size(); ++k) segs_.push_back({v[k - 1], v[k]});
+      }
+    if (segs_.empty()) return;
+    for (const auto& [a, b] : segs_) {
+      lo = {std::min({lo.x, a.x, b.x}), std::min({lo.y, a.y, b.y})};
+      hi = {std::max({hi.x, a.x, b.x}), std::max({hi.y, a.y, b.y})};
     }
-    for (size_t q = 1; q < a.size(); ++q)
-      for (size_t j = 1; j < stub.size(); ++j)
-        if (geo::segment_distance(stub[j - 1], stub[j], a[q - 1], a[q]) < r) return true;
+    grid_.emplace(lo, hi, kCellMm);
+    for (uint32_t k = 0; k < segs_.size(); ++k) {
+      const auto& [a, b] = segs_[k];
+      grid_->add(k, {std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)});
+    }
   }
-  return false;
-}
+  // Whether a segment of these paths comes within r of the polyline `stub`.
+  bool near(const std::vector<Vec2d>& stub, double r) const {
+    if (!grid_) return false;
+    bool hit = false;
+    for (size_t j = 1; j < stub.size() && !hit; ++j) {
+      const Vec2d a = stub[j - 1], b = stub[j];
+      grid_->visit({std::min(a.x, b.x) - r, std::min(a.y, b.y) - r}, {std::max(a.x, b.x) + r, std::max(a.y, b.y) + r},
+                   [&](uint32_t k) { return hit = geo::segment_distance(a, b, segs_[k].first, segs_[k].second) < r; });
+    }
+    return hit;
+  }
+
+ private:
+  static constexpr double kCellMm = 2.0;
+  std::vector<std::pair<Vec2d, Vec2d>> segs_;
+  std::optional<geo::BucketGrid<>> grid_;
+};
 
 }  // namespace
 
@@ -73,10 +73,7 @@ std::vector<size_t> drop_lone_stubs(const SupportResult& support, const LoneStub
           stubs.push_back({g, k});
       }
     if (stubs.empty()) continue;
-    Polylines above;
-    if (i + 1 < n && groups[i + 1])
-      for (const PathGroup& g : *groups[i + 1])
-        for (const ExtrusionPath& e : g.paths) above.add(e);
+    const Above above(i + 1 < n ? groups[i + 1].get() : nullptr);
     const geo::ExPolygons& E = support.layers[i].E;
     const geo::ExPolygons near_e = E.empty() ? geo::ExPolygons{} : geo::offset_ex(E, opt.width_mm);
     std::vector<std::vector<uint8_t>> drop(groups[i]->size());
@@ -87,7 +84,7 @@ std::vector<size_t> drop_lone_stubs(const SupportResult& support, const LoneStub
         continue;
       std::vector<Vec2d> v;
       for (const auto& p : e.points) v.push_back(geo::to_vec(p));
-      if (rests_under(v, box_of(v), above, opt.width_mm)) continue;
+      if (above.near(v, opt.width_mm)) continue;
       drop[g][k] = 1;
       ++dropped[i];
     }
