@@ -188,12 +188,16 @@ class CurvyRun {
   }
 
   // The layer's fields: cached, made by prepare_stack, or made now.
+  // f: the object's own lines on the layer support layer i carries.
+  std::vector<geo::Path> fill_lines_of(size_t i) const {
+    const size_t t = su_.t_layer(i);
+    return t < layers_.size() ? object_fill_lines(layers_[t]) : std::vector<geo::Path>{};
+  }
+
   std::shared_ptr<const LayerFields> fields(size_t i) {
     if (state_->fields[i]) return state_->fields[i];
     if (!pre_fields_.empty() && pre_fields_[i]) return std::move(pre_fields_[i]);
-    const size_t t = su_.t_layer(i);
-    // f: the object's own lines on the layer this one carries.
-    return layer_fields(su_, i, t < layers_.size() ? object_fill_lines(layers_[t]) : std::vector<geo::Path>{});
+    return layer_fields(su_, i, fill_lines_of(i));
   }
 
   // The layer's fields and D^i.
@@ -350,17 +354,22 @@ class CurvyRun {
       stack->add_domain(support_.layers[order_[k]].S, su_.w, order_[k]);
     });
     stack->index_owners(n_);
-    // The fields of the layers that own a node: kept for the pipeline where a cache will
-    // hold them anyway (and for the topmost layers, which it places first), else made again
-    // there (holding every layer's fields at once cost 0.5 GB on the armadillo x80).
+    // The fields of the layers that own a node: whole, and kept for the pipeline, where a
+    // cache will hold them anyway (and for the topmost layers, which it places first); else
+    // B^i alone, and the pipeline makes the whole fields again (holding every layer's fields
+    // at once cost 0.5 GB on the armadillo x80).
     pre_fields_.assign(n_, nullptr);
     tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
       progress_.check();
       const size_t i = order_[k];
       if (!stack->owns_any(i)) return;
-      std::shared_ptr<const LayerFields> f = fields(i);
-      stack->add_field(*f);
-      if (keep_ || k + kKeptAhead > top_) pre_fields_[i] = std::move(f);
+      if (keep_ || k + kKeptAhead > top_ || state_->fields[i]) {
+        std::shared_ptr<const LayerFields> f = fields(i);
+        stack->add_field(*f);
+        pre_fields_[i] = std::move(f);
+      } else {
+        stack->add_field(i, layer_field_only(su_, i, fill_lines_of(i)));
+      }
     });
     state_->stack = stack;
   }

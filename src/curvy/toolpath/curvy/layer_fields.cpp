@@ -82,6 +82,29 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double m
   return su;
 }
 
+namespace {
+
+// B^i on the fields' grid (Sec. 3.4.1): perpendicular to ∂E^i, along the object's infill
+// lines f inside E^i (alternating by 90° where the layer carries none).
+BidirectionalField layer_field(const Setup& su, size_t i, const geo::RasterGrid& g, const std::vector<geo::Path>& fill_lines) {
+  const SupportLayer& L = su.support.layers[i];
+  const double turn = (su.t_layer(i) % 2) ? 90.0 : 0.0;
+  const InfillDirections f = infill_directions(L.E, fill_lines, deg_to_rad(su.opt.infill_angle_deg + turn),
+                                               deg_to_rad(su.opt.infill_angle_deg));
+  return BidirectionalField(g, L.S, L.E, f, su.fopt);
+}
+
+geo::RasterGrid field_grid(const Setup& su, size_t i) {
+  return geo::RasterGrid::covering(geo::bbox(su.support.layers[i].S), su.opt.cell_mm, 2 * su.opt.cell_mm);
+}
+
+}  // namespace
+
+BidirectionalField layer_field_only(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines) {
+  if (geo::offset_ex(su.support.layers[i].S, -su.w / 2).empty()) return {};
+  return layer_field(su, i, field_grid(su, i), fill_lines);
+}
+
 std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines) {
   auto p = std::make_shared<LayerFields>();
   const SupportLayer& L = su.support.layers[i];
@@ -96,7 +119,7 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   }
   if (p->inner.empty()) return p;
   p->C_inner = geo::intersection_ex(p->inner, L.C);
-  p->g = geo::RasterGrid::covering(geo::bbox(L.S), opt.cell_mm, 2 * opt.cell_mm);
+  p->g = field_grid(su, i);
   p->dom = geo::rasterize(p->g, p->inner);
   p->in_e = geo::rasterize(p->g, L.E);
   p->in_free = geo::rasterize(p->g, L.E_free);
@@ -107,10 +130,7 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   size_t ne = 0;
   for (uint8_t v : p->in_e) ne += v;
   p->e_area = double(ne) * p->g.cell * p->g.cell;  // E^i inside the line domain, on the grid
-  const double turn = (su.t_layer(i) % 2) ? 90.0 : 0.0;
-  const InfillDirections f = infill_directions(L.E, fill_lines, deg_to_rad(opt.infill_angle_deg + turn),
-                                               deg_to_rad(opt.infill_angle_deg));
-  p->B = BidirectionalField(p->g, L.S, L.E, f, su.fopt);
+  p->B = layer_field(su, i, p->g, fill_lines);
   p->seeds = detail::boundary_seeds(L.E, 0.5 * su.d_max);
   return p;
 }

@@ -126,6 +126,9 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double m
 /// Phase 1: the Q-independent fields of support layer i; f from `fill_lines`, the object's
 /// lines on the layer it carries.
 std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines);
+/// B^i alone, as layer_fields makes it (default-constructed where S^i has no line domain):
+/// what the stripes placement's lookahead reads of the layers below (StackOwners::add_field).
+BidirectionalField layer_field_only(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines);
 
 /// Phase 2: the streamlines of one layer. `carry` holds the lines of S^{i+1} (null when
 /// layer i+1 has no support); they are carried into C^i, elongated, then new lines and

@@ -414,12 +414,12 @@ void StackOwners::index_owners(size_t n_layers) {
 
 bool StackOwners::owns_any(size_t i) const { return i + 1 < first_.size() && first_[i] != first_[i + 1]; }
 
-void StackOwners::add_field(const LayerFields& f) {
-  if (f.i + 1 >= first_.size()) return;
-  for (uint32_t j = first_[f.i]; j < first_[f.i + 1]; ++j) {
+void StackOwners::add_field(size_t i, const BidirectionalField& B) {
+  if (i + 1 >= first_.size()) return;
+  for (uint32_t j = first_[i]; j < first_[i + 1]; ++j) {
     const uint32_t k = nodes_[j];
     const int x = int(k % uint32_t(nx)), y = int(k / uint32_t(nx));
-    ang[k] = across_angle(f.B, Vec2d{(ix0 + x) * h_, (iy0 + y) * h_});
+    ang[k] = across_angle(B, Vec2d{(ix0 + x) * h_, (iy0 + y) * h_});
   }
 }
 

@@ -88,7 +88,8 @@ class StackOwners {
   /// Whether layer i owns a node.
   bool owns_any(size_t i) const;
   /// Second pass: B's across angle at the nodes layer f.i owns. Thread-safe across layers.
-  void add_field(const LayerFields& f);
+  void add_field(const LayerFields& f) { add_field(f.i, f.B); }
+  void add_field(size_t i, const BidirectionalField& B);
   int ix0 = 0, iy0 = 0, nx = 0, ny = 0;
   std::vector<int32_t> owner;  ///< per node, -1: none
   std::vector<float> ang;      ///< per node, the owner's across angle
