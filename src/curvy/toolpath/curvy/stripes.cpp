@@ -395,10 +395,24 @@ void StackOwners::add_domain(const geo::ExPolygons& S, double w, size_t i) {
   if (S.empty()) return;
   const geo::ExPolygons inner = geo::offset_ex(S, -w / 2);  // as layer_fields makes it
   if (inner.empty()) return;
-  const std::vector<uint8_t> set = geo::rasterize(grid(), line_domain(inner, h_));
+  const geo::ExPolygons dom = line_domain(inner, h_);
+  // Rasterized over the window of nodes around the domain's box only (the stack's grid
+  // spans every layer's box: a whole-grid raster per layer cost layers x grid).
+  const geo::BBox2 bb = geo::bbox(dom);
+  const int x0 = std::max(0, int(std::floor(geo::unscaled(bb.min_x) / h_)) - 1 - ix0);
+  const int y0 = std::max(0, int(std::floor(geo::unscaled(bb.min_y) / h_)) - 1 - iy0);
+  const int x1 = std::min(nx - 1, int(std::ceil(geo::unscaled(bb.max_x) / h_)) + 1 - ix0);
+  const int y1 = std::min(ny - 1, int(std::ceil(geo::unscaled(bb.max_y) / h_)) + 1 - iy0);
+  if (x1 < x0 || y1 < y0) return;
+  const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
+  const std::vector<uint8_t> set = geo::rasterize(node_grid(ix0 + x0, iy0 + y0, wx, wy, h_), dom);
   const std::lock_guard<std::mutex> lock(m_);
-  for (size_t k = 0; k < set.size(); ++k)
-    if (set[k] && owner[k] < int32_t(i)) owner[k] = int32_t(i);
+  for (int y = 0; y < wy; ++y)
+    for (int x = 0; x < wx; ++x) {
+      if (!set[size_t(y) * size_t(wx) + size_t(x)]) continue;
+      int32_t& o = owner[size_t(y0 + y) * size_t(nx) + size_t(x0 + x)];
+      if (o < int32_t(i)) o = int32_t(i);
+    }
 }
 
 void StackOwners::index_owners(size_t n_layers) {
