@@ -277,4 +277,13 @@ TEST(CurvyLoneStubs, DropOnlyWhatCarriesNothing) {
   ASSERT_EQ(groups[0]->size(), 1u);
   ASSERT_EQ((*groups[0])[0].paths.size(), 2u);
   EXPECT_NEAR(geo::to_vec((*groups[0])[0].paths[1].points.front()).x, 5.0, 1e-6) << "the stub at x = 5 stays";
+  // A straight stub of two points across a thin strip of E^i, both ends outside it, carries
+  // the strip: it stays.
+  SupportResult strip;
+  strip.layers.resize(1);
+  strip.layers[0].E = rect(20, 0, 20.3, 10);
+  PathGroup across;
+  across.paths = {path({{0, 5}, {15, 5}}), path({{19, 5}, {21.5, 5}})};
+  Groups one{std::make_shared<const std::vector<PathGroup>>(std::vector<PathGroup>{across})};
+  EXPECT_EQ(curvy_phase::drop_lone_stubs(strip, {3.0, 0.4}, one)[0], 0u) << "a stub across a thin part of E^i";
 }

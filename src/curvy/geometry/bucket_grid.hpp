@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "curvy/core/assert.hpp"
 #include "curvy/core/vec.hpp"
 
 namespace curvy::geo {
@@ -26,7 +27,9 @@ class BucketGrid {
   /// nx × ny cells of edge `cell` from `origin`.
   BucketGrid(Vec2d origin, double cell, int nx, int ny)
       : x0_(origin.x), y0_(origin.y), cell_(cell), nx_(std::max(1, nx)), ny_(std::max(1, ny)),
-        b_(size_t(nx_) * size_t(ny_)) {}
+        b_(size_t(nx_) * size_t(ny_)) {
+    CURVY_ASSERT(cell > 0, "a bucket grid's cell is positive");
+  }
 
   /// The cell column / row of a coordinate, clamped to the grid.
   int cx(double x) const { return std::clamp(int((x - x0_) / cell_), 0, nx_ - 1); }

@@ -22,6 +22,7 @@ namespace {
 // as a path of its own. Each loop is opened instead where it passes nearest to an end of
 // an open line within `reach`, so that end can join it with a straight connector; the loop
 // is then printed whole from there, and the path goes on.
+constexpr double kOnLoopMm = 0.05;
 std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vector<Vec2d>>& lines, double reach) {
   auto closed = [](const std::vector<Vec2d>& l) { return l.size() >= 4 && norm(l.front() - l.back()) < 1e-9; };
   if (std::none_of(lines.begin(), lines.end(), closed)) return lines;
@@ -55,7 +56,9 @@ std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vect
                      if (d < best) { best = d; seg = k; at = q; }
                    });
     }
-    if (seg == 0) continue;
+    // An end (almost) on the loop is left as it is: opened there, every connector from it
+    // would pass over the loop's two ends (Candidates::drop_over_other_ends).
+    if (seg == 0 || best < kOnLoopMm) continue;
     // Rotate: start at `at` (on segment seg-1 -> seg), round the loop, back to `at`.
     std::vector<Vec2d> r{at};
     for (size_t k = seg; k < l.size(); ++k) r.push_back(l[k]);

@@ -20,6 +20,9 @@
 //   walk on the bunny), and the result is compared with the paper's walk on
 //   the same candidates: the one with more joins (fewer paths) is kept, so
 //   Global is never worse than Paper (measured in the README).
+// After either method, augmenting swaps (connect_selection.cpp, Selection::augment) join
+// one more pair of ends each where the selection left two free (so Paper is the paper's
+// walk, then the swaps).
 #include <cstdint>
 #include <vector>
 

@@ -124,6 +124,7 @@ class CurvyRun {
   }
 
   size_t placed() const { return placed_.load(); }
+  const Setup& setup() const { return su_; }
   bool wants_debug(size_t i) const { return want_debug_[i] != 0; }
   size_t joined() const { return joined_.load(); }
   double seconds(const std::atomic<int64_t>& t) const { return double(t.load()) * 1e-9; }
@@ -187,13 +188,13 @@ class CurvyRun {
       }
   }
 
-  // The layer's fields: cached, made by prepare_stack, or made now.
   // f: the object's own lines on the layer support layer i carries.
   std::vector<geo::Path> fill_lines_of(size_t i) const {
     const size_t t = su_.t_layer(i);
     return t < layers_.size() ? object_fill_lines(layers_[t]) : std::vector<geo::Path>{};
   }
 
+  // The layer's fields: cached, made by prepare_stack, or made now.
   std::shared_ptr<const LayerFields> fields(size_t i) {
     if (state_->fields[i]) return state_->fields[i];
     if (!pre_fields_.empty() && pre_fields_[i]) return std::move(pre_fields_[i]);
@@ -421,11 +422,6 @@ class CurvyRun {
   const std::vector<size_t> order_;  // the support layers, bottom up
   const std::vector<float> qv_;
   const Setup su_;
-
- public:
-  const Setup& setup() const { return su_; }
-
- private:
   const QualitySlabs qslabs_;
   std::vector<size_t> slab_of_;
   std::vector<uint8_t> want_debug_, touched_;

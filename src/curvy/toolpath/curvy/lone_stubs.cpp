@@ -80,8 +80,9 @@ std::vector<size_t> drop_lone_stubs(const SupportResult& support, const LoneStub
     for (size_t g = 0; g < groups[i]->size(); ++g) drop[g].assign((*groups[i])[g].paths.size(), 0);
     for (const auto& [g, k] : stubs) {
       const ExtrusionPath& e = (*groups[i])[g].paths[k];
-      if (std::any_of(e.points.begin(), e.points.end(), [&](const geo::Point& p) { return geo::contains(near_e, p); }))
-        continue;
+      // On its segments, not its vertices: a straight stub of two points may cross a thin
+      // part of E^i with both ends outside it.
+      if (!near_e.empty() && !geo::intersection_polylines({e.points}, near_e).empty()) continue;
       std::vector<Vec2d> v;
       for (const auto& p : e.points) v.push_back(geo::to_vec(p));
       if (above.near(v, opt.width_mm)) continue;
