@@ -11,16 +11,17 @@
 
 namespace curvy::connect_detail {
 
-void SegIndex::add(const Vec2d& a, const Vec2d& b) {
+void SegIndex::add(const Vec2d& a, const Vec2d& b, size_t owner) {
   const uint32_t id = uint32_t(segs_.size());
   segs_.push_back({a, b});
+  owner_.push_back(owner);
   grid_.add(id, {std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)});
 }
 
-bool SegIndex::crosses(const Vec2d& a, const Vec2d& b) const {
+bool SegIndex::crosses(const Vec2d& a, const Vec2d& b, size_t skip_owner) const {
   bool hit = false;
   grid_.visit({std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}, [&](uint32_t s) {
-    return hit = segments_cross(a, b, segs_[s].a, segs_[s].b);
+    return hit = owner_[s] != skip_owner && segments_cross(a, b, segs_[s].a, segs_[s].b);
   });
   return hit;
 }

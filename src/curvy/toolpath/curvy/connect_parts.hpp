@@ -26,18 +26,22 @@ struct Seg {
 class SegIndex {
  public:
   SegIndex(double x0, double y0, double x1, double y1, double cell) : grid_({x0, y0}, {x1, y1}, cell) {}
-  void add(const Vec2d& a, const Vec2d& b);
+  static constexpr size_t kNoOwner = ~size_t(0);
+  /// `owner`: what the segment is part of (a candidate's index), for crosses' skip_owner.
+  void add(const Vec2d& a, const Vec2d& b, size_t owner = kNoOwner);
   // Calls f(id) for the segments in the buckets within r of p.
   template <class F>
   void visit_near(const Vec2d& p, double r, F f) const {
     grid_.visit({p.x - r, p.y - r}, {p.x + r, p.y + r}, f);
   }
   const Seg& seg(uint32_t id) const { return segs_[id]; }
-  bool crosses(const Vec2d& a, const Vec2d& b) const;
+  /// Whether a-b crosses a listed segment, those of `skip_owner` left out.
+  bool crosses(const Vec2d& a, const Vec2d& b, size_t skip_owner = kNoOwner) const;
 
  private:
   geo::BucketGrid<> grid_;
   std::vector<Seg> segs_;
+  std::vector<size_t> owner_;
 };
 
 struct Ring {

@@ -44,7 +44,7 @@ class Selection {
     comp_len_[dsu_.find(c.e1 / 2)] = joined;
     partner[c.e1] = long(ci);
     partner[c.e2] = long(ci);
-    for (size_t k = 1; k < c.pts.size(); ++k) taken_.add(c.pts[k - 1], c.pts[k]);
+    for (size_t k = 1; k < c.pts.size(); ++k) taken_.add(c.pts[k - 1], c.pts[k], ci);
   }
 
   // The length of the path the line of end e is part of so far.
@@ -213,31 +213,25 @@ class Selection {
       if (t != m) d.unite(c_.cands[t].e1 / 2, c_.cands[t].e2 / 2);
     if (!d.unite(k1.e1 / 2, k1.e2 / 2) || !d.unite(k2.e1 / 2, k2.e2 / 2)) return false;
     if (polylines_cross(k1.pts, k2.pts)) return false;
-    for (size_t t : taken)
-      if (t != m && (polylines_cross(c_.cands[t].pts, k1.pts) || polylines_cross(c_.cands[t].pts, k2.pts))) return false;
+    for (const Candidate* k : {&k1, &k2})
+      for (size_t q = 1; q < k->pts.size(); ++q)
+        if (taken_.crosses(k->pts[q - 1], k->pts[q], m)) return false;
     return true;
   }
 
+  // m gives way to c1 and c2: the selection's state is made again from the connectors
+  // then taken, as take() made it.
   void swap(size_t m, size_t c1, size_t c2) {
-    const Candidate& km = c_.cands[m];
-    partner[km.e1] = partner[km.e2] = -1;
-    used_[km.e1] = used_[km.e2] = 0;
-    for (size_t ci : {c1, c2}) {
-      const Candidate& k = c_.cands[ci];
-      partner[k.e1] = partner[k.e2] = long(ci);
-      used_[k.e1] = used_[k.e2] = 1;
-    }
-    // The union-find, the path lengths and the crossing index, rebuilt without m.
+    std::vector<size_t> now = taken_list();
+    std::erase(now, m);
+    now.push_back(c1);
+    now.push_back(c2);
+    std::fill(partner.begin(), partner.end(), -1);
+    std::fill(used_.begin(), used_.end(), uint8_t(0));
     dsu_ = Dsu(c_.line_len.size());
     comp_len_ = c_.line_len;
     taken_ = SegIndex(c_.x0, c_.y0, c_.x1, c_.y1, c_.cell);
-    for (size_t t : taken_list()) {
-      const Candidate& k = c_.cands[t];
-      const double joined = comp_len_[dsu_.find(k.e1 / 2)] + comp_len_[dsu_.find(k.e2 / 2)] + k.length;
-      dsu_.unite(k.e1 / 2, k.e2 / 2);
-      comp_len_[dsu_.find(k.e1 / 2)] = joined;
-      for (size_t q = 1; q < k.pts.size(); ++q) taken_.add(k.pts[q - 1], k.pts[q]);
-    }
+    for (size_t t : now) take(t);
   }
 
   std::vector<uint8_t> used_;

@@ -2,59 +2,38 @@
 #include "curvy/toolpath/curvy/lone_stubs.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <utility>
 
-#include "curvy/geometry/bucket_grid.hpp"
-#include "curvy/geometry/segment_grid.hpp"
+#include "curvy/geometry/polyline_segments.hpp"
+#include "curvy/toolpath/curvy/layer_state.hpp"
 
 namespace curvy::curvy_phase {
 
 namespace {
 
-// The support paths of a layer as segments (mm) in a bucket grid: what the layer below may
-// rest on.
-class Above {
- public:
-  explicit Above(const std::vector<PathGroup>* groups) {
-    if (!groups) return;
-    Vec2d lo{1e300, 1e300}, hi{-1e300, -1e300};
-    for (const PathGroup& g : *groups)
-      for (const ExtrusionPath& e : g.paths) {
-        std::vector<Vec2d> v;
-        for (const auto& p : e.points) v.push_back(geo::to_vec(p));
-        if (e.closed && !v.empty()) v.push_back(v.front());
-        if (v.size() == 1) v.push_back(v.front());
-        for (size_t k = 1; k < v.size(); ++k) segs_.push_back({v[k - 1], v[k]});
-      }
-    if (segs_.empty()) return;
-    for (const auto& [a, b] : segs_) {
-      lo = {std::min({lo.x, a.x, b.x}), std::min({lo.y, a.y, b.y})};
-      hi = {std::max({hi.x, a.x, b.x}), std::max({hi.y, a.y, b.y})};
+// The paths of a layer as polylines (mm; loops closed): what the layer below may rest on.
+Lines polylines_of(const std::vector<PathGroup>* groups) {
+  Lines out;
+  if (!groups) return out;
+  for (const PathGroup& g : *groups)
+    for (const ExtrusionPath& e : g.paths) {
+      if (e.points.empty()) continue;
+      out.push_back(to_lines({e.points}).front());
+      if (e.closed) out.back().push_back(out.back().front());
     }
-    grid_.emplace(lo, hi, kCellMm);
-    for (uint32_t k = 0; k < segs_.size(); ++k) {
-      const auto& [a, b] = segs_[k];
-      grid_->add(k, {std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)});
-    }
-  }
-  // Whether a segment of these paths comes within r of the polyline `stub`.
-  bool near(const std::vector<Vec2d>& stub, double r) const {
-    if (!grid_) return false;
-    bool hit = false;
-    for (size_t j = 1; j < stub.size() && !hit; ++j) {
-      const Vec2d a = stub[j - 1], b = stub[j];
-      grid_->visit({std::min(a.x, b.x) - r, std::min(a.y, b.y) - r}, {std::max(a.x, b.x) + r, std::max(a.y, b.y) + r},
-                   [&](uint32_t k) { return hit = geo::segment_distance(a, b, segs_[k].first, segs_[k].second) < r; });
-    }
-    return hit;
-  }
+  return out;
+}
 
- private:
-  static constexpr double kCellMm = 2.0;
-  std::vector<std::pair<Vec2d, Vec2d>> segs_;
-  std::optional<geo::BucketGrid<>> grid_;
-};
+// Whether a segment of `above` comes within r of the polyline `stub`.
+bool rests_under(const std::vector<Vec2d>& stub, const geo::PolylineSegments& above, double r) {
+  bool hit = false;
+  for (size_t j = 1; j < stub.size() && !hit; ++j)
+    above.grid.visit(stub[j - 1], stub[j], r, [&](uint32_t k) {
+      const auto& s = above.segments[k];
+      return hit = geo::segment_distance(stub[j - 1], stub[j], s.a, s.b) < r;
+    });
+  return hit;
+}
 
 }  // namespace
 
@@ -73,7 +52,7 @@ std::vector<size_t> drop_lone_stubs(const SupportResult& support, const LoneStub
           stubs.push_back({g, k});
       }
     if (stubs.empty()) continue;
-    const Above above(i + 1 < n ? groups[i + 1].get() : nullptr);
+    const geo::PolylineSegments above(polylines_of(i + 1 < n ? groups[i + 1].get() : nullptr));
     const geo::ExPolygons& E = support.layers[i].E;
     const geo::ExPolygons near_e = E.empty() ? geo::ExPolygons{} : geo::offset_ex(E, opt.width_mm);
     std::vector<std::vector<uint8_t>> drop(groups[i]->size());
@@ -83,9 +62,7 @@ std::vector<size_t> drop_lone_stubs(const SupportResult& support, const LoneStub
       // On its segments, not its vertices: a straight stub of two points may cross a thin
       // part of E^i with both ends outside it.
       if (!near_e.empty() && !geo::intersection_polylines({e.points}, near_e).empty()) continue;
-      std::vector<Vec2d> v;
-      for (const auto& p : e.points) v.push_back(geo::to_vec(p));
-      if (above.near(v, opt.width_mm)) continue;
+      if (rests_under(to_lines({e.points}).front(), above, opt.width_mm)) continue;
       drop[g][k] = 1;
       ++dropped[i];
     }
