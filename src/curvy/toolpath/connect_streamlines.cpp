@@ -1,6 +1,7 @@
 #include "curvy/toolpath/connect_streamlines.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "curvy/geometry/bucket_grid.hpp"
 #include "curvy/toolpath/curvy/chains.hpp"
@@ -23,15 +24,17 @@ namespace {
 // an open line within `reach`, so that end can join it with a straight connector; the loop
 // is then printed whole from there, and the path goes on.
 constexpr double kOnLoopMm = 0.05;
-std::vector<std::vector<Vec2d>> open_loops_near_ends(const std::vector<std::vector<Vec2d>>& lines, double reach) {
+// The lines with their loops opened; none when no loop is opened (the lines as they are).
+std::optional<std::vector<std::vector<Vec2d>>> open_loops_near_ends(const std::vector<std::vector<Vec2d>>& lines,
+                                                                     double reach) {
   auto closed = [](const std::vector<Vec2d>& l) { return l.size() >= 4 && norm(l.front() - l.back()) < 1e-9; };
-  if (std::none_of(lines.begin(), lines.end(), closed)) return lines;
+  if (std::none_of(lines.begin(), lines.end(), closed)) return std::nullopt;
   // The ends of the open lines, bucketed at `reach`.
   std::vector<Vec2d> ends;
   for (const auto& l : lines)
     if (!closed(l) && l.size() >= 2) { ends.push_back(l.front()); ends.push_back(l.back()); }
+  if (ends.empty()) return std::nullopt;
   std::vector<std::vector<Vec2d>> out = lines;
-  if (ends.empty()) return out;
   Vec2d lo = ends.front(), hi = ends.front();
   for (const Vec2d& e : ends) { lo = {std::min(lo.x, e.x), std::min(lo.y, e.y)}; hi = {std::max(hi.x, e.x), std::max(hi.y, e.y)}; }
   geo::BucketGrid<> bucket(lo, hi, reach);
@@ -78,7 +81,8 @@ ConnectResult connect_streamlines(const std::vector<std::vector<Vec2d>>& lines_i
   ConnectResult out;
   const size_t n = lines_in.size();
   if (n == 0) return out;
-  const std::vector<std::vector<Vec2d>> lines = open_loops_near_ends(lines_in, opt.straight_max_mm);
+  const auto opened = open_loops_near_ends(lines_in, opt.straight_max_mm);
+  const std::vector<std::vector<Vec2d>>& lines = opened ? *opened : lines_in;
   const Candidates c(lines, domain, opt, in);
   out.kept_clear = c.kept_clear;
   const std::vector<long> partner = select_joins(c, n, opt.method, opt);

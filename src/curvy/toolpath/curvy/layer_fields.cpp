@@ -101,7 +101,6 @@ geo::RasterGrid field_grid(const Setup& su, size_t i) {
 }  // namespace
 
 BidirectionalField layer_field_only(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines) {
-  if (geo::offset_ex(su.support.layers[i].S, -su.w / 2).empty()) return {};
   return layer_field(su, i, field_grid(su, i), fill_lines);
 }
 

@@ -126,7 +126,8 @@ Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double m
 /// Phase 1: the Q-independent fields of support layer i; f from `fill_lines`, the object's
 /// lines on the layer it carries.
 std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines);
-/// B^i alone, as layer_fields makes it (default-constructed where S^i has no line domain):
+/// B^i alone, as layer_fields makes it, for a layer whose line domain is not empty (one
+/// that owns a node of the stack: StackOwners::add_domain sets owners from that domain):
 /// what the stripes placement's lookahead reads of the layers below (StackOwners::add_field).
 BidirectionalField layer_field_only(const Setup& su, size_t i, const std::vector<geo::Path>& fill_lines);
 
