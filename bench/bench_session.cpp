@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
                 "(pattern %.2f s, G-code %.2f s wall), Q from %s\n",
                 file.c_str(), scale.c_str(), up.c_str(), mesh.faces.size(), sliced->slices.layers.size(),
                 first->curvy.layers.size(), full, full_cpu, pattern_full, session.gcode()->timings.total(),
-                session.placed()->quality_source.c_str());
+                session.quality()->source.c_str());
     // Vertices on overhangs (faces that need support), spread over the height.
     std::vector<size_t> cands;
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: no overhang to paint\n", file.c_str());
       return 1;
     }
-    std::vector<float> q = *session.pattern_quality();
+    std::vector<float> q = session.quality()->values;
     std::vector<double> t_pattern, t_gcode, c_pattern, c_gcode, t_convert, t_parse, t_old, t_new;
     std::printf("| stroke | centre z (mm) | vertices painted | layers recomputed | pattern wall / CPU (s) | "
                 "G-code after it wall / CPU (s) | view paths from snapshot / from G-code read back (s) | "

@@ -121,14 +121,16 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
       {"support.z_gap=0.3", bit(Step::SupportRegions) | bit(Step::SupportPattern) | bit(Step::GCode)},
       {"support.max_work=6e7", bit(Step::SupportPattern) | bit(Step::GCode)},  // the pattern's budget, checked first
       {"support.mode=zigzag", bit(Step::SupportPattern) | bit(Step::GCode)},
-      {"support.mode=curvy", bit(Step::SupportPattern) | bit(Step::GCode)},
+      // Q is read again (here uniform, cheap: saliency would be computed only now).
+      {"support.mode=curvy", bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode)},
       {"print.travel_speed=120", bit(Step::GCode)},
       {"filament.temperature=205", bit(Step::GCode)},
       {"print.infill_density=0.3", bit(Step::ObjectToolpaths) | bit(Step::SupportPattern) | bit(Step::GCode)},
       {"print.layer_height=0.25", from(Step::Slice)},
       {"orient.omega=0.5", bit(Step::GCode)},  // orient.mode=none: nothing reads it but the footer
-      {"quality.uniform_value=0.25", from(Step::Place)},  // the bunny's Q is uniform: Q changes
-      {"quality.source=saliency", from(Step::Place)},
+      // The bunny's Q is uniform: Q changes, and only the pattern reads it (orient.mode=none).
+      {"quality.uniform_value=0.25", bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode)},
+      {"quality.source=saliency", bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode)},
       {"quality.uniform_value=0.5", bit(Step::GCode)},  // not read with Q from saliency
       {"model.rotate_deg=[0,0,10]", from(Step::Place)},
   };
@@ -144,6 +146,50 @@ TEST(Session, ChangedKeysRerunOnlyTheStepsThatReadThem) {
   session.set_settings(s);
   session.ensure(Step::GCode);
   EXPECT_EQ(ran(before, session), 0u);
+  EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s)), "");
+}
+
+// Q is a step of its own, read by the orientation only with orient.mode=auto: a new
+// quality.* value re-orients (and so re-slices) then, and a stroke does not unless asked;
+// either way the pattern reads the new Q.
+TEST(Session, QualityStalesItsReadersOnly) {
+  const SessionModel model = test::bunny_lowpoly_model();
+  Settings s = bunny_settings();
+  s.orient.mode = OrientMode::Auto;
+  Session session(model, s);
+  session.ensure(Step::GCode);
+  ASSERT_TRUE(session.oriented()->optimised);
+  auto before = counts(session);
+  apply_override(s, "quality.uniform_value=0.25");
+  session.set_settings(s);
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), from(Step::Quality)) << "orientation reads Q";
+  EXPECT_EQ(session.quality()->values, std::vector<float>(model.mesh.vertices.size(), 0.25f));
+
+  std::vector<float> q(model.mesh.vertices.size(), 0.25f);
+  q[0] = 1.0f;
+  before = counts(session);
+  session.set_quality(q);
+  EXPECT_TRUE(session.valid(Step::Orient)) << "a stroke does not turn the model under the brush";
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode));
+  EXPECT_EQ(session.quality()->values, q);
+  EXPECT_EQ(session.quality()->source, "painting");
+  before = counts(session);
+  session.set_quality(q, /*reorient=*/true);
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), from(Step::Quality)) << "asked to, it re-orients";
+
+  // With orient.mode=none, a quality setting reaches the pattern alone.
+  apply_override(s, "orient.mode=none");
+  session.set_settings(s);
+  session.set_quality({});
+  session.ensure(Step::GCode);
+  before = counts(session);
+  apply_override(s, "quality.uniform_value=0.75");
+  session.set_settings(s);
+  session.ensure(Step::GCode);
+  EXPECT_EQ(ran(before, session), bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode));
   EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s)), "");
 }
 
@@ -231,7 +277,7 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
     EXPECT_FALSE(session.valid(Step::SupportPattern));
     EXPECT_TRUE(session.valid(Step::ObjectToolpaths));
     session.ensure(Step::GCode);
-    EXPECT_EQ(ran(before, session), bit(Step::SupportPattern) | bit(Step::GCode));
+    EXPECT_EQ(ran(before, session), bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode));
     // The first stroke leaves uniform Q (every layer's D changes); later ones touch a few layers.
     if (k > 0 && session.support_paths()->layers_placed < support_layers) ++fewer;
     const std::string expect = fresh_gcode(model, s, q);
@@ -275,7 +321,7 @@ TEST(Session, GcodeOnlyChangeKeepsTheCurvyCache) {
     before = counts(session);
     session.set_quality(q);
     session.ensure(Step::GCode);
-    EXPECT_EQ(ran(before, session), bit(Step::SupportPattern) | bit(Step::GCode)) << change;
+    EXPECT_EQ(ran(before, session), bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode)) << change;
     EXPECT_LT(session.support_paths()->layers_placed, support_layers) << change << ": the cache was lost";
   }
   EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, q)), "");

@@ -334,7 +334,7 @@ TEST(StudioDocument, GenerateAfterAStrokeRerunsOnlyTheSupportPattern) {
   EXPECT_FALSE(d.preview_stale());
   const auto second = d.preview()->step_runs;
   for (size_t k = 0; k < kSteps; ++k) {
-    const bool rerun = Step(k) == Step::SupportPattern || Step(k) == Step::GCode;
+    const bool rerun = Step(k) == Step::Quality || Step(k) == Step::SupportPattern || Step(k) == Step::GCode;
     EXPECT_EQ(second[k], first[k] + (rerun ? 1u : 0u)) << step_name(Step(k));
   }
   // Nothing changed: nothing runs again.

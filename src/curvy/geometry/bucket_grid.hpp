@@ -3,7 +3,9 @@
 // points, or of segments listed in every cell their box covers, or small records kept in
 // the buckets themselves (T) where a hot loop reads them. The family's other members:
 // SegmentGrid (segments, built once, each listed only in the cells its pieces touch, with
-// each candidate visited once) and PointGrid (3D points, counting-sorted). A BucketGrid may
+// each candidate visited once), the clipper's EdgeGrid (polyline_clip.cpp: ring edges in
+// integer coordinates, built once, the same once-per-query visit) and PointGrid (3D
+// points, counting-sorted). A BucketGrid may
 // grow between queries, and a query may visit an id once per cell it is listed in; queries
 // write nothing, so threads may query one grid that no thread is growing.
 #include <algorithm>

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "curvy/geometry/polygon.hpp"
+#include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy::geo {
 
@@ -38,8 +39,10 @@ double orient(const Point& p, const Point& q, const Point& r) {
   return double(q.X - p.X) * double(r.Y - p.Y) - double(q.Y - p.Y) * double(r.X - p.X);
 }
 
-// Uniform grid over the edges of the clip rings; an edge is listed in every cell a
-// piece of it (no longer than a cell) touches.
+// Uniform grid over the edges of the clip rings (integer coordinates, the rings'
+// own); an edge is listed in every cell a piece of it (no longer than a cell) touches.
+// Immutable once built: a query marks what it visited in its thread's scratch
+// (GridQuery, as SegmentGrid's), so threads may share one.
 class EdgeGrid {
  public:
   explicit EdgeGrid(const ExPolygons& clip) {
@@ -65,7 +68,6 @@ class EdgeGrid {
     for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     ids_.resize(entries.size());
     for (size_t k = 0; k < entries.size(); ++k) ids_[k] = entries[k].second;
-    seen_.assign(edges_.size(), 0);
   }
 
   bool empty() const { return edges_.empty(); }
@@ -75,13 +77,12 @@ class EdgeGrid {
   // Calls f(edge index) once for each edge listed in a cell the segment p-q touches.
   template <class F>
   void visit(const Point& p, const Point& q, F&& f) const {
-    ++stamp_;
+    GridQuery query(edges_.size());
     cover(p, q, [&](int x, int y) {
       const size_t c = size_t(y) * size_t(nx_) + size_t(x);
       for (uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
         const uint32_t k = ids_[i];
-        if (seen_[k] == stamp_) continue;
-        seen_[k] = stamp_;
+        if (!query.first(k)) continue;
         f(k);
       }
     });
@@ -92,7 +93,7 @@ class EdgeGrid {
     if (edges_.empty() || my < double(box_.min_y) || my > double(box_.max_y) || mx < double(box_.min_x) ||
         mx > double(box_.max_x))
       return false;
-    ++stamp_;
+    GridQuery query(edges_.size());
     const int y = std::clamp(int((my - double(box_.min_y)) / cell_), 0, ny_ - 1);
     const int x0 = std::clamp(int((mx - double(box_.min_x)) / cell_), 0, nx_ - 1);
     bool in = false;
@@ -100,8 +101,7 @@ class EdgeGrid {
       const size_t c = size_t(y) * size_t(nx_) + size_t(x);
       for (uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
         const uint32_t k = ids_[i];
-        if (seen_[k] == stamp_) continue;
-        seen_[k] = stamp_;
+        if (!query.first(k)) continue;
         const Edge& e = edges_[k];
         const double ay = double(e.a.Y), by = double(e.b.Y);
         if ((ay > my) == (by > my)) continue;
@@ -145,8 +145,6 @@ class EdgeGrid {
   double cell_ = 1;
   int nx_ = 1, ny_ = 1;
   std::vector<uint32_t> start_, ids_;
-  mutable std::vector<uint32_t> seen_;
-  mutable uint32_t stamp_ = 0;
 };
 
 struct Break {

@@ -57,6 +57,26 @@ struct GridQueryScratch {
 /// This thread's scratch.
 GridQueryScratch& query_scratch();
 
+/// One query's use of this thread's scratch, for ids below n: first(id) is true the first
+/// time the query meets id. The query ends however its scope is left (a return, an exception).
+class GridQuery {
+ public:
+  explicit GridQuery(size_t n) : s_(query_scratch()), stamp_(s_.begin(n)), seen_(s_.seen.data()) {}
+  ~GridQuery() { s_.busy = false; }
+  GridQuery(const GridQuery&) = delete;
+  GridQuery& operator=(const GridQuery&) = delete;
+  bool first(uint32_t id) {
+    if (seen_[id] == stamp_) return false;
+    seen_[id] = stamp_;
+    return true;
+  }
+
+ private:
+  GridQueryScratch& s_;
+  uint32_t stamp_;
+  uint32_t* seen_;
+};
+
 /// Uniform grid over a subset of a list of segments. A segment is listed in every cell
 /// that a piece of it (pieces no longer than a cell) touches, so long diagonal infill lines
 /// do not fill their whole bounding box. Queries visit each candidate once. The grid is
@@ -80,13 +100,7 @@ class SegmentGrid {
     // first, so one 1e75 mm long costs a few pieces, not 2^17 pieces clamped onto the
     // grid's rim (a fuzzed arc took seconds). Shorter ones are left exactly as they are.
     if (norm(q - p) > kClipMm && !clip_to_grid(p, q, r + cell_)) return;
-    GridQueryScratch& scratch = query_scratch();
-    const uint32_t stamp = scratch.begin(segment_count_);
-    struct Done {  // the query ends however f leaves it (a return, an exception)
-      GridQueryScratch& s;
-      ~Done() { s.busy = false; }
-    } done{scratch};
-    uint32_t* seen = scratch.seen.data();
+    GridQuery query(segment_count_);
     const double len = norm(q - p);
     const int pieces = pieces_of(len);
     for (int k = 0; k < pieces; ++k) {
@@ -98,8 +112,7 @@ class SegmentGrid {
           const size_t c = size_t(y) * size_t(nx_) + size_t(x);
           for (uint32_t i = start_[c]; i < start_[c + 1]; ++i) {
             const uint32_t id = items_[i];
-            if (seen[id] == stamp) continue;
-            seen[id] = stamp;
+            if (!query.first(id)) continue;
             if constexpr (std::is_same_v<std::invoke_result_t<F&, uint32_t>, bool>) {
               if (f(id)) return;
             } else {

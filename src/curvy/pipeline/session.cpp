@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "curvy/core/assert.hpp"
 #include "curvy/core/error.hpp"
 #include "curvy/pipeline/curvy_work.hpp"
 #include "curvy/pipeline/options.hpp"
@@ -25,9 +26,11 @@ namespace {
 
 constexpr unsigned bit(Step s) { return 1u << unsigned(s); }
 
-// What each step reads of the others' results (the DAG in session.hpp).
+// What each step reads of the others' results (the DAG in session.hpp), but Q: who
+// reads it depends on the settings (quality_readers).
 constexpr unsigned kDeps[kSteps] = {
     0,                                                    // Place: the model
+    bit(Step::Place),                                     // Quality: the placed mesh (and painted_)
     bit(Step::Place),                                     // Orient
     bit(Step::Orient),                                    // Slice
     bit(Step::Slice),                                     // ObjectToolpaths
@@ -36,31 +39,41 @@ constexpr unsigned kDeps[kSteps] = {
     bit(Step::ObjectToolpaths) | bit(Step::SupportPattern),                     // GCode
 };
 
+// The steps whose result depends on Q: orientation with orient.mode=auto (Sec. 3.3),
+// the curvy pattern's density (Sec. 3.4).
+unsigned quality_readers(const Settings& s) {
+  return (s.orient.mode == OrientMode::Auto ? bit(Step::Orient) : 0u) |
+         (s.support.mode == SupportMode::Curvy ? bit(Step::SupportPattern) : 0u);
+}
+bool uses_quality(const Settings& s) { return quality_readers(s) != 0; }
+bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
+
+unsigned deps_of(size_t t, const Settings& s) {
+  return kDeps[t] | ((quality_readers(s) & (1u << t)) ? bit(Step::Quality) : 0u);
+}
+
 // `s` and every step that reads it, directly or not.
-unsigned with_dependents(Step s) {
+unsigned with_dependents(Step s, const Settings& settings) {
   unsigned m = bit(s);
   for (size_t t = 0; t < kSteps; ++t)  // steps are in topological order
-    if (kDeps[t] & m) m |= 1u << t;
+    if (deps_of(t, settings) & m) m |= 1u << t;
   return m;
 }
 
-// `s` and every step it reads, directly or not.
-unsigned with_dependencies(Step s) {
+// `s` and every step it reads, directly or not. Q comes before orientation whatever
+// reads it: the slice step's budget check reads it too, and unread it costs nothing.
+unsigned with_dependencies(Step s, const Settings& settings) {
   unsigned m = bit(s);
   for (size_t t = kSteps; t-- > 0;)
-    if (m & (1u << t)) m |= kDeps[t];
+    if (m & (1u << t)) m |= deps_of(t, settings) | (t >= size_t(Step::Orient) ? bit(Step::Quality) : 0u);
   return m;
 }
-
-// Q drives orientation (Sec. 3.3) and the curvy density (Sec. 3.4).
-bool uses_quality(const Settings& s) { return s.orient.mode == OrientMode::Auto || s.support.mode == SupportMode::Curvy; }
-bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
 
 }  // namespace
 
 const char* step_name(Step s) {
-  static const char* names[kSteps] = {"place", "orient", "slice", "object_toolpaths", "support_regions",
-                                      "support_pattern", "gcode"};
+  static const char* names[kSteps] = {"place",           "quality",         "orient",          "slice",
+                                      "object_toolpaths", "support_regions", "support_pattern", "gcode"};
   return names[size_t(s)];
 }
 
@@ -70,11 +83,14 @@ unsigned steps_reading(const Settings& a, const Settings& b) {
     if (changed) steps |= bit(st);
   };
   const bool orients = a.orient.mode == OrientMode::Auto || b.orient.mode == OrientMode::Auto;
-  // Place resolves Q after placing (resolve_quality: quality.source, and uniform_value
-  // only when the source is uniform).
+  stale_if(place_step_options(a) != place_step_options(b), Step::Place);
+  // Q: resolve_quality reads quality.source, and uniform_value only when the source is
+  // uniform. A new Q stales its readers under `b` (with_dependents); a Q that was not
+  // resolved because nothing read it is resolved once something does (the readers that
+  // start reading it are stale by their own options).
   const bool same_q = a.quality.source == b.quality.source &&
                       (a.quality.source != QualitySourceKind::Uniform || a.quality.uniform_value == b.quality.uniform_value);
-  stale_if(place_step_options(a) != place_step_options(b) || !same_q, Step::Place);
+  stale_if(!same_q || (uses_quality(b) && !uses_quality(a)), Step::Quality);
   // Orient fits its optimum to the build volume (orient_placed_mesh).
   stale_if(orients && (orient_options(a) != orient_options(b) || a.printer.bed_x != b.printer.bed_x ||
                        a.printer.bed_y != b.printer.bed_y || a.printer.max_z != b.printer.max_z),
@@ -101,8 +117,9 @@ void Session::set_settings(const Settings& s) {
   validate_settings(s);
   const unsigned stale = steps_reading(settings_, s);
   settings_ = s;
+  // A new Q keeps the pattern's cache (as a stroke does); a stale pattern option clears it.
   for (size_t t = 0; t < kSteps; ++t)
-    if (stale & (1u << t)) invalidate(Step(t));
+    if (stale & (1u << t)) invalidate(Step(t), /*keep_curvy_cache=*/Step(t) == Step::Quality);
 }
 
 void Session::set_quality(std::vector<float> quality, bool reorient) {
@@ -112,8 +129,17 @@ void Session::set_quality(std::vector<float> quality, bool reorient) {
                                          " vertices; give one Q per vertex of the model");
   if (quality.empty()) painted_.reset();
   else painted_ = std::make_shared<const std::vector<float>>(std::move(quality));
-  if (reorient && settings_.orient.mode == OrientMode::Auto) invalidate(Step::Orient);
-  // Only the curvy pattern reads Q; its cache makes the next run incremental.
+  // A stroke re-orients only when asked (the model would turn under the brush); the
+  // orientation keeps the Q it was found with until then. The pattern's cache makes its
+  // next run incremental.
+  const bool reorients = reorient && settings_.orient.mode == OrientMode::Auto;
+  // Unread (a zigzag, orient.mode=none), Q stays as it is: a step that starts reading it
+  // resolves it again (steps_reading), and nothing runs for a stroke.
+  if (uses_quality(settings_)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    results_[size_t(Step::Quality)].reset();
+  }
+  if (reorients) invalidate(Step::Orient);
   if (settings_.support.mode == SupportMode::Curvy) invalidate(Step::SupportPattern, true);
 }
 
@@ -150,7 +176,6 @@ void Session::set_model_mesh(TriangleMesh mesh, std::vector<float> quality) {
     if (ok) {
       p = std::make_shared<PlacedModel>(*placed);
       p->mesh = std::move(*pm);
-      if (!p->quality.empty()) p->quality = quality;
       o = std::make_shared<OrientedModel>(*oriented);
       o->mesh = std::move(*om);
       s = std::make_shared<SlicedModel>(*sliced);
@@ -165,8 +190,11 @@ void Session::set_model_mesh(TriangleMesh mesh, std::vector<float> quality) {
     return;
   }
   invalidate(Step::SupportPattern);  // reads the mesh and Q; its cache knows the old mesh
-  resolved_.reset();
+  auto q = std::make_shared<ModelQuality>();
+  q->values = *painted_;
+  q->source = "painting";
   put(Step::Place, std::move(p));
+  put(Step::Quality, std::move(q));
   put(Step::Orient, std::move(o));
   put(Step::Slice, std::move(s));
 }
@@ -199,7 +227,7 @@ void Session::set_debug_layers(std::vector<size_t> layers) {
 }
 
 void Session::invalidate(Step step, bool keep_curvy_cache) {
-  const unsigned m = with_dependents(step);
+  const unsigned m = with_dependents(step, settings_);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (size_t t = 0; t < kSteps; ++t)
@@ -208,8 +236,9 @@ void Session::invalidate(Step step, bool keep_curvy_cache) {
   // The cache holds the pattern's per-layer state: a change that leaves the pattern
   // standing (G-code only: printer.*, filament.*, travel) must not lose it, or the
   // next stroke recomputes every layer.
-  if ((m & bit(Step::SupportPattern)) && !(keep_curvy_cache && step == Step::SupportPattern)) curvy_cache_.clear();
-  if (m & bit(Step::Place)) resolved_.reset();
+  // Kept only when nothing the pattern reads but Q is stale with it.
+  const unsigned upstream = m & ~(bit(Step::Quality) | bit(Step::SupportPattern) | bit(Step::GCode));
+  if ((m & bit(Step::SupportPattern)) && !(keep_curvy_cache && upstream == 0)) curvy_cache_.clear();
 }
 
 bool Session::valid(Step step) const {
@@ -220,7 +249,7 @@ bool Session::valid(Step step) const {
 size_t Session::runs(Step step) const { return runs_[size_t(step)]; }
 
 void Session::ensure(Step step, const Progress& progress) {
-  const unsigned need = with_dependencies(step);
+  const unsigned need = with_dependencies(step, settings_);
   auto wanted = [&](Step t) { return (need & (1u << size_t(t))) && !valid(t); };
   for (size_t t = 0; t < kSteps; ++t) {
     if (!wanted(Step(t))) continue;
@@ -258,6 +287,7 @@ void Session::ensure(Step step, const Progress& progress) {
 void Session::run_step(Step step, const Progress& progress) {
   switch (step) {
     case Step::Place: return run_place(progress);
+    case Step::Quality: return run_quality(progress);
     case Step::Orient: return run_orient(progress);
     case Step::Slice: return run_slice(progress);
     case Step::ObjectToolpaths: return run_object_toolpaths(progress);
@@ -279,6 +309,7 @@ void Session::put(Step s, std::shared_ptr<const void> result) {
 }
 
 std::shared_ptr<const PlacedModel> Session::placed() const { return get<PlacedModel>(Step::Place); }
+std::shared_ptr<const ModelQuality> Session::quality() const { return get<ModelQuality>(Step::Quality); }
 std::shared_ptr<const OrientedModel> Session::oriented() const { return get<OrientedModel>(Step::Orient); }
 std::shared_ptr<const SlicedModel> Session::sliced() const { return get<SlicedModel>(Step::Slice); }
 std::shared_ptr<const ObjectPaths> Session::object_toolpaths() const { return get<ObjectPaths>(Step::ObjectToolpaths); }
@@ -287,22 +318,6 @@ std::shared_ptr<const SupportRegions> Session::support_regions() const {
 }
 std::shared_ptr<const SupportPaths> Session::support_paths() const { return get<SupportPaths>(Step::SupportPattern); }
 std::shared_ptr<const GcodeOutput> Session::gcode() const { return get<GcodeOutput>(Step::GCode); }
-std::shared_ptr<const std::vector<float>> Session::pattern_quality() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return pattern_q_;
-}
-
-std::shared_ptr<const std::vector<float>> Session::quality_for_steps(StageTimings& timings) {
-  if (painted_) return painted_;
-  const auto placed = get<PlacedModel>(Step::Place);
-  if (!placed->quality_source.empty()) return std::shared_ptr<const std::vector<float>>(placed, &placed->quality);
-  if (!resolved_) {
-    ScopedStage t(timings, "quality");
-    resolved_ = std::make_shared<const std::vector<float>>(resolve_quality(placed->mesh, settings_.quality).values);
-  }
-  return resolved_;
-}
-
 void Session::run_place(const Progress&) {
   auto r = std::make_shared<PlacedModel>();
   r->mesh = model_.mesh;
@@ -310,18 +325,29 @@ void Session::run_place(const Progress&) {
     ScopedStage t(r->timings, "place");
     r->placement = place_for_settings(r->mesh, settings_);
   }
-  // Q when a step reads it, or whenever it is cheap; saliency is not computed for nothing.
-  const bool cheap = settings_.quality.source == QualitySourceKind::Uniform ||
-                     (quality_file_used(settings_) && !r->mesh.quality.empty() &&
-                      r->mesh.quality.size() == r->mesh.vertices.size());
-  if (uses_quality(settings_) || cheap) {
-    ScopedStage t(r->timings, "quality");
-    QualitySource q = resolve_quality(r->mesh, settings_.quality);
-    if (q.source == "file" && !model_.quality_file.empty()) q.source = "file " + model_.quality_file;
-    r->quality = std::move(q.values);
-    r->quality_source = std::move(q.source);
-  }
   put(Step::Place, std::move(r));
+}
+
+void Session::run_quality(const Progress&) {
+  const auto placed = get<PlacedModel>(Step::Place);
+  auto r = std::make_shared<ModelQuality>();
+  if (painted_) {
+    r->values = *painted_;
+    r->source = "painting";
+  } else {
+    // When a step reads Q, or whenever it is cheap; saliency is not computed for nothing.
+    const TriangleMesh& mesh = placed->mesh;
+    const bool cheap = settings_.quality.source == QualitySourceKind::Uniform ||
+                       (quality_file_used(settings_) && !mesh.quality.empty() && mesh.quality.size() == mesh.vertices.size());
+    if (uses_quality(settings_) || cheap) {
+      ScopedStage t(r->timings, "quality");
+      QualitySource q = resolve_quality(mesh, settings_.quality);
+      if (q.source == "file" && !model_.quality_file.empty()) q.source = "file " + model_.quality_file;
+      r->values = std::move(q.values);
+      r->source = std::move(q.source);
+    }
+  }
+  put(Step::Quality, std::move(r));
 }
 
 void Session::run_orient(const Progress& progress) {
@@ -329,14 +355,13 @@ void Session::run_orient(const Progress& progress) {
   auto r = std::make_shared<OrientedModel>();
   r->mesh = placed->mesh;
   if (settings_.orient.mode == OrientMode::Auto) {  // paper Sec. 3.3: orient before slicing
-    const auto q = quality_for_steps(r->timings);
+    const auto q = get<ModelQuality>(Step::Quality);
+    CURVY_ASSERT(q && q->values.size() == r->mesh.vertices.size(), "orientation reads a resolved Q");
     ScopedStage t(r->timings, "orient");
     // Rotates and re-places the vertices in place: Q stays aligned with them.
-    r->orient = orient_placed_mesh(r->mesh, *q, settings_, progress);
+    r->orient = orient_placed_mesh(r->mesh, q->values, settings_, progress);
     r->optimised = true;
-    r->message = orient_message(r->orient) + ", quality from " +
-                 (painted_ ? std::string("painting") : placed->quality_source.empty() ? setting_text(settings_, "quality.source")
-                                                                                      : placed->quality_source);
+    r->message = orient_message(r->orient) + ", quality from " + q->source;
   }
   put(Step::Orient, std::move(r));
 }
@@ -356,8 +381,9 @@ void Session::run_slice(const Progress& progress) {
   if (settings_.support.mode == SupportMode::Curvy) {
     // Before slicing and the support regions, which at fine layers take minutes
     // themselves: a pattern beyond its budget is refused while that is quick.
-    const auto q = quality_for_steps(r->timings);
-    check_curvy_work(estimate_curvy_work(r->mesh, settings_, *q), settings_);
+    const auto q = get<ModelQuality>(Step::Quality);
+    CURVY_ASSERT(q && q->values.size() == r->mesh.vertices.size(), "the curvy budget reads a resolved Q");
+    check_curvy_work(estimate_curvy_work(r->mesh, settings_, q->values), settings_);
   }
   {
     ScopedStage t(r->timings, "slice");
@@ -437,18 +463,12 @@ void Session::run_support_pattern(const Progress& progress) {
   const auto sliced = get<SlicedModel>(Step::Slice);
   const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
   const auto regions = get<SupportRegions>(Step::SupportRegions);
-  StageTimings qt;
-  std::shared_ptr<const std::vector<float>> q;
-  if (settings_.support.mode == SupportMode::Curvy) q = quality_for_steps(qt);
-  static const std::vector<float> kNone;
-  auto r = std::make_shared<SupportPaths>(make_support_paths(object->layers, regions->support, sliced->mesh,
-                                                             q ? *q : kNone, settings_, progress, debug_layers_,
+  const auto q = get<ModelQuality>(Step::Quality);
+  CURVY_ASSERT(q && (settings_.support.mode != SupportMode::Curvy || q->values.size() == sliced->mesh.vertices.size()),
+               "the curvy pattern reads a resolved Q");
+  auto r = std::make_shared<SupportPaths>(make_support_paths(object->layers, regions->support, sliced->mesh, q->values,
+                                                             settings_, progress, debug_layers_,
                                                              incremental_ ? &curvy_cache_ : nullptr));
-  r->timings.stages.insert(r->timings.stages.begin(), qt.stages.begin(), qt.stages.end());
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    pattern_q_ = q;
-  }
   put(Step::SupportPattern, std::move(r));
 }
 

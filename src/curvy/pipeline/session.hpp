@@ -7,14 +7,22 @@
 // re-runs only what a change made stale.
 //
 //   Place -> Orient -> Slice -> ObjectToolpaths ---------------> GCode
-//                            \-> SupportRegions -> SupportPattern -^
+//        \            ^       \-> SupportRegions -> SupportPattern -^
+//         \-> Quality -(auto)----------(curvy)------------^
 //                                  (ObjectToolpaths -^ : f, Sec. 3.4.1)
+//
+// Quality is Q per vertex: the painted one (set_quality), else quality.source resolved
+// on the placed mesh. Its readers depend on the settings: orientation with
+// orient.mode=auto (Sec. 3.3), the curvy pattern (Sec. 3.4); a new Q stales only them
+// (and what follows them). The slice step's budget check reads it too, but the pattern
+// checks again on the exact areas, so a new Q does not re-slice.
 //
 // - set_settings compares what each step reads of the old and the new settings (its
 //   options, steps_reading in session.cpp) and stales the steps that differ and
 //   everything after them.
-// - set_quality (a paint stroke) stales only the support pattern, which then
-//   recomputes only the layers the change reaches (curvy_zigzag.hpp).
+// - set_quality (a paint stroke) stales Quality and the support pattern only (not the
+//   orientation, unless asked), and the pattern then recomputes only the layers the
+//   change reaches (curvy_zigzag.hpp). So does a quality.* setting without orient.mode=auto.
 // - set_rotation (the manual rotation, applied after orientation) stales from
 //   slicing on.
 // - ensure(step) computes the stale steps up to `step`. A cancelled or failed
@@ -49,8 +57,8 @@
 namespace curvy {
 
 /// The named steps, in the order they run.
-enum class Step { Place, Orient, Slice, ObjectToolpaths, SupportRegions, SupportPattern, GCode };
-inline constexpr size_t kSteps = 7;
+enum class Step { Place, Quality, Orient, Slice, ObjectToolpaths, SupportRegions, SupportPattern, GCode };
+inline constexpr size_t kSteps = 8;
 /// "place", "orient", ... for messages and benchmarks.
 const char* step_name(Step s);
 
@@ -62,14 +70,19 @@ struct SessionModel {
   std::string quality_file;  ///< the quality file's path, for reports ("" when none)
 };
 
-/// Place: scaled, turned and dropped on the bed; Q resolved per quality.source
-/// when a step uses it or it is cheap (as prepare_model).
+/// Place: scaled, turned and dropped on the bed.
 struct PlacedModel {
   TriangleMesh mesh;                 ///< build coordinates, mm
   PlacementResult placement;
-  std::vector<float> quality;        ///< per vertex of `mesh`; empty when not resolved
-  std::string quality_source;        ///< "" when not resolved
-  StageTimings timings;              ///< "place", "quality"
+  StageTimings timings;              ///< "place"
+};
+
+/// Quality: Q per vertex of the model (the same indexing in every step's mesh), resolved
+/// when a step reads it or when that is cheap: saliency is not computed for nothing.
+struct ModelQuality {
+  std::vector<float> values;         ///< empty when not resolved
+  std::string source;                ///< "painting", "uniform", "saliency", "file ..."; "" when not resolved
+  StageTimings timings;              ///< "quality"
 };
 
 /// Orient: with orient.mode=auto, the placed mesh rotated to the optimum (Sec. 3.3).
@@ -164,28 +177,25 @@ class Session {
 
   // Snapshots of the last completed results (null while stale).
   std::shared_ptr<const PlacedModel> placed() const;
+  std::shared_ptr<const ModelQuality> quality() const;
   std::shared_ptr<const OrientedModel> oriented() const;
   std::shared_ptr<const SlicedModel> sliced() const;
   std::shared_ptr<const ObjectPaths> object_toolpaths() const;
   std::shared_ptr<const SupportRegions> support_regions() const;
   std::shared_ptr<const SupportPaths> support_paths() const;
   std::shared_ptr<const GcodeOutput> gcode() const;
-  /// Q the support pattern used last (per vertex of the sliced mesh); null before.
-  std::shared_ptr<const std::vector<float>> pattern_quality() const;
 
  private:
   void invalidate(Step step, bool keep_curvy_cache = false);
   void run_step(Step step, const Progress& progress);
   void run_place(const Progress& progress);
+  void run_quality(const Progress& progress);
   void run_orient(const Progress& progress);
   void run_slice(const Progress& progress);
   void run_object_toolpaths(const Progress& progress);
   void run_support_regions(const Progress& progress);
   void run_support_pattern(const Progress& progress);
   void run_gcode(const Progress& progress);
-  /// Q for the steps that read it: the painted one, else the placed model's
-  /// (resolved here on first need when placement did not).
-  std::shared_ptr<const std::vector<float>> quality_for_steps(StageTimings& timings);
   template <class T>
   std::shared_ptr<const T> get(Step s) const;
   void put(Step s, std::shared_ptr<const void> result);
@@ -194,13 +204,11 @@ class Session {
   Settings settings_;
   std::array<double, 3> rotation_{0, 0, 0};
   std::vector<size_t> debug_layers_;
-  std::shared_ptr<const std::vector<float>> painted_;   ///< set_quality's Q; null: quality.source
-  std::shared_ptr<const std::vector<float>> resolved_;  ///< Q resolved after placement on demand
-  std::shared_ptr<const std::vector<float>> pattern_q_;
+  std::shared_ptr<const std::vector<float>> painted_;   ///< set_quality's Q, the Quality step's input; null: quality.source
   CurvyCache curvy_cache_;
   bool incremental_ = true;
   std::array<size_t, kSteps> runs_{};
-  mutable std::mutex mutex_;                            ///< guards results_ and pattern_q_
+  mutable std::mutex mutex_;                            ///< guards results_
   std::array<std::shared_ptr<const void>, kSteps> results_;
 };
 

@@ -90,11 +90,13 @@ namespace {
 // The job's record of the steps up to orientation.
 void report_prepared(const Session& session, SliceJobResult& r) {
   const auto placed = session.placed();
+  const auto quality = session.quality();
   const auto oriented = session.oriented();
   add_timings(r.timings, placed->timings);
+  add_timings(r.timings, quality->timings);
   add_timings(r.timings, oriented->timings);
   r.placement = placed->placement;
-  r.quality_source = placed->quality_source;
+  r.quality_source = quality->source;
   if (oriented->optimised) {
     r.messages.push_back(oriented->message);
     r.placement.size_mm = oriented->mesh.bbox().size();  // the summary reports the oriented size
@@ -109,8 +111,8 @@ PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, S
   report_prepared(session, r);
   PreparedModel p;
   p.mesh = session.oriented()->mesh;
-  p.quality = session.placed()->quality;
-  p.quality_source = session.placed()->quality_source;
+  p.quality = session.quality()->values;
+  p.quality_source = session.quality()->source;
   return p;
 }
 
