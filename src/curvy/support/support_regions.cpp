@@ -38,8 +38,7 @@ constexpr double kClosingSimplifyMm = 0.02;
 // object's perimeters keep geo::kArcToleranceMm, 0.005): a support outline printed
 // with 0.4 mm lines 0.7 mm off the object needs no finer, and the arcs of the grown
 // contacts go down every column, through every boolean of the trim and the pattern
-// below (at 0.005 mm the bunny's regions took 0.83 s instead of 0.72 s, its pattern
-// 1.05 s instead of 0.97 s).
+// below, where finer arcs cost time in every one.
 constexpr double kSupportArcToleranceMm = 0.02;
 geo::ExPolygons grow_round(const geo::ExPolygons& es, double delta_mm) {
   return geo::offset_ex(es, delta_mm, ClipperLib::jtRound, 3.0, kSupportArcToleranceMm);
@@ -86,6 +85,12 @@ geo::ExPolygons bridge_contacts(const geo::ExPolygons& grown, const geo::ExPolyg
     if (touched >= 2) joins.push_back(piece);
   }
   return joins.empty() ? grown : geo::union_ex(grown, joins);
+}
+
+size_t hole_count(const geo::ExPolygons& es) {
+  size_t n = 0;
+  for (const auto& e : es) n += e.holes.size();
+  return n;
 }
 
 }  // namespace
@@ -254,10 +259,11 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     if (opt.closing_radius_mm > 0)
       S = union_near(intersection_near(geo::closing_ex(geo::simplify(S, kClosingSimplifyMm), opt.closing_radius_mm), above[k]),
                      alive[k]);
-    S = geo::remove_small(difference_near(S, keep_out), opt.min_area_mm2);
+    const geo::ExPolygons cut = difference_near(S, keep_out);
+    S = geo::remove_small(cut, opt.min_area_mm2);
     // Dropping small holes may fill one an object passes through: take it out
-    // again, and drop the slivers that cut leaves.
-    if (!S.empty()) {
+    // again, and drop the slivers that cut leaves (only then: S lies outside keep_out).
+    if (!S.empty() && hole_count(S) < hole_count(cut)) {
       S = difference_near(S, keep_out);
       std::erase_if(S, [&](const geo::ExPolygon& e) { return geo::area_mm2(e) < opt.min_area_mm2; });
     }

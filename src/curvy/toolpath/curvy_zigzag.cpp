@@ -350,10 +350,20 @@ class CurvyRun {
     }
     auto stack = std::make_shared<StackOwners>(bb, su_.phase_h, kLookaheadLayers, lookahead_mm(su_));
     Timer tm(t_fields);
+    // Each layer's inner region and line domain, once: the owners read them here, the
+    // fields in the pipeline.
+    domains_.inner.assign(n_, {});
+    domains_.line.assign(n_, {});
     tbb::parallel_for(size_t(0), order_.size(), [&](size_t k) {
       progress_.check();
-      stack->add_domain(support_.layers[order_[k]].S, su_.w, order_[k]);
+      const size_t i = order_[k];
+      const geo::ExPolygons& S = support_.layers[i].S;
+      if (S.empty()) return;
+      domains_.inner[i] = geo::offset_ex(S, -su_.w / 2);
+      if (!domains_.inner[i].empty()) domains_.line[i] = line_domain(domains_.inner[i], su_.phase_h);
+      stack->add_domain(domains_.line[i], i);
     });
+    su_.domains = &domains_;
     stack->index_owners(n_);
     // The fields of the layers that own a node: whole, and kept for the pipeline, where a
     // cache will hold them anyway (and for the topmost layers, which it places first); else
@@ -421,7 +431,8 @@ class CurvyRun {
   const size_t n_;
   const std::vector<size_t> order_;  // the support layers, bottom up
   const std::vector<float> qv_;
-  const Setup su_;
+  Setup su_;  // its domains: domains_, once prepare_stack made them
+  curvy_phase::LayerDomains domains_;
   const QualitySlabs qslabs_;
   std::vector<size_t> slab_of_;
   std::vector<uint8_t> want_debug_, touched_;

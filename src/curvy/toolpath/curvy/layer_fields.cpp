@@ -61,7 +61,7 @@ Lines thin_centrelines(const LayerFields& f) {
 }
 
 Setup make_setup(const SupportResult& support, const CurvyOptions& opt, double max_q) {
-  Setup su{support, opt, 0, 0, 0, 0, 0, 0, {}, {}, {}, {}};
+  Setup su{support, opt, 0, 0, 0, 0, 0, 0, {}, {}, {}, {}, nullptr};
   su.w = opt.print.width_mm;
   su.contact_r = (su.w + opt.perimeter_width_mm) / 2 + 0.02;
   su.d_max = opt.print.d_max_mm;
@@ -109,7 +109,12 @@ std::shared_ptr<const LayerFields> layer_fields(const Setup& su, size_t i, const
   const SupportLayer& L = su.support.layers[i];
   const CurvyOptions& opt = su.opt;
   p->i = i;
-  p->inner = geo::offset_ex(L.S, -su.w / 2);
+  if (su.domains) {
+    p->inner = su.domains->inner[i];
+    p->line_dom = su.domains->line[i];
+  } else {
+    p->inner = geo::offset_ex(L.S, -su.w / 2);
+  }
   p->inner_of = detail::split_by_island(L.S, p->inner);
   {
     const auto [base, top] = support_styles(L, opt.print);

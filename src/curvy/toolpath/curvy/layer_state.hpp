@@ -42,6 +42,7 @@ Lines object_perimeters(const LayerToolpaths& layer);
 struct LayerFields {
   size_t i = 0;
   geo::ExPolygons inner;      // S^i shrunk by w/2: where line centres go
+  geo::ExPolygons line_dom;   // the stripes lattice's domain (line_domain); empty: not made
   geo::ExPolygons C_inner;    // C^i ∩ inner: where lines from above are carried
   geo::RasterGrid g;
   std::vector<uint8_t> dom, in_e;
@@ -99,6 +100,12 @@ struct Placed {
 };
 
 // Everything one layer's phases read, set up once per run.
+/// Per support layer, its inner region and line domain, made once for the run (the stack's
+/// owners and the fields both read them).
+struct LayerDomains {
+  std::vector<geo::ExPolygons> inner, line;
+};
+
 struct Setup {
   const SupportResult& support;
   const CurvyOptions& opt;
@@ -113,6 +120,8 @@ struct Setup {
   StreamlineOptions sopt;
   ConnectOptions copt;
   detail::GrazingCutOptions gopt;
+  /// The run's layer domains when it made them (stripes placement); null: each made per layer.
+  const LayerDomains* domains = nullptr;
   size_t t_layer(size_t i) const { return i + 1 + size_t(gap); }
 };
 

@@ -12,6 +12,8 @@
 
 namespace curvy::curvy_phase {
 
+geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h) { return geo::offset_ex(inner, 1.01 * h); }
+
 namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
@@ -98,16 +100,12 @@ geo::RasterGrid node_grid(int ix0, int iy0, int nx, int ny, double h) {
   return g;
 }
 
-// The nodes of a layer's lattice: those of its line domain grown by a node, so lines reach its rim.
-geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h) { return geo::offset_ex(inner, 1.01 * h); }
-
 // The layer's own lattice: its line domain's nodes set (grown by `margin_mm` for the
 // lookahead), every value still zero.
-Lattice layer_nodes(const geo::ExPolygons& inner, double h, double margin_mm = 0) {
+Lattice layer_nodes(const geo::ExPolygons& dom, double h, double margin_mm = 0) {
   Lattice L;
   PhaseField& ph = L.ph;
   ph.h = h;
-  const geo::ExPolygons dom = line_domain(inner, h);
   const geo::BBox2 bb = geo::bbox(dom);
   const int m = int(std::ceil(margin_mm / h));
   ph.ix0 = int(std::floor(geo::unscaled(bb.min_x) / h)) - 1 - m;
@@ -168,7 +166,7 @@ void add_lookahead(Lattice& L, const StackOwners& st, const SpacingField& spacin
 
 Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackOwners* stack, double h) {
   const LayerFields& f = *pr.f;
-  Lattice L = layer_nodes(f.inner, h, stack ? stack->reach_mm : 0.0);
+  Lattice L = layer_nodes(f.line_dom.empty() ? line_domain(f.inner, h) : f.line_dom, h, stack ? stack->reach_mm : 0.0);
   PhaseField& ph = L.ph;
   const SpacingField spacing{&f.g, pr.D.get(), su.d_min, su.d_max};
   const std::vector<uint8_t> in_e =
@@ -391,11 +389,8 @@ StackOwners::StackOwners(const geo::BBox2& bb, double h, size_t n_below, double 
 
 geo::RasterGrid StackOwners::grid() const { return node_grid(ix0, iy0, nx, ny, h_); }
 
-void StackOwners::add_domain(const geo::ExPolygons& S, double w, size_t i) {
-  if (S.empty()) return;
-  const geo::ExPolygons inner = geo::offset_ex(S, -w / 2);  // as layer_fields makes it
-  if (inner.empty()) return;
-  const geo::ExPolygons dom = line_domain(inner, h_);
+void StackOwners::add_domain(const geo::ExPolygons& dom, size_t i) {
+  if (dom.empty()) return;
   // Rasterized over the window of nodes around the domain's box only (the stack's grid
   // spans every layer's box: a whole-grid raster per layer cost layers x grid).
   const geo::BBox2 bb = geo::bbox(dom);

@@ -59,6 +59,10 @@ struct PhaseField {
   bool operator==(const PhaseField&) const = default;
 };
 
+/// A layer's line domain: where the stripes lattice has nodes, its inner region (S^i shrunk
+/// by w/2) grown by a node, so lines reach its rim.
+geo::ExPolygons line_domain(const geo::ExPolygons& inner, double h);
+
 /// Which layer first holds each node of the stack, top down (its owner), with that layer's
 /// B there: the lookahead of the layer-by-layer solve. A layer's free nodes are solved
 /// together with the nodes the next `layers` layers below will add within `reach_mm` of its
@@ -82,7 +86,8 @@ class StackOwners {
   StackOwners(const geo::BBox2& bb, double h, size_t layers, double reach_mm);
   /// First pass: support layer i's line domain (as its lattice has it, from S^i and the
   /// support line width w). Thread-safe.
-  void add_domain(const geo::ExPolygons& S, double w, size_t i);
+  /// `line_dom`: layer i's line domain (line_domain of its inner region).
+  void add_domain(const geo::ExPolygons& line_dom, size_t i);
   /// After every add_domain: each layer's owned nodes, for owns_any and add_field.
   void index_owners(size_t n_layers);
   /// Whether layer i owns a node.
