@@ -17,6 +17,7 @@ TEST(Options, DefaultSettingsGiveEveryStagesDefaultOptions) {
   EXPECT_TRUE(support_options(s) == SupportOptions{});
   EXPECT_TRUE(zigzag_options(s) == ZigzagOptions{});
   EXPECT_TRUE(curvy_options(s) == CurvyOptions{});
+  EXPECT_TRUE(orient_options(s) == OrientOptions{});
   // The G-code's templates come from the printer profile; everything else is the struct's.
   GcodeOptions g = gcode_options(s);
   EXPECT_FALSE(g.start_template.empty());

@@ -1,4 +1,4 @@
-// Joining streamlines into toolpaths on synthetic layers (curvy.tex Sec.
+// Joining streamlines into toolpaths on synthetic layers (Ulu et al., arXiv:2102.10013, Sec.
 // 3.4.3, connect_streamlines.hpp): connectors never cross a streamline or
 // another connector, never run over another line's end, stay inside the
 // domain; paths are the lines joined by the connectors; the Global method

@@ -1,4 +1,4 @@
-// Density follows Q (curvy.tex Sec. 3.4.2, density.hpp): a flat overhang whose
+// Density follows Q (Ulu et al., arXiv:2102.10013, Sec. 3.4.2, density.hpp): a flat overhang whose
 // underside has Q = 1 on one half and Q = 0 on the other gets lines about d_min
 // apart under the first half and about d_max apart under the second.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// B^i on synthetic support polygons with S = E (curvy.tex Sec. 3.4.1): the
+// B^i on synthetic support polygons with S = E (Ulu et al., arXiv:2102.10013, Sec. 3.4.1): the
 // field's line is the boundary normal on ∂E and d ⊥ f inside O (E offset
 // inwards by the transition width), in both representations.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Streamline placement on synthetic domains with a constant density D
-// (curvy.tex Sec. 3.4.2, streamlines.hpp): the d_test separation, the spacing
+// (Ulu et al., arXiv:2102.10013, Sec. 3.4.2, streamlines.hpp): the d_test separation, the spacing
 // d_sep = d_min + (1 − D)(d_max − d_min), and no gap wider than d_max.
 // Distances are measured to the lines' segments, independently of the
 // implementation's point index and grids.

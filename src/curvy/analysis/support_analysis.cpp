@@ -496,7 +496,7 @@ AngleFigures angle_figures(const std::vector<double>& angles, double bin_deg) {
     a.histogram[std::min(bins - 1, static_cast<size_t>(v / bin_deg))]++;
   }
   a.mean_deg = angles.empty() ? 0 : sum / double(angles.size());
-  const size_t steep = static_cast<size_t>(std::count_if(angles.begin(), angles.end(), [](double v) { return v >= 30.0; }));
+  const size_t steep = static_cast<size_t>(std::count_if(angles.begin(), angles.end(), [](double v) { return v >= geo::kSteepCrossingDeg; }));
   a.at_least_30_fraction = angles.empty() ? 0 : double(steep) / double(angles.size());
   return a;
 }

@@ -34,6 +34,10 @@ std::optional<double> ray_hit(Vec2d o, Vec2d dir, Vec2d a, Vec2d b, double end_t
 
 /// Acute angle between two directions, degrees in [0, 90].
 double acute_angle_deg(Vec2d u, Vec2d v);
+/// A support line crossing an object's perimeter at this acute angle or more crosses it
+/// steeply (the paper's aim, Sec. 3.4.1): what `curvy analyze` counts, what the grazing cut,
+/// the connectors' keep-clear and the gap teeth keep to by default.
+inline constexpr double kSteepCrossingDeg = 30.0;
 
 /// The scratch a query uses to visit each candidate once: per segment id, the stamp of the
 /// last query that visited it. One per thread (query_scratch), shared by every grid that
@@ -98,7 +102,7 @@ class SegmentGrid {
     // Only the part of p-q within r (and a cell) of the grid can come near a listed
     // segment: a segment longer than kClipMm (1 m, longer than any real move) is clipped to that box
     // first, so one 1e75 mm long costs a few pieces, not 2^17 pieces clamped onto the
-    // grid's rim (a fuzzed arc took seconds). Shorter ones are left exactly as they are.
+    // grid's rim (a hostile file's huge arc would take seconds). Shorter ones are left exactly as they are.
     if (norm(q - p) > kClipMm && !clip_to_grid(p, q, r + cell_)) return;
     GridQuery query(segment_count_);
     const double len = norm(q - p);

@@ -2,7 +2,7 @@
 // Another slicer's G-code, read for `curvy inject`: its text split into lines, and per
 // layer what the support computation and the splicing need: the print Z and height,
 // the object's outline rebuilt from its external perimeters, the object's own lines
-// (f, the direction support lines should cross; curvy.tex Sec. 3.4.1), and where and in
+// (f, the direction support lines should cross; Ulu et al., arXiv:2102.10013, Sec. 3.4.1), and where and in
 // which machine state the support block goes in (before the layer's first extrusion).
 //
 // The moves come from the project's G-code reader (gcode/reader.hpp, which knows the

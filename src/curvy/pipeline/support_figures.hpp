@@ -2,7 +2,7 @@
 // Figures of a generated support, for comparing patterns side by side (the
 // Studio's stats panel): how much support material and print time, how much
 // of the support touches the object, and how much of that touches surfaces
-// the user wants to be of high quality. The paper's aim (curvy.tex, Sec. 3.3
+// the user wants to be of high quality. The paper's aim (Ulu et al., arXiv:2102.10013, Sec. 3.3
 // eq. 2 and Sec. 3.4) is support contact kept off high-Q surfaces by the
 // orientation, and dense where it cannot be avoided; these figures show what a
 // pattern did. The baseline is the plain zigzag over the same support regions.

@@ -112,8 +112,7 @@ struct SupportSettings {
   /// mm, curvy: band from the object's outline to the region where lines run ⊥ infill. 3 mm:
   /// the object's perimeter band (3 loops, 1.35 mm) plus d_test (1.4 mm at d_max 2), so the
   /// lines that cross the outline reach past the innermost loop before they stop at the
-  /// first line along d (with 2 mm the T bar's third loop lay between the two, 16% of its
-  /// perimeter unsupported; 3 mm: 0.3%).
+  /// first line along d (narrower, the innermost loop can lie between the two, unsupported).
   double transition_width = 3.0;
   double min_path_length = 1.0;     ///< mm, curvy: shorter streamlines are dropped
   /// curvy: away from the object, connectors at most this many times the shorter line (0: always)

@@ -1,5 +1,5 @@
 #pragma once
-// Support volume, layer by layer, in the names of the paper (curvy.tex,
+// Support volume, layer by layer, in the names of the paper (Ulu et al., arXiv:2102.10013,
 // Sec. 3.4 "Generating Streamlines"): S^i the support polygons of layer i,
 // T^{i+1} the slice of the object that S^i carries, C^i = S^i \ T^{i+1} (the
 // part that only carries support above it) and E^i = T^{i+1} ∩ S^i (the part

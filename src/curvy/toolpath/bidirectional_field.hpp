@@ -1,5 +1,5 @@
 #pragma once
-// B^i, the bidirectional field of one support layer (curvy.tex, Sec. 3.4.1
+// B^i, the bidirectional field of one support layer (Ulu et al., arXiv:2102.10013, Sec. 3.4.1
 // "Bidirectional Field"): aligned with the boundary normals of E^i on its
 // boundary, with d ⊥ f inside the effective infill region O^i (E^i offset
 // inwards by the transition width), interpolated linearly across the band

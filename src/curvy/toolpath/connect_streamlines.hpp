@@ -1,5 +1,5 @@
 #pragma once
-// Joining streamlines into toolpaths (curvy.tex, Sec. 3.4.3 "Toolpath
+// Joining streamlines into toolpaths (Ulu et al., arXiv:2102.10013, Sec. 3.4.3 "Toolpath
 // Generation"): neighbouring lines are connected end to end when (i) the ends
 // are close, (ii) the connector crosses no streamline and no other connector,
 // and (iii) it stays inside S^i. Between two interior ends the connector is
@@ -41,17 +41,16 @@ struct ConnectOptions {
   double straight_max_mm = 3.0;   ///< a straight connector is at most this long
   double boundary_max_mm = 6.0;   ///< a boundary-following connector is at most this long
   /// An end this close to the domain boundary lies on it. A quarter of a bead: the lines as
-  /// trimmed to the domain end up to 0.08 mm off its boundary (measured on the shared
-  /// models: most between 0.02 and 0.08 mm), and at 0.02 such ends took straight connectors
-  /// only, which the boundary's turns refuse (Q = 0, paths per layer: umbrella 10.1 -> 5.6,
-  /// mushroom 6.9 -> 5.8, bunny 7.3 -> 6.0; 0.2 mm gains almost nothing more).
+  /// trimmed to the domain end a few hundredths of a millimetre off its boundary, and
+  /// with a tighter tolerance such ends take straight connectors only, which the
+  /// boundary's turns refuse, and stay unjoined (docs/benchmarks.md).
   double on_boundary_mm = 0.1;
   /// ConnectInput::keep_clear: a connector piece within keep_clear_radius_mm of one of its
   /// paths, for more than keep_clear_contact_mm and at less than keep_clear_min_angle_deg
   /// to it, is no candidate.
   double keep_clear_radius_mm = 0.45;
   double keep_clear_contact_mm = 0.25;
-  double keep_clear_min_angle_deg = 30;
+  double keep_clear_min_angle_deg = geo::kSteepCrossingDeg;
   /// ConnectInput::rim: a boundary-following connector with a point closer than this to
   /// the rim is no candidate.
   double rim_clearance_mm = 0.19;

@@ -1,5 +1,5 @@
 #pragma once
-// The curvy zigzag (curvy.tex, Sec. 3.4): every support polygon filled with
+// The curvy zigzag (Ulu et al., arXiv:2102.10013, Sec. 3.4): every support polygon filled with
 // connected streamlines of a bidirectional field that crosses the object's
 // perimeter and infill above near 90°, spaced by a density field from the
 // quality field Q, so that high-quality surfaces get dense support and the
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "curvy/core/progress.hpp"
+#include "curvy/geometry/segment_grid.hpp"
 #include "curvy/mesh/mesh.hpp"
 #include "curvy/path/toolpaths.hpp"
 #include "curvy/support/support_regions.hpp"
@@ -67,7 +68,7 @@ struct CurvyOptions {
   /// Pieces of lines and connectors that touch a perimeter of the object layers this
   /// layer carries at less than this angle are cut out (a parallel contact, not a
   /// crossing; toolpath/detail/grazing_cut.hpp), before and after joining. 0: never.
-  double grazing_min_angle_deg = 30;
+  double grazing_min_angle_deg = geo::kSteepCrossingDeg;
   /// A connector away from the object above joins two lines only when it is at most this
   /// many times as long as the shorter of them (ConnectOptions::carry_only_max_ratio). 0: always.
   double connector_max_ratio_outside = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// Q^i and D^i of the paper (curvy.tex, Sec. 3.4 "Generating Streamlines"):
+// Q^i and D^i of the paper (Ulu et al., arXiv:2102.10013, Sec. 3.4 "Generating Streamlines"):
 // "taking a slab of Q between the layers i and i+1, and projecting the
 // per-vertex quality values on the surface of this slab onto the ith layer"
 // gives samples on the perimeter and inside of T^{i+1}; "the density field

@@ -1,5 +1,5 @@
 #pragma once
-// Evenly spaced streamlines of B^i with local spacing (curvy.tex, Sec. 3.4.2
+// Evenly spaced streamlines of B^i with local spacing (Ulu et al., arXiv:2102.10013, Sec. 3.4.2
 // "Streamline Spacing", after Jobard & Lefer 1997), plus farthest-point gap
 // filling (after Mebarki et al. 2005) so that d_max holds as a hard limit.
 //

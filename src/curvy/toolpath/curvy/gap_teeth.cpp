@@ -14,8 +14,6 @@ using Lines = std::vector<std::vector<Vec2d>>;
 
 // How many nearest path points a gap tries before it is given up.
 constexpr int kCandidates = 12;
-// A crossing at least this steep counts as steep (the share `curvy analyze` reports).
-constexpr double kSteepCrossingDeg = 30.0;
 
 // dist[c] = min(dist[c], distance from cell c's centre to a–b), for cells within r of it
 // (the box around it; `dist` holds squared distances).
@@ -85,7 +83,7 @@ bool grazes(const GapTeethInput& in, Vec2d a, Vec2d b) {
   in.perimeters->grid.visit(a, b, in.contact_mm, [&](uint32_t id) {
     const auto& s = in.perimeters->segments[id];
     if (geo::segment_distance(a, b, s.a, s.b) > in.contact_mm) return false;
-    hit = geo::acute_angle_deg(b - a, s.b - s.a) < kSteepCrossingDeg;  // the analyser's angle
+    hit = geo::acute_angle_deg(b - a, s.b - s.a) < geo::kSteepCrossingDeg;  // the analyser's angle
     return hit;
   });
   return hit;

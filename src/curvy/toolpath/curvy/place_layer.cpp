@@ -13,9 +13,8 @@ namespace {
 
 // Carry-over: the lines of S^{i+1} trimmed to C^i, longest first. The Placer elongates
 // carried lines in this order, so where two ends reach for the same room, the line that
-// carries more of the layer above gets it. (The order used to be whatever Clipper's
-// sweep gave; on the six test models this order is as good or better, and it does not
-// hang on a library's internals.)
+// carries more of the layer above gets it (and the result does not hang on the order
+// Clipper's sweep happens to give).
 std::vector<Streamline> carried_lines(const LayerFields& p, const Lines* carry) {
   std::vector<Streamline> carried;
   if (!carry || carry->empty() || p.C_inner.empty()) return carried;

@@ -27,15 +27,15 @@ namespace curvy::detail {
 // crossings_of): per perimeter (one object path), the touching pieces of one line that
 // overlap form one contact, and its angle is that of the perimeter segment touching
 // longest, measured along the perimeter (the hull of its touches by the line's 0.15 mm
-// steps, as it touches the simplified line the G-code prints). Grouped over all the
-// carried layers' perimeters at once, a line crossing layer i+1's outline at 60
-// degrees hid its graze of layer i+2's. (Measured along the line instead, a line ending on a 0.3 mm jag of a
-// perimeter took the angle of the steep segment next to the jag, which its end cap
-// overlapped for longer, and the graze stayed.) Returns the number of pieces cut; kept
+// steps, as it touches the simplified line the G-code prints). Per carried layer, not
+// over all of them at once: a steep crossing of one layer's outline must not hide a
+// graze of the next one's. Along the perimeter, not along the line: a line ending on a
+// small jag of a perimeter would take the angle of the steep segment its end cap
+// overlaps. Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
 struct GrazingCutOptions {
   double contact_radius_mm = 0.445;  ///< r: centrelines closer than this touch
-  double min_angle_deg = 30;         ///< contacts at a smaller angle are cut out
+  double min_angle_deg = geo::kSteepCrossingDeg;  ///< contacts at a smaller angle are cut out
   double min_piece_mm = 0.4;         ///< kept pieces shorter than this are dropped
   double above_radius_mm = 0.4;      ///< above_r: within this of the layer above's lines nothing is cut
   bool operator==(const GrazingCutOptions&) const = default;
