@@ -202,7 +202,7 @@ TEST(Arcs, AnArcFittedFileMeasuresAsItsLinearisedTwin) {
 }
 
 
-// --- Streaming (issue 9): the file layer by layer, on grids of straight runs ---
+// --- Streaming: the file layer by layer, on grids of straight runs ---
 
 /// The file without its layer comments: layers come from the Z of extrusion.
 std::string without_layer_comments(const std::string& text) {
@@ -304,7 +304,7 @@ TEST(AnalysisStreaming, LinesCutIntoCrumbsKeepTheirFigures) {
 }
 
 
-// Found by fuzz_gcode (issue 9): a coordinate of 3e89 mm made the grid's cell count
+// Found by fuzz_gcode: a coordinate of 3e89 mm made the grid's cell count
 // overflow an int (undefined behaviour, caught by UBSan). Such a file now analyses to
 // defined figures, streamed and in memory alike.
 TEST(AnalysisHostile, HugeCoordinatesGiveDefinedFigures) {
@@ -331,7 +331,7 @@ TEST(AnalysisHostile, HugeCoordinatesGiveDefinedFigures) {
 namespace curvy {
 namespace {
 
-// Found by fuzz_gcode (issue 9): an arc of radius 2.3e74 mm next to object paths (a 342-byte
+// Found by fuzz_gcode: an arc of radius 2.3e74 mm next to object paths (a 342-byte
 // input) took 4 s: its chords, 1e70 mm long, were each cut into 2^17 grid-sized pieces to be
 // checked against the object's paths (SegmentGrid::visit). Such queries are now clipped to the
 // grid first. The support far away is inside nothing; the short support line crossing the
@@ -354,7 +354,7 @@ TEST(AnalysisHostile, AstronomicalArcsNextToTheObjectAreClippedToItsGrid) {
   EXPECT_GE(a.total.angles.count, 1u);  // the perimeter above crosses the support line
 }
 
-// fuzz_gcode (issue 9) ran at ~30 inputs/s: a few hundred bytes can hold lines of 26 m
+// fuzz_gcode ran at ~30 inputs/s: a few hundred bytes can hold lines of 26 m
 // (inches), each sampled every 0.5 mm for the spacing. A segment now gets at most
 // spacing_max_samples_per_segment samples, spread evenly; a segment shorter than that
 // many steps (512 mm by default: longer than any bed) is sampled as before.
@@ -396,7 +396,7 @@ TEST(AnalysisHostile, LongLinesGetABoundedNumberOfSpacingSamples) {
   EXPECT_NEAR(capped.total.spacing.max, 2.0, 1e-9);
 }
 
-// fuzz_gcode (issue 9): 1001 layers of one 4e35 mm line each took 2 s: the grid's cells
+// fuzz_gcode: 1001 layers of one 4e35 mm line each took 2 s: the grid's cells
 // grow with the extent (to 1e35 mm here), and every spacing ray still walked them 1 mm at a
 // time, ten visits of the same cell. The walk now steps by the grid's own cell. Lines beside
 // such a far one keep their exact spacing.

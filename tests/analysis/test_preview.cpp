@@ -129,7 +129,7 @@ TEST(Preview, MissingLayerSaysHowManyThereAre) {
 namespace curvy {
 namespace {
 
-// `curvy preview` streams the file (issue 9): it keeps the layer, the support below it
+// `curvy preview` streams the file: it keeps the layer, the support below it
 // and its travels, not the file. The pictures are those of the parsed file, pixel for
 // pixel and byte for byte (SVG), on the peers' G-code, every option, every 3rd layer.
 TEST(PreviewStreaming, SamePictureAsFromTheParsedFile) {

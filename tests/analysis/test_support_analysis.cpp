@@ -366,7 +366,7 @@ TEST(SupportAnalysis, EverySupportLayerInTheWindowCarries) {
 // The carry window keeps ceil(carry_window_mm / 0.007 mm) + 1 layers (66 at 0.45 mm). Layers of
 // 0.01 mm, the thinnest any printer is sold for and then some: all 45 support layers under
 // the object layer carry it. At 0.004 mm more layers lie in the window than it keeps: the
-// lowest are not measured, and the report counts the object layer (issue 9).
+// lowest are not measured, and the report counts the object layer.
 TEST(SupportAnalysis, TheCarryWindowKeepsEveryLayerOfRealThicknessAndCountsTheRest) {
   for (const double h : {0.01, 0.004}) {
     GcodeBuilder b;
@@ -550,7 +550,7 @@ TEST(SupportAnalysis, CornersAndTurning) {
 }
 
 
-// The widest gap under the object (issue 17): the largest circle free of support centred
+// The widest gap under the object: the largest circle free of support centred
 // on an object path over support. The files start with a first layer far away (the layer
 // on the bed carries no gaps), support on the second, the object over it on the third.
 GcodeBuilder gap_file() {

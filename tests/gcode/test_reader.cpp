@@ -145,7 +145,7 @@ TEST(GcodeReader, AHugeArcHasABoundedNumberOfChords) {
   EXPECT_EQ(g.moves.back().to, (Vec3d{100000, 0, 0}));
 }
 
-// Found by fuzz_gcode (issue 9, build-fuzz/findings/gcode/crash-dc5933e7...): an R of 7.4e95 mm
+// Found by fuzz_gcode (build-fuzz/findings/gcode/crash-dc5933e7...): an R of 7.4e95 mm
 // made the chord step 0 and the chord count infinite, cast to int (undefined behaviour,
 // caught by UBSan). Now the arc gets the bounded number of chords and ends where it should.
 TEST(GcodeReader, AnAstronomicalArcRadiusGivesBoundedDefinedChords) {

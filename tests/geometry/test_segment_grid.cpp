@@ -67,7 +67,7 @@ TEST(SegmentGrid, FarReachingQueriesVisitEverySegmentNearThem) {
   EXPECT_GT(near_total, 300);
 }
 
-// fuzz_gcode (issue 9): 1001 layers of one 4e35 mm line each took 16 s under ASan, clearing a
+// fuzz_gcode: 1001 layers of one 4e35 mm line each took 16 s under ASan, clearing a
 // grid of 65536 cells per layer (the cap along one axis). A grid of few segments gets few
 // cells whatever its shape, and still finds what is near a query.
 TEST(SegmentGrid, FewSegmentsGetFewCellsWhateverTheirExtent) {

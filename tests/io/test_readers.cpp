@@ -148,7 +148,7 @@ TEST(PlyReader, HugeVertexCountIsRejectedBeforeAllocating) {
   expect_error([&] { load_mesh(p); }, ErrorKind::BadInput, {p.string(), "4000000000000 vertex elements"});
 }
 
-// Found by fuzz_quality (issue 9): an extra element with no properties and a count of
+// Found by fuzz_quality: an extra element with no properties and a count of
 // 4.8e12 made the ASCII reader loop over the count for hours. It takes no bytes: the
 // file loads as if the element were not there, in every encoding.
 TEST(PlyReader, ElementWithoutPropertiesAndAHugeCountTakesNoTime) {

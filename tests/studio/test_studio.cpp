@@ -221,10 +221,11 @@ TEST_F(StudioSession, StatsCompareCurvyWithTheZigzagBaseline) {
   EXPECT_LT(q0["curvy"]["support_filament_mm"].get<double>(), painted["curvy"]["support_filament_mm"].get<double>());
   EXPECT_GT(painted["curvy"]["contact_high_q_mm2"].get<double>(), 0.0);
   EXPECT_GT(painted["zigzag"]["contact_high_q_mm2"].get<double>(), 0.0);
-  // Curvy at Q = 0 takes at most 1.3 times the zigzag's material at the same d_max (issue 7:
-  // connectors away from the object only where they are short against the lines they join).
+  // Curvy at Q = 0 takes at most 1.3 times the zigzag's material at the same d_max
+  // (connectors away from the object only where they are short against the lines they
+  // join), and prints in at most 1.05 times its time (the paper's +2%, Sec. 4.1).
   EXPECT_LE(q0["curvy"]["support_filament_mm"].get<double>(), 1.3 * q0["zigzag"]["support_filament_mm"].get<double>());
-  EXPECT_LT(q0["zigzag"]["print_time_s"].get<double>(), q0["curvy"]["print_time_s"].get<double>());
+  EXPECT_LE(q0["curvy"]["print_time_s"].get<double>(), 1.05 * q0["zigzag"]["print_time_s"].get<double>());
 }
 
 TEST_F(StudioSession, RotationAndLayFlatFromAScript) {

@@ -74,7 +74,7 @@ TEST_P(SupportModels, Invariants) {
 
 // The baseline zigzag keeps every gap under the object within d_max (its lines are d_max
 // apart and joined along the boundary), as `curvy analyze` measures it on the G-code
-// (issue 17's settings: 0.2 mm layers, d_max 2, no interface): the measure's own check,
+// (the acceptance settings: 0.2 mm layers, d_max 2, no interface): the measure's own check,
 // as the curvy pattern is judged by it. Within 0.25 mm: the analysis samples the object
 // paths every 0.2 mm, and a line bends its spacing open a little where it turns.
 TEST_P(SupportModels, ZigzagWidestGapWithinDMax) {
@@ -159,7 +159,7 @@ TEST(SupportEndToEnd, TShapeZigzag) {
   s.model.up = ModelUp::Z;
   const SupportRun r = run(dir / "t.stl", s);
   check_support_moves(r, "Support material");
-  // The contact expansion runs on in front of the post (issue 7): on the layer
+  // The contact expansion runs on in front of the post: on the layer
   // under the bar a support line passes in front of the post's middle, not only its corners.
   const geo::BBox2 post = geo::bbox(r.layers[50].regions);
   const double z_top = 20 - s.support.z_gap;
@@ -186,7 +186,7 @@ TEST(SupportEndToEnd, TShapeZigzag) {
   std::filesystem::remove_all(dir);
 }
 
-// Regression (issue 7): on the umbrella the canopy's first printed loop (121.6 mm,
+// Regression: on the umbrella the canopy's first printed loop (121.6 mm,
 // the rim) had no support contact at all: `curvy analyze` read a 121.6 mm span.
 // Parsed back, every object path carried by support touches it within a few
 // d_max, and no support lies inside the object's printed paths.

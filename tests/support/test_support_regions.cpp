@@ -194,7 +194,7 @@ TEST(SupportRegions, TShapeContactExpansion) {
   EXPECT_GT(geo::area_mm2(top.C), 2 * 15 * e);  // at least the long sides beside the bar
 }
 
-// Regression (issue 7): the grown halves of the T's bar ended e past the post's
+// Regression: the grown halves of the T's bar ended e past the post's
 // corners, 7 mm apart, so the expansion did not run on in front of (and behind)
 // the post: two islands, and the arms' edge at the post had only the round tip
 // of a quarter disc under it. Now every layer of the column is one island with
@@ -369,7 +369,7 @@ TEST(PrintedIslands, DropsIslandsTooThinForAPerimeter) {
   EXPECT_EQ(printed_islands(both, 0.2).size(), 2u);
 }
 
-// Regression (issue 7): the umbrella's canopy (two spheres' difference, rim at
+// Regression: the umbrella's canopy (two spheres' difference, rim at
 // z = 25) starts as a ring too thin for a perimeter; the first loop the object
 // prints, several layers up, got no support: the thin layers under it counted
 // as carrying it and kept the support xy_gap away. The support must top out

@@ -390,7 +390,7 @@ INSTANTIATE_TEST_SUITE_P(Shared, CurvyFragmentation,
                                            curvy::test::ModelCase{"bunny_lowpoly.stl", 0.6, UpAxis::Z}),
                          curvy::test::model_case_name);
 
-// d_max a hard limit under the object (issue 17). Without the gap teeth a part of the
+// d_max a hard limit under the object. Without the gap teeth a part of the
 // object's contact lies farther than d_max/2 from every support path (where lines end at
 // a wall, fan apart or miss a small pocket); with them none does, by --stats (within the
 // grid's quarter cell) and by `curvy analyze` on the G-code, and at no cost in paths:

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/curvy/gap_teeth.hpp"
@@ -60,6 +61,156 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
   pts = std::move(r);
 }
 
+// Corners rounded (the paper's smoothed junctions, Sec. 3.4.3, where the Laplacian above
+// leaves them: at the rim of the line domain and near the perimeters above, which hold
+// every point). A printer slows to its jerk limit at a sharp corner and accelerates again;
+// along an arc it keeps more of its speed. Each corner of the path (as simplified to
+// kPrintToleranceMm) that turns by kFilletMinTurnDeg or more becomes an arc of radius
+// kFilletRadiusMm, or half that where the larger one does not fit (less where the
+// segments beside it are short), if the arc stays in the line domain and crosses no
+// perimeter above within contact reach at less than geo::kSteepCrossingDeg (an arc under a
+// perimeter would run along it there: the crossings stay as placed). The arc lies inside
+// the turn: the path only moves off the rim.
+constexpr double kFilletRadiusMm = 0.5, kFilletMinTurnDeg = 30.0, kFilletStepDeg = 10.0;
+
+struct FilletRoom {
+  const geo::PolylineSegments& rim;  // the line domain's rings (S^i shrunk by w/2)
+  double rim_max_x;                  // beyond every ring
+  const geo::PolylineSegments& perimeters;
+  double contact_mm;
+  // Whether q lies inside the rings: crossings of the ray to +x (even-odd, a ring's edge
+  // counted where it spans q.y half-open).
+  bool inside(Vec2d q) const {
+    bool in = false;
+    rim.grid.visit(q, Vec2d{rim_max_x + 1, q.y}, 0.0, [&](uint32_t id) {
+      const auto& sg = rim.segments[id];
+      if ((sg.a.y > q.y) == (sg.b.y > q.y)) return;
+      const double x = sg.a.x + (q.y - sg.a.y) * (sg.b.x - sg.a.x) / (sg.b.y - sg.a.y);
+      if (x > q.x) in = !in;
+    });
+    return in;
+  }
+  // Whether a-b crosses the rim (touching it does not count: an arc that starts on the
+  // path, inside, and crosses no ring stays inside).
+  bool crosses_rim(Vec2d a, Vec2d b) const {
+    constexpr double kEps = 1e-9;  // mm²: orientations this small are touches
+    auto side = [](Vec2d p, Vec2d q, Vec2d r) { return cross(q - p, r - p); };
+    bool hit = false;
+    rim.grid.visit(a, b, 0.0, [&](uint32_t id) {
+      const auto& sg = rim.segments[id];
+      const double d1 = side(a, b, sg.a), d2 = side(a, b, sg.b), d3 = side(sg.a, sg.b, a), d4 = side(sg.a, sg.b, b);
+      return hit = ((d1 > kEps && d2 < -kEps) || (d1 < -kEps && d2 > kEps)) &&
+                   ((d3 > kEps && d4 < -kEps) || (d3 < -kEps && d4 > kEps));
+    });
+    return hit;
+  }
+  bool grazes(Vec2d a, Vec2d b) const {
+    bool hit = false;
+    if (perimeters.empty()) return false;
+    perimeters.grid.visit(a, b, contact_mm, [&](uint32_t id) {
+      const auto& sg = perimeters.segments[id];
+      hit = geo::segment_distance(a, b, sg.a, sg.b) <= contact_mm &&
+            geo::acute_angle_deg(b - a, sg.b - sg.a) < geo::kSteepCrossingDeg;
+      return hit;
+    });
+    return hit;
+  }
+};
+
+// The arc (radius at most r_mm) rounding the corner b, whose segments leave it along the
+// unit directions u and v, la and lc long, with interior angle phi, and in `t` how far
+// from b along them it starts and ends; false when it does not fit the room.
+bool corner_arc(const FilletRoom& room, Vec2d b, Vec2d u, Vec2d v, double la, double lc, double phi, double r_mm,
+                std::vector<Vec2d>& arc, double& t) {
+  const double half = phi / 2, turn = kPi - phi;
+  t = std::min(r_mm / std::tan(half), 0.45 * std::min(la, lc));
+  const double r = t * std::tan(half);
+  const Vec2d t1 = b + u * t, t2 = b + v * t;
+  const Vec2d o = b + (u + v) * (r / (norm(u + v) * std::sin(half)));
+  const int n = std::max(2, int(std::ceil(turn / deg_to_rad(kFilletStepDeg))));
+  const double a0 = std::atan2(t1.y - o.y, t1.x - o.x);
+  const double da = std::remainder(std::atan2(t2.y - o.y, t2.x - o.x) - a0, 2 * kPi);
+  arc.clear();
+  // Inside the turn lies inside the domain where the path meets its rim at a convex
+  // corner, outside at a reflex one: the arc's middle tells.
+  const double mid = a0 + da / 2;
+  if (!room.inside(o + Vec2d{std::cos(mid), std::sin(mid)} * r)) return false;
+  for (int m = 0; m <= n; ++m) {
+    const double a = a0 + da * double(m) / n;
+    arc.push_back(o + Vec2d{std::cos(a), std::sin(a)} * r);
+    if (m == 0) continue;
+    const Vec2d prev = arc[arc.size() - 2];
+    if (room.crosses_rim(prev, arc.back()) || room.grazes(prev, arc.back())) return false;
+  }
+  return true;
+}
+
+// The indices into pts of the path's corners (its points that simplify_polyline keeps at
+// kPrintToleranceMm), in order.
+std::vector<size_t> corner_indices(const std::vector<Vec2d>& pts) {
+  geo::Path gp;
+  std::vector<size_t> of;  // gp[j] is pts[of[j]]
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const geo::Point q = geo::to_point(pts[k]);
+    if (!gp.empty() && gp.back() == q) continue;
+    gp.push_back(q);
+    of.push_back(k);
+  }
+  std::vector<size_t> out;
+  size_t j = 0;
+  for (const geo::Point& q : geo::simplify_polyline(gp, kPrintToleranceMm)) {
+    while (j < gp.size() && gp[j] != q) ++j;
+    if (j == gp.size()) break;
+    out.push_back(of[j]);
+  }
+  return out;
+}
+
+void fillet_corners(std::vector<Vec2d>& pts, const FilletRoom& room) {
+  if (pts.size() < 3) return;
+  const std::vector<size_t> c = corner_indices(pts);
+  if (c.size() < 3) return;
+  std::vector<double> at(pts.size(), 0);  // arc length along pts
+  for (size_t k = 1; k < pts.size(); ++k) at[k] = at[k - 1] + norm(pts[k] - pts[k - 1]);
+  // Each rounded corner's window of arc length, and its arc; in order along the path.
+  struct Round {
+    double from, to;
+    std::vector<Vec2d> arc;
+  };
+  std::vector<Round> rounds;
+  std::vector<Vec2d> arc;
+  for (size_t k = 1; k + 1 < c.size(); ++k) {
+    const Vec2d b = pts[c[k]], ab = pts[c[k - 1]] - b, cb = pts[c[k + 1]] - b;
+    const double la = norm(ab), lc = norm(cb);
+    if (la < 1e-9 || lc < 1e-9) continue;
+    const Vec2d u = ab * (1 / la), v = cb * (1 / lc);
+    const double phi = std::acos(std::clamp(dot(u, v), -1.0, 1.0));  // the interior angle
+    if (kPi - phi < deg_to_rad(kFilletMinTurnDeg) || phi < 1e-3) continue;
+    double t = 0;
+    for (const double r : {kFilletRadiusMm, kFilletRadiusMm / 2})
+      if (corner_arc(room, b, u, v, la, lc, phi, r, arc, t)) {
+        rounds.push_back({at[c[k]] - t, at[c[k]] + t, arc});
+        break;
+      }
+  }
+  if (rounds.empty()) return;
+  // The path's own points outside the windows (as placed, inside the domain), the arcs in them.
+  std::vector<Vec2d> out;
+  size_t w = 0;
+  bool placed = false;  // rounds[w]'s arc is in out
+  for (size_t k = 0; k < pts.size(); ++k) {
+    for (; w < rounds.size() && at[k] >= rounds[w].to; ++w, placed = false)
+      if (!placed) out.insert(out.end(), rounds[w].arc.begin(), rounds[w].arc.end());
+    if (w < rounds.size() && at[k] > rounds[w].from) {
+      if (!placed) out.insert(out.end(), rounds[w].arc.begin(), rounds[w].arc.end());
+      placed = true;
+      continue;
+    }
+    out.push_back(pts[k]);
+  }
+  pts = std::move(out);
+}
+
 // What bounds a gap under the object besides the joined paths: the one-line paths of the
 // parts too thin for a line, and the object's slice below (where nearer than any support,
 // it carries the layer above), as rings.
@@ -113,7 +264,16 @@ Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const 
   rep.connectors_kept_clear = cr.kept_clear;
   j.n_cut = cr.paths.size();
   std::move(uncut.begin(), uncut.end(), std::back_inserter(cr.paths));
-  for (auto& pl : cr.paths) smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
+  Lines rings = to_lines(geo::to_paths(p.inner));
+  for (auto& l : rings)
+    if (!l.empty()) l.push_back(l.front());
+  const geo::PolylineSegments rim(std::move(rings));
+  double rim_max_x = -std::numeric_limits<double>::max();
+  for (const auto& sg : rim.segments) rim_max_x = std::max({rim_max_x, sg.a.x, sg.b.x});
+  for (auto& pl : cr.paths) {
+    smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
+    fillet_corners(pl, FilletRoom{rim, rim_max_x, r.prep->perimeters, su.contact_r});
+  }
   if (su.opt.gap_teeth && j.n_cut > 0 && !p.inner.empty()) {
     // On the paths as printed (the cut ones), smoothed: a tooth's tip stays where it is put.
     Lines printed(std::make_move_iterator(cr.paths.begin()), std::make_move_iterator(cr.paths.begin() + long(j.n_cut)));
