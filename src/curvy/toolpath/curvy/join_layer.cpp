@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <limits>
 
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/curvy/gap_teeth.hpp"
@@ -75,18 +74,27 @@ constexpr double kFilletRadiusMm = 0.5, kFilletMinTurnDeg = 30.0, kFilletStepDeg
 
 struct FilletRoom {
   const geo::PolylineSegments& rim;  // the line domain's rings (S^i shrunk by w/2)
-  double rim_max_x;                  // beyond every ring
+  Vec2d lo, hi;                      // a box around every ring
   const geo::PolylineSegments& perimeters;
   double contact_mm;
-  // Whether q lies inside the rings: crossings of the ray to +x (even-odd, a ring's edge
-  // counted where it spans q.y half-open).
+  // Whether q lies inside the rings: crossings of the ray to the nearest side of the box
+  // (even-odd, a ring's edge counted where it spans q's other coordinate half-open).
   bool inside(Vec2d q) const {
+    const double dx[4] = {hi.x - q.x, q.x - lo.x, hi.y - q.y, q.y - lo.y};
+    const int k = int(std::min_element(dx, dx + 4) - dx);
+    const bool along_x = k < 2;
+    const double sign = (k == 0 || k == 2) ? 1.0 : -1.0;
+    const Vec2d end = along_x ? Vec2d{q.x + sign * (dx[k] + 1), q.y} : Vec2d{q.x, q.y + sign * (dx[k] + 1)};
     bool in = false;
-    rim.grid.visit(q, Vec2d{rim_max_x + 1, q.y}, 0.0, [&](uint32_t id) {
+    rim.grid.visit(q, end, 0.0, [&](uint32_t id) {
       const auto& sg = rim.segments[id];
-      if ((sg.a.y > q.y) == (sg.b.y > q.y)) return;
-      const double x = sg.a.x + (q.y - sg.a.y) * (sg.b.x - sg.a.x) / (sg.b.y - sg.a.y);
-      if (x > q.x) in = !in;
+      // In the ray's frame: u along it, w across.
+      const double au = along_x ? sg.a.x : sg.a.y, bu = along_x ? sg.b.x : sg.b.y;
+      const double aw = along_x ? sg.a.y : sg.a.x, bw = along_x ? sg.b.y : sg.b.x;
+      const double qu = along_x ? q.x : q.y, qw = along_x ? q.y : q.x;
+      if ((aw > qw) == (bw > qw)) return;
+      const double u = au + (qw - aw) * (bu - au) / (bw - aw);
+      if ((u - qu) * sign > 0) in = !in;
     });
     return in;
   }
@@ -268,11 +276,12 @@ Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const 
   for (auto& l : rings)
     if (!l.empty()) l.push_back(l.front());
   const geo::PolylineSegments rim(std::move(rings));
-  double rim_max_x = -std::numeric_limits<double>::max();
-  for (const auto& sg : rim.segments) rim_max_x = std::max({rim_max_x, sg.a.x, sg.b.x});
+  const geo::BBox2 rim_box = geo::bbox(p.inner);
+  const Vec2d lo{geo::unscaled(rim_box.min_x) - 1, geo::unscaled(rim_box.min_y) - 1};
+  const Vec2d hi{geo::unscaled(rim_box.max_x) + 1, geo::unscaled(rim_box.max_y) + 1};
   for (auto& pl : cr.paths) {
     smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
-    fillet_corners(pl, FilletRoom{rim, rim_max_x, r.prep->perimeters, su.contact_r});
+    fillet_corners(pl, FilletRoom{rim, lo, hi, r.prep->perimeters, su.contact_r});
   }
   if (su.opt.gap_teeth && j.n_cut > 0 && !p.inner.empty()) {
     // On the paths as printed (the cut ones), smoothed: a tooth's tip stays where it is put.
