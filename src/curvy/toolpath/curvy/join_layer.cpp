@@ -26,7 +26,9 @@ constexpr double kSmoothStepMm = 0.2;
 // 1-2% more and starts to pull lines off the perimeters (mushroom 4.8 -> 5.2% unsupported).
 constexpr int kSmoothPasses = 16;
 constexpr double kSmoothClearRatio = 2.0;
-void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm) {
+// `deep`: per cell of p.g, 0 not yet asked, 1 deep inside, 2 not (shared by the layer's paths).
+void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm,
+                 std::vector<uint8_t>& deep) {
   if (pts.size() < 3 || p.g.size() == 0) return;
   std::vector<Vec2d> r{pts.front()};
   for (size_t k = 1; k < pts.size(); ++k) {
@@ -37,10 +39,17 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
   auto deep_inside = [&](const Vec2d& q) {
     int ix = 0, iy = 0;
     if (!p.g.locate(q, ix, iy)) return false;
-    for (int y = iy - 1; y <= iy + 1; ++y)
-      for (int x = ix - 1; x <= ix + 1; ++x)
-        if (x < 0 || y < 0 || x >= p.g.nx || y >= p.g.ny || !p.dom[p.g.index(x, y)]) return false;
-    return true;
+    uint8_t& known = deep[p.g.index(ix, iy)];
+    if (known == 0) {
+      known = 1;
+      for (int y = iy - 1; y <= iy + 1 && known == 1; ++y)
+        for (int x = ix - 1; x <= ix + 1; ++x)
+          if (x < 0 || y < 0 || x >= p.g.nx || y >= p.g.ny || !p.dom[p.g.index(x, y)]) {
+            known = 2;
+            break;
+          }
+    }
+    return known == 1;
   };
   std::vector<uint8_t> fixed(r.size(), 0);
   if (!perimeters.empty())
@@ -279,8 +288,9 @@ Joined join_and_cut(const Setup& su, const Placed& r, const Lines& lines, const 
   const geo::BBox2 rim_box = geo::bbox(p.inner);
   const Vec2d lo{geo::unscaled(rim_box.min_x) - 1, geo::unscaled(rim_box.min_y) - 1};
   const Vec2d hi{geo::unscaled(rim_box.max_x) + 1, geo::unscaled(rim_box.max_y) + 1};
+  std::vector<uint8_t> deep(p.g.size(), 0);
   for (auto& pl : cr.paths) {
-    smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r);
+    smooth_path(pl, p, r.prep->perimeters, kSmoothClearRatio * su.contact_r, deep);
     fillet_corners(pl, FilletRoom{rim, lo, hi, r.prep->perimeters, su.contact_r});
   }
   if (su.opt.gap_teeth && j.n_cut > 0 && !p.inner.empty()) {
