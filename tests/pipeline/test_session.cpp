@@ -284,7 +284,8 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
     EXPECT_EQ(first_difference(session.gcode()->text, expect), "") << "stroke " << k;
   }
   EXPECT_GE(fewer, 1u) << "no stroke ran fewer layers than a run from scratch";
-  // Q reaches the pattern only in curvy mode: the zigzag ignores strokes.
+  // Q reaches the pattern only in curvy mode: the zigzag ignores strokes (the Quality step
+  // alone takes the new Q, so that quality() says what the session holds).
   apply_override(s, "support.mode=zigzag");
   session.set_settings(s);
   session.ensure(Step::GCode);
@@ -292,7 +293,8 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
   stroke(q, built, candidates.back(), 3.0);
   session.set_quality(q);
   session.ensure(Step::GCode);
-  EXPECT_EQ(ran(before, session), 0u);
+  EXPECT_EQ(ran(before, session), bit(Step::Quality));
+  EXPECT_EQ(session.quality()->values, q);
 }
 
 // A G-code-only change (printer, filament, travel) leaves the pattern and its

@@ -133,9 +133,9 @@ void Session::set_quality(std::vector<float> quality, bool reorient) {
   // orientation keeps the Q it was found with until then. The pattern's cache makes its
   // next run incremental.
   const bool reorients = reorient && settings_.orient.mode == OrientMode::Auto;
-  // Unread (a zigzag, orient.mode=none), Q stays as it is: a step that starts reading it
-  // resolves it again (steps_reading), and nothing runs for a stroke.
-  if (uses_quality(settings_)) {
+  // Quality re-runs (a copy of the painted Q) even when nothing reads it, so that
+  // quality() is always the Q the session holds.
+  {
     std::lock_guard<std::mutex> lock(mutex_);
     results_[size_t(Step::Quality)].reset();
   }

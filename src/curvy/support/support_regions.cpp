@@ -262,9 +262,11 @@ SupportResult generate_support_regions(const std::vector<SliceLayer>& L, const S
     const geo::ExPolygons cut = difference_near(S, keep_out);
     S = geo::remove_small(cut, opt.min_area_mm2);
     // Dropping small holes may fill one an object passes through: take it out
-    // again, and drop the slivers that cut leaves (only then: S lies outside keep_out).
-    if (!S.empty() && hole_count(S) < hole_count(cut)) {
-      S = difference_near(S, keep_out);
+    // again (only then: S lies outside keep_out), and drop the slivers that cut leaves
+    // and the islands whose area net of their holes is small (remove_small judged the
+    // contour alone: a thin ring round a pillar of the object).
+    if (!S.empty()) {
+      if (hole_count(S) < hole_count(cut)) S = difference_near(S, keep_out);
       std::erase_if(S, [&](const geo::ExPolygon& e) { return geo::area_mm2(e) < opt.min_area_mm2; });
     }
     SupportLayer& s = r.layers[k];

@@ -79,7 +79,10 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
 // perimeter above within contact reach at less than geo::kSteepCrossingDeg (an arc under a
 // perimeter would run along it there: the crossings stay as placed). The arc lies inside
 // the turn: the path only moves off the rim.
-constexpr double kFilletRadiusMm = 0.5, kFilletMinTurnDeg = 30.0, kFilletStepDeg = 10.0;
+// The arc departs from the corner by at most kFilletMaxDepartMm (half a bead): at a
+// hairpin the tangent points would otherwise run far back along the legs and leave the
+// tip's area bare.
+constexpr double kFilletRadiusMm = 0.5, kFilletMinTurnDeg = 30.0, kFilletStepDeg = 10.0, kFilletMaxDepartMm = 0.25;
 
 struct FilletRoom {
   const geo::PolylineSegments& rim;  // the line domain's rings (S^i shrunk by w/2)
@@ -140,7 +143,9 @@ struct FilletRoom {
 bool corner_arc(const FilletRoom& room, Vec2d b, Vec2d u, Vec2d v, double la, double lc, double phi, double r_mm,
                 std::vector<Vec2d>& arc, double& t) {
   const double half = phi / 2, turn = kPi - phi;
-  t = std::min(r_mm / std::tan(half), 0.45 * std::min(la, lc));
+  // The arc's middle lies t·(1 − sin(φ/2)) / cos(φ/2) from the corner.
+  const double depart_per_t = (1 - std::sin(half)) / std::cos(half);
+  t = std::min({r_mm / std::tan(half), 0.45 * std::min(la, lc), kFilletMaxDepartMm / std::max(depart_per_t, 1e-9)});
   const double r = t * std::tan(half);
   const Vec2d t1 = b + u * t, t2 = b + v * t;
   const Vec2d o = b + (u + v) * (r / (norm(u + v) * std::sin(half)));
