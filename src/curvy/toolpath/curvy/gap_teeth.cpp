@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "curvy/geometry/segment_grid.hpp"
+#include "curvy/toolpath/detail/grazing_cut.hpp"
 #include "curvy/toolpath/detail/layer_parts.hpp"
 
 namespace curvy::curvy_phase {
@@ -75,18 +76,8 @@ long base_index(const std::vector<Vec2d>& path, size_t k, double base_mm) {
   return -1;
 }
 
-// Whether a–b passes within contact reach of a perimeter it crosses at less than 30°.
 bool grazes(const GapTeethInput& in, Vec2d a, Vec2d b) {
-  if (!in.perimeters || in.perimeters->empty()) return false;
-  if (norm(b - a) < 1e-9) return false;
-  bool hit = false;
-  in.perimeters->grid.visit(a, b, in.contact_mm, [&](uint32_t id) {
-    const auto& s = in.perimeters->segments[id];
-    if (geo::segment_distance(a, b, s.a, s.b) > in.contact_mm) return false;
-    hit = geo::acute_angle_deg(b - a, s.b - s.a) < geo::kSteepCrossingDeg;  // the analyser's angle
-    return hit;
-  });
-  return hit;
+  return in.perimeters && detail::grazes_perimeter(*in.perimeters, a, b, in.contact_mm);
 }
 
 struct Candidate {

@@ -113,26 +113,8 @@ struct FilletRoom {
   // Whether a-b crosses the rim (touching it does not count: an arc that starts on the
   // path, inside, and crosses no ring stays inside).
   bool crosses_rim(Vec2d a, Vec2d b) const {
-    constexpr double kEps = 1e-9;  // mm²: orientations this small are touches
-    auto side = [](Vec2d p, Vec2d q, Vec2d r) { return cross(q - p, r - p); };
     bool hit = false;
-    rim.grid.visit(a, b, 0.0, [&](uint32_t id) {
-      const auto& sg = rim.segments[id];
-      const double d1 = side(a, b, sg.a), d2 = side(a, b, sg.b), d3 = side(sg.a, sg.b, a), d4 = side(sg.a, sg.b, b);
-      return hit = ((d1 > kEps && d2 < -kEps) || (d1 < -kEps && d2 > kEps)) &&
-                   ((d3 > kEps && d4 < -kEps) || (d3 < -kEps && d4 > kEps));
-    });
-    return hit;
-  }
-  bool grazes(Vec2d a, Vec2d b) const {
-    bool hit = false;
-    if (perimeters.empty()) return false;
-    perimeters.grid.visit(a, b, contact_mm, [&](uint32_t id) {
-      const auto& sg = perimeters.segments[id];
-      hit = geo::segment_distance(a, b, sg.a, sg.b) <= contact_mm &&
-            geo::acute_angle_deg(b - a, sg.b - sg.a) < geo::kSteepCrossingDeg;
-      return hit;
-    });
+    rim.grid.visit(a, b, 0.0, [&](uint32_t id) { return hit = segments_cross(a, b, rim.segments[id].a, rim.segments[id].b); });
     return hit;
   }
 };
@@ -162,7 +144,8 @@ bool corner_arc(const FilletRoom& room, Vec2d b, Vec2d u, Vec2d v, double la, do
     arc.push_back(o + Vec2d{std::cos(a), std::sin(a)} * r);
     if (m == 0) continue;
     const Vec2d prev = arc[arc.size() - 2];
-    if (room.crosses_rim(prev, arc.back()) || room.grazes(prev, arc.back())) return false;
+    if (room.crosses_rim(prev, arc.back()) || detail::grazes_perimeter(room.perimeters, prev, arc.back(), room.contact_mm))
+      return false;
   }
   return true;
 }

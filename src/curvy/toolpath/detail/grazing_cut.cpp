@@ -139,4 +139,16 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
   return cuts;
 }
 
+bool grazes_perimeter(const geo::PolylineSegments& perims, Vec2d a, Vec2d b, double contact_mm) {
+  if (perims.empty() || norm(b - a) < 1e-9) return false;
+  bool hit = false;
+  perims.grid.visit(a, b, contact_mm, [&](uint32_t id) {
+    const auto& s = perims.segments[id];
+    if (geo::segment_distance(a, b, s.a, s.b) > contact_mm) return false;
+    hit = geo::acute_angle_deg(b - a, s.b - s.a) < geo::kSteepCrossingDeg;  // the analyser's angle
+    return hit;
+  });
+  return hit;
+}
+
 }  // namespace curvy::detail

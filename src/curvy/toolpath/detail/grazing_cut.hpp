@@ -43,4 +43,9 @@ struct GrazingCutOptions {
 size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::vector<Vec2d>>* above,
                    const GrazingCutOptions& opt, std::vector<std::vector<Vec2d>>& lines);
 
+/// Whether the segment a–b passes within contact_mm of one of `perims` that it crosses at
+/// less than geo::kSteepCrossingDeg (a piece the pattern adds on its own, a tooth or a
+/// rounded corner, must not run along a perimeter there). A point (a = b) grazes nothing.
+bool grazes_perimeter(const geo::PolylineSegments& perims, Vec2d a, Vec2d b, double contact_mm);
+
 }  // namespace curvy::detail
