@@ -123,7 +123,7 @@ StreamlineOptions fixed_tag_options(const StreamlineOptions& base, uint8_t tag) 
 std::vector<Streamline> stripe_lines(const Setup& su, const Prep& pr, const PhaseField* above_phase,
                                      std::shared_ptr<PhaseField>& ph, StreamlineStats& st) {
   const LayerFields& p = *pr.f;
-  ph = solve_phase(su, pr, above_phase, pr.stack.get(), su.phase_h);
+  ph = solve_phase(su, pr, above_phase, pr.stack.get());
   StreamlineInput in;
   add_fixed(in, phase_lines(*ph), kLevelSetTag);
   auto carried = carried_lines(p, above_phase ? &above_phase->extras : nullptr);

@@ -164,8 +164,10 @@ void add_lookahead(Lattice& L, const StackOwners& st, const SpacingField& spacin
   }
 }
 
-Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackOwners* stack, double h) {
+// On the run's lattice, su.phase_h: the line domain the fields hold was made for it.
+Lattice make_lattice(const Setup& su, const Prep& pr, const PhaseField* above, const StackOwners* stack) {
   const LayerFields& f = *pr.f;
+  const double h = su.phase_h;
   Lattice L = layer_nodes(f.line_dom.empty() ? line_domain(f.inner, h) : f.line_dom, h, stack ? stack->reach_mm : 0.0);
   PhaseField& ph = L.ph;
   const SpacingField spacing{&f.g, pr.D.get(), su.d_min, su.d_max};
@@ -433,8 +435,8 @@ void StackOwners::add_field(size_t i, const BidirectionalField& B) {
 }
 
 std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
-                                        const StackOwners* stack, double h) {
-  Lattice L = make_lattice(su, pr, above, stack, h);
+                                        const StackOwners* stack) {
+  Lattice L = make_lattice(su, pr, above, stack);
   solve_free(L);
   if (!L.look.empty())
     for (size_t k = 0; k < L.ph.size(); ++k)

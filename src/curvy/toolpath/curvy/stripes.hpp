@@ -115,10 +115,11 @@ class StackOwners {
 /// three: 0.66 s and 620 MB, every test and the Q = 0 goldens unchanged.)
 double phase_lattice_mm(double d_sep_min);
 
-/// The phase field of support layer i: nodes of `above` outside E^i keep its values, the
-/// others are solved over S^i's line domain (grown by a node, so lines reach its rim).
+/// The phase field of support layer i on the run's lattice (su.phase_h): nodes of `above`
+/// outside E^i keep its values, the others are solved over S^i's line domain (grown by a
+/// node, so lines reach its rim).
 std::shared_ptr<PhaseField> solve_phase(const Setup& su, const Prep& pr, const PhaseField* above,
-                                        const StackOwners* stack, double h);
+                                        const StackOwners* stack);
 
 /// The level set phase = 0 as polylines (mm), open where they leave the domain or meet a
 /// zero of psi, closed loops repeating their first point.
