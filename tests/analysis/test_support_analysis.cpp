@@ -570,7 +570,15 @@ TEST(SupportAnalysis, WidestGapBetweenLinesThreeApart) {
   EXPECT_NEAR(a.total.widest_gap_mm, 3.0, 0.05);
   ASSERT_EQ(a.per_layer.back().layer, 2);
   EXPECT_NEAR(a.per_layer.back().widest_gap_mm, 3.0, 0.05);
-  EXPECT_NE(nlohmann::json::parse(support_analysis_json(a)).dump().find("widest_gap_mm"), std::string::npos);
+  // Where: on the object line, midway between two support lines, on its layer.
+  EXPECT_EQ(a.total.widest_gap_layer, 2);
+  EXPECT_NEAR(a.total.widest_gap_at.y, 0.0, 1e-9);
+  const double mid = a.total.widest_gap_at.x - 1;  // from the first line
+  EXPECT_NEAR(std::fmod(mid, 3.0), 1.5, 0.15);
+  const nlohmann::json j = nlohmann::json::parse(support_analysis_json(a));
+  EXPECT_NEAR(j["total"]["widest_gap_mm"].get<double>(), 3.0, 0.05);
+  EXPECT_EQ(j["total"]["widest_gap_at"]["layer"], 2);
+  EXPECT_NEAR(j["total"]["widest_gap_at"]["x"].get<double>(), a.total.widest_gap_at.x, 1e-3);
 }
 
 TEST(SupportAnalysis, WidestGapLeavesOutWhatLiesBeyondTheSupport) {

@@ -66,6 +66,8 @@ json figures_json(const SupportLayerFigures& f, double bin_deg) {
   j["crossing_angles_infill"] = angles_json(f.angles_infill);
   j["spacing"] = summary_json(f.spacing);
   j["widest_gap_mm"] = r4(f.widest_gap_mm);
+  if (f.widest_gap_layer >= 0)
+    j["widest_gap_at"] = {{"layer", f.widest_gap_layer}, {"x", r4(f.widest_gap_at.x)}, {"y", r4(f.widest_gap_at.y)}};
   return j;
 }
 
@@ -200,8 +202,10 @@ std::string support_analysis_table(const SupportAnalysis& a, bool per_layer) {
       100 * t.spans.infill.fraction, t.spans.infill.unsupported_mm, t.spans.infill.over_support_mm);
   add("contact          %10.1f mm of object path on support\n", t.spans.contact_length_mm);
   add("widest gap       %10.2f mm under the object (the largest circle free of support centred on an object path "
-      "over support; d_max %.2f)\n",
+      "over support; d_max %.2f)",
       t.widest_gap_mm, a.options.d_max_mm);
+  if (t.widest_gap_layer >= 0) add(", at layer %d (%.2f, %.2f)", t.widest_gap_layer, t.widest_gap_at.x, t.widest_gap_at.y);
+  add("\n");
   add("crossing angles  %10zu  mean %.1f deg; histogram per %.0f deg:", t.angles.count, t.angles.mean_deg,
       a.options.angle_bin_deg);
   for (size_t c : t.angles.histogram) add(" %zu", c);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 
+#include "curvy/geometry/crossing.hpp"
 #include "curvy/geometry/segment_grid.hpp"
 
 namespace curvy {
@@ -147,6 +148,7 @@ struct LayerRaw {
   std::vector<double> angles_perimeter, angles_infill;  ///< the same angles by the object path's part
   double contact_mm = 0;
   double widest_gap_mm = 0;  ///< widest_gap_of
+  Vec2d widest_gap_at{0, 0};
   UnsupportedLength perimeter, infill;  ///< sums; fraction set when summarised
   std::vector<int> carried_by;  ///< support layers whose contacts were measured
 };
@@ -238,24 +240,21 @@ double spans_of(const std::vector<Piece>& ps, double total, bool closed, double 
   return unsupported;
 }
 
-/// Crossings: connected pieces of support contact; the angle from the longest contributor.
+/// Crossings: connected pieces of support contact along the object path, judged as the
+/// grazing cut judges them (geo::group_crossings).
 void crossings_of(std::vector<Contact>& sup, const LayerPaths& L, LayerRaw& raw) {
   std::sort(sup.begin(), sup.end(), [](const Contact& a, const Contact& b) { return a.s < b.s; });
-  size_t i = 0;
-  while (i < sup.size()) {
-    double end = sup[i].e, best_len = -1;
-    size_t best = i, j = i;
-    for (; j < sup.size() && sup[j].s <= end + kMergeTolMm; ++j) {
-      end = std::max(end, sup[j].e);
-      if (sup[j].e - sup[j].s > best_len) {
-        best_len = sup[j].e - sup[j].s;
-        best = j;
-      }
-    }
-    const PathSegment& o = L.segments[sup[best].object_seg];
-    raw.angles.push_back(geo::acute_angle_deg(o.b - o.a, sup[best].support_dir));
-    raw.contact_mm += end - sup[i].s;
-    i = j;
+  std::vector<geo::CrossingTouch> ts;
+  ts.reserve(sup.size());
+  for (const Contact& c : sup) {
+    const PathSegment& o = L.segments[c.object_seg];
+    ts.push_back({c.s, c.e, c.s, c.e, geo::acute_angle_deg(o.b - o.a, c.support_dir)});
+  }
+  std::vector<geo::Crossing> crossings;
+  geo::group_crossings(ts, crossings);
+  for (const geo::Crossing& c : crossings) {
+    raw.angles.push_back(c.angle_deg);
+    raw.contact_mm += c.s1 - c.s0;
   }
 }
 
@@ -319,7 +318,10 @@ void widest_gap_of(const LayerPaths& L, const LayerPath& p, const std::vector<do
           const Run& r = bg->runs[id];
           best = std::min(best, std::max(0.0, geo::segment_distance(q, q, r.a, r.b) - r.width_mm / 2));
         });
-      if (2 * best > raw.widest_gap_mm && enclosed(q, reach, below, bg)) raw.widest_gap_mm = 2 * best;
+      if (2 * best > raw.widest_gap_mm && enclosed(q, reach, below, bg)) {
+        raw.widest_gap_mm = 2 * best;
+        raw.widest_gap_at = q;
+      }
     }
   }
 }
@@ -682,6 +684,8 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
     if (opt.keep_per_layer || opt.on_layer) {
       f.carried_by = raw.carried_by;
       f.widest_gap_mm = raw.widest_gap_mm;
+      f.widest_gap_at = raw.widest_gap_at;
+      f.widest_gap_layer = raw.widest_gap_mm > 0 ? f.layer : -1;
       f.spans = span_figures(raw.spans, raw.contact_mm, opt.d_max_mm, raw.perimeter, raw.infill);
       f.angles = angle_figures(raw.angles, opt.angle_bin_deg);
       f.angles_perimeter = angle_figures(raw.angles_perimeter, opt.angle_bin_deg);
@@ -697,7 +701,11 @@ void SupportAnalyzer::Impl::add(LayerPaths&& L) {
     pool(all_angles_perimeter, raw.angles_perimeter);
     pool(all_angles_infill, raw.angles_infill);
     all_contact += raw.contact_mm;
-    a.total.widest_gap_mm = std::max(a.total.widest_gap_mm, raw.widest_gap_mm);
+    if (raw.widest_gap_mm > a.total.widest_gap_mm) {
+      a.total.widest_gap_mm = raw.widest_gap_mm;
+      a.total.widest_gap_at = raw.widest_gap_at;
+      a.total.widest_gap_layer = f.layer;
+    }
     add_to(all_perimeter, raw.perimeter);
     add_to(all_infill, raw.infill);
   }

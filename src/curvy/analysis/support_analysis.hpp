@@ -133,6 +133,10 @@ struct SupportLayerFigures {
   /// support nor the object below, to the nearest support centreline below it (points
   /// with none within 2·d_max are not under the support and not counted). 0: none.
   double widest_gap_mm = 0;
+  /// Where it is: the object-path point at its centre (for the whole file, with the
+  /// object layer it lies on in widest_gap_layer; -1 when there is no gap).
+  Vec2d widest_gap_at{0, 0};
+  int widest_gap_layer = -1;
 };
 
 /// The whole report.

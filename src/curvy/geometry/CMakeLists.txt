@@ -8,6 +8,7 @@ add_library(curvy_geometry STATIC
   polyline_segments.cpp
   raster_grid.cpp
   segment_grid.cpp
+  crossing.cpp
   point_grid.cpp
 )
 target_link_libraries(curvy_geometry PUBLIC curvy_core PkgConfig::POLYCLIPPING)

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "curvy/geometry/arc_length.hpp"
+#include "curvy/geometry/crossing.hpp"
 
 namespace curvy::detail {
 
@@ -17,18 +18,11 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
                above_r = opt.above_radius_mm;
   const auto& ks = perims.segments;
   struct Touch {
-    uint32_t perim, seg;
-    double s0, s1;  ///< arc lengths on the line
-    double p0, p1;  ///< mm along the perimeter segment within r of the line's
-    double angle;
+    uint32_t perim;
+    geo::CrossingTouch t;  ///< s: arc length on the line; p: mm along the perimeter segment
   };
-  // Per perimeter segment of one contact: how long it touches the line (the hull of
-  // its touches by the line's segments) and at what angle (that of its longest touch).
-  struct SegTouch {
-    uint32_t seg;
-    double p0, p1, longest, angle;
-  };
-  std::vector<SegTouch> per_seg;
+  std::vector<geo::CrossingTouch> of_perim;
+  std::vector<geo::Crossing> crossings;
   size_t cuts = 0;
   std::vector<std::vector<Vec2d>> out;
   out.reserve(lines.size());
@@ -84,38 +78,26 @@ size_t cut_grazing(const geo::PolylineSegments& perims, const std::vector<std::v
         const auto on_perim = geo::capsule_interval(ks[id].a, ks[id].b, a, b, r);
         if (!on_perim) return;
         const double slen = norm(ks[id].b - ks[id].a);
-        ts.push_back({ks[id].polyline, id, cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, on_perim->t0 * slen,
-                      on_perim->t1 * slen, geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)});
+        ts.push_back({ks[id].polyline,
+                      {cum[k - 1] + iv->t0 * len, cum[k - 1] + iv->t1 * len, on_perim->t0 * slen,
+                       on_perim->t1 * slen, geo::acute_angle_deg(b - a, ks[id].b - ks[id].a)}});
       });
     }
     if (ts.empty()) { out.push_back(std::move(l)); continue; }
     // Per perimeter, as the analyzer judges each object path's crossings on its own (a
     // line can cross one carried layer's perimeter and graze the next one's).
     std::sort(ts.begin(), ts.end(), [](const Touch& x, const Touch& y) {
-      return x.perim != y.perim ? x.perim < y.perim : x.s0 < y.s0;
+      return x.perim != y.perim ? x.perim < y.perim : x.t.s0 < y.t.s0;
     });
     auto at = [&](double s) { return geo::point_at_arc(l, cum, s).point; };
     for (size_t a = 0; a < ts.size();) {
-      double e = ts[a].s1;
       size_t b = a;
-      per_seg.clear();
-      for (; b < ts.size() && ts[b].perim == ts[a].perim && ts[b].s0 <= e + 1e-6; ++b) {
-        e = std::max(e, ts[b].s1);
-        auto it = std::find_if(per_seg.begin(), per_seg.end(), [&](const SegTouch& q) { return q.seg == ts[b].seg; });
-        if (it == per_seg.end()) {
-          per_seg.push_back({ts[b].seg, ts[b].p0, ts[b].p1, ts[b].p1 - ts[b].p0, ts[b].angle});
-        } else {
-          it->p0 = std::min(it->p0, ts[b].p0);
-          it->p1 = std::max(it->p1, ts[b].p1);
-          if (ts[b].p1 - ts[b].p0 > it->longest) { it->longest = ts[b].p1 - ts[b].p0; it->angle = ts[b].angle; }
-        }
-      }
-      // The contact's angle: that of the perimeter segment touching longest.
-      const SegTouch* best = &per_seg.front();
-      for (const SegTouch& q : per_seg)
-        if (q.p1 - q.p0 > best->p1 - best->p0) best = &q;
-      const bool grazing = best->angle < min_angle_deg;
-      if (grazing) cut_piece(l, cum, ts[a].s0, e, cut);
+      of_perim.clear();
+      for (; b < ts.size() && ts[b].perim == ts[a].perim; ++b) of_perim.push_back(ts[b].t);
+      crossings.clear();
+      geo::group_crossings(of_perim, crossings);
+      for (const geo::Crossing& c : crossings)
+        if (c.angle_deg < min_angle_deg) cut_piece(l, cum, c.s0, c.s1, cut);
       a = b;
     }
     if (cut.empty()) { out.push_back(std::move(l)); continue; }

@@ -23,15 +23,13 @@ namespace curvy::detail {
 // object), it stays, so the carried lines stack. (The layer above's connectors are not
 // in `above`: they are joined afresh on every layer and not carried, Sec. 3.4.3.)
 //
-// A contact is judged as the analyzer judges a crossing (analysis/support_analysis.cpp,
-// crossings_of): per perimeter (one object path), the touching pieces of one line that
-// overlap form one contact, and its angle is that of the perimeter segment touching
-// longest, measured along the perimeter (the hull of its touches by the line's 0.15 mm
-// steps, as it touches the simplified line the G-code prints). Per carried layer, not
-// over all of them at once: a steep crossing of one layer's outline must not hide a
-// graze of the next one's. Along the perimeter, not along the line: a line ending on a
-// small jag of a perimeter would take the angle of the steep segment its end cap
-// overlaps. Returns the number of pieces cut; kept
+// A contact is judged as the analyzer judges a crossing (geo::group_crossings, one rule
+// for both): per perimeter (one object path), the touching pieces of one line that
+// overlap form one contact, and its angle is that of the touch reaching farthest along
+// the perimeter (as it touches the simplified line the G-code prints). Per carried layer, not over all of them at once: a steep crossing of one
+// layer's outline must not hide a graze of the next one's. Along the perimeter, not along
+// the line: a line ending on a small jag of a perimeter would take the angle of the steep
+// segment its end cap overlaps. Returns the number of pieces cut; kept
 // pieces shorter than min_piece_mm are dropped.
 struct GrazingCutOptions {
   double contact_radius_mm = 0.445;  ///< r: centrelines closer than this touch
