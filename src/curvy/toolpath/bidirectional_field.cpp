@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "curvy/geometry/bucket_grid.hpp"
@@ -98,17 +99,22 @@ BidirectionalField::BidirectionalField(const geo::RasterGrid& g, const geo::ExPo
   // shrunk by w/2, a step of at most a cell or two beyond it) samples bilinearly.
   constexpr int kNearCells = 4;
   std::vector<uint8_t> near_s = geo::rasterize(g, S);
-  for (int pass = 0; pass < 2; ++pass) {  // dilation by kNearCells, rows then columns
+  {  // dilation by kNearCells, rows then columns: a cell is near if a set cell of its row
+     // (then column) lies within kNearCells, by a running count over a window of 2·kNearCells + 1
     std::vector<uint8_t> out(near_s.size(), 0);
-    for (int y = 0; y < g.ny; ++y)
-      for (int x = 0; x < g.nx; ++x) {
-        if (!near_s[g.index(x, y)]) continue;
-        for (int d = -kNearCells; d <= kNearCells; ++d) {
-          const int xx = pass == 0 ? x + d : x, yy = pass == 0 ? y : y + d;
-          if (g.inside(xx, yy)) out[g.index(xx, yy)] = 1;
-        }
+    auto dilate_line = [&](const std::vector<uint8_t>& in, int n, auto&& at) {
+      int count = 0;  // set cells in [i − kNearCells, i + kNearCells]
+      for (int i = 0; i < std::min(n, kNearCells); ++i) count += in[at(i)];
+      for (int i = 0; i < n; ++i) {
+        if (i + kNearCells < n) count += in[at(i + kNearCells)];
+        if (i - kNearCells - 1 >= 0) count -= in[at(i - kNearCells - 1)];
+        out[at(i)] = count > 0;
       }
-    near_s = std::move(out);
+    };
+    for (int y = 0; y < g.ny; ++y) dilate_line(near_s, g.nx, [&](int x) { return g.index(x, y); });
+    near_s.swap(out);
+    for (int x = 0; x < g.nx; ++x) dilate_line(near_s, g.ny, [&](int y) { return g.index(x, y); });
+    near_s.swap(out);
   }
   geo::RasterGrid cg;
   std::vector<float> c_field[2];
@@ -182,26 +188,41 @@ BidirectionalField::BidirectionalField(const geo::RasterGrid& g, const geo::ExPo
         for (size_t ci = 0; ci < cg.size(); ++ci)
           if (state[ci] == 1) { ca[ci] = ia[ci]; cb[ci] = ib[ci]; }
     }
-    for (int sweep = 0; sweep < 60; ++sweep) {
-      const bool fwd = sweep % 2 == 0;
-      for (int yy = 0; yy < cg.ny; ++yy)
-        for (int xx = 0; xx < cg.nx; ++xx) {
-          const int x = fwd ? xx : cg.nx - 1 - xx, y = fwd ? yy : cg.ny - 1 - yy;
-          const size_t ci = cg.index(x, y);
-          if (state[ci] != 1) continue;
-          double sa = 0, sbv = 0;
-          int n = 0;
-          const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-          for (const auto& d : nb) {
-            if (!cg.inside(x + d[0], y + d[1])) continue;
-            const size_t j = cg.index(x + d[0], y + d[1]);
-            if (!state[j]) continue;
-            sa += ca[j];
-            sbv += cb[j];
-            ++n;
-          }
-          if (n) { ca[ci] = float(sa / n); cb[ci] = float(sbv / n); }
+    // Gauss-Seidel over the free cells, row-major forth and back: each free cell's
+    // neighbours inside (not outside) listed once, as the sweeps never change which those are.
+    struct FreeCell {
+      uint32_t ci;
+      uint32_t nb[4];
+      uint32_t n;
+    };
+    std::vector<FreeCell> free_cells;
+    for (int y = 0; y < cg.ny; ++y)
+      for (int x = 0; x < cg.nx; ++x) {
+        const size_t ci = cg.index(x, y);
+        if (state[ci] != 1) continue;
+        FreeCell fc{uint32_t(ci), {0, 0, 0, 0}, 0};
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& d : nb) {
+          if (!cg.inside(x + d[0], y + d[1])) continue;
+          const size_t j = cg.index(x + d[0], y + d[1]);
+          if (state[j]) fc.nb[fc.n++] = uint32_t(j);
         }
+        if (fc.n) free_cells.push_back(fc);
+      }
+    auto relax = [&](const FreeCell& fc) {
+      double sa = 0, sbv = 0;
+      for (uint32_t k = 0; k < fc.n; ++k) {
+        sa += ca[fc.nb[k]];
+        sbv += cb[fc.nb[k]];
+      }
+      ca[fc.ci] = float(sa / fc.n);
+      cb[fc.ci] = float(sbv / fc.n);
+    };
+    for (int sweep = 0; sweep < 60; ++sweep) {
+      if (sweep % 2 == 0)
+        for (const FreeCell& fc : free_cells) relax(fc);
+      else
+        for (size_t k = free_cells.size(); k-- > 0;) relax(free_cells[k]);
     }
     std::vector<uint8_t> known(cg.size());
     for (size_t ci = 0; ci < cg.size(); ++ci) known[ci] = state[ci] != 0;
