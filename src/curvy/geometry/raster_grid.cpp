@@ -17,14 +17,6 @@ RasterGrid RasterGrid::covering(const geo::BBox2& box, double cell_mm, double ma
   return g;
 }
 
-bool RasterGrid::locate(const Vec2d& p, int& ix, int& iy) const {
-  const double fx = std::floor((p.x - x0) / cell), fy = std::floor((p.y - y0) / cell);
-  if (!(fx >= 0 && fy >= 0 && fx < nx && fy < ny)) return false;
-  ix = int(fx);
-  iy = int(fy);
-  return true;
-}
-
 namespace {
 
 // Scanline fill at the cell centres with the non-zero winding rule: each ring
@@ -93,17 +85,6 @@ std::vector<int> rasterize_labels(const RasterGrid& g, const geo::ExPolygons& re
       for (int c = c0; c <= c1; ++c) label[g.index(c, r)] = int(k);
     });
   return label;
-}
-
-float sample_bilinear(const RasterGrid& g, const std::vector<float>& f, const Vec2d& p) {
-  double fx = (p.x - g.x0) / g.cell - 0.5, fy = (p.y - g.y0) / g.cell - 0.5;
-  fx = std::clamp(fx, 0.0, double(g.nx - 1));
-  fy = std::clamp(fy, 0.0, double(g.ny - 1));
-  const int ix = std::min(int(fx), g.nx - 2 < 0 ? 0 : g.nx - 2), iy = std::min(int(fy), g.ny - 2 < 0 ? 0 : g.ny - 2);
-  const int jx = std::min(ix + 1, g.nx - 1), jy = std::min(iy + 1, g.ny - 1);
-  const double tx = fx - ix, ty = fy - iy;
-  const double a = f[g.index(ix, iy)], b = f[g.index(jx, iy)], c = f[g.index(ix, jy)], d = f[g.index(jx, jy)];
-  return float((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
 }
 
 bool near_outside(const RasterGrid& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r) {

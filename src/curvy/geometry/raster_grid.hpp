@@ -2,6 +2,8 @@
 // A regular grid over a region of the plane, in millimetres, and rasters on it: the
 // curvy pattern keeps its per-layer fields on one (D^i, B^i, the domain mask, distances
 // to the streamlines). Cell (ix, iy) has its centre at origin + (ix + 0.5, iy + 0.5)·cell.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,8 +24,15 @@ struct RasterGrid {
   Vec2d center(int ix, int iy) const { return {x0 + (ix + 0.5) * cell, y0 + (iy + 0.5) * cell}; }
   Vec2d center(size_t i) const { return center(int(i % size_t(nx)), int(i / size_t(nx))); }
   bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx && iy < ny; }
-  /// The cell holding p, or false when p is off the grid.
-  bool locate(const Vec2d& p, int& ix, int& iy) const;
+  /// The cell holding p, or false when p is off the grid (inline: the streamlines and
+  /// the smoothing ask it for every step).
+  bool locate(const Vec2d& p, int& ix, int& iy) const {
+    const double fx = std::floor((p.x - x0) / cell), fy = std::floor((p.y - y0) / cell);
+    if (!(fx >= 0 && fy >= 0 && fx < nx && fy < ny)) return false;
+    ix = int(fx);
+    iy = int(fy);
+    return true;
+  }
 };
 
 /// 1 for the cells whose centre is inside `region` (non-zero winding over all
@@ -38,8 +47,18 @@ std::vector<int> rasterize_labels(const RasterGrid& g, const geo::ExPolygons& re
 /// `mask` (p near the rim of the masked region); true when p is off the grid.
 bool near_outside(const RasterGrid& g, const std::vector<uint8_t>& mask, const Vec2d& p, int r);
 
-/// Bilinear interpolation of a float field at p (clamped to the grid).
-float sample_bilinear(const RasterGrid& g, const std::vector<float>& f, const Vec2d& p);
+/// Bilinear interpolation of a float field at p (clamped to the grid). Inline: every
+/// streamline step samples the field a few times.
+inline float sample_bilinear(const RasterGrid& g, const std::vector<float>& f, const Vec2d& p) {
+  double fx = (p.x - g.x0) / g.cell - 0.5, fy = (p.y - g.y0) / g.cell - 0.5;
+  fx = std::clamp(fx, 0.0, double(g.nx - 1));
+  fy = std::clamp(fy, 0.0, double(g.ny - 1));
+  const int ix = std::min(int(fx), g.nx - 2 < 0 ? 0 : g.nx - 2), iy = std::min(int(fy), g.ny - 2 < 0 ? 0 : g.ny - 2);
+  const int jx = std::min(ix + 1, g.nx - 1), jy = std::min(iy + 1, g.ny - 1);
+  const double tx = fx - ix, ty = fy - iy;
+  const double a = f[g.index(ix, iy)], b = f[g.index(jx, iy)], c = f[g.index(ix, jy)], d = f[g.index(jx, jy)];
+  return float((a * (1 - tx) + b * tx) * (1 - ty) + (c * (1 - tx) + d * tx) * ty);
+}
 
 /// Fills the cells where known[i] == 0 with the value of (approximately) the
 /// nearest known cell: two-pass 3x3 chamfer propagation (Borgefors), which
