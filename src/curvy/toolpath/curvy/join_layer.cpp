@@ -26,6 +26,16 @@ constexpr double kSmoothStepMm = 0.2;
 // 1-2% more and starts to pull lines off the perimeters (mushroom 4.8 -> 5.2% unsupported).
 constexpr int kSmoothPasses = 16;
 constexpr double kSmoothClearRatio = 2.0;
+// Then kSmoothFarPasses more, moving only the points farther than kSmoothFarMm from every
+// perimeter the layer carries and not under the object (E^i_free): there no crossing and
+// no gap under the object is at stake (what lies there carries more support), and the
+// lattice-scale wiggles of the level sets only slow the printer down. Measured on the 17 shared models (Q = 0, d_max 2, no interface),
+// against none: support print time up to 3.9% lower and material 0.3-6.3% lower (mushroom, with
+// its tall columns under the cap, most), crossings and unsupported spans unchanged, the
+// analyser's widest gap unchanged; at the cost of about 10% more time in the pattern.
+// 128 passes gained about as much again for twice the cost; 32 half as much.
+constexpr int kSmoothFarPasses = 64;
+constexpr double kSmoothFarMm = 2.0;
 // `deep`: per cell of p.g, 0 not yet asked, 1 deep inside, 2 not (shared by the layer's paths).
 void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm,
                  std::vector<uint8_t>& deep) {
@@ -51,18 +61,29 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
     }
     return known == 1;
   };
-  std::vector<uint8_t> fixed(r.size(), 0);
+  // Per point: within clear_mm of a perimeter (held in every pass), within kSmoothFarMm or
+  // under the object (in E^i_free, where the gap is measured: held in the far passes). The
+  // callback returns bool: the visit stops once both hold.
+  std::vector<uint8_t> fixed(r.size(), 0), held(r.size(), 0);
+  for (size_t k = 1; k + 1 < r.size(); ++k) {
+    int ix = 0, iy = 0;
+    if (p.g.locate(r[k], ix, iy) && !p.in_free.empty() && p.in_free[p.g.index(ix, iy)]) held[k] = 1;
+  }
   if (!perimeters.empty())
     for (size_t k = 1; k + 1 < r.size(); ++k)
-      perimeters.grid.visit(r[k], r[k], clear_mm, [&](uint32_t id) {
+      perimeters.grid.visit(r[k], r[k], std::max(clear_mm, kSmoothFarMm), [&](uint32_t id) -> bool {
         const auto& sg = perimeters.segments[id];
-        return fixed[k] = geo::segment_distance(r[k], r[k], sg.a, sg.b) < clear_mm;
+        const double d = geo::segment_distance(r[k], r[k], sg.a, sg.b);
+        if (d < clear_mm) fixed[k] = 1;
+        if (d < kSmoothFarMm) held[k] = 1;
+        return fixed[k] && held[k];
       });
   std::vector<Vec2d> next = r;
-  for (int pass = 0; pass < kSmoothPasses; ++pass) {
+  for (int pass = 0; pass < kSmoothPasses + kSmoothFarPasses; ++pass) {
+    const std::vector<uint8_t>& hold = pass < kSmoothPasses ? fixed : held;
     for (size_t k = 1; k + 1 < r.size(); ++k) {
       const Vec2d q = r[k] * 0.5 + (r[k - 1] + r[k + 1]) * 0.25;
-      next[k] = !fixed[k] && deep_inside(q) ? q : r[k];
+      next[k] = !hold[k] && deep_inside(q) ? q : r[k];
     }
     std::swap(r, next);
   }
