@@ -26,16 +26,74 @@ constexpr double kSmoothStepMm = 0.2;
 // 1-2% more and starts to pull lines off the perimeters (mushroom 4.8 -> 5.2% unsupported).
 constexpr int kSmoothPasses = 16;
 constexpr double kSmoothClearRatio = 2.0;
-// Then kSmoothFarPasses more, moving only the points farther than kSmoothFarMm from every
-// perimeter the layer carries and not under the object (E^i_free): there no crossing and
-// no gap under the object is at stake (what lies there carries more support), and the
-// lattice-scale wiggles of the level sets only slow the printer down. Measured on the 17 shared models (Q = 0, d_max 2, no interface),
-// against none: support print time up to 3.9% lower and material 0.3-6.3% lower (mushroom, with
-// its tall columns under the cap, most), crossings and unsupported spans unchanged, the
-// analyser's widest gap unchanged; at the cost of about 10% more time in the pattern.
-// 128 passes gained about as much again for twice the cost; 32 half as much.
-constexpr int kSmoothFarPasses = 64;
+// Then a stronger smoothing (implicit_far_smoothing) of the points farther than kSmoothFarMm
+// from every perimeter the layer carries and not under the object (E^i_free): there no
+// crossing and no gap under the object is at stake (what lies there carries more support),
+// and the lattice-scale wiggles of the level sets only slow the printer down. λ = 20 smooths
+// about as much as 64 more explicit passes (the two filters' half-power frequencies meet at
+// λ ≈ 23), which measured on the 17 shared models (Q = 0, d_max 2, no interface) against
+// none: support print time up to 3.9% lower and material 0.3-6.3% lower (mushroom, with its
+// tall columns under the cap, most), crossings, unsupported spans, the analyser's widest gap
+// and the spacing between support paths (p5/p50/p95) unchanged. The implicit solve gives the
+// same figures within 1% at less than half the 64 passes' cost (the gazebo's support
+// pattern 0.82 -> 0.72 s, 0.64 s without either). λ = 40 and 80 cut material to
+// 0.80-0.95x the zigzag's by pulling the lines apart (the mushroom's median spacing 2.1 ->
+// 2.4 mm at 80): more than smoothing.
+constexpr double kSmoothFarLambda = 20;
 constexpr double kSmoothFarMm = 2.0;
+// The far smoothing, implicit (Desbrun et al. 1999, "implicit fairing"): on each run of
+// consecutive points not held, the points x solve (1 + 2λ)·x_k − λ·(x_{k−1} + x_{k+1}) = r_k
+// with the held points (and the path's ends) beside the run fixed: one tridiagonal solve
+// (Thomas) per run and coordinate, where explicit passes would need about λ of them for the
+// same reach. A point the solve takes out of the deep inside of the line domain is held
+// where it was and its run solved again (kFarRounds rounds; then it keeps its place).
+constexpr int kFarRounds = 3;
+template <class DeepInside>
+void implicit_far_smoothing(std::vector<Vec2d>& r, const std::vector<uint8_t>& held, DeepInside&& deep_inside) {
+  const double lambda = kSmoothFarLambda;
+  if (lambda <= 0 || r.size() < 3) return;
+  std::vector<uint8_t> hold = held;  // and, once solved, the runs' points (their values final)
+  std::vector<double> c;             // the forward sweep's modified super-diagonal
+  std::vector<Vec2d> d, x;
+  const double diag = 1 + 2 * lambda;
+  for (int round = 0; round < kFarRounds; ++round) {
+    bool again = false;
+    for (size_t k = 1; k + 1 < r.size();) {
+      if (hold[k]) { ++k; continue; }
+      const size_t a = k;
+      while (k + 1 < r.size() && !hold[k]) ++k;
+      const size_t n = k - a;  // the run a .. k-1, between r[a-1] and r[k], both fixed
+      c.resize(n);
+      d.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        Vec2d rhs = r[a + i];
+        if (i == 0) rhs = rhs + r[a - 1] * lambda;
+        if (i + 1 == n) rhs = rhs + r[a + n] * lambda;
+        const double den = diag + (i ? lambda * c[i - 1] : 0.0);
+        c[i] = -lambda / den;
+        d[i] = (rhs + (i ? d[i - 1] * lambda : Vec2d{0, 0})) * (1 / den);
+      }
+      x.resize(n);
+      for (size_t i = n; i-- > 0;) x[i] = d[i] - (i + 1 < n ? x[i + 1] * c[i] : Vec2d{0, 0});
+      bool out = false;
+      for (size_t i = 0; i < n; ++i)
+        if (!deep_inside(x[i])) {
+          hold[a + i] = 1;  // stays where it is; the run is solved again around it
+          out = true;
+        }
+      if (out && round + 1 < kFarRounds) {
+        again = true;
+        continue;
+      }
+      for (size_t i = 0; i < n; ++i) {
+        if (!hold[a + i]) r[a + i] = x[i];
+        hold[a + i] = 1;
+      }
+    }
+    if (!again) break;
+  }
+}
+
 // `deep`: per cell of p.g, 0 not yet asked, 1 deep inside, 2 not (shared by the layer's paths).
 void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::PolylineSegments& perimeters, double clear_mm,
                  std::vector<uint8_t>& deep) {
@@ -62,7 +120,7 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
     return known == 1;
   };
   // Per point: within clear_mm of a perimeter (held in every pass), within kSmoothFarMm or
-  // under the object (in E^i_free, where the gap is measured: held in the far passes). The
+  // under the object (in E^i_free, where the gap is measured: held in the far smoothing). The
   // callback returns bool: the visit stops once both hold.
   std::vector<uint8_t> fixed(r.size(), 0), held(r.size(), 0);
   for (size_t k = 1; k + 1 < r.size(); ++k) {
@@ -79,14 +137,14 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
         return fixed[k] && held[k];
       });
   std::vector<Vec2d> next = r;
-  for (int pass = 0; pass < kSmoothPasses + kSmoothFarPasses; ++pass) {
-    const std::vector<uint8_t>& hold = pass < kSmoothPasses ? fixed : held;
+  for (int pass = 0; pass < kSmoothPasses; ++pass) {
     for (size_t k = 1; k + 1 < r.size(); ++k) {
       const Vec2d q = r[k] * 0.5 + (r[k - 1] + r[k + 1]) * 0.25;
-      next[k] = !hold[k] && deep_inside(q) ? q : r[k];
+      next[k] = !fixed[k] && deep_inside(q) ? q : r[k];
     }
     std::swap(r, next);
   }
+  implicit_far_smoothing(r, held, deep_inside);
   pts = std::move(r);
 }
 
