@@ -78,6 +78,9 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
   if (slabs.empty() || quality.size() != mesh.vertices.size()) return;
   uniform_ = std::all_of(quality.begin(), quality.end(), [&](float v) { return v == quality.front(); });
   uniform_value_ = quality.empty() ? 0.f : std::clamp(quality.front(), 0.0f, 1.0f);
+  // Uniform Q: D is that value everywhere, no face is read (the faces would be a copy of
+  // every downward face's corners, 4 MB on the bunny x40, held through the whole pattern).
+  if (uniform_) return;
   // Slabs are sorted by z_lo (one per support layer, bottom up); find the range by bisection.
   CURVY_ASSERT(std::is_sorted(slabs.begin(), slabs.end(), [](const auto& a, const auto& b) { return a.first < b.first; }),
                "QualitySlabs' slabs come bottom up (sorted by their lower z)");
@@ -118,7 +121,10 @@ std::vector<uint8_t> QualitySlabs::slabs_with_faces(const std::vector<uint8_t>& 
 }
 
 std::vector<float> QualitySlabs::density(size_t k, const geo::RasterGrid& g, std::vector<uint8_t>* sampled) const {
-  if (uniform_ && !sampled) return std::vector<float>(g.size(), uniform_value_);  // D ≡ Q: nothing to interpolate
+  if (uniform_) {  // D ≡ Q: nothing to interpolate, nothing sampled
+    if (sampled) sampled->assign(g.size(), 0);
+    return std::vector<float>(g.size(), uniform_value_);
+  }
   std::vector<float> d(g.size(), 0.0f);
   std::vector<uint8_t> known(g.size(), 0);
   if (k < faces_.size()) {

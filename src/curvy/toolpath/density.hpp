@@ -46,13 +46,15 @@ class QualitySlabs {
 
   /// D over grid `g` for slab k: Q of the sampled surface where there is one,
   /// the nearest sample's elsewhere; all zero when the slab holds no face.
-  /// `sampled` (optional) receives 1 for the cells covered by the slab's surface.
+  /// `sampled` (optional) receives 1 for the cells covered by the slab's surface (none for a
+  /// uniform Q, whose faces are not kept).
   std::vector<float> density(size_t k, const geo::RasterGrid& g, std::vector<uint8_t>* sampled = nullptr) const;
-  size_t faces_in(size_t k) const { return faces_[k].size(); }
+  size_t faces_in(size_t k) const { return faces_[k].size(); }  ///< 0 for a uniform Q
   /// Every vertex has the same Q (D is that value in every slab, with or without faces).
   bool uniform() const { return uniform_; }
   /// Per slab, 1 when one of its faces has `face_marked[f]` set: the slabs whose D a
-  /// change of Q on those faces can change (for incremental regeneration).
+  /// change of Q on those faces can change (for incremental regeneration; a uniform Q keeps
+  /// no faces: every slab's D changes with it).
   std::vector<uint8_t> slabs_with_faces(const std::vector<uint8_t>& face_marked) const;
 
  private:
