@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     session.ensure(Step::GCode);
     const double full = seconds_since(t0), full_cpu = cpu_now() - c_start;
     const auto sliced = session.sliced();
-    const TriangleMesh& mesh = sliced->mesh;
+    const TriangleMesh& mesh = *sliced->mesh;
     const auto first = session.support_paths();
     double pattern_full = 0;
     for (const auto& [name, secs] : first->timings.stages) pattern_full += secs;

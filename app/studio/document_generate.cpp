@@ -149,7 +149,7 @@ void Document::start_generate() {
     const double t_gcode = now_s();
     const auto gcode = session.gcode();
     const auto sliced = session.sliced();
-    const TriangleMesh& mesh = sliced->mesh;
+    const TriangleMesh& mesh = *sliced->mesh;
     PatternStats stats;
     stats.print = print_figures(gcode->stats, go);
     stats.contact = support_contact(regions->support, pattern->groups, mesh, *q);

@@ -263,7 +263,7 @@ TEST(Session, QualityStrokeRerunsThePatternOnlyAndEqualsAFreshRun) {
   Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
-  const TriangleMesh& built = session.sliced()->mesh;
+  const TriangleMesh& built = *session.sliced()->mesh;
   const std::vector<size_t> candidates = overhang_vertices(built);
   ASSERT_GE(candidates.size(), 3u);
   std::vector<float> q(model.mesh.vertices.size(), 0.0f);
@@ -304,7 +304,7 @@ TEST(Session, GcodeOnlyChangeKeepsTheCurvyCache) {
   Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
-  const TriangleMesh& built = session.sliced()->mesh;
+  const TriangleMesh& built = *session.sliced()->mesh;
   const std::vector<size_t> candidates = overhang_vertices(built);
   ASSERT_GE(candidates.size(), 3u);
   const size_t support_layers = session.support_paths()->curvy.layers.size();
@@ -338,7 +338,7 @@ TEST(Session, CurvyCacheMadeUnderOtherOptionsIsNotReused) {
   session.ensure(Step::GCode);
   const auto& object = session.object_toolpaths()->layers;
   const auto& regions = session.support_regions()->support;
-  const TriangleMesh& built = session.sliced()->mesh;
+  const TriangleMesh& built = *session.sliced()->mesh;
   const std::vector<float> q(built.vertices.size(), 0.0f);
   CurvyCache cache;
   const SupportPaths first = make_support_paths(object, regions, built, q, s, {}, {}, &cache);
@@ -396,7 +396,7 @@ TEST(Session, RefinedMeshKeepsTheSlicesAndFollowsThePlacement) {
   Session fresh(refined, s);
   fresh.set_rotation({30, 0, 15});
   fresh.ensure(Step::Slice);
-  const TriangleMesh &kept = session.sliced()->mesh, &expect = fresh.sliced()->mesh;
+  const TriangleMesh &kept = *session.sliced()->mesh, &expect = *fresh.sliced()->mesh;
   ASSERT_EQ(kept.vertices.size(), expect.vertices.size());
   EXPECT_EQ(kept.faces, expect.faces);
   for (size_t v = 0; v < kept.vertices.size(); ++v)
@@ -416,16 +416,16 @@ TEST(Session, RotationRerunsFromSlicing) {
   const Settings s = bunny_settings();
   Session session(model, s);
   session.ensure(Step::GCode);
-  const Vec3d size0 = session.sliced()->mesh.bbox().size();
+  const Vec3d size0 = session.sliced()->mesh->bbox().size();
   const auto before = counts(session);
   session.set_rotation({90, 0, 0});
   EXPECT_TRUE(session.valid(Step::Orient));
   EXPECT_FALSE(session.valid(Step::Slice));
   session.ensure(Step::GCode);
   EXPECT_EQ(ran(before, session), from(Step::Slice));
-  const Vec3d size1 = session.sliced()->mesh.bbox().size();
+  const Vec3d size1 = session.sliced()->mesh->bbox().size();
   EXPECT_NEAR(size1.z, size0.y, 1e-6);  // about X: Y becomes Z
-  EXPECT_NEAR(session.sliced()->mesh.bbox().min.z, 0, 1e-9);  // dropped on the bed again
+  EXPECT_NEAR(session.sliced()->mesh->bbox().min.z, 0, 1e-9);  // dropped on the bed again
   EXPECT_EQ(first_difference(session.gcode()->text, fresh_gcode(model, s, {}, {90, 0, 0})), "");
 }
 
@@ -456,12 +456,12 @@ TEST(Session, CancelLeavesEarlierResultsAndAConsistentCache) {
 
   // A stroke whose incremental run is cancelled half-way; the next run still equals a fresh one.
   std::vector<float> q(model.mesh.vertices.size(), 0.0f);
-  const auto cands = overhang_vertices(sliced->mesh);
+  const auto cands = overhang_vertices(*sliced->mesh);
   ASSERT_FALSE(cands.empty());
-  stroke(q, sliced->mesh, cands.front(), 2.0);
+  stroke(q, *sliced->mesh, cands.front(), 2.0);
   session.set_quality(q);
   session.ensure(Step::GCode);
-  stroke(q, sliced->mesh, cands[cands.size() / 2], 2.0);
+  stroke(q, *sliced->mesh, cands[cands.size() / 2], 2.0);
   session.set_quality(q);
   CancelToken cancel2;
   int reports = 0;

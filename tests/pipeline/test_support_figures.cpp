@@ -61,7 +61,7 @@ TEST(SupportFigures, HighQualityContactFollowsQ) {
   s.ensure(Step::SupportPattern);
   const auto regions = s.support_regions();
   const auto paths = s.support_paths();
-  const TriangleMesh& mesh = s.sliced()->mesh;
+  const TriangleMesh& mesh = *s.sliced()->mesh;
   const size_t n = mesh.vertices.size();
   const SupportContact zero = support_contact(regions->support, paths->groups, mesh, std::vector<float>(n, 0.0f));
   const SupportContact one = support_contact(regions->support, paths->groups, mesh, std::vector<float>(n, 1.0f));

@@ -171,15 +171,25 @@ void Session::set_model_mesh(TriangleMesh mesh, std::vector<float> quality) {
   std::shared_ptr<SlicedModel> s;
   bool ok = placed && oriented && sliced;
   if (ok) {
-    auto pm = follow(placed->mesh), om = follow(oriented->mesh), sm = follow(sliced->mesh);
+    // A mesh two steps share is followed once and stays shared.
+    std::vector<std::pair<const TriangleMesh*, SharedMesh>> done;
+    auto follow_shared = [&](const SharedMesh& m) -> SharedMesh {
+      for (const auto& [from, to] : done)
+        if (from == m.get()) return to;
+      auto f = follow(*m);
+      SharedMesh to = f ? std::make_shared<const TriangleMesh>(std::move(*f)) : nullptr;
+      done.emplace_back(m.get(), to);
+      return to;
+    };
+    auto pm = follow_shared(placed->mesh), om = follow_shared(oriented->mesh), sm = follow_shared(sliced->mesh);
     ok = pm && om && sm;
     if (ok) {
       p = std::make_shared<PlacedModel>(*placed);
-      p->mesh = std::move(*pm);
+      p->mesh = std::move(pm);
       o = std::make_shared<OrientedModel>(*oriented);
-      o->mesh = std::move(*om);
+      o->mesh = std::move(om);
       s = std::make_shared<SlicedModel>(*sliced);
-      s->mesh = std::move(*sm);  // the same surface: the slices stand
+      s->mesh = std::move(sm);  // the same surface: the slices stand
     }
   }
   mesh.quality.clear();
@@ -320,11 +330,12 @@ std::shared_ptr<const SupportPaths> Session::support_paths() const { return get<
 std::shared_ptr<const GcodeOutput> Session::gcode() const { return get<GcodeOutput>(Step::GCode); }
 void Session::run_place(const Progress&) {
   auto r = std::make_shared<PlacedModel>();
-  r->mesh = model_.mesh;
+  auto mesh = std::make_shared<TriangleMesh>(model_.mesh);
   {
     ScopedStage t(r->timings, "place");
-    r->placement = place_for_settings(r->mesh, settings_);
+    r->placement = place_for_settings(*mesh, settings_);
   }
+  r->mesh = std::move(mesh);
   put(Step::Place, std::move(r));
 }
 
@@ -336,7 +347,7 @@ void Session::run_quality(const Progress&) {
     r->source = "painting";
   } else {
     // When a step reads Q, or whenever it is cheap; saliency is not computed for nothing.
-    const TriangleMesh& mesh = placed->mesh;
+    const TriangleMesh& mesh = *placed->mesh;
     const bool cheap = settings_.quality.source == QualitySourceKind::Uniform ||
                        (quality_file_used(settings_) && !mesh.quality.empty() && mesh.quality.size() == mesh.vertices.size());
     if (uses_quality(settings_) || cheap) {
@@ -353,13 +364,15 @@ void Session::run_quality(const Progress&) {
 void Session::run_orient(const Progress& progress) {
   const auto placed = get<PlacedModel>(Step::Place);
   auto r = std::make_shared<OrientedModel>();
-  r->mesh = placed->mesh;
+  r->mesh = placed->mesh;  // shared unless it turns
   if (settings_.orient.mode == OrientMode::Auto) {  // paper Sec. 3.3: orient before slicing
     const auto q = get<ModelQuality>(Step::Quality);
-    CURVY_ASSERT(q && q->values.size() == r->mesh.vertices.size(), "orientation reads a resolved Q");
+    CURVY_ASSERT(q && q->values.size() == r->mesh->vertices.size(), "orientation reads a resolved Q");
     ScopedStage t(r->timings, "orient");
-    // Rotates and re-places the vertices in place: Q stays aligned with them.
-    r->orient = orient_placed_mesh(r->mesh, q->values, settings_, progress);
+    // Rotates and re-places the vertices of its own copy: Q stays aligned with them.
+    auto mesh = std::make_shared<TriangleMesh>(*placed->mesh);
+    r->orient = orient_placed_mesh(*mesh, q->values, settings_, progress);
+    r->mesh = std::move(mesh);
     r->optimised = true;
     r->message = orient_message(r->orient) + ", quality from " + q->source;
   }
@@ -369,30 +382,33 @@ void Session::run_orient(const Progress& progress) {
 void Session::run_slice(const Progress& progress) {
   const auto oriented = get<OrientedModel>(Step::Orient);
   auto r = std::make_shared<SlicedModel>();
-  r->mesh = oriented->mesh;
+  r->mesh = oriented->mesh;  // shared unless it turns
   if (rotation_ != std::array<double, 3>{0, 0, 0}) {
     ScopedStage t(r->timings, "rotate");
     PlacementOptions p = placement_options(settings_);
     p.scale = 1;
     p.up = UpAxis::Z;
     p.rotate_deg = rotation_;
-    place_on_bed(r->mesh, p);
+    auto mesh = std::make_shared<TriangleMesh>(*oriented->mesh);
+    place_on_bed(*mesh, p);
+    r->mesh = std::move(mesh);
   }
+  const TriangleMesh& mesh = *r->mesh;
   if (settings_.support.mode == SupportMode::Curvy) {
     // Before slicing and the support regions, which at fine layers take minutes
     // themselves: a pattern beyond its budget is refused while that is quick.
     const auto q = get<ModelQuality>(Step::Quality);
-    CURVY_ASSERT(q && q->values.size() == r->mesh.vertices.size(), "the curvy budget reads a resolved Q");
-    check_curvy_work(estimate_curvy_work(r->mesh, settings_, q->values), settings_);
+    CURVY_ASSERT(q && q->values.size() == mesh.vertices.size(), "the curvy budget reads a resolved Q");
+    check_curvy_work(estimate_curvy_work(mesh, settings_, q->values), settings_);
   }
   {
     ScopedStage t(r->timings, "slice");
     // One rule for too-thin models: lower than the first layer's slicing plane
     // (half its height), or no area in any slice; the message names the
     // dimension that is too small, not one that is fine.
-    const Vec3d size = r->mesh.bbox().size();
+    const Vec3d size = mesh.bbox().size();
     const bool too_low = size.z < settings_.print.first_layer_height / 2;
-    if (!too_low) r->slices = slice_mesh(r->mesh, slice_options(settings_), progress);
+    if (!too_low) r->slices = slice_mesh(mesh, slice_options(settings_), progress);
     bool any = false;
     for (const auto& l : r->slices.layers) any = any || !l.regions.empty();
     if (too_low || !any) {
@@ -464,9 +480,9 @@ void Session::run_support_pattern(const Progress& progress) {
   const auto object = get<ObjectPaths>(Step::ObjectToolpaths);
   const auto regions = get<SupportRegions>(Step::SupportRegions);
   const auto q = get<ModelQuality>(Step::Quality);
-  CURVY_ASSERT(q && (settings_.support.mode != SupportMode::Curvy || q->values.size() == sliced->mesh.vertices.size()),
+  CURVY_ASSERT(q && (settings_.support.mode != SupportMode::Curvy || q->values.size() == sliced->mesh->vertices.size()),
                "the curvy pattern reads a resolved Q");
-  auto r = std::make_shared<SupportPaths>(make_support_paths(object->layers, regions->support, sliced->mesh, q->values,
+  auto r = std::make_shared<SupportPaths>(make_support_paths(object->layers, regions->support, *sliced->mesh, q->values,
                                                              settings_, progress, debug_layers_,
                                                              incremental_ ? &curvy_cache_ : nullptr));
   put(Step::SupportPattern, std::move(r));

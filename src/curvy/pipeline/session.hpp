@@ -71,8 +71,12 @@ struct SessionModel {
 };
 
 /// Place: scaled, turned and dropped on the bed.
+// The meshes of Place, Orient and Slice are shared: a step that does not move the model
+// (orient.mode=manual, no manual rotation) holds the one before it, not a copy.
+using SharedMesh = std::shared_ptr<const TriangleMesh>;
+
 struct PlacedModel {
-  TriangleMesh mesh;                 ///< build coordinates, mm
+  SharedMesh mesh;                   ///< build coordinates, mm
   PlacementResult placement;
   StageTimings timings;              ///< "place"
 };
@@ -87,7 +91,7 @@ struct ModelQuality {
 
 /// Orient: with orient.mode=auto, the placed mesh rotated to the optimum (Sec. 3.3).
 struct OrientedModel {
-  TriangleMesh mesh;
+  SharedMesh mesh;
   bool optimised = false;            ///< orient.mode=auto ran
   OrientResult orient;
   std::string message;               ///< "orient: rotated ...", "" when not optimised
@@ -96,7 +100,7 @@ struct OrientedModel {
 
 /// Slice: the mesh as sliced (after the manual rotation) and its layers.
 struct SlicedModel {
-  TriangleMesh mesh;                 ///< the build mesh; Q is per vertex of it (same indexing)
+  SharedMesh mesh;                   ///< the build mesh; Q is per vertex of it (same indexing)
   SliceResult slices;
   std::vector<std::string> messages;
   StageTimings timings;

@@ -99,7 +99,7 @@ void report_prepared(const Session& session, SliceJobResult& r) {
   r.quality_source = quality->source;
   if (oriented->optimised) {
     r.messages.push_back(oriented->message);
-    r.placement.size_mm = oriented->mesh.bbox().size();  // the summary reports the oriented size
+    r.placement.size_mm = oriented->mesh->bbox().size();  // the summary reports the oriented size
   }
 }
 }  // namespace
@@ -110,7 +110,7 @@ PreparedModel prepare_model(const SliceJobInput& in, const Settings& settings, S
   session.ensure(Step::Orient, progress);
   report_prepared(session, r);
   PreparedModel p;
-  p.mesh = session.oriented()->mesh;
+  p.mesh = *session.oriented()->mesh;
   p.quality = session.quality()->values;
   p.quality_source = session.quality()->source;
   return p;
