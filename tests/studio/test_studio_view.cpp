@@ -189,7 +189,9 @@ TEST(StudioLiveFeedback, NextStrokePaintsWhileTheLastRegenerates) {
   auto state = [&](const char* name) { return json{{"ui_state", {{"out", (dir / name).string()}}}}; };
   auto at = [](double x, bool down) { return json{{"pointer", {{"x", x}, {"y", 400}, {"down", down}}}}; };
   const json script = json::array({
-      json{{"set", {{"model.scale", 40}, {"model.up", "y"}}}},
+      // 0.1 mm layers: the regeneration after a stroke must outlast the few frames of the
+      // next stroke's start (at 0.2 mm it is fast enough to end first now and then).
+      json{{"set", {{"model.scale", 40}, {"model.up", "y"}, {"print.layer_height", 0.1}}}},
       json{{"open", test::shared_model("bunny.obj").string()}},
       json{{"view", {{"fit", true}}}},
       json{{"generate", json::object()}},
