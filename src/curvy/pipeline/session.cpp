@@ -1,5 +1,9 @@
 #include "curvy/pipeline/session.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -23,6 +27,17 @@
 namespace curvy {
 
 namespace {
+
+// After each step: what the step freed goes back to the system (glibc keeps freed pages
+// in its per-thread arenas, and the next step's threads allocate from others, so the peak
+// RSS grows as the sum of the steps'). One malloc_trim per step: peak RSS of the bunny x40
+// 61 -> 55 MB, the armadillo x80 104 -> 82 MB, at the same time; trimming on every free
+// (MALLOC_TRIM_THRESHOLD_=0) cost 16-73% of the time (docs/benchmarks.md).
+void return_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 constexpr unsigned bit(Step s) { return 1u << unsigned(s); }
 
@@ -287,10 +302,12 @@ void Session::ensure(Step step, const Progress& progress) {
         if (e) std::rethrow_exception(e);
       ++runs_[size_t(Step::ObjectToolpaths)];
       ++runs_[size_t(Step::SupportRegions)];
+      return_free_memory();
       continue;
     }
     run_step(Step(t), progress);
     ++runs_[t];
+    return_free_memory();
   }
 }
 
