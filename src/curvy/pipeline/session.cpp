@@ -28,11 +28,13 @@ namespace curvy {
 
 namespace {
 
-// After each step: what the step freed goes back to the system (glibc keeps freed pages
-// in its per-thread arenas, and the next step's threads allocate from others, so the peak
-// RSS grows as the sum of the steps'). One malloc_trim per step: peak RSS of the bunny x40
-// 61 -> 55 MB, the armadillo x80 104 -> 82 MB, at the same time; trimming on every free
-// (MALLOC_TRIM_THRESHOLD_=0) cost 16-73% of the time (docs/benchmarks.md).
+// After the support pattern: what it freed goes back to the system. glibc keeps freed
+// pages in its per-thread arenas, and the G-code writer then allocates beside the pattern's
+// freed temporaries: the job's peak RSS came there. Measured against a trim after every
+// step: the same peak (bunny x40 61 -> 54.5 MB, armadillo x80 101 -> 81 MB), where the trims
+// before the pattern cost it 4% of its time to fault the pages in again; this one costs
+// nothing measurable (five paired runs). Trimming on every free (MALLOC_TRIM_THRESHOLD_=0)
+// cost 16-73% of the time (docs/benchmarks.md).
 void return_free_memory() {
 #if defined(__GLIBC__)
   malloc_trim(0);
@@ -302,12 +304,11 @@ void Session::ensure(Step step, const Progress& progress) {
         if (e) std::rethrow_exception(e);
       ++runs_[size_t(Step::ObjectToolpaths)];
       ++runs_[size_t(Step::SupportRegions)];
-      return_free_memory();
       continue;
     }
     run_step(Step(t), progress);
     ++runs_[t];
-    return_free_memory();
+    if (Step(t) == Step::SupportPattern) return_free_memory();
   }
 }
 
