@@ -1,9 +1,5 @@
 #include "curvy/pipeline/session.hpp"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -27,19 +23,6 @@
 namespace curvy {
 
 namespace {
-
-// After the support pattern: what it freed goes back to the system. glibc keeps freed
-// pages in its per-thread arenas, and the G-code writer then allocates beside the pattern's
-// freed temporaries: the job's peak RSS came there. Measured against a trim after every
-// step: the same peak (bunny x40 61 -> 54.5 MB, armadillo x80 101 -> 81 MB), where the trims
-// before the pattern cost it 4% of its time to fault the pages in again; this one costs
-// nothing measurable (five paired runs). Trimming on every free (MALLOC_TRIM_THRESHOLD_=0)
-// cost 16-73% of the time (docs/benchmarks.md).
-void return_free_memory() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
-}
 
 constexpr unsigned bit(Step s) { return 1u << unsigned(s); }
 
@@ -308,7 +291,6 @@ void Session::ensure(Step step, const Progress& progress) {
     }
     run_step(Step(t), progress);
     ++runs_[t];
-    if (Step(t) == Step::SupportPattern) return_free_memory();
   }
 }
 

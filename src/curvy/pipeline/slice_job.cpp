@@ -1,5 +1,9 @@
 #include "curvy/pipeline/slice_job.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -19,6 +23,18 @@
 namespace curvy {
 
 namespace {
+// Before the G-code is written, what the session freed goes back to the system. glibc
+// keeps freed pages in its per-thread arenas, and the writer's allocations came on top of
+// them: the job's peak RSS was there (bunny x40 61 -> 54.5 MB, armadillo x80 101 -> 81 MB
+// with this one trim, at no measurable cost; trims before the pattern lowered nothing and
+// cost the bunny 4% to fault the pages in again; trimming on every free,
+// MALLOC_TRIM_THRESHOLD_=0, cost 16-73% of the time: docs/benchmarks.md). A one-shot job's
+// choice: the Studio keeps its freed memory on purpose (app/studio/main.cpp).
+void return_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 bool quality_file_used(const Settings& s) { return s.quality.source == QualitySourceKind::Auto || s.quality.source == QualitySourceKind::File; }
 
 // Appends a step's stage timings to the job's.
@@ -171,6 +187,7 @@ SliceJobResult run_slice_job(const SliceJobInput& in, const Settings& settings,
     add_timings(r.timings, session.support_regions()->timings);
     support = session.support_paths();
   }
+  return_free_memory();
   add_timings(r.timings, support->timings);
   if (support->mode == SupportMode::Curvy) {
     r.curvy = support->curvy;
