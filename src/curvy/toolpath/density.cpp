@@ -78,12 +78,12 @@ QualitySlabs::QualitySlabs(const TriangleMesh& mesh, const std::vector<float>& q
   if (slabs.empty() || quality.size() != mesh.vertices.size()) return;
   uniform_ = std::all_of(quality.begin(), quality.end(), [&](float v) { return v == quality.front(); });
   uniform_value_ = quality.empty() ? 0.f : std::clamp(quality.front(), 0.0f, 1.0f);
-  // Uniform Q: D is that value everywhere, no face is read (the faces would be a copy of
-  // every downward face's corners, 4 MB on the bunny x40, held through the whole pattern).
-  if (uniform_) return;
   // Slabs are sorted by z_lo (one per support layer, bottom up); find the range by bisection.
   CURVY_ASSERT(std::is_sorted(slabs.begin(), slabs.end(), [](const auto& a, const auto& b) { return a.first < b.first; }),
                "QualitySlabs' slabs come bottom up (sorted by their lower z)");
+  // Uniform Q: D is that value everywhere, no face is read (the faces would be a copy of
+  // every downward face's corners, 4 MB on the bunny x40, held through the whole pattern).
+  if (uniform_) return;
   std::vector<double> lo(slabs.size());
   double widest = 0;
   for (size_t k = 0; k < slabs.size(); ++k) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 
+#include "curvy/geometry/raster_grid.hpp"
 #include "curvy/path/path_helpers.hpp"
 #include "curvy/toolpath/curvy/gap_teeth.hpp"
 #include "curvy/toolpath/curvy/layer_state.hpp"
@@ -50,8 +51,8 @@ constexpr double kSmoothFarMm = 2.0;
 constexpr int kFarRounds = 3;
 template <class DeepInside>
 void implicit_far_smoothing(std::vector<Vec2d>& r, const std::vector<uint8_t>& held, DeepInside&& deep_inside) {
-  const double lambda = kSmoothFarLambda;
-  if (lambda <= 0 || r.size() < 3) return;
+  constexpr double lambda = kSmoothFarLambda;
+  if (r.size() < 3) return;
   std::vector<uint8_t> hold = held;  // and, once solved, the runs' points (their values final)
   std::vector<double> c;             // the forward sweep's modified super-diagonal
   std::vector<Vec2d> d, x;
@@ -108,15 +109,7 @@ void smooth_path(std::vector<Vec2d>& pts, const LayerFields& p, const geo::Polyl
     int ix = 0, iy = 0;
     if (!p.g.locate(q, ix, iy)) return false;
     uint8_t& known = deep[p.g.index(ix, iy)];
-    if (known == 0) {
-      known = 1;
-      for (int y = iy - 1; y <= iy + 1 && known == 1; ++y)
-        for (int x = ix - 1; x <= ix + 1; ++x)
-          if (x < 0 || y < 0 || x >= p.g.nx || y >= p.g.ny || !p.dom[p.g.index(x, y)]) {
-            known = 2;
-            break;
-          }
-    }
+    if (known == 0) known = geo::near_outside(p.g, p.dom, p.g.center(ix, iy), 1) ? 2 : 1;
     return known == 1;
   };
   // Per point: within clear_mm of a perimeter (held in every pass), within kSmoothFarMm or
